@@ -1,0 +1,36 @@
+//! Pin-in-slot (point on a line): point P of body i stays on a line of body j; rotation free.
+//! Plungers pressing on a rod end (Ex. 8.4), ends of a bar on a wall and a floor (Ex. 9.3),
+//! the pin of a quick-return mechanism in its slotted arm.
+//!
+//! The line passes through Q (body j) with unit direction u = A_j u'; its normal is
+//! n = k×u. With d = r_P − r_Q:
+//!
+//! Φ = n · d = 0                                              (1 row)
+//! ∂Φ/∂(r, φ)_i = [nᵀ, n·(k×ρ_P)],  ∂Φ/∂(r, φ)_j = [−nᵀ, −n·(k×ρ_Q) + (k×n)·d]
+//! γ = −[n·d̈₀ + 2ω_j (k×n)·ḋ − ω_j² n·d]
+//!
+//! (the projection of [`super::terms::projection`] with w = n turning with body j).
+
+use super::terms::{projection, DirOn, Pair};
+use super::Row;
+use crate::math::perp;
+use crate::model::{Frame, LineRef, PointRef};
+
+/// A point held on a line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PinInSlot {
+    /// The sliding point.
+    pub point: PointRef,
+    /// The line (slot, guide, wall, plunger face).
+    pub line: LineRef,
+}
+
+impl PinInSlot {
+    /// Writes the row.
+    pub fn eval(&self, f: &[Frame], out: &mut Vec<Row>) {
+        let (fi, fj) = (&f[self.point.body.0], &f[self.line.body.0]);
+        let p = Pair::new(fi, self.point.local, fj, self.line.local);
+        let t = projection(&p, perp(self.line.dir), DirOn::BodyJ, fj);
+        out.push(Row::joint(self.point.body, self.line.body, t, 0.0));
+    }
+}

@@ -1,0 +1,95 @@
+//! Errors. They carry data, never a panic: a bad scene or an unsolvable pose is an expected
+//! outcome of user input.
+
+use thiserror::Error;
+
+/// One problem of a scene, located by its JSON path (`$.bodies[2].points.A`).
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Problem {
+    /// JSON path of the offending value.
+    pub path: String,
+    /// What is wrong, in words.
+    pub message: String,
+}
+
+impl std::fmt::Display for Problem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.path, self.message)
+    }
+}
+
+/// A scene that cannot be loaded. Every problem found is listed, not only the first.
+#[derive(Clone, Debug, PartialEq, Eq, Error)]
+#[error("{}", format_problems(.problems))]
+pub struct SceneError {
+    /// All the problems found.
+    pub problems: Vec<Problem>,
+}
+
+fn format_problems(p: &[Problem]) -> String {
+    let mut s = format!("the scene has {} problem{}:", p.len(), if p.len() == 1 { "" } else { "s" });
+    for q in p {
+        s.push_str("\n  ");
+        s.push_str(&q.to_string());
+    }
+    s
+}
+
+impl SceneError {
+    /// A scene error with one problem.
+    pub fn one(path: impl Into<String>, message: impl Into<String>) -> Self {
+        SceneError { problems: vec![Problem { path: path.into(), message: message.into() }] }
+    }
+}
+
+/// A configuration that the solvers cannot resolve.
+#[derive(Clone, Debug, PartialEq, Error, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum SolveError {
+    /// Newton's method (and the damped least-squares fallback) did not bring Φ to zero.
+    #[error("the mechanism cannot be assembled at t = {t} s: the constraint residual stays at {residual:.3e} after {iterations} iterations (worst: {worst})")]
+    NoConvergence {
+        /// Time.
+        t: f64,
+        /// Iterations spent.
+        iterations: usize,
+        /// Final ‖Φ‖∞.
+        residual: f64,
+        /// The constraint with the largest residual.
+        worst: String,
+    },
+    /// Φq is singular where a unique answer is needed (a dead point, a toggle position).
+    #[error("singular configuration at t = {t} s: the constraint Jacobian has rank {rank} of {needed} needed ({what}); velocities are not determined here")]
+    Singular {
+        /// Time.
+        t: f64,
+        /// Numerical rank of Φq.
+        rank: usize,
+        /// The rank a unique solution needs.
+        needed: usize,
+        /// Which solve hit it.
+        what: String,
+    },
+    /// A constraint's equations are not differentiable at this pose.
+    #[error("constraint {constraint} is degenerate at t = {t} s (coincident circle centres)")]
+    Degenerate {
+        /// Time.
+        t: f64,
+        /// Name of the constraint.
+        constraint: String,
+    },
+    /// The mechanism still has free coordinates where a prescribed motion is needed.
+    #[error("the mechanism has {dof} degree(s) of freedom left after its drivers; add drivers (or masses, to simulate) to determine its motion")]
+    Underdriven {
+        /// Remaining degrees of freedom.
+        dof: usize,
+    },
+    /// A query named something the model does not have.
+    #[error("unknown {what} `{name}`")]
+    Unknown {
+        /// Kind of thing.
+        what: String,
+        /// Its name.
+        name: String,
+    },
+}

@@ -1,0 +1,240 @@
+//! Instantaneous centres of velocity, of every pair of bodies (the ground included).
+//!
+//! Points are kept as projective points [x, y, w] (see [`crate::math::Homogeneous`]) so that
+//! the centre of a translating body, a direction at infinity, needs no special case.
+//!
+//! # From the velocities
+//! Body i's velocity field is V_i(P) = v_i + ω_i k×(P − r_i) = c_i + ω_i k×P with
+//! c_i = v_i − ω_i k×r_i. The relative centre I_ij is where V_i = V_j:
+//! (c_i − c_j) + (ω_i − ω_j) k×P = 0, so P = k×(c_i − c_j) / (ω_i − ω_j), i.e.
+//! I_ij = [k×(c_i − c_j), ω_i − ω_j]. With ω_i = ω_j it is the direction k×(c_i − c_j).
+//!
+//! # From the geometry (how a textbook finds them)
+//! Primary centres come from the joints: a pin is the centre of its two bodies; a slider's
+//! centre is at infinity normal to the guide; a rolling contact's is the contact point; two
+//! meshing circles' is the pitch point on the line of centres; a pin-in-slot puts the
+//! centre somewhere on the slot's normal through the pin (a line, not a point). Secondary
+//! centres follow from Kennedy's theorem: I_ik lies on the line through I_ij and I_jk for
+//! every third body j; two such lines (or slot normals) meet at I_ik.
+//! [`all`] reports the geometric centre where the construction reaches it and the
+//! velocity one elsewhere, and cross-checks the two.
+
+use crate::constraint::{gear::Mesh, ConstraintKind};
+use crate::math::{join, normalize_h, perp, Homogeneous, Vec2};
+use crate::model::{BodyId, Frame, Model};
+use std::collections::HashMap;
+
+/// How a centre was found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Source {
+    /// From a joint (primary centre).
+    Joint,
+    /// By Kennedy's theorem from other centres.
+    Kennedy,
+    /// From the two bodies' velocity fields (the construction did not reach it).
+    Velocity,
+}
+
+/// The relative instantaneous centre of two bodies.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Centre {
+    /// First body.
+    pub a: BodyId,
+    /// Second body.
+    pub b: BodyId,
+    /// Projective point; `None` when the two bodies have no relative motion and no joint fixes it.
+    pub point: Option<Homogeneous>,
+    /// How it was found.
+    pub source: Source,
+    /// Distance between the geometric and the velocity centre (m), or the angle between
+    /// their directions (rad) at infinity, where both exist.
+    pub check: Option<f64>,
+}
+
+/// A projective point farther than this (m) is treated as a direction.
+pub const FAR: f64 = 1e10;
+
+/// The finite point, if it is one.
+pub fn finite(p: &Homogeneous) -> Option<Vec2> {
+    let xy = Vec2::new(p.x, p.y);
+    if p.z.abs() * FAR > xy.norm() && p.z != 0.0 { Some(xy / p.z) } else { None }
+}
+
+/// The unit direction of a point at infinity (`None` for a finite point).
+pub fn direction(p: &Homogeneous) -> Option<Vec2> {
+    if finite(p).is_some() {
+        return None;
+    }
+    let xy = Vec2::new(p.x, p.y);
+    let n = xy.norm();
+    if n > 0.0 { Some(xy / n) } else { None }
+}
+
+/// The relative centre of body a with respect to body b from their velocity fields.
+/// `None` when they have no relative motion (within `tol`, m/s).
+pub fn from_velocity(fa: &Frame, fb: &Frame, tol: f64) -> Option<Homogeneous> {
+    let c = |f: &Frame| f.v - perp(f.r) * f.omega;
+    let dc = c(fa) - c(fb);
+    let dw = fa.omega - fb.omega;
+    let p = perp(dc);
+    if dc.norm() <= tol && dw.abs() <= tol {
+        return None;
+    }
+    Some(normalize_h(Homogeneous::new(p.x, p.y, dw)))
+}
+
+fn key(a: BodyId, b: BodyId) -> (usize, usize) {
+    if a.0 < b.0 { (a.0, b.0) } else { (b.0, a.0) }
+}
+
+fn point_h(p: Vec2) -> Homogeneous {
+    Homogeneous::new(p.x, p.y, 1.0)
+}
+
+/// Primary and Kennedy centres from the geometry of the pose.
+pub fn geometric(model: &Model, frames: &[Frame]) -> HashMap<(usize, usize), (Homogeneous, Source)> {
+    let mut known: HashMap<(usize, usize), (Homogeneous, Source)> = HashMap::new();
+    let mut lines: HashMap<(usize, usize), Vec<Homogeneous>> = HashMap::new();
+    for c in &model.constraints {
+        let (a, b) = c.kind.bodies();
+        let k = key(a, b);
+        let p = match &c.kind {
+            ConstraintKind::Pin(j) => Some(point_h(frames[a.0].pos(j.a.local))),
+            ConstraintKind::Slider(j) => {
+                let n = perp(frames[j.line.body.0].rotate(j.line.dir));
+                Some(Homogeneous::new(n.x, n.y, 0.0))
+            }
+            ConstraintKind::RollingLine(j) => {
+                let fj = &frames[j.line.body.0];
+                let n = perp(fj.rotate(j.line.dir));
+                Some(point_h(frames[a.0].pos(j.wheel.center) - n * (j.side * j.wheel.radius)))
+            }
+            ConstraintKind::RollingCircle(j) => {
+                let (ci, cj) = (frames[a.0].pos(j.wheel.center), frames[b.0].pos(j.on.center));
+                let d = ci - cj;
+                let l = d.norm();
+                (l > 0.0).then(|| point_h(cj + d * (j.on.radius / l)))
+            }
+            ConstraintKind::Gear(j) => {
+                let (ca, cb) = (frames[a.0].pos(j.a.center), frames[b.0].pos(j.b.center));
+                let d = ca - cb;
+                let denom = match j.mesh {
+                    Mesh::External => j.a.radius + j.b.radius,
+                    Mesh::Internal => j.b.radius - j.a.radius,
+                };
+                (denom.abs() > 0.0).then(|| point_h(cb + d * (j.b.radius / denom)))
+            }
+            ConstraintKind::PinInSlot(j) => {
+                let fj = &frames[j.line.body.0];
+                let p = frames[a.0].pos(j.point.local);
+                let u = fj.rotate(j.line.dir);
+                // The slot normal through P: points X with u·(X − P) = 0, i.e. the line [u, −u·P].
+                lines.entry(k).or_default().push(Homogeneous::new(u.x, u.y, -u.dot(&p)));
+                None
+            }
+            ConstraintKind::Weld(_) | ConstraintKind::Driver(_) => None,
+        };
+        if let Some(p) = p {
+            known.entry(k).or_insert((normalize_h(p), Source::Joint));
+        }
+    }
+    // Two or more slot normals between the same pair fix the centre.
+    for (k, ls) in &lines {
+        if known.contains_key(k) {
+            continue;
+        }
+        if let Some(p) = meet_any(ls) {
+            known.insert(*k, (p, Source::Joint));
+        }
+    }
+    // Kennedy: iterate until no new centre is found.
+    let nb = model.bodies.len();
+    loop {
+        let mut found = Vec::new();
+        for i in 0..nb {
+            for k in (i + 1)..nb {
+                if known.contains_key(&(i, k)) {
+                    continue;
+                }
+                let mut cand: Vec<Homogeneous> = lines.get(&(i, k)).cloned().unwrap_or_default();
+                for j in 0..nb {
+                    if j == i || j == k {
+                        continue;
+                    }
+                    if let (Some(p), Some(q)) = (known.get(&key(BodyId(i), BodyId(j))), known.get(&key(BodyId(j), BodyId(k)))) {
+                        let l = join(&p.0, &q.0);
+                        if l.norm() > 1e-14 * p.0.norm() * q.0.norm() {
+                            cand.push(l);
+                        }
+                    }
+                }
+                if let Some(p) = meet_any(&cand) {
+                    found.push(((i, k), p));
+                }
+            }
+        }
+        if found.is_empty() {
+            break;
+        }
+        for (k, p) in found {
+            known.insert(k, (p, Source::Kennedy));
+        }
+    }
+    known
+}
+
+/// The meet of the two most independent lines of a list, if any two are independent.
+fn meet_any(lines: &[Homogeneous]) -> Option<Homogeneous> {
+    let mut best: Option<(f64, Homogeneous)> = None;
+    for (x, l1) in lines.iter().enumerate() {
+        for l2 in &lines[x + 1..] {
+            let (a, b) = (normalize_line(l1), normalize_line(l2));
+            let p = join(&a, &b);
+            // Independence: the sine of the angle between the lines' normals, or distinct parallels.
+            let s = p.norm();
+            if s > 1e-9 && best.as_ref().map(|b| s > b.0).unwrap_or(true) {
+                best = Some((s, p));
+            }
+        }
+    }
+    best.map(|b| normalize_h(b.1))
+}
+
+fn normalize_line(l: &Homogeneous) -> Homogeneous {
+    let n = (l.x * l.x + l.y * l.y).sqrt();
+    if n > 0.0 { l / n } else { normalize_h(*l) }
+}
+
+/// Distance between two projective points (m), or the angle between two directions.
+pub fn separation(p: &Homogeneous, q: &Homogeneous) -> f64 {
+    match (finite(p), finite(q)) {
+        (Some(a), Some(b)) => (a - b).norm(),
+        _ => match (direction(p), direction(q)) {
+            (Some(a), Some(b)) => crate::math::cross(a, b).abs().asin(),
+            _ => f64::INFINITY,
+        },
+    }
+}
+
+/// Every pair's centre: the geometric one where the construction reaches it, otherwise
+/// the velocity one; with the distance between the two where both exist.
+pub fn all(model: &Model, frames: &[Frame]) -> Vec<Centre> {
+    let geo = geometric(model, frames);
+    let nb = model.bodies.len();
+    // Scale for "no relative motion": tiny against the fastest point speed.
+    let vmax = frames.iter().map(|f| f.v.norm() + f.omega.abs() * (1.0 + f.r.norm())).fold(0.0, f64::max);
+    let tol = 1e-12 * vmax.max(1e-300);
+    let mut out = Vec::with_capacity(nb * (nb - 1) / 2);
+    for i in 0..nb {
+        for k in (i + 1)..nb {
+            let vel = from_velocity(&frames[k], &frames[i], tol);
+            let (point, source, check) = match geo.get(&(i, k)) {
+                Some((p, s)) => (Some(*p), *s, vel.map(|v| separation(p, &v))),
+                None => (vel, Source::Velocity, None),
+            };
+            out.push(Centre { a: BodyId(i), b: BodyId(k), point, source, check });
+        }
+    }
+    out
+}

@@ -1,0 +1,353 @@
+//! Kinematic analysis on absolute coordinates q = [x, y, φ] per body.
+//!
+//! - Position: Newton–Raphson on Φ(q, t) = 0 with minimum-norm steps
+//!   Δq = −Φq⁺ Φ; where a full step does not reduce ‖Φ‖ it is halved (a damped
+//!   least-squares step), and a fixed number of failures is reported with the residual.
+//!   Moving to a new time is a continuation: small time steps with a second-order
+//!   predictor q + q̇ h + ½ q̈ h², so the assembly branch the scene was drawn in is kept.
+//! - Velocity: Φq q̇ = −Φt.
+//! - Acceleration: Φq q̈ = γ.
+//!
+//! Where the mechanism keeps free coordinates after its drivers (dof > 0), q̇ is the
+//! velocity closest to the scene's stated initial velocities that satisfies the
+//! constraints, and q̈ the smallest acceleration that does; a report marks both.
+
+use crate::constraint::Row;
+use crate::error::SolveError;
+use crate::linalg::Factored;
+use crate::model::{BodyId, Frame, Model};
+
+/// Solver settings.
+#[derive(Clone, Debug)]
+pub struct SolveOptions {
+    /// Newton stops when ‖Φ‖∞ falls below this (m or rad).
+    pub tolerance: f64,
+    /// Newton iteration limit per solve.
+    pub max_iterations: usize,
+    /// Continuation: the largest change of any body angle per step, rad.
+    pub max_turn_per_step: f64,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        SolveOptions { tolerance: 1e-12, max_iterations: 50, max_turn_per_step: 0.05 }
+    }
+}
+
+/// A solved instant: time, coordinates and their first two derivatives.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    /// Time, s.
+    pub t: f64,
+    /// Coordinates.
+    pub q: Vec<f64>,
+    /// Velocities.
+    pub qd: Vec<f64>,
+    /// Accelerations.
+    pub qdd: Vec<f64>,
+    /// Degrees of freedom left after the drivers (n − rank Φq).
+    pub dof: usize,
+}
+
+impl State {
+    /// The frame of body `id` (position, velocity, acceleration).
+    pub fn frame(&self, id: BodyId) -> Frame {
+        Frame::of(id, &self.q, &self.qd, &self.qdd)
+    }
+
+    /// Frames of all bodies, ground first.
+    pub fn frames(&self, nbodies: usize) -> Vec<Frame> {
+        (0..nbodies).map(|k| self.frame(BodyId(k))).collect()
+    }
+}
+
+/// Reusable solver workspace for one model.
+pub struct Kinematics<'m> {
+    model: &'m Model,
+    opts: SolveOptions,
+    rows: Vec<Row>,
+    frames: Vec<Frame>,
+}
+
+impl<'m> Kinematics<'m> {
+    /// A solver for `model`.
+    pub fn new(model: &'m Model, opts: SolveOptions) -> Self {
+        Kinematics { model, opts, rows: Vec::with_capacity(model.n_rows()), frames: Vec::with_capacity(model.bodies.len()) }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &'m Model {
+        self.model
+    }
+
+    /// Evaluates every constraint row at (q, q̇, t) into the workspace.
+    pub fn eval(&mut self, q: &[f64], qd: &[f64], t: f64) -> Result<&[Row], SolveError> {
+        self.frames.clear();
+        for k in 0..self.model.bodies.len() {
+            self.frames.push(Frame::of(BodyId(k), q, qd, &[]));
+        }
+        self.rows.clear();
+        for c in &self.model.constraints {
+            if c.kind.eval(&self.frames, t, &mut self.rows).is_err() {
+                return Err(SolveError::Degenerate { t, constraint: c.name.clone() });
+            }
+        }
+        Ok(&self.rows)
+    }
+
+    fn residual(&self) -> (f64, usize) {
+        let mut worst = (0.0, 0);
+        for (k, r) in self.rows.iter().enumerate() {
+            if !(r.phi.abs() <= worst.0) {
+                worst = (r.phi.abs(), k);
+            }
+        }
+        worst
+    }
+
+    fn row_owner(&self, row: usize) -> String {
+        let mut k = 0;
+        for c in &self.model.constraints {
+            k += c.kind.rows();
+            if row < k {
+                return c.name.clone();
+            }
+        }
+        String::from("?")
+    }
+
+    fn scale(&self, q: &[f64]) -> f64 {
+        // Lengths of the scene set the tolerance scale (a cm-sized linkage needs no looser
+        // tolerance than a metre-sized one, but a 100 m one does).
+        let m = q.chunks(3).map(|c| c[0].abs().max(c[1].abs())).fold(1.0, f64::max);
+        m.min(1e6)
+    }
+
+    /// Newton–Raphson on Φ(q, t) = 0 from the guess in `q`. Returns the iterations used.
+    pub fn assemble(&mut self, q: &mut [f64], t: f64) -> Result<usize, SolveError> {
+        let n = q.len();
+        let tol = self.opts.tolerance * self.scale(q);
+        self.eval(q, &[], t)?;
+        let (mut res, _) = self.residual();
+        let mut trial = vec![0.0; n];
+        for it in 0..self.opts.max_iterations {
+            if res <= tol && it > 0 || res <= 0.1 * tol {
+                return Ok(it);
+            }
+            let f = Factored::new(&self.rows, n);
+            let rhs: Vec<f64> = self.rows.iter().map(|r| -r.phi).collect();
+            let dq = f.solve(&rhs);
+            // Damped step: halve until ‖Φ‖ decreases (or accept a tiny step near convergence).
+            let mut lambda = 1.0;
+            loop {
+                for k in 0..n {
+                    trial[k] = q[k] + lambda * dq[k];
+                }
+                self.eval(&trial, &[], t)?;
+                let (r, _) = self.residual();
+                if r < res || r <= tol || lambda < 1e-3 {
+                    q.copy_from_slice(&trial);
+                    res = r;
+                    break;
+                }
+                lambda *= 0.5;
+            }
+            if !res.is_finite() {
+                break;
+            }
+        }
+        if res <= tol {
+            return Ok(self.opts.max_iterations);
+        }
+        let (_, worst) = self.residual();
+        Err(SolveError::NoConvergence {
+            t,
+            iterations: self.opts.max_iterations,
+            residual: res,
+            worst: self.row_owner(worst),
+        })
+    }
+
+    /// Velocities at an assembled pose: Φq q̇ = −Φt, starting from the guess `qd`
+    /// (the minimum-norm correction of the guess). Returns the dof left.
+    pub fn velocity(&mut self, q: &[f64], qd: &mut [f64], t: f64) -> Result<usize, SolveError> {
+        let n = q.len();
+        self.eval(q, &[], t)?;
+        let f = Factored::new(&self.rows, n);
+        let dof = n - f.rank();
+        let rhs: Vec<f64> = self.rows.iter().map(|r| -r.phi_t - row_dot(r, qd)).collect();
+        let corr = f.solve(&rhs);
+        for k in 0..n {
+            qd[k] += corr[k];
+        }
+        Ok(dof)
+    }
+
+    /// Accelerations: Φq q̈ = γ (minimum-norm where the mechanism is not fully driven).
+    pub fn acceleration(&mut self, q: &[f64], qd: &[f64], t: f64) -> Result<Vec<f64>, SolveError> {
+        let n = q.len();
+        self.eval(q, qd, t)?;
+        let f = Factored::new(&self.rows, n);
+        let rhs: Vec<f64> = self.rows.iter().map(|r| r.gamma).collect();
+        Ok(f.solve(&rhs))
+    }
+
+    /// Position, velocity and acceleration at time t from an assembled guess `q` (and a
+    /// velocity guess `qd`, used only for free coordinates).
+    pub fn solve_at(&mut self, mut q: Vec<f64>, qd_guess: &[f64], t: f64) -> Result<State, SolveError> {
+        let n = q.len();
+        self.assemble(&mut q, t)?;
+        self.eval(&q, &[], t)?;
+        let f = Factored::new(&self.rows, n);
+        let dof = n - f.rank();
+        let mut qd = qd_guess.to_vec();
+        let rhs: Vec<f64> = self.rows.iter().map(|r| -r.phi_t - row_dot(r, &qd)).collect();
+        let corr = f.solve(&rhs);
+        for k in 0..n {
+            qd[k] += corr[k];
+        }
+        // Check the velocity equations hold (a singular Φq with inconsistent Φt leaves a residual).
+        let vres = self.rows.iter().map(|r| (row_dot(r, &qd) + r.phi_t).abs()).fold(0.0, f64::max);
+        let vscale = qd.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        if !(vres <= 1e-8 * vscale) {
+            return Err(SolveError::Singular { t, rank: f.rank(), needed: self.rows.len().min(n), what: "velocity".into() });
+        }
+        self.eval(&q, &qd, t)?;
+        let fa = Factored::new(&self.rows, n);
+        let rhs: Vec<f64> = self.rows.iter().map(|r| r.gamma).collect();
+        let qdd = fa.solve(&rhs);
+        let ares = self.rows.iter().map(|r| (row_dot(r, &qdd) - r.gamma).abs()).fold(0.0, f64::max);
+        let ascale = qdd.iter().chain(self.rows.iter().map(|r| &r.gamma)).fold(1.0f64, |m, v| m.max(v.abs()));
+        if !(ares <= 1e-8 * ascale) {
+            return Err(SolveError::Singular { t, rank: fa.rank(), needed: self.rows.len().min(n), what: "acceleration".into() });
+        }
+        Ok(State { t, q, qd, qdd, dof })
+    }
+
+    /// Moves a solved state to time `t` by continuation and solves there.
+    pub fn advance(&mut self, from: &State, t: f64) -> Result<State, SolveError> {
+        let mut s = from.clone();
+        let mut guard = 0;
+        while s.t != t {
+            guard += 1;
+            if guard > 1_000_000 {
+                return Err(SolveError::NoConvergence { t, iterations: guard, residual: f64::NAN, worst: "continuation".into() });
+            }
+            let wmax = s.qd.chunks(3).map(|c| c[2].abs()).fold(0.0, f64::max);
+            let amax = s.qdd.chunks(3).map(|c| c[2].abs()).fold(0.0, f64::max);
+            let turn = self.opts.max_turn_per_step;
+            // h such that ω h + ½ α h² ≤ turn for every body.
+            let mut h = if wmax > 0.0 { turn / wmax } else { f64::INFINITY };
+            if amax > 0.0 {
+                h = h.min((2.0 * turn / amax).sqrt());
+            }
+            let remaining = t - s.t;
+            let mut h = h.min(remaining.abs()).copysign(remaining);
+            loop {
+                let q: Vec<f64> = (0..s.q.len()).map(|k| s.q[k] + s.qd[k] * h + 0.5 * s.qdd[k] * h * h).collect();
+                let target = if (s.t + h - t).abs() < 1e-15 * t.abs().max(1.0) { t } else { s.t + h };
+                match self.solve_at(q, &s.qd, target) {
+                    Ok(next) => {
+                        s = next;
+                        break;
+                    }
+                    Err(e) if h.abs() < 1e-9 => return Err(e),
+                    Err(_) => h *= 0.5,
+                }
+            }
+        }
+        Ok(s)
+    }
+
+    /// Frames of all bodies at a state.
+    pub fn frames_of(&self, s: &State) -> Vec<Frame> {
+        s.frames(self.model.bodies.len())
+    }
+}
+
+fn row_dot(r: &Row, x: &[f64]) -> f64 {
+    let mut s = 0.0;
+    for (b, g) in [(r.a, r.ja), (r.b, r.jb)] {
+        if let Some(c) = b.col() {
+            if !x.is_empty() {
+                s += g[0] * x[c] + g[1] * x[c + 1] + g[2] * x[c + 2];
+            }
+        }
+    }
+    s
+}
+
+/// Structural facts about a model, from Φq at its drawn pose.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Structure {
+    /// 3 × moving bodies.
+    pub coordinates: usize,
+    /// Joint equations (drivers excluded).
+    pub joint_equations: usize,
+    /// Driver equations.
+    pub driver_equations: usize,
+    /// Grübler–Kutzbach count: coordinates − joint equations.
+    pub gruebler: i64,
+    /// Mobility: coordinates − rank of the joint Jacobian.
+    pub mobility: usize,
+    /// Degrees of freedom left after the drivers.
+    pub dof: usize,
+    /// Joint equations that add nothing to the rank (the Grübler count is then too low).
+    pub redundant: usize,
+    /// Names of the constraints found redundant, in scene order.
+    pub redundant_constraints: Vec<String>,
+    /// Drivers that fight the joints or each other (they cannot be satisfied together).
+    pub overdriven: usize,
+}
+
+/// Computes [`Structure`] at pose `q` (t = 0).
+pub fn structure(model: &Model, q: &[f64]) -> Result<Structure, SolveError> {
+    let n = q.len();
+    let mut k = Kinematics::new(model, SolveOptions::default());
+    k.eval(q, &[], 0.0)?;
+    let rows = k.rows.clone();
+    let mut joint_rows = Vec::new();
+    let mut driver_rows = 0;
+    let mut idx = 0;
+    let mut per_constraint = Vec::new();
+    for c in &model.constraints {
+        let r = c.kind.rows();
+        per_constraint.push((c, idx..idx + r));
+        if c.kind.is_driver() {
+            driver_rows += r;
+        } else {
+            joint_rows.extend_from_slice(&rows[idx..idx + r]);
+        }
+        idx += r;
+    }
+    let rank_j = crate::linalg::rank(&crate::linalg::dense(&joint_rows, n));
+    let rank_all = crate::linalg::rank(&crate::linalg::dense(&rows, n));
+    // Which constraints add nothing: add them one by one (only for modest sizes).
+    let mut redundant_constraints = Vec::new();
+    if n <= 300 && rank_j < joint_rows.len() {
+        let mut acc: Vec<Row> = Vec::new();
+        let mut r_prev = 0;
+        for (c, range) in &per_constraint {
+            if c.kind.is_driver() {
+                continue;
+            }
+            acc.extend_from_slice(&rows[range.clone()]);
+            let r = crate::linalg::rank(&crate::linalg::dense(&acc, n));
+            if r < r_prev + range.len() {
+                redundant_constraints.push(c.name.clone());
+            }
+            r_prev = r;
+        }
+    }
+    Ok(Structure {
+        coordinates: n,
+        joint_equations: joint_rows.len(),
+        driver_equations: driver_rows,
+        gruebler: n as i64 - joint_rows.len() as i64,
+        mobility: n - rank_j,
+        dof: n - rank_all,
+        redundant: joint_rows.len() - rank_j,
+        redundant_constraints,
+        overdriven: driver_rows - (rank_all - rank_j),
+    })
+}

@@ -1,0 +1,94 @@
+//! # rbkin-core
+//!
+//! Exact planar rigid-body mechanics on absolute coordinates: every moving body has
+//! q = [x, y, φ] (its frame origin and rotation), every joint and driver is a set of
+//! equations Φ(q, t) = 0, and the solvers work from Φ, its Jacobian Φq, Φt and γ:
+//!
+//! - position: Newton–Raphson on Φ(q, t) = 0 ([`kinematics::Kinematics::assemble`]);
+//! - velocity: Φq q̇ = −Φt;
+//! - acceleration: Φq q̈ = γ.
+//!
+//! Data flows one way: scene text → [`spec::SceneSpec`] → validated [`Model`]
+//! ([`scene::load`]) → solvers ([`kinematics`]) → [`report::Report`] (and, for the web
+//! crate, a draw list). The crate knows nothing of browsers or GPUs.
+//!
+//! ## Conventions
+//! SI units (scenes may be written in cm or mm, and degrees; the loader converts), radians,
+//! x right, y up, angles and ω, α counter-clockwise positive. A body's frame origin is its
+//! mass centre when it has a mass. Points in scene files are world coordinates of the
+//! drawn pose.
+
+
+
+pub mod constraint;
+mod dupkeys;
+pub mod error;
+pub mod event;
+pub mod ic;
+pub mod kinematics;
+pub mod linalg;
+pub mod math;
+pub mod model;
+pub mod report;
+pub mod scene;
+pub mod shape;
+pub mod spec;
+
+pub use error::{Problem, SceneError, SolveError};
+pub use kinematics::{Kinematics, SolveOptions, State, Structure};
+pub use model::{BodyId, Model};
+pub use report::Report;
+pub use scene::{load, Scene};
+
+impl Scene {
+    /// The state at t = 0 (the assembled drawn pose).
+    pub fn initial_state(&self) -> Result<State, SolveError> {
+        Kinematics::new(&self.model, SolveOptions::default()).solve_at(self.model.q0.clone(), &self.model.qd0, 0.0)
+    }
+
+    /// Solves the scene at time `t`, following the assembly branch from t = 0.
+    pub fn solve(&self, t: f64) -> Result<State, SolveError> {
+        let mut k = Kinematics::new(&self.model, SolveOptions::default());
+        let s0 = k.solve_at(self.model.q0.clone(), &self.model.qd0, 0.0)?;
+        if t == 0.0 { Ok(s0) } else { k.advance(&s0, t) }
+    }
+
+    /// The report at time `t`.
+    pub fn analyze(&self, t: f64) -> Result<Report, SolveError> {
+        let s = self.solve(t)?;
+        Ok(report::build(&self.model, &self.structure, &s))
+    }
+
+    /// The first time in (0, duration] at which event `name` happens, with the state there.
+    pub fn find_event(&self, name: &str) -> Result<Option<State>, SolveError> {
+        let Some(ev) = self.model.events.iter().find(|e| e.name == name) else {
+            return Err(SolveError::Unknown { what: "event".into(), name: name.into() });
+        };
+        let mut k = Kinematics::new(&self.model, SolveOptions::default());
+        let s0 = k.solve_at(self.model.q0.clone(), &self.model.qd0, 0.0)?;
+        let nb = self.model.bodies.len();
+        let mut last = s0.clone();
+        let found = event::find(
+            |t| {
+                let s = k.advance(&last, t)?;
+                let g = ev.quantity.measure(&s.frames(nb), t) - ev.equals;
+                last = s;
+                Ok::<f64, SolveError>(g)
+            },
+            0.0,
+            self.model.duration,
+            400,
+            1e-12,
+        )?;
+        match found {
+            Some(t) => Ok(Some(self.solve(t)?)),
+            None => Ok(None),
+        }
+    }
+}
+
+/// The JSON Schema of scene files, generated from [`spec::SceneSpec`].
+pub fn scene_schema() -> serde_json::Value {
+    let schema = schemars::schema_for!(spec::SceneSpec);
+    serde_json::to_value(&schema).unwrap_or(serde_json::Value::Null)
+}

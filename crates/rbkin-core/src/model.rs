@@ -1,0 +1,244 @@
+//! The validated model: what the solvers read. Built only by [`crate::scene`], immutable
+//! while solving. Every length is in metres and every angle in radians; body-fixed
+//! vectors are stored in body coordinates.
+
+use crate::constraint::Constraint;
+use crate::math::{rot, Vec2};
+use crate::shape::Shape;
+
+/// Index of a body. `BodyId(0)` is the ground, which has no coordinates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct BodyId(pub usize);
+
+impl BodyId {
+    /// The fixed frame.
+    pub const GROUND: BodyId = BodyId(0);
+
+    /// True for the ground.
+    pub fn is_ground(self) -> bool {
+        self.0 == 0
+    }
+
+    /// Column of this body's x coordinate in q, or `None` for the ground.
+    #[inline]
+    pub fn col(self) -> Option<usize> {
+        if self.0 == 0 { None } else { Some(3 * (self.0 - 1)) }
+    }
+}
+
+/// A named body-fixed point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedPoint {
+    /// Name unique within the body.
+    pub name: String,
+    /// Position in body coordinates.
+    pub local: Vec2,
+}
+
+/// A named body-fixed line: through `local`, along the unit vector `dir` (body coordinates).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedLine {
+    /// Name unique within the body.
+    pub name: String,
+    /// A point of the line, body coordinates.
+    pub local: Vec2,
+    /// Unit direction, body coordinates.
+    pub dir: Vec2,
+}
+
+/// Mass properties about the body's frame origin, which the loader places at the mass centre.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MassProps {
+    /// Mass, kg (0 for a massless link).
+    pub mass: f64,
+    /// Centroidal moment of inertia, kg·m².
+    pub inertia: f64,
+}
+
+/// A rigid body. Its coordinates q = [x, y, φ] are the world position of its frame origin
+/// and the rotation of its frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Body {
+    /// Unique name ("ground" for the ground).
+    pub name: String,
+    /// Named points.
+    pub points: Vec<NamedPoint>,
+    /// Named lines.
+    pub lines: Vec<NamedLine>,
+    /// Shapes to draw.
+    pub shapes: Vec<Shape>,
+    /// Mass properties, when the scene gives them.
+    pub mass: Option<MassProps>,
+}
+
+impl Body {
+    /// The local coordinates of a named point.
+    pub fn point(&self, name: &str) -> Option<Vec2> {
+        self.points.iter().find(|p| p.name == name).map(|p| p.local)
+    }
+}
+
+/// A point fixed in a body.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointRef {
+    /// The body.
+    pub body: BodyId,
+    /// Body coordinates.
+    pub local: Vec2,
+}
+
+/// A line fixed in a body.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LineRef {
+    /// The body.
+    pub body: BodyId,
+    /// A point of the line, body coordinates.
+    pub local: Vec2,
+    /// Unit direction, body coordinates.
+    pub dir: Vec2,
+}
+
+/// A circle fixed in a body (a wheel rim, a drum, a gear's pitch circle).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CircleRef {
+    /// The body.
+    pub body: BodyId,
+    /// The centre, body coordinates.
+    pub center: Vec2,
+    /// Radius, m (> 0).
+    pub radius: f64,
+}
+
+/// A mechanism ready to solve.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// Title from the scene.
+    pub title: String,
+    /// Bodies; index 0 is the ground.
+    pub bodies: Vec<Body>,
+    /// Joints and drivers, in scene order (joints first, then drivers).
+    pub constraints: Vec<Constraint>,
+    /// The pose the scene was drawn in, q = [x, y, φ] per moving body.
+    pub q0: Vec<f64>,
+    /// Initial velocities the scene states (zero where it states none).
+    pub qd0: Vec<f64>,
+    /// Gravity, m/s².
+    pub gravity: Vec2,
+    /// Time span the scene is meant to be studied over, s.
+    pub duration: f64,
+    /// Named events of the scene.
+    pub events: Vec<crate::event::Event>,
+}
+
+impl Model {
+    /// Number of coordinates, 3 per moving body.
+    pub fn n_coords(&self) -> usize {
+        3 * (self.bodies.len() - 1)
+    }
+
+    /// Number of constraint equations, drivers included.
+    pub fn n_rows(&self) -> usize {
+        self.constraints.iter().map(|c| c.kind.rows()).sum()
+    }
+
+    /// Looks a body up by name.
+    pub fn body_id(&self, name: &str) -> Option<BodyId> {
+        self.bodies.iter().position(|b| b.name == name).map(BodyId)
+    }
+
+    /// The body.
+    pub fn body(&self, id: BodyId) -> &Body {
+        &self.bodies[id.0]
+    }
+
+    /// Resolves `"body.point"`.
+    pub fn point_ref(&self, path: &str) -> Option<PointRef> {
+        let (b, p) = path.split_once('.')?;
+        let id = self.body_id(b)?;
+        Some(PointRef { body: id, local: self.body(id).point(p)? })
+    }
+
+    /// Iterates moving bodies with their ids.
+    pub fn moving_bodies(&self) -> impl Iterator<Item = (BodyId, &Body)> {
+        self.bodies.iter().enumerate().skip(1).map(|(i, b)| (BodyId(i), b))
+    }
+}
+
+/// World pose and motion of one body, read from (q, q̇, q̈).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    /// Origin, world.
+    pub r: Vec2,
+    /// Angle.
+    pub phi: f64,
+    /// cos φ, sin φ.
+    pub cs: (f64, f64),
+    /// Origin velocity.
+    pub v: Vec2,
+    /// ω.
+    pub omega: f64,
+    /// Origin acceleration.
+    pub a: Vec2,
+    /// α.
+    pub alpha: f64,
+}
+
+impl Frame {
+    /// The fixed frame.
+    pub const GROUND: Frame = Frame {
+        r: Vec2::new(0.0, 0.0),
+        phi: 0.0,
+        cs: (1.0, 0.0),
+        v: Vec2::new(0.0, 0.0),
+        omega: 0.0,
+        a: Vec2::new(0.0, 0.0),
+        alpha: 0.0,
+    };
+
+    /// Reads body `id`'s frame; `qd`/`qdd` may be empty (then zero).
+    pub fn of(id: BodyId, q: &[f64], qd: &[f64], qdd: &[f64]) -> Frame {
+        let Some(c) = id.col() else { return Frame::GROUND };
+        let g = |s: &[f64], k: usize| if s.is_empty() { 0.0 } else { s[c + k] };
+        let phi = q[c + 2];
+        Frame {
+            r: Vec2::new(q[c], q[c + 1]),
+            phi,
+            cs: (phi.cos(), phi.sin()),
+            v: Vec2::new(g(qd, 0), g(qd, 1)),
+            omega: g(qd, 2),
+            a: Vec2::new(g(qdd, 0), g(qdd, 1)),
+            alpha: g(qdd, 2),
+        }
+    }
+
+    /// A body vector turned into world axes: A(φ) s.
+    #[inline]
+    pub fn rotate(&self, s: Vec2) -> Vec2 {
+        let (c, sn) = self.cs;
+        Vec2::new(c * s.x - sn * s.y, sn * s.x + c * s.y)
+    }
+
+    /// World position of a body point.
+    #[inline]
+    pub fn pos(&self, s: Vec2) -> Vec2 {
+        self.r + self.rotate(s)
+    }
+
+    /// World velocity of a body point: v + ω k × ρ.
+    #[inline]
+    pub fn vel(&self, s: Vec2) -> Vec2 {
+        self.v + crate::math::perp(self.rotate(s)) * self.omega
+    }
+
+    /// World acceleration of a body point: a + α k × ρ − ω² ρ.
+    #[inline]
+    pub fn acc(&self, s: Vec2) -> Vec2 {
+        let rho = self.rotate(s);
+        self.a + crate::math::perp(rho) * self.alpha - rho * (self.omega * self.omega)
+    }
+
+    /// Body coordinates of a world point.
+    pub fn to_local(&self, p: Vec2) -> Vec2 {
+        rot(-self.phi) * (p - self.r)
+    }
+}

@@ -1,0 +1,784 @@
+//! Loading a scene: JSON text → [`SceneSpec`] → validated [`Model`], assembled at t = 0.
+//!
+//! Every problem is collected with its JSON path before anything is returned: syntax and
+//! type errors (one per top-level item, via `serde_path_to_error`), duplicate keys,
+//! unknown names, impossible values (NaN, negative radii), size limits, and finally a
+//! mechanism that cannot be assembled. No input makes the loader panic.
+
+use crate::constraint::{
+    gear::{no_slip_value, Mesh},
+    Constraint, ConstraintKind, Driver, DriverTarget, Gear, MotionLaw, Pin, PinInSlot, RollingCircle, RollingLine,
+    Slider, Weld,
+};
+use crate::error::{Problem, SceneError};
+use crate::event::{Event, Quantity};
+use crate::kinematics::{structure, Kinematics, SolveOptions, Structure};
+use crate::math::{perp, rot, Vec2};
+use crate::model::{Body, BodyId, CircleRef, Frame, LineRef, MassProps, Model, NamedLine, NamedPoint, PointRef};
+use crate::shape::Shape;
+use crate::spec::*;
+use serde::de::DeserializeOwned;
+use serde_json::Value;
+
+/// Size limits of a scene.
+pub mod limits {
+    /// Largest scene file, bytes.
+    pub const FILE_BYTES: usize = 4 << 20;
+    /// Most moving bodies.
+    pub const BODIES: usize = 2000;
+    /// Most joints.
+    pub const JOINTS: usize = 8000;
+    /// Most drivers.
+    pub const DRIVERS: usize = 2000;
+    /// Most named points (or lines, or shapes) per body.
+    pub const PER_BODY: usize = 256;
+    /// Most events.
+    pub const EVENTS: usize = 64;
+    /// Most polynomial coefficients.
+    pub const COEFFICIENTS: usize = 16;
+    /// Largest coordinate magnitude, in metres.
+    pub const COORDINATE: f64 = 1e6;
+}
+
+/// A loaded scene: the file as written and the model it describes.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// The file, parsed.
+    pub spec: SceneSpec,
+    /// The validated model, assembled at t = 0.
+    pub model: Model,
+    /// Mobility and redundancy at the drawn pose.
+    pub structure: Structure,
+}
+
+/// The JSON path of a member of the object at `path`.
+pub fn child(path: &str, key: &str) -> String {
+    if !key.is_empty() && key.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') && !key.starts_with(|c: char| c.is_ascii_digit()) {
+        format!("{path}.{key}")
+    } else {
+        format!("{path}[{}]", serde_json::to_string(key).unwrap_or_default())
+    }
+}
+
+/// Loads and validates scene text.
+pub fn load(text: &str) -> Result<Scene, SceneError> {
+    if text.len() > limits::FILE_BYTES {
+        return Err(SceneError::one("$", format!("the file is {} bytes; the limit is {} bytes", text.len(), limits::FILE_BYTES)));
+    }
+    let mut problems = crate::dupkeys::duplicate_keys(text);
+    let value: Value = match serde_json::from_str(text) {
+        Ok(v) => v,
+        Err(e) => {
+            problems.push(Problem { path: "$".into(), message: format!("not valid JSON: {e}") });
+            return Err(SceneError { problems });
+        }
+    };
+    let spec = parse_spec(&value, &mut problems);
+    let Some(spec) = spec else { return Err(SceneError { problems }) };
+    if !problems.is_empty() {
+        return Err(SceneError { problems });
+    }
+    from_spec(spec)
+}
+
+/// Validates an already parsed spec.
+pub fn from_spec(spec: SceneSpec) -> Result<Scene, SceneError> {
+    let mut b = Builder::new(&spec);
+    b.build(&spec);
+    if !b.problems.is_empty() {
+        return Err(SceneError { problems: b.problems });
+    }
+    let mut model = b.finish(&spec);
+    // Assemble at t = 0 from the drawn pose.
+    let mut q = model.q0.clone();
+    let mut kin = Kinematics::new(&model, SolveOptions::default());
+    if let Err(e) = kin.assemble(&mut q, 0.0) {
+        return Err(SceneError::one("$.joints", format!("the mechanism cannot be assembled as drawn: {e}")));
+    }
+    model.q0 = q;
+    let structure = match structure(&model, &model.q0) {
+        Ok(s) => s,
+        Err(e) => return Err(SceneError::one("$.joints", e.to_string())),
+    };
+    if structure.overdriven > 0 {
+        return Err(SceneError::one(
+            "$.drivers",
+            format!("{} driver equation(s) contradict the joints or each other: the drivers prescribe a coordinate the joints already fix", structure.overdriven),
+        ));
+    }
+    Ok(Scene { spec, model, structure })
+}
+
+fn part<T: DeserializeOwned>(v: &Value, path: &str, problems: &mut Vec<Problem>) -> Option<T> {
+    match serde_path_to_error::deserialize::<_, T>(v) {
+        Ok(t) => Some(t),
+        Err(e) => {
+            let inner = e.path().to_string();
+            let p = if inner == "." || inner.is_empty() {
+                path.to_string()
+            } else if inner.starts_with('[') {
+                format!("{path}{inner}")
+            } else {
+                format!("{path}.{inner}")
+            };
+            problems.push(Problem { path: p, message: e.into_inner().to_string() });
+            None
+        }
+    }
+}
+
+fn parse_list<T: DeserializeOwned>(v: Option<&Value>, path: &str, limit: usize, problems: &mut Vec<Problem>) -> Vec<T> {
+    let Some(v) = v else { return Vec::new() };
+    let Some(arr) = v.as_array() else {
+        problems.push(Problem { path: path.into(), message: "expected an array".into() });
+        return Vec::new();
+    };
+    if arr.len() > limit {
+        problems.push(Problem { path: path.into(), message: format!("{} entries; the limit is {limit}", arr.len()) });
+        return Vec::new();
+    }
+    arr.iter().enumerate().filter_map(|(i, e)| part::<T>(e, &format!("{path}[{i}]"), problems)).collect()
+}
+
+fn parse_spec(v: &Value, problems: &mut Vec<Problem>) -> Option<SceneSpec> {
+    let Some(obj) = v.as_object() else {
+        problems.push(Problem { path: "$".into(), message: "a scene is a JSON object".into() });
+        return None;
+    };
+    const KNOWN: [&str; 12] =
+        ["format", "version", "title", "description", "units", "gravity", "ground", "bodies", "joints", "drivers", "events", "duration"];
+    for k in obj.keys() {
+        if !KNOWN.contains(&k.as_str()) {
+            problems.push(Problem { path: child("$", k), message: format!("unknown field `{k}`; expected one of {}", KNOWN.join(", ")) });
+        }
+    }
+    match obj.get("format").and_then(Value::as_str) {
+        Some(FORMAT) => {}
+        Some(other) => problems.push(Problem { path: "$.format".into(), message: format!("expected \"{FORMAT}\", found \"{other}\"") }),
+        None => problems.push(Problem { path: "$.format".into(), message: format!("missing field `format` (must be \"{FORMAT}\")") }),
+    }
+    match obj.get("version").and_then(Value::as_u64) {
+        Some(v) if v == VERSION as u64 => {}
+        Some(v) => problems.push(Problem { path: "$.version".into(), message: format!("version {v} is not supported; this build reads version {VERSION}") }),
+        None => problems.push(Problem { path: "$.version".into(), message: format!("missing or non-integer `version` (must be {VERSION})") }),
+    }
+    let get = |k: &str| obj.get(k);
+    let title = get("title").map(|v| part::<String>(v, "$.title", problems)).unwrap_or(Some(String::new()));
+    let description = get("description").map(|v| part::<String>(v, "$.description", problems)).unwrap_or(Some(String::new()));
+    let units = get("units").map(|v| part::<Units>(v, "$.units", problems)).unwrap_or(Some(Units::default()));
+    let gravity = get("gravity").map(|v| part::<[f64; 2]>(v, "$.gravity", problems));
+    let ground = get("ground").map(|v| part::<GroundSpec>(v, "$.ground", problems)).unwrap_or(Some(GroundSpec::default()));
+    let duration = get("duration").map(|v| part::<f64>(v, "$.duration", problems));
+    if get("bodies").is_none() {
+        problems.push(Problem { path: "$.bodies".into(), message: "missing field `bodies`".into() });
+    }
+    let bodies = parse_list::<BodySpec>(get("bodies"), "$.bodies", limits::BODIES, problems);
+    let joints = parse_list::<JointSpec>(get("joints"), "$.joints", limits::JOINTS, problems);
+    let drivers = parse_list::<DriverSpec>(get("drivers"), "$.drivers", limits::DRIVERS, problems);
+    let events = parse_list::<EventSpec>(get("events"), "$.events", limits::EVENTS, problems);
+    Some(SceneSpec {
+        format: FORMAT.into(),
+        version: VERSION,
+        title: title?,
+        description: description?,
+        units: units?,
+        gravity: gravity.flatten(),
+        ground: ground?,
+        bodies,
+        joints,
+        drivers,
+        events,
+        duration: duration.flatten(),
+    })
+}
+
+/// Turns a spec into a model, collecting problems.
+struct Builder {
+    problems: Vec<Problem>,
+    len: f64,
+    ang: f64,
+    bodies: Vec<Body>,
+    /// Drawn frames, ground first.
+    frames: Vec<Frame>,
+    q0: Vec<f64>,
+    qd0: Vec<f64>,
+    constraints: Vec<Constraint>,
+    events: Vec<Event>,
+}
+
+impl Builder {
+    fn new(spec: &SceneSpec) -> Self {
+        Builder {
+            problems: Vec::new(),
+            len: spec.units.length.to_si(),
+            ang: spec.units.angle.to_si(),
+            bodies: Vec::new(),
+            frames: Vec::new(),
+            q0: Vec::new(),
+            qd0: Vec::new(),
+            constraints: Vec::new(),
+            events: Vec::new(),
+        }
+    }
+
+    fn err(&mut self, path: impl Into<String>, msg: impl Into<String>) {
+        self.problems.push(Problem { path: path.into(), message: msg.into() });
+    }
+
+    /// A finite number, converted by `k`.
+    fn num(&mut self, path: &str, v: f64, k: f64) -> f64 {
+        if !v.is_finite() {
+            self.err(path, "must be a finite number");
+            return 0.0;
+        }
+        v * k
+    }
+
+    fn pos_num(&mut self, path: &str, v: f64, k: f64, what: &str) -> f64 {
+        let x = self.num(path, v, k);
+        if !(x > 0.0) && v.is_finite() {
+            self.err(path, format!("{what} must be positive (found {v})"));
+        }
+        x
+    }
+
+    fn coord(&mut self, path: &str, p: [f64; 2]) -> Vec2 {
+        let x = self.num(&format!("{path}[0]"), p[0], self.len);
+        let y = self.num(&format!("{path}[1]"), p[1], self.len);
+        if x.abs() > limits::COORDINATE || y.abs() > limits::COORDINATE {
+            self.err(path, format!("coordinates beyond {} m", limits::COORDINATE));
+        }
+        Vec2::new(x, y)
+    }
+
+    fn name_ok(&mut self, path: &str, name: &str, what: &str) {
+        if name.is_empty() {
+            self.err(path, format!("{what} name is empty"));
+        } else if name.contains('.') {
+            self.err(path, format!("{what} name `{name}` contains a dot; dots separate body and point names"));
+        } else if name.len() > 64 {
+            self.err(path, format!("{what} name is longer than 64 characters"));
+        }
+    }
+
+    fn body_id(&self, name: &str) -> Option<BodyId> {
+        self.bodies.iter().position(|b| b.name == name).map(BodyId)
+    }
+
+    fn body_names(&self) -> String {
+        let mut v: Vec<&str> = self.bodies.iter().map(|b| b.name.as_str()).collect();
+        v.truncate(12);
+        v.join(", ")
+    }
+
+    /// Resolves `"body.point"`.
+    fn point(&mut self, path: &str, s: &str) -> Option<PointRef> {
+        let Some((b, p)) = s.split_once('.') else {
+            self.err(path, format!("`{s}` is not of the form \"body.point\""));
+            return None;
+        };
+        let Some(id) = self.body_id(b) else {
+            let names = self.body_names();
+            self.err(path, format!("unknown body `{b}` (bodies: ground, {names})"));
+            return None;
+        };
+        match self.bodies[id.0].point(p) {
+            Some(local) => Some(PointRef { body: id, local }),
+            None => {
+                let names: Vec<String> = self.bodies[id.0].points.iter().map(|p| p.name.clone()).collect();
+                self.err(path, format!("body `{b}` has no point `{p}` (its points: {})", names.join(", ")));
+                None
+            }
+        }
+    }
+
+    /// Resolves `"body.line"`.
+    fn line(&mut self, path: &str, s: &str) -> Option<LineRef> {
+        let Some((b, l)) = s.split_once('.') else {
+            self.err(path, format!("`{s}` is not of the form \"body.line\""));
+            return None;
+        };
+        let Some(id) = self.body_id(b) else {
+            let names = self.body_names();
+            self.err(path, format!("unknown body `{b}` (bodies: ground, {names})"));
+            return None;
+        };
+        match self.bodies[id.0].lines.iter().find(|x| x.name == l) {
+            Some(line) => Some(LineRef { body: id, local: line.local, dir: line.dir }),
+            None => {
+                let names: Vec<String> = self.bodies[id.0].lines.iter().map(|p| p.name.clone()).collect();
+                self.err(path, format!("body `{b}` has no line `{l}` (its lines: {})", names.join(", ")));
+                None
+            }
+        }
+    }
+
+    fn circle(&mut self, path: &str, c: &CircleSpec) -> Option<CircleRef> {
+        let p = self.point(&format!("{path}.center"), &c.center);
+        let r = self.pos_num(&format!("{path}.radius"), c.radius, self.len, "radius");
+        p.map(|p| CircleRef { body: p.body, center: p.local, radius: r })
+    }
+
+    /// A point of a body given by name or world coordinates, as body coordinates.
+    fn local_point(&mut self, path: &str, body: usize, p: &PointSpec) -> Vec2 {
+        match p {
+            PointSpec::At(xy) => {
+                let w = self.coord(path, *xy);
+                self.frames.get(body).map(|f| f.to_local(w)).unwrap_or(w)
+            }
+            PointSpec::Name(n) => match self.bodies[body].point(n) {
+                Some(l) => l,
+                None => {
+                    let b = self.bodies[body].name.clone();
+                    self.err(path, format!("body `{b}` has no point `{n}`"));
+                    Vec2::zeros()
+                }
+            },
+        }
+    }
+
+    fn lines(&mut self, path: &str, body: usize, lines: &std::collections::BTreeMap<String, LineSpec>) {
+        if lines.len() > limits::PER_BODY {
+            self.err(path, format!("more than {} lines", limits::PER_BODY));
+            return;
+        }
+        for (name, l) in lines {
+            let lp = child(path, name);
+            self.name_ok(&lp, name, "line");
+            let through = self.local_point(&format!("{lp}.through"), body, &l.through);
+            let dx = self.num(&format!("{lp}.direction[0]"), l.direction[0], 1.0);
+            let dy = self.num(&format!("{lp}.direction[1]"), l.direction[1], 1.0);
+            let d = Vec2::new(dx, dy);
+            let dn = d.norm();
+            if !(dn > 1e-12) {
+                self.err(format!("{lp}.direction"), "direction must not be zero");
+                continue;
+            }
+            let dir = rot(-self.frames[body].phi) * (d / dn);
+            self.bodies[body].lines.push(NamedLine { name: name.clone(), local: through, dir });
+        }
+    }
+
+    fn build(&mut self, spec: &SceneSpec) {
+        // Ground.
+        self.bodies.push(Body { name: "ground".into(), points: vec![], lines: vec![], shapes: vec![], mass: None });
+        self.frames.push(Frame::GROUND);
+        if spec.ground.points.len() > limits::PER_BODY {
+            self.err("$.ground.points", format!("more than {} points", limits::PER_BODY));
+        }
+        for (name, p) in &spec.ground.points {
+            let path = child("$.ground.points", name);
+            self.name_ok(&path, name, "point");
+            let w = self.coord(&path, *p);
+            self.bodies[0].points.push(NamedPoint { name: name.clone(), local: w });
+        }
+        self.lines("$.ground.lines", 0, &spec.ground.lines);
+
+        // Bodies: frames and points first, so joints can refer to any of them.
+        if spec.bodies.is_empty() {
+            self.err("$.bodies", "a scene needs at least one moving body");
+        }
+        for (i, b) in spec.bodies.iter().enumerate() {
+            let path = format!("$.bodies[{i}]");
+            self.name_ok(&format!("{path}.name"), &b.name, "body");
+            if b.name == "ground" {
+                self.err(format!("{path}.name"), "`ground` is reserved for the fixed frame");
+            } else if self.body_id(&b.name).is_some() {
+                self.err(format!("{path}.name"), format!("duplicate body name `{}`", b.name));
+            }
+            if b.points.len() > limits::PER_BODY || b.shapes.len() > limits::PER_BODY {
+                self.err(&path, format!("more than {} points or shapes", limits::PER_BODY));
+            }
+            let mut pts = Vec::new();
+            for (name, p) in &b.points {
+                let pp = child(&format!("{path}.points"), name);
+                self.name_ok(&pp, name, "point");
+                pts.push((name.clone(), self.coord(&pp, *p)));
+            }
+            let origin = match b.position {
+                Some(p) => self.coord(&format!("{path}.position"), p),
+                None if !pts.is_empty() => pts.iter().map(|p| p.1).sum::<Vec2>() / pts.len() as f64,
+                None => {
+                    self.err(&path, "a body needs a `position` or at least one point");
+                    Vec2::zeros()
+                }
+            };
+            if b.mass.is_some() && b.position.is_none() {
+                self.err(format!("{path}.position"), "a body with a mass needs `position`: its mass centre");
+            }
+            let phi = self.num(&format!("{path}.angle"), b.angle, self.ang);
+            let frame = Frame { r: origin, phi, cs: (phi.cos(), phi.sin()), ..Frame::GROUND };
+            let points = pts.into_iter().map(|(name, w)| NamedPoint { name, local: frame.to_local(w) }).collect();
+            self.frames.push(frame);
+            self.bodies.push(Body { name: b.name.clone(), points, lines: vec![], shapes: vec![], mass: None });
+            let id = self.bodies.len() - 1;
+            self.lines(&format!("{path}.lines"), id, &b.lines);
+            self.q0.extend_from_slice(&[origin.x, origin.y, phi]);
+            let v = match b.velocity {
+                Some(v) => self.coord(&format!("{path}.velocity"), v),
+                None => Vec2::zeros(),
+            };
+            let w = b.omega.map(|w| self.num(&format!("{path}.omega"), w, self.ang)).unwrap_or(0.0);
+            self.qd0.extend_from_slice(&[v.x, v.y, w]);
+            self.mass(&path, id, b);
+            self.shapes(&path, id, b);
+        }
+        for (i, j) in spec.joints.iter().enumerate() {
+            self.joint(&format!("$.joints[{i}]"), i, j);
+        }
+        for (i, d) in spec.drivers.iter().enumerate() {
+            self.driver(&format!("$.drivers[{i}]"), i, d);
+        }
+        let mut names = std::collections::HashSet::new();
+        for (k, c) in self.constraints.clone().iter().enumerate() {
+            if !names.insert(c.name.clone()) {
+                let path = if k < spec.joints.len() { format!("$.joints[{k}].name") } else { format!("$.drivers[{}].name", k - spec.joints.len()) };
+                self.err(path, format!("duplicate joint or driver name `{}`", c.name));
+            }
+        }
+        for (i, e) in spec.events.iter().enumerate() {
+            self.event(&format!("$.events[{i}]"), e);
+        }
+        if let Some(g) = spec.gravity {
+            self.coord("$.gravity", g);
+        }
+        if let Some(d) = spec.duration {
+            self.pos_num("$.duration", d, 1.0, "duration");
+        }
+    }
+
+    fn mass(&mut self, path: &str, id: usize, b: &BodySpec) {
+        let Some(m) = b.mass else {
+            if b.inertia.is_some() || b.gyration.is_some() {
+                self.err(format!("{path}.mass"), "`inertia` or `gyration` given without `mass`");
+            }
+            return;
+        };
+        let m = self.num(&format!("{path}.mass"), m, 1.0);
+        if m < 0.0 {
+            self.err(format!("{path}.mass"), "mass must not be negative");
+        }
+        let inertia = match (b.inertia, b.gyration) {
+            (Some(_), Some(_)) => {
+                self.err(format!("{path}.gyration"), "give `inertia` or `gyration`, not both");
+                0.0
+            }
+            (Some(i), None) => self.num(&format!("{path}.inertia"), i, self.len * self.len),
+            (None, Some(k)) => {
+                let k = self.num(&format!("{path}.gyration"), k, self.len);
+                m * k * k
+            }
+            (None, None) => 0.0,
+        };
+        if inertia < 0.0 {
+            self.err(format!("{path}.inertia"), "inertia must not be negative");
+        }
+        self.bodies[id].mass = Some(MassProps { mass: m, inertia });
+    }
+
+    fn shapes(&mut self, path: &str, id: usize, b: &BodySpec) {
+        let mut shapes = Vec::new();
+        for (k, s) in b.shapes.iter().enumerate() {
+            let sp = format!("{path}.shapes[{k}]");
+            let shape = match s {
+                ShapeSpec::Bar { points } => {
+                    if points.len() < 2 {
+                        self.err(format!("{sp}.points"), "a bar needs at least two points");
+                    }
+                    let pts = points.iter().enumerate().map(|(j, p)| self.local_point(&format!("{sp}.points[{j}]"), id, p)).collect();
+                    Shape::Bar { points: pts }
+                }
+                ShapeSpec::Disk { center, radius } => Shape::Disk {
+                    center: self.local_point(&format!("{sp}.center"), id, center),
+                    radius: self.pos_num(&format!("{sp}.radius"), *radius, self.len, "radius"),
+                },
+                ShapeSpec::Wheel { center, radius, spokes } => Shape::Wheel {
+                    center: self.local_point(&format!("{sp}.center"), id, center),
+                    radius: self.pos_num(&format!("{sp}.radius"), *radius, self.len, "radius"),
+                    spokes: (*spokes).min(64),
+                },
+                ShapeSpec::Plate { vertices } => {
+                    if vertices.len() < 3 {
+                        self.err(format!("{sp}.vertices"), "a plate needs at least three vertices");
+                    }
+                    let v = vertices.iter().enumerate().map(|(j, p)| self.local_point(&format!("{sp}.vertices[{j}]"), id, p)).collect();
+                    Shape::Plate { vertices: v }
+                }
+                ShapeSpec::Block { center, width, height, angle } => Shape::Block {
+                    center: self.local_point(&format!("{sp}.center"), id, center),
+                    width: self.pos_num(&format!("{sp}.width"), *width, self.len, "width"),
+                    height: self.pos_num(&format!("{sp}.height"), *height, self.len, "height"),
+                    angle: self.num(&format!("{sp}.angle"), *angle, self.ang) - self.frames[id].phi,
+                },
+            };
+            shapes.push(shape);
+        }
+        if shapes.is_empty() && self.bodies[id].points.len() >= 2 {
+            shapes.push(Shape::Bar { points: self.bodies[id].points.iter().map(|p| p.local).collect() });
+        }
+        self.bodies[id].shapes = shapes;
+    }
+
+    fn same_body(&mut self, path: &str, a: BodyId, b: BodyId) -> bool {
+        if a == b {
+            let n = self.bodies[a.0].name.clone();
+            self.err(path, format!("both ends are on body `{n}`: a joint connects two different bodies"));
+            return true;
+        }
+        false
+    }
+
+    fn joint(&mut self, path: &str, i: usize, j: &JointSpec) {
+        let default_name = |s: &str| s.split_once('.').map(|x| x.1.to_string()).unwrap_or_else(|| format!("joint{i}"));
+        let (name, kind) = match j {
+            JointSpec::Pin { name, a, b } => {
+                let (pa, pb) = (self.point(&format!("{path}.a"), a), self.point(&format!("{path}.b"), b));
+                let (Some(pa), Some(pb)) = (pa, pb) else { return };
+                if self.same_body(path, pa.body, pb.body) {
+                    return;
+                }
+                (name.clone().unwrap_or_else(|| default_name(a)), ConstraintKind::Pin(Pin { a: pa, b: pb }))
+            }
+            JointSpec::Weld { name, a, b } => {
+                let (pa, pb) = (self.point(&format!("{path}.a"), a), self.point(&format!("{path}.b"), b));
+                let (Some(pa), Some(pb)) = (pa, pb) else { return };
+                if self.same_body(path, pa.body, pb.body) {
+                    return;
+                }
+                let theta0 = self.frames[pa.body.0].phi - self.frames[pb.body.0].phi;
+                (name.clone().unwrap_or_else(|| default_name(a)), ConstraintKind::Weld(Weld { a: pa, b: pb, theta0 }))
+            }
+            JointSpec::Slider { name, point, line } | JointSpec::PinInSlot { name, point, line } => {
+                let (p, l) = (self.point(&format!("{path}.point"), point), self.line(&format!("{path}.line"), line));
+                let (Some(p), Some(l)) = (p, l) else { return };
+                if self.same_body(path, p.body, l.body) {
+                    return;
+                }
+                let n = name.clone().unwrap_or_else(|| default_name(point));
+                if matches!(j, JointSpec::Slider { .. }) {
+                    let theta0 = self.frames[p.body.0].phi - self.frames[l.body.0].phi;
+                    (n, ConstraintKind::Slider(Slider { point: p, line: l, theta0 }))
+                } else {
+                    (n, ConstraintKind::PinInSlot(PinInSlot { point: p, line: l }))
+                }
+            }
+            JointSpec::Rolling { name, wheel, line, circle, inside } => {
+                let w = self.circle(&format!("{path}.wheel"), wheel);
+                let n = name.clone().unwrap_or_else(|| format!("rolling{i}"));
+                match (line, circle) {
+                    (Some(l), None) => {
+                        if *inside {
+                            self.err(format!("{path}.inside"), "`inside` applies to rolling on a circle");
+                        }
+                        let l = self.line(&format!("{path}.line"), l);
+                        let (Some(w), Some(l)) = (w, l) else { return };
+                        if self.same_body(path, w.body, l.body) {
+                            return;
+                        }
+                        let f = &self.frames;
+                        let (fi, fj) = (&f[w.body.0], &f[l.body.0]);
+                        let d = fi.pos(w.center) - fj.pos(l.local);
+                        let u = fj.rotate(l.dir);
+                        let side = if perp(u).dot(&d) >= 0.0 { 1.0 } else { -1.0 };
+                        let c0 = u.dot(&d) + side * w.radius * (fi.phi - fj.phi);
+                        (n, ConstraintKind::RollingLine(RollingLine { wheel: w, line: l, side, c0 }))
+                    }
+                    (None, Some(c)) => {
+                        let on = self.circle(&format!("{path}.circle"), c);
+                        let (Some(w), Some(on)) = (w, on) else { return };
+                        if self.same_body(path, w.body, on.body) {
+                            return;
+                        }
+                        let mesh = if *inside { Mesh::Internal } else { Mesh::External };
+                        if *inside && !(on.radius > w.radius) {
+                            self.err(format!("{path}.circle.radius"), "to roll inside a circle the wheel must be smaller than it");
+                            return;
+                        }
+                        let Some(c0) = self.no_slip_c0(path, &w, &on, mesh) else { return };
+                        (n, ConstraintKind::RollingCircle(RollingCircle { wheel: w, on, mesh, c0 }))
+                    }
+                    _ => {
+                        self.err(path, "a rolling joint needs exactly one of `line` and `circle`");
+                        return;
+                    }
+                }
+            }
+            JointSpec::Gear { name, a, b, internal } => {
+                let (ca, cb) = (self.circle(&format!("{path}.a"), a), self.circle(&format!("{path}.b"), b));
+                let (Some(ca), Some(cb)) = (ca, cb) else { return };
+                if self.same_body(path, ca.body, cb.body) {
+                    return;
+                }
+                let mesh = if *internal { Mesh::Internal } else { Mesh::External };
+                let Some(c0) = self.no_slip_c0(path, &ca, &cb, mesh) else { return };
+                (name.clone().unwrap_or_else(|| format!("gear{i}")), ConstraintKind::Gear(Gear { a: ca, b: cb, mesh, c0 }))
+            }
+        };
+        self.constraints.push(Constraint { name, kind });
+    }
+
+    fn no_slip_c0(&mut self, path: &str, a: &CircleRef, b: &CircleRef, mesh: Mesh) -> Option<f64> {
+        match no_slip_value(a, b, mesh, &self.frames) {
+            Ok(t) => Some(t.value),
+            Err(_) => {
+                self.err(path, "the two circle centres coincide in the drawn pose");
+                None
+            }
+        }
+    }
+
+    fn driver(&mut self, path: &str, i: usize, d: &DriverSpec) {
+        let tp = format!("{path}.target");
+        let target = match &d.target {
+            TargetSpec::Angle { body } => match self.body_id(body) {
+                Some(b) if !b.is_ground() => DriverTarget::BodyAngle(b),
+                _ => {
+                    self.err(format!("{tp}.body"), format!("unknown moving body `{body}`"));
+                    return;
+                }
+            },
+            TargetSpec::RelativeAngle { joint } | TargetSpec::SliderDistance { joint } => {
+                let Some(c) = self.constraints.iter().find(|c| &c.name == joint).cloned() else {
+                    self.err(format!("{tp}.joint"), format!("unknown joint `{joint}`"));
+                    return;
+                };
+                match (&d.target, &c.kind) {
+                    (TargetSpec::RelativeAngle { .. }, k) if !k.is_driver() => {
+                        let (a, b) = k.bodies();
+                        DriverTarget::RelativeAngle(a, b)
+                    }
+                    (TargetSpec::SliderDistance { .. }, ConstraintKind::Slider(s)) => DriverTarget::SliderDistance { point: s.point, line: s.line },
+                    (TargetSpec::SliderDistance { .. }, ConstraintKind::PinInSlot(s)) => DriverTarget::SliderDistance { point: s.point, line: s.line },
+                    _ => {
+                        self.err(format!("{tp}.joint"), format!("joint `{joint}` is not a slider or pin-in-slot"));
+                        return;
+                    }
+                }
+            }
+            TargetSpec::Point { point, axis, direction } => {
+                let Some(p) = self.point(&format!("{tp}.point"), point) else { return };
+                if p.body.is_ground() {
+                    self.err(format!("{tp}.point"), "a ground point cannot be driven");
+                    return;
+                }
+                let dir = match (axis, direction) {
+                    (Some(Axis::X), None) => Vec2::x(),
+                    (Some(Axis::Y), None) => Vec2::y(),
+                    (None, Some(d)) => {
+                        let v = Vec2::new(self.num(&format!("{tp}.direction[0]"), d[0], 1.0), self.num(&format!("{tp}.direction[1]"), d[1], 1.0));
+                        if !(v.norm() > 1e-12) {
+                            self.err(format!("{tp}.direction"), "direction must not be zero");
+                            return;
+                        }
+                        v.normalize()
+                    }
+                    _ => {
+                        self.err(&tp, "give exactly one of `axis` and `direction`");
+                        return;
+                    }
+                };
+                DriverTarget::PointCoordinate { point: p, dir }
+            }
+        };
+        let k = if target.is_angle() { self.ang } else { self.len };
+        let drawn = target.measure(&self.frames).value;
+        let lp = format!("{path}.law");
+        let law = self.law(&lp, &d.law, k, drawn);
+        let name = d.name.clone().unwrap_or_else(|| format!("driver{i}"));
+        self.constraints.push(Constraint { name, kind: ConstraintKind::Driver(Driver { target, law }) });
+    }
+
+    /// Converts a law to SI and fills defaults from the drawn value.
+    fn law(&mut self, path: &str, law: &MotionLaw, k: f64, drawn: f64) -> MotionLaw {
+        let n = |me: &mut Self, field: &str, v: f64, k: f64| me.num(&format!("{path}.{field}"), v, k);
+        match law {
+            MotionLaw::Constant { value } => MotionLaw::Constant { value: Some(value.map(|v| n(self, "value", v, k)).unwrap_or(drawn)) },
+            MotionLaw::Rate { initial, rate } => MotionLaw::Rate {
+                initial: Some(initial.map(|v| n(self, "initial", v, k)).unwrap_or(drawn)),
+                rate: n(self, "rate", *rate, k),
+            },
+            MotionLaw::Acceleration { initial, rate, accel } => MotionLaw::Acceleration {
+                initial: Some(initial.map(|v| n(self, "initial", v, k)).unwrap_or(drawn)),
+                rate: n(self, "rate", *rate, k),
+                accel: n(self, "accel", *accel, k),
+            },
+            MotionLaw::Polynomial { coefficients } => {
+                if coefficients.len() > limits::COEFFICIENTS {
+                    self.err(format!("{path}.coefficients"), format!("more than {} coefficients", limits::COEFFICIENTS));
+                }
+                if coefficients.is_empty() {
+                    self.err(format!("{path}.coefficients"), "at least one coefficient is needed");
+                }
+                MotionLaw::Polynomial {
+                    coefficients: coefficients.iter().enumerate().map(|(j, c)| n(self, &format!("coefficients[{j}]"), *c, k)).collect(),
+                }
+            }
+            MotionLaw::Harmonic { offset, amplitude, omega, phase } => {
+                let amplitude = n(self, "amplitude", *amplitude, k);
+                let phase = n(self, "phase", *phase, self.ang);
+                MotionLaw::Harmonic {
+                    offset: Some(offset.map(|v| n(self, "offset", v, k)).unwrap_or(drawn - amplitude * phase.sin())),
+                    amplitude,
+                    omega: n(self, "omega", *omega, 1.0),
+                    phase,
+                }
+            }
+        }
+    }
+
+    fn event(&mut self, path: &str, e: &EventSpec) {
+        self.name_ok(&format!("{path}.name"), &e.name, "event");
+        if self.events.iter().any(|x| x.name == e.name) {
+            self.err(format!("{path}.name"), format!("duplicate event name `{}`", e.name));
+        }
+        let qp = format!("{path}.quantity");
+        let axis = |a: &Axis| if *a == Axis::X { Vec2::x() } else { Vec2::y() };
+        let body = |me: &mut Self, b: &str| match me.body_id(b) {
+            Some(id) if !id.is_ground() => Some(id),
+            _ => {
+                me.err(format!("{qp}.body"), format!("unknown moving body `{b}`"));
+                None
+            }
+        };
+        let (quantity, k) = match &e.quantity {
+            QuantitySpec::Time => (Some(Quantity::Time), 1.0),
+            QuantitySpec::Angle { body: b } => (body(self, b).map(Quantity::Angle), self.ang),
+            QuantitySpec::Omega { body: b } => (body(self, b).map(Quantity::Omega), self.ang),
+            QuantitySpec::Position { point, axis: a } => {
+                (self.point(&format!("{qp}.point"), point).map(|p| Quantity::Position { point: p, axis: axis(a) }), self.len)
+            }
+            QuantitySpec::Velocity { point, axis: a, relative_to } => {
+                let p = self.point(&format!("{qp}.point"), point);
+                let r = relative_to.as_ref().map(|r| self.point(&format!("{qp}.relative_to"), r));
+                let q = match (p, r) {
+                    (Some(p), None) => Some(Quantity::Velocity { point: p, axis: axis(a), relative_to: None }),
+                    (Some(p), Some(Some(r))) => Some(Quantity::Velocity { point: p, axis: axis(a), relative_to: Some(r) }),
+                    _ => None,
+                };
+                (q, self.len)
+            }
+            QuantitySpec::Distance { a, b } => {
+                let (pa, pb) = (self.point(&format!("{qp}.a"), a), self.point(&format!("{qp}.b"), b));
+                (pa.zip(pb).map(|(a, b)| Quantity::Distance { a, b }), self.len)
+            }
+        };
+        let equals = self.num(&format!("{path}.equals"), e.equals, k);
+        if let Some(quantity) = quantity {
+            self.events.push(Event { name: e.name.clone(), quantity, equals });
+        }
+    }
+
+    fn finish(self, spec: &SceneSpec) -> Model {
+        let g = spec.gravity.map(|g| Vec2::new(g[0], g[1]) * self.len).unwrap_or(Vec2::new(0.0, -9.81));
+        Model {
+            title: spec.title.clone(),
+            bodies: self.bodies,
+            constraints: self.constraints,
+            q0: self.q0,
+            qd0: self.qd0,
+            gravity: g,
+            duration: spec.duration.unwrap_or(10.0),
+            events: self.events,
+        }
+    }
+}

@@ -1,0 +1,430 @@
+//! The scene file, as written: serde types that mirror the JSON one to one.
+//! [`crate::scene`] validates a [`SceneSpec`] and turns it into a [`crate::Model`].
+//!
+//! Points and lines are given in **world coordinates of the pose the scene is drawn in**
+//! (the "instant shown" of a textbook figure); the loader turns them into body coordinates.
+//! Lengths are in `units.length`, angles in `units.angle`; everything the solvers and
+//! reports see is SI.
+
+use crate::constraint::MotionLaw;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// The value of `format` every scene carries.
+pub const FORMAT: &str = "rbkin-scene";
+/// The current scene format version.
+pub const VERSION: u32 = 1;
+
+/// A whole scene file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SceneSpec {
+    /// Always `"rbkin-scene"`.
+    pub format: String,
+    /// Format version; this build reads version 1.
+    pub version: u32,
+    /// Title shown above the widget.
+    #[serde(default)]
+    pub title: String,
+    /// Free text for authors and readers.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    /// Units the file's numbers are written in (reports are always SI).
+    #[serde(default)]
+    pub units: Units,
+    /// Gravity vector (length unit / s²); default (0, −9.81 m/s²).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gravity: Option<[f64; 2]>,
+    /// The fixed frame: its named points and lines.
+    #[serde(default)]
+    pub ground: GroundSpec,
+    /// The moving bodies.
+    pub bodies: Vec<BodySpec>,
+    /// Joints between bodies (and the ground).
+    #[serde(default)]
+    pub joints: Vec<JointSpec>,
+    /// Prescribed motions.
+    #[serde(default)]
+    pub drivers: Vec<DriverSpec>,
+    /// Named conditions to find in time.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub events: Vec<EventSpec>,
+    /// Time span to study, s (default 10).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration: Option<f64>,
+}
+
+/// Units of the numbers in the file.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Units {
+    /// Length unit.
+    #[serde(default)]
+    pub length: LengthUnit,
+    /// Angle unit (angles, angular rates and accelerations, phases).
+    #[serde(default)]
+    pub angle: AngleUnit,
+}
+
+/// A length unit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum LengthUnit {
+    /// Metres.
+    #[default]
+    M,
+    /// Centimetres.
+    Cm,
+    /// Millimetres.
+    Mm,
+}
+
+impl LengthUnit {
+    /// Metres per unit.
+    pub fn to_si(self) -> f64 {
+        match self {
+            LengthUnit::M => 1.0,
+            LengthUnit::Cm => 0.01,
+            LengthUnit::Mm => 0.001,
+        }
+    }
+}
+
+/// An angle unit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum AngleUnit {
+    /// Radians.
+    #[default]
+    Rad,
+    /// Degrees.
+    Deg,
+}
+
+impl AngleUnit {
+    /// Radians per unit.
+    pub fn to_si(self) -> f64 {
+        match self {
+            AngleUnit::Rad => 1.0,
+            AngleUnit::Deg => std::f64::consts::PI / 180.0,
+        }
+    }
+}
+
+/// The ground's named geometry.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct GroundSpec {
+    /// Named fixed points, world coordinates.
+    #[serde(default)]
+    pub points: BTreeMap<String, [f64; 2]>,
+    /// Named fixed lines (guides, floors, walls, cords).
+    #[serde(default)]
+    pub lines: BTreeMap<String, LineSpec>,
+}
+
+/// A point given by name (of the same body) or by coordinates.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(untagged)]
+pub enum PointSpec {
+    /// A named point of the same body.
+    Name(String),
+    /// World coordinates.
+    At([f64; 2]),
+}
+
+/// A line through a point along a direction.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LineSpec {
+    /// A point of the line.
+    pub through: PointSpec,
+    /// Its direction (need not be unit length). For a rolling contact the wheel may be on
+    /// either side.
+    pub direction: [f64; 2],
+}
+
+/// A moving body.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    /// Unique name; no dots.
+    pub name: String,
+    /// World position of the body frame's origin, which is the mass centre G when `mass` is
+    /// given. Default: the mean of the body's points.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position: Option<[f64; 2]>,
+    /// Angle of the body frame in the drawn pose (default 0).
+    #[serde(default)]
+    pub angle: f64,
+    /// Named points, world coordinates as drawn.
+    #[serde(default)]
+    pub points: BTreeMap<String, [f64; 2]>,
+    /// Named lines fixed in the body (slots, plunger faces).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub lines: BTreeMap<String, LineSpec>,
+    /// What to draw; default a bar through all the points.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub shapes: Vec<ShapeSpec>,
+    /// Mass, kg.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
+    /// Centroidal moment of inertia, kg·(length unit)².
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia: Option<f64>,
+    /// Centroidal radius of gyration (length unit), instead of `inertia`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gyration: Option<f64>,
+    /// Initial velocity of the frame origin (length unit / s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<[f64; 2]>,
+    /// Initial angular velocity (angle unit / s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega: Option<f64>,
+}
+
+/// A drawable shape.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ShapeSpec {
+    /// A bar through points, in order (a bent bar for three or more).
+    Bar {
+        /// At least two points.
+        points: Vec<PointSpec>,
+    },
+    /// A filled disk.
+    Disk {
+        /// Centre.
+        center: PointSpec,
+        /// Radius.
+        radius: f64,
+    },
+    /// A wheel: rim and spokes.
+    Wheel {
+        /// Centre.
+        center: PointSpec,
+        /// Radius.
+        radius: f64,
+        /// Number of spokes (default 6).
+        #[serde(default = "default_spokes")]
+        spokes: u32,
+    },
+    /// A flat plate (polygon).
+    Plate {
+        /// At least three vertices.
+        vertices: Vec<PointSpec>,
+    },
+    /// A slider block.
+    Block {
+        /// Centre.
+        center: PointSpec,
+        /// Width along the body's x axis (as drawn, turned by `angle`).
+        width: f64,
+        /// Height.
+        height: f64,
+        /// Turn of the block in the drawn pose (angle unit).
+        #[serde(default)]
+        angle: f64,
+    },
+}
+
+fn default_spokes() -> u32 {
+    6
+}
+
+/// A circle on a body: its centre (a `"body.point"`) and its radius.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CircleSpec {
+    /// `"body.point"` of the centre.
+    pub center: String,
+    /// Radius (> 0).
+    pub radius: f64,
+}
+
+/// A joint.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum JointSpec {
+    /// Revolute joint: `a` and `b` (`"body.point"`) coincide.
+    Pin {
+        /// Name (default: the point name of `a`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// First point.
+        a: String,
+        /// Second point.
+        b: String,
+    },
+    /// Prismatic joint: `point` slides on `line` without turning relative to it.
+    Slider {
+        /// Name.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// `"body.point"` on the sliding body.
+        point: String,
+        /// `"body.line"` of the guide.
+        line: String,
+    },
+    /// Point on a line, rotation free.
+    PinInSlot {
+        /// Name.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// `"body.point"`.
+        point: String,
+        /// `"body.line"`.
+        line: String,
+    },
+    /// Rolling without slip of `wheel` on a `line` or on a `circle`.
+    Rolling {
+        /// Name.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// The rolling circle.
+        wheel: CircleSpec,
+        /// `"body.line"` it rolls on (give this or `circle`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        line: Option<String>,
+        /// Circle it rolls on (give this or `line`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        circle: Option<CircleSpec>,
+        /// With `circle`: the wheel rolls inside it.
+        #[serde(default)]
+        inside: bool,
+    },
+    /// No-slip contact of two circles whose centres other joints hold (gears).
+    Gear {
+        /// Name.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// First circle.
+        a: CircleSpec,
+        /// Second circle.
+        b: CircleSpec,
+        /// `a` meshes inside `b` (a ring gear).
+        #[serde(default)]
+        internal: bool,
+    },
+    /// Rigid joint at a point.
+    Weld {
+        /// Name.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// First point.
+        a: String,
+        /// Second point.
+        b: String,
+    },
+}
+
+/// A prescribed motion.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DriverSpec {
+    /// Name (default `driver<k>`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// What is prescribed.
+    pub target: TargetSpec,
+    /// How it moves in time (values in the scene's units).
+    pub law: MotionLaw,
+}
+
+/// A coordinate a driver prescribes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum TargetSpec {
+    /// The angle of a body.
+    Angle {
+        /// Body name.
+        body: String,
+    },
+    /// The relative angle at a joint (first body minus second).
+    RelativeAngle {
+        /// Joint name.
+        joint: String,
+    },
+    /// The travel of a slider (or pin-in-slot) along its line.
+    SliderDistance {
+        /// Joint name.
+        joint: String,
+    },
+    /// A world coordinate of a point.
+    Point {
+        /// `"body.point"`.
+        point: String,
+        /// `"x"` or `"y"` (give this or `direction`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        axis: Option<Axis>,
+        /// A world direction (give this or `axis`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        direction: Option<[f64; 2]>,
+    },
+}
+
+/// A world axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum Axis {
+    /// x.
+    X,
+    /// y.
+    Y,
+}
+
+/// A named condition: the first time after t = 0 at which `quantity` crosses `equals`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct EventSpec {
+    /// Unique name.
+    pub name: String,
+    /// The measured quantity.
+    pub quantity: QuantitySpec,
+    /// The value it must reach (scene units).
+    #[serde(default)]
+    pub equals: f64,
+}
+
+/// Something measurable on the mechanism at an instant.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum QuantitySpec {
+    /// Time itself.
+    Time,
+    /// A body's angle.
+    Angle {
+        /// Body name.
+        body: String,
+    },
+    /// A body's angular velocity.
+    Omega {
+        /// Body name.
+        body: String,
+    },
+    /// A point's world coordinate.
+    Position {
+        /// `"body.point"`.
+        point: String,
+        /// Axis.
+        axis: Axis,
+    },
+    /// A component of a point's velocity, optionally relative to another point's.
+    Velocity {
+        /// `"body.point"`.
+        point: String,
+        /// Axis.
+        axis: Axis,
+        /// `"body.point"` whose velocity is subtracted.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        relative_to: Option<String>,
+    },
+    /// The distance between two points.
+    Distance {
+        /// `"body.point"`.
+        a: String,
+        /// `"body.point"`.
+        b: String,
+    },
+}
