@@ -70,6 +70,17 @@ pub enum SolveError {
         /// Which solve hit it.
         what: String,
     },
+    /// A prescribed motion cannot be followed past an instant: the mechanism reaches a
+    /// limit (dead-point) position there, or its links cannot reach.
+    #[error("the drivers cannot move the mechanism past t = {reached} s on the way to t = {t} s: it reaches a limit position there (or its links cannot reach); {cause}")]
+    LimitReached {
+        /// Requested time.
+        t: f64,
+        /// Last time solved.
+        reached: f64,
+        /// The solver's own account.
+        cause: String,
+    },
     /// A constraint's equations are not differentiable at this pose.
     #[error("constraint {constraint} is degenerate at t = {t} s (coincident circle centres)")]
     Degenerate {

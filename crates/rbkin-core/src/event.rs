@@ -20,6 +20,9 @@ pub enum Quantity {
     Position { point: PointRef, axis: Vec2 },
     /// w · (v_P − v_Q).
     Velocity { point: PointRef, axis: Vec2, relative_to: Option<PointRef> },
+    /// w · (V_b(X) − V_c(Y)): the velocity fields of bodies at the current places X, Y of
+    /// two points, V_b(X) = v_b + ω_b k×(X − r_b).
+    VelocityAt { body: BodyId, at: PointRef, axis: Vec2, minus: Option<(BodyId, PointRef)> },
     /// |r_P − r_Q|.
     Distance { a: PointRef, b: PointRef },
 }
@@ -36,6 +39,14 @@ impl Quantity {
                 let v = f[point.body.0].vel(point.local);
                 let w = relative_to.map(|q| f[q.body.0].vel(q.local)).unwrap_or_else(Vec2::zeros);
                 axis.dot(&(v - w))
+            }
+            Quantity::VelocityAt { body, at, axis, minus } => {
+                let field = |b: &BodyId, p: &PointRef| {
+                    let fb = &f[b.0];
+                    fb.v + crate::math::perp(f[p.body.0].pos(p.local) - fb.r) * fb.omega
+                };
+                let w = minus.as_ref().map(|(b, p)| field(b, p)).unwrap_or_else(Vec2::zeros);
+                axis.dot(&(field(body, at) - w))
             }
             Quantity::Distance { a, b } => (f[a.body.0].pos(a.local) - f[b.body.0].pos(b.local)).norm(),
         }

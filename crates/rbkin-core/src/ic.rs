@@ -22,7 +22,6 @@
 use crate::constraint::{gear::Mesh, ConstraintKind};
 use crate::math::{join, normalize_h, perp, Homogeneous, Vec2};
 use crate::model::{BodyId, Frame, Model};
-use std::collections::HashMap;
 
 /// How a centre was found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -51,6 +50,9 @@ pub struct Centre {
     /// their directions (rad) at infinity, where both exist.
     pub check: Option<f64>,
 }
+
+/// Above this many bodies (ground included) only velocity centres are computed.
+pub const KENNEDY_LIMIT: usize = 32;
 
 /// A projective point farther than this (m) is treated as a direction.
 pub const FAR: f64 = 1e10;
@@ -84,8 +86,34 @@ pub fn from_velocity(fa: &Frame, fb: &Frame, tol: f64) -> Option<Homogeneous> {
     Some(normalize_h(Homogeneous::new(p.x, p.y, dw)))
 }
 
-fn key(a: BodyId, b: BodyId) -> (usize, usize) {
-    if a.0 < b.0 { (a.0, b.0) } else { (b.0, a.0) }
+/// A table over unordered pairs of bodies.
+pub struct PairTable<T> {
+    n: usize,
+    cells: Vec<Option<T>>,
+}
+
+impl<T: Clone> PairTable<T> {
+    fn new(n: usize) -> Self {
+        PairTable { n, cells: vec![None; n * n] }
+    }
+    fn idx(&self, a: usize, b: usize) -> usize {
+        if a < b { a * self.n + b } else { b * self.n + a }
+    }
+    /// The entry of the pair (a, b), in either order.
+    pub fn get(&self, a: usize, b: usize) -> Option<&T> {
+        self.cells[self.idx(a, b)].as_ref()
+    }
+    fn contains(&self, a: usize, b: usize) -> bool {
+        self.get(a, b).is_some()
+    }
+    fn set(&mut self, a: usize, b: usize, v: T) {
+        let i = self.idx(a, b);
+        self.cells[i] = Some(v);
+    }
+    fn entry(&mut self, a: usize, b: usize) -> &mut Option<T> {
+        let i = self.idx(a, b);
+        &mut self.cells[i]
+    }
 }
 
 fn point_h(p: Vec2) -> Homogeneous {
@@ -93,12 +121,12 @@ fn point_h(p: Vec2) -> Homogeneous {
 }
 
 /// Primary and Kennedy centres from the geometry of the pose.
-pub fn geometric(model: &Model, frames: &[Frame]) -> HashMap<(usize, usize), (Homogeneous, Source)> {
-    let mut known: HashMap<(usize, usize), (Homogeneous, Source)> = HashMap::new();
-    let mut lines: HashMap<(usize, usize), Vec<Homogeneous>> = HashMap::new();
+pub fn geometric(model: &Model, frames: &[Frame]) -> PairTable<(Homogeneous, Source)> {
+    let nb = model.bodies.len();
+    let mut known: PairTable<(Homogeneous, Source)> = PairTable::new(nb);
+    let mut lines: PairTable<Vec<Homogeneous>> = PairTable::new(nb);
     for c in &model.constraints {
         let (a, b) = c.kind.bodies();
-        let k = key(a, b);
         let p = match &c.kind {
             ConstraintKind::Pin(j) => Some(point_h(frames[a.0].pos(j.a.local))),
             ConstraintKind::Slider(j) => {
@@ -130,39 +158,45 @@ pub fn geometric(model: &Model, frames: &[Frame]) -> HashMap<(usize, usize), (Ho
                 let p = frames[a.0].pos(j.point.local);
                 let u = fj.rotate(j.line.dir);
                 // The slot normal through P: points X with u·(X − P) = 0, i.e. the line [u, −u·P].
-                lines.entry(k).or_default().push(Homogeneous::new(u.x, u.y, -u.dot(&p)));
+                lines.entry(a.0, b.0).get_or_insert_with(Vec::new).push(Homogeneous::new(u.x, u.y, -u.dot(&p)));
                 None
             }
             ConstraintKind::Weld(_) | ConstraintKind::Driver(_) => None,
         };
         if let Some(p) = p {
-            known.entry(k).or_insert((normalize_h(p), Source::Joint));
+            known.entry(a.0, b.0).get_or_insert((normalize_h(p), Source::Joint));
         }
     }
     // Two or more slot normals between the same pair fix the centre.
-    for (k, ls) in &lines {
-        if known.contains_key(k) {
-            continue;
-        }
-        if let Some(p) = meet_any(ls) {
-            known.insert(*k, (p, Source::Joint));
+    for i in 0..nb {
+        for k in (i + 1)..nb {
+            if known.contains(i, k) {
+                continue;
+            }
+            if let Some(p) = lines.get(i, k).and_then(|ls| meet_any(ls)) {
+                known.set(i, k, (p, Source::Joint));
+            }
         }
     }
-    // Kennedy: iterate until no new centre is found.
-    let nb = model.bodies.len();
+    // Kennedy: sweep until a sweep finds nothing new (a centre found in a sweep is used
+    // at once). Past KENNEDY_LIMIT bodies the construction is skipped: it costs O(n³) a
+    // sweep, and the velocity centres (O(n²)) answer the same question.
+    if nb > KENNEDY_LIMIT {
+        return known;
+    }
     loop {
-        let mut found = Vec::new();
+        let mut progress = false;
         for i in 0..nb {
             for k in (i + 1)..nb {
-                if known.contains_key(&(i, k)) {
+                if known.contains(i, k) {
                     continue;
                 }
-                let mut cand: Vec<Homogeneous> = lines.get(&(i, k)).cloned().unwrap_or_default();
+                let mut cand: Vec<Homogeneous> = lines.get(i, k).cloned().unwrap_or_default();
                 for j in 0..nb {
                     if j == i || j == k {
                         continue;
                     }
-                    if let (Some(p), Some(q)) = (known.get(&key(BodyId(i), BodyId(j))), known.get(&key(BodyId(j), BodyId(k)))) {
+                    if let (Some(p), Some(q)) = (known.get(i, j), known.get(j, k)) {
                         let l = join(&p.0, &q.0);
                         if l.norm() > 1e-14 * p.0.norm() * q.0.norm() {
                             cand.push(l);
@@ -170,15 +204,13 @@ pub fn geometric(model: &Model, frames: &[Frame]) -> HashMap<(usize, usize), (Ho
                     }
                 }
                 if let Some(p) = meet_any(&cand) {
-                    found.push(((i, k), p));
+                    known.set(i, k, (p, Source::Kennedy));
+                    progress = true;
                 }
             }
         }
-        if found.is_empty() {
+        if !progress {
             break;
-        }
-        for (k, p) in found {
-            known.insert(k, (p, Source::Kennedy));
         }
     }
     known
@@ -229,7 +261,7 @@ pub fn all(model: &Model, frames: &[Frame]) -> Vec<Centre> {
     for i in 0..nb {
         for k in (i + 1)..nb {
             let vel = from_velocity(&frames[k], &frames[i], tol);
-            let (point, source, check) = match geo.get(&(i, k)) {
+            let (point, source, check) = match geo.get(i, k) {
                 Some((p, s)) => (Some(*p), *s, vel.map(|v| separation(p, &v))),
                 None => (vel, Source::Velocity, None),
             };

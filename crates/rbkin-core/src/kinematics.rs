@@ -124,20 +124,36 @@ impl<'m> Kinematics<'m> {
     }
 
     /// Newton–Raphson on Φ(q, t) = 0 from the guess in `q`. Returns the iterations used.
+    ///
+    /// The factorization of Φq is kept while it keeps cutting the residual by 4× per step
+    /// (a chord step, which costs a solve instead of a factorization); otherwise Φq is
+    /// refactored at the current q, and a full Newton step that does not reduce ‖Φ‖ is
+    /// halved until it does.
     pub fn assemble(&mut self, q: &mut [f64], t: f64) -> Result<usize, SolveError> {
         let n = q.len();
         let tol = self.opts.tolerance * self.scale(q);
         self.eval(q, &[], t)?;
         let (mut res, _) = self.residual();
         let mut trial = vec![0.0; n];
+        let mut rhs = vec![0.0; self.rows.len()];
+        let mut fac: Option<Factored> = None;
+        let mut fresh = false;
         for it in 0..self.opts.max_iterations {
             if res <= tol && it > 0 || res <= 0.1 * tol {
                 return Ok(it);
             }
-            let f = Factored::new(&self.rows, n);
-            let rhs: Vec<f64> = self.rows.iter().map(|r| -r.phi).collect();
+            // self.rows holds Φ at q here.
+            let f = match &fac {
+                Some(f) => f,
+                None => {
+                    fresh = true;
+                    fac.insert(Factored::new(&self.rows, n))
+                }
+            };
+            for (x, r) in rhs.iter_mut().zip(&self.rows) {
+                *x = -r.phi;
+            }
             let dq = f.solve(&rhs);
-            // Damped step: halve until ‖Φ‖ decreases (or accept a tiny step near convergence).
             let mut lambda = 1.0;
             loop {
                 for k in 0..n {
@@ -145,12 +161,21 @@ impl<'m> Kinematics<'m> {
                 }
                 self.eval(&trial, &[], t)?;
                 let (r, _) = self.residual();
-                if r < res || r <= tol || lambda < 1e-3 {
+                if r < 0.25 * res || r <= tol || (fresh && (r < res || lambda < 1e-3)) {
                     q.copy_from_slice(&trial);
                     res = r;
                     break;
                 }
+                if !fresh {
+                    // A stale factorization stopped paying: refactor at q.
+                    self.eval(q, &[], t)?;
+                    fac = None;
+                    break;
+                }
                 lambda *= 0.5;
+            }
+            if fac.is_some() {
+                fresh = false;
             }
             if !res.is_finite() {
                 break;
@@ -212,14 +237,14 @@ impl<'m> Kinematics<'m> {
         if !(vres <= 1e-8 * vscale) {
             return Err(SolveError::Singular { t, rank: f.rank(), needed: self.rows.len().min(n), what: "velocity".into() });
         }
+        // γ needs q̇; Φq is the same matrix, so its factorization is reused.
         self.eval(&q, &qd, t)?;
-        let fa = Factored::new(&self.rows, n);
         let rhs: Vec<f64> = self.rows.iter().map(|r| r.gamma).collect();
-        let qdd = fa.solve(&rhs);
+        let qdd = f.solve(&rhs);
         let ares = self.rows.iter().map(|r| (row_dot(r, &qdd) - r.gamma).abs()).fold(0.0, f64::max);
         let ascale = qdd.iter().chain(self.rows.iter().map(|r| &r.gamma)).fold(1.0f64, |m, v| m.max(v.abs()));
         if !(ares <= 1e-8 * ascale) {
-            return Err(SolveError::Singular { t, rank: fa.rank(), needed: self.rows.len().min(n), what: "acceleration".into() });
+            return Err(SolveError::Singular { t, rank: f.rank(), needed: self.rows.len().min(n), what: "acceleration".into() });
         }
         Ok(State { t, q, qd, qdd, dof })
     }
@@ -251,7 +276,12 @@ impl<'m> Kinematics<'m> {
                         s = next;
                         break;
                     }
-                    Err(e) if h.abs() < 1e-9 => return Err(e),
+                    Err(e) if h.abs() < 1e-9 => {
+                        if s.t == from.t {
+                            return Err(e);
+                        }
+                        return Err(SolveError::LimitReached { t, reached: s.t, cause: e.to_string() });
+                    }
                     Err(_) => h *= 0.5,
                 }
             }

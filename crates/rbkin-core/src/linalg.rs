@@ -122,9 +122,8 @@ impl Factored {
             }
             return pinv(dense(rows, n));
         }
-        let j = dense(rows, n);
         if m == n && n > 0 {
-            let lu = j.clone().lu();
+            let lu = dense(rows, n).lu();
             let u = lu.u();
             let (mut dmin, mut dmax) = (f64::INFINITY, 0.0f64);
             for k in 0..n {
@@ -135,7 +134,7 @@ impl Factored {
                 return Factored::Lu { lu };
             }
         }
-        pinv(j)
+        pinv(dense(rows, n))
     }
 
     /// Rank of Φq.

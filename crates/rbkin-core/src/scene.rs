@@ -614,7 +614,25 @@ impl Builder {
                 (name.clone().unwrap_or_else(|| format!("gear{i}")), ConstraintKind::Gear(Gear { a: ca, b: cb, mesh, c0 }))
             }
         };
+        let explicit = match j {
+            JointSpec::Pin { name, .. }
+            | JointSpec::Weld { name, .. }
+            | JointSpec::Slider { name, .. }
+            | JointSpec::PinInSlot { name, .. }
+            | JointSpec::Rolling { name, .. }
+            | JointSpec::Gear { name, .. } => name.is_some(),
+        };
+        let name = if explicit { name } else { self.unique_name(name) };
         self.constraints.push(Constraint { name, kind });
+    }
+
+    /// A default name made unique by a numeric suffix (explicit names are never changed).
+    fn unique_name(&self, base: String) -> String {
+        let taken = |n: &str| self.constraints.iter().any(|c| c.name == n);
+        if !taken(&base) {
+            return base;
+        }
+        (2..).map(|k| format!("{base}_{k}")).find(|n| !taken(n)).unwrap_or(base)
     }
 
     fn no_slip_c0(&mut self, path: &str, a: &CircleRef, b: &CircleRef, mesh: Mesh) -> Option<f64> {
@@ -684,7 +702,10 @@ impl Builder {
         let drawn = target.measure(&self.frames).value;
         let lp = format!("{path}.law");
         let law = self.law(&lp, &d.law, k, drawn);
-        let name = d.name.clone().unwrap_or_else(|| format!("driver{i}"));
+        let name = match &d.name {
+            Some(n) => n.clone(),
+            None => self.unique_name(format!("driver{i}")),
+        };
         self.constraints.push(Constraint { name, kind: ConstraintKind::Driver(Driver { target, law }) });
     }
 
@@ -753,6 +774,24 @@ impl Builder {
                 let q = match (p, r) {
                     (Some(p), None) => Some(Quantity::Velocity { point: p, axis: axis(a), relative_to: None }),
                     (Some(p), Some(Some(r))) => Some(Quantity::Velocity { point: p, axis: axis(a), relative_to: Some(r) }),
+                    _ => None,
+                };
+                (q, self.len)
+            }
+            QuantitySpec::VelocityAt { body: b, at, axis: a, minus } => {
+                let id = body(self, b);
+                let p = self.point(&format!("{qp}.at"), at);
+                let m = minus.as_ref().map(|m| {
+                    let mid = self.body_id(&m.body).filter(|x| !x.is_ground());
+                    if mid.is_none() {
+                        self.err(format!("{qp}.minus.body"), format!("unknown moving body `{}`", m.body));
+                    }
+                    let mp = self.point(&format!("{qp}.minus.at"), &m.at);
+                    mid.zip(mp)
+                });
+                let q = match (id, p, m) {
+                    (Some(id), Some(p), None) => Some(Quantity::VelocityAt { body: id, at: p, axis: axis(a), minus: None }),
+                    (Some(id), Some(p), Some(Some(m))) => Some(Quantity::VelocityAt { body: id, at: p, axis: axis(a), minus: Some(m) }),
                     _ => None,
                 };
                 (q, self.len)

@@ -420,6 +420,21 @@ pub enum QuantitySpec {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         relative_to: Option<String>,
     },
+    /// A component of the velocity of the material point of `body` that is, at that
+    /// instant, where point `at` is (usually a ground point): the velocity field of the
+    /// body at a fixed place, e.g. the rim speed of a disk where it faces another.
+    /// `minus` subtracts the same for another body.
+    VelocityAt {
+        /// Body name.
+        body: String,
+        /// `"body.point"` giving the place.
+        at: String,
+        /// Axis.
+        axis: Axis,
+        /// Another body's velocity field at another place, subtracted.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        minus: Option<BodyAtSpec>,
+    },
     /// The distance between two points.
     Distance {
         /// `"body.point"`.
@@ -427,4 +442,14 @@ pub enum QuantitySpec {
         /// `"body.point"`.
         b: String,
     },
+}
+
+/// A body's velocity field at the place of a point.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BodyAtSpec {
+    /// Body name.
+    pub body: String,
+    /// `"body.point"` giving the place.
+    pub at: String,
 }

@@ -1,0 +1,103 @@
+//! Criterion benches of one full kinematic analysis — position (Newton from the previous
+//! frame), velocity, acceleration and every instantaneous centre — as a widget does per
+//! frame: the driver advances 1/60 s and the mechanism follows.
+//!
+//! `cargo bench -p rbkin-core --bench analysis`
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use rbkin_core::{ic, Kinematics, Scene, SolveOptions};
+use std::hint::black_box;
+
+fn lecture(name: &str) -> Scene {
+    let path = format!("{}/../../www/scenes/lecture/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).expect("lecture scene");
+    rbkin_core::load(&text).expect("valid scene")
+}
+
+/// Offset slider-crank: crank 0.1 m, coupler 0.35 m, block on y = 0.02, crank at 2 rad/s.
+fn slider_crank() -> Scene {
+    let text = r#"{
+      "format": "rbkin-scene", "version": 1,
+      "ground": { "points": { "O": [0, 0] }, "lines": { "guide": { "through": [0, 0.02], "direction": [1, 0] } } },
+      "bodies": [
+        { "name": "crank", "points": { "O": [0, 0], "A": [0.05, 0.08660254037844387] } },
+        { "name": "rod", "points": { "A": [0.05, 0.08660254037844387], "B": [0.3888495483, 0.02] } },
+        { "name": "block", "points": { "B": [0.3888495483, 0.02] } }
+      ],
+      "joints": [
+        { "type": "pin", "a": "ground.O", "b": "crank.O" },
+        { "type": "pin", "a": "crank.A", "b": "rod.A" },
+        { "type": "pin", "a": "rod.B", "b": "block.B" },
+        { "type": "slider", "point": "block.B", "line": "ground.guide" }
+      ],
+      "drivers": [ { "target": { "type": "angle", "body": "crank" }, "law": { "type": "rate", "rate": 2 } } ]
+    }"#;
+    rbkin_core::load(text).expect("valid scene")
+}
+
+/// A chain of `n` bars of 0.1 m from the origin, every joint angle driven harmonically with
+/// amplitude 1/n rad, so the tip turns at most about 2 rad/s whatever n (one continuation
+/// step per 1/60 s frame, and the cost per frame is the cost of one solve).
+pub fn chain(n: usize) -> Scene {
+    let mut bodies = Vec::new();
+    let mut joints = Vec::new();
+    let mut drivers = Vec::new();
+    for i in 0..n {
+        let (x0, x1) = (0.1 * i as f64, 0.1 * (i + 1) as f64);
+        bodies.push(format!(r#"{{ "name": "L{i}", "points": {{ "P": [{x0}, 0], "Q": [{x1}, 0] }} }}"#));
+        let prev = if i == 0 { "ground.O".to_string() } else { format!("L{}.Q", i - 1) };
+        joints.push(format!(r#"{{ "type": "pin", "name": "J{i}", "a": "L{i}.P", "b": "{prev}" }}"#));
+        drivers.push(format!(
+            r#"{{ "target": {{ "type": "relative_angle", "joint": "J{i}" }}, "law": {{ "type": "harmonic", "amplitude": {a}, "omega": {w}, "phase": 0 }} }}"#,
+            a = 1.0 / n as f64,
+            w = 1.0 + i as f64 / n as f64
+        ));
+    }
+    let text = format!(
+        r#"{{ "format": "rbkin-scene", "version": 1, "ground": {{ "points": {{ "O": [0, 0] }} }},
+             "bodies": [{}], "joints": [{}], "drivers": [{}] }}"#,
+        bodies.join(","),
+        joints.join(","),
+        drivers.join(",")
+    );
+    rbkin_core::load(&text).expect("valid chain")
+}
+
+/// Advances frames of 1/60 s, starting over at `t_max` (before any limit position).
+fn frame_bench(c: &mut Criterion, name: &str, scene: &Scene, t_max: f64) {
+    let model = &scene.model;
+    let mut kin = Kinematics::new(model, SolveOptions::default());
+    let mut state = kin.solve_at(model.q0.clone(), &model.qd0, 0.0).expect("solves at t = 0");
+    let dt = 1.0 / 60.0;
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            let t = state.t + dt;
+            let next = kin.advance(&state, t).expect("solves");
+            let centres = ic::all(model, &kin.frames_of(&next));
+            black_box(&centres);
+            state = next;
+            if state.t > t_max {
+                state = kin.solve_at(model.q0.clone(), &model.qd0, 0.0).expect("solves at t = 0");
+            }
+        })
+    });
+}
+
+fn all(c: &mut Criterion) {
+    // The Ex. 8.3 linkage is not a Grashof crank: AB reaches a limit position near t = 0.47 s.
+    frame_bench(c, "analysis/ex8-3 four-bar", &lecture("ex8-3"), 0.4);
+    let s83 = lecture("ex8-3");
+    let mut kin = Kinematics::new(&s83.model, SolveOptions::default());
+    let st = kin.solve_at(s83.model.q0.clone(), &s83.model.qd0, 0.0).expect("solves");
+    let frames = kin.frames_of(&st);
+    c.bench_function("parts/ex8-3 instantaneous centres", |b| b.iter(|| black_box(ic::all(&s83.model, black_box(&frames)))));
+    c.bench_function("parts/ex8-3 solve_at (converged guess)", |b| {
+        b.iter(|| black_box(kin.solve_at(black_box(st.q.clone()), &st.qd, 0.0).expect("solves")))
+    });
+    frame_bench(c, "analysis/slider-crank", &slider_crank(), 10.0);
+    frame_bench(c, "analysis/chain-20", &chain(20), 10.0);
+    frame_bench(c, "analysis/chain-100", &chain(100), 10.0);
+}
+
+criterion_group!(benches, all);
+criterion_main!(benches);
