@@ -222,7 +222,7 @@ impl<'m> Kinematics<'m> {
     pub fn solve_at(&mut self, mut q: Vec<f64>, qd_guess: &[f64], t: f64) -> Result<State, SolveError> {
         let n = q.len();
         self.assemble(&mut q, t)?;
-        self.eval(&q, &[], t)?;
+        // `assemble` leaves the rows evaluated at the q it returns.
         let f = Factored::new(&self.rows, n);
         let dof = n - f.rank();
         let mut qd = qd_guess.to_vec();
