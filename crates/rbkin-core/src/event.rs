@@ -62,6 +62,35 @@ pub struct Event {
     pub quantity: Quantity,
     /// The value it crosses (SI).
     pub equals: f64,
+    /// Which crossings count.
+    pub direction: crate::spec::Crossing,
+    /// What it does in a simulation.
+    pub actions: Vec<Action>,
+}
+
+/// What an event does in a simulation.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Action {
+    /// End the run.
+    Stop,
+    /// New mass properties, velocities kept.
+    SetMass {
+        /// Body.
+        body: BodyId,
+        /// kg.
+        mass: f64,
+        /// kg·m².
+        inertia: f64,
+    },
+    /// Impact of a point on a fixed surface.
+    Impact {
+        /// The striking point.
+        point: PointRef,
+        /// Unit surface normal.
+        normal: Vec2,
+        /// Coefficient of restitution.
+        restitution: f64,
+    },
 }
 
 /// The first root of `g` in (t0, t1], scanning with `steps` equal intervals and refining a

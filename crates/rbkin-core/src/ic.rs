@@ -161,7 +161,7 @@ pub fn geometric(model: &Model, frames: &[Frame]) -> PairTable<(Homogeneous, Sou
                 lines.entry(a.0, b.0).get_or_insert_with(Vec::new).push(Homogeneous::new(u.x, u.y, -u.dot(&p)));
                 None
             }
-            ConstraintKind::Weld(_) | ConstraintKind::Driver(_) => None,
+            ConstraintKind::Weld(_) | ConstraintKind::Driver(_) | ConstraintKind::Cord(_) => None,
         };
         if let Some(p) = p {
             known.entry(a.0, b.0).get_or_insert((normalize_h(p), Source::Joint));

@@ -27,6 +27,8 @@ pub mod event;
 pub mod ic;
 pub mod kinematics;
 pub mod linalg;
+pub mod massprops;
+pub mod load;
 pub mod math;
 pub mod model;
 pub mod report;

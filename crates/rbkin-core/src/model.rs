@@ -128,6 +128,10 @@ pub struct Model {
     pub duration: f64,
     /// Named events of the scene.
     pub events: Vec<crate::event::Event>,
+    /// Applied loads (gravity is implied for every body with a mass).
+    pub loads: Vec<crate::load::Load>,
+    /// Output step of a simulation, s.
+    pub sim_dt: f64,
 }
 
 impl Model {

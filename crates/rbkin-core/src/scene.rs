@@ -7,11 +7,13 @@
 
 use crate::constraint::{
     gear::{no_slip_value, Mesh},
-    Constraint, ConstraintKind, Driver, DriverTarget, Gear, MotionLaw, Pin, PinInSlot, RollingCircle, RollingLine,
+    rolling::Friction,
+    Constraint, ConstraintKind, Cord, Driver, DriverTarget, Gear, MotionLaw, Pin, PinInSlot, RollingCircle, RollingLine,
     Slider, Weld,
 };
+use crate::load::{Application, Load, LoadKind};
 use crate::error::{Problem, SceneError};
-use crate::event::{Event, Quantity};
+use crate::event::{Action, Event, Quantity};
 use crate::kinematics::{structure, Kinematics, SolveOptions, Structure};
 use crate::math::{perp, rot, Vec2};
 use crate::model::{Body, BodyId, CircleRef, Frame, LineRef, MassProps, Model, NamedLine, NamedPoint, PointRef};
@@ -145,8 +147,10 @@ fn parse_spec(v: &Value, problems: &mut Vec<Problem>) -> Option<SceneSpec> {
         problems.push(Problem { path: "$".into(), message: "a scene is a JSON object".into() });
         return None;
     };
-    const KNOWN: [&str; 12] =
-        ["format", "version", "title", "description", "units", "gravity", "ground", "bodies", "joints", "drivers", "events", "duration"];
+    const KNOWN: [&str; 14] = [
+        "format", "version", "title", "description", "units", "gravity", "ground", "bodies", "joints", "drivers", "loads", "events",
+        "simulation", "duration",
+    ];
     for k in obj.keys() {
         if !KNOWN.contains(&k.as_str()) {
             problems.push(Problem { path: child("$", k), message: format!("unknown field `{k}`; expected one of {}", KNOWN.join(", ")) });
@@ -175,7 +179,9 @@ fn parse_spec(v: &Value, problems: &mut Vec<Problem>) -> Option<SceneSpec> {
     let bodies = parse_list::<BodySpec>(get("bodies"), "$.bodies", limits::BODIES, problems);
     let joints = parse_list::<JointSpec>(get("joints"), "$.joints", limits::JOINTS, problems);
     let drivers = parse_list::<DriverSpec>(get("drivers"), "$.drivers", limits::DRIVERS, problems);
+    let loads = parse_list::<LoadSpec>(get("loads"), "$.loads", limits::JOINTS, problems);
     let events = parse_list::<EventSpec>(get("events"), "$.events", limits::EVENTS, problems);
+    let simulation = get("simulation").map(|v| part::<SimulationSpec>(v, "$.simulation", problems));
     Some(SceneSpec {
         format: FORMAT.into(),
         version: VERSION,
@@ -187,7 +193,9 @@ fn parse_spec(v: &Value, problems: &mut Vec<Problem>) -> Option<SceneSpec> {
         bodies,
         joints,
         drivers,
+        loads,
         events,
+        simulation: simulation.flatten(),
         duration: duration.flatten(),
     })
 }
@@ -204,6 +212,7 @@ struct Builder {
     qd0: Vec<f64>,
     constraints: Vec<Constraint>,
     events: Vec<Event>,
+    loads: Vec<Load>,
 }
 
 impl Builder {
@@ -218,6 +227,7 @@ impl Builder {
             qd0: Vec::new(),
             constraints: Vec::new(),
             events: Vec::new(),
+            loads: Vec::new(),
         }
     }
 
@@ -436,8 +446,19 @@ impl Builder {
                 self.err(path, format!("duplicate joint or driver name `{}`", c.name));
             }
         }
+        for (i, l) in spec.loads.iter().enumerate() {
+            self.load(&format!("$.loads[{i}]"), i, l);
+        }
         for (i, e) in spec.events.iter().enumerate() {
             self.event(&format!("$.events[{i}]"), e);
+        }
+        if let Some(sim) = &spec.simulation {
+            if let Some(u) = sim.until {
+                self.pos_num("$.simulation.until", u, 1.0, "end time");
+            }
+            if let Some(dt) = sim.dt {
+                self.pos_num("$.simulation.dt", dt, 1.0, "output step");
+            }
         }
         if let Some(g) = spec.gravity {
             self.coord("$.gravity", g);
@@ -562,7 +583,8 @@ impl Builder {
                     (n, ConstraintKind::PinInSlot(PinInSlot { point: p, line: l }))
                 }
             }
-            JointSpec::Rolling { name, wheel, line, circle, inside } => {
+            JointSpec::Rolling { name, wheel, line, circle, inside, friction } => {
+                let friction = friction.as_ref().and_then(|fr| self.friction(&format!("{path}.friction"), fr));
                 let w = self.circle(&format!("{path}.wheel"), wheel);
                 let n = name.clone().unwrap_or_else(|| format!("rolling{i}"));
                 match (line, circle) {
@@ -581,7 +603,7 @@ impl Builder {
                         let u = fj.rotate(l.dir);
                         let side = if perp(u).dot(&d) >= 0.0 { 1.0 } else { -1.0 };
                         let c0 = u.dot(&d) + side * w.radius * (fi.phi - fj.phi);
-                        (n, ConstraintKind::RollingLine(RollingLine { wheel: w, line: l, side, c0 }))
+                        (n, ConstraintKind::RollingLine(RollingLine { wheel: w, line: l, side, c0, friction }))
                     }
                     (None, Some(c)) => {
                         let on = self.circle(&format!("{path}.circle"), c);
@@ -595,13 +617,36 @@ impl Builder {
                             return;
                         }
                         let Some(c0) = self.no_slip_c0(path, &w, &on, mesh) else { return };
-                        (n, ConstraintKind::RollingCircle(RollingCircle { wheel: w, on, mesh, c0 }))
+                        (n, ConstraintKind::RollingCircle(RollingCircle { wheel: w, on, mesh, c0, friction }))
                     }
                     _ => {
                         self.err(path, "a rolling joint needs exactly one of `line` and `circle`");
                         return;
                     }
                 }
+            }
+            JointSpec::Cord { name, drum, end, direction } => {
+                let (c, e) = (self.circle(&format!("{path}.drum"), drum), self.point(&format!("{path}.end"), end));
+                let u = Vec2::new(self.num(&format!("{path}.direction[0]"), direction[0], 1.0), self.num(&format!("{path}.direction[1]"), direction[1], 1.0));
+                let (Some(c), Some(e)) = (c, e) else { return };
+                if self.same_body(path, c.body, e.body) {
+                    return;
+                }
+                if !(u.norm() > 1e-12) {
+                    self.err(format!("{path}.direction"), "direction must not be zero");
+                    return;
+                }
+                let u = u.normalize();
+                let (fc, fe) = (&self.frames[c.body.0], &self.frames[e.body.0]);
+                let d = fe.pos(e.local) - fc.pos(c.center);
+                let across = d - u * u.dot(&d);
+                if !(across.norm() > 1e-9) {
+                    self.err(format!("{path}.end"), "the cord's end lies on the drum's axis line; it must leave the drum from one side");
+                    return;
+                }
+                let side = perp(across.normalize()).dot(&u).signum();
+                let c0 = u.dot(&d) - side * c.radius * fc.phi;
+                (name.clone().unwrap_or_else(|| format!("cord{i}")), ConstraintKind::Cord(Cord { drum: c, end: e, dir: u, side, c0 }))
             }
             JointSpec::Gear { name, a, b, internal } => {
                 let (ca, cb) = (self.circle(&format!("{path}.a"), a), self.circle(&format!("{path}.b"), b));
@@ -620,6 +665,7 @@ impl Builder {
             | JointSpec::Slider { name, .. }
             | JointSpec::PinInSlot { name, .. }
             | JointSpec::Rolling { name, .. }
+            | JointSpec::Cord { name, .. }
             | JointSpec::Gear { name, .. } => name.is_some(),
         };
         let name = if explicit { name } else { self.unique_name(name) };
@@ -802,9 +848,168 @@ impl Builder {
             }
         };
         let equals = self.num(&format!("{path}.equals"), e.equals, k);
-        if let Some(quantity) = quantity {
-            self.events.push(Event { name: e.name.clone(), quantity, equals });
+        let mut actions = Vec::new();
+        for (j, a) in e.actions.iter().enumerate() {
+            let ap = format!("{path}.actions[{j}]");
+            match a {
+                ActionSpec::Stop => actions.push(Action::Stop),
+                ActionSpec::SetMass { body: b, mass, inertia } => {
+                    let Some(id) = self.body_id(b).filter(|x| !x.is_ground()) else {
+                        self.err(format!("{ap}.body"), format!("unknown moving body `{b}`"));
+                        continue;
+                    };
+                    let m = self.num(&format!("{ap}.mass"), *mass, 1.0);
+                    if m < 0.0 {
+                        self.err(format!("{ap}.mass"), "mass must not be negative");
+                    }
+                    let old = self.bodies[id.0].mass;
+                    let i = match (inertia, old) {
+                        (Some(i), _) => self.num(&format!("{ap}.inertia"), *i, self.len * self.len),
+                        (None, Some(o)) if o.mass > 0.0 => o.inertia * m / o.mass,
+                        _ => 0.0,
+                    };
+                    actions.push(Action::SetMass { body: id, mass: m, inertia: i });
+                }
+                ActionSpec::Impact { point, normal, restitution } => {
+                    let p = self.point(&format!("{ap}.point"), point);
+                    let n = Vec2::new(self.num(&format!("{ap}.normal[0]"), normal[0], 1.0), self.num(&format!("{ap}.normal[1]"), normal[1], 1.0));
+                    let e = self.num(&format!("{ap}.restitution"), *restitution, 1.0);
+                    if !(0.0..=1.0).contains(&e) {
+                        self.err(format!("{ap}.restitution"), "the coefficient of restitution must lie in [0, 1]");
+                    }
+                    if !(n.norm() > 1e-12) {
+                        self.err(format!("{ap}.normal"), "normal must not be zero");
+                        continue;
+                    }
+                    if let Some(p) = p {
+                        actions.push(Action::Impact { point: p, normal: n.normalize(), restitution: e });
+                    }
+                }
+            }
         }
+        if let Some(quantity) = quantity {
+            self.events.push(Event { name: e.name.clone(), quantity, equals, direction: e.direction, actions });
+        }
+    }
+
+    fn friction(&mut self, path: &str, f: &FrictionSpec) -> Option<Friction> {
+        let s = self.num(&format!("{path}.static"), f.mu_static, 1.0);
+        let k = self.num(&format!("{path}.kinetic"), f.mu_kinetic, 1.0);
+        if s < 0.0 || k < 0.0 {
+            self.err(path, "friction coefficients must not be negative");
+            return None;
+        }
+        if k > s {
+            self.err(format!("{path}.kinetic"), format!("the kinetic coefficient ({k}) exceeds the static one ({s})"));
+        }
+        Some(Friction { mu_static: s, mu_kinetic: k })
+    }
+
+    fn moving_body(&mut self, path: &str, name: &str) -> Option<BodyId> {
+        match self.body_id(name) {
+            Some(id) if !id.is_ground() => Some(id),
+            _ => {
+                self.err(path, format!("unknown moving body `{name}`"));
+                None
+            }
+        }
+    }
+
+    fn any_body(&mut self, path: &str, name: &Option<String>) -> Option<BodyId> {
+        match name {
+            None => Some(BodyId::GROUND),
+            Some(n) => match self.body_id(n) {
+                Some(id) => Some(id),
+                None => {
+                    self.err(path, format!("unknown body `{n}`"));
+                    None
+                }
+            },
+        }
+    }
+
+    fn load(&mut self, path: &str, i: usize, l: &LoadSpec) {
+        let (name, kind) = match l {
+            LoadSpec::Force { name, at, body, offset, vector, body_fixed, scale } => {
+                let v = Vec2::new(self.num(&format!("{path}.vector[0]"), vector[0], 1.0), self.num(&format!("{path}.vector[1]"), vector[1], 1.0));
+                let scale = scale.as_ref().map(|s| self.law(&format!("{path}.scale"), s, 1.0, 1.0));
+                let (b, app) = match (at, body, offset) {
+                    (Some(at), None, None) => {
+                        let Some(p) = self.point(&format!("{path}.at"), at) else { return };
+                        (p.body, Application::Material(p.local))
+                    }
+                    (None, Some(b), Some(o)) => {
+                        let Some(id) = self.moving_body(&format!("{path}.body"), b) else { return };
+                        (id, Application::Offset(self.coord(&format!("{path}.offset"), *o)))
+                    }
+                    _ => {
+                        self.err(path, "a force needs `at` (a body point), or `body` with `offset`");
+                        return;
+                    }
+                };
+                if b.is_ground() {
+                    self.err(path, "a force on the ground does nothing");
+                    return;
+                }
+                let vector = if *body_fixed { crate::math::rot(-self.frames[b.0].phi) * v } else { v };
+                (name.clone(), LoadKind::Force { body: b, at: app, vector, body_fixed: *body_fixed, scale })
+            }
+            LoadSpec::Couple { name, body, moment, scale } => {
+                let Some(id) = self.moving_body(&format!("{path}.body"), body) else { return };
+                let m = self.num(&format!("{path}.moment"), *moment, 1.0);
+                let scale = scale.as_ref().map(|s| self.law(&format!("{path}.scale"), s, 1.0, 1.0));
+                (name.clone(), LoadKind::Couple { body: id, moment: m, scale })
+            }
+            LoadSpec::Spring { name, a, b, stiffness, free_length } => {
+                let (pa, pb) = (self.point(&format!("{path}.a"), a), self.point(&format!("{path}.b"), b));
+                let k = self.num(&format!("{path}.stiffness"), *stiffness, 1.0 / self.len);
+                if k < 0.0 {
+                    self.err(format!("{path}.stiffness"), "stiffness must not be negative");
+                }
+                let (Some(pa), Some(pb)) = (pa, pb) else { return };
+                let drawn = (self.frames[pa.body.0].pos(pa.local) - self.frames[pb.body.0].pos(pb.local)).norm();
+                let l0 = match free_length {
+                    Some(l) => self.num(&format!("{path}.free_length"), *l, self.len),
+                    None => drawn,
+                };
+                if l0 < 0.0 {
+                    self.err(format!("{path}.free_length"), "free length must not be negative");
+                }
+                (name.clone(), LoadKind::Spring { a: pa, b: pb, k, l0 })
+            }
+            LoadSpec::Damper { name, a, b, coefficient } => {
+                let (pa, pb) = (self.point(&format!("{path}.a"), a), self.point(&format!("{path}.b"), b));
+                let c = self.num(&format!("{path}.coefficient"), *coefficient, 1.0 / self.len);
+                if c < 0.0 {
+                    self.err(format!("{path}.coefficient"), "coefficient must not be negative");
+                }
+                let (Some(pa), Some(pb)) = (pa, pb) else { return };
+                (name.clone(), LoadKind::Damper { a: pa, b: pb, c })
+            }
+            LoadSpec::TorsionSpring { name, a, b, stiffness, free_angle } => {
+                let ia = self.moving_body(&format!("{path}.a"), a);
+                let ib = self.any_body(&format!("{path}.b"), b);
+                let k = self.num(&format!("{path}.stiffness"), *stiffness, 1.0 / self.ang);
+                let (Some(ia), Some(ib)) = (ia, ib) else { return };
+                let theta0 = match free_angle {
+                    Some(t) => self.num(&format!("{path}.free_angle"), *t, self.ang),
+                    None => self.frames[ia.0].phi - self.frames[ib.0].phi,
+                };
+                (name.clone(), LoadKind::TorsionSpring { a: ia, b: ib, k, theta0 })
+            }
+            LoadSpec::RotaryDamper { name, a, b, coefficient } => {
+                let ia = self.moving_body(&format!("{path}.a"), a);
+                let ib = self.any_body(&format!("{path}.b"), b);
+                let c = self.num(&format!("{path}.coefficient"), *coefficient, 1.0 / self.ang);
+                let (Some(ia), Some(ib)) = (ia, ib) else { return };
+                (name.clone(), LoadKind::RotaryDamper { a: ia, b: ib, c })
+            }
+        };
+        let name = name.unwrap_or_else(|| format!("load{i}"));
+        if self.loads.iter().any(|x| x.name == name) {
+            self.err(path, format!("duplicate load name `{name}`"));
+        }
+        self.loads.push(Load { name, kind });
     }
 
     fn finish(self, spec: &SceneSpec) -> Model {
@@ -816,8 +1021,10 @@ impl Builder {
             q0: self.q0,
             qd0: self.qd0,
             gravity: g,
-            duration: spec.duration.unwrap_or(10.0),
+            duration: spec.simulation.as_ref().and_then(|s| s.until).or(spec.duration).unwrap_or(10.0),
             events: self.events,
+            loads: self.loads,
+            sim_dt: spec.simulation.as_ref().and_then(|s| s.dt).unwrap_or(1.0 / 240.0),
         }
     }
 }

@@ -47,9 +47,15 @@ pub struct SceneSpec {
     /// Prescribed motions.
     #[serde(default)]
     pub drivers: Vec<DriverSpec>,
-    /// Named conditions to find in time.
+    /// Forces, couples, springs and dampers (kinetics).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub loads: Vec<LoadSpec>,
+    /// Named conditions located in time, and what happens then.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub events: Vec<EventSpec>,
+    /// Settings of `rbkin simulate` (all optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub simulation: Option<SimulationSpec>,
     /// Time span to study, s (default 10).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub duration: Option<f64>,
@@ -293,6 +299,24 @@ pub enum JointSpec {
         /// With `circle`: the wheel rolls inside it.
         #[serde(default)]
         inside: bool,
+        /// Coulomb friction at the contact (kinetics): the wheel rolls while the friction
+        /// it needs stays within μs N, and slides with μk N otherwise. Without it the
+        /// contact never slips.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        friction: Option<FrictionSpec>,
+    },
+    /// A cord wound on a drum and leaving it tangentially along a fixed world direction
+    /// to a point of another body (pulleys, hanging collars): the cord's length is fixed.
+    Cord {
+        /// Name.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// The drum: centre `"body.point"` and radius.
+        drum: CircleSpec,
+        /// `"body.point"` the cord is tied to.
+        end: String,
+        /// World direction from the drum to the end (e.g. [0, -1] for a hanging cord).
+        direction: [f64; 2],
     },
     /// No-slip contact of two circles whose centres other joints hold (gears).
     Gear {
@@ -317,6 +341,18 @@ pub enum JointSpec {
         /// Second point.
         b: String,
     },
+}
+
+/// Coulomb friction coefficients.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionSpec {
+    /// Static coefficient μs.
+    #[serde(rename = "static")]
+    pub mu_static: f64,
+    /// Kinetic coefficient μk.
+    #[serde(rename = "kinetic")]
+    pub mu_kinetic: f64,
 }
 
 /// A prescribed motion.
@@ -385,6 +421,175 @@ pub struct EventSpec {
     /// The value it must reach (scene units).
     #[serde(default)]
     pub equals: f64,
+    /// Which crossings count (default: either way).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub direction: Crossing,
+    /// What happens when it does (simulation; default: nothing but a record). The
+    /// kinematic `rbkin analyze --event` only locates it.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub actions: Vec<ActionSpec>,
+}
+
+fn is_default<T: Default + PartialEq>(t: &T) -> bool {
+    *t == T::default()
+}
+
+/// Direction of a crossing.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum Crossing {
+    /// Either way.
+    #[default]
+    Any,
+    /// From below to above.
+    Rising,
+    /// From above to below.
+    Falling,
+}
+
+/// What an event does to a simulation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ActionSpec {
+    /// End the simulation here.
+    Stop,
+    /// Change a body's mass (and inertia); velocities are kept (Ex. 9.2, 10.2: a collar
+    /// removed without an impulse).
+    SetMass {
+        /// Body name.
+        body: String,
+        /// New mass, kg (0 removes the body's inertia from the system).
+        mass: f64,
+        /// New centroidal inertia (default: scaled with the mass).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        inertia: Option<f64>,
+    },
+    /// An impact of a body point on a fixed surface with normal `normal` (pointing from
+    /// the surface into the body's side), with coefficient of restitution `restitution`:
+    /// the point's normal velocity becomes −e times its value, every joint holds, and the
+    /// impulse of each joint is reported.
+    Impact {
+        /// `"body.point"` that strikes.
+        point: String,
+        /// Surface normal (world).
+        normal: [f64; 2],
+        /// Coefficient of restitution e (0 … 1).
+        restitution: f64,
+    },
+}
+
+/// Settings of a simulation run.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// End time, s (default: the scene's `duration`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until: Option<f64>,
+    /// Output step, s (default 1/240 s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt: Option<f64>,
+}
+
+/// A load: gravity acts on every body with a mass; these add to it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum LoadSpec {
+    /// A force (N). Applied at a body point (`at`), or at a place given by `offset` from
+    /// a body's mass centre in world axes that moves with the centre but does not turn
+    /// (a cord leaving a drum). Its direction is fixed in the world, or turns with the
+    /// body when `body_fixed`.
+    Force {
+        /// Name in the work ledger.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// `"body.point"` where it acts (or give `body` and `offset`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        at: Option<String>,
+        /// Body it acts on, with `offset`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        body: Option<String>,
+        /// Offset from the mass centre, world axes (length unit).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        offset: Option<[f64; 2]>,
+        /// Force vector, N (world axes, or body axes of the drawn pose when `body_fixed`).
+        vector: [f64; 2],
+        /// Direction turns with the body.
+        #[serde(default)]
+        body_fixed: bool,
+        /// Time factor f(t) multiplying the vector (default 1).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        scale: Option<MotionLaw>,
+    },
+    /// A couple (N·m, counter-clockwise positive).
+    Couple {
+        /// Name in the work ledger.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// Body.
+        body: String,
+        /// Moment, N·m.
+        moment: f64,
+        /// Time factor (default 1).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        scale: Option<MotionLaw>,
+    },
+    /// A linear spring between two points, tension k (L − L0).
+    Spring {
+        /// Name in the energy ledger.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// `"body.point"`.
+        a: String,
+        /// `"body.point"`.
+        b: String,
+        /// Stiffness, N/(length unit).
+        stiffness: f64,
+        /// Free length (default: as drawn).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        free_length: Option<f64>,
+    },
+    /// A torsional spring between two bodies (or a body and the ground), couple
+    /// −k (φa − φb − θ0) on a.
+    TorsionSpring {
+        /// Name.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// Body a.
+        a: String,
+        /// Body b (default ground).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        b: Option<String>,
+        /// Stiffness, N·m/rad (per angle unit).
+        stiffness: f64,
+        /// Free relative angle (default: as drawn).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        free_angle: Option<f64>,
+    },
+    /// A linear damper between two points: tension c dL/dt.
+    Damper {
+        /// Name.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// `"body.point"`.
+        a: String,
+        /// `"body.point"`.
+        b: String,
+        /// Coefficient, N·s/(length unit).
+        coefficient: f64,
+    },
+    /// A rotational damper: couple −c (ωa − ωb) on a.
+    RotaryDamper {
+        /// Name.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// Body a.
+        a: String,
+        /// Body b (default ground).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        b: Option<String>,
+        /// Coefficient, N·m·s/rad.
+        coefficient: f64,
+    },
 }
 
 /// Something measurable on the mechanism at an instant.

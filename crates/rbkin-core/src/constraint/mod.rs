@@ -5,6 +5,7 @@
 //! Φq, Φt and γ, where Φq q̈ = γ = −(Φq q̇)_q q̇ − 2 Φqt q̇ − Φtt.
 //! Dispatch is a plain `match` over [`ConstraintKind`].
 
+pub mod cord;
 pub mod driver;
 pub mod gear;
 pub mod pin;
@@ -16,6 +17,7 @@ pub mod weld;
 
 use crate::model::{BodyId, Frame};
 
+pub use cord::Cord;
 pub use driver::{Driver, DriverTarget, MotionLaw};
 pub use gear::Gear;
 pub use pin::Pin;
@@ -76,6 +78,8 @@ pub enum ConstraintKind {
     Gear(Gear),
     /// Two bodies rigidly joined.
     Weld(Weld),
+    /// A cord wound on a drum, tied to a point.
+    Cord(Cord),
     /// A prescribed motion.
     Driver(Driver),
 }
@@ -91,6 +95,7 @@ impl ConstraintKind {
             ConstraintKind::RollingCircle(_) => 2,
             ConstraintKind::Gear(_) => 1,
             ConstraintKind::Weld(_) => 3,
+            ConstraintKind::Cord(_) => 1,
             ConstraintKind::Driver(_) => 1,
         }
     }
@@ -105,6 +110,7 @@ impl ConstraintKind {
             ConstraintKind::RollingCircle(c) => (c.wheel.body, c.on.body),
             ConstraintKind::Gear(c) => (c.a.body, c.b.body),
             ConstraintKind::Weld(c) => (c.a.body, c.b.body),
+            ConstraintKind::Cord(c) => (c.end.body, c.drum.body),
             ConstraintKind::Driver(c) => c.target.bodies(),
         }
     }
@@ -126,6 +132,7 @@ impl ConstraintKind {
             ConstraintKind::RollingCircle(c) => return c.eval(frames, out),
             ConstraintKind::Gear(c) => return c.eval(frames, out),
             ConstraintKind::Weld(c) => c.eval(frames, out),
+            ConstraintKind::Cord(c) => c.eval(frames, out),
             ConstraintKind::Driver(c) => c.eval(frames, t, out),
         }
         Ok(())

@@ -38,6 +38,17 @@ pub struct RollingLine {
     pub side: f64,
     /// Constant of the no-slip row (from the drawn pose).
     pub c0: f64,
+    /// Coulomb friction, if the contact may slip (kinetics).
+    pub friction: Option<Friction>,
+}
+
+/// Coulomb friction coefficients of a contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Friction {
+    /// μs.
+    pub mu_static: f64,
+    /// μk.
+    pub mu_kinetic: f64,
 }
 
 impl RollingLine {
@@ -67,6 +78,8 @@ pub struct RollingCircle {
     pub mesh: Mesh,
     /// Constant of the no-slip row.
     pub c0: f64,
+    /// Coulomb friction, if the contact may slip (kinetics).
+    pub friction: Option<Friction>,
 }
 
 impl RollingCircle {
