@@ -97,6 +97,14 @@ fn all(c: &mut Criterion) {
     frame_bench(c, "analysis/slider-crank", &slider_crank(), 10.0);
     frame_bench(c, "analysis/chain-20", &chain(20), 10.0);
     frame_bench(c, "analysis/chain-100", &chain(100), 10.0);
+    let c100 = chain(100);
+    let mut kin = Kinematics::new(&c100.model, SolveOptions::default());
+    let st = kin.solve_at(c100.model.q0.clone(), &c100.model.qd0, 0.0).expect("solves");
+    let frames = kin.frames_of(&st);
+    c.bench_function("parts/chain-100 instantaneous centres", |b| b.iter(|| black_box(ic::all(&c100.model, black_box(&frames)))));
+    c.bench_function("parts/chain-100 solve_at (converged guess)", |b| {
+        b.iter(|| black_box(kin.solve_at(black_box(st.q.clone()), &st.qd, 0.0).expect("solves")))
+    });
 }
 
 criterion_group!(benches, all);

@@ -14,7 +14,7 @@
 
 use crate::constraint::Row;
 use crate::error::SolveError;
-use crate::linalg::Factored;
+use crate::linalg::{row_dot, Factored, SparseNormal, DENSE_LIMIT};
 use crate::model::{BodyId, Frame, Model};
 
 /// Solver settings.
@@ -67,12 +67,13 @@ pub struct Kinematics<'m> {
     opts: SolveOptions,
     rows: Vec<Row>,
     frames: Vec<Frame>,
+    sparse: Option<SparseNormal>,
 }
 
 impl<'m> Kinematics<'m> {
     /// A solver for `model`.
     pub fn new(model: &'m Model, opts: SolveOptions) -> Self {
-        Kinematics { model, opts, rows: Vec::with_capacity(model.n_rows()), frames: Vec::with_capacity(model.bodies.len()) }
+        Kinematics { model, opts, rows: Vec::with_capacity(model.n_rows()), frames: Vec::with_capacity(model.bodies.len()), sparse: None }
     }
 
     /// The model.
@@ -93,6 +94,20 @@ impl<'m> Kinematics<'m> {
             }
         }
         Ok(&self.rows)
+    }
+
+    /// Factors Φq of the rows in the workspace, reusing the sparse pattern and symbolic
+    /// factorization between calls for large models.
+    fn factor(&mut self) -> Factored {
+        let n = self.model.n_coords();
+        if n > DENSE_LIMIT && !self.rows.is_empty() {
+            let sp = self.sparse.get_or_insert_with(|| SparseNormal::new(&self.rows, n));
+            if sp.factor(&self.rows, &vec![[1.0; 3]; n / 3]) {
+                return Factored::Sparse { normal: sp.clone(), rows: self.rows.clone() };
+            }
+            return Factored::dense_or_pinv(&self.rows, n);
+        }
+        Factored::new(&self.rows, n)
     }
 
     fn residual(&self) -> (f64, usize) {
@@ -147,7 +162,7 @@ impl<'m> Kinematics<'m> {
                 Some(f) => f,
                 None => {
                     fresh = true;
-                    fac.insert(Factored::new(&self.rows, n))
+                    fac.insert(self.factor())
                 }
             };
             for (x, r) in rhs.iter_mut().zip(&self.rows) {
@@ -198,7 +213,7 @@ impl<'m> Kinematics<'m> {
     pub fn velocity(&mut self, q: &[f64], qd: &mut [f64], t: f64) -> Result<usize, SolveError> {
         let n = q.len();
         self.eval(q, &[], t)?;
-        let f = Factored::new(&self.rows, n);
+        let f = self.factor();
         let dof = n - f.rank();
         let rhs: Vec<f64> = self.rows.iter().map(|r| -r.phi_t - row_dot(r, qd)).collect();
         let corr = f.solve(&rhs);
@@ -210,9 +225,8 @@ impl<'m> Kinematics<'m> {
 
     /// Accelerations: Φq q̈ = γ (minimum-norm where the mechanism is not fully driven).
     pub fn acceleration(&mut self, q: &[f64], qd: &[f64], t: f64) -> Result<Vec<f64>, SolveError> {
-        let n = q.len();
         self.eval(q, qd, t)?;
-        let f = Factored::new(&self.rows, n);
+        let f = self.factor();
         let rhs: Vec<f64> = self.rows.iter().map(|r| r.gamma).collect();
         Ok(f.solve(&rhs))
     }
@@ -223,7 +237,7 @@ impl<'m> Kinematics<'m> {
         let n = q.len();
         self.assemble(&mut q, t)?;
         // `assemble` leaves the rows evaluated at the q it returns.
-        let f = Factored::new(&self.rows, n);
+        let f = self.factor();
         let dof = n - f.rank();
         let mut qd = qd_guess.to_vec();
         let rhs: Vec<f64> = self.rows.iter().map(|r| -r.phi_t - row_dot(r, &qd)).collect();
@@ -295,17 +309,6 @@ impl<'m> Kinematics<'m> {
     }
 }
 
-fn row_dot(r: &Row, x: &[f64]) -> f64 {
-    let mut s = 0.0;
-    for (b, g) in [(r.a, r.ja), (r.b, r.jb)] {
-        if let Some(c) = b.col() {
-            if !x.is_empty() {
-                s += g[0] * x[c] + g[1] * x[c + 1] + g[2] * x[c + 2];
-            }
-        }
-    }
-    s
-}
 
 /// Structural facts about a model, from Φq at its drawn pose.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]

@@ -1,0 +1,348 @@
+//! Kinetics: Newton–Euler equations of the whole mechanism on the augmented system
+//!
+//! ```text
+//! [ M   Φqᵀ ] [ q̈ ]   [ Q ]
+//! [ Φq   0  ] [ λ ] = [ γ ]
+//! ```
+//!
+//! M = diag(m, m, I_G) per body (the body frame sits at G), Q the applied generalized forces
+//! (gravity, loads), λ one multiplier per constraint row. The constraint (reaction) force on
+//! the bodies is −Φqᵀ λ: a pin's two rows give its force, a slider's second row its couple,
+//! a driver's row the force or torque that keeps the prescribed motion (inverse dynamics).
+//! Massless links (Ex. 9.1) are allowed: M is singular but the augmented matrix stays
+//! regular while the links are held by joints at both ends; a singular system is reported.
+//!
+//! # Friction at rolling contacts
+//! Rolling on a line has a contact row (multiplier λ₁, normal force N = −λ₁) and a no-slip
+//! row (λ₂, friction along the line F = −λ₂). A contact with Coulomb friction first
+//! assumes rolling; if the friction needed exceeds μs N it slides: the no-slip row is
+//! dropped and a friction force σ μk N along the line, opposing the slip, is added. Since N
+//! is itself a multiplier, that term moves to the left-hand side as a column σ μk G under
+//! λ₁, G being the generalized direction of a unit tangential force at the contact.
+//!
+//! # Sizes
+//! Small systems are solved densely (LU). Above [`crate::linalg::DENSE_LIMIT`] coordinates,
+//! with every body massive and no sliding contact, the Schur complement
+//! (Φq M⁻¹ Φqᵀ) λ = Φq M⁻¹ Q − γ is solved with a sparse Cholesky factorization whose
+//! symbolic part is computed once ([`crate::linalg::SparseNormal`]), so a chain costs time
+//! linear in its length.
+
+use crate::constraint::{ConstraintKind, Row};
+use crate::error::SolveError;
+use crate::kinematics::{Kinematics, SolveOptions};
+use crate::linalg::{row_dot, SparseNormal, DENSE_LIMIT, RANK_TOL};
+use crate::math::{cross, perp, Vec2};
+use crate::model::{BodyId, Frame, Model};
+use nalgebra::{DMatrix, DVector};
+
+/// The state of a frictional contact.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[serde(tag = "regime", rename_all = "snake_case")]
+pub enum Regime {
+    /// No slip.
+    Rolling,
+    /// Slipping; friction acts along σ u (σ = ±1) on the wheel.
+    Sliding {
+        /// Sign of the friction force along the line's direction.
+        sigma: f64,
+    },
+}
+
+/// One solve of the kinetics at (q, q̇, t).
+#[derive(Clone, Debug)]
+pub struct Solution {
+    /// Accelerations.
+    pub qdd: Vec<f64>,
+    /// Multipliers, one per constraint row (0 for dropped rows).
+    pub lambda: Vec<f64>,
+    /// The rows, with Φq, Φt and γ.
+    pub rows: Vec<Row>,
+    /// Applied generalized forces (gravity and loads).
+    pub applied: Vec<f64>,
+    /// Power of each load (W), in model order.
+    pub load_power: Vec<f64>,
+    /// Power of each constraint (W): drivers (their work), sliding friction (its loss);
+    /// 0 for ideal joints.
+    pub constraint_power: Vec<f64>,
+}
+
+/// Kinetics of one model, with its current masses and contact regimes.
+pub struct Kinetics<'m> {
+    model: &'m Model,
+    kin: Kinematics<'m>,
+    /// [m, m, I] per moving body (changed by mass-change events).
+    pub mass: Vec<[f64; 3]>,
+    /// Regime per constraint (used by rolling contacts with friction).
+    pub regimes: Vec<Regime>,
+    sparse: Option<SparseNormal>,
+}
+
+/// Row index of each constraint's first row.
+pub fn row_offsets(model: &Model) -> Vec<usize> {
+    let mut k = 0;
+    model
+        .constraints
+        .iter()
+        .map(|c| {
+            let o = k;
+            k += c.kind.rows();
+            o
+        })
+        .collect()
+}
+
+impl<'m> Kinetics<'m> {
+    /// Kinetics with the masses of the scene.
+    pub fn new(model: &'m Model) -> Self {
+        let mass = model
+            .moving_bodies()
+            .map(|(_, b)| b.mass.map(|m| [m.mass, m.mass, m.inertia]).unwrap_or([0.0; 3]))
+            .collect();
+        Kinetics {
+            model,
+            kin: Kinematics::new(model, SolveOptions::default()),
+            mass,
+            regimes: vec![Regime::Rolling; model.constraints.len()],
+            sparse: None,
+        }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &'m Model {
+        self.model
+    }
+
+    /// The kinematic solver (for projections).
+    pub fn kinematics(&mut self) -> &mut Kinematics<'m> {
+        &mut self.kin
+    }
+
+    /// Body frames at (q, q̇).
+    pub fn frames(&self, q: &[f64], qd: &[f64]) -> Vec<Frame> {
+        (0..self.model.bodies.len()).map(|k| Frame::of(BodyId(k), q, qd, &[])).collect()
+    }
+
+    /// Applied generalized forces Q and the power of each load.
+    pub fn applied(&self, f: &[Frame], t: f64) -> (Vec<f64>, Vec<f64>) {
+        let n = self.model.n_coords();
+        let mut q = vec![0.0; n];
+        let g = self.model.gravity;
+        for (k, m) in self.mass.iter().enumerate() {
+            q[3 * k] += m[0] * g.x;
+            q[3 * k + 1] += m[0] * g.y;
+        }
+        let power = self.model.loads.iter().map(|l| l.apply(f, t, &mut q)).collect();
+        (q, power)
+    }
+
+    /// Solves for q̈ and λ at (q, q̇, t) in the current regimes.
+    pub fn solve(&mut self, q: &[f64], qd: &[f64], t: f64) -> Result<Solution, SolveError> {
+        let model = self.model;
+        let n = q.len();
+        let rows = self.kin.eval(q, qd, t)?.to_vec();
+        let f = self.frames(q, qd);
+        let (applied, load_power) = self.applied(&f, t);
+        let offsets = row_offsets(model);
+        let sliding = self.regimes.iter().any(|r| matches!(r, Regime::Sliding { .. }));
+        let all_massive = self.mass.iter().all(|m| m[0] > 0.0 && m[2] > 0.0);
+        let (qdd, lambda) = if n > DENSE_LIMIT && all_massive && !sliding {
+            self.solve_sparse(&rows, &applied, t)?
+        } else {
+            self.solve_dense(&rows, &applied, &f, &offsets, t)?
+        };
+        let mut constraint_power = vec![0.0; model.constraints.len()];
+        for (ci, c) in model.constraints.iter().enumerate() {
+            let o = offsets[ci];
+            match &c.kind {
+                // Power of a driver's reaction −Φqᵀλ on q̇ = λ Φt (since Φq q̇ = −Φt).
+                ConstraintKind::Driver(_) => constraint_power[ci] = lambda[o] * rows[o].phi_t,
+                ConstraintKind::RollingLine(r) => {
+                    if let (Regime::Sliding { sigma }, Some(fr)) = (self.regimes[ci], r.friction) {
+                        let normal = -lambda[o];
+                        let (u, slip) = slip_velocity(r, &f);
+                        let _ = u;
+                        constraint_power[ci] = sigma * fr.mu_kinetic * normal * slip;
+                    }
+                }
+                _ => {}
+            }
+        }
+        Ok(Solution { qdd, lambda, rows, applied, load_power, constraint_power })
+    }
+
+    fn solve_dense(&self, rows: &[Row], applied: &[f64], f: &[Frame], offsets: &[usize], t: f64) -> Result<(Vec<f64>, Vec<f64>), SolveError> {
+        let n = applied.len();
+        let m = rows.len();
+        let mut active = vec![true; m];
+        let mut friction_cols: Vec<(usize, Vec<(usize, f64)>)> = Vec::new();
+        for (ci, c) in self.model.constraints.iter().enumerate() {
+            if let (ConstraintKind::RollingLine(r), Regime::Sliding { sigma }) = (&c.kind, self.regimes[ci]) {
+                let mu = r.friction.map(|fr| fr.mu_kinetic).unwrap_or(0.0);
+                active[offsets[ci] + 1] = false;
+                // G: generalized direction of a unit force along u at the contact, on the
+                // wheel, and its opposite on the line's body.
+                let (fi, fj) = (&f[r.wheel.body.0], &f[r.line.body.0]);
+                let u = fj.rotate(r.line.dir);
+                let nrm = perp(u);
+                let c_pt = fi.pos(r.wheel.center) - nrm * (r.side * r.wheel.radius);
+                let mut g = Vec::new();
+                if let Some(col) = r.wheel.body.col() {
+                    let rho = c_pt - fi.r;
+                    g.extend([(col, u.x), (col + 1, u.y), (col + 2, cross(rho, u))]);
+                }
+                if let Some(col) = r.line.body.col() {
+                    let rho = c_pt - fj.r;
+                    g.extend([(col, -u.x), (col + 1, -u.y), (col + 2, -cross(rho, u))]);
+                }
+                let scaled = g.into_iter().map(|(k, v)| (k, v * sigma * mu)).collect();
+                friction_cols.push((offsets[ci], scaled));
+            }
+        }
+        let act: Vec<usize> = (0..m).filter(|r| active[*r]).collect();
+        let size = n + act.len();
+        let mut a = DMatrix::zeros(size, size);
+        let mut b = DVector::zeros(size);
+        for (k, mm) in self.mass.iter().enumerate() {
+            for d in 0..3 {
+                a[(3 * k + d, 3 * k + d)] = mm[d];
+            }
+        }
+        b.rows_mut(0, n).copy_from_slice(applied);
+        let mut pos_of_row = vec![usize::MAX; m];
+        for (x, r) in act.iter().enumerate() {
+            pos_of_row[*r] = n + x;
+            let row = &rows[*r];
+            for (body, g) in [(row.a, row.ja), (row.b, row.jb)] {
+                if let Some(c) = body.col() {
+                    for d in 0..3 {
+                        a[(n + x, c + d)] += g[d];
+                        a[(c + d, n + x)] += g[d];
+                    }
+                }
+            }
+            b[n + x] = row.gamma;
+        }
+        for (row, g) in &friction_cols {
+            let col = pos_of_row[*row];
+            for (k, v) in g {
+                a[(*k, col)] += v;
+            }
+        }
+        let scale = a.amax().max(1e-300);
+        let lu = a.lu();
+        let u = lu.u();
+        let dmin = (0..size).map(|k| u[(k, k)].abs()).fold(f64::INFINITY, f64::min);
+        let sol = if size > 0 && dmin > RANK_TOL * scale { lu.solve(&b) } else { None };
+        let Some(x) = sol else {
+            return Err(SolveError::Singular { t, rank: (0..size).filter(|k| u[(*k, *k)].abs() > RANK_TOL * scale).count(), needed: size, what: "kinetics (augmented system)".into() });
+        };
+        let mut lambda = vec![0.0; m];
+        for (xk, r) in act.iter().enumerate() {
+            lambda[*r] = x[n + xk];
+        }
+        Ok((x.rows(0, n).iter().cloned().collect(), lambda))
+    }
+
+    fn solve_sparse(&mut self, rows: &[Row], applied: &[f64], t: f64) -> Result<(Vec<f64>, Vec<f64>), SolveError> {
+        let n = applied.len();
+        let w: Vec<[f64; 3]> = self.mass.iter().map(|m| [1.0 / m[0], 1.0 / m[1], 1.0 / m[2]]).collect();
+        let sp = self.sparse.get_or_insert_with(|| SparseNormal::new(rows, n));
+        if !sp.factor(rows, &w) {
+            return Err(SolveError::Singular { t, rank: 0, needed: rows.len(), what: "kinetics (Schur complement)".into() });
+        }
+        // rhs = J M⁻¹ Q − γ
+        let minv_q: Vec<f64> = (0..n).map(|k| applied[k] * w[k / 3][k % 3]).collect();
+        let rhs: Vec<f64> = rows.iter().map(|r| row_dot(r, &minv_q) - r.gamma).collect();
+        let lambda = sp.solve(&rhs);
+        // q̈ = M⁻¹ (Q − Jᵀ λ)
+        let mut force = applied.to_vec();
+        for (r, l) in rows.iter().zip(&lambda) {
+            for (body, g) in [(r.a, r.ja), (r.b, r.jb)] {
+                if let Some(c) = body.col() {
+                    for d in 0..3 {
+                        force[c + d] -= g[d] * l;
+                    }
+                }
+            }
+        }
+        let qdd = (0..n).map(|k| force[k] * w[k / 3][k % 3]).collect();
+        Ok((qdd, lambda))
+    }
+
+    /// Solves and settles each frictional contact's regime: a rolling contact that needs
+    /// more than μs N slides; a sliding one whose slip has stopped rolls again if it can.
+    pub fn solve_settled(&mut self, q: &[f64], qd: &[f64], t: f64) -> Result<Solution, SolveError> {
+        let model = self.model;
+        let offsets = row_offsets(model);
+        let f = self.frames(q, qd);
+        // A contact that is slipping now slides against its slip.
+        for (ci, c) in model.constraints.iter().enumerate() {
+            if let ConstraintKind::RollingLine(r) = &c.kind {
+                if r.friction.is_some() {
+                    let (_, slip) = slip_velocity(r, &f);
+                    let vs = 1e-9 * (1.0 + f[r.wheel.body.0].v.norm());
+                    if slip.abs() > vs {
+                        self.regimes[ci] = Regime::Sliding { sigma: -slip.signum() };
+                    } else if matches!(self.regimes[ci], Regime::Sliding { .. }) {
+                        self.regimes[ci] = Regime::Rolling;
+                    }
+                }
+            }
+        }
+        let mut sol = self.solve(q, qd, t)?;
+        for _ in 0..4 {
+            let mut changed = false;
+            for (ci, c) in model.constraints.iter().enumerate() {
+                if let (ConstraintKind::RollingLine(r), Regime::Rolling) = (&c.kind, self.regimes[ci]) {
+                    if let Some(fr) = r.friction {
+                        let (normal, fric) = (-sol.lambda[offsets[ci]], -sol.lambda[offsets[ci] + 1]);
+                        if fric.abs() > fr.mu_static * normal.max(0.0) * (1.0 + 1e-12) + 1e-12 {
+                            self.regimes[ci] = Regime::Sliding { sigma: fric.signum() };
+                            changed = true;
+                        }
+                    }
+                }
+            }
+            if !changed {
+                break;
+            }
+            sol = self.solve(q, qd, t)?;
+        }
+        Ok(sol)
+    }
+}
+
+/// The line direction u (world) and the slip velocity of the wheel's contact point
+/// relative to the line's body along u.
+pub fn slip_velocity(r: &crate::constraint::RollingLine, f: &[Frame]) -> (Vec2, f64) {
+    let (fi, fj) = (&f[r.wheel.body.0], &f[r.line.body.0]);
+    let u = fj.rotate(r.line.dir);
+    let c = fi.pos(r.wheel.center) - perp(u) * (r.side * r.wheel.radius);
+    let vi = fi.v + perp(c - fi.r) * fi.omega;
+    let vj = fj.v + perp(c - fj.r) * fj.omega;
+    (u, u.dot(&(vi - vj)))
+}
+
+
+/// Kinetic energy Σ ½ m |v_G|² + ½ I ω².
+pub fn kinetic_energy(mass: &[[f64; 3]], qd: &[f64]) -> f64 {
+    mass.iter().enumerate().map(|(k, m)| 0.5 * (m[0] * (qd[3 * k].powi(2) + qd[3 * k + 1].powi(2)) + m[2] * qd[3 * k + 2].powi(2))).sum()
+}
+
+/// Gravitational potential energy −Σ m g·r_G (zero at the origin).
+pub fn gravity_potential(mass: &[[f64; 3]], g: Vec2, q: &[f64]) -> f64 {
+    mass.iter().enumerate().map(|(k, m)| -m[0] * (g.x * q[3 * k] + g.y * q[3 * k + 1])).sum()
+}
+
+/// Linear momentum Σ m v_G.
+pub fn linear_momentum(mass: &[[f64; 3]], qd: &[f64]) -> Vec2 {
+    mass.iter().enumerate().map(|(k, m)| Vec2::new(qd[3 * k], qd[3 * k + 1]) * m[0]).sum()
+}
+
+/// Angular momentum about a fixed point O: Σ I ω + (r_G − O) × m v_G.
+pub fn angular_momentum(mass: &[[f64; 3]], q: &[f64], qd: &[f64], o: Vec2) -> f64 {
+    mass.iter()
+        .enumerate()
+        .map(|(k, m)| m[2] * qd[3 * k + 2] + cross(Vec2::new(q[3 * k], q[3 * k + 1]) - o, Vec2::new(qd[3 * k], qd[3 * k + 1]) * m[0]))
+        .sum()
+}
