@@ -31,6 +31,27 @@ enum Cmd {
         #[arg(long)]
         json: bool,
     },
+    /// Run the scene's dynamics forward in time (constraints held exactly) and print the
+    /// events and the final state; the time series goes to --json or --csv.
+    Simulate {
+        /// Scene file (JSON).
+        scene: String,
+        /// End time, s (default: the scene's simulation.until or duration).
+        #[arg(long)]
+        until: Option<f64>,
+        /// Integration output step, s (default: the scene's simulation.dt, or 1/240).
+        #[arg(long)]
+        dt: Option<f64>,
+        /// Sampling interval of the time series, s (default: dt).
+        #[arg(long)]
+        every: Option<f64>,
+        /// Print the run as JSON (events, samples, final report).
+        #[arg(long)]
+        json: bool,
+        /// Write the time series as CSV to this file.
+        #[arg(long)]
+        csv: Option<String>,
+    },
     /// Validate a scene: report every problem with its JSON path.
     Check {
         /// Scene file (JSON).
@@ -84,6 +105,7 @@ fn main() -> ExitCode {
             }
             Err(c) => c,
         },
+        Cmd::Simulate { scene, until, dt, every, json, csv } => simulate(&scene, until, dt, every, json, csv),
         Cmd::Analyze { scene, t, event, json } => {
             let s = match read_scene(&scene) {
                 Ok(s) => s,
@@ -177,4 +199,104 @@ fn print_table(r: &Report) {
     for w in &r.warnings {
         println!("note: {w}");
     }
+}
+
+fn positive(name: &str, v: Option<f64>) -> Result<Option<f64>, ExitCode> {
+    match v {
+        Some(x) if !(x.is_finite() && x > 0.0) => {
+            eprintln!("rbkin: --{name} must be a positive number of seconds");
+            Err(ExitCode::from(2))
+        }
+        _ => Ok(v),
+    }
+}
+
+fn simulate(path: &str, until: Option<f64>, dt: Option<f64>, every: Option<f64>, json: bool, csv: Option<String>) -> ExitCode {
+    let s = match read_scene(path) {
+        Ok(s) => s,
+        Err(c) => return c,
+    };
+    let (until, dt, every) = match (positive("until", until), positive("dt", dt), positive("every", every)) {
+        (Ok(u), Ok(d), Ok(e)) => (u, d, e),
+        _ => return ExitCode::from(2),
+    };
+    let mut model = s.model.clone();
+    if let Some(d) = dt {
+        model.sim_dt = d;
+    }
+    let until = until.unwrap_or(model.duration);
+    let every = every.unwrap_or(model.sim_dt);
+    let (samples, mut sim) = match rbkin_core::simulate::run(&model, until, every, Default::default()) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("rbkin: {e}");
+            return ExitCode::from(3);
+        }
+    };
+    let state = match sim.state() {
+        Ok(st) => st,
+        Err(e) => {
+            eprintln!("rbkin: {e}");
+            return ExitCode::from(3);
+        }
+    };
+    let report = rbkin_core::report::build(&model, &s.structure, &state);
+    if let Some(file) = csv {
+        let mut out = String::from("t");
+        for (_, b) in model.moving_bodies() {
+            for c in ["x", "y", "phi"] {
+                out.push_str(&format!(",{}.{c}", b.name));
+            }
+        }
+        for (_, b) in model.moving_bodies() {
+            for c in ["vx", "vy", "omega"] {
+                out.push_str(&format!(",{}.{c}", b.name));
+            }
+        }
+        out.push_str(",T,Vg,Ve");
+        if let Some(s0) = samples.first() {
+            for (n, _) in &s0.energy.work {
+                out.push_str(&format!(",U[{n}]"));
+            }
+        }
+        out.push_str(",residual,max_violation\n");
+        for sm in &samples {
+            out.push_str(&format!("{}", sm.t));
+            for v in sm.q.iter().chain(&sm.qd) {
+                out.push_str(&format!(",{v}"));
+            }
+            let ve: f64 = sm.energy.elastic.iter().map(|x| x.1).sum();
+            out.push_str(&format!(",{},{},{}", sm.energy.kinetic, sm.energy.gravity, ve));
+            // Entries added by events later in the run are written from where they appear.
+            let width = samples.first().map(|s0| s0.energy.work.len()).unwrap_or(0);
+            for (_, w) in sm.energy.work.iter().take(width) {
+                out.push_str(&format!(",{w}"));
+            }
+            out.push_str(&format!(",{},{}\n", sm.energy.residual, sm.max_violation));
+        }
+        if let Err(e) = std::fs::write(&file, out) {
+            eprintln!("rbkin: cannot write {file}: {e}");
+            return ExitCode::from(2);
+        }
+    }
+    if json {
+        let v = serde_json::json!({ "events": sim.events, "samples": samples, "final": report, "energy": sim.energy(), "max_violation": sim.max_violation });
+        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        return ExitCode::SUCCESS;
+    }
+    println!("simulated {path} to t = {} s ({} samples), largest constraint violation {:.2e}", sim.t, samples.len(), sim.max_violation);
+    for e in &sim.events {
+        println!("event {:<24} t = {:.12} s  {}  (T+V {:.6} -> {:.6} J)", e.name, e.t, e.actions.join("; "), e.energy_before, e.energy_after);
+        for (name, p) in &e.impulses {
+            println!("    impulse {name:<12} ({:.6}, {:.6}) N s", p[0], p[1]);
+        }
+    }
+    let en = sim.energy();
+    println!("energy: T {:.9} J, Vg {:.9} J, Ve {:.9} J, residual {:.3e} J", en.kinetic, en.gravity, en.elastic.iter().map(|x| x.1).sum::<f64>(), en.residual);
+    for (n, w) in &en.work {
+        println!("    work of {n}: {w:.9} J");
+    }
+    println!();
+    print_table(&report);
+    ExitCode::SUCCESS
 }

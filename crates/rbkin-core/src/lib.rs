@@ -35,6 +35,7 @@ pub mod model;
 pub mod report;
 pub mod scene;
 pub mod shape;
+pub mod simulate;
 pub mod spec;
 
 pub use error::{Problem, SceneError, SolveError};

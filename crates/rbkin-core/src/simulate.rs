@@ -1,0 +1,637 @@
+//! Forward dynamics with the constraints held exactly.
+//!
+//! # Scheme
+//! The index-1 equations (the augmented system of [`crate::dynamics`]) give q̈(q, q̇, t).
+//! The state y = [q, q̇, U] (U: the work of each ledger entry, integrated with the motion)
+//! is advanced by the embedded Dormand–Prince 5(4) pair with step-size control (relative
+//! tolerance [`SimOptions::rtol`]); after every accepted substep q is projected back onto
+//! Φ(q, t) = 0 by Newton's method and q̇ onto Φq q̇ = −Φt, so joints stay closed to the
+//! Newton tolerance instead of drifting, and high order keeps the energy error small
+//! without any energy correction (the energy ledger is a check, never an input).
+//!
+//! # Events
+//! After each substep every event function g (a scene event's quantity minus its value,
+//! a rolling contact's friction margin μs N − |F|, a sliding contact's slip velocity) is
+//! compared with its value at the substep's start; a sign change is located by Illinois
+//! iteration on the length of a single step from the substep's start, to 1e-12 s, and the
+//! state is moved there before the actions run: stop, a mass change (velocities kept), an
+//! impact (the impulsive form of the augmented system, every joint's impulse found), or a
+//! friction regime switch (slide ↔ roll).
+
+use crate::constraint::ConstraintKind;
+use crate::dynamics::{self, row_offsets, slip_velocity, Kinetics, Regime};
+use crate::error::SolveError;
+use crate::event::Action;
+use crate::linalg::RANK_TOL;
+use crate::math::{perp, Vec2};
+use crate::model::{BodyId, Frame, Model};
+use crate::spec::Crossing;
+use nalgebra::{DMatrix, DVector};
+use serde::Serialize;
+
+/// Integration settings.
+#[derive(Clone, Debug)]
+pub struct SimOptions {
+    /// Relative error tolerance per substep.
+    pub rtol: f64,
+    /// Absolute error tolerance per substep (m, rad, m/s, rad/s).
+    pub atol: f64,
+    /// Most substeps in one call of [`Simulator::advance`].
+    pub max_substeps: usize,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        SimOptions { rtol: 1e-11, atol: 1e-13, max_substeps: 1_000_000 }
+    }
+}
+
+/// An event that happened.
+#[derive(Clone, Debug, Serialize)]
+pub struct EventRecord {
+    /// Event name (scene events) or `"<contact> slides"` / `"<contact> rolls"`.
+    pub name: String,
+    /// Time, s.
+    pub t: f64,
+    /// What was done.
+    pub actions: Vec<String>,
+    /// Total mechanical energy T + V before and after, J.
+    pub energy_before: f64,
+    /// After.
+    pub energy_after: f64,
+    /// Body angular velocities before (rad/s), by body name, for impacts.
+    pub omega_before: Vec<(String, f64)>,
+    /// After.
+    pub omega_after: Vec<(String, f64)>,
+    /// For impacts: the impulse each joint applies to its first body, N·s (world), and the
+    /// impact impulse itself as `"impact"`.
+    pub impulses: Vec<(String, [f64; 2])>,
+}
+
+/// The energy account at an instant: T + V_g + V_e − ΣU = E(0) up to the residual.
+#[derive(Clone, Debug, Serialize)]
+pub struct Energy {
+    /// Kinetic energy, J.
+    pub kinetic: f64,
+    /// Gravitational potential energy (zero at y = 0 for downward gravity), J.
+    pub gravity: f64,
+    /// Elastic energy of each spring, J.
+    pub elastic: Vec<(String, f64)>,
+    /// Work done so far by each non-conservative load, driver, sliding contact and event, J.
+    pub work: Vec<(String, f64)>,
+    /// (T + V) − (T₀ + V₀) − ΣU: zero for an exact solution, J.
+    pub residual: f64,
+}
+
+/// One sample of a run.
+#[derive(Clone, Debug, Serialize)]
+pub struct Sample {
+    /// s.
+    pub t: f64,
+    /// Coordinates.
+    pub q: Vec<f64>,
+    /// Velocities.
+    pub qd: Vec<f64>,
+    /// Energy ledger.
+    pub energy: Energy,
+    /// Largest |Φ| of any joint or driver so far (m or rad).
+    pub max_violation: f64,
+}
+
+/// A ledger entry: what does work.
+#[derive(Clone, Debug, PartialEq)]
+enum Entry {
+    Load(usize),
+    Constraint(usize),
+    Event(String),
+}
+
+/// A simulation in progress.
+pub struct Simulator<'m> {
+    kin: Kinetics<'m>,
+    opts: SimOptions,
+    /// Time, s.
+    pub t: f64,
+    /// Coordinates.
+    pub q: Vec<f64>,
+    /// Velocities.
+    pub qd: Vec<f64>,
+    entries: Vec<Entry>,
+    names: Vec<String>,
+    work: Vec<f64>,
+    e0: f64,
+    h: f64,
+    /// Largest |Φ| seen after any substep.
+    pub max_violation: f64,
+    /// Events that happened.
+    pub events: Vec<EventRecord>,
+    /// True once a stop action has run.
+    pub stopped: bool,
+    skip: Vec<bool>,
+}
+
+type Y = Vec<f64>;
+
+impl<'m> Simulator<'m> {
+    /// Starts from the scene's assembled pose and its initial velocities made consistent.
+    pub fn new(model: &'m Model, opts: SimOptions) -> Result<Self, SolveError> {
+        let mut kin = Kinetics::new(model);
+        let mut q = model.q0.clone();
+        kin.kinematics().assemble(&mut q, 0.0)?;
+        let mut qd = model.qd0.clone();
+        kin.kinematics().velocity(&q, &mut qd, 0.0)?;
+        let mut entries = Vec::new();
+        let mut names = Vec::new();
+        for (k, l) in model.loads.iter().enumerate() {
+            if !l.is_conservative() {
+                entries.push(Entry::Load(k));
+                names.push(l.name.clone());
+            }
+        }
+        for (k, c) in model.constraints.iter().enumerate() {
+            let has_work = match &c.kind {
+                ConstraintKind::Driver(_) => true,
+                ConstraintKind::RollingLine(r) => r.friction.is_some(),
+                _ => false,
+            };
+            if has_work {
+                entries.push(Entry::Constraint(k));
+                names.push(c.name.clone());
+            }
+        }
+        let work = vec![0.0; entries.len()];
+        let nev = model.events.len() + model.constraints.len();
+        let mut s = Simulator {
+            kin,
+            opts,
+            t: 0.0,
+            q,
+            qd,
+            entries,
+            names,
+            work,
+            e0: 0.0,
+            h: 1e-3,
+            max_violation: 0.0,
+            events: Vec::new(),
+            stopped: false,
+            skip: vec![false; nev],
+        };
+        s.kin.solve_settled(&s.q, &s.qd, 0.0)?;
+        s.e0 = s.mechanical_energy();
+        s.max_violation = s.violation()?;
+        Ok(s)
+    }
+
+    /// The model.
+    pub fn model(&self) -> &'m Model {
+        self.kin.model()
+    }
+
+    /// The kinetics (masses, regimes) in their current state.
+    pub fn kinetics(&mut self) -> &mut Kinetics<'m> {
+        &mut self.kin
+    }
+
+    /// T + V_g + V_e now.
+    pub fn mechanical_energy(&self) -> f64 {
+        let f = self.kin.frames(&self.q, &self.qd);
+        let m = &self.kin.mass;
+        dynamics::kinetic_energy(m, &self.qd)
+            + dynamics::gravity_potential(m, self.model().gravity, &self.q)
+            + self.model().loads.iter().map(|l| l.potential(&f)).sum::<f64>()
+    }
+
+    /// The energy account now.
+    pub fn energy(&self) -> Energy {
+        let f = self.kin.frames(&self.q, &self.qd);
+        let m = &self.kin.mass;
+        let elastic: Vec<(String, f64)> =
+            self.model().loads.iter().filter(|l| l.is_conservative()).map(|l| (l.name.clone(), l.potential(&f))).collect();
+        let kinetic = dynamics::kinetic_energy(m, &self.qd);
+        let gravity = dynamics::gravity_potential(m, self.model().gravity, &self.q);
+        let u: f64 = self.work.iter().sum();
+        let e = kinetic + gravity + elastic.iter().map(|x| x.1).sum::<f64>();
+        Energy {
+            kinetic,
+            gravity,
+            elastic,
+            work: self.names.iter().cloned().zip(self.work.iter().cloned()).collect(),
+            residual: e - self.e0 - u,
+        }
+    }
+
+    /// A sample of the current state.
+    pub fn sample(&self) -> Sample {
+        Sample { t: self.t, q: self.q.clone(), qd: self.qd.clone(), energy: self.energy(), max_violation: self.max_violation }
+    }
+
+    /// The current state with its accelerations (a [`crate::State`] for reports).
+    pub fn state(&mut self) -> Result<crate::State, SolveError> {
+        let sol = self.kin.solve_settled(&self.q, &self.qd, self.t)?;
+        Ok(crate::State { t: self.t, q: self.q.clone(), qd: self.qd.clone(), qdd: sol.qdd, dof: 0 })
+    }
+
+    fn violation(&mut self) -> Result<f64, SolveError> {
+        let (q, t) = (self.q.clone(), self.t);
+        let rows = self.kin.kinematics().eval(&q, &[], t)?;
+        Ok(rows.iter().map(|r| r.phi.abs()).fold(0.0, f64::max))
+    }
+
+    /// dy/dt = [q̇, q̈, P] at (t, y).
+    fn deriv(&mut self, t: f64, y: &[f64]) -> Result<Y, SolveError> {
+        let n = self.q.len();
+        let (q, qd) = (&y[..n], &y[n..2 * n]);
+        let sol = self.kin.solve(q, qd, t)?;
+        let mut d = Vec::with_capacity(y.len());
+        d.extend_from_slice(qd);
+        d.extend_from_slice(&sol.qdd);
+        for e in &self.entries {
+            d.push(match e {
+                Entry::Load(k) => sol.load_power[*k],
+                Entry::Constraint(k) => sol.constraint_power[*k],
+                Entry::Event(_) => 0.0,
+            });
+        }
+        Ok(d)
+    }
+
+    fn pack(&self) -> Y {
+        let mut y = self.q.clone();
+        y.extend_from_slice(&self.qd);
+        y.extend_from_slice(&self.work);
+        y
+    }
+
+    fn unpack(&mut self, y: &[f64]) {
+        let n = self.q.len();
+        self.q.copy_from_slice(&y[..n]);
+        self.qd.copy_from_slice(&y[n..2 * n]);
+        self.work.copy_from_slice(&y[2 * n..]);
+    }
+
+    /// One Dormand–Prince 5(4) step of size h from (t, y) with derivative k1 at its start.
+    /// Returns the 5th-order result and the error estimate's scaled norm.
+    fn dp_step(&mut self, t: f64, y: &[f64], k1: &[f64], h: f64) -> Result<(Y, f64, Y), SolveError> {
+        const C: [f64; 6] = [1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
+        const A: [[f64; 6]; 6] = [
+            [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+            [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+            [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
+            [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
+            [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
+        ];
+        const E: [f64; 7] = [71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
+        let len = y.len();
+        let mut k: Vec<Y> = vec![k1.to_vec()];
+        let mut yi = vec![0.0; len];
+        for s in 0..6 {
+            for x in 0..len {
+                let mut acc = 0.0;
+                for (j, kj) in k.iter().enumerate() {
+                    acc += A[s][j] * kj[x];
+                }
+                yi[x] = y[x] + h * acc;
+            }
+            let d = self.deriv(t + C[s] * h, &yi)?;
+            k.push(d);
+        }
+        // yi now holds the 5th-order solution (row 6 of A is the b vector; FSAL).
+        let n2 = 2 * self.q.len();
+        let mut err: f64 = 0.0;
+        for x in 0..n2 {
+            let mut e = 0.0;
+            for (j, kj) in k.iter().enumerate() {
+                e += E[j] * kj[x];
+            }
+            let sc = self.opts.atol + self.opts.rtol * y[x].abs().max(yi[x].abs());
+            err = err.max((h * e / sc).abs());
+        }
+        let k7 = k.pop().unwrap_or_default();
+        Ok((yi, err, k7))
+    }
+
+    /// Projects q onto Φ = 0 and q̇ onto Φq q̇ = −Φt at the current time.
+    fn project(&mut self) -> Result<(), SolveError> {
+        let t = self.t;
+        let mut q = self.q.clone();
+        self.kin.kinematics().assemble(&mut q, t)?;
+        let mut qd = self.qd.clone();
+        self.kin.kinematics().velocity(&q, &mut qd, t)?;
+        self.q = q;
+        self.qd = qd;
+        Ok(())
+    }
+
+    /// Event functions now: scene events, then one per constraint (friction).
+    fn event_values(&mut self) -> Result<Vec<f64>, SolveError> {
+        let model = self.model();
+        let f = self.kin.frames(&self.q, &self.qd);
+        let mut g: Vec<f64> = model.events.iter().map(|e| e.quantity.measure(&f, self.t) - e.equals).collect();
+        let need_forces = model.constraints.iter().any(|c| matches!(&c.kind, ConstraintKind::RollingLine(r) if r.friction.is_some()));
+        let sol = if need_forces { Some(self.kin.solve(&self.q, &self.qd, self.t)?) } else { None };
+        let offsets = row_offsets(model);
+        for (ci, c) in model.constraints.iter().enumerate() {
+            let v = match (&c.kind, &sol) {
+                (ConstraintKind::RollingLine(r), Some(sol)) if r.friction.is_some() => {
+                    let fr = r.friction.unwrap_or(crate::constraint::rolling::Friction { mu_static: 0.0, mu_kinetic: 0.0 });
+                    match self.kin.regimes[ci] {
+                        Regime::Rolling => fr.mu_static * (-sol.lambda[offsets[ci]]).max(0.0) - sol.lambda[offsets[ci] + 1].abs(),
+                        Regime::Sliding { sigma } => -sigma * slip_velocity(r, &f).1,
+                    }
+                }
+                _ => 1.0,
+            };
+            g.push(v);
+        }
+        Ok(g)
+    }
+
+    /// Advances to time `t_end` (or to a stop event), locating events on the way.
+    pub fn advance(&mut self, t_end: f64) -> Result<(), SolveError> {
+        let mut substeps = 0;
+        let mut k1 = self.deriv(self.t, &self.pack())?;
+        while self.t < t_end && !self.stopped {
+            substeps += 1;
+            if substeps > self.opts.max_substeps {
+                return Err(SolveError::NoConvergence { t: self.t, iterations: substeps, residual: f64::NAN, worst: "integration (too many substeps)".into() });
+            }
+            let h = self.h.min(t_end - self.t);
+            let y0 = self.pack();
+            let (t0, g0) = (self.t, self.event_values()?);
+            let (y1, err, _) = match self.dp_step(t0, &y0, &k1, h) {
+                Ok(r) => r,
+                Err(_) if h > 1e-12 => {
+                    self.h = h * 0.25;
+                    continue;
+                }
+                Err(e) => return Err(e),
+            };
+            if !(err <= 1.0) {
+                self.h = h * (0.9 * err.powf(-0.2)).clamp(0.1, 0.5);
+                if self.h < 1e-14 {
+                    return Err(SolveError::NoConvergence { t: t0, iterations: substeps, residual: err, worst: "integration (step size underflow)".into() });
+                }
+                continue;
+            }
+            let grow = if err > 0.0 { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) } else { 5.0 };
+            let t1 = if h == t_end - t0 { t_end } else { t0 + h };
+            self.unpack(&y1);
+            self.t = t1;
+            self.project()?;
+            let g1 = self.event_values()?;
+            // The first crossing in (t0, t1].
+            let mut first: Option<(usize, f64)> = None;
+            for (k, (a, b)) in g0.iter().zip(&g1).enumerate() {
+                if self.skip[k] {
+                    continue;
+                }
+                let dir = if k < self.model().events.len() { self.model().events[k].direction } else { Crossing::Falling };
+                let crossed = match dir {
+                    Crossing::Any => (*a < 0.0 && *b >= 0.0) || (*a > 0.0 && *b <= 0.0),
+                    Crossing::Rising => *a < 0.0 && *b >= 0.0,
+                    Crossing::Falling => *a > 0.0 && *b <= 0.0,
+                };
+                if crossed {
+                    let tk = self.locate(t0, &y0, &k1, h, k, *a, *b)?;
+                    if first.map(|f| tk < f.1).unwrap_or(true) {
+                        first = Some((k, tk));
+                    }
+                }
+            }
+            self.skip.iter_mut().for_each(|s| *s = false);
+            if let Some((k, tk)) = first {
+                // Move to the event.
+                let (yk, _, _) = self.dp_step(t0, &y0, &k1, tk - t0)?;
+                self.unpack(&yk);
+                self.t = tk;
+                self.project()?;
+                self.fire(k)?;
+                self.skip[k] = true;
+            }
+            self.max_violation = self.max_violation.max(self.violation()?);
+            self.h = (h * grow).max(1e-9);
+            k1 = self.deriv(self.t, &self.pack())?;
+        }
+        Ok(())
+    }
+
+    /// Illinois iteration on the step length τ ∈ (0, h] for g_k(t0 + τ) = 0.
+    #[allow(clippy::too_many_arguments)]
+    fn locate(&mut self, t0: f64, y0: &[f64], k1: &[f64], h: f64, k: usize, g0: f64, g1: f64) -> Result<f64, SolveError> {
+        let saved = (self.t, self.pack());
+        let (mut a, mut ga, mut b, mut gb) = (0.0, g0, h, g1);
+        let mut side = 0i8;
+        let mut tau = h;
+        for _ in 0..100 {
+            if (b - a).abs() <= 1e-13 {
+                break;
+            }
+            let c = (a * gb - b * ga) / (gb - ga);
+            tau = if c.is_finite() && c > a && c < b { c } else { 0.5 * (a + b) };
+            let (y, _, _) = self.dp_step(t0, y0, k1, tau)?;
+            self.unpack(&y);
+            self.t = t0 + tau;
+            self.project()?;
+            let gc = self.event_values()?[k];
+            if gc == 0.0 {
+                break;
+            }
+            if gc.signum() == gb.signum() {
+                b = tau;
+                gb = gc;
+                if side == 1 {
+                    ga *= 0.5;
+                }
+                side = 1;
+            } else {
+                a = tau;
+                ga = gc;
+                if side == -1 {
+                    gb *= 0.5;
+                }
+                side = -1;
+            }
+        }
+        self.t = saved.0;
+        self.unpack(&saved.1);
+        Ok(t0 + tau)
+    }
+
+    fn omegas(&self) -> Vec<(String, f64)> {
+        self.model().moving_bodies().map(|(id, b)| (b.name.clone(), self.qd[3 * (id.0 - 1) + 2])).collect()
+    }
+
+    /// Runs event k's actions (scene events), or switches a contact's regime.
+    fn fire(&mut self, k: usize) -> Result<(), SolveError> {
+        let model = self.model();
+        let e_before = self.mechanical_energy();
+        let w_before = self.omegas();
+        let mut record = EventRecord {
+            name: String::new(),
+            t: self.t,
+            actions: Vec::new(),
+            energy_before: e_before,
+            energy_after: e_before,
+            omega_before: w_before,
+            omega_after: Vec::new(),
+            impulses: Vec::new(),
+        };
+        if k < model.events.len() {
+            let ev = &model.events[k];
+            record.name = ev.name.clone();
+            for a in &ev.actions {
+                match a {
+                    Action::Stop => {
+                        self.stopped = true;
+                        record.actions.push("stop".into());
+                    }
+                    Action::SetMass { body, mass, inertia } => {
+                        self.kin.mass[body.0 - 1] = [*mass, *mass, *inertia];
+                        record.actions.push(format!("mass of {} set to {mass} kg", model.body(*body).name));
+                    }
+                    Action::Impact { point, normal, restitution } => {
+                        let imp = self.impact(point.body, point.local, *normal, *restitution)?;
+                        record.impulses = imp;
+                        record.actions.push(format!("impact of {} with e = {restitution}", model.body(point.body).name));
+                    }
+                }
+            }
+        } else {
+            let ci = k - model.events.len();
+            let c = &model.constraints[ci];
+            let f = self.kin.frames(&self.q, &self.qd);
+            match self.kin.regimes[ci] {
+                Regime::Rolling => {
+                    record.name = format!("{} slides", c.name);
+                    // Slide in the direction the needed friction pointed.
+                    let sol = self.kin.solve(&self.q, &self.qd, self.t)?;
+                    let o = row_offsets(model)[ci];
+                    self.kin.regimes[ci] = Regime::Sliding { sigma: (-sol.lambda[o + 1]).signum() };
+                }
+                Regime::Sliding { .. } => {
+                    record.name = format!("{} rolls", c.name);
+                    if let ConstraintKind::RollingLine(r) = &c.kind {
+                        let _ = slip_velocity(r, &f);
+                    }
+                    self.kin.regimes[ci] = Regime::Rolling;
+                    // The slip is (numerically) zero: remove what is left of it.
+                    self.project()?;
+                    let q = self.q.clone();
+                    let sol = self.kin.solve(&q, &self.qd, self.t)?;
+                    let o = row_offsets(model)[ci];
+                    if let ConstraintKind::RollingLine(r) = &c.kind {
+                        if let Some(fr) = r.friction {
+                            let (n, fric) = (-sol.lambda[o], -sol.lambda[o + 1]);
+                            if fric.abs() > fr.mu_static * n.max(0.0) {
+                                self.kin.regimes[ci] = Regime::Sliding { sigma: fric.signum() };
+                            }
+                        }
+                    }
+                }
+            }
+            record.actions.push(format!("{:?}", self.kin.regimes[ci]));
+        }
+        let e_after = self.mechanical_energy();
+        record.energy_after = e_after;
+        record.omega_after = self.omegas();
+        if (e_after - e_before).abs() > 0.0 && k < model.events.len() {
+            // Energy taken out (impact) or changed by a mass change: a ledger entry.
+            let name = format!("event {}", record.name);
+            let idx = match self.entries.iter().position(|e| *e == Entry::Event(name.clone())) {
+                Some(i) => i,
+                None => {
+                    self.entries.push(Entry::Event(name.clone()));
+                    self.names.push(name);
+                    self.work.push(0.0);
+                    self.work.len() - 1
+                }
+            };
+            self.work[idx] += e_after - e_before;
+        }
+        self.events.push(record);
+        Ok(())
+    }
+
+    /// Impact of body point (`body`, `local`) on a fixed surface with unit normal `n`:
+    /// solves [M Φqᵀ c; Φq 0; cᵀ 0] [q̇⁺; Λ] = [M q̇⁻; −Φt; −e c·q̇⁻], c the gradient of
+    /// the point's normal velocity, so every joint still holds after the impact and the
+    /// point's normal velocity reverses with factor e. Returns the impulses.
+    fn impact(&mut self, body: BodyId, local: Vec2, n: Vec2, e: f64) -> Result<Vec<(String, [f64; 2])>, SolveError> {
+        let model = self.model();
+        let nq = self.q.len();
+        let (q, qd, t) = (self.q.clone(), self.qd.clone(), self.t);
+        let rows = self.kin.kinematics().eval(&q, &qd, t)?.to_vec();
+        let f: Vec<Frame> = self.kin.frames(&q, &qd);
+        let m = rows.len();
+        let size = nq + m + 1;
+        let mut a = DMatrix::zeros(size, size);
+        let mut b = DVector::zeros(size);
+        for (k, mm) in self.kin.mass.iter().enumerate() {
+            for d in 0..3 {
+                a[(3 * k + d, 3 * k + d)] = mm[d];
+                b[3 * k + d] = mm[d] * qd[3 * k + d];
+            }
+        }
+        for (x, row) in rows.iter().enumerate() {
+            for (bd, g) in [(row.a, row.ja), (row.b, row.jb)] {
+                if let Some(c) = bd.col() {
+                    for d in 0..3 {
+                        a[(nq + x, c + d)] += g[d];
+                        a[(c + d, nq + x)] += g[d];
+                    }
+                }
+            }
+            b[nq + x] = -row.phi_t;
+        }
+        let rho = f[body.0].rotate(local);
+        let cgrad = [n.x, n.y, n.dot(&perp(rho))];
+        let vn = n.dot(&f[body.0].vel(local));
+        if let Some(c) = body.col() {
+            for d in 0..3 {
+                a[(nq + m, c + d)] = cgrad[d];
+                a[(c + d, nq + m)] = cgrad[d];
+            }
+        }
+        b[nq + m] = -e * vn;
+        let scale = a.amax().max(1e-300);
+        let lu = a.lu();
+        let u = lu.u();
+        let dmin = (0..size).map(|k| u[(k, k)].abs()).fold(f64::INFINITY, f64::min);
+        let x = if dmin > RANK_TOL * scale { lu.solve(&b) } else { None };
+        let Some(x) = x else {
+            return Err(SolveError::Singular { t, rank: 0, needed: size, what: "impact (the joints leave the striking point no freedom, or a body is massless)".into() });
+        };
+        self.qd.copy_from_slice(x.rows(0, nq).as_slice());
+        // Impulse on each joint's first body: −(Φq row block)ᵀ Λ, translational part.
+        let mut out = Vec::new();
+        let offsets = row_offsets(model);
+        for (ci, c) in model.constraints.iter().enumerate() {
+            let mut p = Vec2::zeros();
+            for r in offsets[ci]..offsets[ci] + c.kind.rows() {
+                let g = rows[r].ja;
+                p -= Vec2::new(g[0], g[1]) * x[nq + r];
+            }
+            out.push((c.name.clone(), [p.x, p.y]));
+        }
+        let pi = -n * x[nq + m];
+        out.push(("impact".into(), [pi.x, pi.y]));
+        Ok(out)
+    }
+}
+
+/// A whole run: samples every `every` seconds until `until` or a stop event.
+pub fn run(model: &Model, until: f64, every: f64, opts: SimOptions) -> Result<(Vec<Sample>, Simulator<'_>), SolveError> {
+    let mut sim = Simulator::new(model, opts)?;
+    let mut samples = vec![sim.sample()];
+    let every = if every > 0.0 { every } else { model.sim_dt };
+    let mut k = 1u64;
+    while !sim.stopped && sim.t < until {
+        let target = (k as f64 * every).min(until);
+        sim.advance(target)?;
+        samples.push(sim.sample());
+        k += 1;
+    }
+    Ok((samples, sim))
+}
