@@ -137,7 +137,13 @@ fn main() -> ExitCode {
                     return ExitCode::from(3);
                 }
             };
-            let report = rbkin_core::report::build(&s.model, &s.structure, &state);
+            let report = match s.report(&state) {
+                Ok(r) => r,
+                Err(e) => {
+                    eprintln!("rbkin: {e}");
+                    return ExitCode::from(3);
+                }
+            };
             if json {
                 println!("{}", serde_json::to_string_pretty(&report).unwrap_or_default());
             } else {
@@ -196,6 +202,33 @@ fn print_table(r: &Report) {
         };
         println!("  {:<10} {:<10} {:<40} ({:?})", c.bodies[0], c.bodies[1], at, c.source);
     }
+    if let Some(k) = &r.kinetics {
+        println!();
+        println!("reactions (on the first body; N, N m):");
+        for x in &k.reactions {
+            let nt = match (x.normal, x.tangential) {
+                (Some(n), Some(t)) => format!("  n {n:>12.6}  t {t:>12.6}"),
+                (None, Some(t)) => format!("  t {t:>12.6}"),
+                _ => String::new(),
+            };
+            println!("  {:<10} {:<8} on {:<8} F {}  couple {:>10.6}{nt}", x.joint, x.bodies[0], x.bodies[1], v2(x.force), x.couple);
+        }
+        for d in &k.drivers {
+            println!("  driver {:<10} effort {:>12.6}  power {:>12.6} W", d.driver, d.effort, d.power);
+        }
+        for c in &k.contacts {
+            println!(
+                "  contact {:<10} {:<8} N {:>10.6}  F {:>10.6}  needed {:>10.6}  min mu_s {}",
+                c.joint,
+                c.regime,
+                c.normal,
+                c.friction,
+                c.friction_needed,
+                c.min_mu_static.map(|m| format!("{m:.6}")).unwrap_or_else(|| "-".into())
+            );
+        }
+        println!("energy: T {:.6} J, Vg {:.6} J, Ve {:.6} J; momentum ({:.6}, {:.6}) kg m/s", k.energy.kinetic, k.energy.gravity, k.energy.elastic, k.linear_momentum[0], k.linear_momentum[1]);
+    }
     for w in &r.warnings {
         println!("note: {w}");
     }
@@ -240,7 +273,13 @@ fn simulate(path: &str, until: Option<f64>, dt: Option<f64>, every: Option<f64>,
             return ExitCode::from(3);
         }
     };
-    let report = rbkin_core::report::build(&model, &s.structure, &state);
+    let mut report = rbkin_core::report::build(&model, &s.structure, &state);
+    report.dof = s.structure.dof;
+    report.warnings.clear();
+    match rbkin_core::report::kinetics(&model, &state, sim.kinetics()) {
+        Ok(k) => report.kinetics = Some(k),
+        Err(e) => report.warnings.push(format!("kinetics at the final state: {e}")),
+    }
     if let Some(file) = csv {
         let mut out = String::from("t");
         for (_, b) in model.moving_bodies() {

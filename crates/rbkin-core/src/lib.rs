@@ -45,29 +45,81 @@ pub use report::Report;
 pub use scene::{load, Scene};
 
 impl Scene {
-    /// The state at t = 0 (the assembled drawn pose).
-    pub fn initial_state(&self) -> Result<State, SolveError> {
-        Kinematics::new(&self.model, SolveOptions::default()).solve_at(self.model.q0.clone(), &self.model.qd0, 0.0)
+    /// True when the motion comes from forces: the scene has masses and free coordinates
+    /// its drivers leave open.
+    pub fn is_dynamic(&self) -> bool {
+        self.structure.dof > 0 && report::has_masses(&self.model)
     }
 
-    /// Solves the scene at time `t`, following the assembly branch from t = 0.
+    /// The state at t = 0 (the assembled drawn pose); accelerations from the forces for a
+    /// dynamic scene.
+    pub fn initial_state(&self) -> Result<State, SolveError> {
+        let mut s = Kinematics::new(&self.model, SolveOptions::default()).solve_at(self.model.q0.clone(), &self.model.qd0, 0.0)?;
+        if self.is_dynamic() {
+            let mut kin = dynamics::Kinetics::new(&self.model);
+            s.qdd = kin.solve_settled(&s.q, &s.qd, 0.0)?.qdd;
+        }
+        Ok(s)
+    }
+
+    /// Solves the scene at time `t`: following the drawn assembly branch from t = 0 for a
+    /// driven scene, by simulating from t = 0 for a dynamic one (events apply).
     pub fn solve(&self, t: f64) -> Result<State, SolveError> {
+        if self.is_dynamic() && t != 0.0 {
+            if t < 0.0 {
+                return Err(SolveError::Unknown { what: "time (a dynamic scene runs forward from t = 0)".into(), name: t.to_string() });
+            }
+            let mut sim = simulate::Simulator::new(&self.model, Default::default())?;
+            sim.advance(t)?;
+            let mut s = sim.state()?;
+            s.dof = self.structure.dof;
+            return Ok(s);
+        }
         let mut k = Kinematics::new(&self.model, SolveOptions::default());
-        let s0 = k.solve_at(self.model.q0.clone(), &self.model.qd0, 0.0)?;
+        let s0 = self.initial_state()?;
         if t == 0.0 { Ok(s0) } else { k.advance(&s0, t) }
     }
 
-    /// The report at time `t`.
+    /// The report at time `t`, with the kinetics section for scenes with masses.
     pub fn analyze(&self, t: f64) -> Result<Report, SolveError> {
         let s = self.solve(t)?;
-        Ok(report::build(&self.model, &self.structure, &s))
+        self.report(&s)
+    }
+
+    /// The report of a solved state.
+    pub fn report(&self, s: &State) -> Result<Report, SolveError> {
+        let mut r = report::build(&self.model, &self.structure, s);
+        if report::has_masses(&self.model) {
+            let mut kin = dynamics::Kinetics::new(&self.model);
+            r.kinetics = Some(report::kinetics(&self.model, s, &mut kin)?);
+            if self.is_dynamic() {
+                r.warnings.clear();
+            }
+        }
+        Ok(r)
     }
 
     /// The first time in (0, duration] at which event `name` happens, with the state there.
+    /// Driven scenes are scanned kinematically; dynamic ones are simulated (the event's
+    /// actions do not run: it is only located).
     pub fn find_event(&self, name: &str) -> Result<Option<State>, SolveError> {
         let Some(ev) = self.model.events.iter().find(|e| e.name == name) else {
             return Err(SolveError::Unknown { what: "event".into(), name: name.into() });
         };
+        if self.is_dynamic() {
+            let mut m = self.model.clone();
+            for e in &mut m.events {
+                e.actions = if e.name == name { vec![event::Action::Stop] } else { Vec::new() };
+            }
+            let mut sim = simulate::Simulator::new(&m, Default::default())?;
+            sim.advance(m.duration)?;
+            if !sim.stopped {
+                return Ok(None);
+            }
+            let mut s = sim.state()?;
+            s.dof = self.structure.dof;
+            return Ok(Some(s));
+        }
         let mut k = Kinematics::new(&self.model, SolveOptions::default());
         let s0 = k.solve_at(self.model.q0.clone(), &self.model.qd0, 0.0)?;
         let nb = self.model.bodies.len();

@@ -28,8 +28,97 @@ pub struct Report {
     pub ics: Vec<IcReport>,
     /// Relative motion of each pair of named points of a body (v_B/A, a_B/A split).
     pub relative: Vec<RelativeReport>,
+    /// Forces: reactions, driver efforts, contact forces, energy and momentum (scenes with
+    /// masses).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kinetics: Option<KineticsReport>,
     /// Caveats (free coordinates whose motion is not determined, …).
     pub warnings: Vec<String>,
+}
+
+/// The forces of the instant (SI: N, N·m, J, kg·m/s).
+#[derive(Clone, Debug, Serialize)]
+pub struct KineticsReport {
+    /// Reaction of every joint.
+    pub reactions: Vec<ReactionReport>,
+    /// Force or torque each driver needs (inverse dynamics).
+    pub drivers: Vec<DriverReport>,
+    /// Normal and friction forces of every rolling contact on a line.
+    pub contacts: Vec<ContactReport>,
+    /// T, V_g, V_e.
+    pub energy: EnergyReport,
+    /// Linear momentum Σ m v_G, kg·m/s.
+    pub linear_momentum: [f64; 2],
+    /// Angular momentum about the origin, Σ (I ω + r_G × m v_G), kg·m²/s.
+    pub angular_momentum_origin: f64,
+    /// Angular momentum of each body about its own mass centre, I ω.
+    pub angular_momentum_g: IndexMap<String, f64>,
+}
+
+/// The reaction of one joint.
+#[derive(Clone, Debug, Serialize)]
+pub struct ReactionReport {
+    /// Joint name.
+    pub joint: String,
+    /// Its two bodies: the forces below act on the first; the second feels the opposite.
+    pub bodies: [String; 2],
+    /// Where the reaction acts on the first body, m.
+    pub point: [f64; 2],
+    /// Force on the first body, N (world axes).
+    pub force: [f64; 2],
+    /// Couple on the first body about `point`, N·m (zero for a pin).
+    pub couple: f64,
+    /// Unit normal of the joint's frame (line joints: the line's normal; rolling: toward the
+    /// wheel; pins: toward the centre of curvature of the pin's path), or `null`.
+    pub n: Option<[f64; 2]>,
+    /// Unit tangent (line direction, or the pin's direction of motion), or `null`.
+    pub t: Option<[f64; 2]>,
+    /// Force component along n, N.
+    pub normal: Option<f64>,
+    /// Force component along t, N.
+    pub tangential: Option<f64>,
+}
+
+/// A driver's effort.
+#[derive(Clone, Debug, Serialize)]
+pub struct DriverReport {
+    /// Driver name.
+    pub driver: String,
+    /// Torque (N·m, angle drivers) or force (N, length drivers) the driver applies to its
+    /// first body to keep the motion.
+    pub effort: f64,
+    /// Power delivered, W.
+    pub power: f64,
+}
+
+/// A rolling contact.
+#[derive(Clone, Debug, Serialize)]
+pub struct ContactReport {
+    /// Joint name.
+    pub joint: String,
+    /// `rolling` or `sliding`.
+    pub regime: &'static str,
+    /// Normal force on the wheel, N (positive pushes the wheel off the line).
+    pub normal: f64,
+    /// Friction force on the wheel along the line's direction, N.
+    pub friction: f64,
+    /// Friction the contact would need to roll, N (equals `friction` while rolling).
+    pub friction_needed: f64,
+    /// The least μs that keeps it rolling, |friction needed| / N.
+    pub min_mu_static: Option<f64>,
+    /// Slip velocity of the contact point along the line, m/s.
+    pub slip_velocity: f64,
+}
+
+/// Energies, J.
+#[derive(Clone, Debug, Serialize)]
+pub struct EnergyReport {
+    /// Σ ½ m v_G² + ½ I ω².
+    pub kinetic: f64,
+    /// −Σ m g·r_G.
+    pub gravity: f64,
+    /// Σ springs.
+    pub elastic: f64,
 }
 
 /// One body.
@@ -194,5 +283,142 @@ pub fn build(model: &Model, structure: &Structure, s: &State) -> Report {
             s.dof
         ));
     }
-    Report { t: s.t, dof: s.dof, title: model.title.clone(), structure: structure.clone(), bodies, points, ics, relative: relative_reports, warnings }
+    Report { t: s.t, dof: s.dof, title: model.title.clone(), structure: structure.clone(), bodies, points, ics, relative: relative_reports, kinetics: None, warnings }
+}
+
+/// True when any body has a mass (the scene is meant for kinetics).
+pub fn has_masses(model: &Model) -> bool {
+    model.bodies.iter().any(|b| b.mass.map(|m| m.mass > 0.0).unwrap_or(false))
+}
+
+/// The kinetics section at a state, with the given kinetics (masses and regimes).
+pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -> Result<KineticsReport, crate::SolveError> {
+    use crate::constraint::{gear::Mesh, ConstraintKind};
+    use crate::dynamics::{row_offsets, slip_velocity, Regime};
+    let sol = kin.solve_settled(&s.q, &s.qd, s.t)?;
+    let frames = s.frames(model.bodies.len());
+    let offsets = row_offsets(model);
+    let mut reactions = Vec::new();
+    let mut drivers = Vec::new();
+    let mut contacts = Vec::new();
+    for (ci, c) in model.constraints.iter().enumerate() {
+        let o = offsets[ci];
+        let nr = c.kind.rows();
+        let (a, b) = c.kind.bodies();
+        if let ConstraintKind::Driver(_) = &c.kind {
+            drivers.push(DriverReport { driver: c.name.clone(), effort: -sol.lambda[o], power: sol.constraint_power[ci] });
+            continue;
+        }
+        // Generalized reaction on body a: −Σ ja λ.
+        let mut q = [0.0; 3];
+        for r in o..o + nr {
+            for d in 0..3 {
+                q[d] -= sol.rows[r].ja[d] * sol.lambda[r];
+            }
+        }
+        let fa = &frames[a.0];
+        let fb = &frames[b.0];
+        let (point, n, t) = match &c.kind {
+            ConstraintKind::Pin(j) => {
+                let p = fa.pos(j.a.local);
+                let v = fa.vel(j.a.local);
+                let acc = fa.acc(j.a.local);
+                let dir = if v.norm() > 1e-12 { Some(v.normalize()) } else if acc.norm() > 1e-12 { Some(acc.normalize()) } else { None };
+                let nt = dir.map(|t| {
+                    let mut n = perp(t);
+                    if n.dot(&acc) < 0.0 {
+                        n = -n;
+                    }
+                    (n, t)
+                });
+                (p, nt.map(|x| x.0), nt.map(|x| x.1))
+            }
+            ConstraintKind::Weld(j) => (fa.pos(j.a.local), None, None),
+            ConstraintKind::Slider(j) => {
+                let u = fb.rotate(j.line.dir);
+                (fa.pos(j.point.local), Some(perp(u)), Some(u))
+            }
+            ConstraintKind::PinInSlot(j) => {
+                let u = fb.rotate(j.line.dir);
+                (fa.pos(j.point.local), Some(perp(u)), Some(u))
+            }
+            ConstraintKind::RollingLine(j) => {
+                let u = fb.rotate(j.line.dir);
+                let n = perp(u) * j.side;
+                (fa.pos(j.wheel.center) - n * j.wheel.radius, Some(n), Some(u))
+            }
+            ConstraintKind::RollingCircle(j) => {
+                let (ci_, cj) = (fa.pos(j.wheel.center), fb.pos(j.on.center));
+                let e = (ci_ - cj).try_normalize(0.0).unwrap_or_else(Vec2::x);
+                let n = if j.mesh == Mesh::External { e } else { -e };
+                (cj + e * j.on.radius, Some(n), Some(perp(n)))
+            }
+            ConstraintKind::Gear(j) => {
+                let (ca, cb) = (fa.pos(j.a.center), fb.pos(j.b.center));
+                let e = (ca - cb).try_normalize(0.0).unwrap_or_else(Vec2::x);
+                (cb + e * j.b.radius, Some(e), Some(perp(e)))
+            }
+            ConstraintKind::Cord(j) => (fa.pos(j.end.local), None, Some(j.dir)),
+            ConstraintKind::Driver(_) => continue,
+        };
+        let force = Vec2::new(q[0], q[1]);
+        let couple = q[2] - crate::math::cross(point - fa.r, force);
+        if let ConstraintKind::RollingLine(j) = &c.kind {
+            let normal = -sol.lambda[o];
+            let (_, slip) = slip_velocity(j, &frames);
+            let regime = kin.regimes[ci];
+            let (friction, needed, name) = match regime {
+                Regime::Rolling => (-sol.lambda[o + 1], -sol.lambda[o + 1], "rolling"),
+                Regime::Sliding { sigma } => {
+                    let mu = j.friction.map(|f| f.mu_kinetic).unwrap_or(0.0);
+                    // What rolling would need: solve again with the contact held.
+                    let saved = kin.regimes[ci];
+                    kin.regimes[ci] = Regime::Rolling;
+                    let stick = kin.solve(&s.q, &s.qd, s.t)?;
+                    kin.regimes[ci] = saved;
+                    (sigma * mu * normal, -stick.lambda[o + 1], "sliding")
+                }
+            };
+            contacts.push(ContactReport {
+                joint: c.name.clone(),
+                regime: name,
+                normal,
+                friction,
+                friction_needed: needed,
+                min_mu_static: (normal > 0.0).then(|| needed.abs() / normal),
+                slip_velocity: slip,
+            });
+        }
+        reactions.push(ReactionReport {
+            joint: c.name.clone(),
+            bodies: [model.body(a).name.clone(), model.body(b).name.clone()],
+            point: arr(point),
+            force: arr(force),
+            couple,
+            n: n.map(arr),
+            t: t.map(arr),
+            normal: n.map(|n| n.dot(&force)),
+            tangential: t.map(|t| t.dot(&force)),
+        });
+    }
+    let m = &kin.mass;
+    let energy = EnergyReport {
+        kinetic: crate::dynamics::kinetic_energy(m, &s.qd),
+        gravity: crate::dynamics::gravity_potential(m, model.gravity, &s.q),
+        elastic: model.loads.iter().map(|l| l.potential(&frames)).sum(),
+    };
+    let p = crate::dynamics::linear_momentum(m, &s.qd);
+    let mut hg = IndexMap::new();
+    for (id, b) in model.moving_bodies() {
+        hg.insert(b.name.clone(), m[id.0 - 1][2] * s.qd[3 * (id.0 - 1) + 2]);
+    }
+    Ok(KineticsReport {
+        reactions,
+        drivers,
+        contacts,
+        energy,
+        linear_momentum: arr(p),
+        angular_momentum_origin: crate::dynamics::angular_momentum(m, &s.q, &s.qd, Vec2::zeros()),
+        angular_momentum_g: hg,
+    })
 }

@@ -405,14 +405,41 @@ impl Builder {
                 self.name_ok(&pp, name, "point");
                 pts.push((name.clone(), self.coord(&pp, *p)));
             }
-            let origin = match b.position {
+            let mut origin = match b.position {
                 Some(p) => self.coord(&format!("{path}.position"), p),
                 None if !pts.is_empty() => pts.iter().map(|p| p.1).sum::<Vec2>() / pts.len() as f64,
+                None if b.mass_properties.is_some() => Vec2::zeros(),
                 None => {
                     self.err(&path, "a body needs a `position` or at least one point");
                     Vec2::zeros()
                 }
             };
+            let mut computed_mass = None;
+            if let Some(ms) = &b.mass_properties {
+                if b.mass.is_some() || b.inertia.is_some() || b.gyration.is_some() {
+                    self.err(format!("{path}.mass_properties"), "give `mass_properties` or `mass` (with `inertia`/`gyration`), not both");
+                }
+                let opts = crate::massprops::EvalOptions { length_to_si: self.len, angle_to_si: self.ang, default_centre: origin };
+                match crate::massprops::evaluate_with(ms, &opts) {
+                    Ok(sum) => {
+                        if b.position.is_none() {
+                            origin = sum.centre;
+                        } else if (sum.centre - origin).norm() > 1e-9 * (1.0 + origin.norm()) {
+                            self.err(
+                                format!("{path}.position"),
+                                format!("the mass centre from `mass_properties` is at ({:.6}, {:.6}) m, not at `position`; leave `position` out or move it there", sum.centre.x, sum.centre.y),
+                            );
+                        }
+                        computed_mass = Some(sum.props());
+                    }
+                    Err(errs) => {
+                        for (rel, msg) in errs {
+                            let p = if rel.is_empty() { format!("{path}.mass_properties") } else if rel.starts_with('[') { format!("{path}.mass_properties{rel}") } else { format!("{path}.mass_properties.{rel}") };
+                            self.err(p, msg);
+                        }
+                    }
+                }
+            }
             if b.mass.is_some() && b.position.is_none() {
                 self.err(format!("{path}.position"), "a body with a mass needs `position`: its mass centre");
             }
@@ -431,6 +458,9 @@ impl Builder {
             let w = b.omega.map(|w| self.num(&format!("{path}.omega"), w, self.ang)).unwrap_or(0.0);
             self.qd0.extend_from_slice(&[v.x, v.y, w]);
             self.mass(&path, id, b);
+            if let Some(mp) = computed_mass {
+                self.bodies[id].mass = Some(mp);
+            }
             self.shapes(&path, id, b);
         }
         for (i, j) in spec.joints.iter().enumerate() {

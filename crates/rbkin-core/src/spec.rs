@@ -182,6 +182,11 @@ pub struct BodySpec {
     /// Centroidal radius of gyration (length unit), instead of `inertia`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gyration: Option<f64>,
+    /// Mass properties from shapes (rod, plate, disk, …, composite) instead of
+    /// `mass` and `inertia`; the body's frame origin is then the computed mass centre
+    /// unless `position` is given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_properties: Option<crate::massprops::MassSpec>,
     /// Initial velocity of the frame origin (length unit / s).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity: Option<[f64; 2]>,
