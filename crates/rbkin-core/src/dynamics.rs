@@ -112,6 +112,14 @@ impl<'m> Kinetics<'m> {
         self.model
     }
 
+    /// Sets contact `ci`'s regime; its no-slip row is switched off while it slides (so
+    /// projections leave the slip alone) and re-zeroed at pose `q` when it rolls again.
+    pub fn set_regime(&mut self, ci: usize, regime: Regime, q: &[f64], t: f64) -> Result<(), SolveError> {
+        self.regimes[ci] = regime;
+        let row = row_offsets(self.model)[ci] + 1;
+        self.kin.set_row_off(row, matches!(regime, Regime::Sliding { .. }), q, t)
+    }
+
     /// The kinematic solver (for projections).
     pub fn kinematics(&mut self) -> &mut Kinematics<'m> {
         &mut self.kin
@@ -282,9 +290,9 @@ impl<'m> Kinetics<'m> {
                     let (_, slip) = slip_velocity(r, &f);
                     let vs = 1e-9 * (1.0 + f[r.wheel.body.0].v.norm());
                     if slip.abs() > vs {
-                        self.regimes[ci] = Regime::Sliding { sigma: -slip.signum() };
+                        self.set_regime(ci, Regime::Sliding { sigma: -slip.signum() }, q, t)?;
                     } else if matches!(self.regimes[ci], Regime::Sliding { .. }) {
-                        self.regimes[ci] = Regime::Rolling;
+                        self.set_regime(ci, Regime::Rolling, q, t)?;
                     }
                 }
             }
@@ -297,7 +305,7 @@ impl<'m> Kinetics<'m> {
                     if let Some(fr) = r.friction {
                         let (normal, fric) = (-sol.lambda[offsets[ci]], -sol.lambda[offsets[ci] + 1]);
                         if fric.abs() > fr.mu_static * normal.max(0.0) * (1.0 + 1e-12) + 1e-12 {
-                            self.regimes[ci] = Regime::Sliding { sigma: fric.signum() };
+                            self.set_regime(ci, Regime::Sliding { sigma: fric.signum() }, q, t)?;
                             changed = true;
                         }
                     }

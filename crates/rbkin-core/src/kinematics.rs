@@ -68,12 +68,24 @@ pub struct Kinematics<'m> {
     rows: Vec<Row>,
     frames: Vec<Frame>,
     sparse: Option<SparseNormal>,
+    /// Rows switched off (a sliding contact's no-slip row): evaluated as 0 = 0.
+    off: Vec<bool>,
+    /// Per-row shift of Φ (a contact that starts rolling again at a new phase).
+    shift: Vec<f64>,
 }
 
 impl<'m> Kinematics<'m> {
     /// A solver for `model`.
     pub fn new(model: &'m Model, opts: SolveOptions) -> Self {
-        Kinematics { model, opts, rows: Vec::with_capacity(model.n_rows()), frames: Vec::with_capacity(model.bodies.len()), sparse: None }
+        Kinematics {
+            model,
+            opts,
+            rows: Vec::with_capacity(model.n_rows()),
+            frames: Vec::with_capacity(model.bodies.len()),
+            sparse: None,
+            off: vec![false; model.n_rows()],
+            shift: vec![0.0; model.n_rows()],
+        }
     }
 
     /// The model.
@@ -93,7 +105,31 @@ impl<'m> Kinematics<'m> {
                 return Err(SolveError::Degenerate { t, constraint: c.name.clone() });
             }
         }
+        for (k, r) in self.rows.iter_mut().enumerate() {
+            r.phi -= self.shift[k];
+            if self.off[k] {
+                *r = Row { phi: 0.0, ja: [0.0; 3], jb: [0.0; 3], phi_t: 0.0, gamma: 0.0, ..*r };
+            }
+        }
         Ok(&self.rows)
+    }
+
+    /// Switches row `row` off (true) or on again; switching on re-zeroes it at pose `q`, so
+    /// a contact that stops sliding rolls on from where it is.
+    pub fn set_row_off(&mut self, row: usize, off: bool, q: &[f64], t: f64) -> Result<(), SolveError> {
+        if !off && self.off[row] {
+            self.off[row] = false;
+            self.shift[row] = 0.0;
+            let phi = self.eval(q, &[], t)?[row].phi;
+            self.shift[row] = phi;
+        }
+        self.off[row] = off;
+        Ok(())
+    }
+
+    /// True when row `row` is switched off.
+    pub fn is_row_off(&self, row: usize) -> bool {
+        self.off[row]
     }
 
     /// Factors Φq of the rows in the workspace, reusing the sparse pattern and symbolic

@@ -54,12 +54,12 @@ impl Scene {
     /// The state at t = 0 (the assembled drawn pose); accelerations from the forces for a
     /// dynamic scene.
     pub fn initial_state(&self) -> Result<State, SolveError> {
-        let mut s = Kinematics::new(&self.model, SolveOptions::default()).solve_at(self.model.q0.clone(), &self.model.qd0, 0.0)?;
         if self.is_dynamic() {
-            let mut kin = dynamics::Kinetics::new(&self.model);
-            s.qdd = kin.solve_settled(&s.q, &s.qd, 0.0)?.qdd;
+            let mut s = simulate::Simulator::new(&self.model, Default::default())?.state()?;
+            s.dof = self.structure.dof;
+            return Ok(s);
         }
-        Ok(s)
+        Kinematics::new(&self.model, SolveOptions::default()).solve_at(self.model.q0.clone(), &self.model.qd0, 0.0)
     }
 
     /// Solves the scene at time `t`: following the drawn assembly branch from t = 0 for a

@@ -361,8 +361,20 @@ pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -
             ConstraintKind::Cord(j) => (fa.pos(j.end.local), None, Some(j.dir)),
             ConstraintKind::Driver(_) => continue,
         };
-        let force = Vec2::new(q[0], q[1]);
-        let couple = q[2] - crate::math::cross(point - fa.r, force);
+        let mut force = Vec2::new(q[0], q[1]);
+        if let (ConstraintKind::RollingLine(j), Regime::Sliding { sigma }) = (&c.kind, kin.regimes[ci]) {
+            // Sliding friction acts at the contact point, outside the multipliers.
+            let mu = j.friction.map(|f| f.mu_kinetic).unwrap_or(0.0);
+            force += fb.rotate(j.line.dir) * (sigma * mu * -sol.lambda[o]);
+        }
+        let couple = q[2] - crate::math::cross(point - fa.r, force)
+            + match (&c.kind, kin.regimes[ci]) {
+                (ConstraintKind::RollingLine(j), Regime::Sliding { sigma }) => {
+                    let mu = j.friction.map(|f| f.mu_kinetic).unwrap_or(0.0);
+                    crate::math::cross(point - fa.r, fb.rotate(j.line.dir) * (sigma * mu * -sol.lambda[o]))
+                }
+                _ => 0.0,
+            };
         if let ConstraintKind::RollingLine(j) = &c.kind {
             let normal = -sol.lambda[o];
             let (_, slip) = slip_velocity(j, &frames);
@@ -373,9 +385,9 @@ pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -
                     let mu = j.friction.map(|f| f.mu_kinetic).unwrap_or(0.0);
                     // What rolling would need: solve again with the contact held.
                     let saved = kin.regimes[ci];
-                    kin.regimes[ci] = Regime::Rolling;
+                    kin.set_regime(ci, Regime::Rolling, &s.q, s.t)?;
                     let stick = kin.solve(&s.q, &s.qd, s.t)?;
-                    kin.regimes[ci] = saved;
+                    kin.set_regime(ci, saved, &s.q, s.t)?;
                     (sigma * mu * normal, -stick.lambda[o + 1], "sliding")
                 }
             };

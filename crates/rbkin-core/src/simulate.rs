@@ -138,6 +138,17 @@ impl<'m> Simulator<'m> {
         let mut kin = Kinetics::new(model);
         let mut q = model.q0.clone();
         kin.kinematics().assemble(&mut q, 0.0)?;
+        // A frictional contact the stated velocities make slip starts sliding, so the
+        // velocity projection below keeps its slip.
+        let f0 = kin.frames(&q, &model.qd0);
+        for (ci, c) in model.constraints.iter().enumerate() {
+            if let ConstraintKind::RollingLine(r) = &c.kind {
+                let slip = slip_velocity(r, &f0).1;
+                if r.friction.is_some() && slip.abs() > 1e-9 * (1.0 + f0[r.wheel.body.0].v.norm()) {
+                    kin.set_regime(ci, Regime::Sliding { sigma: -slip.signum() }, &q, 0.0)?;
+                }
+            }
+        }
         let mut qd = model.qd0.clone();
         kin.kinematics().velocity(&q, &mut qd, 0.0)?;
         let mut entries = Vec::new();
@@ -501,21 +512,19 @@ impl<'m> Simulator<'m> {
         } else {
             let ci = k - model.events.len();
             let c = &model.constraints[ci];
-            let f = self.kin.frames(&self.q, &self.qd);
             match self.kin.regimes[ci] {
                 Regime::Rolling => {
                     record.name = format!("{} slides", c.name);
                     // Slide in the direction the needed friction pointed.
                     let sol = self.kin.solve(&self.q, &self.qd, self.t)?;
                     let o = row_offsets(model)[ci];
-                    self.kin.regimes[ci] = Regime::Sliding { sigma: (-sol.lambda[o + 1]).signum() };
+                    let q = self.q.clone();
+                    self.kin.set_regime(ci, Regime::Sliding { sigma: (-sol.lambda[o + 1]).signum() }, &q, self.t)?;
                 }
                 Regime::Sliding { .. } => {
                     record.name = format!("{} rolls", c.name);
-                    if let ConstraintKind::RollingLine(r) = &c.kind {
-                        let _ = slip_velocity(r, &f);
-                    }
-                    self.kin.regimes[ci] = Regime::Rolling;
+                    let q = self.q.clone();
+                    self.kin.set_regime(ci, Regime::Rolling, &q, self.t)?;
                     // The slip is (numerically) zero: remove what is left of it.
                     self.project()?;
                     let q = self.q.clone();
@@ -525,7 +534,7 @@ impl<'m> Simulator<'m> {
                         if let Some(fr) = r.friction {
                             let (n, fric) = (-sol.lambda[o], -sol.lambda[o + 1]);
                             if fric.abs() > fr.mu_static * n.max(0.0) {
-                                self.kin.regimes[ci] = Regime::Sliding { sigma: fric.signum() };
+                                self.kin.set_regime(ci, Regime::Sliding { sigma: fric.signum() }, &q, self.t)?;
                             }
                         }
                     }
