@@ -1,0 +1,165 @@
+//! Physical invariants of the kinetics on random mechanisms (proptest):
+//! - energy is conserved by conservative mechanisms (gravity, springs, ideal joints);
+//! - linear and angular momentum are conserved when no external force acts;
+//! - reactions obey Newton's third law (the multipliers give equal and opposite forces);
+//! - an impact with e = 1 conserves energy, one with e = 0 leaves no normal separation speed.
+
+use proptest::prelude::*;
+use rbkin_core::simulate::{SimOptions, Simulator};
+use serde_json::json;
+
+fn load(v: serde_json::Value) -> rbkin_core::Scene {
+    match rbkin_core::load(&v.to_string()) {
+        Ok(s) => s,
+        Err(e) => panic!("scene does not load: {e}\n{v}"),
+    }
+}
+
+/// A chain of `lens.len()` rods pinned to the ground at the origin, laid out at the given
+/// angles, with optional springs from each joint to a ground point.
+fn chain(lens: &[f64], angles: &[f64], spring: Option<f64>, gravity: bool) -> serde_json::Value {
+    let mut bodies = Vec::new();
+    let mut joints = Vec::new();
+    let mut loads = Vec::new();
+    let (mut x, mut y) = (0.0, 0.0);
+    for (i, (l, a)) in lens.iter().zip(angles).enumerate() {
+        let (x1, y1) = (x + l * a.cos(), y + l * a.sin());
+        bodies.push(json!({ "name": format!("L{i}"), "position": [(x + x1) / 2.0, (y + y1) / 2.0],
+            "mass": l, "inertia": l * l * l / 12.0, "points": { "P": [x, y], "Q": [x1, y1] } }));
+        let prev = if i == 0 { "ground.O".to_string() } else { format!("L{}.Q", i - 1) };
+        joints.push(json!({ "type": "pin", "name": format!("J{i}"), "a": format!("L{i}.P"), "b": prev }));
+        if let Some(k) = spring {
+            loads.push(json!({ "type": "spring", "name": format!("S{i}"), "a": format!("L{i}.Q"), "b": "ground.A", "stiffness": k, "free_length": 0.2 }));
+        }
+        x = x1;
+        y = y1;
+    }
+    json!({ "format": "rbkin-scene", "version": 1, "gravity": if gravity { [0.0, -9.81] } else { [0.0, 0.0] },
+        "ground": { "points": { "O": [0, 0], "A": [0.3, -0.4] } },
+        "bodies": bodies, "joints": joints, "loads": loads })
+}
+
+fn total_energy(sim: &Simulator) -> f64 {
+    sim.mechanical_energy()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    // Conservative mechanisms: T + V stays within 1e-7 of its start over 1 s (relative to
+    // the energy scale m g L), and the ledger's residual agrees.
+    #[test]
+    fn conservative_mechanisms_conserve_energy(
+        lens in prop::collection::vec(0.1f64..0.6, 1..4),
+        angles in prop::collection::vec(-3.0f64..3.0, 4),
+        k in prop::option::of(1.0f64..200.0),
+    ) {
+        let scene = load(chain(&lens, &angles[..lens.len()], k, true));
+        let mut sim = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
+        let e0 = total_energy(&sim);
+        let scale = lens.iter().sum::<f64>().powi(2) * 9.81 + k.unwrap_or(0.0) * 0.5;
+        let mut worst: f64 = 0.0;
+        for step in 1..=40 {
+            sim.advance(step as f64 * 0.025).expect("advances");
+            worst = worst.max((total_energy(&sim) - e0).abs());
+        }
+        prop_assert!(worst <= 1e-7 * scale, "energy drift {worst} (scale {scale})");
+        prop_assert!(sim.energy().residual.abs() <= 1e-7 * scale);
+        prop_assert!(sim.max_violation <= 1e-9, "violation {}", sim.max_violation);
+    }
+
+    // A free chain (no ground joint, no gravity) spinning and drifting: Σ m v and the
+    // angular momentum about the origin stay constant.
+    #[test]
+    fn free_mechanisms_conserve_momentum(
+        lens in prop::collection::vec(0.1f64..0.6, 2..4),
+        angles in prop::collection::vec(-3.0f64..3.0, 4),
+        v in prop::collection::vec(-1.0f64..1.0, 8),
+    ) {
+        let mut sc = chain(&lens, &angles[..lens.len()], None, false);
+        // Cut the chain free of the ground and give its links velocities.
+        sc["joints"].as_array_mut().expect("joints").remove(0);
+        for (i, b) in sc["bodies"].as_array_mut().expect("bodies").iter_mut().enumerate() {
+            b["velocity"] = json!([v[2 * i], v[2 * i + 1]]);
+            b["omega"] = json!(v[(2 * i + 3) % 8] * 3.0);
+        }
+        let scene = load(sc);
+        let mut sim = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
+        let mass = sim.kinetics().mass.clone();
+        let p0 = rbkin_core::dynamics::linear_momentum(&mass, &sim.qd);
+        let h0 = rbkin_core::dynamics::angular_momentum(&mass, &sim.q, &sim.qd, Default::default());
+        sim.advance(1.0).expect("advances");
+        let p1 = rbkin_core::dynamics::linear_momentum(&mass, &sim.qd);
+        let h1 = rbkin_core::dynamics::angular_momentum(&mass, &sim.q, &sim.qd, Default::default());
+        let scale = 1.0 + p0.norm() + h0.abs();
+        prop_assert!((p1 - p0).norm() <= 1e-8 * scale, "linear momentum {p0:?} -> {p1:?}");
+        prop_assert!((h1 - h0).abs() <= 1e-8 * scale, "angular momentum {h0} -> {h1}");
+    }
+
+    // Newton's third law: the forces a pin applies to its two bodies, read from the
+    // multipliers through each body's own Jacobian block, are equal and opposite.
+    #[test]
+    fn reactions_are_equal_and_opposite(
+        lens in prop::collection::vec(0.1f64..0.6, 2..4),
+        angles in prop::collection::vec(-3.0f64..3.0, 4),
+        w in prop::collection::vec(-3.0f64..3.0, 4),
+    ) {
+        let mut sc = chain(&lens, &angles[..lens.len()], Some(50.0), true);
+        for (i, b) in sc["bodies"].as_array_mut().expect("bodies").iter_mut().enumerate() {
+            b["omega"] = json!(w[i]);
+        }
+        let scene = load(sc);
+        let sim = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
+        let mut kin = rbkin_core::dynamics::Kinetics::new(&scene.model);
+        let sol = kin.solve(&sim.q, &sim.qd, 0.0).expect("solves");
+        let offsets = rbkin_core::dynamics::row_offsets(&scene.model);
+        for (ci, c) in scene.model.constraints.iter().enumerate() {
+            let (a, b) = c.kind.bodies();
+            if b.is_ground() { continue; }
+            let (mut fa, mut fb) = ([0.0; 2], [0.0; 2]);
+            for r in offsets[ci]..offsets[ci] + c.kind.rows() {
+                for d in 0..2 {
+                    fa[d] -= sol.rows[r].ja[d] * sol.lambda[r];
+                    fb[d] -= sol.rows[r].jb[d] * sol.lambda[r];
+                }
+            }
+            let _ = a;
+            let s = 1.0 + fa[0].abs() + fa[1].abs();
+            prop_assert!((fa[0] + fb[0]).abs() <= 1e-12 * s && (fa[1] + fb[1]).abs() <= 1e-12 * s, "{}: {fa:?} vs {fb:?}", c.name);
+        }
+    }
+
+    // Impacts on a pinned bar (or a two-link chain) striking a wall: e = 1 keeps T, e = 0
+    // leaves the striking point with no normal velocity.
+    #[test]
+    fn impacts_obey_restitution(
+        lens in prop::collection::vec(0.2f64..0.6, 1..3),
+        w0 in 1.0f64..6.0,
+        e_is_one in any::<bool>(),
+    ) {
+        let e = if e_is_one { 1.0 } else { 0.0 };
+        let angles = vec![-1.2; lens.len()];
+        let mut sc = chain(&lens, &angles, None, false);
+        let last = lens.len() - 1;
+        for b in sc["bodies"].as_array_mut().expect("bodies").iter_mut() {
+            b["omega"] = json!(w0);
+        }
+        sc["events"] = json!([{ "name": "hit", "quantity": { "type": "time" }, "equals": 0.01,
+            "actions": [ { "type": "impact", "point": format!("L{last}.Q"), "normal": [-1, 0], "restitution": e }, { "type": "stop" } ] }]);
+        let scene = load(sc);
+        let mut sim = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
+        sim.advance(1.0).expect("advances");
+        prop_assert!(sim.stopped);
+        let rec = &sim.events[0];
+        let t_scale = 1.0 + rec.energy_before.abs();
+        let f = rbkin_core::model::Frame::of(rbkin_core::BodyId(last + 1), &sim.q, &sim.qd, &[]);
+        let local = scene.model.bodies[last + 1].point("Q").expect("Q");
+        let vn = -f.vel(local).x;
+        if e_is_one {
+            prop_assert!((rec.energy_after - rec.energy_before).abs() <= 1e-10 * t_scale, "{} -> {}", rec.energy_before, rec.energy_after);
+        } else {
+            prop_assert!(vn.abs() <= 1e-10 * (1.0 + w0), "normal velocity after a plastic impact {vn}");
+            prop_assert!(rec.energy_after <= rec.energy_before + 1e-12);
+        }
+    }
+}
