@@ -15,7 +15,8 @@
 use nalgebra::DMatrix;
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
-use rbkin_core::constraint::Row;
+use rbkin_core::constraint::{ConstraintKind, Row};
+use rbkin_core::model::{CircleRef, Frame};
 use rbkin_core::{load, report, Kinematics, Model, Report, SolveOptions, State};
 use serde_json::{json, Map, Value};
 use std::f64::consts::PI;
@@ -742,10 +743,17 @@ fn run_mech(m: Option<Mech>, t0: f64) -> Result<(), TestCaseError> {
                 let v0 = pts.first().map(|p| p.1.velocity).unwrap_or([0.0, 0.0]);
                 for (pn, p) in &pts {
                     let err = norm(sub(p.velocity, v0));
-                    prop_assert!(err <= tol, "(c) {name} translates (IC direction {dir:?}) but {pn} has v = {:?} ≠ {v0:?}\n{}", p.velocity, ctx());
+                    prop_assert!(
+                        err <= tol,
+                        "(c) {name} translates (IC direction {dir:?}) but {pn} has v = {:?} ≠ {v0:?}\n{}",
+                        p.velocity,
+                        ctx()
+                    );
                 }
                 match dir {
-                    Some(dir) => prop_assert!(dot(dir, v0).abs() <= tol, "(c) {name}: IC direction {dir:?} not normal to v = {v0:?}\n{}", ctx()),
+                    Some(dir) => {
+                        prop_assert!(dot(dir, v0).abs() <= tol, "(c) {name}: IC direction {dir:?} not normal to v = {v0:?}\n{}", ctx())
+                    }
                     None => prop_assert!(norm(v0) <= tol, "(c) {name} has no IC but moves with v = {v0:?}\n{}", ctx()),
                 }
             }
@@ -807,7 +815,7 @@ fn t0_strategy() -> impl Strategy<Value = f64> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: cases(96), max_global_rejects: 10_000, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(128), max_global_rejects: 10_000, max_shrink_time: 30_000, ..ProptestConfig::default() })]
 
     #[test]
     fn four_bar_kinematics(v in unit_vec(40), t0 in t0_strategy()) {
@@ -980,7 +988,12 @@ fn constraint_scene(kind: Kind, v: &[f64]) -> Value {
             sb.drivers.push(json!({ "target": { "type": "angle", "body": "b1" }, "law": law }));
         }
         Kind::DriveRelativeAngle => {
-            coincident(&mut sb, &mut d, "pin");
+            // At a pin, or at a pin-in-slot (where the relative angle is free as well).
+            if d.coin() {
+                coincident(&mut sb, &mut d, "pin");
+            } else {
+                point_on_line(&mut sb, &mut d, "J", false);
+            }
             let law = random_law(&mut d, angle_k);
             sb.drivers.push(json!({ "target": { "type": "relative_angle", "joint": "J" }, "law": law }));
         }
@@ -1032,6 +1045,21 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol * (1.0 + a.abs().max(b.abs()))
 }
 
+/// The smallest distance between the two circle centres of a gear or circle-on-circle
+/// rolling joint at pose `q` (infinity where there is none).
+fn centre_gap(model: &Model, q: &[f64]) -> f64 {
+    let centre = |c: &CircleRef| Frame::of(c.body, q, &[], &[]).pos(c.center);
+    model
+        .constraints
+        .iter()
+        .filter_map(|c| match &c.kind {
+            ConstraintKind::Gear(g) => Some((centre(&g.a) - centre(&g.b)).norm()),
+            ConstraintKind::RollingCircle(r) => Some((centre(&r.wheel) - centre(&r.on)).norm()),
+            _ => None,
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 fn check_rows(kind: Kind, v: &[f64], w: &[f64]) -> Result<(), TestCaseError> {
     let scene_json = constraint_scene(kind, v);
     let text = serde_json::to_string_pretty(&scene_json).expect("json");
@@ -1054,6 +1082,9 @@ fn check_rows(kind: Kind, v: &[f64], w: &[f64]) -> Result<(), TestCaseError> {
         }
     }
     let t = d.range(-2.0, 2.0);
+    // The no-slip rows use the bearing of one circle centre from the other, which is not
+    // differentiable where they coincide: keep the random pose away from that.
+    prop_assume!(centre_gap(model, &q) > 0.05, "circle centres (nearly) coincide");
     let mut k = Kinematics::new(model, SolveOptions::default());
     let r0 = rows_at(&mut k, &q, &qd, t)?;
     prop_assert_eq!(r0.len(), model.n_rows());
@@ -1104,7 +1135,7 @@ fn check_rows(kind: Kind, v: &[f64], w: &[f64]) -> Result<(), TestCaseError> {
 macro_rules! row_properties {
     ($($name:ident => $kind:expr),* $(,)?) => {
         proptest! {
-            #![proptest_config(ProptestConfig { cases: cases(128), max_global_rejects: 10_000, ..ProptestConfig::default() })]
+            #![proptest_config(ProptestConfig { cases: cases(256), max_global_rejects: 10_000, max_shrink_time: 30_000, ..ProptestConfig::default() })]
             $(
                 #[test]
                 fn $name(v in unit_vec(40), w in unit_vec(20)) {
