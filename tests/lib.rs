@@ -7,7 +7,10 @@
 //! `agree` verdict. [`check`] asserts
 //!
 //! 1. agreement with the exact value to a relative 1e-9 (absolute 1e-9 where it is 0);
-//!    the JSON keeps ten significant digits, so its own rounding is at most 5e-10;
+//!    the JSON keeps ten significant digits, so its own rounding is at most 5e-10; a value
+//!    below [`ZERO`] is a computed zero and is compared absolutely too. Answers
+//!    that need a time integration (Chapters 9 and 10) use [`check_within`] /
+//!    [`Checks::check_within`] with [`INTEGRATED`] instead;
 //! 2. agreement with the printed value within half a unit of its last printed digit, or,
 //!    where `agree` says the lecture rounded an intermediate or slipped, that the printed
 //!    value does **not** agree within its rounding (the lecture's error is real and stays
@@ -16,6 +19,9 @@
 //! Values are passed in the example's unit (`unit` in the JSON): 8.3 and 8.5 are in cm,
 //! while reports are SI, hence [`cm`]. Angles asked in degrees go through [`deg`].
 
+use rbkin_core::report::{ContactReport, KineticsReport, ReactionReport};
+use rbkin_core::simulate::Simulator;
+use rbkin_core::spec::SceneSpec;
 use rbkin_core::{Report, Scene};
 use serde::Deserialize;
 use std::collections::BTreeSet;
@@ -24,6 +30,16 @@ use std::sync::OnceLock;
 
 /// Relative tolerance against the exact values (absolute where the value is 0).
 pub const EXACT: f64 = 1e-9;
+
+/// Below this magnitude an exact value of `examples.json` is a computed zero (the reference
+/// solver's round-off, e.g. α = −1.8e-14 rad/s² of a translating plate, printed 0 by the
+/// lecture), and the comparison is absolute, as for a stored 0.
+pub const ZERO: f64 = 1e-12;
+
+/// Relative tolerance against the exact values for answers that need a time integration
+/// (absolute where the value is 0): the simulator's local tolerance is 1e-11, and the
+/// reference values were integrated independently.
+pub const INTEGRATED: f64 = 1e-6;
 
 /// Tolerance of invariants that hold exactly in the model (m, m/s, m/s², rad/s): a few
 /// hundred ulps of the problem's magnitudes.
@@ -162,26 +178,40 @@ pub fn asked(id: &str, name: &str) -> &'static Asked {
 /// `agree` marks a lecture rounding or slip, that the printed value is off by more than its
 /// rounding. Use [`check_slip`] for those entries, to name the slip in the test.
 pub fn check(id: &str, name: &str, ours: f64) {
-    compare_entry(id, asked(id, name), ours, None);
+    compare_entry(id, asked(id, name), ours, None, EXACT);
+}
+
+/// [`check`] with relative tolerance `tol` against the exact value (absolute where it is 0)
+/// instead of [`EXACT`]: for answers that need a time integration ([`INTEGRATED`]). The
+/// printed value is checked as in [`check`].
+pub fn check_within(id: &str, name: &str, ours: f64, tol: f64) {
+    compare_entry(id, asked(id, name), ours, None, tol);
 }
 
 /// [`check`] for an entry where the lecture rounds an intermediate or slips; `slip` says
 /// how, and the entry must be marked so in `examples.json`.
 pub fn check_slip(id: &str, name: &str, ours: f64, slip: &str) {
+    check_slip_within(id, name, ours, slip, EXACT);
+}
+
+/// [`check_slip`] with relative tolerance `tol` against the exact value (see
+/// [`check_within`]).
+pub fn check_slip_within(id: &str, name: &str, ours: f64, slip: &str, tol: f64) {
     let a = asked(id, name);
     assert!(
         matches!(a.agreement(), Agreement::Rounding | Agreement::Slip),
         "Ex. {id} {name:?}: named as a lecture slip ({slip}) but examples.json says agree = {:?}",
         a.agree
     );
-    compare_entry(id, a, ours, Some(slip));
+    compare_entry(id, a, ours, Some(slip), tol);
 }
 
-fn compare_entry(id: &str, a: &Asked, ours: f64, slip: Option<&str>) {
+fn compare_entry(id: &str, a: &Asked, ours: f64, slip: Option<&str>, rel: f64) {
     let (name, unit) = (&a.name, &a.unit);
     assert!(ours.is_finite(), "Ex. {id} {name:?}: computed {ours} {unit}");
     let err = (ours - a.value).abs();
-    let tol = if a.value == 0.0 { EXACT } else { EXACT * a.value.abs() };
+    assert!(rel > 0.0 && rel <= INTEGRATED, "Ex. {id} {name:?}: tolerance {rel:e} outside (0, {INTEGRATED:e}]");
+    let tol = if a.value.abs() < ZERO { rel } else { rel * a.value.abs() };
     assert!(err <= tol, "Ex. {id} {name:?}: computed {ours:.12} {unit}, exact {:.12} {unit} (off by {err:.3e}, tolerance {tol:.1e})", a.value);
 
     let (Some(printed), Some(half)) = (a.lecture_value, a.printed_half_unit()) else {
@@ -232,6 +262,20 @@ impl Checks {
     /// [`check_slip`] of one entry.
     pub fn slip(mut self, name: &str, ours: f64, slip: &str) -> Self {
         check_slip(self.id, name, ours, slip);
+        self.done.insert(name.to_string());
+        self
+    }
+
+    /// [`check_within`] of one entry (an answer that needs a time integration).
+    pub fn check_within(mut self, name: &str, ours: f64, tol: f64) -> Self {
+        check_within(self.id, name, ours, tol);
+        self.done.insert(name.to_string());
+        self
+    }
+
+    /// [`check_slip_within`] of one entry.
+    pub fn slip_within(mut self, name: &str, ours: f64, slip: &str, tol: f64) -> Self {
+        check_slip_within(self.id, name, ours, slip, tol);
         self.done.insert(name.to_string());
         self
     }
@@ -305,6 +349,107 @@ pub fn ic_check(r: &Report, a: &str, b: &str) -> f64 {
     ic.check.unwrap_or_else(|| panic!("IC of {a} and {b} ({:?}) has no cross-check", ic.source))
 }
 
+/// The scene `s` with its file changed by `edit` (a variant of a lecture scene: another
+/// angle, another coefficient, an extra action), validated again.
+pub fn edited(s: &Scene, edit: impl FnOnce(&mut SceneSpec)) -> Scene {
+    let mut spec = s.spec.clone();
+    edit(&mut spec);
+    rbkin_core::scene::from_spec(spec).unwrap_or_else(|e| panic!("edited scene `{}`: {e}", s.model.title))
+}
+
+/// A simulation of scene `s` from t = 0, run with the scene's event actions until a stop
+/// action or the scene's end time (`simulation.until`, else `duration`).
+pub fn simulate(s: &Scene) -> Simulator<'_> {
+    let mut sim = Simulator::new(&s.model, Default::default()).unwrap_or_else(|e| panic!("{}: cannot start the simulation: {e}", s.model.title));
+    sim.advance(s.model.duration).unwrap_or_else(|e| panic!("{}: simulation failed at t = {}: {e}", s.model.title, sim.t));
+    sim
+}
+
+/// The report of a simulation's current state, with its kinetics in the simulation's current
+/// masses and contact regimes (after a mass change, the new masses).
+pub fn sim_report(s: &Scene, sim: &mut Simulator<'_>) -> Report {
+    let state = sim.state().unwrap_or_else(|e| panic!("{}: state at t = {}: {e}", s.model.title, sim.t));
+    let mut r = rbkin_core::report::build(&s.model, &s.structure, &state);
+    r.dof = s.structure.dof;
+    r.kinetics = Some(rbkin_core::report::kinetics(&s.model, &state, sim.kinetics()).unwrap_or_else(|e| panic!("{}: kinetics at t = {}: {e}", s.model.title, sim.t)));
+    r
+}
+
+/// The event record `name` of a simulation (panics if it did not happen).
+pub fn event_record<'a>(sim: &'a Simulator<'_>, name: &str) -> &'a rbkin_core::simulate::EventRecord {
+    sim.events.iter().find(|e| e.name == name).unwrap_or_else(|| {
+        let names: Vec<&str> = sim.events.iter().map(|e| e.name.as_str()).collect();
+        panic!("event `{name}` did not happen (events: {names:?})")
+    })
+}
+
+/// A body's ω in an event record's `omega_before` / `omega_after`.
+pub fn omega_in(list: &[(String, f64)], body: &str) -> f64 {
+    list.iter().find(|(n, _)| n == body).map(|x| x.1).unwrap_or_else(|| panic!("no body {body} in {list:?}"))
+}
+
+/// The kinetics section of a report (panics for a scene without masses).
+pub fn kinetics(r: &Report) -> &KineticsReport {
+    r.kinetics.as_ref().unwrap_or_else(|| panic!("report of `{}` has no kinetics section", r.title))
+}
+
+/// The reaction of joint `name`: the force and couple on its first body.
+pub fn reaction<'a>(r: &'a Report, name: &str) -> &'a ReactionReport {
+    let k = kinetics(r);
+    k.reactions.iter().find(|x| x.joint == name).unwrap_or_else(|| {
+        let names: Vec<&str> = k.reactions.iter().map(|x| x.joint.as_str()).collect();
+        panic!("no reaction of joint {name:?} (joints: {names:?})")
+    })
+}
+
+/// The contact report of rolling joint `name`.
+pub fn contact<'a>(r: &'a Report, name: &str) -> &'a ContactReport {
+    kinetics(r).contacts.iter().find(|x| x.joint == name).unwrap_or_else(|| panic!("no rolling contact {name:?}"))
+}
+
+/// Mass properties of body `name` as the model holds them (SI).
+pub fn mass_of(s: &Scene, name: &str) -> rbkin_core::model::MassProps {
+    let b = s.model.bodies.iter().find(|b| b.name == name).unwrap_or_else(|| panic!("no body {name}"));
+    b.mass.unwrap_or_else(|| panic!("body {name} has no mass"))
+}
+
+/// Column of body `name`'s x coordinate in q (its y and φ follow).
+pub fn col(s: &Scene, name: &str) -> usize {
+    let k = s.model.bodies.iter().position(|b| b.name == name).unwrap_or_else(|| panic!("no body {name}"));
+    assert!(k > 0, "the ground has no coordinates");
+    3 * (k - 1)
+}
+
+/// Magnitude of gravity, m/s² (the scene's, 9.81 by default).
+pub fn g(s: &Scene) -> f64 {
+    s.model.gravity.norm()
+}
+
+/// a + b.
+pub fn add(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] + b[0], a[1] + b[1]]
+}
+
+/// k a.
+pub fn scale(k: f64, a: [f64; 2]) -> [f64; 2] {
+    [k * a[0], k * a[1]]
+}
+
+/// a × b (the z component).
+pub fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+/// k × a (a turned a quarter turn counter-clockwise).
+pub fn perp(a: [f64; 2]) -> [f64; 2] {
+    [-a[1], a[0]]
+}
+
+/// a / |a|.
+pub fn unit(a: [f64; 2]) -> [f64; 2] {
+    scale(1.0 / norm(a), a)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -345,23 +490,56 @@ mod tests {
         check("8.3", "omega_BD", a.value * (1.0 + 2e-9));
     }
 
+    // ... so is one 2e-6 off under the integration tolerance, ...
+    #[test]
+    #[should_panic(expected = "exact")]
+    fn check_within_rejects_a_value_off_by_more_than_its_tolerance() {
+        compare_entry("test", &entry("yes", Some("1.00")), 1.0 + 2e-6, None, INTEGRATED);
+    }
+
+    // ... a tolerance looser than INTEGRATED is refused, ...
+    #[test]
+    #[should_panic(expected = "outside")]
+    fn check_within_refuses_a_loose_tolerance() {
+        compare_entry("test", &entry("yes", Some("1.00")), 1.0, None, 1e-3);
+    }
+
     // ... a printed value the exact one does not round to is rejected, ...
     #[test]
     #[should_panic(expected = "does not round")]
     fn check_rejects_a_printed_value_that_does_not_round() {
-        compare_entry("test", &entry("yes", Some("1.01")), 1.0, None);
+        compare_entry("test", &entry("yes", Some("1.01")), 1.0, None, EXACT);
     }
 
     // ... and so is a value named a lecture slip that rounds to the printed one.
     #[test]
     #[should_panic(expected = "expected NOT to match")]
     fn a_named_slip_must_really_be_off() {
-        compare_entry("test", &entry("NO: pretend", Some("1.00")), 1.0, Some("pretend"));
+        compare_entry("test", &entry("NO: pretend", Some("1.00")), 1.0, Some("pretend"), EXACT);
+    }
+
+    // A computed zero (reference round-off) is compared absolutely; a small value that is
+    // not a zero keeps its relative tolerance.
+    #[test]
+    fn round_off_zeros_are_absolute() {
+        let mut z = entry("yes", Some("0"));
+        z.value = -1.8e-14;
+        compare_entry("test", &z, 3.0e-14, None, EXACT);
+        compare_entry("test", &z, -5e-10, None, EXACT);
+    }
+
+    #[test]
+    #[should_panic(expected = "exact")]
+    fn small_nonzero_values_stay_relative() {
+        let mut z = entry("n/a (not printed)", None);
+        z.value = 1e-6;
+        compare_entry("test", &z, 1e-6 + 1e-14, None, EXACT);
     }
 
     #[test]
     fn exact_and_printed_agreement_passes() {
-        compare_entry("test", &entry("yes", Some("1.00")), 1.0, None);
-        compare_entry("test", &entry("rounding (1 %)", Some("1.01")), 1.0, Some("rounded"));
+        compare_entry("test", &entry("yes", Some("1.00")), 1.0, None, EXACT);
+        compare_entry("test", &entry("rounding (1 %)", Some("1.01")), 1.0, Some("rounded"), EXACT);
+        compare_entry("test", &entry("yes", Some("1.00")), 1.0 + 5e-7, None, INTEGRATED);
     }
 }
