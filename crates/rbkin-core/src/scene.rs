@@ -685,6 +685,10 @@ impl Builder {
                     return;
                 }
                 let mesh = if *internal { Mesh::Internal } else { Mesh::External };
+                if *internal && !(cb.radius > ca.radius) {
+                    self.err(format!("{path}.b.radius"), "an internal gear `a` meshes inside `b`, so `b` must be the larger circle");
+                    return;
+                }
                 let Some(c0) = self.no_slip_c0(path, &ca, &cb, mesh) else { return };
                 (name.clone().unwrap_or_else(|| format!("gear{i}")), ConstraintKind::Gear(Gear { a: ca, b: cb, mesh, c0 }))
             }
