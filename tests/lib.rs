@@ -139,14 +139,12 @@ pub fn report(id: &str, t: f64) -> Report {
 }
 
 /// The report of lecture scene `id` at the first occurrence of event `name`
-/// ([`Scene::find_event`]); panics if it does not happen within the scene's duration.
+/// ([`Scene::analyze_event`]); panics if it does not happen within the scene's duration.
 pub fn event_report(id: &str, name: &str) -> Report {
     let s = scene(id);
-    let state = s
-        .find_event(name)
+    s.analyze_event(name)
         .unwrap_or_else(|e| panic!("{id}: event `{name}`: {e}"))
-        .unwrap_or_else(|| panic!("{id}: event `{name}` does not happen within {} s", s.model.duration));
-    rbkin_core::report::build(&s.model, &s.structure, &state)
+        .unwrap_or_else(|| panic!("{id}: event `{name}` does not happen within {} s", s.model.duration))
 }
 
 /// Every example of `examples.json`, read once.

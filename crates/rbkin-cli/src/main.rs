@@ -115,30 +115,23 @@ fn main() -> ExitCode {
                 eprintln!("rbkin: --t must be a finite number of seconds");
                 return ExitCode::from(2);
             }
-            let state = match &event {
-                Some(name) => match s.find_event(name) {
-                    Ok(Some(st)) => Ok(st),
+            let report = match &event {
+                Some(name) => match s.analyze_event(name) {
+                    Ok(Some(r)) => Ok(r),
                     Ok(None) => {
                         eprintln!("rbkin: event `{name}` does not happen within the scene's duration ({} s)", s.model.duration);
                         return ExitCode::from(3);
                     }
                     Err(e) => Err(e),
                 },
-                None => s.solve(t),
+                None => s.analyze(t),
             };
-            let state = match state {
-                Ok(st) => st,
+            let report = match report {
+                Ok(r) => r,
                 Err(e @ rbkin_core::SolveError::Unknown { .. }) => {
                     eprintln!("rbkin: {e}");
                     return ExitCode::from(2);
                 }
-                Err(e) => {
-                    eprintln!("rbkin: {e}");
-                    return ExitCode::from(3);
-                }
-            };
-            let report = match s.report(&state) {
-                Ok(r) => r,
                 Err(e) => {
                     eprintln!("rbkin: {e}");
                     return ExitCode::from(3);

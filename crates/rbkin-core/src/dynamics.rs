@@ -158,6 +158,9 @@ impl<'m> Kinetics<'m> {
         } else {
             self.solve_dense(&rows, &applied, &f, &offsets, t)?
         };
+        if !qdd.iter().chain(&lambda).chain(&applied).all(|x| x.is_finite()) {
+            return Err(SolveError::NotFinite { t, what: "kinetics".into() });
+        }
         let mut constraint_power = vec![0.0; model.constraints.len()];
         for (ci, c) in model.constraints.iter().enumerate() {
             let o = offsets[ci];

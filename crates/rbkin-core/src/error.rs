@@ -95,6 +95,14 @@ pub enum SolveError {
         /// Remaining degrees of freedom.
         dof: usize,
     },
+    /// The numbers grew beyond floating point (forces or rates too large for the mechanism).
+    #[error("the solution at t = {t} s is not finite ({what}): the forces or prescribed rates are too large for this mechanism")]
+    NotFinite {
+        /// Time.
+        t: f64,
+        /// Which solve.
+        what: String,
+    },
     /// A query named something the model does not have.
     #[error("unknown {what} `{name}`")]
     Unknown {

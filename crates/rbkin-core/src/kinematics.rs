@@ -296,6 +296,9 @@ impl<'m> Kinematics<'m> {
         if !(ares <= 1e-8 * ascale) {
             return Err(SolveError::Singular { t, rank: f.rank(), needed: self.rows.len().min(n), what: "acceleration".into() });
         }
+        if !q.iter().chain(&qd).chain(&qdd).all(|x| x.is_finite()) {
+            return Err(SolveError::NotFinite { t, what: "kinematics".into() });
+        }
         Ok(State { t, q, qd, qdd, dof })
     }
 

@@ -63,30 +63,63 @@ impl Scene {
     }
 
     /// Solves the scene at time `t`: following the drawn assembly branch from t = 0 for a
-    /// driven scene, by simulating from t = 0 for a dynamic one (events apply).
+    /// driven scene, by simulating from t = 0 for a dynamic one (its events act on the way).
     pub fn solve(&self, t: f64) -> Result<State, SolveError> {
         if self.is_dynamic() && t != 0.0 {
-            if t < 0.0 {
-                return Err(SolveError::Unknown { what: "time (a dynamic scene runs forward from t = 0)".into(), name: t.to_string() });
-            }
-            let mut sim = simulate::Simulator::new(&self.model, Default::default())?;
-            sim.advance(t)?;
-            let mut s = sim.state()?;
-            s.dof = self.structure.dof;
-            return Ok(s);
+            return self.simulate_to(t, None).map(|r| r.0);
         }
         let mut k = Kinematics::new(&self.model, SolveOptions::default());
         let s0 = self.initial_state()?;
         if t == 0.0 { Ok(s0) } else { k.advance(&s0, t) }
     }
 
+    /// Simulates a dynamic scene from t = 0 to `t` or to the first occurrence of event
+    /// `stop_at` (after its own actions), every event acting on the way. Returns the state and
+    /// its report (built with the masses and contact regimes of that moment), or `None` when
+    /// `stop_at` does not happen.
+    fn simulate_to(&self, t: f64, stop_at: Option<&str>) -> Result<(State, Option<Report>), SolveError> {
+        if t < 0.0 {
+            return Err(SolveError::Unknown { what: "time (a dynamic scene runs forward from t = 0)".into(), name: t.to_string() });
+        }
+        let mut m = self.model.clone();
+        if let Some(name) = stop_at {
+            for e in &mut m.events {
+                if e.name == name {
+                    e.actions.push(event::Action::Stop);
+                }
+            }
+        }
+        let mut sim = simulate::Simulator::new(&m, Default::default())?;
+        sim.advance(t)?;
+        let mut s = sim.state()?;
+        s.dof = self.structure.dof;
+        if stop_at.is_some() && !sim.events.iter().any(|e| Some(e.name.as_str()) == stop_at) {
+            return Ok((s, None));
+        }
+        let mut r = report::build(&m, &self.structure, &s);
+        r.warnings.clear();
+        r.kinetics = Some(report::kinetics(&m, &s, sim.kinetics())?);
+        if stop_at.is_none() && sim.stopped && s.t < t {
+            let by = sim.events.last().map(|e| e.name.clone()).unwrap_or_default();
+            r.warnings.push(format!("the simulation stops at event `{by}` at t = {} s, before the requested t = {t} s; this is the state there", s.t));
+        }
+        Ok((s, Some(r)))
+    }
+
     /// The report at time `t`, with the kinetics section for scenes with masses.
     pub fn analyze(&self, t: f64) -> Result<Report, SolveError> {
+        if self.is_dynamic() && t != 0.0 {
+            let (s, r) = self.simulate_to(t, None)?;
+            return match r {
+                Some(r) => Ok(r),
+                None => self.report(&s),
+            };
+        }
         let s = self.solve(t)?;
         self.report(&s)
     }
 
-    /// The report of a solved state.
+    /// The report of a solved state of a driven scene, or of a dynamic scene at t = 0.
     pub fn report(&self, s: &State) -> Result<Report, SolveError> {
         let mut r = report::build(&self.model, &self.structure, s);
         if report::has_masses(&self.model) {
@@ -99,26 +132,31 @@ impl Scene {
         Ok(r)
     }
 
-    /// The first time in (0, duration] at which event `name` happens, with the state there.
-    /// Driven scenes are scanned kinematically; dynamic ones are simulated (the event's
-    /// actions do not run: it is only located).
-    pub fn find_event(&self, name: &str) -> Result<Option<State>, SolveError> {
-        let Some(ev) = self.model.events.iter().find(|e| e.name == name) else {
-            return Err(SolveError::Unknown { what: "event".into(), name: name.into() });
-        };
+    /// The report at the first occurrence of event `name` within the scene's duration
+    /// (after the event's own actions for a dynamic scene), or `None`.
+    pub fn analyze_event(&self, name: &str) -> Result<Option<Report>, SolveError> {
         if self.is_dynamic() {
-            let mut m = self.model.clone();
-            for e in &mut m.events {
-                e.actions = if e.name == name { vec![event::Action::Stop] } else { Vec::new() };
-            }
-            let mut sim = simulate::Simulator::new(&m, Default::default())?;
-            sim.advance(m.duration)?;
-            if !sim.stopped {
-                return Ok(None);
-            }
-            let mut s = sim.state()?;
-            s.dof = self.structure.dof;
-            return Ok(Some(s));
+            self.check_event(name)?;
+            return Ok(self.simulate_to(self.model.duration, Some(name))?.1);
+        }
+        match self.find_event(name)? {
+            Some(s) => self.report(&s).map(Some),
+            None => Ok(None),
+        }
+    }
+
+    fn check_event(&self, name: &str) -> Result<&event::Event, SolveError> {
+        self.model.events.iter().find(|e| e.name == name).ok_or_else(|| SolveError::Unknown { what: "event".into(), name: name.into() })
+    }
+
+    /// The first time in (0, duration] at which event `name` happens, with the state there.
+    /// Driven scenes are scanned kinematically; dynamic ones are simulated with every event
+    /// acting, and the state is the one after the named event's own actions.
+    pub fn find_event(&self, name: &str) -> Result<Option<State>, SolveError> {
+        let ev = self.check_event(name)?;
+        if self.is_dynamic() {
+            let (s, r) = self.simulate_to(self.model.duration, Some(name))?;
+            return Ok(r.map(|_| s));
         }
         let mut k = Kinematics::new(&self.model, SolveOptions::default());
         let s0 = k.solve_at(self.model.q0.clone(), &self.model.qd0, 0.0)?;

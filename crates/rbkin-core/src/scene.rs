@@ -40,6 +40,8 @@ pub mod limits {
     pub const COEFFICIENTS: usize = 16;
     /// Largest coordinate magnitude, in metres.
     pub const COORDINATE: f64 = 1e6;
+    /// Largest magnitude of any number once in SI units (forces, stiffnesses, rates, …).
+    pub const MAGNITUDE: f64 = 1e12;
 }
 
 /// A loaded scene: the file as written and the model it describes.
@@ -235,13 +237,18 @@ impl Builder {
         self.problems.push(Problem { path: path.into(), message: msg.into() });
     }
 
-    /// A finite number, converted by `k`.
+    /// A finite number, converted by `k`, within ±[`limits::MAGNITUDE`] once in SI.
     fn num(&mut self, path: &str, v: f64, k: f64) -> f64 {
         if !v.is_finite() {
             self.err(path, "must be a finite number");
             return 0.0;
         }
-        v * k
+        let x = v * k;
+        if !(x.abs() <= limits::MAGNITUDE) {
+            self.err(path, format!("{v} is beyond the supported range (±{:e} in SI units)", limits::MAGNITUDE));
+            return 0.0;
+        }
+        x
     }
 
     fn pos_num(&mut self, path: &str, v: f64, k: f64, what: &str) -> f64 {
