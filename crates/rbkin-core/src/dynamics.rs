@@ -74,6 +74,8 @@ pub struct Kinetics<'m> {
     pub mass: Vec<[f64; 3]>,
     /// Regime per constraint (used by rolling contacts with friction).
     pub regimes: Vec<Regime>,
+    /// One-sided contacts that are open (all their rows off).
+    pub separated: Vec<bool>,
     sparse: Option<SparseNormal>,
 }
 
@@ -103,6 +105,7 @@ impl<'m> Kinetics<'m> {
             kin: Kinematics::new(model, SolveOptions::default()),
             mass,
             regimes: vec![Regime::Rolling; model.constraints.len()],
+            separated: model.constraints.iter().map(|c| c.kind.starts_open()).collect(),
             sparse: None,
         }
     }
@@ -117,7 +120,49 @@ impl<'m> Kinetics<'m> {
     pub fn set_regime(&mut self, ci: usize, regime: Regime, q: &[f64], t: f64) -> Result<(), SolveError> {
         self.regimes[ci] = regime;
         let row = row_offsets(self.model)[ci] + 1;
-        self.kin.set_row_off(row, matches!(regime, Regime::Sliding { .. }), q, t)
+        self.kin.set_row_off(row, self.separated[ci] || matches!(regime, Regime::Sliding { .. }), q, t)
+    }
+
+    /// Opens (true) or closes a one-sided contact; closing re-zeroes its rows at pose `q`.
+    pub fn set_separated(&mut self, ci: usize, open: bool, q: &[f64], t: f64) -> Result<(), SolveError> {
+        self.separated[ci] = open;
+        let o = row_offsets(self.model)[ci];
+        let rows = self.model.constraints[ci].kind.rows();
+        for r in o..o + rows {
+            let sliding_row = r == o + 1 && matches!(self.regimes[ci], Regime::Sliding { .. });
+            self.kin.set_row_off(r, open || sliding_row, q, t)?;
+        }
+        Ok(())
+    }
+
+    /// Normal force of one-sided contact `ci` (N, positive while it pushes), from a solution.
+    pub fn normal_force(&self, ci: usize, sol: &Solution) -> Option<f64> {
+        let o = row_offsets(self.model)[ci];
+        match &self.model.constraints[ci].kind {
+            ConstraintKind::RollingLine(r) if r.unilateral.is_some() => Some(-sol.lambda[o]),
+            ConstraintKind::PinInSlot(p) => p.unilateral.map(|(side, _, _)| -side * sol.lambda[o]),
+            _ => None,
+        }
+    }
+
+    /// Gap of one-sided contact `ci` (m, positive when open), its unit normal pointing into
+    /// the gap, the contact point on the moving body (world) and the restitution.
+    pub fn gap(&self, ci: usize, f: &[Frame]) -> Option<(f64, Vec2, Vec2, f64)> {
+        match &self.model.constraints[ci].kind {
+            ConstraintKind::RollingLine(r) => r.unilateral.map(|(e, _)| {
+                let (fi, fj) = (&f[r.wheel.body.0], &f[r.line.body.0]);
+                let n = perp(fj.rotate(r.line.dir)) * r.side;
+                let c = fi.pos(r.wheel.center);
+                (n.dot(&(c - fj.pos(r.line.local))) - r.wheel.radius, n, c - n * r.wheel.radius, e)
+            }),
+            ConstraintKind::PinInSlot(p) => p.unilateral.map(|(side, e, _)| {
+                let (fi, fj) = (&f[p.point.body.0], &f[p.line.body.0]);
+                let n = perp(fj.rotate(p.line.dir)) * side;
+                let x = fi.pos(p.point.local);
+                (n.dot(&(x - fj.pos(p.line.local))), n, x, e)
+            }),
+            _ => None,
+        }
     }
 
     /// The kinematic solver (for projections).
@@ -151,7 +196,7 @@ impl<'m> Kinetics<'m> {
         let f = self.frames(q, qd);
         let (applied, load_power) = self.applied(&f, t);
         let offsets = row_offsets(model);
-        let sliding = self.regimes.iter().any(|r| matches!(r, Regime::Sliding { .. }));
+        let sliding = (0..rows.len()).any(|r| self.kin.is_row_off(r));
         let all_massive = self.mass.iter().all(|m| m[0] > 0.0 && m[2] > 0.0);
         let (qdd, lambda) = if n > DENSE_LIMIT && all_massive && !sliding {
             self.solve_sparse(&rows, &applied, t)?
@@ -167,7 +212,7 @@ impl<'m> Kinetics<'m> {
             match &c.kind {
                 // Power of a driver's reaction −Φqᵀλ on q̇ = λ Φt (since Φq q̇ = −Φt).
                 ConstraintKind::Driver(_) => constraint_power[ci] = lambda[o] * rows[o].phi_t,
-                ConstraintKind::RollingLine(r) => {
+                ConstraintKind::RollingLine(r) if !self.separated[ci] => {
                     if let (Regime::Sliding { sigma }, Some(fr)) = (self.regimes[ci], r.friction) {
                         let normal = -lambda[o];
                         let (u, slip) = slip_velocity(r, &f);
@@ -184,12 +229,14 @@ impl<'m> Kinetics<'m> {
     fn solve_dense(&self, rows: &[Row], applied: &[f64], f: &[Frame], offsets: &[usize], t: f64) -> Result<(Vec<f64>, Vec<f64>), SolveError> {
         let n = applied.len();
         let m = rows.len();
-        let mut active = vec![true; m];
+        let active: Vec<bool> = (0..m).map(|r| !self.kin.is_row_off(r)).collect();
         let mut friction_cols: Vec<(usize, Vec<(usize, f64)>)> = Vec::new();
         for (ci, c) in self.model.constraints.iter().enumerate() {
+            if self.separated[ci] {
+                continue;
+            }
             if let (ConstraintKind::RollingLine(r), Regime::Sliding { sigma }) = (&c.kind, self.regimes[ci]) {
                 let mu = r.friction.map(|fr| fr.mu_kinetic).unwrap_or(0.0);
-                active[offsets[ci] + 1] = false;
                 // G: generalized direction of a unit force along u at the contact, on the
                 // wheel, and its opposite on the line's body.
                 let (fi, fj) = (&f[r.wheel.body.0], &f[r.line.body.0]);
@@ -289,7 +336,7 @@ impl<'m> Kinetics<'m> {
         // A contact that is slipping now slides against its slip.
         for (ci, c) in model.constraints.iter().enumerate() {
             if let ConstraintKind::RollingLine(r) = &c.kind {
-                if r.friction.is_some() {
+                if r.friction.is_some() && !self.separated[ci] {
                     let (_, slip) = slip_velocity(r, &f);
                     let vs = 1e-9 * (1.0 + f[r.wheel.body.0].v.norm());
                     if slip.abs() > vs {
@@ -304,7 +351,7 @@ impl<'m> Kinetics<'m> {
         for _ in 0..4 {
             let mut changed = false;
             for (ci, c) in model.constraints.iter().enumerate() {
-                if let (ConstraintKind::RollingLine(r), Regime::Rolling) = (&c.kind, self.regimes[ci]) {
+                if let (ConstraintKind::RollingLine(r), Regime::Rolling, false) = (&c.kind, self.regimes[ci], self.separated[ci]) {
                     if let Some(fr) = r.friction {
                         let (normal, fric) = (-sol.lambda[offsets[ci]], -sol.lambda[offsets[ci] + 1]);
                         if fric.abs() > fr.mu_static * normal.max(0.0) * (1.0 + 1e-12) + 1e-12 {

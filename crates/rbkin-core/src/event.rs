@@ -90,6 +90,8 @@ pub enum Action {
         normal: Vec2,
         /// Coefficient of restitution.
         restitution: f64,
+        /// The struck body (the ground for a fixed surface).
+        surface: BodyId,
     },
 }
 

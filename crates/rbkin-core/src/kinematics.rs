@@ -83,7 +83,13 @@ impl<'m> Kinematics<'m> {
             rows: Vec::with_capacity(model.n_rows()),
             frames: Vec::with_capacity(model.bodies.len()),
             sparse: None,
-            off: vec![false; model.n_rows()],
+            off: {
+                let mut off = Vec::with_capacity(model.n_rows());
+                for c in &model.constraints {
+                    off.extend(std::iter::repeat_n(c.kind.starts_open(), c.kind.rows()));
+                }
+                off
+            },
             shift: vec![0.0; model.n_rows()],
         }
     }

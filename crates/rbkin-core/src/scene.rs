@@ -606,7 +606,7 @@ impl Builder {
                 let theta0 = self.frames[pa.body.0].phi - self.frames[pb.body.0].phi;
                 (name.clone().unwrap_or_else(|| default_name(a)), ConstraintKind::Weld(Weld { a: pa, b: pb, theta0 }))
             }
-            JointSpec::Slider { name, point, line } | JointSpec::PinInSlot { name, point, line } => {
+            JointSpec::Slider { name, point, line } | JointSpec::PinInSlot { name, point, line, .. } => {
                 let (p, l) = (self.point(&format!("{path}.point"), point), self.line(&format!("{path}.line"), line));
                 let (Some(p), Some(l)) = (p, l) else { return };
                 if self.same_body(path, p.body, l.body) {
@@ -617,10 +617,27 @@ impl Builder {
                     let theta0 = self.frames[p.body.0].phi - self.frames[l.body.0].phi;
                     (n, ConstraintKind::Slider(Slider { point: p, line: l, theta0 }))
                 } else {
-                    (n, ConstraintKind::PinInSlot(PinInSlot { point: p, line: l }))
+                    let unilateral = match j {
+                        JointSpec::PinInSlot { unilateral: Some(c), .. } => {
+                            let e = self.restitution(&format!("{path}.unilateral.restitution"), c.restitution);
+                            // The side of the body's mass centre (frame origin).
+                            let (fi, fj) = (self.frames[p.body.0], self.frames[l.body.0]);
+                            let side = perp(fj.rotate(l.dir)).dot(&(fi.r - fj.pos(l.local)));
+                            if side == 0.0 {
+                                self.err(format!("{path}.unilateral"), "the body's mass centre lies on the line: which side the contact pushes toward is not defined");
+                            }
+                            let gap = side.signum() * perp(fj.rotate(l.dir)).dot(&(fi.pos(p.local) - fj.pos(l.local)));
+                            if gap < -1e-9 {
+                                self.err(format!("{path}.point"), "the point is drawn on the wrong side of a one-sided contact");
+                            }
+                            Some((side.signum(), e, gap > 1e-9))
+                        }
+                        _ => None,
+                    };
+                    (n, ConstraintKind::PinInSlot(PinInSlot { point: p, line: l, unilateral }))
                 }
             }
-            JointSpec::Rolling { name, wheel, line, circle, inside, friction } => {
+            JointSpec::Rolling { name, wheel, line, circle, inside, friction, unilateral } => {
                 let friction = friction.as_ref().and_then(|fr| self.friction(&format!("{path}.friction"), fr));
                 let w = self.circle(&format!("{path}.wheel"), wheel);
                 let n = name.clone().unwrap_or_else(|| format!("rolling{i}"));
@@ -640,13 +657,24 @@ impl Builder {
                         let u = fj.rotate(l.dir);
                         let side = if perp(u).dot(&d) >= 0.0 { 1.0 } else { -1.0 };
                         let c0 = u.dot(&d) + side * w.radius * (fi.phi - fj.phi);
-                        (n, ConstraintKind::RollingLine(RollingLine { wheel: w, line: l, side, c0, friction }))
+                        let gap = side * perp(u).dot(&d) - w.radius;
+                        let unilateral = unilateral.as_ref().map(|c| (self.restitution(&format!("{path}.unilateral.restitution"), c.restitution), gap > 1e-9));
+                        if unilateral.is_some() && gap < -1e-9 {
+                            self.err(format!("{path}.wheel"), "the wheel is drawn overlapping the line of a one-sided contact");
+                        }
+                        (n, ConstraintKind::RollingLine(RollingLine { wheel: w, line: l, side, c0, friction, unilateral }))
                     }
                     (None, Some(c)) => {
                         let on = self.circle(&format!("{path}.circle"), c);
                         let (Some(w), Some(on)) = (w, on) else { return };
                         if self.same_body(path, w.body, on.body) {
                             return;
+                        }
+                        if unilateral.is_some() {
+                            self.err(format!("{path}.unilateral"), "one-sided contact is supported for rolling on a line, not on a circle");
+                        }
+                        if friction.is_some() {
+                            self.err(format!("{path}.friction"), "friction is supported for rolling on a line, not on a circle");
                         }
                         let mesh = if *inside { Mesh::Internal } else { Mesh::External };
                         if *inside && !(on.radius > w.radius) {
@@ -911,19 +939,21 @@ impl Builder {
                     };
                     actions.push(Action::SetMass { body: id, mass: m, inertia: i });
                 }
-                ActionSpec::Impact { point, normal, restitution } => {
+                ActionSpec::Impact { point, normal, restitution, surface } => {
                     let p = self.point(&format!("{ap}.point"), point);
+                    let surface = self.any_body(&format!("{ap}.surface"), surface);
                     let n = Vec2::new(self.num(&format!("{ap}.normal[0]"), normal[0], 1.0), self.num(&format!("{ap}.normal[1]"), normal[1], 1.0));
-                    let e = self.num(&format!("{ap}.restitution"), *restitution, 1.0);
-                    if !(0.0..=1.0).contains(&e) {
-                        self.err(format!("{ap}.restitution"), "the coefficient of restitution must lie in [0, 1]");
-                    }
+                    let e = self.restitution(&format!("{ap}.restitution"), *restitution);
                     if !(n.norm() > 1e-12) {
                         self.err(format!("{ap}.normal"), "normal must not be zero");
                         continue;
                     }
-                    if let Some(p) = p {
-                        actions.push(Action::Impact { point: p, normal: n.normalize(), restitution: e });
+                    if let (Some(p), Some(surface)) = (p, surface) {
+                        if p.body == surface {
+                            self.err(format!("{ap}.surface"), "a body cannot strike itself");
+                            continue;
+                        }
+                        actions.push(Action::Impact { point: p, normal: n.normalize(), restitution: e, surface });
                     }
                 }
             }
@@ -931,6 +961,14 @@ impl Builder {
         if let Some(quantity) = quantity {
             self.events.push(Event { name: e.name.clone(), quantity, equals, direction: e.direction, actions });
         }
+    }
+
+    fn restitution(&mut self, path: &str, e: f64) -> f64 {
+        let e = self.num(path, e, 1.0);
+        if !(0.0..=1.0).contains(&e) {
+            self.err(path, "the coefficient of restitution must lie in [0, 1]");
+        }
+        e
     }
 
     fn friction(&mut self, path: &str, f: &FrictionSpec) -> Option<Friction> {

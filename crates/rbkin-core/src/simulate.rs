@@ -128,6 +128,9 @@ pub struct Simulator<'m> {
     /// True once a stop action has run.
     pub stopped: bool,
     skip: Vec<bool>,
+    /// After a bounce, the next substep is kept within the rebound's rise (half its flight),
+    /// so a landing cannot hide inside the substep during which the slot is not watched.
+    h_cap: Option<f64>,
 }
 
 type Y = Vec<f64>;
@@ -171,7 +174,7 @@ impl<'m> Simulator<'m> {
             }
         }
         let work = vec![0.0; entries.len()];
-        let nev = model.events.len() + model.constraints.len();
+        let nev = model.events.len() + 2 * model.constraints.len();
         let mut s = Simulator {
             kin,
             opts,
@@ -187,6 +190,7 @@ impl<'m> Simulator<'m> {
             events: Vec::new(),
             stopped: false,
             skip: vec![false; nev],
+            h_cap: None,
         };
         s.kin.solve_settled(&s.q, &s.qd, 0.0)?;
         s.e0 = s.mechanical_energy();
@@ -335,17 +339,24 @@ impl<'m> Simulator<'m> {
         Ok(())
     }
 
-    /// Event functions now: scene events, then one per constraint (friction).
+    /// Event functions now: scene events, then two per constraint: a rolling contact's
+    /// friction margin μs N − |F| (or a sliding one's slip speed), and a one-sided contact's
+    /// normal force while closed (or its gap while open).
     fn event_values(&mut self) -> Result<Vec<f64>, SolveError> {
         let model = self.model();
         let f = self.kin.frames(&self.q, &self.qd);
         let mut g: Vec<f64> = model.events.iter().map(|e| e.quantity.measure(&f, self.t) - e.equals).collect();
-        let need_forces = model.constraints.iter().any(|c| matches!(&c.kind, ConstraintKind::RollingLine(r) if r.friction.is_some()));
+        let need_forces = model.constraints.iter().any(|c| match &c.kind {
+            ConstraintKind::RollingLine(r) => r.friction.is_some() || r.unilateral.is_some(),
+            ConstraintKind::PinInSlot(p) => p.unilateral.is_some(),
+            _ => false,
+        });
         let sol = if need_forces { Some(self.kin.solve(&self.q, &self.qd, self.t)?) } else { None };
         let offsets = row_offsets(model);
         for (ci, c) in model.constraints.iter().enumerate() {
-            let v = match (&c.kind, &sol) {
-                (ConstraintKind::RollingLine(r), Some(sol)) if r.friction.is_some() => {
+            let open = self.kin.separated[ci];
+            let friction = match (&c.kind, &sol) {
+                (ConstraintKind::RollingLine(r), Some(sol)) if r.friction.is_some() && !open => {
                     let fr = r.friction.unwrap_or(crate::constraint::rolling::Friction { mu_static: 0.0, mu_kinetic: 0.0 });
                     match self.kin.regimes[ci] {
                         Regime::Rolling => fr.mu_static * (-sol.lambda[offsets[ci]]).max(0.0) - sol.lambda[offsets[ci] + 1].abs(),
@@ -354,7 +365,13 @@ impl<'m> Simulator<'m> {
                 }
                 _ => 1.0,
             };
-            g.push(v);
+            let contact = match (&sol, open) {
+                (Some(sol), false) => self.kin.normal_force(ci, sol).unwrap_or(1.0),
+                (_, true) => self.kin.gap(ci, &f).map(|x| x.0).unwrap_or(1.0),
+                _ => 1.0,
+            };
+            g.push(friction);
+            g.push(contact);
         }
         Ok(g)
     }
@@ -368,7 +385,7 @@ impl<'m> Simulator<'m> {
             if substeps > self.opts.max_substeps {
                 return Err(SolveError::NoConvergence { t: self.t, iterations: substeps, residual: f64::NAN, worst: "integration (too many substeps)".into() });
             }
-            let h = self.h.min(t_end - self.t);
+            let h = self.h.min(t_end - self.t).min(self.h_cap.take().unwrap_or(f64::INFINITY));
             let y0 = self.pack();
             let (t0, g0) = (self.t, self.event_values()?);
             let (y1, err, _) = match self.dp_step(t0, &y0, &k1, h) {
@@ -502,15 +519,52 @@ impl<'m> Simulator<'m> {
                         self.kin.mass[body.0 - 1] = [*mass, *mass, *inertia];
                         record.actions.push(format!("mass of {} set to {mass} kg", model.body(*body).name));
                     }
-                    Action::Impact { point, normal, restitution } => {
-                        let imp = self.impact(point.body, point.local, *normal, *restitution)?;
+                    Action::Impact { point, normal, restitution, surface } => {
+                        let imp = self.impact(Some((point.body, point.local, *normal, *restitution, *surface)))?;
                         record.impulses = imp;
                         record.actions.push(format!("impact of {} with e = {restitution}", model.body(point.body).name));
                     }
                 }
             }
+        } else if (k - model.events.len()) % 2 == 1 {
+            let ci = (k - model.events.len()) / 2;
+            let name = model.constraints[ci].name.clone();
+            let q = self.q.clone();
+            if self.kin.separated[ci] {
+                // The gap closes: an impact along the contact normal, then the contact holds
+                // if the rebound is (numerically) nil.
+                let f = self.kin.frames(&self.q, &self.qd);
+                if let Some((_, n, x, e)) = self.kin.gap(ci, &f) {
+                    let (body, other) = model.constraints[ci].kind.bodies();
+                    let local = f[body.0].to_local(x);
+                    let v_in = -n.dot(&(f[body.0].vel(local) - f[other.0].vel(f[other.0].to_local(x))));
+                    // A rebound too slow to matter (it would take less than 1e-6 s to land
+                    // again) closes the contact, which ends a sequence of ever smaller bounces.
+                    let g = self.model().gravity.norm().max(1e-9);
+                    if e * v_in > 0.5e-6 * g {
+                        record.impulses = self.impact(Some((body, local, n, e, other)))?;
+                        record.name = format!("{name} bounces");
+                        self.h_cap = Some(0.5 * e * v_in / g);
+                        record.actions.push(format!("impact with e = {e}; rebound {:.6} m/s", e * v_in));
+                    } else {
+                        // Plastic: the contact's rows hold from now on, so the impulse also
+                        // stops any slip (rolling resumes where the contact has no friction
+                        // law; one with friction starts rolling and is re-tested below).
+                        self.kin.set_separated(ci, false, &q, self.t)?;
+                        record.impulses = self.impact(None)?;
+                        record.name = format!("{name} closes");
+                        record.actions.push(format!("plastic impact (e·v = {:.3e} m/s); the contact holds", e * v_in));
+                        let (qq, qd) = (self.q.clone(), self.qd.clone());
+                        self.kin.solve_settled(&qq, &qd, self.t)?;
+                    }
+                }
+            } else {
+                self.kin.set_separated(ci, true, &q, self.t)?;
+                record.name = format!("{name} opens");
+                record.actions.push("the normal force reached zero: the contact opens".into());
+            }
         } else {
-            let ci = k - model.events.len();
+            let ci = (k - model.events.len()) / 2;
             let c = &model.constraints[ci];
             match self.kin.regimes[ci] {
                 Regime::Rolling => {
@@ -545,9 +599,14 @@ impl<'m> Simulator<'m> {
         let e_after = self.mechanical_energy();
         record.energy_after = e_after;
         record.omega_after = self.omegas();
-        if (e_after - e_before).abs() > 0.0 && k < model.events.len() {
-            // Energy taken out (impact) or changed by a mass change: a ledger entry.
-            let name = format!("event {}", record.name);
+        if (e_after - e_before).abs() > 0.0 {
+            // Energy taken out (impact) or changed by a mass change: a ledger entry per scene
+            // event, and one per contact for its impacts.
+            let name = if k < model.events.len() {
+                format!("event {}", record.name)
+            } else {
+                format!("impacts at {}", model.constraints[(k - model.events.len()) / 2].name)
+            };
             let idx = match self.entries.iter().position(|e| *e == Entry::Event(name.clone())) {
                 Some(i) => i,
                 None => {
@@ -563,18 +622,21 @@ impl<'m> Simulator<'m> {
         Ok(())
     }
 
-    /// Impact of body point (`body`, `local`) on a fixed surface with unit normal `n`:
-    /// solves [M Φqᵀ c; Φq 0; cᵀ 0] [q̇⁺; Λ] = [M q̇⁻; −Φt; −e c·q̇⁻], c the gradient of
-    /// the point's normal velocity, so every joint still holds after the impact and the
-    /// point's normal velocity reverses with factor e. Returns the impulses.
-    fn impact(&mut self, body: BodyId, local: Vec2, n: Vec2, e: f64) -> Result<Vec<(String, [f64; 2])>, SolveError> {
+    /// An impact: solves [M Φqᵀ c; Φq 0; cᵀ 0] [q̇⁺; Λ] = [M q̇⁻; −Φt; −e c·q̇⁻], where c is
+    /// the gradient of the normal velocity of point (`body`, `local`) relative to the struck
+    /// body's material point there, so every joint still holds after the impact and the
+    /// point's normal velocity reverses with factor e. Without a striking point it is the
+    /// impulsive closure of the joints alone (a plastic contact). Returns the impulses.
+    #[allow(clippy::type_complexity)]
+    fn impact(&mut self, strike: Option<(BodyId, Vec2, Vec2, f64, BodyId)>) -> Result<Vec<(String, [f64; 2])>, SolveError> {
         let model = self.model();
         let nq = self.q.len();
         let (q, qd, t) = (self.q.clone(), self.qd.clone(), self.t);
         let rows = self.kin.kinematics().eval(&q, &qd, t)?.to_vec();
         let f: Vec<Frame> = self.kin.frames(&q, &qd);
         let m = rows.len();
-        let size = nq + m + 1;
+        let extra = usize::from(strike.is_some());
+        let size = nq + m + extra;
         let mut a = DMatrix::zeros(size, size);
         let mut b = DVector::zeros(size);
         for (k, mm) in self.kin.mass.iter().enumerate() {
@@ -593,17 +655,31 @@ impl<'m> Simulator<'m> {
                 }
             }
             b[nq + x] = -row.phi_t;
-        }
-        let rho = f[body.0].rotate(local);
-        let cgrad = [n.x, n.y, n.dot(&perp(rho))];
-        let vn = n.dot(&f[body.0].vel(local));
-        if let Some(c) = body.col() {
-            for d in 0..3 {
-                a[(nq + m, c + d)] = cgrad[d];
-                a[(c + d, nq + m)] = cgrad[d];
+            if self.kin.kinematics().is_row_off(x) {
+                // A switched-off row (open contact, sliding no-slip) takes no impulse.
+                a[(nq + x, nq + x)] = 1.0;
+                b[nq + x] = 0.0;
             }
         }
-        b[nq + m] = -e * vn;
+        // c·q̇ = n·(v_A(K) − v_B(K)): the normal velocity of the striking point K relative to
+        // the struck body's material point at K.
+        let mut n_impact = Vec2::zeros();
+        if let Some((body, local, n, e, surface)) = strike {
+            n_impact = n;
+            let x = f[body.0].pos(local);
+            let vn = n.dot(&(f[body.0].vel(local) - f[surface.0].vel(f[surface.0].to_local(x))));
+            for (bd, sign) in [(body, 1.0), (surface, -1.0)] {
+                if let Some(c) = bd.col() {
+                    let rho = x - f[bd.0].r;
+                    let cgrad = [n.x, n.y, n.dot(&perp(rho))];
+                    for d in 0..3 {
+                        a[(nq + m, c + d)] += sign * cgrad[d];
+                        a[(c + d, nq + m)] += sign * cgrad[d];
+                    }
+                }
+            }
+            b[nq + m] = -e * vn;
+        }
         let scale = a.amax().max(1e-300);
         let lu = a.lu();
         let u = lu.u();
@@ -624,8 +700,10 @@ impl<'m> Simulator<'m> {
             }
             out.push((c.name.clone(), [p.x, p.y]));
         }
-        let pi = -n * x[nq + m];
-        out.push(("impact".into(), [pi.x, pi.y]));
+        if extra == 1 {
+            let pi = -n_impact * x[nq + m];
+            out.push(("impact".into(), [pi.x, pi.y]));
+        }
         Ok(out)
     }
 }

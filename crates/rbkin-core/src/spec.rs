@@ -287,6 +287,10 @@ pub enum JointSpec {
         point: String,
         /// `"body.line"`.
         line: String,
+        /// A contact that can only push (a floor, a wall): in a simulation the point leaves
+        /// the line when the normal force would pull, and strikes it again with `restitution`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        unilateral: Option<ContactSpec>,
     },
     /// Rolling without slip of `wheel` on a `line` or on a `circle`.
     Rolling {
@@ -309,6 +313,9 @@ pub enum JointSpec {
         /// contact never slips.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         friction: Option<FrictionSpec>,
+        /// The wheel may leave a line it rolls on (simulation; lines only).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        unilateral: Option<ContactSpec>,
     },
     /// A cord wound on a drum and leaving it tangentially along a fixed world direction
     /// to a point of another body (pulleys, hanging collars): the cord's length is fixed.
@@ -346,6 +353,15 @@ pub enum JointSpec {
         /// Second point.
         b: String,
     },
+}
+
+/// A one-sided contact.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ContactSpec {
+    /// Coefficient of restitution when the contact closes again (default 0: it stays).
+    #[serde(default)]
+    pub restitution: f64,
 }
 
 /// Coulomb friction coefficients.
@@ -480,6 +496,10 @@ pub enum ActionSpec {
         normal: [f64; 2],
         /// Coefficient of restitution e (0 … 1).
         restitution: f64,
+        /// The body whose surface is struck (default: the ground); the normal is taken as
+        /// given, in world axes, at the instant of the impact.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        surface: Option<String>,
     },
 }
 

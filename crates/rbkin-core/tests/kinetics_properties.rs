@@ -163,3 +163,54 @@ proptest! {
         }
     }
 }
+
+// A ladder on a smooth floor and a smooth wall, both one-sided, released at θ₀ = 30° from
+// the vertical: it leaves the wall when cos θ = (2/3) cos θ₀ (energy and the wall reaction
+// of the bar's centre moving on a circle), i.e. at θ = 54.7356°, and keeps the floor.
+#[test]
+fn ladder_leaves_the_wall_at_the_classical_angle() {
+    let (l, th0) = (1.0f64, 30f64.to_radians());
+    let a = [-l * th0.sin(), 0.0];
+    let b = [0.0, l * th0.cos()];
+    let scene = load(json!({ "format": "rbkin-scene", "version": 1,
+        "ground": { "lines": { "floor": { "through": [0, 0], "direction": [1, 0] }, "wall": { "through": [0, 0], "direction": [0, 1] } } },
+        "bodies": [ { "name": "bar", "position": [a[0] / 2.0, b[1] / 2.0], "mass": 1, "inertia": l * l / 12.0, "points": { "A": a, "B": b } } ],
+        "joints": [
+            { "type": "pin_in_slot", "name": "floor", "point": "bar.A", "line": "ground.floor", "unilateral": {} },
+            { "type": "pin_in_slot", "name": "wall", "point": "bar.B", "line": "ground.wall", "unilateral": {} } ] }));
+    let mut sim = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
+    sim.advance(0.5).expect("advances");
+    let leave = sim.events.iter().find(|e| e.name == "wall opens").expect("the bar leaves the wall");
+    assert!(sim.events.iter().all(|e| e.name != "floor opens"), "the floor keeps pushing: {:?}", sim.events);
+    // Re-run to the event time and read the angle there.
+    let mut again = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
+    again.advance(leave.t).expect("advances");
+    let theta = th0 - again.q[2];
+    let expected = ((2.0 / 3.0) * th0.cos()).acos();
+    assert!((theta - expected).abs() < 1e-7, "left the wall at {} deg, expected {} deg", theta.to_degrees(), expected.to_degrees());
+    assert!(sim.energy().residual.abs() < 1e-9);
+}
+
+// A disk dropped with a sideways speed onto a floor with restitution 1/2: the bounces form a
+// geometric series that ends at t₁ + 2 v₁ e/(g (1 − e)) (v₁ the first impact speed), after
+// which it rolls at the speed that conserves its angular momentum about the contact point.
+#[test]
+fn bouncing_disk_settles_and_rolls() {
+    let (r, h, e, vx, m, i) = (0.1f64, 0.5f64, 0.5f64, 0.5f64, 1.0f64, 0.005f64);
+    let scene = load(json!({ "format": "rbkin-scene", "version": 1,
+        "ground": { "lines": { "floor": { "through": [0, 0], "direction": [1, 0] } } },
+        "bodies": [ { "name": "ball", "position": [0, r + h], "mass": m, "inertia": i, "velocity": [vx, 0], "points": { "G": [0, r + h] } } ],
+        "joints": [ { "type": "rolling", "name": "C", "wheel": { "center": "ball.G", "radius": r }, "line": "ground.floor", "unilateral": { "restitution": e } } ] }));
+    let mut sim = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
+    sim.advance(1.5).expect("advances");
+    let g = 9.81;
+    let (t1, v1) = ((2.0 * h / g).sqrt(), (2.0 * g * h).sqrt());
+    let first = &sim.events[0];
+    assert!((first.t - t1).abs() < 1e-9, "first impact at {} s, expected {t1}", first.t);
+    let settle = sim.events.iter().find(|x| x.name == "C closes").expect("the bouncing ends");
+    let t_end = t1 + 2.0 * v1 * e / (g * (1.0 - e));
+    assert!((settle.t - t_end).abs() < 1e-4, "settles at {} s, expected {t_end}", settle.t);
+    let v_roll = m * vx * r * r / (m * r * r + i) ;
+    assert!((sim.qd[0] - v_roll).abs() < 1e-9, "rolls at {} m/s, expected {v_roll}", sim.qd[0]);
+    assert!(sim.energy().residual.abs() < 1e-9, "ledger residual {}", sim.energy().residual);
+}

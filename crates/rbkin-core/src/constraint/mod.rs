@@ -115,6 +115,15 @@ impl ConstraintKind {
         }
     }
 
+    /// True for a one-sided contact drawn open (its rows start switched off).
+    pub fn starts_open(&self) -> bool {
+        match self {
+            ConstraintKind::PinInSlot(p) => p.unilateral.map(|u| u.2).unwrap_or(false),
+            ConstraintKind::RollingLine(r) => r.unilateral.map(|u| u.1).unwrap_or(false),
+            _ => false,
+        }
+    }
+
     /// True for drivers (prescribed motions), false for joints.
     pub fn is_driver(&self) -> bool {
         matches!(self, ConstraintKind::Driver(_))

@@ -23,6 +23,9 @@ pub struct PinInSlot {
     pub point: PointRef,
     /// The line (slot, guide, wall, plunger face).
     pub line: LineRef,
+    /// One-sided contact: the side of the line the point's body is on (±1, along k×u), the
+    /// restitution of a new contact, and whether it is open in the drawn pose.
+    pub unilateral: Option<(f64, f64, bool)>,
 }
 
 impl PinInSlot {

@@ -40,6 +40,9 @@ pub struct RollingLine {
     pub c0: f64,
     /// Coulomb friction, if the contact may slip (kinetics).
     pub friction: Option<Friction>,
+    /// One-sided: the restitution of a new contact, and whether it is open in the drawn
+    /// pose, if the wheel may leave the line.
+    pub unilateral: Option<(f64, bool)>,
 }
 
 /// Coulomb friction coefficients of a contact.
