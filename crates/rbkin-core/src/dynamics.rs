@@ -61,6 +61,9 @@ pub struct Solution {
     pub applied: Vec<f64>,
     /// Power of each load (W), in model order.
     pub load_power: Vec<f64>,
+    /// Force of each load on its first body and its moment about the origin (N, N·m): the
+    /// rates of the load's impulse and angular impulse.
+    pub load_impulse_rate: Vec<[f64; 3]>,
     /// Power of each constraint (W): drivers (their work), sliding friction (its loss);
     /// 0 for ideal joints.
     pub constraint_power: Vec<f64>,
@@ -177,6 +180,13 @@ impl<'m> Kinetics<'m> {
 
     /// Applied generalized forces Q and the power of each load.
     pub fn applied(&self, f: &[Frame], t: f64) -> (Vec<f64>, Vec<f64>) {
+        let (q, p, _) = self.applied_full(f, t);
+        (q, p)
+    }
+
+    /// Applied forces, the power of each load and its impulse rates.
+    #[allow(clippy::type_complexity)]
+    pub fn applied_full(&self, f: &[Frame], t: f64) -> (Vec<f64>, Vec<f64>, Vec<[f64; 3]>) {
         let n = self.model.n_coords();
         let mut q = vec![0.0; n];
         let g = self.model.gravity;
@@ -184,8 +194,14 @@ impl<'m> Kinetics<'m> {
             q[3 * k] += m[0] * g.x;
             q[3 * k + 1] += m[0] * g.y;
         }
-        let power = self.model.loads.iter().map(|l| l.apply(f, t, &mut q)).collect();
-        (q, power)
+        let mut power = Vec::with_capacity(self.model.loads.len());
+        let mut rates = Vec::with_capacity(self.model.loads.len());
+        for l in &self.model.loads {
+            let (p, force, moment) = l.apply_full(f, t, &mut q);
+            power.push(p);
+            rates.push([force.x, force.y, moment]);
+        }
+        (q, power, rates)
     }
 
     /// Solves for q̈ and λ at (q, q̇, t) in the current regimes.
@@ -194,7 +210,7 @@ impl<'m> Kinetics<'m> {
         let n = q.len();
         let rows = self.kin.eval(q, qd, t)?.to_vec();
         let f = self.frames(q, qd);
-        let (applied, load_power) = self.applied(&f, t);
+        let (applied, load_power, load_impulse_rate) = self.applied_full(&f, t);
         let offsets = row_offsets(model);
         let sliding = (0..rows.len()).any(|r| self.kin.is_row_off(r));
         let all_massive = self.mass.iter().all(|m| m[0] > 0.0 && m[2] > 0.0);
@@ -223,7 +239,7 @@ impl<'m> Kinetics<'m> {
                 _ => {}
             }
         }
-        Ok(Solution { qdd, lambda, rows, applied, load_power, constraint_power })
+        Ok(Solution { qdd, lambda, rows, applied, load_power, load_impulse_rate, constraint_power })
     }
 
     fn solve_dense(&self, rows: &[Row], applied: &[f64], f: &[Frame], offsets: &[usize], t: f64) -> Result<(Vec<f64>, Vec<f64>), SolveError> {

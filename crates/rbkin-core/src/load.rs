@@ -122,8 +122,19 @@ impl Load {
     /// Adds this load's generalized force to `q` (3 per moving body) and returns its power
     /// Q·q̇ (W).
     pub fn apply(&self, f: &[Frame], t: f64, q: &mut [f64]) -> f64 {
+        self.apply_full(f, t, q).0
+    }
+
+    /// As [`Load::apply`], also returning the force this load puts on its first body and
+    /// that force's moment (with any couple) about the origin: the rates of its linear and
+    /// angular impulse.
+    pub fn apply_full(&self, f: &[Frame], t: f64, q: &mut [f64]) -> (f64, Vec2, f64) {
         let mut power = 0.0;
+        let mut first: Option<(Vec2, f64)> = None;
         let mut add = |q: &mut [f64], body: BodyId, rho: Vec2, force: Vec2, moment: f64| {
+            if first.is_none() {
+                first = Some((force, moment + cross(f[body.0].r + rho, force)));
+            }
             if let Some(c) = body.col() {
                 let m = moment + cross(rho, force);
                 q[c] += force.x;
@@ -172,6 +183,7 @@ impl Load {
                 add(q, *b, Vec2::zeros(), Vec2::zeros(), -m);
             }
         }
-        power
+        let (force, moment) = first.unwrap_or((Vec2::zeros(), 0.0));
+        (power, force, moment)
     }
 }

@@ -79,6 +79,9 @@ pub struct Energy {
     pub elastic: Vec<(String, f64)>,
     /// Work done so far by each non-conservative load, driver, sliding contact and event, J.
     pub work: Vec<(String, f64)>,
+    /// Impulse of each load since t = 0: [∫F_x dt, ∫F_y dt] on its first body (N·s) and the
+    /// angular impulse about the origin (N·m·s).
+    pub impulse: Vec<(String, [f64; 3])>,
     /// (T + V) − (T₀ + V₀) − ΣU: zero for an exact solution, J.
     pub residual: f64,
 }
@@ -119,6 +122,7 @@ pub struct Simulator<'m> {
     entries: Vec<Entry>,
     names: Vec<String>,
     work: Vec<f64>,
+    impulse: Vec<[f64; 3]>,
     e0: f64,
     h: f64,
     /// Largest |Φ| seen after any substep.
@@ -184,6 +188,7 @@ impl<'m> Simulator<'m> {
             entries,
             names,
             work,
+            impulse: vec![[0.0; 3]; model.loads.len()],
             e0: 0.0,
             h: 1e-3,
             max_violation: 0.0,
@@ -232,6 +237,7 @@ impl<'m> Simulator<'m> {
             gravity,
             elastic,
             work: self.names.iter().cloned().zip(self.work.iter().cloned()).collect(),
+            impulse: self.model().loads.iter().map(|l| l.name.clone()).zip(self.impulse.iter().cloned()).collect(),
             residual: e - self.e0 - u,
         }
     }
@@ -268,6 +274,9 @@ impl<'m> Simulator<'m> {
                 Entry::Event(_) => 0.0,
             });
         }
+        for r in &sol.load_impulse_rate {
+            d.extend_from_slice(r);
+        }
         Ok(d)
     }
 
@@ -275,14 +284,21 @@ impl<'m> Simulator<'m> {
         let mut y = self.q.clone();
         y.extend_from_slice(&self.qd);
         y.extend_from_slice(&self.work);
+        for i in &self.impulse {
+            y.extend_from_slice(i);
+        }
         y
     }
 
     fn unpack(&mut self, y: &[f64]) {
         let n = self.q.len();
+        let w = self.work.len();
         self.q.copy_from_slice(&y[..n]);
         self.qd.copy_from_slice(&y[n..2 * n]);
-        self.work.copy_from_slice(&y[2 * n..]);
+        self.work.copy_from_slice(&y[2 * n..2 * n + w]);
+        for (k, i) in self.impulse.iter_mut().enumerate() {
+            i.copy_from_slice(&y[2 * n + w + 3 * k..2 * n + w + 3 * k + 3]);
+        }
     }
 
     /// One Dormand–Prince 5(4) step of size h from (t, y) with derivative k1 at its start.
