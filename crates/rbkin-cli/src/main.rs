@@ -27,6 +27,10 @@ enum Cmd {
         /// Solve at the first occurrence of this named event instead of at --t.
         #[arg(long)]
         event: Option<String>,
+        /// Also report a point given on the fly: NAME=BODY@X,Y, the point of BODY drawn at
+        /// (X, Y) in the scene's length unit (repeatable).
+        #[arg(long = "point", value_name = "NAME=BODY@X,Y")]
+        points: Vec<String>,
         /// Print the report as JSON.
         #[arg(long)]
         json: bool,
@@ -106,7 +110,7 @@ fn main() -> ExitCode {
             Err(c) => c,
         },
         Cmd::Simulate { scene, until, dt, every, json, csv } => simulate(&scene, until, dt, every, json, csv),
-        Cmd::Analyze { scene, t, event, json } => {
+        Cmd::Analyze { scene, t, event, points, json } => {
             let s = match read_scene(&scene) {
                 Ok(s) => s,
                 Err(c) => return c,
@@ -137,6 +141,13 @@ fn main() -> ExitCode {
                     return ExitCode::from(3);
                 }
             };
+            let mut report = report;
+            for p in &points {
+                if let Err(msg) = add_point(&s, &mut report, p) {
+                    eprintln!("rbkin: --point {p}: {msg}");
+                    return ExitCode::from(2);
+                }
+            }
             if json {
                 println!("{}", serde_json::to_string_pretty(&report).unwrap_or_default());
             } else {
@@ -331,4 +342,49 @@ fn simulate(path: &str, until: Option<f64>, dt: Option<f64>, every: Option<f64>,
     println!();
     print_table(&report);
     ExitCode::SUCCESS
+}
+
+/// Adds `NAME=BODY@X,Y` to the report's points: the point of BODY drawn at (X, Y).
+fn add_point(s: &Scene, report: &mut Report, arg: &str) -> Result<(), String> {
+    let (name, rest) = arg.split_once('=').ok_or("expected NAME=BODY@X,Y")?;
+    let (body, xy) = rest.split_once('@').ok_or("expected NAME=BODY@X,Y")?;
+    let (x, y) = xy.split_once(',').ok_or("expected X,Y after @")?;
+    let parse = |v: &str| v.trim().parse::<f64>().ok().filter(|v| v.is_finite()).ok_or(format!("`{v}` is not a finite number"));
+    let k = s.spec.units.length.to_si();
+    let world = rbkin_core::math::Vec2::new(parse(x)? * k, parse(y)? * k);
+    let id = s.model.body_id(body).ok_or(format!("unknown body `{body}`"))?;
+    let drawn = s.spec.bodies.iter().find(|b| b.name == body).ok_or(format!("unknown body `{body}`"))?;
+    // The body frame as drawn (before assembly moved it): position and angle from the file.
+    let b = report.bodies.get(body).ok_or(format!("no report for body `{body}`"))?;
+    let origin = match drawn.position {
+        Some(p) => rbkin_core::math::Vec2::new(p[0] * k, p[1] * k),
+        // As the loader does: the mean of the body's drawn points.
+        None if !drawn.points.is_empty() => {
+            let n = drawn.points.len() as f64;
+            drawn.points.values().fold(rbkin_core::math::Vec2::zeros(), |acc, p| acc + rbkin_core::math::Vec2::new(p[0], p[1])) * (k / n)
+        }
+        None => rbkin_core::math::Vec2::new(s.model.q0[3 * (id.0 - 1)], s.model.q0[3 * (id.0 - 1) + 1]),
+    };
+    let phi0 = drawn.angle * s.spec.units.angle.to_si();
+    let local = rbkin_core::math::rot(-phi0) * (world - origin);
+    let frame = rbkin_core::model::Frame {
+        r: rbkin_core::math::Vec2::new(b.position[0], b.position[1]),
+        phi: b.angle,
+        cs: (b.angle.cos(), b.angle.sin()),
+        v: rbkin_core::math::Vec2::new(b.velocity[0], b.velocity[1]),
+        omega: b.omega,
+        a: rbkin_core::math::Vec2::new(b.acceleration[0], b.acceleration[1]),
+        alpha: b.alpha,
+    };
+    let m = rbkin_core::report::point_motion(&frame, local);
+    report.points.insert(
+        format!("{body}.{name}"),
+        rbkin_core::report::PointReport {
+            position: [m.position.x, m.position.y],
+            velocity: [m.velocity.x, m.velocity.y],
+            acceleration: [m.acceleration.x, m.acceleration.y],
+            speed: m.velocity.norm(),
+        },
+    );
+    Ok(())
 }
