@@ -21,6 +21,7 @@
 
 
 pub mod constraint;
+pub mod draw;
 pub mod dynamics;
 mod dupkeys;
 pub mod error;

@@ -1,0 +1,533 @@
+//! The draw list: what a figure of the mechanism shows, in world coordinates (metres),
+//! built from the model, a solved state and the overlay options. The core never names a
+//! GPU or a screen: a renderer (rbkin-web) maps world to pixels, picks colours for each
+//! [`Style`] from its theme, and strokes widths given in pixels.
+//!
+//! Drawn like a textbook figure: hatched ground under fixed lines and pivots, bars with pin
+//! circles at joints, wheels with spokes, plates, slider blocks, and on request velocity
+//! and acceleration arrows (with normal and tangential parts and the relative construction
+//! v_B = v_A + v_B/A), instantaneous centres with lines to the body's points, Kennedy lines
+//! and ω/α arcs.
+
+use crate::constraint::ConstraintKind;
+use crate::ic;
+use crate::kinematics::State;
+use crate::math::{perp, Vec2};
+use crate::model::{BodyId, Frame, Model};
+use crate::shape::Shape;
+use serde::Serialize;
+
+/// What a primitive represents; the renderer's theme maps it to colour and weight.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Style {
+    /// Ground lines and pivots.
+    Ground,
+    /// The hatching under ground lines.
+    Hatch,
+    /// A body's outline and fill.
+    Body,
+    /// A joint (pin circle, slider block).
+    Joint,
+    /// A velocity arrow.
+    Velocity,
+    /// A relative-velocity arrow (v_B/A).
+    RelativeVelocity,
+    /// An acceleration arrow.
+    Acceleration,
+    /// Normal part of an (relative) acceleration.
+    AccelerationNormal,
+    /// Tangential part.
+    AccelerationTangential,
+    /// An instantaneous centre and its construction lines.
+    Centre,
+    /// A Kennedy line through three centres.
+    Kennedy,
+    /// An ω arc.
+    Omega,
+    /// An α arc.
+    Alpha,
+    /// The selection highlight.
+    Selected,
+}
+
+/// A drawing primitive, world coordinates; widths in pixels.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Prim {
+    /// A polyline (closed: a polygon outline).
+    Line {
+        /// Points.
+        points: Vec<[f64; 2]>,
+        /// Closed outline.
+        closed: bool,
+        /// Stroke width, px.
+        width: f32,
+        /// Dash and gap lengths in px, if dashed.
+        dash: Option<[f32; 2]>,
+        /// Style.
+        style: Style,
+    },
+    /// A filled polygon.
+    Fill {
+        /// Vertices.
+        points: Vec<[f64; 2]>,
+        /// Style.
+        style: Style,
+    },
+    /// A circle; `fill` fills it, otherwise it is stroked.
+    Circle {
+        /// Centre.
+        center: [f64; 2],
+        /// Radius, m (or px when `screen_radius`).
+        radius: f64,
+        /// The radius is in pixels (pins, markers keep their size when zooming).
+        screen_radius: bool,
+        /// Filled.
+        fill: bool,
+        /// Stroke width, px.
+        width: f32,
+        /// Style.
+        style: Style,
+    },
+    /// An arrow from `from` to `to` (world), head size in px.
+    Arrow {
+        /// Tail.
+        from: [f64; 2],
+        /// Tip.
+        to: [f64; 2],
+        /// Shaft width, px.
+        width: f32,
+        /// Head length, px.
+        head: f32,
+        /// Style.
+        style: Style,
+    },
+    /// An arc (radius in px around a world centre) with an arrow head at its end.
+    Arc {
+        /// Centre.
+        center: [f64; 2],
+        /// Radius, px.
+        radius: f32,
+        /// Start angle, rad.
+        start: f64,
+        /// Sweep, rad (sign = sense).
+        sweep: f64,
+        /// Width, px.
+        width: f32,
+        /// Style.
+        style: Style,
+    },
+    /// Ground hatching along a segment, on the side of `normal` away from the mechanism.
+    Hatch {
+        /// Start.
+        from: [f64; 2],
+        /// End.
+        to: [f64; 2],
+        /// Unit normal pointing into the ground.
+        normal: [f64; 2],
+        /// Style.
+        style: Style,
+    },
+    /// A text label anchored at a world point (offset in px).
+    Label {
+        /// Anchor.
+        at: [f64; 2],
+        /// Offset, px (x right, y up).
+        offset: [f32; 2],
+        /// Text.
+        text: String,
+        /// Style.
+        style: Style,
+    },
+}
+
+/// Which overlays to draw.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DrawOptions {
+    /// Velocity arrows of named points.
+    pub velocity: bool,
+    /// Acceleration arrows.
+    pub acceleration: bool,
+    /// Normal and tangential parts of accelerations relative to the body's first point.
+    pub components: bool,
+    /// The relative construction v_B = v_A + v_B/A at each body's points.
+    pub relative: bool,
+    /// Each body's centre with dashed lines to its points.
+    pub centres: bool,
+    /// All relative centres with Kennedy lines.
+    pub kennedy: bool,
+    /// ω and α arcs.
+    pub arcs: bool,
+    /// Point names.
+    pub labels: bool,
+    /// Seconds per arrow length: an arrow is v · `velocity_scale` metres long.
+    pub velocity_scale: f64,
+    /// s²: an acceleration arrow is a · `acceleration_scale` metres long.
+    pub acceleration_scale: f64,
+    /// The selected body (highlighted).
+    pub selected: Option<BodyId>,
+}
+
+impl Default for DrawOptions {
+    fn default() -> Self {
+        DrawOptions {
+            velocity: false,
+            acceleration: false,
+            components: false,
+            relative: false,
+            centres: false,
+            kennedy: false,
+            arcs: false,
+            labels: true,
+            velocity_scale: 0.0,
+            acceleration_scale: 0.0,
+            selected: None,
+        }
+    }
+}
+
+/// The primitives of one frame, and the world box they span.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct DrawList {
+    /// Back to front.
+    pub prims: Vec<Prim>,
+    /// Lower-left corner of the mechanism's bounding box (bodies and ground), m.
+    pub min: [f64; 2],
+    /// Upper-right corner.
+    pub max: [f64; 2],
+}
+
+fn a(v: Vec2) -> [f64; 2] {
+    [v.x, v.y]
+}
+
+/// A length scale of the mechanism: the diagonal of its drawn extent.
+pub fn extent(model: &Model, frames: &[Frame]) -> (Vec2, Vec2) {
+    let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
+    let mut hi = -lo;
+    let mut grow = |p: Vec2, r: f64| {
+        lo = lo.inf(&(p - Vec2::new(r, r)));
+        hi = hi.sup(&(p + Vec2::new(r, r)));
+    };
+    for (k, b) in model.bodies.iter().enumerate() {
+        let f = &frames[k];
+        for p in &b.points {
+            grow(f.pos(p.local), 0.0);
+        }
+        for s in &b.shapes {
+            match s {
+                Shape::Disk { center, radius } | Shape::Wheel { center, radius, .. } => grow(f.pos(*center), *radius),
+                Shape::Bar { points } => points.iter().for_each(|p| grow(f.pos(*p), 0.0)),
+                Shape::Plate { vertices } => vertices.iter().for_each(|p| grow(f.pos(*p), 0.0)),
+                Shape::Block { center, width, height, .. } => grow(f.pos(*center), 0.5 * width.hypot(*height)),
+            }
+        }
+        if k > 0 {
+            grow(f.r, 0.0);
+        }
+    }
+    if !lo.x.is_finite() {
+        return (Vec2::new(-1.0, -1.0), Vec2::new(1.0, 1.0));
+    }
+    (lo, hi)
+}
+
+/// Builds the draw list of state `s`.
+pub fn build(model: &Model, s: &State, opt: &DrawOptions) -> DrawList {
+    let frames = s.frames(model.bodies.len());
+    let (lo, hi) = extent(model, &frames);
+    let size = (hi - lo).norm().max(1e-6);
+    let mut out = Vec::new();
+    ground(model, &frames, size, &mut out);
+    for (id, b) in model.moving_bodies() {
+        let f = &frames[id.0];
+        let style = if opt.selected == Some(id) { Style::Selected } else { Style::Body };
+        for sh in &b.shapes {
+            shape(f, sh, style, &mut out);
+        }
+    }
+    joints(model, &frames, &mut out);
+    // Automatic arrow scales: the largest arrow a quarter of the mechanism's size.
+    let fr = &frames;
+    let vmax = model.moving_bodies().flat_map(|(id, b)| b.points.iter().map(move |p| fr[id.0].vel(p.local).norm())).fold(0.0, f64::max);
+    let amax = model.moving_bodies().flat_map(|(id, b)| b.points.iter().map(move |p| fr[id.0].acc(p.local).norm())).fold(0.0, f64::max);
+    let vs = if opt.velocity_scale > 0.0 { opt.velocity_scale } else if vmax > 0.0 { 0.25 * size / vmax } else { 0.0 };
+    let asc = if opt.acceleration_scale > 0.0 { opt.acceleration_scale } else if amax > 0.0 { 0.25 * size / amax } else { 0.0 };
+    if opt.centres || opt.kennedy {
+        centres(model, &frames, opt, size, &mut out);
+    }
+    for (id, b) in model.moving_bodies() {
+        let f = &frames[id.0];
+        if opt.arcs {
+            for (w, style, r) in [(f.omega, Style::Omega, 22.0f32), (f.alpha, Style::Alpha, 30.0)] {
+                if w.abs() > 1e-12 {
+                    out.push(Prim::Arc { center: a(f.r), radius: r, start: 0.3, sweep: 1.6 * w.signum() * std::f64::consts::PI / 2.0, width: 2.0, style });
+                }
+            }
+        }
+        let first = b.points.first().map(|p| p.local);
+        for p in &b.points {
+            let x = f.pos(p.local);
+            if opt.velocity {
+                arrow(x, f.vel(p.local) * vs, Style::Velocity, &mut out);
+            }
+            if opt.acceleration {
+                arrow(x, f.acc(p.local) * asc, Style::Acceleration, &mut out);
+            }
+            if let Some(a0) = first.filter(|a0| *a0 != p.local) {
+                let (_, v, an, at) = crate::report::relative(f, a0, p.local);
+                if opt.relative {
+                    // v_B = v_A + v_B/A as a chain at B: v_A then v_B/A from its tip.
+                    let va = f.vel(a0) * vs;
+                    arrow(x, va, Style::Velocity, &mut out);
+                    arrow(x + va, v * vs, Style::RelativeVelocity, &mut out);
+                }
+                if opt.components {
+                    // a_B = a_A + (a_B/A)_n + (a_B/A)_t as a chain at B.
+                    let aa = f.acc(a0) * asc;
+                    arrow(x, aa, Style::Acceleration, &mut out);
+                    arrow(x + aa, an * asc, Style::AccelerationNormal, &mut out);
+                    arrow(x + aa + an * asc, at * asc, Style::AccelerationTangential, &mut out);
+                }
+            }
+            if opt.labels {
+                out.push(Prim::Label { at: a(x), offset: [8.0, 8.0], text: p.name.clone(), style: Style::Body });
+            }
+        }
+    }
+    DrawList { prims: out, min: a(lo), max: a(hi) }
+}
+
+fn arrow(from: Vec2, d: Vec2, style: Style, out: &mut Vec<Prim>) {
+    if d.norm() > 0.0 && d.norm().is_finite() {
+        out.push(Prim::Arrow { from: a(from), to: a(from + d), width: 2.5, head: 10.0, style });
+    }
+}
+
+fn ground(model: &Model, frames: &[Frame], size: f64, out: &mut Vec<Prim>) {
+    // Hatched segments under ground lines used by joints, and under ground pivots.
+    for c in &model.constraints {
+        let (line, wheel_side) = match &c.kind {
+            ConstraintKind::Slider(j) if j.line.body.is_ground() => (Some(j.line), frames[j.point.body.0].pos(j.point.local)),
+            ConstraintKind::PinInSlot(j) if j.line.body.is_ground() => (Some(j.line), frames[j.point.body.0].r),
+            ConstraintKind::RollingLine(j) if j.line.body.is_ground() => (Some(j.line), frames[j.wheel.body.0].pos(j.wheel.center)),
+            _ => (None, Vec2::zeros()),
+        };
+        if let Some(l) = line {
+            let p = l.local;
+            let u = l.dir;
+            let mut n = perp(u);
+            if n.dot(&(wheel_side - p)) > 0.0 {
+                n = -n;
+            }
+            // Span the line over the mechanism's extent along it.
+            let t = u.dot(&(wheel_side - p));
+            let half = 0.6 * size;
+            let (x0, x1) = (p + u * (t - half), p + u * (t + half));
+            out.push(Prim::Line { points: vec![a(x0), a(x1)], closed: false, width: 2.0, dash: None, style: Style::Ground });
+            out.push(Prim::Hatch { from: a(x0), to: a(x1), normal: a(n), style: Style::Hatch });
+        }
+        if let ConstraintKind::Pin(j) = &c.kind {
+            for pr in [j.a, j.b] {
+                if pr.body.is_ground() {
+                    pivot(frames[0].pos(pr.local), size, out);
+                }
+            }
+        }
+    }
+}
+
+/// A fixed pivot: a small triangle over a hatched base.
+fn pivot(x: Vec2, size: f64, out: &mut Vec<Prim>) {
+    let h = 0.04 * size;
+    let base = x - Vec2::new(0.0, h);
+    out.push(Prim::Fill { points: vec![a(x), a(base + Vec2::new(-0.6 * h, 0.0)), a(base + Vec2::new(0.6 * h, 0.0))], style: Style::Ground });
+    out.push(Prim::Hatch { from: a(base - Vec2::new(0.9 * h, 0.0)), to: a(base + Vec2::new(0.9 * h, 0.0)), normal: [0.0, -1.0], style: Style::Hatch });
+}
+
+fn shape(f: &Frame, s: &Shape, style: Style, out: &mut Vec<Prim>) {
+    match s {
+        Shape::Bar { points } => out.push(Prim::Line { points: points.iter().map(|p| a(f.pos(*p))).collect(), closed: false, width: 7.0, dash: None, style }),
+        Shape::Disk { center, radius } => {
+            out.push(Prim::Circle { center: a(f.pos(*center)), radius: *radius, screen_radius: false, fill: true, width: 0.0, style });
+            // A radius line shows the rotation.
+            out.push(Prim::Line { points: vec![a(f.pos(*center)), a(f.pos(*center + Vec2::new(*radius, 0.0)))], closed: false, width: 1.5, dash: None, style: Style::Joint });
+        }
+        Shape::Wheel { center, radius, spokes } => {
+            let c = f.pos(*center);
+            out.push(Prim::Circle { center: a(c), radius: *radius, screen_radius: false, fill: false, width: 4.0, style });
+            for k in 0..*spokes {
+                let th = std::f64::consts::TAU * k as f64 / *spokes as f64;
+                let tip = f.pos(*center + Vec2::new(th.cos(), th.sin()) * *radius);
+                out.push(Prim::Line { points: vec![a(c), a(tip)], closed: false, width: 1.5, dash: None, style });
+            }
+        }
+        Shape::Plate { vertices } => {
+            let pts: Vec<[f64; 2]> = vertices.iter().map(|p| a(f.pos(*p))).collect();
+            out.push(Prim::Fill { points: pts.clone(), style });
+            out.push(Prim::Line { points: pts, closed: true, width: 2.0, dash: None, style });
+        }
+        Shape::Block { center, width, height, angle } => {
+            let (c, s) = (angle.cos(), angle.sin());
+            let corner = |dx: f64, dy: f64| a(f.pos(*center + Vec2::new(c * dx - s * dy, s * dx + c * dy)));
+            let (w, h) = (0.5 * width, 0.5 * height);
+            let pts = vec![corner(-w, -h), corner(w, -h), corner(w, h), corner(-w, h)];
+            out.push(Prim::Fill { points: pts.clone(), style: Style::Joint });
+            out.push(Prim::Line { points: pts, closed: true, width: 2.0, dash: None, style });
+        }
+    }
+}
+
+fn joints(model: &Model, frames: &[Frame], out: &mut Vec<Prim>) {
+    for c in &model.constraints {
+        let at = match &c.kind {
+            ConstraintKind::Pin(j) => Some(frames[j.a.body.0].pos(j.a.local)),
+            ConstraintKind::PinInSlot(j) => Some(frames[j.point.body.0].pos(j.point.local)),
+            ConstraintKind::Slider(j) => Some(frames[j.point.body.0].pos(j.point.local)),
+            _ => None,
+        };
+        if let Some(x) = at {
+            out.push(Prim::Circle { center: a(x), radius: 5.0, screen_radius: true, fill: true, width: 0.0, style: Style::Joint });
+            out.push(Prim::Circle { center: a(x), radius: 5.0, screen_radius: true, fill: false, width: 2.0, style: Style::Body });
+        }
+    }
+}
+
+fn centres(model: &Model, frames: &[Frame], opt: &DrawOptions, size: f64, out: &mut Vec<Prim>) {
+    let all = ic::all(model, frames);
+    for c in &all {
+        let Some(p) = c.point.as_ref().and_then(ic::finite) else { continue };
+        // Keep far-away centres out of the picture.
+        if (p - frames[0].r).norm() > 20.0 * size {
+            continue;
+        }
+        let own = c.a == BodyId::GROUND;
+        if own && opt.centres {
+            out.push(Prim::Circle { center: a(p), radius: 6.0, screen_radius: true, fill: false, width: 2.5, style: Style::Centre });
+            let name = &model.body(c.b).name;
+            out.push(Prim::Label { at: a(p), offset: [8.0, -16.0], text: format!("IC {name}"), style: Style::Centre });
+            let f = &frames[c.b.0];
+            for q in &model.body(c.b).points {
+                out.push(Prim::Line { points: vec![a(p), a(f.pos(q.local))], closed: false, width: 1.5, dash: Some([6.0, 4.0]), style: Style::Centre });
+            }
+        } else if opt.kennedy {
+            out.push(Prim::Circle { center: a(p), radius: 4.0, screen_radius: true, fill: true, width: 0.0, style: Style::Kennedy });
+            let label = format!("{}{}", c.a.0, c.b.0);
+            out.push(Prim::Label { at: a(p), offset: [6.0, 6.0], text: label, style: Style::Kennedy });
+        }
+    }
+    if opt.kennedy {
+        // For each triple of bodies, the line through their three (collinear) centres.
+        let nb = model.bodies.len();
+        let get = |i: usize, k: usize| all.iter().find(|c| (c.a.0 == i.min(k)) && (c.b.0 == i.max(k))).and_then(|c| c.point.as_ref()).and_then(ic::finite);
+        for i in 0..nb {
+            for j in (i + 1)..nb {
+                for k in (j + 1)..nb {
+                    let pts: Vec<Vec2> = [get(i, j), get(j, k), get(i, k)].into_iter().flatten().collect();
+                    if pts.len() == 3 {
+                        let (mut lo, mut hi) = (pts[0], pts[0]);
+                        let d = (pts[1] - pts[0]).try_normalize(1e-12).or_else(|| (pts[2] - pts[0]).try_normalize(1e-12));
+                        if let Some(d) = d {
+                            for p in &pts {
+                                let t = d.dot(&(p - pts[0]));
+                                if t < d.dot(&(lo - pts[0])) {
+                                    lo = *p;
+                                }
+                                if t > d.dot(&(hi - pts[0])) {
+                                    hi = *p;
+                                }
+                            }
+                            out.push(Prim::Line { points: vec![a(lo), a(hi)], closed: false, width: 1.0, dash: Some([3.0, 3.0]), style: Style::Kennedy });
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ex8_3() -> crate::Scene {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../www/scenes/lecture/ex8-3.json");
+        let text = std::fs::read_to_string(path).expect("lecture scene");
+        crate::load(&text).expect("loads")
+    }
+
+    fn arrows(list: &DrawList, style: Style) -> Vec<([f64; 2], [f64; 2])> {
+        list.prims
+            .iter()
+            .filter_map(|p| match p {
+                Prim::Arrow { from, to, style: s, .. } if *s == style => Some((*from, *to)),
+                _ => None,
+            })
+            .collect()
+    }
+
+    fn close(a: [f64; 2], b: [f64; 2]) -> bool {
+        (a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12
+    }
+
+    #[test]
+    fn velocity_arrows_are_the_point_velocities_scaled() {
+        let sc = ex8_3();
+        let s = sc.initial_state().expect("solves");
+        let opt = DrawOptions { velocity: true, velocity_scale: 0.5, ..Default::default() };
+        let list = build(&sc.model, &s, &opt);
+        // v_D = (−0.225, 0.3) m/s at D = (0, −0.15) m (Ex. 8.3/8.5).
+        let d = arrows(&list, Style::Velocity).into_iter().find(|(f, _)| close(*f, [0.0, -0.15])).expect("an arrow at D");
+        assert!(close(d.1, [-0.225 * 0.5, -0.15 + 0.3 * 0.5]), "{d:?}");
+    }
+
+    #[test]
+    fn acceleration_chain_closes_on_the_acceleration() {
+        // a_B = a_A + (a_B/A)_n + (a_B/A)_t: the chain drawn at each point ends where the
+        // point's own acceleration arrow ends.
+        let sc = ex8_3();
+        let s = sc.initial_state().expect("solves");
+        let opt = DrawOptions { acceleration: true, components: true, acceleration_scale: 0.1, ..Default::default() };
+        let list = build(&sc.model, &s, &opt);
+        let tang = arrows(&list, Style::AccelerationTangential);
+        assert!(!tang.is_empty());
+        let frames = s.frames(sc.model.bodies.len());
+        let tips: Vec<[f64; 2]> = sc
+            .model
+            .moving_bodies()
+            .flat_map(|(id, b)| {
+                let f = frames[id.0];
+                b.points.iter().map(move |p| a(f.pos(p.local) + f.acc(p.local) * 0.1))
+            })
+            .collect();
+        for (_, to) in &tang {
+            assert!(tips.iter().any(|tip| close(*tip, *to)), "chain tip {to:?} is no point's x + a·scale");
+        }
+    }
+
+    #[test]
+    fn centre_of_bd_is_marked_with_lines_to_its_points() {
+        let sc = ex8_3();
+        let s = sc.initial_state().expect("solves");
+        let list = build(&sc.model, &s, &DrawOptions { centres: true, kennedy: true, ..Default::default() });
+        let marked = list.prims.iter().any(|p| matches!(p, Prim::Circle { center, style: Style::Centre, .. } if close(*center, [0.2, 0.0])));
+        assert!(marked, "IC of BD at (0.2, 0) m (Ex. 8.5: 20 cm right of B)");
+        let dashed = list.prims.iter().filter(|p| matches!(p, Prim::Line { dash: Some(_), style: Style::Centre, .. })).count();
+        assert_eq!(dashed, 6, "one dashed line from each body's centre to each of its two points");
+        let kennedy = list.prims.iter().filter(|p| matches!(p, Prim::Line { style: Style::Kennedy, .. })).count();
+        assert_eq!(kennedy, 4, "four triples of four bodies");
+    }
+
+    #[test]
+    fn everything_is_finite_and_inside_a_sensible_box() {
+        let sc = ex8_3();
+        let s = sc.initial_state().expect("solves");
+        let opt = DrawOptions { velocity: true, acceleration: true, components: true, relative: true, centres: true, kennedy: true, arcs: true, ..Default::default() };
+        let list = build(&sc.model, &s, &opt);
+        let json = serde_json::to_string(&list).expect("serializes");
+        assert!(!json.contains("null") || json.contains("\"dash\":null"), "no non-finite numbers");
+        assert!(list.min[0] <= -0.1 && list.max[0] >= 0.08 && list.min[1] <= -0.15 && list.max[1] >= 0.0, "{:?} {:?}", list.min, list.max);
+        assert!(list.prims.iter().any(|p| matches!(p, Prim::Hatch { .. })), "ground is hatched");
+    }
+}
