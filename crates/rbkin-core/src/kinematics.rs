@@ -355,6 +355,143 @@ impl<'m> Kinematics<'m> {
 }
 
 
+/// Result of a drag.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Drag {
+    /// The pose reached (joints satisfied).
+    pub q: Vec<f64>,
+    /// Distance left between the dragged point and the target, m (0 when reachable).
+    pub distance: f64,
+}
+
+impl<'m> Kinematics<'m> {
+    /// Drags the body point `point` toward the world point `target`: the drivers are
+    /// released and the pose is the one closest to `q` (in small steps, so the assembly
+    /// branch is kept) that puts the point as near the target as the joints allow.
+    ///
+    /// Each step solves the constrained least-squares problem
+    ///   min ‖J_P Δq − e‖² + μ‖Δq‖²  subject to  Φ_J + J_J Δq = 0,
+    /// with e = target − r_P, J_P the point's Jacobian and J_J the joints' rows, through its
+    /// KKT system (Levenberg–Marquardt damping μ keeps dead points regular). An unreachable
+    /// target leaves the nearest valid pose; a failure leaves `q` as it was.
+    pub fn drag(&mut self, q: &[f64], t: f64, point: crate::model::PointRef, target: crate::math::Vec2) -> Result<Drag, SolveError> {
+        let model = self.model;
+        let n = q.len();
+        let mut x = q.to_vec();
+        let scale = self.scale(q);
+        let fr = |x: &[f64]| Frame::of(point.body, x, &[], &[]);
+        let start = fr(&x).pos(point.local);
+        // Continuation: move the target in steps of at most 5 % of the mechanism's size.
+        let size = {
+            let frames: Vec<Frame> = (0..model.bodies.len()).map(|k| Frame::of(BodyId(k), &x, &[], &[])).collect();
+            let (lo, hi) = crate::draw::extent(model, &frames);
+            (hi - lo).norm().max(1e-6)
+        };
+        let steps = (((target - start).norm() / (0.05 * size)).ceil() as usize).clamp(1, 400);
+        let driver_rows: Vec<bool> = model.constraints.iter().flat_map(|c| std::iter::repeat_n(c.kind.is_driver(), c.kind.rows())).collect();
+        for k in 1..=steps {
+            let goal = start + (target - start) * (k as f64 / steps as f64);
+            for _ in 0..60 {
+                let rows: Vec<Row> = self.eval(&x, &[], t)?.iter().zip(&driver_rows).filter(|(_, d)| !**d).map(|(r, _)| *r).collect();
+                let f = fr(&x);
+                let rho = f.rotate(point.local);
+                // A far goal is pulled toward in bounded steps: the same stationary point (e
+                // normal to every motion the joints allow) without Gauss–Newton's trouble
+                // with large residuals.
+                let e = {
+                    let e = goal - f.pos(point.local);
+                    let cap = 0.1 * size;
+                    if e.norm() > cap { e * (cap / e.norm()) } else { e }
+                };
+                let m = rows.len();
+                let size_kkt = n + m;
+                let mut a = nalgebra::DMatrix::zeros(size_kkt, size_kkt);
+                let mut b = nalgebra::DVector::zeros(size_kkt);
+                // J_P: ∂r_P/∂(x, y, φ) = [I, k×ρ] on the dragged body.
+                if let Some(c) = point.body.col() {
+                    let jp = [[1.0, 0.0, -rho.y], [0.0, 1.0, rho.x]];
+                    for i in 0..3 {
+                        for j in 0..3 {
+                            a[(c + i, c + j)] += jp[0][i] * jp[0][j] + jp[1][i] * jp[1][j];
+                        }
+                        b[c + i] += jp[0][i] * e.x + jp[1][i] * e.y;
+                    }
+                }
+                let mu = 1e-6;
+                for i in 0..n {
+                    a[(i, i)] += mu;
+                }
+                for (r, row) in rows.iter().enumerate() {
+                    for (body, g) in [(row.a, row.ja), (row.b, row.jb)] {
+                        if let Some(c) = body.col() {
+                            for d in 0..3 {
+                                a[(n + r, c + d)] += g[d];
+                                a[(c + d, n + r)] += g[d];
+                            }
+                        }
+                    }
+                    b[n + r] = -row.phi;
+                }
+                // Redundant joints make the KKT matrix singular: fall back to least squares.
+                let sol = a.clone().lu().solve(&b).or_else(|| a.svd(true, true).solve(&b, 1e-12).ok());
+                let Some(sol) = sol else {
+                    return Err(SolveError::Singular { t, rank: 0, needed: size_kkt, what: "drag".into() });
+                };
+                let mut dq: Vec<f64> = sol.rows(0, n).iter().cloned().collect();
+                // Trust region: no body turns more than 0.2 rad or moves more than 10 % of the size.
+                let big = dq.chunks(3).map(|c| (c[0].hypot(c[1]) / (0.1 * size)).max(c[2].abs() / 0.2)).fold(0.0, f64::max);
+                if big > 1.0 {
+                    dq.iter_mut().for_each(|v| *v /= big);
+                }
+                let step: f64 = dq.iter().map(|v| v.abs()).fold(0.0, f64::max);
+                for i in 0..n {
+                    x[i] += dq[i];
+                }
+                if !x.iter().all(|v| v.is_finite()) {
+                    return Err(SolveError::NotFinite { t, what: "drag".into() });
+                }
+                if step < 1e-13 * scale {
+                    break;
+                }
+            }
+        }
+        // Close the joints exactly (drivers still released).
+        let saved = self.off.clone();
+        for (k, d) in driver_rows.iter().enumerate() {
+            if *d {
+                self.off[k] = true;
+            }
+        }
+        let res = self.assemble(&mut x, t);
+        self.off = saved;
+        res?;
+        let distance = (fr(&x).pos(point.local) - target).norm();
+        Ok(Drag { q: x, distance })
+    }
+
+    /// Shifts every driver so that it holds at pose `q` at time `t` (after a drag, the
+    /// prescribed motion continues from where the mechanism was left).
+    pub fn rebase_drivers(&mut self, q: &[f64], t: f64) -> Result<(), SolveError> {
+        let model = self.model;
+        let mut k = 0;
+        for c in &model.constraints {
+            if c.kind.is_driver() {
+                self.shift[k] = 0.0;
+            }
+            k += c.kind.rows();
+        }
+        let rows = self.eval(q, &[], t)?.to_vec();
+        let mut k = 0;
+        for c in &model.constraints {
+            if c.kind.is_driver() {
+                self.shift[k] = rows[k].phi;
+            }
+            k += c.kind.rows();
+        }
+        Ok(())
+    }
+}
+
 /// Structural facts about a model, from Φq at its drawn pose.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Structure {
