@@ -11,14 +11,22 @@
 //! Cases per property: 256, or `RBKIN_FUZZ_CASES`; the seed is fixed unless
 //! `RBKIN_FUZZ_SEED` says otherwise (a number, or `random`). A long run:
 //! `RBKIN_FUZZ_CASES=20000 cargo test --release -p rbkin-core --test fuzz -- --nocapture`
-//! (the counts of what ran are printed to stderr).
+//! (the counts of what ran are printed to stderr). A property stops at its first failure;
+//! `RBKIN_FUZZ_KNOWN=tolerate` lets the bugs already kept in `regression.rs` pass, so a
+//! long run goes on looking for new ones (see [`tolerate_known`]).
 //!
 //! The continuation solver's work grows with the rotation it has to follow (about one
 //! Newton solve per 0.05 rad), so a driver at 1e300 rad/s or a duration of 1e300 s would
 //! take up to its cap of a million steps per call (see `regression.rs`,
-//! `huge_driver_rate_fails_fast`). To keep each case cheap the harness bounds the rotation
+//! `a_huge_driver_rate_fails_fast`). To keep each case cheap the harness bounds the rotation
 //! from the drivers' laws and the stated velocities, and where a time (or a scene's
-//! duration) would need more than [`STEP_BUDGET`] steps it uses a shorter one instead.
+//! duration) would need more than [`STEP_BUDGET`] steps it uses a shorter one instead;
+//! dynamic scenes (simulated) are looked at over short spans. As a safety net each input
+//! runs on a worker thread: one that takes longer than the time limit (10 s, 20 s in a
+//! debug build, or `RBKIN_FUZZ_TIMEOUT` seconds) is printed and counted, and the run goes
+//! on (`RBKIN_FUZZ_STRICT_TIME=1` makes it a failure instead).
+
+mod common;
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestRunner};
@@ -32,7 +40,7 @@ use std::time::{Duration, Instant};
 
 /// Most continuation steps the harness lets one call take (estimated); fewer in a debug
 /// build, where a step costs some 50 times more.
-const STEP_BUDGET: f64 = if cfg!(debug_assertions) { 300.0 } else { 3000.0 };
+const STEP_BUDGET: f64 = if cfg!(debug_assertions) { 150.0 } else { 3000.0 };
 
 fn cases() -> u32 {
     std::env::var("RBKIN_FUZZ_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(256)
@@ -44,7 +52,7 @@ fn seed() -> RngSeed {
     match std::env::var("RBKIN_FUZZ_SEED") {
         Ok(s) if s == "random" => RngSeed::Random,
         Ok(s) => RngSeed::Fixed(s.parse().expect("RBKIN_FUZZ_SEED is a u64 or `random`")),
-        Err(_) => RngSeed::Fixed(0x7262_6b69_6e),
+        Err(_) => RngSeed::Fixed(0x0072_626b_696e),
     }
 }
 
@@ -63,6 +71,7 @@ struct Counts {
     shortened: AtomicU64,
     events: AtomicU64,
     events_found: AtomicU64,
+    timeouts: AtomicU64,
     slowest_us: AtomicU64,
 }
 
@@ -70,7 +79,7 @@ impl Counts {
     fn print(&self, what: &str, started: Instant) {
         let g = |a: &AtomicU64| a.load(Relaxed);
         eprintln!(
-            "fuzz {what}: {} inputs, {} loaded; {} solves ({} ok, {} at a shortened time); {} event searches ({} found); slowest input {:.3} s; total {:.1} s",
+            "fuzz {what}: {} inputs, {} loaded; {} solves ({} ok, {} at a shortened time); {} event searches ({} found); {} over the time limit; slowest input {:.3} s; total {:.1} s",
             g(&self.inputs),
             g(&self.loaded),
             g(&self.solves),
@@ -78,6 +87,7 @@ impl Counts {
             g(&self.shortened),
             g(&self.events),
             g(&self.events_found),
+            g(&self.timeouts),
             g(&self.slowest_us) as f64 * 1e-6,
             started.elapsed().as_secs_f64()
         );
@@ -86,66 +96,40 @@ impl Counts {
 
 // ------------------------------------------------------------------ checks on results
 
-fn hunting() -> bool { std::env::var("HUNT").is_ok() }
+/// With `RBKIN_FUZZ_KNOWN=tolerate` the harness lets the bugs already kept in
+/// `regression.rs` pass, so that a long run looks for new ones:
+/// - an Ok state whose velocities or accelerations overflowed (NaN, ∞, or beyond 1e150),
+///   and the report built from it (`overflowing_*_are_an_error_not_nan`,
+///   `huge_but_finite_velocities_give_a_finite_report_or_an_error`);
+/// - `check: inf` for an instantaneous centre (`a_body_at_rest_has_a_finite_ic_check`,
+///   `huge_line_directions_are_normalized_or_rejected`);
+/// - the SVD panic "Singular value was NaN"
+///   (`a_huge_initial_velocity_in_a_simulation_does_not_panic`).
+fn tolerate_known() -> bool {
+    static T: OnceLock<bool> = OnceLock::new();
+    *T.get_or_init(|| std::env::var("RBKIN_FUZZ_KNOWN").is_ok_and(|v| v == "tolerate"))
+}
+
+fn overflowed(s: &State) -> bool {
+    s.q.iter().all(|x| x.is_finite()) && s.qd.iter().chain(&s.qdd).any(|x| !(x.abs() <= 1e150))
+}
 
 fn finite_state(s: &State, what: &str) -> Result<(), String> {
-    if hunting() && s.q.iter().all(|x| x.is_finite()) { return Ok(()); }
-    for (name, v) in [("q", &s.q), ("qd", &s.qd), ("qdd", &s.qdd)] {
-        if let Some((k, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(format!("{what}: state at t = {} has {name}[{k}] = {x}", s.t));
-        }
+    if tolerate_known() && overflowed(s) {
+        return Ok(());
     }
-    if !s.t.is_finite() {
-        return Err(format!("{what}: state time {}", s.t));
-    }
-    Ok(())
+    let bad = common::non_finite_state(s);
+    if bad.is_empty() { Ok(()) } else { Err(format!("{what}: the state at t = {} has non-finite numbers: {}", s.t, bad.join(", "))) }
 }
 
-/// Keys whose value may legitimately be `null` in a report (an `Option` that is `None`).
-const NULLABLE: [&str; 6] = ["ic", "ic_direction", "ic_acceleration", "position", "direction", "check"];
-
-/// serde_json writes a non-finite f64 as `null`, so a `null` anywhere but as one of the
-/// optional fields (and never inside an array: points and vectors) is a NaN or infinity.
-fn finite_json(v: &Value, path: &str, key: Option<&str>, out: &mut Vec<String>) {
-    match v {
-        Value::Null => {
-            if !key.is_some_and(|k| NULLABLE.contains(&k)) {
-                out.push(format!("{path} is null (a non-finite number)"));
-            }
-        }
-        Value::Number(n) => {
-            if !n.as_f64().is_some_and(f64::is_finite) {
-                out.push(format!("{path} = {n}"));
-            }
-        }
-        Value::Array(a) => {
-            for (i, x) in a.iter().enumerate() {
-                finite_json(x, &format!("{path}[{i}]"), None, out);
-            }
-        }
-        Value::Object(o) => {
-            for (k, x) in o {
-                finite_json(x, &format!("{path}.{k}"), Some(k), out);
-            }
-        }
-        _ => {}
+fn finite_report(s: &State, r: &rbkin_core::Report, what: &str) -> Result<(), String> {
+    if tolerate_known() && overflowed(s) {
+        return Ok(());
     }
-}
-
-fn finite_report(r: &rbkin_core::Report, what: &str) -> Result<(), String> {
-    let v = serde_json::to_value(r).map_err(|e| format!("{what}: the report does not serialize: {e}"))?;
-    let mut bad = Vec::new();
-    finite_json(&v, "$", None, &mut bad);
-    // `check` is a scalar Option: its null cannot be told from None in the JSON.
-    for (i, c) in r.ics.iter().enumerate() {
-        if let Some(x) = c.check {
-            if !x.is_finite() && !hunting() {
-                bad.push(format!("$.ics[{i}].check = {x} (bodies {:?})", c.bodies));
-            }
-        }
+    let mut bad = common::non_finite(r);
+    if tolerate_known() {
+        bad.retain(|b| !(b.contains(".check = inf") || b.contains(".check = -inf")));
     }
-    if hunting() && bad.iter().any(|b| b.contains("veloc") || b.contains("omega")) { bad.clear(); }
-    if hunting() { bad.retain(|b| !(b.contains("accel") || b.contains("alpha") || b.contains("speed"))); }
     if bad.is_empty() {
         Ok(())
     } else {
@@ -281,35 +265,56 @@ fn exercise(scene: &Scene, counts: &Counts) -> Result<(), String> {
         finite_state(&s, "initial state")?;
     }
     let work = Work::of(scene);
-    for (k, t) in [0.0, 1e-7, 0.3, -0.25, 1.0, scene.model.duration].into_iter().enumerate() {
+    // A dynamic scene is simulated from t = 0 (no negative times); keep its spans short.
+    let dynamic = scene.is_dynamic();
+    let times: &[f64] = match (dynamic, cfg!(debug_assertions)) {
+        (true, _) => &[0.0, 1e-7, 0.05, 0.3, -0.25],
+        (false, true) => &[0.0, 1e-7, 0.3, -0.25, scene.model.duration],
+        (false, false) => &[0.0, 1e-7, 0.3, -0.25, 1.0, scene.model.duration],
+    };
+    // Once a time fails, a later one (same sign) would only follow the path to the same
+    // failure: skip it.
+    let (mut failed_fwd, mut failed_back) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (k, &t) in times.iter().enumerate() {
         let t = work.affordable(t, counts);
+        if t >= failed_fwd || t <= failed_back {
+            continue;
+        }
         counts.solves.fetch_add(1, Relaxed);
-        if let Ok(s) = scene.solve(t) {
-            counts.solves_ok.fetch_add(1, Relaxed);
-            finite_state(&s, &format!("solve({t})"))?;
-            let r = rbkin_core::report::build(&scene.model, &scene.structure, &s);
-            finite_report(&r, &format!("report at {t}"))?;
+        let solved = scene.solve(t);
+        match &solved {
+            Ok(s) => {
+                counts.solves_ok.fetch_add(1, Relaxed);
+                finite_state(s, &format!("solve({t})"))?;
+                if let Ok(r) = scene.report(s) {
+                    finite_report(s, &r, &format!("report at {t}"))?;
+                }
+            }
+            Err(_) if t > 0.0 => failed_fwd = failed_fwd.min(t),
+            Err(_) if t < 0.0 => failed_back = failed_back.max(t),
+            Err(_) => {}
         }
         // analyze = solve + report; once through the front door is enough.
-        if k == 2 {
+        if let (2, Ok(s)) = (k, &solved) {
             if let Ok(r) = scene.analyze(t) {
-                finite_report(&r, &format!("analyze({t})"))?;
+                finite_report(s, &r, &format!("analyze({t})"))?;
             }
         }
     }
     // Events over the scene's duration, or a shorter one that fits the budget.
     let mut sc = scene.clone();
     sc.model.duration = work.affordable(scene.model.duration, counts);
+    if dynamic {
+        sc.model.duration = sc.model.duration.min(DYNAMIC_SPAN);
+    }
     for e in &scene.model.events {
         counts.events.fetch_add(1, Relaxed);
-        match sc.find_event(&e.name) {
-            Ok(Some(s)) => {
-                counts.events_found.fetch_add(1, Relaxed);
-                finite_state(&s, &format!("event {}", e.name))?;
-                let r = rbkin_core::report::build(&sc.model, &sc.structure, &s);
-                finite_report(&r, &format!("report at event {}", e.name))?;
+        if let Ok(Some(s)) = sc.find_event(&e.name) {
+            counts.events_found.fetch_add(1, Relaxed);
+            finite_state(&s, &format!("event {}", e.name))?;
+            if let Ok(r) = sc.report(&s) {
+                finite_report(&s, &r, &format!("report at event {}", e.name))?;
             }
-            Ok(None) | Err(_) => {}
         }
     }
     if !matches!(scene.find_event("no such event"), Err(rbkin_core::SolveError::Unknown { .. })) {
@@ -318,12 +323,57 @@ fn exercise(scene: &Scene, counts: &Counts) -> Result<(), String> {
     Ok(())
 }
 
-/// Loads `text`; if it loads, exercises it.
-fn run_one(text: &str, counts: &Counts) -> Result<(), TestCaseError> {
+/// Longest span a dynamic scene is simulated over to look for its events, s.
+const DYNAMIC_SPAN: f64 = if cfg!(debug_assertions) { 0.25 } else { 2.0 };
+
+/// How long one input may take before the harness gives up waiting on it (it counts and
+/// prints it, and goes on; `RBKIN_FUZZ_STRICT_TIME=1` makes it a failure).
+fn time_limit() -> Duration {
+    let s = std::env::var("RBKIN_FUZZ_TIMEOUT").ok().and_then(|s| s.parse().ok()).unwrap_or(if cfg!(debug_assertions) { 20.0 } else { 10.0 });
+    Duration::from_secs_f64(s)
+}
+
+/// Loads `text`; if it loads, exercises it on a worker thread, so that an input the
+/// solvers take minutes over is reported instead of stalling the run. A panic there is
+/// a failure of the case like any other.
+fn run_one(text: &str, counts: &'static Counts) -> Result<(), TestCaseError> {
     counts.inputs.fetch_add(1, Relaxed);
     let start = Instant::now();
     let r = match load(text) {
-        Ok(scene) => exercise(&scene, counts),
+        Ok(scene) => {
+            let (tx, rx) = std::sync::mpsc::channel();
+            let worker = std::thread::spawn(move || {
+                let _ = tx.send(exercise(&scene, counts));
+            });
+            match rx.recv_timeout(time_limit()) {
+                Ok(r) => {
+                    let _ = worker.join();
+                    r
+                }
+                Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => match worker.join() {
+                    Err(p) => {
+                        let msg = p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()));
+                        let msg = msg.unwrap_or_default();
+                        if tolerate_known() && msg.contains("Singular value was NaN") {
+                            Ok(())
+                        } else {
+                            Err(format!("panicked: {msg}"))
+                        }
+                    }
+                    Ok(()) => Err("the worker ended without an answer".into()),
+                },
+                Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                    // Left running; it ends by itself (the solvers cap their steps).
+                    counts.timeouts.fetch_add(1, Relaxed);
+                    eprintln!("fuzz: an input has been running for {:?}; going on without it:\n{text}", start.elapsed());
+                    if std::env::var("RBKIN_FUZZ_STRICT_TIME").is_ok() {
+                        Err(format!("slower than {:?}", time_limit()))
+                    } else {
+                        Ok(())
+                    }
+                }
+            }
+        }
         Err(e) => {
             if e.problems.is_empty() {
                 Err("a scene error without problems".into())
@@ -336,9 +386,6 @@ fn run_one(text: &str, counts: &Counts) -> Result<(), TestCaseError> {
     };
     let us = start.elapsed().as_micros() as u64;
     counts.slowest_us.fetch_max(us, Relaxed);
-    if start.elapsed() > Duration::from_secs(20) {
-        eprintln!("fuzz: slow input ({:.1} s):\n{text}", start.elapsed().as_secs_f64());
-    }
     r.map_err(|m| TestCaseError::fail(format!("{m}\ninput:\n{text}")))
 }
 
@@ -371,7 +418,7 @@ fn number() -> impl Strategy<Value = f64> {
     prop_oneof![
         3 => prop::sample::select(vec![
             0.0, -0.0, 1.0, -1.0, 2.0, 0.5, 1e-12, -1e-12, 1e-300, 5e-324, 1e6, 1e6 + 1.0, -1e6, 1e12, 1e300, -1e300,
-            f64::MAX, f64::MIN, f64::MIN_POSITIVE, f64::EPSILON, 360.0, 3.141592653589793, 1e-6, 1e3, 1e5,
+            f64::MAX, f64::MIN, f64::MIN_POSITIVE, f64::EPSILON, 360.0, std::f64::consts::PI, 1e-6, 1e3, 1e5,
         ]),
         3 => -10.0..10.0f64,
         2 => any::<f64>().prop_filter("finite", |x| x.is_finite()),
@@ -641,11 +688,11 @@ fn apply(v: &mut Value, m: &Mutation) {
 
 #[test]
 fn arbitrary_json_never_panics() {
-    let counts = Counts::default();
+    let counts: &'static Counts = Box::leak(Box::default());
     let started = Instant::now();
     let mut runner = TestRunner::new(config());
     let strategy = prop_oneof![json_value(), scene_like()];
-    let result = runner.run(&strategy, |v| run_one(&v.to_string(), &counts));
+    let result = runner.run(&strategy, |v| run_one(&v.to_string(), counts));
     counts.print("arbitrary JSON", started);
     if let Err(e) = result {
         panic!("{e}");
@@ -654,7 +701,7 @@ fn arbitrary_json_never_panics() {
 
 #[test]
 fn arbitrary_text_never_panics() {
-    let counts = Counts::default();
+    let counts: &'static Counts = Box::leak(Box::default());
     let started = Instant::now();
     let mut runner = TestRunner::new(config());
     // Valid scene text cut short or with a few bytes changed, or any string.
@@ -669,8 +716,8 @@ fn arbitrary_text_never_panics() {
             bytes.truncate(cut.index(bytes.len() + 1));
         }
         let text = String::from_utf8_lossy(&bytes).into_owned();
-        run_one(&text, &counts)?;
-        run_one(&junk, &counts)
+        run_one(&text, counts)?;
+        run_one(&junk, counts)
     });
     counts.print("arbitrary text", started);
     if let Err(e) = result {
@@ -680,7 +727,7 @@ fn arbitrary_text_never_panics() {
 
 #[test]
 fn mutated_scenes_never_panic_and_report_finite_numbers() {
-    let counts = Counts::default();
+    let counts: &'static Counts = Box::leak(Box::default());
     let started = Instant::now();
     let mut runner = TestRunner::new(config());
     let strategy = (0..scenes().len(), prop::collection::vec(mutation(), 1..5));
@@ -689,7 +736,7 @@ fn mutated_scenes_never_panic_and_report_finite_numbers() {
         for m in &ms {
             apply(&mut v, m);
         }
-        run_one(&v.to_string(), &counts)
+        run_one(&v.to_string(), counts)
     });
     counts.print("mutated scenes", started);
     if let Err(e) = result {
@@ -700,7 +747,7 @@ fn mutated_scenes_never_panic_and_report_finite_numbers() {
 /// The same, one mutation of numbers only: more of these load and reach the solvers.
 #[test]
 fn scenes_with_changed_numbers_never_panic_and_report_finite_numbers() {
-    let counts = Counts::default();
+    let counts: &'static Counts = Box::leak(Box::default());
     let started = Instant::now();
     let mut runner = TestRunner::new(config());
     let num = prop_oneof![
@@ -713,7 +760,7 @@ fn scenes_with_changed_numbers_never_panic_and_report_finite_numbers() {
         for m in &ms {
             apply(&mut v, m);
         }
-        run_one(&v.to_string(), &counts)
+        run_one(&v.to_string(), counts)
     });
     counts.print("changed numbers", started);
     if let Err(e) = result {

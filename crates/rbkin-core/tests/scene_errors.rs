@@ -625,6 +625,23 @@ fn unknown_body_message_lists_each_body_once() {
     assert!(ps[0].message.contains("(bodies: ground, crank, coupler, rocker)"), "{}", ps[0]);
 }
 
+/// A number out of range is named readably: 1e300 is not written out in 301 digits.
+#[test]
+fn out_of_range_numbers_are_reported_readably() {
+    let text = with(|v| {
+        v["bodies"][1]["points"]["C"] = json!([1e300, 3]);
+        v["drivers"][0]["law"]["rate"] = json!(1.7976931348623157e308);
+        v["ground"]["lines"] = json!({ "g": { "through": [0, 0], "direction": [1e300, 0] } });
+    });
+    let ps = problems(&text);
+    for p in &ps {
+        assert!(p.message.len() < 200, "an unreadable message ({} characters): {p}", p.message.len());
+    }
+    for at in ["$.bodies[1].points.C", "$.drivers[0].law.rate", "$.ground.lines.g.direction"] {
+        assert!(ps.iter().any(|p| p.path.starts_with(at)), "nothing at {at}: {ps:?}");
+    }
+}
+
 // ---------------------------------------------------------------- round trip
 
 fn repo() -> PathBuf {

@@ -1,0 +1,402 @@
+//! The `rbkin` binary, run as a user runs it: output, JSON contract and exit codes
+//! (0 success, 2 bad input, 3 unsolvable).
+
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn rbkin(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rbkin")).args(args).output().expect("rbkin runs")
+}
+
+fn code(o: &Output) -> i32 {
+    o.status.code().expect("exited, not killed")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Never a panic, whatever the input.
+fn no_panic(o: &Output) {
+    assert_ne!(o.status.code(), Some(101), "rbkin panicked:\n{}", stderr(o));
+    assert!(!stderr(o).contains("panicked"), "rbkin panicked:\n{}", stderr(o));
+}
+
+/// Writes `v` as a scene file in this test's own directory.
+fn scene_file(name: &str, v: &Value) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("rbkin-cli-tests");
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let p = dir.join(format!("{name}.json"));
+    std::fs::write(&p, serde_json::to_string_pretty(v).expect("JSON")).expect("write scene");
+    p
+}
+
+fn path_str(p: &Path) -> &str {
+    p.to_str().expect("UTF-8 path")
+}
+
+/// A crank-rocker four-bar: crank AB = 1 m at 2 rad/s, coupler BC = √20, rocker CD = 3.
+fn four_bar() -> Value {
+    json!({
+        "format": "rbkin-scene",
+        "version": 1,
+        "title": "Four-bar",
+        "ground": { "points": { "A": [0, 0], "D": [4, 0] } },
+        "bodies": [
+            { "name": "crank", "points": { "A": [0, 0], "B": [0, 1] } },
+            { "name": "coupler", "points": { "B": [0, 1], "C": [4, 3] } },
+            { "name": "rocker", "points": { "C": [4, 3], "D": [4, 0] } }
+        ],
+        "joints": [
+            { "type": "pin", "name": "A", "a": "ground.A", "b": "crank.A" },
+            { "type": "pin", "name": "B", "a": "crank.B", "b": "coupler.B" },
+            { "type": "pin", "name": "C", "a": "coupler.C", "b": "rocker.C" },
+            { "type": "pin", "name": "D", "a": "rocker.D", "b": "ground.D" }
+        ],
+        "drivers": [
+            { "name": "motor", "target": { "type": "angle", "body": "crank" }, "law": { "type": "rate", "rate": 2 } }
+        ],
+        "events": [
+            { "name": "rocker_at", "quantity": { "type": "position", "point": "rocker.C", "axis": "x" }, "equals": 3.5 },
+            { "name": "never", "quantity": { "type": "time" }, "equals": 99 }
+        ],
+        "duration": 5
+    })
+}
+
+/// A 1 m bar pinned at O whose end P (drawn at (0, 1)) is pulled right at 1 m/s: P can
+/// reach x = 1 m (at t = 1 s, where the bar lies flat) and no farther.
+fn pulled_bar() -> Value {
+    json!({
+        "format": "rbkin-scene", "version": 1,
+        "ground": { "points": { "O": [0, 0] } },
+        "bodies": [{ "name": "bar", "points": { "O": [0, 0], "P": [0, 1] } }],
+        "joints": [{ "type": "pin", "name": "O", "a": "bar.O", "b": "ground.O" }],
+        "drivers": [{ "name": "pull", "target": { "type": "point", "point": "bar.P", "axis": "x" }, "law": { "type": "rate", "rate": 1 } }]
+    })
+}
+
+fn pair(v: &Value) -> [f64; 2] {
+    let a = v.as_array().unwrap_or_else(|| panic!("not a pair: {v}"));
+    assert_eq!(a.len(), 2, "{v}");
+    [a[0].as_f64().expect("number"), a[1].as_f64().expect("number")]
+}
+
+fn close(a: [f64; 2], b: [f64; 2]) -> bool {
+    (a[0] - b[0]).abs() < 1e-9 && (a[1] - b[1]).abs() < 1e-9
+}
+
+// ------------------------------------------------------------------ analyze
+
+#[test]
+fn analyze_json_follows_the_report_contract() {
+    let f = scene_file("four-bar", &four_bar());
+    let o = rbkin(&["analyze", path_str(&f), "--t", "0", "--json"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let r: Value = serde_json::from_str(&stdout(&o)).unwrap_or_else(|e| panic!("stdout is not JSON: {e}\n{}", stdout(&o)));
+    assert_eq!(r["t"].as_f64(), Some(0.0));
+    assert_eq!(r["dof"].as_u64(), Some(0));
+    let bodies = r["bodies"].as_object().expect("bodies is an object");
+    assert_eq!(bodies.len(), 3);
+    // In scene order (serde_json's map sorts its keys, so look at the text).
+    let text = stdout(&o);
+    let at = |k: &str| text.find(&format!("\"{k}\": {{")).unwrap_or_else(|| panic!("no body {k}"));
+    assert!(at("crank") < at("coupler") && at("coupler") < at("rocker"), "bodies are not in scene order");
+    for (name, b) in bodies {
+        pair(&b["position"]);
+        for k in ["angle", "omega", "alpha"] {
+            assert!(b[k].as_f64().is_some_and(f64::is_finite), "bodies.{name}.{k} = {}", b[k]);
+        }
+        assert!(b.get("ic").is_some(), "bodies.{name}.ic is missing");
+        if !b["ic"].is_null() {
+            pair(&b["ic"]);
+        }
+    }
+    let points = r["points"].as_object().expect("points is an object");
+    for p in ["crank.A", "crank.B", "coupler.B", "coupler.C", "rocker.C", "rocker.D"] {
+        let q = &points.get(p).unwrap_or_else(|| panic!("no point {p}: {:?}", points.keys()));
+        for k in ["position", "velocity", "acceleration"] {
+            pair(&q[k]);
+        }
+    }
+    let ics = r["ics"].as_array().expect("ics is an array");
+    assert_eq!(ics.len(), 6, "every pair of the four bodies (ground included)");
+    for c in ics {
+        let b = c["bodies"].as_array().expect("ics[].bodies");
+        assert_eq!(b.len(), 2);
+        assert!(c.get("position").is_some() && c.get("direction").is_some(), "{c}");
+        assert!(c["position"].is_null() != c["direction"].is_null(), "a centre is a point or a direction: {c}");
+    }
+    // The numbers: the crank turns at 2 rad/s about A = (0, 0), so v_B = ω k × (0, 1) = (−2, 0).
+    assert_eq!(bodies["crank"]["omega"].as_f64(), Some(2.0));
+    assert!(close(pair(&bodies["crank"]["ic"]), [0.0, 0.0]), "{}", bodies["crank"]["ic"]);
+    assert!(close(pair(&points["crank.B"]["velocity"]), [-2.0, 0.0]), "{}", points["crank.B"]["velocity"]);
+    assert!(close(pair(&points["coupler.B"]["velocity"]), [-2.0, 0.0]));
+    // and the rocker's centre is its pivot D.
+    assert!(close(pair(&bodies["rocker"]["ic"]), [4.0, 0.0]), "{}", bodies["rocker"]["ic"]);
+    let gr = ics.iter().find(|c| c["bodies"] == json!(["ground", "rocker"])).expect("ground–rocker centre");
+    assert!(close(pair(&gr["position"]), [4.0, 0.0]));
+}
+
+#[test]
+fn analyze_prints_a_table_without_json() {
+    let f = scene_file("four-bar-table", &four_bar());
+    let o = rbkin(&["analyze", path_str(&f), "--t", "0.5"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = stdout(&o);
+    for s in ["Four-bar", "t = 0.5 s", "crank", "rocker.C", "instantaneous centres"] {
+        assert!(out.contains(s), "`{s}` is missing from:\n{out}");
+    }
+}
+
+#[test]
+fn analyze_at_an_event() {
+    let f = scene_file("four-bar-event", &four_bar());
+    let o = rbkin(&["analyze", path_str(&f), "--event", "rocker_at", "--json"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let r: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    let t = r["t"].as_f64().expect("t");
+    assert!(t > 0.0 && t < 5.0, "t = {t}");
+    let x = pair(&r["points"]["rocker.C"]["position"])[0];
+    assert!((x - 3.5).abs() < 1e-9, "rocker.C.x = {x} at the event");
+}
+
+#[test]
+fn analyze_a_lecture_scene() {
+    let f = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../www/scenes/lecture/ex8-3.json");
+    if !f.exists() {
+        return;
+    }
+    let o = rbkin(&["analyze", path_str(&f), "--json"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let r: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    assert_eq!(r["bodies"]["AB"]["omega"].as_f64(), Some(3.0));
+}
+
+#[test]
+fn an_event_that_never_happens_is_unsolvable() {
+    let f = scene_file("four-bar-never", &four_bar());
+    let o = rbkin(&["analyze", path_str(&f), "--event", "never"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 3, "{}", stderr(&o));
+    assert!(stderr(&o).contains("does not happen"), "{}", stderr(&o));
+}
+
+#[test]
+fn an_unknown_event_is_bad_input() {
+    let f = scene_file("four-bar-unknown-event", &four_bar());
+    let o = rbkin(&["analyze", path_str(&f), "--event", "no_such_event"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("unknown event `no_such_event`"), "{}", stderr(&o));
+    assert!(stdout(&o).is_empty());
+}
+
+#[test]
+fn a_point_pulled_beyond_reach_is_unsolvable() {
+    let f = scene_file("pulled-bar", &pulled_bar());
+    // Within reach it solves: at t = 0.6 the bar's end is at (0.6, 0.8).
+    let o = rbkin(&["analyze", path_str(&f), "--t", "0.6", "--json"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let r: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    assert!(close(pair(&r["points"]["bar.P"]["position"]), [0.6, 0.8]), "{}", r["points"]["bar.P"]["position"]);
+    // Beyond it (x = 2 m on a 1 m bar) it cannot.
+    let o = rbkin(&["analyze", path_str(&f), "--t", "2"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 3, "stdout:\n{}\nstderr:\n{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).is_empty(), "{}", stdout(&o));
+    assert!(stderr(&o).starts_with("rbkin: "), "{}", stderr(&o));
+}
+
+#[test]
+fn a_crank_driven_past_a_dead_point_is_unsolvable() {
+    // Lecture Ex. 8.3 is not a Grashof crank: its crank reaches a limit position at about
+    // t = 0.47 s and cannot turn on to t = 1 s.
+    let f = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../www/scenes/lecture/ex8-3.json");
+    if !f.exists() {
+        return;
+    }
+    let o = rbkin(&["analyze", path_str(&f), "--t", "0.3"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let o = rbkin(&["analyze", path_str(&f), "--t", "1"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 3, "{}", stderr(&o));
+}
+
+#[test]
+fn a_time_that_is_not_a_finite_number_is_bad_input() {
+    let f = scene_file("four-bar-nan", &four_bar());
+    for t in ["NaN", "inf", "-inf"] {
+        let o = rbkin(&["analyze", path_str(&f), "--t", t]);
+        no_panic(&o);
+        assert_eq!(code(&o), 2, "--t {t}: {}", stderr(&o));
+    }
+    let o = rbkin(&["analyze", path_str(&f), "--t", "soon"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+}
+
+#[test]
+fn a_negative_time_runs_backwards() {
+    let f = scene_file("four-bar-back", &four_bar());
+    let o = rbkin(&["analyze", path_str(&f), "--t", "-0.25", "--json"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let r: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    assert_eq!(r["t"].as_f64(), Some(-0.25));
+    assert!((r["bodies"]["crank"]["angle"].as_f64().expect("angle") - (-0.5)).abs() < 1e-12);
+}
+
+// ------------------------------------------------------------------ check
+
+#[test]
+fn check_a_good_scene() {
+    let f = scene_file("four-bar-check", &four_bar());
+    let o = rbkin(&["check", path_str(&f)]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("ok") && out.contains("3 bodies") && out.contains("dof after drivers 0"), "{out}");
+}
+
+#[test]
+fn check_a_bad_scene_lists_every_problem_with_its_path() {
+    let mut v = four_bar();
+    v["colour"] = json!("red");
+    v["bodies"][1]["colour"] = json!("blue");
+    v["joints"][1].as_object_mut().expect("joint").remove("a");
+    let f = scene_file("four-bar-bad-parse", &v);
+    let o = rbkin(&["check", path_str(&f)]);
+    no_panic(&o);
+    assert_eq!(code(&o), 2, "{}", stdout(&o));
+    let err = stderr(&o);
+    assert!(err.contains("3 problems"), "{err}");
+    for p in ["$.colour: unknown field `colour`", "$.bodies[1].colour: unknown field `colour`", "$.joints[1]: missing field `a`"] {
+        assert!(err.contains(p), "`{p}` is missing from:\n{err}");
+    }
+    assert!(stdout(&o).is_empty());
+
+    let mut v = four_bar();
+    v["joints"][0]["a"] = json!("ground.Z");
+    v["joints"][2]["b"] = json!("rockr.C");
+    v["bodies"][0]["shapes"] = json!([{ "type": "disk", "center": "A", "radius": -1 }]);
+    let f = scene_file("four-bar-bad-values", &v);
+    let o = rbkin(&["check", path_str(&f)]);
+    no_panic(&o);
+    assert_eq!(code(&o), 2);
+    let err = stderr(&o);
+    for p in [
+        "$.joints[0].a: body `ground` has no point `Z`",
+        "$.joints[2].b: unknown body `rockr`",
+        "$.bodies[0].shapes[0].radius: radius must be positive",
+    ] {
+        assert!(err.contains(p), "`{p}` is missing from:\n{err}");
+    }
+}
+
+#[test]
+fn check_a_scene_that_cannot_be_assembled() {
+    let mut v = four_bar();
+    v["ground"]["points"]["D"] = json!([40, 0]);
+    let f = scene_file("four-bar-too-long", &v);
+    let o = rbkin(&["check", path_str(&f)]);
+    no_panic(&o);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("$.joints: the mechanism cannot be assembled"), "{}", stderr(&o));
+}
+
+#[test]
+fn check_text_that_is_not_json() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("rbkin-cli-tests");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let f = dir.join("not-json.json");
+    std::fs::write(&f, "{ \"format\": ").expect("write");
+    let o = rbkin(&["check", path_str(&f)]);
+    no_panic(&o);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("$: not valid JSON"), "{}", stderr(&o));
+    // Not UTF-8 at all.
+    std::fs::write(&f, [0xff, 0xfe, 0x00, 0x7b]).expect("write");
+    let o = rbkin(&["check", path_str(&f)]);
+    no_panic(&o);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+}
+
+#[test]
+fn a_missing_file_is_bad_input() {
+    for args in [&["check", "/nonexistent/scene.json"][..], &["analyze", "/nonexistent/scene.json", "--json"][..]] {
+        let o = rbkin(args);
+        no_panic(&o);
+        assert_eq!(code(&o), 2, "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("cannot read /nonexistent/scene.json"), "{}", stderr(&o));
+        assert!(stdout(&o).is_empty());
+    }
+    // A directory is not a file either.
+    let o = rbkin(&["check", env!("CARGO_MANIFEST_DIR")]);
+    no_panic(&o);
+    assert_eq!(code(&o), 2);
+}
+
+#[test]
+fn bad_arguments_are_bad_input() {
+    for args in [&[][..], &["analyze"][..], &["frobnicate"][..], &["check", "a.json", "b.json"][..], &["analyze", "x.json", "--speed", "2"][..]] {
+        let o = rbkin(args);
+        no_panic(&o);
+        assert_eq!(code(&o), 2, "{args:?}");
+    }
+    let o = rbkin(&["--help"]);
+    assert_eq!(code(&o), 0);
+    assert!(stdout(&o).contains("analyze") && stdout(&o).contains("schema"));
+    assert_eq!(code(&rbkin(&["--version"])), 0);
+}
+
+// ------------------------------------------------------------------ schema
+
+#[test]
+fn schema_prints_the_json_schema() {
+    let o = rbkin(&["schema"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0);
+    let s: Value = serde_json::from_str(&stdout(&o)).expect("the schema is JSON");
+    assert_eq!(s, rbkin_core::scene_schema());
+    assert_eq!(s["type"], "object");
+    assert!(s["properties"]["bodies"].is_object());
+    assert!(s.get("$defs").is_some_and(|d| d.get("JointSpec").is_some()));
+    // It is what schema/scene.schema.json holds (regenerate with
+    // `cargo run -p rbkin-cli -- schema > schema/scene.schema.json`).
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../schema/scene.schema.json");
+    if let Ok(text) = std::fs::read_to_string(file) {
+        assert_eq!(stdout(&o), text, "schema/scene.schema.json is out of date");
+    }
+}
+
+// ------------------------------------------------------------------ output to a closed pipe
+
+/// BUG: `println!` panics when stdout is closed early (`rbkin analyze … --json | head -1`):
+/// "failed printing to stdout: Broken pipe (os error 32)", exit code 101 with a backtrace.
+/// A command line tool should end quietly (or with an error code) instead. Fails until
+/// fixed.
+#[test]
+fn output_to_a_closed_pipe_does_not_panic() {
+    let f = scene_file("four-bar-pipe", &four_bar());
+    // The solve to t = 40 s takes a moment, so the pipe is closed before rbkin writes.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rbkin"))
+        .args(["analyze", path_str(&f), "--t", "40", "--json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("rbkin starts");
+    drop(child.stdout.take());
+    let o = child.wait_with_output().expect("rbkin ends");
+    no_panic(&o);
+}

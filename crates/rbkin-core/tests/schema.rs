@@ -1,0 +1,257 @@
+//! The JSON Schema of scene files: `schema/scene.schema.json` is what
+//! `rbkin_core::scene_schema()` generates, and the scene files we ship fit it.
+//!
+//! The schema check is a small validator for the keywords schemars writes (`type`,
+//! `properties`, `required`, `additionalProperties`, `items`, `minItems`, `maxItems`,
+//! `const`, `enum`, `oneOf`, `anyOf`, `$ref`, `minimum`, `format: uint*`); the loader is the
+//! full check (names, references, values, assembly), so every file must also load.
+
+use rbkin_core::scene_schema;
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+
+const REGENERATE: &str = "cargo run -p rbkin-cli -- schema > schema/scene.schema.json";
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn generated() -> String {
+    serde_json::to_string_pretty(&scene_schema()).expect("the schema serializes") + "\n"
+}
+
+#[test]
+fn the_schema_file_is_up_to_date() {
+    let path = repo().join("schema/scene.schema.json");
+    let file = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}\nregenerate it with:\n    {REGENERATE}", path.display()));
+    if file != generated() {
+        // Point at the first difference.
+        let line = file.lines().zip(generated().lines()).position(|(a, b)| a != b).map(|i| i + 1);
+        panic!(
+            "schema/scene.schema.json is out of date (first difference at line {}); regenerate it with:\n    {REGENERATE}",
+            line.map(|l| l.to_string()).unwrap_or_else(|| "the end".into())
+        );
+    }
+}
+
+#[test]
+fn the_schema_describes_a_scene_object() {
+    let s = scene_schema();
+    assert_eq!(s["type"], "object");
+    assert_eq!(s["additionalProperties"], false);
+    let req: Vec<&str> = s["required"].as_array().expect("required").iter().filter_map(Value::as_str).collect();
+    for k in ["format", "version", "bodies"] {
+        assert!(req.contains(&k), "{k} is not required: {req:?}");
+    }
+    for k in ["ground", "joints", "drivers", "events", "units", "duration"] {
+        assert!(s["properties"].get(k).is_some(), "no property {k}");
+    }
+}
+
+// ------------------------------------------------------------------ a small validator
+
+struct Validator<'s> {
+    root: &'s Value,
+}
+
+impl Validator<'_> {
+    fn resolve<'a>(&'a self, s: &'a Value) -> &'a Value {
+        match s.get("$ref").and_then(Value::as_str) {
+            Some(r) => {
+                let ptr = r.strip_prefix('#').unwrap_or_else(|| panic!("external $ref {r}"));
+                let target = self.root.pointer(ptr).unwrap_or_else(|| panic!("dangling $ref {r}"));
+                self.resolve(target)
+            }
+            None => s,
+        }
+    }
+
+    fn type_ok(t: &str, v: &Value) -> bool {
+        match t {
+            "object" => v.is_object(),
+            "array" => v.is_array(),
+            "string" => v.is_string(),
+            "boolean" => v.is_boolean(),
+            "null" => v.is_null(),
+            "number" => v.is_number(),
+            "integer" => v.is_i64() || v.is_u64(),
+            other => panic!("unknown type {other}"),
+        }
+    }
+
+    /// The problems of `v` against schema `s`, with JSON paths.
+    fn check(&self, s: &Value, v: &Value, path: &str, out: &mut Vec<String>) {
+        let s = self.resolve(s);
+        if s == &Value::Bool(true) {
+            return;
+        }
+        if s == &Value::Bool(false) {
+            out.push(format!("{path}: not allowed"));
+            return;
+        }
+        if let Some(t) = s.get("type") {
+            let ok = match t {
+                Value::String(t) => Self::type_ok(t, v),
+                Value::Array(ts) => ts.iter().filter_map(Value::as_str).any(|t| Self::type_ok(t, v)),
+                _ => panic!("bad type {t}"),
+            };
+            if !ok {
+                out.push(format!("{path}: expected {t}, found {v}"));
+                return;
+            }
+        }
+        if let Some(c) = s.get("const") {
+            if c != v {
+                out.push(format!("{path}: expected {c}, found {v}"));
+            }
+        }
+        if let Some(e) = s.get("enum").and_then(Value::as_array) {
+            if !e.contains(v) {
+                out.push(format!("{path}: {v} is not one of {e:?}"));
+            }
+        }
+        if let (Some(f), Some(n)) = (s.get("format").and_then(Value::as_str), v.as_f64()) {
+            if f.starts_with("uint") && !(v.is_u64()) {
+                out.push(format!("{path}: {n} is not an unsigned integer"));
+            }
+        }
+        if let (Some(m), Some(n)) = (s.get("minimum").and_then(Value::as_f64), v.as_f64()) {
+            if n < m {
+                out.push(format!("{path}: {n} < {m}"));
+            }
+        }
+        if let Value::Object(o) = v {
+            let props = s.get("properties").and_then(Value::as_object);
+            for r in s.get("required").and_then(Value::as_array).into_iter().flatten().filter_map(Value::as_str) {
+                if !o.contains_key(r) {
+                    out.push(format!("{path}: missing {r}"));
+                }
+            }
+            for (k, x) in o {
+                let p = format!("{path}.{k}");
+                match props.and_then(|p| p.get(k)) {
+                    Some(ps) => self.check(ps, x, &p, out),
+                    None => match s.get("additionalProperties") {
+                        Some(Value::Bool(false)) => out.push(format!("{p}: unknown field")),
+                        Some(a) => self.check(a, x, &p, out),
+                        None => {}
+                    },
+                }
+            }
+        }
+        if let Value::Array(a) = v {
+            if let Some(n) = s.get("minItems").and_then(Value::as_u64) {
+                if (a.len() as u64) < n {
+                    out.push(format!("{path}: fewer than {n} items"));
+                }
+            }
+            if let Some(n) = s.get("maxItems").and_then(Value::as_u64) {
+                if (a.len() as u64) > n {
+                    out.push(format!("{path}: more than {n} items"));
+                }
+            }
+            if let Some(items) = s.get("items") {
+                for (i, x) in a.iter().enumerate() {
+                    self.check(items, x, &format!("{path}[{i}]"), out);
+                }
+            }
+        }
+        let fits = |alt: &Value| {
+            let mut o = Vec::new();
+            self.check(alt, v, path, &mut o);
+            o
+        };
+        if let Some(alts) = s.get("oneOf").and_then(Value::as_array) {
+            let results: Vec<Vec<String>> = alts.iter().map(fits).collect();
+            let n = results.iter().filter(|r| r.is_empty()).count();
+            if n != 1 {
+                let best = results.iter().min_by_key(|r| r.len()).cloned().unwrap_or_default();
+                out.push(format!("{path}: fits {n} of the {} alternatives (closest: {})", alts.len(), best.join("; ")));
+            }
+        }
+        if let Some(alts) = s.get("anyOf").and_then(Value::as_array) {
+            if !alts.iter().any(|a| fits(a).is_empty()) {
+                out.push(format!("{path}: fits none of the {} alternatives", alts.len()));
+            }
+        }
+    }
+}
+
+fn schema_problems(v: &Value) -> Vec<String> {
+    let root = scene_schema();
+    let val = Validator { root: &root };
+    let mut out = Vec::new();
+    val.check(&root, v, "$", &mut out);
+    out
+}
+
+fn files_in(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    v.sort();
+    v
+}
+
+fn check_file(f: &Path) {
+    let text = std::fs::read_to_string(f).expect("readable");
+    let v: Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: not JSON: {e}", f.display()));
+    let p = schema_problems(&v);
+    assert!(p.is_empty(), "{} does not fit the schema:\n  {}", f.display(), p.join("\n  "));
+    if let Err(e) = rbkin_core::load(&text) {
+        panic!("{} fits the schema but does not load: {e}", f.display());
+    }
+}
+
+#[test]
+fn every_lecture_scene_fits_the_schema_and_loads() {
+    let files = files_in(&repo().join("www/scenes/lecture"));
+    assert!(!files.is_empty(), "no lecture scenes");
+    for f in files {
+        check_file(&f);
+    }
+}
+
+#[test]
+fn the_test_scenes_fit_the_schema_and_load() {
+    for f in files_in(&Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes")) {
+        check_file(&f);
+    }
+}
+
+/// The validator is not vacuous: it finds the structural mistakes the loader finds.
+#[test]
+fn the_schema_rejects_structural_mistakes() {
+    let good = json!({
+        "format": "rbkin-scene", "version": 1,
+        "ground": { "points": { "A": [0, 0] } },
+        "bodies": [{ "name": "crank", "points": { "A": [0, 0], "B": [1, 0] } }],
+        "joints": [{ "type": "pin", "a": "ground.A", "b": "crank.A" }],
+        "drivers": [{ "target": { "type": "angle", "body": "crank" }, "law": { "type": "rate", "rate": 1 } }]
+    });
+    assert_eq!(schema_problems(&good), Vec::<String>::new());
+    let bad = |f: &dyn Fn(&mut Value), expect: &str| {
+        let mut v = good.clone();
+        f(&mut v);
+        let p = schema_problems(&v);
+        assert!(p.iter().any(|m| m.starts_with(expect)), "expected a problem at {expect}, got {p:?}");
+        assert!(rbkin_core::load(&v.to_string()).is_err(), "the loader accepts what the schema rejects: {v}");
+    };
+    bad(&|v| v["colour"] = json!(1), "$.colour");
+    bad(&|v| v["version"] = json!(-1), "$.version");
+    bad(&|v| v["bodies"][0]["colour"] = json!(1), "$.bodies[0].colour");
+    bad(&|v| v["bodies"][0]["points"]["B"] = json!([1, 2, 3]), "$.bodies[0].points.B");
+    bad(&|v| v["joints"][0]["type"] = json!("hinge"), "$.joints[0]");
+    bad(&|v| v["joints"][0]["speed"] = json!(1), "$.joints[0]");
+    bad(&|v| drop(v.as_object_mut().map(|o| o.remove("bodies"))), "$: missing bodies");
+    bad(&|v| v["drivers"][0]["law"] = json!({ "type": "rate" }), "$.drivers[0].law");
+    bad(&|v| v["units"] = json!({ "length": "inch" }), "$.units.length");
+    // `format` is a plain string in the schema: only the loader holds it to "rbkin-scene".
+    let mut v = good.clone();
+    v["format"] = json!("other");
+    assert!(schema_problems(&v).is_empty());
+}
