@@ -1,0 +1,140 @@
+//! Runs the workloads of `shared/bench/WORKLOADS.md` and prints one JSON document.
+//!
+//! `cargo run --release -p rbkin-bench --bin workloads [-- --runs 5 --steps 2400 --only chain_8]`
+//!
+//! Per workload: one pass reading the metrics after every step (not timed), then `--runs`
+//! timed passes of the bare stepping loop (`sim.advance(k * dt)` for k = 1..=steps, the
+//! simulator built before the clock starts); `step_time_us_median` is the median over
+//! those passes of loop time / steps.
+
+use clap::Parser;
+use rbkin_bench::{measure_with, median, time_loop, Workload, DT, STEPS};
+use rbkin_core::simulate::SimOptions;
+use serde_json::{json, Value};
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(about = "rbkin on the WORKLOADS.md simulation workloads; JSON on stdout")]
+struct Args {
+    /// Timed runs per workload (the median is reported).
+    #[arg(long, default_value_t = 5)]
+    runs: usize,
+    /// Steps of 1/240 s per run (2400 = the full 10 s; fewer for quick checks).
+    #[arg(long, default_value_t = STEPS)]
+    steps: usize,
+    /// Only these workloads (repeat or comma-separate): four_bar, chain_1, chain_2,
+    /// chain_8, chain_32, chain_128.
+    #[arg(long, value_delimiter = ',')]
+    only: Vec<String>,
+    /// Simulator relative tolerance per substep (default: `SimOptions::default()`).
+    #[arg(long)]
+    rtol: Option<f64>,
+    /// Simulator absolute tolerance per substep (default: `SimOptions::default()`).
+    #[arg(long)]
+    atol: Option<f64>,
+}
+
+impl Args {
+    fn sim_options(&self) -> SimOptions {
+        let d = SimOptions::default();
+        SimOptions { rtol: self.rtol.unwrap_or(d.rtol), atol: self.atol.unwrap_or(d.atol), ..d }
+    }
+}
+
+fn cpu_model() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split_once(':')).map(|(_, v)| v.trim().to_string()))
+        .unwrap_or_else(|| "unknown".into())
+}
+
+fn run_one(w: &Workload, args: &Args) -> Value {
+    let model = match w.model() {
+        Ok(m) => m,
+        Err(e) => return json!({ "name": w.name, "error": format!("scene does not load: {e}") }),
+    };
+    let t0 = Instant::now();
+    let m = match measure_with(w, &model, args.steps, args.sim_options()) {
+        Ok(m) => m,
+        Err(e) => return json!({ "name": w.name, "error": e }),
+    };
+    eprintln!("{}: metrics pass {:.2} s", w.name, t0.elapsed().as_secs_f64());
+    let mut per_step = Vec::new();
+    for r in 0..args.runs {
+        match time_loop(&model, args.steps, args.sim_options()) {
+            Ok(d) => {
+                let us = d.as_secs_f64() * 1e6 / args.steps as f64;
+                eprintln!("{}: run {} {:.3} µs/step", w.name, r + 1, us);
+                per_step.push(us);
+            }
+            Err(e) => return json!({ "name": w.name, "error": format!("timed run {}: {e}", r + 1) }),
+        }
+    }
+    let mut v = json!({
+        "name": w.name,
+        "bodies": w.rods.len(),
+        "coordinates": model.n_coords(),
+        "constraint_rows": model.n_rows(),
+        "steps": m.steps,
+        "simulated_s": m.steps as f64 * DT,
+        "step_time_us_median": median(&per_step),
+        "step_time_us_runs": per_step,
+        "max_joint_violation_m": m.max_joint_violation_m,
+        "max_joint_violation_at_step": m.max_joint_violation_step,
+        "initial_joint_violation_m": m.initial_joint_violation_m,
+        "max_energy_drift": m.max_energy_drift,
+        "max_energy_drift_at_step": m.max_energy_drift_step,
+        "final_energy_drift_signed": m.final_energy_drift,
+        "e0_j": m.e0,
+        "energy_scale_j": m.energy_scale,
+        "solver_reported_max_violation": m.solver_max_violation,
+    });
+    if !m.crank_angle_rad.is_empty() {
+        v["crank_angle_rad"] = json!(m.crank_angle_rad);
+        v["crank_angle_times_s"] = json!((1..=m.crank_angle_rad.len()).collect::<Vec<_>>());
+    }
+    v
+}
+
+fn main() {
+    let args = Args::parse();
+    let mut workloads = Workload::all();
+    if !args.only.is_empty() {
+        for n in &args.only {
+            if !workloads.iter().any(|w| &w.name == n) {
+                eprintln!("unknown workload {n}; known: {}", workloads.iter().map(|w| w.name.as_str()).collect::<Vec<_>>().join(", "));
+                std::process::exit(2);
+            }
+        }
+        workloads.retain(|w| args.only.contains(&w.name));
+    }
+    if args.runs == 0 || args.steps == 0 {
+        eprintln!("--runs and --steps must be at least 1");
+        std::process::exit(2);
+    }
+    let results: Vec<Value> = workloads.iter().map(|w| run_one(w, &args)).collect();
+    let four_bar_e0 = results.iter().find(|r| r["name"] == "four_bar").map(|r| r["e0_j"].clone()).unwrap_or(Value::Null);
+    let doc = json!({
+        "benchmark": "rbkin WORKLOADS.md",
+        "machine_independent": {
+            "dt_s": DT,
+            "steps": args.steps,
+            "full_run_steps": STEPS,
+            "simulated_s": args.steps as f64 * DT,
+            "runs": args.runs,
+            "gravity_m_s2": [0.0, -rbkin_bench::G],
+            "four_bar_e0_j": four_bar_e0,
+            "four_bar_e0_expected_j": 0.844338,
+            "sim_rtol": args.sim_options().rtol,
+            "sim_atol": args.sim_options().atol,
+            "sim_options_default": args.rtol.is_none() && args.atol.is_none(),
+        },
+        "machine": {
+            "nproc": std::thread::available_parallelism().map(|n| n.get()).unwrap_or(0),
+            "cpu": cpu_model(),
+            "profile": if cfg!(debug_assertions) { "debug" } else { "release" },
+        },
+        "workloads": results,
+    });
+    println!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
+}
