@@ -19,7 +19,7 @@ use nalgebra::{DMatrix, DVector};
 use nalgebra_sparse::{factorization::CscCholesky, CscMatrix};
 
 /// Above this many coordinates the sparse path is used.
-pub const DENSE_LIMIT: usize = 48;
+pub const DENSE_LIMIT: usize = 20;
 
 /// Relative threshold on singular values (and LU pivots) below which J is treated as singular.
 pub const RANK_TOL: f64 = 1e-10;
@@ -28,6 +28,9 @@ pub const RANK_TOL: f64 = 1e-10;
 pub enum Factored {
     /// Square and regular: LU.
     Lu { lu: nalgebra::linalg::LU<f64, nalgebra::Dyn, nalgebra::Dyn> },
+    /// Dense normal equations of a full-row-rank J with more columns than rows (a
+    /// mechanism with free coordinates): x = Jᵀ (J Jᵀ)⁻¹ b.
+    Normal { j: DMatrix<f64>, chol: nalgebra::linalg::Cholesky<f64, nalgebra::Dyn> },
     /// Pseudo-inverse from the SVD (any shape, any rank).
     Pinv { pinv: DMatrix<f64>, rank: usize },
     /// Sparse normal equations J Jᵀ of a full-row-rank J.
@@ -104,6 +107,22 @@ impl Factored {
                 return Factored::Lu { lu };
             }
         }
+        if m < n && m > 0 {
+            let j = dense(rows, n);
+            let jjt = &j * j.transpose();
+            let dmax = (0..m).map(|k| jjt[(k, k)]).fold(0.0, f64::max);
+            if let Some(chol) = jjt.cholesky() {
+                let l = chol.l_dirty();
+                let dmin = (0..m).map(|k| l[(k, k)] * l[(k, k)]).fold(f64::INFINITY, f64::min);
+                // Pivots of J Jᵀ are squares of J's singular scale: accept a condition number
+                // of J up to 1e6 here (the squared one stays 1e12, and refinement recovers the
+                // digits); worse goes to the SVD, which also finds the rank.
+                if dmin > 1e-12 * dmax {
+                    return Factored::Normal { j, chol };
+                }
+            }
+            return pinv(j);
+        }
         pinv(dense(rows, n))
     }
 
@@ -112,6 +131,7 @@ impl Factored {
         match self {
             Factored::Lu { lu } => lu.l().nrows(),
             Factored::Pinv { rank, .. } => *rank,
+            Factored::Normal { j, .. } => j.nrows(),
             Factored::Sparse { rows, .. } => rows.len(),
         }
     }
@@ -124,6 +144,14 @@ impl Factored {
                 lu.solve(&bv).map(|x| x.as_slice().to_vec()).unwrap_or_else(|| vec![0.0; b.len()])
             }
             Factored::Pinv { pinv, .. } => (pinv * DVector::from_column_slice(b)).as_slice().to_vec(),
+            Factored::Normal { j, chol } => {
+                let bv = DVector::from_column_slice(b);
+                let mut x = j.tr_mul(&chol.solve(&bv));
+                // One step of iterative refinement against the squared condition number.
+                let r = &bv - j * &x;
+                x += j.tr_mul(&chol.solve(&r));
+                x.as_slice().to_vec()
+            }
             Factored::Sparse { normal, rows } => {
                 let n = normal.n;
                 let jt = |y: &[f64]| -> Vec<f64> {
