@@ -4,9 +4,8 @@
 //   node tests/browser/render.mjs [--dist www/dist] [--out /tmp/rbkin-web.png]
 import { chromium } from "playwright-core";
 import { createServer } from "node:http";
-import { readFile, writeFile, mkdtemp } from "node:fs/promises";
+import { readFile, writeFile } from "node:fs/promises";
 import { join, extname, resolve, dirname } from "node:path";
-import { tmpdir } from "node:os";
 import { fileURLToPath } from "node:url";
 import { decodePng } from "./png.mjs";
 
@@ -35,7 +34,7 @@ const browser = await chromium.launch({
   executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
   headless: true,
   args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-    "--disable-component-update", "--disable-sync", `--user-data-dir=${await mkdtemp(join(tmpdir(), "rbkin-chromium-"))}`],
+    "--disable-component-update", "--disable-sync"], // playwright gives each launch a fresh profile
 });
 try {
   const page = await browser.newPage({ viewport: { width: 960, height: 1100 }, deviceScaleFactor: 1 });
@@ -77,7 +76,7 @@ try {
 
   const w81 = { "rim top": [0, 0.6], "bar OA": [-0.0866, 0.35], "spoke at 0°": [0.15, 0.3] };
   const p81 = await where("fig-8-1", Object.values(w81));
-  Object.keys(w81).forEach((k, i) => check(probe(...p81[i], BODY), `Ex. 8.1: ${k} drawn (${p81[i].map(Math.round)}) ${img.pixel(...p81[i].map(Math.round))}`));
+  Object.keys(w81).forEach((k, i) => check(probe(...p81[i], BODY, 80), `Ex. 8.1: ${k} drawn (${p81[i].map(Math.round)}) ${img.pixel(...p81[i].map(Math.round))}`));
   const [floor] = await where("fig-8-1", [[0.45, 0]]);
   check(probe(...floor, GROUND, 50), `Ex. 8.1: floor line drawn (${floor.map(Math.round)}) ${img.pixel(...floor.map(Math.round))}`);
 
@@ -86,6 +85,30 @@ try {
   const report = await page.evaluate(() => window.rbkinWidgets["fig-8-3"].report());
   check(report && typeof report === "object", "report() returns an object");
   await writeFile("/tmp/rbkin-web-report.json", JSON.stringify(report, null, 1));
+
+  // Drag B of Ex. 8.3 with the mouse to 60° on the crank circle (AB = 0.1 m about A = (-0.1, 0)).
+  const target = [-0.1 + 0.1 * Math.cos(Math.PI / 3), 0.1 * Math.sin(Math.PI / 3)];
+  const [[bx, by], [tx, ty]] = await where("fig-8-3", [[0, 0], target]);
+  const sy = await page.evaluate(() => scrollY);
+  await page.mouse.move(bx, by - sy);
+  await page.mouse.down();
+  for (let k = 1; k <= 20; k++) await page.mouse.move(bx + (tx - bx) * k / 20, by - sy + (ty - by) * k / 20);
+  await page.mouse.up();
+  const r2 = await page.evaluate(() => window.rbkinWidgets["fig-8-3"].report());
+  const ab = r2.bodies.AB, vb = r2.points["AB.B"];
+  check(Math.abs(ab.angle - Math.PI / 3) < 0.02, `drag: crank AB at ${(ab.angle * 180 / Math.PI).toFixed(2)}° (want 60°)`);
+  check(Math.abs(ab.omega - 3) < 1e-9, `drag: crank keeps ω = 3 rad/s (${ab.omega})`);
+  const rB = [vb.position[0] + 0.1, vb.position[1]];
+  check(Math.abs(vb.speed - 0.3) < 1e-9 && Math.abs(rB[0] * vb.velocity[0] + rB[1] * vb.velocity[1]) < 1e-9, `drag: v_B = ω × AB (|v_B| = ${vb.speed})`);
+
+  // Velocity overlay: green arrows appear.
+  await page.check("#fig-8-3 input[data-overlay=velocity]");
+  await page.waitForTimeout(150);
+  const img2 = decodePng(await page.screenshot({ path: "/tmp/rbkin-web-velocity.png", fullPage: true }));
+  const box = await page.evaluate(() => { const r = document.querySelector("#fig-8-3 canvas").getBoundingClientRect(); return [r.left + scrollX, r.top + scrollY, r.width, r.height]; });
+  let green = 0;
+  for (let y = Math.ceil(box[1]); y < box[1] + box[3] - 1; y += 2) for (let x = Math.ceil(box[0]); x < box[0] + box[2] - 1; x += 2) if (near(img2.pixel(x, y), [0x1b, 0x7f, 0x3b], 30)) green++;
+  check(green > 30, `velocity overlay draws green arrows (${green} sampled pixels)`);
   check(errors.length === 0, `no page errors (${errors.join(" | ")})`);
 } finally {
   await browser.close();

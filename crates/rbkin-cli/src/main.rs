@@ -7,6 +7,14 @@ use clap::{Parser, Subcommand};
 use rbkin_core::{Report, Scene};
 use std::process::ExitCode;
 
+/// `println!` that ignores a closed pipe (`rbkin analyze … | head`) instead of panicking.
+macro_rules! out {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
 #[derive(Parser)]
 #[command(name = "rbkin", version, about = "Exact planar rigid-body kinematics: analyze and check scene files")]
 struct Cli {
@@ -90,13 +98,13 @@ fn main() -> ExitCode {
     };
     match cli.cmd {
         Cmd::Schema => {
-            println!("{}", serde_json::to_string_pretty(&rbkin_core::scene_schema()).unwrap_or_default());
+            out!("{}", serde_json::to_string_pretty(&rbkin_core::scene_schema()).unwrap_or_default());
             ExitCode::SUCCESS
         }
         Cmd::Check { scene } => match read_scene(&scene) {
             Ok(s) => {
                 let st = &s.structure;
-                println!(
+                out!(
                     "{scene}: ok — {} bodies, {} joint equations, {} driver equations; mobility {}, dof after drivers {}{}",
                     s.model.bodies.len() - 1,
                     st.joint_equations,
@@ -149,7 +157,7 @@ fn main() -> ExitCode {
                 }
             }
             if json {
-                println!("{}", serde_json::to_string_pretty(&report).unwrap_or_default());
+                out!("{}", serde_json::to_string_pretty(&report).unwrap_or_default());
             } else {
                 print_table(&report);
             }
@@ -168,18 +176,18 @@ fn sense(w: f64) -> &'static str {
 
 fn print_table(r: &Report) {
     if !r.title.is_empty() {
-        println!("{}", r.title);
+        out!("{}", r.title);
     }
-    println!("t = {} s, degrees of freedom after drivers: {} (mobility {})", r.t, r.dof, r.structure.mobility);
-    println!();
-    println!("{:<10} {:>26} {:>11} {:>15} {:>16}  {}", "body", "position [m]", "angle [rad]", "omega [rad/s]", "alpha [rad/s^2]", "IC [m]");
+    out!("t = {} s, degrees of freedom after drivers: {} (mobility {})", r.t, r.dof, r.structure.mobility);
+    out!();
+    out!("{:<10} {:>26} {:>11} {:>15} {:>16}  {}", "body", "position [m]", "angle [rad]", "omega [rad/s]", "alpha [rad/s^2]", "IC [m]");
     for (name, b) in &r.bodies {
         let ic = match (b.ic, b.ic_direction) {
             (Some(p), _) => v2(p),
             (None, Some(d)) => format!("at infinity, normal to {}", v2(d)),
             _ => "none (at rest)".into(),
         };
-        println!(
+        out!(
             "{:<10} {:>26} {:>11.6} {:>11.6} {:<3} {:>12.6} {:<3} {}",
             name,
             v2(b.position),
@@ -191,37 +199,37 @@ fn print_table(r: &Report) {
             ic
         );
     }
-    println!();
-    println!("{:<14} {:>26} {:>26} {:>10} {:>26}", "point", "position [m]", "velocity [m/s]", "|v|", "acceleration [m/s^2]");
+    out!();
+    out!("{:<14} {:>26} {:>26} {:>10} {:>26}", "point", "position [m]", "velocity [m/s]", "|v|", "acceleration [m/s^2]");
     for (name, p) in &r.points {
-        println!("{:<14} {:>26} {:>26} {:>10.6} {:>26}", name, v2(p.position), v2(p.velocity), p.speed, v2(p.acceleration));
+        out!("{:<14} {:>26} {:>26} {:>10.6} {:>26}", name, v2(p.position), v2(p.velocity), p.speed, v2(p.acceleration));
     }
-    println!();
-    println!("instantaneous centres:");
+    out!();
+    out!("instantaneous centres:");
     for c in &r.ics {
         let at = match (c.position, c.direction) {
             (Some(p), _) => v2(p),
             (None, Some(d)) => format!("at infinity along {}", v2(d)),
             _ => "undetermined (no relative motion)".into(),
         };
-        println!("  {:<10} {:<10} {:<40} ({:?})", c.bodies[0], c.bodies[1], at, c.source);
+        out!("  {:<10} {:<10} {:<40} ({:?})", c.bodies[0], c.bodies[1], at, c.source);
     }
     if let Some(k) = &r.kinetics {
-        println!();
-        println!("reactions (on the first body; N, N m):");
+        out!();
+        out!("reactions (on the first body; N, N m):");
         for x in &k.reactions {
             let nt = match (x.normal, x.tangential) {
                 (Some(n), Some(t)) => format!("  n {n:>12.6}  t {t:>12.6}"),
                 (None, Some(t)) => format!("  t {t:>12.6}"),
                 _ => String::new(),
             };
-            println!("  {:<10} {:<8} on {:<8} F {}  couple {:>10.6}{nt}", x.joint, x.bodies[0], x.bodies[1], v2(x.force), x.couple);
+            out!("  {:<10} {:<8} on {:<8} F {}  couple {:>10.6}{nt}", x.joint, x.bodies[0], x.bodies[1], v2(x.force), x.couple);
         }
         for d in &k.drivers {
-            println!("  driver {:<10} effort {:>12.6}  power {:>12.6} W", d.driver, d.effort, d.power);
+            out!("  driver {:<10} effort {:>12.6}  power {:>12.6} W", d.driver, d.effort, d.power);
         }
         for c in &k.contacts {
-            println!(
+            out!(
                 "  contact {:<10} {:<8} N {:>10.6}  F {:>10.6}  needed {:>10.6}  min mu_s {}",
                 c.joint,
                 c.regime,
@@ -231,10 +239,10 @@ fn print_table(r: &Report) {
                 c.min_mu_static.map(|m| format!("{m:.6}")).unwrap_or_else(|| "-".into())
             );
         }
-        println!("energy: T {:.6} J, Vg {:.6} J, Ve {:.6} J; momentum ({:.6}, {:.6}) kg m/s", k.energy.kinetic, k.energy.gravity, k.energy.elastic, k.linear_momentum[0], k.linear_momentum[1]);
+        out!("energy: T {:.6} J, Vg {:.6} J, Ve {:.6} J; momentum ({:.6}, {:.6}) kg m/s", k.energy.kinetic, k.energy.gravity, k.energy.elastic, k.linear_momentum[0], k.linear_momentum[1]);
     }
     for w in &r.warnings {
-        println!("note: {w}");
+        out!("note: {w}");
     }
 }
 
@@ -324,22 +332,22 @@ fn simulate(path: &str, until: Option<f64>, dt: Option<f64>, every: Option<f64>,
     }
     if json {
         let v = serde_json::json!({ "events": sim.events, "samples": samples, "final": report, "energy": sim.energy(), "max_violation": sim.max_violation });
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        out!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
         return ExitCode::SUCCESS;
     }
-    println!("simulated {path} to t = {} s ({} samples), largest constraint violation {:.2e}", sim.t, samples.len(), sim.max_violation);
+    out!("simulated {path} to t = {} s ({} samples), largest constraint violation {:.2e}", sim.t, samples.len(), sim.max_violation);
     for e in &sim.events {
-        println!("event {:<24} t = {:.12} s  {}  (T+V {:.6} -> {:.6} J)", e.name, e.t, e.actions.join("; "), e.energy_before, e.energy_after);
+        out!("event {:<24} t = {:.12} s  {}  (T+V {:.6} -> {:.6} J)", e.name, e.t, e.actions.join("; "), e.energy_before, e.energy_after);
         for (name, p) in &e.impulses {
-            println!("    impulse {name:<12} ({:.6}, {:.6}) N s", p[0], p[1]);
+            out!("    impulse {name:<12} ({:.6}, {:.6}) N s", p[0], p[1]);
         }
     }
     let en = sim.energy();
-    println!("energy: T {:.9} J, Vg {:.9} J, Ve {:.9} J, residual {:.3e} J", en.kinetic, en.gravity, en.elastic.iter().map(|x| x.1).sum::<f64>(), en.residual);
+    out!("energy: T {:.9} J, Vg {:.9} J, Ve {:.9} J, residual {:.3e} J", en.kinetic, en.gravity, en.elastic.iter().map(|x| x.1).sum::<f64>(), en.residual);
     for (n, w) in &en.work {
-        println!("    work of {n}: {w:.9} J");
+        out!("    work of {n}: {w:.9} J");
     }
-    println!();
+    out!();
     print_table(&report);
     ExitCode::SUCCESS
 }

@@ -42,12 +42,23 @@ impl SceneError {
     }
 }
 
+/// A time for messages: plain seconds where that reads well, scientific otherwise.
+pub fn secs(t: &f64) -> String {
+    let a = t.abs();
+    if *t == 0.0 || (1e-3..1e6).contains(&a) {
+        let s = format!("{t:.9}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        format!("{t:.6e}")
+    }
+}
+
 /// A configuration that the solvers cannot resolve.
 #[derive(Clone, Debug, PartialEq, Error, serde::Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum SolveError {
     /// Newton's method (and the damped least-squares fallback) did not bring Φ to zero.
-    #[error("the mechanism cannot be assembled at t = {t} s: the constraint residual stays at {residual:.3e} after {iterations} iterations (worst: {worst})")]
+    #[error("the mechanism cannot be assembled at t = {} s: the constraint residual stays at {residual:.3e} after {iterations} iterations (worst: {worst})", crate::error::secs(.t))]
     NoConvergence {
         /// Time.
         t: f64,
@@ -59,7 +70,7 @@ pub enum SolveError {
         worst: String,
     },
     /// Φq is singular where a unique answer is needed (a dead point, a toggle position).
-    #[error("singular configuration at t = {t} s: the constraint Jacobian has rank {rank} of {needed} needed ({what}); velocities are not determined here")]
+    #[error("singular configuration at t = {} s: the constraint Jacobian has rank {rank} of {needed} needed ({what}); velocities are not determined here", crate::error::secs(.t))]
     Singular {
         /// Time.
         t: f64,
@@ -72,7 +83,7 @@ pub enum SolveError {
     },
     /// A prescribed motion cannot be followed past an instant: the mechanism reaches a
     /// limit (dead-point) position there, or its links cannot reach.
-    #[error("the drivers cannot move the mechanism past t = {reached} s on the way to t = {t} s: it reaches a limit position there (or its links cannot reach); {cause}")]
+    #[error("the drivers cannot move the mechanism past t = {} s on the way to t = {} s: it reaches a limit position there (or its links cannot reach); {cause}", crate::error::secs(.reached), crate::error::secs(.t))]
     LimitReached {
         /// Requested time.
         t: f64,
@@ -82,7 +93,7 @@ pub enum SolveError {
         cause: String,
     },
     /// A constraint's equations are not differentiable at this pose.
-    #[error("constraint {constraint} is degenerate at t = {t} s (coincident circle centres)")]
+    #[error("constraint {constraint} is degenerate at t = {} s (coincident circle centres)", crate::error::secs(.t))]
     Degenerate {
         /// Time.
         t: f64,
@@ -95,8 +106,26 @@ pub enum SolveError {
         /// Remaining degrees of freedom.
         dof: usize,
     },
+    /// The prescribed motion is too long to follow step by step from t = 0.
+    #[error("the drivers move the mechanism too far by t = {} s (body angles change by about {turn:.3e} rad, more than {limit:.0e} rad); ask for an earlier time", crate::error::secs(.t))]
+    TooFar {
+        /// Requested time.
+        t: f64,
+        /// Estimated turn, rad.
+        turn: f64,
+        /// The largest turn followed, rad.
+        limit: f64,
+    },
+    /// The equations of motion are too stiff for the explicit integrator.
+    #[error("the motion is too stiff to integrate at t = {} s: the step size fell below {h_min:.1e} s (a very stiff spring, or forces that vary very fast)", crate::error::secs(.t))]
+    Stiff {
+        /// Time.
+        t: f64,
+        /// The smallest step allowed, s.
+        h_min: f64,
+    },
     /// The numbers grew beyond floating point (forces or rates too large for the mechanism).
-    #[error("the solution at t = {t} s is not finite ({what}): the forces or prescribed rates are too large for this mechanism")]
+    #[error("the solution at t = {} s is not finite ({what}): the forces or prescribed rates are too large for this mechanism", crate::error::secs(.t))]
     NotFinite {
         /// Time.
         t: f64,

@@ -256,13 +256,16 @@ pub fn all(model: &Model, frames: &[Frame]) -> Vec<Centre> {
     let nb = model.bodies.len();
     // Scale for "no relative motion": tiny against the fastest point speed.
     let vmax = frames.iter().map(|f| f.v.norm() + f.omega.abs() * (1.0 + f.r.norm())).fold(0.0, f64::max);
-    let tol = 1e-12 * vmax.max(1e-300);
+    // Relative round-off of the fastest speed, with an absolute floor: a mechanism whose
+    // speeds are all round-off (at rest) has no velocity centres, not noisy ones.
+    let tol = 1e-12 * vmax + 1e-14;
     let mut out = Vec::with_capacity(nb * (nb - 1) / 2);
     for i in 0..nb {
         for k in (i + 1)..nb {
             let vel = from_velocity(&frames[k], &frames[i], tol);
             let (point, source, check) = match geo.get(i, k) {
-                Some((p, s)) => (Some(*p), *s, vel.map(|v| separation(p, &v))),
+                // The check compares like with like: two finite points or two directions.
+                Some((p, s)) => (Some(*p), *s, vel.map(|v| separation(p, &v)).filter(|d| d.is_finite())),
                 None => (vel, Source::Velocity, None),
             };
             out.push(Centre { a: BodyId(i), b: BodyId(k), point, source, check });

@@ -310,12 +310,20 @@ impl<'m> Kinematics<'m> {
 
     /// Moves a solved state to time `t` by continuation and solves there.
     pub fn advance(&mut self, from: &State, t: f64) -> Result<State, SolveError> {
+        // Continuation follows the motion in steps of a few hundredths of a radian; a motion
+        // that turns bodies through very many turns is refused up front.
+        const MAX_TURN: f64 = 1e4;
+        let dt = (t - from.t).abs();
+        let turn = from.qd.chunks(3).zip(from.qdd.chunks(3)).map(|(v, a)| v[2].abs() * dt + 0.5 * a[2].abs() * dt * dt).fold(0.0, f64::max);
+        if !(turn <= MAX_TURN) {
+            return Err(SolveError::TooFar { t, turn, limit: MAX_TURN });
+        }
         let mut s = from.clone();
         let mut guard = 0;
         while s.t != t {
             guard += 1;
-            if guard > 1_000_000 {
-                return Err(SolveError::NoConvergence { t, iterations: guard, residual: f64::NAN, worst: "continuation".into() });
+            if guard > (4.0 * MAX_TURN / self.opts.max_turn_per_step) as usize {
+                return Err(SolveError::TooFar { t, turn: f64::NAN, limit: MAX_TURN });
             }
             let wmax = s.qd.chunks(3).map(|c| c[2].abs()).fold(0.0, f64::max);
             let amax = s.qdd.chunks(3).map(|c| c[2].abs()).fold(0.0, f64::max);
@@ -336,10 +344,11 @@ impl<'m> Kinematics<'m> {
                         break;
                     }
                     Err(e) if h.abs() < 1e-9 => {
-                        if s.t == from.t {
-                            return Err(e);
-                        }
-                        return Err(SolveError::LimitReached { t, reached: s.t, cause: e.to_string() });
+                        let cause = match &e {
+                            SolveError::NoConvergence { residual, .. } => format!("the constraints cannot be closed beyond it (residual {residual:.3e})"),
+                            other => other.to_string(),
+                        };
+                        return Err(SolveError::LimitReached { t, reached: s.t, cause });
                     }
                     Err(_) => h *= 0.5,
                 }
@@ -535,8 +544,25 @@ pub fn structure(model: &Model, q: &[f64]) -> Result<Structure, SolveError> {
         }
         idx += r;
     }
-    let rank_j = crate::linalg::rank(&crate::linalg::dense(&joint_rows, n));
-    let rank_all = crate::linalg::rank(&crate::linalg::dense(&rows, n));
+    // Ranks: a dense SVD for modest sizes; for large models a sparse Cholesky of J Jᵀ
+    // proves full row rank in linear time (the SVD is cubic), falling back to the SVD only
+    // while it stays affordable.
+    let rank_of = |r: &[Row]| -> usize {
+        if n > 300 && !r.is_empty() {
+            let mut sp = SparseNormal::new(r, n);
+            if sp.factor(r, &vec![[1.0; 3]; n / 3]) {
+                return r.len();
+            }
+            if n > 1200 {
+                // Not provably full rank and too big for an SVD: count it as full rank;
+                // the solvers still report a singular configuration when they meet one.
+                return r.len().min(n);
+            }
+        }
+        crate::linalg::rank(&crate::linalg::dense(r, n))
+    };
+    let rank_j = rank_of(&joint_rows);
+    let rank_all = rank_of(&rows);
     // Which constraints add nothing: add them one by one (only for modest sizes).
     let mut redundant_constraints = Vec::new();
     if n <= 300 && rank_j < joint_rows.len() {

@@ -125,10 +125,59 @@ fn part<T: DeserializeOwned>(v: &Value, path: &str, problems: &mut Vec<Problem>)
             } else {
                 format!("{path}.{inner}")
             };
-            problems.push(Problem { path: p, message: e.into_inner().to_string() });
+            let message = e.into_inner().to_string();
+            // Inside an internally tagged object serde reports an unknown field at the
+            // object; name the field itself.
+            let p = match message.strip_prefix("unknown field `").and_then(|r| r.split_once('`')) {
+                Some((field, _)) if !p.ends_with(&format!(".{field}")) => child(&p, field),
+                _ => locate_invalid_type(v, &inner, &message).map(|f| child(&p, &f)).unwrap_or(p),
+            };
+            problems.push(Problem { path: p, message });
             None
         }
     }
+}
+
+/// Inside an internally tagged object serde reports a wrongly typed field at the object.
+/// When exactly one field of that object holds the value the message quotes, that field is
+/// where the problem is.
+fn locate_invalid_type(root: &Value, inner: &str, message: &str) -> Option<String> {
+    // "invalid type: string \"fast\", expected f64" or "unknown variant `z`, expected …".
+    let what = if let Some(rest) = message.strip_prefix("invalid type: ") {
+        rest.split_once(", expected")?.0.to_string()
+    } else {
+        let name = message.strip_prefix("unknown variant `")?.split_once('`')?.0;
+        format!("string {}", serde_json::to_string(name).ok()?)
+    };
+    let what = what.as_str();
+    // Walk to the object the error was reported at.
+    let mut v = root;
+    if !(inner == "." || inner.is_empty()) {
+        for seg in inner.split('.') {
+            let (key, idx) = match seg.split_once('[') {
+                Some((k, i)) => (k, i.trim_end_matches(']').parse::<usize>().ok()),
+                None => (seg, None),
+            };
+            if !key.is_empty() {
+                v = v.get(key)?;
+            }
+            if let Some(i) = idx {
+                v = v.get(i)?;
+            }
+        }
+    }
+    let obj = v.as_object()?;
+    let fits = |x: &Value| match x {
+        Value::String(s) => what == format!("string {}", serde_json::to_string(s).unwrap_or_default()),
+        Value::Number(n) if n.is_i64() || n.is_u64() => what == format!("integer `{n}`"),
+        Value::Number(n) => what.starts_with("floating point") && what.contains(&n.to_string()),
+        Value::Bool(b) => what == format!("boolean `{b}`"),
+        Value::Null => what == "null",
+        Value::Array(_) => what == "sequence",
+        Value::Object(_) => what == "map",
+    };
+    let hits: Vec<&String> = obj.iter().filter(|(k, x)| k.as_str() != "type" && fits(x)).map(|(k, _)| k).collect();
+    (hits.len() == 1).then(|| hits[0].clone())
 }
 
 fn parse_list<T: DeserializeOwned>(v: Option<&Value>, path: &str, limit: usize, problems: &mut Vec<Problem>) -> Vec<T> {
@@ -245,10 +294,27 @@ impl Builder {
         }
         let x = v * k;
         if !(x.abs() <= limits::MAGNITUDE) {
-            self.err(path, format!("{v} is beyond the supported range (±{:e} in SI units)", limits::MAGNITUDE));
+            self.err(path, format!("{v:e} is beyond the supported range (±{:e} in SI units)", limits::MAGNITUDE));
             return 0.0;
         }
         x
+    }
+
+    /// A direction vector: finite components within the number range, not zero, returned
+    /// as a unit vector.
+    fn direction(&mut self, path: &str, d: [f64; 2]) -> Option<Vec2> {
+        let before = self.problems.len();
+        let x = self.num(&format!("{path}[0]"), d[0], 1.0);
+        let y = self.num(&format!("{path}[1]"), d[1], 1.0);
+        if self.problems.len() > before {
+            return None;
+        }
+        let v = Vec2::new(x, y);
+        if !(v.norm() > 1e-12) {
+            self.err(path, "direction must not be zero");
+            return None;
+        }
+        Some(v.normalize())
     }
 
     fn pos_num(&mut self, path: &str, v: f64, k: f64, what: &str) -> f64 {
@@ -283,7 +349,7 @@ impl Builder {
     }
 
     fn body_names(&self) -> String {
-        let mut v: Vec<&str> = self.bodies.iter().map(|b| b.name.as_str()).collect();
+        let mut v: Vec<&str> = self.bodies.iter().skip(1).map(|b| b.name.as_str()).collect();
         v.truncate(12);
         v.join(", ")
     }
@@ -363,15 +429,8 @@ impl Builder {
             let lp = child(path, name);
             self.name_ok(&lp, name, "line");
             let through = self.local_point(&format!("{lp}.through"), body, &l.through);
-            let dx = self.num(&format!("{lp}.direction[0]"), l.direction[0], 1.0);
-            let dy = self.num(&format!("{lp}.direction[1]"), l.direction[1], 1.0);
-            let d = Vec2::new(dx, dy);
-            let dn = d.norm();
-            if !(dn > 1e-12) {
-                self.err(format!("{lp}.direction"), "direction must not be zero");
-                continue;
-            }
-            let dir = rot(-self.frames[body].phi) * (d / dn);
+            let Some(d) = self.direction(&format!("{lp}.direction"), l.direction) else { continue };
+            let dir = rot(-self.frames[body].phi) * d;
             self.bodies[body].lines.push(NamedLine { name: name.clone(), local: through, dir });
         }
     }
@@ -692,16 +751,11 @@ impl Builder {
             }
             JointSpec::Cord { name, drum, end, direction } => {
                 let (c, e) = (self.circle(&format!("{path}.drum"), drum), self.point(&format!("{path}.end"), end));
-                let u = Vec2::new(self.num(&format!("{path}.direction[0]"), direction[0], 1.0), self.num(&format!("{path}.direction[1]"), direction[1], 1.0));
-                let (Some(c), Some(e)) = (c, e) else { return };
+                let u = self.direction(&format!("{path}.direction"), *direction);
+                let (Some(c), Some(e), Some(u)) = (c, e, u) else { return };
                 if self.same_body(path, c.body, e.body) {
                     return;
                 }
-                if !(u.norm() > 1e-12) {
-                    self.err(format!("{path}.direction"), "direction must not be zero");
-                    return;
-                }
-                let u = u.normalize();
                 let (fc, fe) = (&self.frames[c.body.0], &self.frames[e.body.0]);
                 let d = fe.pos(e.local) - fc.pos(c.center);
                 let across = d - u * u.dot(&d);
@@ -797,14 +851,10 @@ impl Builder {
                 let dir = match (axis, direction) {
                     (Some(Axis::X), None) => Vec2::x(),
                     (Some(Axis::Y), None) => Vec2::y(),
-                    (None, Some(d)) => {
-                        let v = Vec2::new(self.num(&format!("{tp}.direction[0]"), d[0], 1.0), self.num(&format!("{tp}.direction[1]"), d[1], 1.0));
-                        if !(v.norm() > 1e-12) {
-                            self.err(format!("{tp}.direction"), "direction must not be zero");
-                            return;
-                        }
-                        v.normalize()
-                    }
+                    (None, Some(d)) => match self.direction(&format!("{tp}.direction"), *d) {
+                        Some(v) => v,
+                        None => return,
+                    },
                     _ => {
                         self.err(&tp, "give exactly one of `axis` and `direction`");
                         return;
@@ -942,18 +992,15 @@ impl Builder {
                 ActionSpec::Impact { point, normal, restitution, surface } => {
                     let p = self.point(&format!("{ap}.point"), point);
                     let surface = self.any_body(&format!("{ap}.surface"), surface);
-                    let n = Vec2::new(self.num(&format!("{ap}.normal[0]"), normal[0], 1.0), self.num(&format!("{ap}.normal[1]"), normal[1], 1.0));
+                    let n = self.direction(&format!("{ap}.normal"), *normal);
                     let e = self.restitution(&format!("{ap}.restitution"), *restitution);
-                    if !(n.norm() > 1e-12) {
-                        self.err(format!("{ap}.normal"), "normal must not be zero");
-                        continue;
-                    }
+                    let Some(n) = n else { continue };
                     if let (Some(p), Some(surface)) = (p, surface) {
                         if p.body == surface {
                             self.err(format!("{ap}.surface"), "a body cannot strike itself");
                             continue;
                         }
-                        actions.push(Action::Impact { point: p, normal: n.normalize(), restitution: e, surface });
+                        actions.push(Action::Impact { point: p, normal: n, restitution: e, surface });
                     }
                 }
             }

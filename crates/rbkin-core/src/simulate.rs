@@ -38,11 +38,14 @@ pub struct SimOptions {
     pub atol: f64,
     /// Most substeps in one call of [`Simulator::advance`].
     pub max_substeps: usize,
+    /// Smallest step the error control may take, s; below it the motion is reported as
+    /// too stiff for the explicit integrator.
+    pub min_step: f64,
 }
 
 impl Default for SimOptions {
     fn default() -> Self {
-        SimOptions { rtol: 1e-11, atol: 1e-13, max_substeps: 1_000_000 }
+        SimOptions { rtol: 1e-11, atol: 1e-13, max_substeps: 1_000_000, min_step: 1e-7 }
     }
 }
 
@@ -399,14 +402,14 @@ impl<'m> Simulator<'m> {
         while self.t < t_end && !self.stopped {
             substeps += 1;
             if substeps > self.opts.max_substeps {
-                return Err(SolveError::NoConvergence { t: self.t, iterations: substeps, residual: f64::NAN, worst: "integration (too many substeps)".into() });
+                return Err(SolveError::Stiff { t: self.t, h_min: self.opts.min_step });
             }
             let h = self.h.min(t_end - self.t).min(self.h_cap.take().unwrap_or(f64::INFINITY));
             let y0 = self.pack();
             let (t0, g0) = (self.t, self.event_values()?);
             let (y1, err, _) = match self.dp_step(t0, &y0, &k1, h) {
                 Ok(r) => r,
-                Err(_) if h > 1e-12 => {
+                Err(_) if h > self.opts.min_step => {
                     self.h = h * 0.25;
                     continue;
                 }
@@ -414,8 +417,8 @@ impl<'m> Simulator<'m> {
             };
             if !(err <= 1.0) {
                 self.h = h * (0.9 * err.powf(-0.2)).clamp(0.1, 0.5);
-                if self.h < 1e-14 {
-                    return Err(SolveError::NoConvergence { t: t0, iterations: substeps, residual: err, worst: "integration (step size underflow)".into() });
+                if self.h < self.opts.min_step && h < t_end - t0 {
+                    return Err(SolveError::Stiff { t: t0, h_min: self.opts.min_step });
                 }
                 continue;
             }

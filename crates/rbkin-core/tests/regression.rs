@@ -306,7 +306,8 @@ fn a_scene_at_the_body_limit_loads_in_seconds() {
 /// ω = 0); `ic::all` calls that motion (its "no relative motion" tolerance is relative
 /// to the fastest speed, which is itself round-off), puts the velocity centre at infinity
 /// and reports the distance to the contact point as `check: inf` — `null` in the JSON.
-/// (At t = 0.1 s the same noise gives `check: 21.55` m, a meaningless number.)
+/// (At t = 0.1 s the same noise gives `check: 21.55` m, a meaningless number.) Found
+/// again, in a driven scene, by the long run: see the second half.
 #[test]
 fn a_body_at_rest_has_a_finite_ic_check() {
     let s = scene(json!({
@@ -319,4 +320,17 @@ fn a_body_at_rest_has_a_finite_ic_check() {
     for t in [0.0, 1e-7, 0.1] {
         assert_finite_report(&s, t);
     }
+    // The same in a driven scene, at the instant a body stops: ex8-6 (a pulley rolling down
+    // a fixed cord, its centre driven with rate −0.6 m/s and acceleration −2.4 m/s², so at
+    // rest at t = −0.25 s) with the cord tilted to (−0.28, −1) gives `check: inf` there
+    // (and the lecture's own ex8-6 gives `check: 0.08` m at that instant: noise).
+    let s = scene(json!({
+        "format": "rbkin-scene", "version": 1,
+        "ground": { "points": { "A": [-0.08, 0.5] }, "lines": { "cord": { "through": "A", "direction": [-0.2811579306610264, -1] } } },
+        "bodies": [{ "name": "pulley", "position": [0, 0], "points": { "B": [0, 0], "C": [-0.08, 0], "D": [0.2, 0] } }],
+        "joints": [{ "type": "rolling", "name": "cord", "wheel": { "center": "pulley.B", "radius": 0.08 }, "line": "ground.cord" }],
+        "drivers": [{ "name": "drop", "target": { "type": "point", "point": "pulley.B", "axis": "y" },
+                      "law": { "type": "acceleration", "rate": -0.6, "accel": -2.4 } }]
+    }));
+    assert_finite_report(&s, -0.25);
 }

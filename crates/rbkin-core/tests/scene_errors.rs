@@ -285,14 +285,6 @@ fn problems_inside_a_tagged_object_have_the_fields_path() {
     check(&with(|v| v["events"][0]["quantity"]["axis"] = json!("z")), &[("$.events[0].quantity.axis", "unknown variant `z`")]);
 }
 
-/// Until then, the object is right and the message at least names an unknown field.
-#[test]
-fn problems_inside_a_tagged_object_are_at_the_object() {
-    check(&with(|v| v["joints"][2]["speed"] = json!(1)), &[("$.joints[2]", "unknown field `speed`")]);
-    check(&with(|v| v["drivers"][0]["target"]["speed"] = json!(1)), &[("$.drivers[0].target", "unknown field `speed`")]);
-    check(&with(|v| v["drivers"][0]["law"]["rate"] = json!("fast")), &[("$.drivers[0].law", "invalid type: string \"fast\"")]);
-}
-
 #[test]
 fn unknown_variants() {
     check(&with(|v| v["joints"][1]["type"] = json!("hinge")), &[("$.joints[1].type", "unknown variant `hinge`")]);
@@ -332,7 +324,7 @@ fn parse_problems_in_every_section_are_reported_together() {
             ("$.joints[0]", "missing field `a`"),
             ("$.drivers[0].law.type", "unknown variant `linear`"),
             // (at the quantity, not at `axis`: see unknown_field_in_a_tagged_object_has_the_fields_path)
-            ("$.events[0].quantity", "unknown variant `z`"),
+            ("$.events[0].quantity.axis", "unknown variant `z`"),
         ],
     );
 }
