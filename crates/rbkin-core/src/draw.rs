@@ -291,7 +291,9 @@ pub fn build(model: &Model, s: &State, opt: &DrawOptions) -> DrawList {
                     arrow(x + aa + an * asc, at * asc, Style::AccelerationTangential, &mut out);
                 }
             }
-            if opt.labels {
+            // One label per place: the pins' two points share a name and a position.
+            let labelled = out.iter().any(|q| matches!(q, Prim::Label { at, text, .. } if *text == p.name && (at[0] - x.x).abs() < 1e-9 && (at[1] - x.y).abs() < 1e-9));
+            if opt.labels && !labelled {
                 out.push(Prim::Label { at: a(x), offset: [8.0, 8.0], text: p.name.clone(), style: Style::Body });
             }
         }
@@ -517,6 +519,17 @@ mod tests {
         assert_eq!(dashed, 6, "one dashed line from each body's centre to each of its two points");
         let kennedy = list.prims.iter().filter(|p| matches!(p, Prim::Line { style: Style::Kennedy, .. })).count();
         assert_eq!(kennedy, 4, "four triples of four bodies");
+    }
+
+    #[test]
+    fn each_point_is_labelled_once() {
+        // Ex. 8.3: A, B, D, E; B and D are each two body points at one place.
+        let sc = ex8_3();
+        let s = sc.initial_state().expect("solves");
+        let list = build(&sc.model, &s, &DrawOptions::default());
+        let mut names: Vec<&str> = list.prims.iter().filter_map(|p| if let Prim::Label { text, .. } = p { Some(text.as_str()) } else { None }).collect();
+        names.sort();
+        assert_eq!(names, ["A", "B", "D", "E"]);
     }
 
     #[test]
