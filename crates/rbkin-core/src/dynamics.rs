@@ -231,8 +231,7 @@ impl<'m> Kinetics<'m> {
                 ConstraintKind::RollingLine(r) if !self.separated[ci] => {
                     if let (Regime::Sliding { sigma }, Some(fr)) = (self.regimes[ci], r.friction) {
                         let normal = -lambda[o];
-                        let (u, slip) = slip_velocity(r, &f);
-                        let _ = u;
+                        let slip = slip_velocity(r, &f).1;
                         constraint_power[ci] = sigma * fr.mu_kinetic * normal * slip;
                     }
                 }
