@@ -55,6 +55,11 @@ pub struct Scene {
     pub structure: Structure,
 }
 
+/// A number for messages: as written where that is short, in scientific notation otherwise.
+fn show(v: f64) -> String {
+    if v == 0.0 || (1e-6..1e9).contains(&v.abs()) { format!("{v}") } else { format!("{v:e}") }
+}
+
 /// The JSON path of a member of the object at `path`.
 pub fn child(path: &str, key: &str) -> String {
     if !key.is_empty() && key.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') && !key.starts_with(|c: char| c.is_ascii_digit()) {
@@ -294,7 +299,7 @@ impl Builder {
         }
         let x = v * k;
         if !(x.abs() <= limits::MAGNITUDE) {
-            self.err(path, format!("{v:e} is beyond the supported range (±{:e} in SI units)", limits::MAGNITUDE));
+            self.err(path, format!("{} is beyond the supported range (±{:e} in SI units)", show(v), limits::MAGNITUDE));
             return 0.0;
         }
         x
@@ -317,10 +322,11 @@ impl Builder {
         Some(v.normalize())
     }
 
+    /// A positive number; below 1e-12 in SI (a radius of a picometre) counts as zero.
     fn pos_num(&mut self, path: &str, v: f64, k: f64, what: &str) -> f64 {
         let x = self.num(path, v, k);
-        if !(x > 0.0) && v.is_finite() {
-            self.err(path, format!("{what} must be positive (found {v})"));
+        if !(x > 1e-12) && v.is_finite() && x.abs() <= limits::MAGNITUDE {
+            self.err(path, format!("{what} must be positive (found {})", show(v)));
         }
         x
     }
@@ -368,7 +374,11 @@ impl Builder {
         match self.bodies[id.0].point(p) {
             Some(local) => Some(PointRef { body: id, local }),
             None => {
-                let names: Vec<String> = self.bodies[id.0].points.iter().map(|p| p.name.clone()).collect();
+                let pts = &self.bodies[id.0].points;
+                let mut names: Vec<String> = pts.iter().take(12).map(|p| p.name.clone()).collect();
+                if pts.len() > 12 {
+                    names.push(format!("… {} more", pts.len() - 12));
+                }
                 self.err(path, format!("body `{b}` has no point `{p}` (its points: {})", names.join(", ")));
                 None
             }
@@ -389,7 +399,7 @@ impl Builder {
         match self.bodies[id.0].lines.iter().find(|x| x.name == l) {
             Some(line) => Some(LineRef { body: id, local: line.local, dir: line.dir }),
             None => {
-                let names: Vec<String> = self.bodies[id.0].lines.iter().map(|p| p.name.clone()).collect();
+                let names: Vec<String> = self.bodies[id.0].lines.iter().take(12).map(|p| p.name.clone()).collect();
                 self.err(path, format!("body `{b}` has no line `{l}` (its lines: {})", names.join(", ")));
                 None
             }
