@@ -361,20 +361,8 @@ fn add_point(s: &Scene, report: &mut Report, arg: &str) -> Result<(), String> {
     let k = s.spec.units.length.to_si();
     let world = rbkin_core::math::Vec2::new(parse(x)? * k, parse(y)? * k);
     let id = s.model.body_id(body).ok_or(format!("unknown body `{body}`"))?;
-    let drawn = s.spec.bodies.iter().find(|b| b.name == body).ok_or(format!("unknown body `{body}`"))?;
-    // The body frame as drawn (before assembly moved it): position and angle from the file.
     let b = report.bodies.get(body).ok_or(format!("no report for body `{body}`"))?;
-    let origin = match drawn.position {
-        Some(p) => rbkin_core::math::Vec2::new(p[0] * k, p[1] * k),
-        // As the loader does: the mean of the body's drawn points.
-        None if !drawn.points.is_empty() => {
-            let n = drawn.points.len() as f64;
-            drawn.points.values().fold(rbkin_core::math::Vec2::zeros(), |acc, p| acc + rbkin_core::math::Vec2::new(p[0], p[1])) * (k / n)
-        }
-        None => rbkin_core::math::Vec2::new(s.model.q0[3 * (id.0 - 1)], s.model.q0[3 * (id.0 - 1) + 1]),
-    };
-    let phi0 = drawn.angle * s.spec.units.angle.to_si();
-    let local = rbkin_core::math::rot(-phi0) * (world - origin);
+    let local = s.model.local_of_drawn(id, world);
     let frame = rbkin_core::model::Frame {
         r: rbkin_core::math::Vec2::new(b.position[0], b.position[1]),
         phi: b.angle,

@@ -79,6 +79,8 @@ pub struct Kinetics<'m> {
     pub regimes: Vec<Regime>,
     /// One-sided contacts that are open (all their rows off).
     pub separated: Vec<bool>,
+    /// Index of each constraint's first row ([`row_offsets`], computed once).
+    pub offsets: Vec<usize>,
     sparse: Option<SparseNormal>,
 }
 
@@ -109,6 +111,7 @@ impl<'m> Kinetics<'m> {
             mass,
             regimes: vec![Regime::Rolling; model.constraints.len()],
             separated: model.constraints.iter().map(|c| c.kind.starts_open()).collect(),
+            offsets: row_offsets(model),
             sparse: None,
         }
     }
@@ -122,14 +125,14 @@ impl<'m> Kinetics<'m> {
     /// projections leave the slip alone) and re-zeroed at pose `q` when it rolls again.
     pub fn set_regime(&mut self, ci: usize, regime: Regime, q: &[f64], t: f64) -> Result<(), SolveError> {
         self.regimes[ci] = regime;
-        let row = row_offsets(self.model)[ci] + 1;
+        let row = self.offsets[ci] + 1;
         self.kin.set_row_off(row, self.separated[ci] || matches!(regime, Regime::Sliding { .. }), q, t)
     }
 
     /// Opens (true) or closes a one-sided contact; closing re-zeroes its rows at pose `q`.
     pub fn set_separated(&mut self, ci: usize, open: bool, q: &[f64], t: f64) -> Result<(), SolveError> {
         self.separated[ci] = open;
-        let o = row_offsets(self.model)[ci];
+        let o = self.offsets[ci];
         let rows = self.model.constraints[ci].kind.rows();
         for r in o..o + rows {
             let sliding_row = r == o + 1 && matches!(self.regimes[ci], Regime::Sliding { .. });
@@ -140,7 +143,7 @@ impl<'m> Kinetics<'m> {
 
     /// Normal force of one-sided contact `ci` (N, positive while it pushes), from a solution.
     pub fn normal_force(&self, ci: usize, sol: &Solution) -> Option<f64> {
-        let o = row_offsets(self.model)[ci];
+        let o = self.offsets[ci];
         match &self.model.constraints[ci].kind {
             ConstraintKind::RollingLine(r) if r.unilateral.is_some() => Some(-sol.lambda[o]),
             ConstraintKind::PinInSlot(p) => p.unilateral.map(|(side, _, _)| -side * sol.lambda[o]),
@@ -178,15 +181,9 @@ impl<'m> Kinetics<'m> {
         (0..self.model.bodies.len()).map(|k| Frame::of(BodyId(k), q, qd, &[])).collect()
     }
 
-    /// Applied generalized forces Q and the power of each load.
-    pub fn applied(&self, f: &[Frame], t: f64) -> (Vec<f64>, Vec<f64>) {
-        let (q, p, _) = self.applied_full(f, t);
-        (q, p)
-    }
-
     /// Applied forces, the power of each load and its impulse rates.
     #[allow(clippy::type_complexity)]
-    pub fn applied_full(&self, f: &[Frame], t: f64) -> (Vec<f64>, Vec<f64>, Vec<[f64; 3]>) {
+    pub fn applied(&self, f: &[Frame], t: f64) -> (Vec<f64>, Vec<f64>, Vec<[f64; 3]>) {
         let n = self.model.n_coords();
         let mut q = vec![0.0; n];
         let g = self.model.gravity;
@@ -210,21 +207,20 @@ impl<'m> Kinetics<'m> {
         let n = q.len();
         let rows = self.kin.eval(q, qd, t)?.to_vec();
         let f = self.frames(q, qd);
-        let (applied, load_power, load_impulse_rate) = self.applied_full(&f, t);
-        let offsets = row_offsets(model);
+        let (applied, load_power, load_impulse_rate) = self.applied(&f, t);
         let sliding = (0..rows.len()).any(|r| self.kin.is_row_off(r));
         let all_massive = self.mass.iter().all(|m| m[0] > 0.0 && m[2] > 0.0);
         let (qdd, lambda) = if n > DENSE_LIMIT && all_massive && !sliding {
             self.solve_sparse(&rows, &applied, t)?
         } else {
-            self.solve_dense(&rows, &applied, &f, &offsets, t)?
+            self.solve_dense(&rows, &applied, &f, t)?
         };
         if !qdd.iter().chain(&lambda).chain(&applied).all(|x| x.is_finite()) {
             return Err(SolveError::NotFinite { t, what: "kinetics".into() });
         }
         let mut constraint_power = vec![0.0; model.constraints.len()];
         for (ci, c) in model.constraints.iter().enumerate() {
-            let o = offsets[ci];
+            let o = self.offsets[ci];
             match &c.kind {
                 // Power of a driver's reaction −Φqᵀλ on q̇ = λ Φt (since Φq q̇ = −Φt).
                 ConstraintKind::Driver(_) => constraint_power[ci] = lambda[o] * rows[o].phi_t,
@@ -241,7 +237,7 @@ impl<'m> Kinetics<'m> {
         Ok(Solution { qdd, lambda, rows, applied, load_power, load_impulse_rate, constraint_power })
     }
 
-    fn solve_dense(&self, rows: &[Row], applied: &[f64], f: &[Frame], offsets: &[usize], t: f64) -> Result<(Vec<f64>, Vec<f64>), SolveError> {
+    fn solve_dense(&self, rows: &[Row], applied: &[f64], f: &[Frame], t: f64) -> Result<(Vec<f64>, Vec<f64>), SolveError> {
         let n = applied.len();
         let m = rows.len();
         let active: Vec<bool> = (0..m).map(|r| !self.kin.is_row_off(r)).collect();
@@ -268,7 +264,7 @@ impl<'m> Kinetics<'m> {
                     g.extend([(col, -u.x), (col + 1, -u.y), (col + 2, -cross(rho, u))]);
                 }
                 let scaled = g.into_iter().map(|(k, v)| (k, v * sigma * mu)).collect();
-                friction_cols.push((offsets[ci], scaled));
+                friction_cols.push((self.offsets[ci], scaled));
             }
         }
         let act: Vec<usize> = (0..m).filter(|r| active[*r]).collect();
@@ -346,7 +342,7 @@ impl<'m> Kinetics<'m> {
     /// more than μs N slides; a sliding one whose slip has stopped rolls again if it can.
     pub fn solve_settled(&mut self, q: &[f64], qd: &[f64], t: f64) -> Result<Solution, SolveError> {
         let model = self.model;
-        let offsets = row_offsets(model);
+        let offsets = self.offsets.clone();
         let f = self.frames(q, qd);
         // A contact that is slipping now slides against its slip.
         for (ci, c) in model.constraints.iter().enumerate() {

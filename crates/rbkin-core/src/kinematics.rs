@@ -256,21 +256,17 @@ impl<'m> Kinematics<'m> {
         let n = q.len();
         self.eval(q, &[], t)?;
         let f = self.factor();
-        let dof = n - f.rank();
-        let rhs: Vec<f64> = self.rows.iter().map(|r| -r.phi_t - row_dot(r, qd)).collect();
-        let corr = f.solve(&rhs);
-        for k in 0..n {
-            qd[k] += corr[k];
-        }
-        Ok(dof)
+        self.correct_velocity(&f, qd);
+        Ok(n - f.rank())
     }
 
-    /// Accelerations: Φq q̈ = γ (minimum-norm where the mechanism is not fully driven).
-    pub fn acceleration(&mut self, q: &[f64], qd: &[f64], t: f64) -> Result<Vec<f64>, SolveError> {
-        self.eval(q, qd, t)?;
-        let f = self.factor();
-        let rhs: Vec<f64> = self.rows.iter().map(|r| r.gamma).collect();
-        Ok(f.solve(&rhs))
+    /// qd += Φq⁺ (−Φt − Φq qd): the smallest change that satisfies the velocity equations,
+    /// with the rows in the workspace and their factorization `f`.
+    fn correct_velocity(&self, f: &Factored, qd: &mut [f64]) {
+        let rhs: Vec<f64> = self.rows.iter().map(|r| -r.phi_t - row_dot(r, qd)).collect();
+        for (v, c) in qd.iter_mut().zip(f.solve(&rhs)) {
+            *v += c;
+        }
     }
 
     /// Position, velocity and acceleration at time t from an assembled guess `q` (and a
@@ -282,11 +278,7 @@ impl<'m> Kinematics<'m> {
         let f = self.factor();
         let dof = n - f.rank();
         let mut qd = qd_guess.to_vec();
-        let rhs: Vec<f64> = self.rows.iter().map(|r| -r.phi_t - row_dot(r, &qd)).collect();
-        let corr = f.solve(&rhs);
-        for k in 0..n {
-            qd[k] += corr[k];
-        }
+        self.correct_velocity(&f, &mut qd);
         // Check the velocity equations hold (a singular Φq with inconsistent Φt leaves a residual).
         let vres = self.rows.iter().map(|r| (row_dot(r, &qd) + r.phi_t).abs()).fold(0.0, f64::max);
         let vscale = qd.iter().fold(1.0f64, |m, v| m.max(v.abs()));

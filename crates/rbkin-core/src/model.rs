@@ -120,6 +120,9 @@ pub struct Model {
     pub constraints: Vec<Constraint>,
     /// The pose the scene was drawn in, q = [x, y, φ] per moving body.
     pub q0: Vec<f64>,
+    /// The pose exactly as drawn, before assembly: the frames in which the scene's world
+    /// coordinates of body points were given.
+    pub q_drawn: Vec<f64>,
     /// Initial velocities the scene states (zero where it states none).
     pub qd0: Vec<f64>,
     /// Gravity, m/s².
@@ -153,6 +156,11 @@ impl Model {
     /// The body.
     pub fn body(&self, id: BodyId) -> &Body {
         &self.bodies[id.0]
+    }
+
+    /// Body coordinates of the point of body `id` drawn at world position `world`.
+    pub fn local_of_drawn(&self, id: BodyId, world: crate::math::Vec2) -> crate::math::Vec2 {
+        Frame::of(id, &self.q_drawn, &[], &[]).to_local(world)
     }
 
     /// Resolves `"body.point"`.

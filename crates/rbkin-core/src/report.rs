@@ -294,10 +294,10 @@ pub fn has_masses(model: &Model) -> bool {
 /// The kinetics section at a state, with the given kinetics (masses and regimes).
 pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -> Result<KineticsReport, crate::SolveError> {
     use crate::constraint::{gear::Mesh, ConstraintKind};
-    use crate::dynamics::{row_offsets, slip_velocity, Regime};
+    use crate::dynamics::{slip_velocity, Regime};
     let sol = kin.solve_settled(&s.q, &s.qd, s.t)?;
     let frames = s.frames(model.bodies.len());
-    let offsets = row_offsets(model);
+    let offsets = kin.offsets.clone();
     let mut reactions = Vec::new();
     let mut drivers = Vec::new();
     let mut contacts = Vec::new();
@@ -362,19 +362,15 @@ pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -
             ConstraintKind::Driver(_) => continue,
         };
         let mut force = Vec2::new(q[0], q[1]);
+        let mut moment = q[2];
         if let (ConstraintKind::RollingLine(j), Regime::Sliding { sigma }) = (&c.kind, kin.regimes[ci]) {
             // Sliding friction acts at the contact point, outside the multipliers.
             let mu = j.friction.map(|f| f.mu_kinetic).unwrap_or(0.0);
-            force += fb.rotate(j.line.dir) * (sigma * mu * -sol.lambda[o]);
+            let friction = fb.rotate(j.line.dir) * (sigma * mu * -sol.lambda[o]);
+            force += friction;
+            moment += crate::math::cross(point - fa.r, friction);
         }
-        let couple = q[2] - crate::math::cross(point - fa.r, force)
-            + match (&c.kind, kin.regimes[ci]) {
-                (ConstraintKind::RollingLine(j), Regime::Sliding { sigma }) => {
-                    let mu = j.friction.map(|f| f.mu_kinetic).unwrap_or(0.0);
-                    crate::math::cross(point - fa.r, fb.rotate(j.line.dir) * (sigma * mu * -sol.lambda[o]))
-                }
-                _ => 0.0,
-            };
+        let couple = moment - crate::math::cross(point - fa.r, force);
         if let ConstraintKind::RollingLine(j) = &c.kind {
             let normal = -sol.lambda[o];
             let (_, slip) = slip_velocity(j, &frames);

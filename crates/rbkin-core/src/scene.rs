@@ -1154,6 +1154,7 @@ impl Builder {
             title: spec.title.clone(),
             bodies: self.bodies,
             constraints: self.constraints,
+            q_drawn: self.q0.clone(),
             q0: self.q0,
             qd0: self.qd0,
             gravity: g,

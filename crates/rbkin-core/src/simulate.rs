@@ -19,7 +19,7 @@
 //! friction regime switch (slide ↔ roll).
 
 use crate::constraint::ConstraintKind;
-use crate::dynamics::{self, row_offsets, slip_velocity, Kinetics, Regime};
+use crate::dynamics::{self, slip_velocity, Kinetics, Regime};
 use crate::error::SolveError;
 use crate::event::Action;
 use crate::linalg::RANK_TOL;
@@ -218,11 +218,8 @@ impl<'m> Simulator<'m> {
 
     /// T + V_g + V_e now.
     pub fn mechanical_energy(&self) -> f64 {
-        let f = self.kin.frames(&self.q, &self.qd);
-        let m = &self.kin.mass;
-        dynamics::kinetic_energy(m, &self.qd)
-            + dynamics::gravity_potential(m, self.model().gravity, &self.q)
-            + self.model().loads.iter().map(|l| l.potential(&f)).sum::<f64>()
+        let e = self.energy();
+        e.kinetic + e.gravity + e.elastic.iter().map(|x| x.1).sum::<f64>()
     }
 
     /// The energy account now.
@@ -371,7 +368,7 @@ impl<'m> Simulator<'m> {
             _ => false,
         });
         let sol = if need_forces { Some(self.kin.solve(&self.q, &self.qd, self.t)?) } else { None };
-        let offsets = row_offsets(model);
+        let offsets = self.kin.offsets.clone();
         for (ci, c) in model.constraints.iter().enumerate() {
             let open = self.kin.separated[ci];
             let friction = match (&c.kind, &sol) {
@@ -590,7 +587,7 @@ impl<'m> Simulator<'m> {
                     record.name = format!("{} slides", c.name);
                     // Slide in the direction the needed friction pointed.
                     let sol = self.kin.solve(&self.q, &self.qd, self.t)?;
-                    let o = row_offsets(model)[ci];
+                    let o = self.kin.offsets[ci];
                     let q = self.q.clone();
                     self.kin.set_regime(ci, Regime::Sliding { sigma: (-sol.lambda[o + 1]).signum() }, &q, self.t)?;
                 }
@@ -602,7 +599,7 @@ impl<'m> Simulator<'m> {
                     self.project()?;
                     let q = self.q.clone();
                     let sol = self.kin.solve(&q, &self.qd, self.t)?;
-                    let o = row_offsets(model)[ci];
+                    let o = self.kin.offsets[ci];
                     if let ConstraintKind::RollingLine(r) = &c.kind {
                         if let Some(fr) = r.friction {
                             let (n, fric) = (-sol.lambda[o], -sol.lambda[o + 1]);
@@ -710,7 +707,7 @@ impl<'m> Simulator<'m> {
         self.qd.copy_from_slice(x.rows(0, nq).as_slice());
         // Impulse on each joint's first body: −(Φq row block)ᵀ Λ, translational part.
         let mut out = Vec::new();
-        let offsets = row_offsets(model);
+        let offsets = &self.kin.offsets;
         for (ci, c) in model.constraints.iter().enumerate() {
             let mut p = Vec2::zeros();
             for r in offsets[ci]..offsets[ci] + c.kind.rows() {
