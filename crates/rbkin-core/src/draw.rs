@@ -538,8 +538,18 @@ mod tests {
         let s = sc.initial_state().expect("solves");
         let opt = DrawOptions { velocity: true, acceleration: true, components: true, relative: true, centres: true, kennedy: true, arcs: true, ..Default::default() };
         let list = build(&sc.model, &s, &opt);
-        let json = serde_json::to_string(&list).expect("serializes");
-        assert!(!json.contains("null") || json.contains("\"dash\":null"), "no non-finite numbers");
+        let pts = |p: &Prim| -> Vec<[f64; 2]> {
+            match p {
+                Prim::Line { points, .. } | Prim::Fill { points, .. } => points.clone(),
+                Prim::Circle { center, radius, .. } => vec![*center, [*radius, 0.0]],
+                Prim::Arrow { from, to, .. } | Prim::Hatch { from, to, .. } => vec![*from, *to],
+                Prim::Arc { center, start, sweep, .. } => vec![*center, [*start, *sweep]],
+                Prim::Label { at, .. } => vec![*at],
+            }
+        };
+        for p in &list.prims {
+            assert!(pts(p).iter().all(|x| x[0].is_finite() && x[1].is_finite()), "non-finite numbers in {p:?}");
+        }
         assert!(list.min[0] <= -0.1 && list.max[0] >= 0.08 && list.min[1] <= -0.15 && list.max[1] >= 0.0, "{:?} {:?}", list.min, list.max);
         assert!(list.prims.iter().any(|p| matches!(p, Prim::Hatch { .. })), "ground is hatched");
     }
