@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Regenerates www/kinetics-fixtures/*.json from the rbkin CLI: the reports and time series
+# the kinetics demo page (www/kinetics-demo.html) shows when js/rbkin.js is not available
+# (?source=fixtures). Usage: scripts/kinetics-fixtures.sh  (builds the CLI if needed)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+R=target/release/rbkin
+[ -x "$R" ] || cargo build --release -p rbkin-cli
+S=www/scenes/lecture
+O=www/kinetics-fixtures
+mkdir -p "$O"
+for ex in ex9-1 ex9-4 ex9-5 ex9-6; do
+  "$R" analyze "$S/$ex.json" --json > "$O/$ex.analyze.json"
+done
+"$R" simulate "$S/ex10-1.json" --json --every 0.02 > "$O/ex10-1.simulate.json"
+"$R" simulate "$S/ex10-6.json" --json --every 0.02 > "$O/ex10-6.simulate.json"
+"$R" analyze "$S/ex10-6.json" --event "K strikes the wall" --json > "$O/ex10-6.impact.analyze.json"
+echo "[kinetics-fixtures] $(ls "$O" | wc -l) files in $O"

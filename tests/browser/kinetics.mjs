@@ -1,0 +1,179 @@
+// Kinetics visuals (www/js/kinetics.js) on the demo page www/kinetics-demo.html, served from
+// www/dist under the strict CSP: no console errors; the numbers drawn (data-* attributes)
+// equal those of the report / time series JSON; ΣF = m a_G and ΣM_G = I_G α close on every
+// free-body diagram (all loads drawn); the CSV export holds the series; the PNG export is a
+// PNG; no sideways scrolling at 375 px; screenshots at 375×812 and 1280×900 (and dark) into
+// /tmp/rbkin-shots/.
+//   node tests/browser/kinetics.mjs        (copy the static files into www/dist first, or
+//   trunk build; KIN_SOURCE=live|fixtures|auto overrides where the page takes its data)
+import { serve, launch, watchErrors, tally, dist } from "./lib.mjs";
+import { existsSync, mkdirSync, readFileSync } from "node:fs";
+import { join } from "node:path";
+
+const shots = "/tmp/rbkin-shots";
+mkdirSync(shots, { recursive: true });
+// live (rbkin.js with its wasm bundle in the site) when the site has it, else the CLI's JSON
+const source = process.env.KIN_SOURCE ?? (existsSync(join(dist, "js/rbkin.js")) && existsSync(join(dist, "pkg")) ? "live" : "fixtures");
+const t = tally("kinetics");
+const server = await serve(dist);
+const browser = await launch();
+const near = (a, b, tol = 1e-9) => Number.isFinite(a) && Math.abs(a - b) <= tol * Math.max(1, Math.abs(b));
+
+async function open(viewport, query = "") {
+  const ctx = await browser.newContext({ viewport, deviceScaleFactor: 1, acceptDownloads: true });
+  const page = await ctx.newPage();
+  const errors = watchErrors(page);
+  await page.goto(`${server.url}/kinetics-demo.html?source=${source}${query}`);
+  await page.waitForFunction(() => document.body.dataset.ready, null, { timeout: 60000 });
+  return { ctx, page, errors };
+}
+
+try {
+  const { ctx, page, errors } = await open({ width: 1280, height: 900 });
+  const ready = await page.evaluate(() => document.body.dataset.ready);
+  t.check(ready === "1", `demo page drew everything (source ${await page.evaluate(() => document.body.dataset.source)}; ready=${ready})`);
+  const data = await page.evaluate(() => JSON.parse(JSON.stringify({ reports: kineticsDemo.reports, series: kineticsDemo.series, impact: kineticsDemo.impact, scenes: kineticsDemo.scenes })));
+  if (source === "fixtures") {
+    // the page's data are the CLI's JSON, byte for byte
+    const fx = JSON.parse(readFileSync(join(dist, "kinetics-fixtures/ex9-5.analyze.json"), "utf8"));
+    t.check(JSON.stringify(fx.kinetics) === JSON.stringify(data.reports["ex9-5"].kinetics), "fixture mode: ex9-5 report is the CLI's");
+  }
+
+  // ---- free-body diagrams: every reaction drawn with the report's value ----
+  const arrows = (id) => page.$$eval(`#${id} .kin-free [data-kind]`, (es) => es.map((e) => ({ ...e.dataset })));
+  const kinetic = (id) => page.$$eval(`#${id} .kin-kinetic [data-kind]`, (es) => es.map((e) => ({ ...e.dataset })));
+  const balance = (id) => page.$eval(`#${id} .kin-balance`, (e) => ({ ...e.dataset, text: e.textContent }));
+  async function checkFbd(id, ex, body) {
+    const r = data.reports[ex], a = await arrows(id), k = await kinetic(id), b = await balance(id);
+    const rb = r.bodies[body];
+    for (const re of r.kinetics.reactions) {
+      const sign = re.bodies[0] === body ? 1 : re.bodies[1] === body ? -1 : 0;
+      if (!sign) continue;
+      const drawn = a.filter((x) => x.kind === "reaction" && (x.name === re.joint || x.name.startsWith(`${re.joint}.`)) && !x.name.endsWith(".M"));
+      const fx = drawn.reduce((s, x) => s + Number(x.fx), 0), fy = drawn.reduce((s, x) => s + Number(x.fy), 0);
+      t.check(drawn.length > 0 && near(fx, sign * re.force[0], 1e-9) && near(fy, sign * re.force[1], 1e-9),
+        `${ex} ${body}: reaction ${re.joint} drawn as (${fx.toFixed(4)}, ${fy.toFixed(4)}) N = report ${sign > 0 ? "" : "−"}(${re.force.map((v) => v.toFixed(4))})`);
+      const nArrow = drawn.find((x) => x.name === `${re.joint}.N`);
+      if (nArrow && re.normal != null) t.check(near(Number(nArrow.value), Math.abs(re.normal)), `${ex}: N at ${re.joint} labelled ${Number(nArrow.value).toFixed(4)} = |report normal| ${Math.abs(re.normal).toFixed(4)}`);
+      const fArrow = drawn.find((x) => x.name === `${re.joint}.F`);
+      if (fArrow && re.tangential != null) t.check(near(Number(fArrow.value), Math.abs(re.tangential)), `${ex}: F at ${re.joint} labelled ${Number(fArrow.value).toFixed(4)} = |report tangential| ${Math.abs(re.tangential).toFixed(4)}`);
+    }
+    const m = Number(b.mass), I = Number(b.inertia);
+    const W = a.find((x) => x.kind === "weight");
+    t.check(m === 0 ? !W && b.massless === "1" : W && near(Number(W.value), m * 9.81), `${ex} ${body}: weight ${W ? Number(W.value).toFixed(4) + " N" : "none"} = m g with m = ${m} kg`);
+    const ma = k.find((x) => x.name === "ma"), ia = k.find((x) => x.name === "Ialpha");
+    const aG = Math.hypot(...rb.acceleration);
+    t.check(m * aG < 1e-9 ? !ma : ma && near(Number(ma.value), m * aG), `${ex} ${body}: m a_G drawn ${ma ? Number(ma.value).toFixed(4) : "none"} = m |a_G| ${(m * aG).toFixed(4)} from the report`);
+    t.check(Math.abs(I * rb.alpha) < 1e-9 ? !ia : ia && near(Number(ia.value), I * rb.alpha), `${ex} ${body}: I_G α drawn ${ia ? Number(ia.value).toFixed(4) : "none"} = I_G α ${(I * rb.alpha).toFixed(4)} from the report`);
+    t.check(Number(b.residualForce) < 1e-6 * Math.max(1, m * 9.81) && Number(b.residualMoment) < 1e-6 * Math.max(1, m * 9.81),
+      `${ex} ${body}: ΣF − m a_G = ${Number(b.residualForce).toExponential(2)} N, ΣM_G − I_G α = ${Number(b.residualMoment).toExponential(2)} N·m (every load drawn)`);
+  }
+  await checkFbd("fbd-ex9-5", "ex9-5", "wheel");
+  await checkFbd("fbd-ex9-6", "ex9-6", "disk");
+  for (const body of ["plate", "AB", "CD"]) {
+    await page.selectOption("#body-ex9-1", body);
+    await checkFbd("fbd-ex9-1", "ex9-1", body);
+  }
+  await page.selectOption("#body-ex9-1", "plate");
+  await checkFbd("fbd-ex9-4", "ex9-4", "bar");
+  const appliedM = await page.$$eval("#fbd-ex9-4 .kin-free .kin-arc.kin-applied", (es) => es.map((e) => Number(e.dataset.value)));
+  const M94 = data.scenes["ex9-4"].loads.find((l) => l.type === "couple").moment;
+  t.check(appliedM.length === 1 && near(appliedM[0], M94), `ex9-4: applied couple drawn ${appliedM} = scene M ${M94} N·m`);
+
+  // ---- rolling indicator ----
+  const roll = (id) => page.$eval(`#${id} .kin-roll`, (e) => ({ ...e.dataset, aria: e.getAttribute("aria-label") }));
+  const c95 = data.reports["ex9-5"].kinetics.contacts[0];
+  let r = await roll("roll-ex9-5");
+  const mu = Number(await page.inputValue("#mu-ex9-5"));
+  t.check(near(Number(r.normal), c95.normal) && near(Number(r.needed), Math.abs(c95.friction_needed)) && near(Number(r.available), mu * c95.normal) && near(Number(r.minMu), c95.min_mu_static),
+    `ex9-5 indicator: N ${Number(r.normal).toFixed(3)}, needed ${Number(r.needed).toFixed(3)}, available ${Number(r.available).toFixed(3)} (μs ${mu}), least μs ${Number(r.minMu).toFixed(5)} = report`);
+  t.check(r.verdict === "rolling" && /N = 252\.7 N, friction 9\.467 N needed, 30\.33 N available: rolling/.test(r.aria), `ex9-5 aria-label: “${r.aria}”`);
+  await page.fill("#mu-ex9-5", "0.03");
+  r = await roll("roll-ex9-5");
+  t.check(r.verdict.startsWith("sliding") && near(Number(r.available), 0.03 * c95.normal), `ex9-5 with μs = 0.03 < ${c95.min_mu_static.toFixed(4)}: ${r.verdict}`);
+  await page.fill("#mu-ex9-5", "0.12");
+  const c96 = data.reports["ex9-6"].kinetics.contacts[0];
+  r = await roll("roll-ex9-6");
+  const mu96 = data.scenes["ex9-6"].joints[0].friction.static;
+  t.check(r.verdict === c96.regime && near(Number(r.needed), Math.abs(c96.friction_needed)) && near(Number(r.available), mu96 * c96.normal), `ex9-6 indicator: ${r.verdict} (report ${c96.regime}), needed ${Number(r.needed).toFixed(3)} N > available ${Number(r.available).toFixed(3)} N`);
+
+  // ---- energy ledger ----
+  const s101 = data.series["ex10-1"];
+  const rows = Object.fromEntries(await page.$$eval("#energy-ex10-1 .kin-e-row", (es) => es.map((e) => [e.dataset.key, Number(e.dataset.value)])));
+  const L = s101.energy;
+  const okE = near(rows.T, L.kinetic) && near(rows.Vg, L.gravity) && L.elastic.every(([n, v]) => near(rows[`Ve:${n}`], v)) && L.work.every(([n, v]) => near(rows[`U:${n}`], v)) && rows.residual === L.residual;
+  t.check(okE, `ex10-1 ledger bars: T ${rows.T?.toFixed(4)}, V_g ${rows.Vg?.toFixed(4)}, ${L.elastic.length} springs, ${L.work.length} work entries, residual ${rows.residual} = series.energy`);
+  const E0 = s101.samples[0].energy;
+  t.check(near(rows.E, rows.E0, 1e-9) && near(rows.E0, E0.kinetic + E0.gravity), `ex10-1: T + V − ΣU = ${rows.E?.toFixed(6)} J = E₀ ${rows.E0?.toFixed(6)} J`);
+
+  // ---- time plots and the CSV / PNG export ----
+  const nPlots = await page.$$eval("#plots-ex10-1 .uplot", (es) => es.length);
+  t.check(nPlots === 4, `ex10-1: ${nPlots} uPlot charts (ω, α, energy, momentum)`);
+  const labels = await page.$$eval("#plots-ex10-1 .u-legend .u-label", (es) => es.map((e) => e.textContent));
+  t.check(labels.includes("ω leg1 (rad/s)") && labels.includes("T (J)") && labels.includes("p_x (kg·m/s)"), `legends with units: ${labels.slice(0, 6).join(" | ")} …`);
+  const [dl] = await Promise.all([page.waitForEvent("download"), page.click("#plots-ex10-1 .kin-plot:nth-of-type(1) [data-export=csv]")]);
+  const csv = readFileSync(await dl.path(), "utf8").trim().split("\n");
+  const head = csv[0].split(",");
+  t.check(dl.suggestedFilename() === "ex10-1-omega.csv" && head[0] === "t (s)" && head[1] === "ω leg1 (rad/s)" && head[2] === "ω platform (rad/s)", `CSV ${dl.suggestedFilename()} header: ${csv[0]}`);
+  const li = Object.keys(s101.final.bodies).indexOf("leg1");
+  const csvOk = csv.length - 1 === s101.samples.length && s101.samples.every((s, k) => { const c = csv[k + 1].split(",").map(Number); return c[0] === s.t && c[1] === s.qd[3 * li + 2]; });
+  t.check(csvOk, `CSV rows ${csv.length - 1} = samples ${s101.samples.length}, t and ω leg1 equal the series' t and q̇ exactly`);
+  const [dlE] = await Promise.all([page.waitForEvent("download"), page.click("#plots-ex10-1 .kin-plot:nth-of-type(3) [data-export=csv]")]);
+  const csvE = readFileSync(await dlE.path(), "utf8").trim().split("\n");
+  const hE = csvE[0].split(","), kT = hE.indexOf("T (J)");
+  t.check(kT > 0 && s101.samples.every((s, k) => Number(csvE[k + 1].split(",")[kT]) === s.energy.kinetic), `energy CSV: column T (J) equals samples[].energy.kinetic`);
+  const [dlP] = await Promise.all([page.waitForEvent("download"), page.click("#plots-ex10-1 .kin-plot:nth-of-type(1) [data-export=png]")]);
+  const png = readFileSync(await dlP.path());
+  t.check(png.subarray(1, 4).toString() === "PNG" && png.length > 5000, `PNG export ${dlP.suggestedFilename()}: ${png.length} bytes, PNG signature`);
+
+  // ---- impact ----
+  const s106 = data.series["ex10-6"];
+  const ev = s106.events.find((e) => e.impulses.length);
+  const imp = Object.fromEntries(await page.$$eval("#impact-ex10-6 tbody tr", (es) => es.map((e) => [e.dataset.key, Object.fromEntries([...e.querySelectorAll("td")].map((td) => Object.entries(td.dataset)).flat())])));
+  const wb = Object.fromEntries(ev.omega_before), wa = Object.fromEntries(ev.omega_after);
+  t.check(near(Number(imp["omega:bar"].before), wb.bar) && near(Number(imp["omega:bar"].after), wa.bar), `ex10-6 ω bar ${Number(imp["omega:bar"].before).toFixed(4)} → ${Number(imp["omega:bar"].after).toFixed(4)} rad/s = event`);
+  t.check(near(Number(imp.E.before), ev.energy_before) && near(Number(imp.E.after), ev.energy_after, 1e-6), `ex10-6 T + V ${Number(imp.E.before).toFixed(4)} → ${Number(imp.E.after).toExponential(2)} J = event`);
+  const Jsum = ev.impulses.reduce((s, [, v]) => s + v[0], 0);
+  t.check(near(Number(imp.px.impulse), Jsum) && near(Number(imp.px.before) + Jsum, Number(imp.px.after), 1e-9), `ex10-6 p_x ${Number(imp.px.before).toFixed(4)} + ΣJ ${Jsum.toFixed(4)} = ${Number(imp.px.after).toFixed(4)} kg·m/s`);
+  const resH = Number(await page.$eval("#impact-ex10-6 .kin-balance", (e) => e.dataset.residualMoment));
+  const IA = 1 / 3; // m L²/3 of the 1 kg, 1 m rod about A
+  t.check(near(Number(imp.H.before), IA * wb.bar, 1e-9) && near(Number(imp.H.after), IA * wa.bar, 1e-9) && resH < 1e-9, `ex10-6 H_A ${Number(imp.H.before).toFixed(4)} + angular impulse = ${Number(imp.H.after).toFixed(4)} (= I_A ω), balance ${resH.toExponential(2)}`);
+  const eShown = await page.$eval("#impact-ex10-6 caption", (e) => e.textContent);
+  t.check(eShown.includes("e = 0.7071"), `impact caption: ${eShown}`);
+
+  // ---- accessibility ----
+  const aria = await page.$$eval("[role=img]", (es) => es.map((e) => e.getAttribute("aria-label") ?? ""));
+  t.check(aria.length >= 12 && aria.every((a) => a.length > 20), `${aria.length} role="img" elements, each with an aria-label`);
+  const fbdAria = await page.$eval("#fbd-ex9-5 .kin-free svg", (e) => e.getAttribute("aria-label"));
+  t.check(fbdAria.includes("N_C = 252.7 N") && fbdAria.includes("F_C = 9.467 N") && fbdAria.includes("W = 294.3 N"), `FBD aria-label: “${fbdAria}”`);
+
+  await page.screenshot({ path: join(shots, "kinetics-1280.png"), fullPage: true });
+  for (const id of ["ex9-5", "ex9-6", "ex9-1", "ex9-4", "ex10-1", "ex10-6"]) await page.locator(`#${id}`).screenshot({ path: join(shots, `kinetics-1280-${id}.png`) });
+  await page.click("#theme");
+  await page.waitForTimeout(150);
+  const darkBg = await page.evaluate(() => getComputedStyle(document.body).backgroundColor);
+  t.check(darkBg === "rgb(23, 24, 27)", `dark theme button: body background ${darkBg}`);
+  await page.screenshot({ path: join(shots, "kinetics-1280-dark.png"), fullPage: true });
+  t.check(errors.length === 0, `no console errors at 1280 px${errors.length ? ": " + errors.join(" | ") : ""}`);
+  await ctx.close();
+
+  const phone = await open({ width: 375, height: 812 });
+  const sw = await phone.page.evaluate(() => document.documentElement.scrollWidth);
+  t.check(sw <= 375, `375 px: no sideways scrolling (scrollWidth ${sw})`);
+  const minFont = await phone.page.$$eval(".kin-free svg", (es) => es.map((s) => s.getBoundingClientRect().width / s.viewBox.baseVal.width * 12.5));
+  t.check(minFont.every((f) => f >= 9.5), `375 px: FBD labels render at ${minFont.map((f) => f.toFixed(1)).join(", ")} px`);
+  await phone.page.screenshot({ path: join(shots, "kinetics-375.png"), fullPage: true });
+  for (const id of ["ex9-5", "ex9-6", "ex9-1", "ex9-4", "ex10-1", "ex10-6"]) await phone.page.locator(`#${id}`).screenshot({ path: join(shots, `kinetics-375-${id}.png`) });
+  t.check(phone.errors.length === 0, `no console errors at 375 px${phone.errors.length ? ": " + phone.errors.join(" | ") : ""}`);
+  await phone.ctx.close();
+  const dk = await open({ width: 375, height: 812 }, "&theme=dark");
+  await dk.page.screenshot({ path: join(shots, "kinetics-375-dark.png"), fullPage: true });
+  await dk.ctx.close();
+  console.log(`screenshots: ${shots}/kinetics-{1280,1280-dark,375,375-dark}.png`);
+} catch (e) {
+  t.check(false, `test crashed: ${e.stack ?? e}`);
+} finally {
+  await browser.close();
+  await server.close();
+  t.done();
+}
