@@ -214,7 +214,12 @@ async function solve(e, ctx) {
  * answer reports its error and leaves the others standing.
  */
 export async function computeAnswers(example, scene, analyze) {
-  const ctx = context(example, scene, analyze);
+  return answersIn(context(example, scene, analyze));
+}
+
+/** computeAnswers in an existing context (its solved states are reused). */
+export async function answersIn(ctx) {
+  const example = ctx.example;
   return Promise.all((example.answers ?? []).map(async (a) => {
     try {
       const v = await evaluate(a.value, ctx);

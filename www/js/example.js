@@ -1,0 +1,496 @@
+// The worked-example page: example.html?id=8.3 shows one example live, example.html the
+// index of all seventeen. Data: examples/ex*.json (see js/answers.js for the answer specs).
+//
+// Scene text and data strings only ever reach the page through textContent (and KaTeX,
+// which builds its own DOM from the $…$ segments); nothing is parsed as HTML.
+import { context, answersIn, withParams, paramValue, formatNumber, roundsTo } from "./answers.js";
+
+const $ = (id) => document.getElementById(id);
+const h = (tag, attrs = {}, ...kids) => {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (v === null || v === undefined || v === false) continue;
+    if (k === "class") e.className = v;
+    else if (k === "dataset") Object.assign(e.dataset, v);
+    else e.setAttribute(k, v === true ? "" : String(v));
+  }
+  for (const c of kids) if (c !== null && c !== undefined) e.append(c);
+  return e;
+};
+
+// ---------- KaTeX on $…$ segments ----------
+function katexReady() {
+  if (window.katex) return Promise.resolve(window.katex);
+  return new Promise((resolve) => {
+    const done = () => resolve(window.katex ?? null);
+    if (document.readyState === "complete") done();
+    else addEventListener("load", done, { once: true });
+  });
+}
+let katex = null;
+
+/** Fills `el` with `text`, its $…$ segments typeset (text outside them as text nodes). */
+function mathText(el, text) {
+  el.textContent = "";
+  const re = /\$([^$]+)\$/g;
+  let last = 0;
+  for (const m of String(text).matchAll(re)) {
+    if (m.index > last) el.append(text.slice(last, m.index));
+    const span = h("span", { class: "math" });
+    if (katex) {
+      try { katex.render(m[1], span, { throwOnError: false, strict: "ignore" }); } catch { span.textContent = m[1]; }
+    } else span.textContent = m[1];
+    el.append(span);
+    last = m.index + m[0].length;
+  }
+  if (last < text.length) el.append(text.slice(last));
+  return el;
+}
+
+/** Typesets the $…$ in the text nodes of a static element of this page. */
+function typesetStatic(el) {
+  for (const node of [...el.childNodes]) {
+    if (node.nodeType === Node.TEXT_NODE && node.nodeValue.includes("$")) {
+      const span = h("span");
+      mathText(span, node.nodeValue);
+      node.replaceWith(...span.childNodes);
+    }
+  }
+}
+
+// ---------- page state ----------
+const params = new URLSearchParams(location.search);
+const wantedId = params.get("id");
+let example = null;        // the example file
+let baseScene = null;      // the scene object as in the file
+let scene = null;          // the scene with the student's givens
+let widget = null;         // <rbkin-widget>
+let rb = null;             // js/rbkin.js, once loaded
+let kin = null;            // js/kinetics.js, if present
+let ctx = null;            // the answers' evaluation context for `scene`
+let solveSeq = 0;          // drops stale solves
+let selected = -1;         // the selected step
+
+function showError(where, message) {
+  const box = $(where);
+  box.textContent = message;
+  box.hidden = !message;
+}
+
+async function fetchJSON(url) {
+  const r = await fetch(url);
+  if (!r.ok) throw new Error(`${url}: ${r.status} ${r.statusText}`);
+  return r.json();
+}
+
+function pager(index, id) {
+  const i = index.findIndex((e) => e.id === id);
+  for (const nav of [$("pager-top"), $("pager-bottom")]) {
+    nav.textContent = "";
+    if (i > 0) {
+      const p = index[i - 1];
+      nav.append(h("a", { class: "prev", href: `example.html?id=${encodeURIComponent(p.id)}`, rel: "prev" }, `← Example ${p.id}`, h("small", {}, ` ${p.title}`)));
+    }
+    nav.append(h("a", { class: "all", href: "example.html" }, "All examples"));
+    if (i >= 0 && i < index.length - 1) {
+      const n = index[i + 1];
+      nav.append(h("a", { class: "next", href: `example.html?id=${encodeURIComponent(n.id)}`, rel: "next" }, `Example ${n.id} →`, h("small", {}, ` ${n.title}`)));
+    }
+  }
+}
+
+function renderIndex(index) {
+  document.title = "Worked examples — rbkin";
+  $("index").hidden = false;
+  const list = $("index-list");
+  const names = { 8: "Chapter 8 — plane kinematics", 9: "Chapter 9 — Newton's second law", 10: "Chapter 10 — energy and momentum" };
+  for (const ch of [8, 9, 10]) {
+    const items = index.filter((e) => e.chapter === ch);
+    list.append(h("h2", {}, names[ch]));
+    const ol = h("ul", { class: "ex-index" });
+    for (const e of items) {
+      ol.append(h("li", {}, h("a", { href: `example.html?id=${encodeURIComponent(e.id)}` }, h("span", { class: "ex-num" }, `Example ${e.id}`), " ", e.title)));
+    }
+    list.append(ol);
+  }
+  for (const nav of [$("pager-top"), $("pager-bottom")]) nav.hidden = true;
+}
+
+// ---------- the example ----------
+function renderStatic() {
+  document.title = `Example ${example.id}: ${example.title} — rbkin`;
+  $("kicker").textContent = `Chapter ${example.chapter} · Example ${example.id}`;
+  $("title").textContent = example.title;
+  for (const [id, items] of [["given", example.given], ["find", example.find]]) {
+    const ul = $(id);
+    ul.textContent = "";
+    for (const g of items) ul.append(mathText(h("li"), g));
+  }
+  $("caption").textContent = "";
+  $("caption").append(h("b", {}, `Example ${example.id}. `), document.createTextNode((baseScene.title ?? example.title).replace(/^Example [\d.]+\s*[—–-]\s*/, "")));
+
+  // steps
+  const ol = $("steps");
+  ol.textContent = "";
+  example.steps.forEach((s, i) => {
+    const b = h("button", { type: "button", class: "ex-step", "aria-pressed": "false", dataset: { step: String(i) } },
+      h("span", { class: "ex-step-no" }, `Step ${i + 1}`), mathText(h("span", { class: "ex-step-text" }), s.text));
+    const vecs = s.highlight.length ? h("span", { class: "ex-step-vecs" }, `Figure: ${s.highlight.map(vectorName).join(", ")}`) : null;
+    if (vecs) b.append(vecs);
+    b.addEventListener("click", () => selectStep(i === selected ? -1 : i));
+    b.addEventListener("keydown", (ev) => {
+      const all = [...ol.querySelectorAll(".ex-step")];
+      let j = null;
+      if (ev.key === "ArrowDown" || ev.key === "ArrowRight") j = Math.min(all.length - 1, i + 1);
+      else if (ev.key === "ArrowUp" || ev.key === "ArrowLeft") j = Math.max(0, i - 1);
+      else if (ev.key === "Home") j = 0;
+      else if (ev.key === "End") j = all.length - 1;
+      else if (ev.key === "Escape") { selectStep(-1); ev.preventDefault(); return; }
+      if (j !== null) { ev.preventDefault(); all[j].focus(); selectStep(j); }
+    });
+    ol.append(h("li", {}, b));
+  });
+  $("clear-step").addEventListener("click", () => selectStep(-1));
+
+  // params
+  const form = $("params");
+  form.textContent = "";
+  if (!(example.params ?? []).length) $("params-section").hidden = true;
+  (example.params ?? []).forEach((p, i) => {
+    const v = paramValue(p, baseScene);
+    const id = `param-${i}`;
+    const unit = p.unit ? ` (${p.unit})` : "";
+    const range = h("input", { type: "range", min: p.min, max: p.max, step: p.step, value: v, "aria-label": `${p.label}${unit}, slider`, dataset: { param: String(i) } });
+    const number = h("input", { type: "number", id, min: p.min, max: p.max, step: "any", value: trim(v), inputmode: "decimal", dataset: { param: String(i) } });
+    range.addEventListener("input", () => { number.value = range.value; scheduleSolve(); });
+    number.addEventListener("input", () => { if (number.value !== "" && Number.isFinite(Number(number.value))) range.value = number.value; scheduleSolve(); });
+    form.append(h("div", { class: "ex-param" }, h("label", { for: id }, p.label, p.unit ? h("span", { class: "muted" }, unit) : null), h("div", { class: "ex-param-inputs" }, range, number)));
+  });
+  form.addEventListener("submit", (ev) => { ev.preventDefault(); solveNow(); });
+  $("reset-params").addEventListener("click", () => {
+    (example.params ?? []).forEach((p, i) => {
+      const v = paramValue(p, baseScene);
+      form.querySelector(`input[type=number][data-param="${i}"]`).value = trim(v);
+      form.querySelector(`input[type=range][data-param="${i}"]`).value = String(v);
+    });
+    solveNow();
+  });
+  renderAnswerRows();
+}
+
+/** A highlight entry (API.md) as a short readable name: v:B → v_B, an:D/B → (a_D/B)n. */
+function vectorName(entry) {
+  const [kind, rest = ""] = entry.split(":");
+  const dot = rest.indexOf(".");
+  const sub = dot > 0 && !rest.includes("/") ? `${rest.slice(dot + 1)} (${rest.slice(0, dot)})` : rest;
+  switch (kind) {
+    case "v": return `v_${sub}`;
+    case "a": return `a_${sub}`;
+    case "vrel": return `v_${rest}`;
+    case "arel": return `a_${rest}`;
+    case "an": return `(a_${rest})n`;
+    case "at": return `(a_${rest})t`;
+    case "ic": return `IC of ${rest}`;
+    case "omega": return `ω_${rest}`;
+    case "alpha": return `α_${rest}`;
+    default: return entry;
+  }
+}
+
+const trim = (v) => String(Number(Number(v).toPrecision(10)));
+
+function paramInputs() {
+  const values = {};
+  for (const input of $("params").querySelectorAll("input[type=number]")) values[input.dataset.param] = input.value;
+  return values;
+}
+
+function changedGivens() {
+  return (example.params ?? []).some((p, i) => {
+    const typed = Number($("params").querySelector(`input[type=number][data-param="${i}"]`)?.value);
+    return Math.abs(typed - paramValue(p, baseScene)) > 1e-12 * Math.max(1, Math.abs(typed));
+  });
+}
+
+// ---------- answers table ----------
+function verdict(agree) {
+  const a = String(agree ?? "").trim();
+  if (a === "yes") return { cls: "ok", text: "✓ agrees" };
+  if (a.startsWith("rounding")) return { cls: "warn-text", text: "≈ lecture rounded" };
+  if (a.startsWith("NO")) return { cls: "bad", text: "✗ lecture slip" };
+  return { cls: "muted", text: "not printed" };
+}
+
+function renderAnswerRows() {
+  const tbody = $("answers").tBodies[0];
+  tbody.textContent = "";
+  for (const a of example.answers) {
+    const unit = a.unit ? ` ${a.unit}` : "";
+    const tr = h("tr", { dataset: { name: a.name } },
+      mathText(h("th", { scope: "row" }), a.label),
+      h("td", { class: "num computed", dataset: { name: a.name, value: "" } }, "…"),
+      h("td", { class: "num lecture", dataset: { lecture: a.lecture ?? "" } }, a.lecture !== null && a.lecture !== undefined ? `${a.lecture.replace(/^-/, "−")}${unit}` : "—"),
+      h("td", { class: "agree" }, ""),
+      h("td", { class: "ex-note" }, a.note ?? ""));
+    tbody.append(tr);
+  }
+}
+
+function fillAnswers(results, changed) {
+  const rows = $("answers").tBodies[0].rows;
+  results.forEach((r, i) => {
+    const a = example.answers[i];
+    const cell = rows[i].cells[1], flag = rows[i].cells[3];
+    const unit = a.unit ? ` ${a.unit}` : "";
+    cell.dataset.value = r.error ? "" : String(r.value);
+    cell.dataset.error = r.error ?? "";
+    cell.textContent = r.error ? "—" : `${formatNumber(r.value, 5)}${unit}`;
+    cell.title = r.error ?? String(r.value);
+    flag.textContent = "";
+    let v;
+    if (r.error) v = { cls: "bad", text: "no value" };
+    else if (changed) v = { cls: "muted", text: a.lecture ? "givens changed" : "not printed" };
+    else {
+      v = verdict(a.agree);
+      const live = roundsTo(r.value, a.lecture);
+      if (live === false && v.cls === "ok") v = { cls: "bad", text: "✗ differs" };
+    }
+    flag.className = `agree ${v.cls}`;
+    flag.textContent = v.text;
+    rows[i].classList.toggle("stale", changed);
+  });
+  $("answers").dataset.state = changed ? "changed" : "lecture";
+}
+
+// ---------- solving ----------
+let timer = 0;
+function scheduleSolve() {
+  clearTimeout(timer);
+  $("solve-state").textContent = "…";
+  timer = setTimeout(solveNow, 220);
+}
+
+async function solveNow() {
+  clearTimeout(timer);
+  const seq = ++solveSeq;
+  let next;
+  try {
+    next = withParams(example, baseScene, paramInputs());
+  } catch (e) {
+    showError("param-error", String(e.message ?? e));
+    $("solve-state").textContent = "";
+    return;
+  }
+  const text = JSON.stringify(next, null, 2);
+  if (!rb) { showError("param-error", "The solver did not load, so the answers cannot be recomputed."); return; }
+  $("solve-state").textContent = "Solving…";
+  document.body.dataset.solving = "1";
+  try {
+    const verdictCheck = await rb.check(text);
+    if (seq !== solveSeq) return;
+    if (!verdictCheck.ok) {
+      const msg = verdictCheck.problems.map((p) => `${p.path}: ${p.message}`).join("\n");
+      throw new Error(msg || "the scene is not valid");
+    }
+    const nctx = ctx && ctx.text === text ? ctx : Object.assign(context(example, next, (t, q) => rb.analyze(t, q)), { text });
+    const main = await nctx.report("main");
+    if (seq !== solveSeq) return;
+    const results = await answersIn(nctx);
+    if (seq !== solveSeq) return;
+    const failed = results.find((r) => r.error);
+    scene = next;
+    ctx = nctx;
+    fillAnswers(results, changedGivens());
+    if (widget && text !== widget.dataset.sceneText) {
+      widget.dataset.sceneText = text;
+      widget.setScene(text);
+      await widget.ready?.catch?.(() => {});
+      if (main.t) widget.setTime?.(main.t);
+    }
+    await renderKinetics();
+    showError("param-error", failed ? `${failed.label.replace(/\$/g, "")}: ${failed.error}` : "");
+    $("solve-state").textContent = "Up to date.";
+  } catch (e) {
+    if (seq !== solveSeq) return;
+    showError("param-error", `These givens cannot be solved: ${e.message ?? e}`);
+    $("solve-state").textContent = "";
+    const rows = $("answers").tBodies[0].rows;
+    for (const row of rows) { row.cells[1].textContent = "—"; row.cells[1].dataset.value = ""; row.cells[3].textContent = "no value"; row.cells[3].className = "agree bad"; }
+  } finally {
+    if (seq === solveSeq) delete document.body.dataset.solving;
+  }
+}
+
+// ---------- steps ----------
+function selectStep(i) {
+  selected = i;
+  for (const b of $("steps").querySelectorAll(".ex-step")) {
+    const on = Number(b.dataset.step) === i;
+    b.setAttribute("aria-pressed", String(on));
+    b.parentElement.classList.toggle("selected", on);
+  }
+  if (!widget) return;
+  const want = i >= 0 ? example.steps[i].overlays : defaultOverlays();
+  try {
+    for (const name of OVERLAYS) widget.setOverlay?.(name, want.includes(name));
+    widget.highlight?.(i >= 0 ? example.steps[i].highlight : []);
+  } catch (e) {
+    console.warn("example: highlight:", e.message ?? e);
+  }
+}
+
+const OVERLAYS = ["velocity", "acceleration", "components", "relative", "centres", "kennedy", "arcs", "labels", "traces", "forces"];
+function defaultOverlays() {
+  if (example.overlays) return example.overlays;
+  const used = new Set(example.steps.flatMap((s) => s.overlays));
+  const start = ["labels"];
+  if (used.has("velocity")) start.push("velocity");
+  else if (used.has("acceleration")) start.push("acceleration");
+  if (example.chapter > 8 && used.has("forces")) start.push("forces");
+  return start;
+}
+
+// ---------- kinetics numbers ----------
+const f3 = (v, unit = "") => (Number.isFinite(v) ? `${formatNumber(v, 4)}${unit ? ` ${unit}` : ""}` : "—");
+
+function table(caption, head, rows) {
+  const t = h("table", { class: "ex-kin-table" }, h("caption", {}, caption));
+  t.append(h("thead", {}, h("tr", {}, ...head.map((x, i) => h("th", { scope: "col", class: i ? "num" : null }, x)))));
+  const tb = h("tbody");
+  for (const r of rows) tb.append(h("tr", {}, ...r.map((x, i) => (i ? h("td", { class: "num" }, x) : h("th", { scope: "row" }, x)))));
+  t.append(tb);
+  return h("div", { class: "table-wrap" }, t);
+}
+
+function frictionOf(joint) {
+  const j = (scene.joints ?? []).find((x) => x.name === joint);
+  return j?.friction ?? null;
+}
+
+async function renderKinetics() {
+  const states = example.kinetics ?? [];
+  const section = $("kinetics-section");
+  if (!states.length || !ctx) { section.hidden = true; return; }
+  section.hidden = false;
+  const out = $("kinetics");
+  const frag = document.createDocumentFragment();
+  const reports = [];
+  for (const st of states) {
+    let r;
+    try { r = await ctx.report(st.q); } catch (e) { frag.append(h("p", { class: "warn" }, `${st.label}: ${e.message ?? e}`)); continue; }
+    reports.push([st, r]);
+    const k = r.kinetics;
+    const box = h("section", { class: "ex-kin-state", dataset: { state: st.q } }, h("h3", {}, `${st.label[0].toUpperCase()}${st.label.slice(1)} (t = ${formatNumber(r.t, 4)} s)`));
+    if (!k) { box.append(h("p", { class: "muted" }, "This scene has no masses, so there is no kinetics.")); frag.append(box); continue; }
+    const reactions = k.reactions.filter((x) => Math.hypot(...x.force) > 1e-9 || Math.abs(x.couple) > 1e-9);
+    if (reactions.length) {
+      box.append(table("Joint reactions (force on the first body named)", ["joint", "on", "Fx (N)", "Fy (N)", "|F| (N)"],
+        reactions.map((x) => [x.joint, x.bodies[0], f3(x.force[0]), f3(x.force[1]), f3(Math.hypot(...x.force))])));
+    }
+    for (const c of k.contacts ?? []) {
+      const fr = frictionOf(c.joint);
+      const available = fr?.static !== undefined ? fr.static * c.normal : null;
+      const regime = c.regime === "sliding" ? "sliding" : c.regime === "rolling" ? "rolling (no slip)" : c.regime;
+      box.append(table(`Contact ${c.joint}: ${regime}`, ["quantity", "value"], [
+        ["normal force N", f3(c.normal, "N")],
+        ["friction acting (along the line)", f3(c.friction, "N")],
+        ["friction needed to roll", f3(Math.abs(c.friction_needed), "N")],
+        ["friction available μs N", available !== null ? `${f3(available, "N")} (μs = ${fr.static})` : "no friction limit given"],
+        ["least μs to roll", c.min_mu_static !== null && c.min_mu_static !== undefined ? formatNumber(c.min_mu_static, 4) : "—"],
+        ["slip velocity", f3(c.slip_velocity, "m/s")],
+      ]));
+    }
+    const e = k.energy;
+    const V = (e.gravity ?? 0) + (e.elastic ?? 0);
+    box.append(table("Energy", ["term", "value"], [
+      ["kinetic T", f3(e.kinetic, "J")], ["gravity V_g", f3(e.gravity, "J")], ["elastic V_e", f3(e.elastic, "J")], ["T + V", f3(e.kinetic + V, "J")],
+    ]));
+    box.append(table("Momentum", ["quantity", "value"], [
+      ["linear, x", f3(k.linear_momentum[0], "kg·m/s")], ["linear, y", f3(k.linear_momentum[1], "kg·m/s")],
+      ["angular about the origin", f3(k.angular_momentum_origin, "kg·m²/s")],
+      ...Object.entries(k.angular_momentum_g ?? {}).map(([b, v]) => [`angular about G of ${b}`, f3(v, "kg·m²/s")]),
+    ]));
+    frag.append(box);
+  }
+  out.textContent = "";
+  out.append(h("div", { class: "ex-kin-grid" }, frag));
+  renderVisuals(reports);
+}
+
+function renderVisuals(reports) {
+  const box = $("kinetics-visuals");
+  if (!kin || !reports.length) { box.hidden = true; return; }
+  box.hidden = false;
+  box.textContent = "";
+  const [st, r] = reports[reports.length - 1];
+  try {
+    if (kin.fbd && r.kinetics) kin.fbd(box.appendChild(h("div", { class: "ex-fbd" })), r, scene, { title: st.label });
+    for (const c of r.kinetics?.contacts ?? []) kin.rollingIndicator?.(box.appendChild(h("div", { class: "ex-roll" })), c, { scene });
+    if (kin.energyBars && r.kinetics) kin.energyBars(box.appendChild(h("div", { class: "ex-energy" })), r.kinetics.energy, { t: r.t });
+  } catch (e) {
+    console.warn("example: kinetics visuals:", e.message ?? e);
+  }
+}
+
+// ---------- start ----------
+function mountWidget(sceneText, t) {
+  widget = document.createElement("rbkin-widget");
+  widget.setAttribute("scene", sceneText);
+  widget.dataset.sceneText = sceneText;
+  widget.setAttribute("overlays", defaultOverlays().join(","));
+  widget.setAttribute("controls", "");
+  widget.setAttribute("readout", "");
+  widget.setAttribute("height", matchMedia("(max-width: 40rem)").matches ? "300" : "380");
+  widget.setAttribute("label", `Example ${example.id}: ${example.title}`);
+  if (t) widget.setAttribute("time", String(t));
+  $("widget-slot").append(widget);
+  widget.addEventListener("rbkin-error", (ev) => showError("param-error", `The figure reports: ${ev.detail?.message ?? "an error"}`));
+}
+
+async function start() {
+  katex = await katexReady();
+  typesetStatic(document.querySelector(".ex-conv"));
+  import("./textbook.js").catch(() => null); // theme and type-size buttons, when present
+  const index = await fetchJSON("examples/index.json");
+  if (!wantedId) { renderIndex(index); return; }
+  const entry = index.find((e) => e.id === wantedId);
+  if (!entry) {
+    showError("page-error", `There is no Example ${wantedId}. (The lecture has no Example 10.5.) Pick one below.`);
+    renderIndex(index);
+    return;
+  }
+  pager(index, wantedId);
+  example = await fetchJSON(`examples/${entry.file}`);
+  const sceneText = await (await fetch(example.scene)).text();
+  baseScene = JSON.parse(sceneText);
+  scene = baseScene;
+  $("example").hidden = false;
+  renderStatic();
+  [rb, kin] = await Promise.all([
+    import("./rbkin.js").catch((e) => { showError("page-error", `The solver (js/rbkin.js) did not load: ${e.message ?? e}`); return null; }),
+    example.chapter > 8 ? import("./kinetics.js").catch(() => null) : Promise.resolve(null),
+  ]);
+  if (!rb) return;
+  const text = JSON.stringify(baseScene, null, 2);
+  let t0 = example.query.t ?? 0;
+  try {
+    ctx = Object.assign(context(example, baseScene, (s, q) => rb.analyze(s, q)), { text });
+    t0 = (await ctx.report("main")).t;
+  } catch (e) {
+    showError("page-error", `Example ${example.id} could not be solved: ${e.message ?? e}`);
+  }
+  mountWidget(text, t0);
+  try {
+    await widget.ready;
+    if (t0) widget.setTime?.(t0);
+  } catch (e) {
+    showError("page-error", `The figure could not start: ${e.message ?? e}`);
+  }
+  await solveNow();
+  document.body.dataset.ready = "1";
+}
+
+start().catch((e) => {
+  console.error("example:", e);
+  showError("page-error", `This page could not load: ${e.message ?? e}`);
+});
