@@ -168,6 +168,8 @@ try {
   await phone.ctx.close();
   const dk = await open({ width: 375, height: 812 }, "&theme=dark");
   await dk.page.screenshot({ path: join(shots, "kinetics-375-dark.png"), fullPage: true });
+  for (const id of ["ex9-5", "ex9-1", "ex10-1"]) await dk.page.locator(`#${id}`).screenshot({ path: join(shots, `kinetics-375-dark-${id}.png`) });
+  t.check(dk.errors.length === 0, `no console errors in the dark theme${dk.errors.length ? ": " + dk.errors.join(" | ") : ""}`);
   await dk.ctx.close();
   console.log(`screenshots: ${shots}/kinetics-{1280,1280-dark,375,375-dark}.png`);
 } catch (e) {

@@ -97,7 +97,7 @@ async function main() {
 
   // Ex. 9.4
   const r94 = state.reports["ex9-4"] = await get.analyze("ex9-4");
-  fbd($("fbd-ex9-4"), r94, state.scenes["ex9-4"], { body: "bar" });
+  fbd($("fbd-ex9-4"), r94, state.scenes["ex9-4"], { body: "bar", components: "nt" });
 
   // Ex. 10.1: the ledger at the end and the time plots
   const s101 = state.series["ex10-1"] = await get.simulate("ex10-1", 0.02);

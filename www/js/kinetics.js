@@ -19,7 +19,8 @@
 //   report: an analyze() report with `kinetics`. scene: the scene object (m, I_G, gravity,
 //   loads, drivers, shapes); without it pass opts.mass / opts.inertia / opts.gravity.
 //   opts.body: body name (default: the first body with a reaction). opts.components:
-//   "auto" (contacts and sliders as N and F along n, t; pins as one resultant) | "nt" |
+//   "auto" (contacts and sliders as N and F along n, t; pins as one resultant R) | "nt"
+//   (pins too, as O_n and O_t along the joint's n, t) | "xy" (world components) |
 //   "resultant". opts.title: caption. Draws weight m g at G, every joint reaction (force
 //   arrows at the joint point, couples as arcs), applied forces/couples/springs/dampers and
 //   driver torques; on the kinetic diagram m a_G at G and the I_G α couple; below, the
@@ -91,7 +92,7 @@ export function fmt(x, digits = 4) {
 /** Small numbers (residuals) in exponent form: 8.7e−12. */
 export function fexp(x) {
   if (x == null || !Number.isFinite(x)) return "—";
-  return x === 0 ? "0" : x.toExponential(1).replace("-", "−").replace("e+", "e");
+  return x === 0 ? "0" : x.toExponential(1).replace(/-/g, "−").replace("e+", "e");
 }
 const u = (x, unit, d) => `${fmt(x, d)} ${unit}`;
 const add = (a, b) => [a[0] + b[0], a[1] + b[1]];
@@ -229,10 +230,26 @@ function loadsOn(report, scene, body, opts) {
     const other = sign > 0 ? r.bodies[1] : r.bodies[0];
     const F = mul(r.force, sign);
     const type = jointType(r.joint);
+    let rn = r.n, rt = r.t;
+    if (!rn && (opts.components === "nt") && norm(sub(r.point, G)) > 1e-12) {
+      // a fixed pin: n from G toward the pin, t along G's motion (the lecture's O_n, O_t)
+      rn = mul(sub(r.point, G), 1 / norm(sub(r.point, G)));
+      rt = mul([-rn[1], rn[0]], -(Math.sign(report.bodies[body].omega) || 1));
+    }
     const lineJoint = contacts.has(r.joint) || ["rolling", "slider", "pin_in_slot"].includes(type);
     const mode = opts.components ?? "auto";
-    const split = r.n && r.t && (mode === "nt" || (mode === "auto" && lineJoint));
-    if (split) {
+    const split = rn && rt && (mode === "nt" || (mode === "auto" && lineJoint));
+    if (mode === "xy") {
+      for (const [k, e] of [["x", [1, 0]], ["y", [0, 1]]]) {
+        const c = dot(F, e);
+        if (Math.abs(c) > 1e-9 * Math.max(1, norm(F))) forces.push({ kind: "reaction", name: `${r.joint}.${k}`, label: `${r.joint}_${k}`, at: r.point, F: mul(e, c), joint: r.joint, other });
+      }
+    } else if (split && !lineJoint) {
+      // a pin in the n, t frame of its path (O_n toward the centre of curvature, O_t along the motion)
+      const N = dot(F, rn), T = dot(F, rt);
+      if (Math.abs(N) > 1e-9 * Math.max(1, norm(F))) forces.push({ kind: "reaction", name: `${r.joint}.n`, label: `${r.joint}_n`, at: r.point, F: mul(rn, N), joint: r.joint, other });
+      if (Math.abs(T) > 1e-9 * Math.max(1, norm(F))) forces.push({ kind: "reaction", name: `${r.joint}.t`, label: `${r.joint}_t`, at: r.point, F: mul(rt, T), joint: r.joint, other });
+    } else if (split) {
       const N = dot(F, r.n), T = dot(F, r.t);
       forces.push({ kind: "reaction", name: `${r.joint}.N`, label: `N${sub_(r.joint)}`, at: r.point, F: mul(r.n, N), joint: r.joint, other });
       if (Math.abs(T) > 1e-9 * Math.max(1, Math.abs(N)))
@@ -431,7 +448,12 @@ function diagram(parent, { title, outline, forces, couples, scale, fmax, mmax, b
   const gG = sv("g", { class: "kin-g" }, gBody);
   sv("circle", { cx: gx, cy: gy, r: 5, class: "kin-gmark" }, gG);
   sv("path", { d: `M${gx},${gy - 5} A5,5 0 0 1 ${gx + 5},${gy} L${gx},${gy} Z M${gx},${gy + 5} A5,5 0 0 1 ${gx - 5},${gy} L${gx},${gy} Z`, class: "kin-gfill" }, gG);
-  sv("text", { x: gx - 8, y: gy - 7, class: "kin-ptname", "text-anchor": "end" }, gG, "G");
+  const busy = [...outline.pts.map((p) => X(p.pos)).filter(([x, y]) => Math.hypot(x - gx, y - gy) < 40).map(([x, y]) => [x - gx, y - gy]),
+    ...forces.filter((f) => norm(sub(f.at, outline.G)) < 1e-9 * (1 + norm(outline.G))).map((f) => [f.F[0], -f.F[1]])]
+    .map((v) => mul(v, 1 / (Math.hypot(...v) || 1)));
+  const diag = [[1, -1], [-1, -1], [1, 1], [-1, 1]].map((d) => mul(d, Math.SQRT1_2));
+  const best = diag.map((d) => ({ d, score: Math.min(2, ...busy.map((b) => 1 - dot(b, d))) })).sort((a, b) => b.score - a.score)[0].d;
+  sv("text", { x: gx + best[0] * 10, y: gy + best[1] * 10 + (best[1] > 0 ? 8 : 0), class: "kin-ptname", "text-anchor": best[0] > 0 ? "start" : "end" }, gG, "G");
   grow(gx, gy, 10);
 
   const gF = sv("g", { class: "kin-forces" }, s);
@@ -472,7 +494,13 @@ function diagram(parent, { title, outline, forces, couples, scale, fmax, mmax, b
     path.dataset.kind = c.kind; path.dataset.name = c.name; path.dataset.value = String(c.M);
     sv("title", {}, path, `${plain(c.label)}: ${u(Math.abs(c.M), "N·m")} ${ccw ? "counter-clockwise" : "clockwise"}`);
     grow(cx, cy, r + 4);
-    const mid = (a0 + a1) / 2;
+    const atC = forces.filter((f) => norm(sub(f.at, c.at)) < 1e-9 * (1 + norm(c.at)) && norm(f.F) > 0).map((f) => Math.atan2(f.F[1], f.F[0]));
+    let mid = (a0 + a1) / 2, bestScore = -1;
+    for (let k = 1; k < 6; k++) {
+      const a = a0 + (k * (a1 - a0)) / 6;
+      const score = Math.min(Math.PI, ...atC.map((b) => Math.abs(Math.atan2(Math.sin(a - b), Math.cos(a - b)))));
+      if (score > bestScore + 1e-6) { bestScore = score; mid = a; }
+    }
     const lp = P(mid);
     labels.push({ x: lp[0] + Math.cos(mid) * 6, y: lp[1] - Math.sin(mid) * 6, dir: [Math.cos(mid), -Math.sin(mid)], text: `${c.label} = ${u(Math.abs(c.M), "N·m")} ${ccw ? "↺" : "↻"}`, kind: c.kind });
   }
@@ -486,11 +514,12 @@ function diagram(parent, { title, outline, forces, couples, scale, fmax, mmax, b
     let y = l.y + (l.dir[1] > 0.35 ? FS : l.dir[1] < -0.35 ? -2 : FS / 2 - 2);
     const xl = anchor === "start" ? l.x : anchor === "end" ? l.x - w : l.x - w / 2;
     for (let k = 0; k < 12; k++) {
-      const hit = placed.find((p) => xl < p.x1 && xl + w > p.x0 && y - FS < p.y1 && y + 3 > p.y0);
+      const hit = placed.find((p) => xl < p.x1 && xl + w > p.x0 && y - FS < p.y1 + 2 && y + 5 > p.y0);
       if (!hit) break;
-      y = l.dir[1] < 0 ? hit.y0 - 3 : hit.y1 + FS + 1;
+      y = l.dir[1] < 0 ? hit.y0 - 6 : hit.y1 + FS + 3;
     }
     placed.push({ x0: xl, x1: xl + w, y0: y - FS, y1: y + 3 });
+    sv("rect", { x: (xl - 2).toFixed(1), y: (y - FS + 1).toFixed(1), width: (w + 4).toFixed(1), height: FS + 4, rx: 3, class: "kin-label-bg" }, gL);
     rich(sv("text", { x: l.x.toFixed(1), y: y.toFixed(1), "text-anchor": anchor, class: `kin-label kin-${l.kind}` }, gL), l.text, true);
     grow(xl, y - FS); grow(xl + w, y + 3);
   }
@@ -618,7 +647,7 @@ export function energyBars(container, ledger, opts = {}) {
   rows.push({ key: "Vg", label: "V_g (gravity)", value: ledger.gravity, cls: "kin-e-vg" });
   const el_ = Array.isArray(ledger.elastic) ? ledger.elastic : ledger.elastic ? [["springs", ledger.elastic]] : [];
   for (const [name, v] of el_) rows.push({ key: `Ve:${name}`, label: `V_e ${name}`, value: v, cls: "kin-e-ve" });
-  for (const [name, v] of ledger.work ?? []) rows.push({ key: `U:${name}`, label: `work of ${name}`, value: v, cls: "kin-e-u" });
+  for (const [name, v] of ledger.work ?? []) rows.push({ key: `U:${name}`, label: /^event /.test(name) ? `impact ${name.slice(6)}` : `work of ${name}`, value: v, cls: "kin-e-u" });
   const V = ledger.gravity + el_.reduce((s, [, v]) => s + v, 0);
   const U = (ledger.work ?? []).reduce((s, [, v]) => s + v, 0);
   if (ledger.work) rows.push({ key: "E", label: "T + V − ΣU", value: ledger.kinetic + V - U, cls: "kin-e-sum" });
@@ -629,7 +658,7 @@ export function energyBars(container, ledger, opts = {}) {
   if (ledger.residual != null) rows.push({ key: "residual", label: "residual", value: ledger.residual, cls: "kin-e-res", exact: true });
   const lo = Math.min(0, ...rows.map((r) => r.value)), hi = Math.max(0, ...rows.map((r) => r.value));
   const span = hi - lo || 1;
-  const W = 360, LW = 128, VW = 74, RH = 24, H = rows.length * RH + 8;
+  const W = 360, LW = 146, VW = 70, RH = 24, H = rows.length * RH + 8;
   const aria = `Energy ledger${opts.t != null ? ` at t = ${fmt(opts.t)} s` : ""}: ${rows.map((r) => `${plain(r.label)} = ${r.exact ? fexp(r.value) : fmt(r.value)} J`).join(", ")}.`;
   const s = sv("svg", { viewBox: `0 0 ${W} ${H}`, role: "img", "aria-label": aria, class: "kin-energy-svg" }, container);
   sv("title", {}, s, aria);
@@ -640,7 +669,7 @@ export function energyBars(container, ledger, opts = {}) {
     const y = 4 + i * RH;
     const g = sv("g", { class: `kin-e-row ${r.cls}` }, s);
     g.dataset.key = r.key; g.dataset.value = String(r.value);
-    rich(sv("text", { x: LW - 6, y: y + RH / 2 + 4, "text-anchor": "end", class: "kin-small" }, g), r.label.length > 22 ? r.label.slice(0, 21) + "…" : r.label, true);
+    rich(sv("text", { x: LW - 6, y: y + RH / 2 + 4, "text-anchor": "end", class: "kin-small" }, g), r.label.length > 21 ? r.label.slice(0, 20) + "…" : r.label, true);
     const x0 = x(Math.min(0, r.value)), x1 = x(Math.max(0, r.value));
     sv("rect", { x: x0, y: y + 4, width: Math.max(r.exact ? 0 : 1, x1 - x0), height: RH - 8, rx: 2, class: "kin-e-bar" }, g);
     sv("text", { x: W - 4, y: y + RH / 2 + 4, "text-anchor": "end", class: "kin-small kin-num" }, g, `${r.exact ? fexp(r.value) : fmt(r.value)} J`);
@@ -863,7 +892,7 @@ export function impactAccount(container, event, opts = {}) {
   const tbl = el("table", { class: "kin-table" }, wrap);
   el("caption", {}, tbl, `Impact “${event.name}” at t = ${u(event.t, "s")}${e != null ? `, e = ${fmt(e)}` : ""}`);
   const thead = el("tr", {}, el("thead", {}, tbl));
-  for (const h of ["", "before", "impulse", "after"]) el("th", { scope: "col" }, thead, h);
+  for (const h of ["", "before", "impulse / loss", "after"]) el("th", { scope: "col" }, thead, h);
   const tb = el("tbody", {}, tbl);
   const row = (key, label, before, imp, after) => {
     const tr = el("tr", {}, tb);
@@ -875,17 +904,17 @@ export function impactAccount(container, event, opts = {}) {
     }
     rows.push({ key, before, imp, after });
   };
-  const V = (x, unit, d) => ({ text: u(x, unit, d), value: x });
-  for (const b of Object.keys(wb)) row(`omega:${b}`, `ω ${b}`, V(wb[b], "rad/s"), null, V(wa[b], "rad/s"));
+  const V = (x) => ({ text: fmt(x), value: x });
+  for (const b of Object.keys(wb)) row(`omega:${b}`, `ω ${b}, rad/s`, V(wb[b]), null, V(wa[b]));
   if (mom) {
-    row("px", "p_x", V(mom.pb[0], "kg·m/s"), V(mom.J[0], "N·s"), V(mom.pa[0], "kg·m/s"));
-    row("py", "p_y", V(mom.pb[1], "kg·m/s"), V(mom.J[1], "N·s"), V(mom.pa[1], "kg·m/s"));
-    row("H", `H about ${mom.pinName}`, V(mom.H0, "kg·m²/s"), V(mom.JH, "N·m·s"), V(mom.H1, "kg·m²/s"));
+    row("px", "p_x, kg·m/s", V(mom.pb[0]), V(mom.J[0]), V(mom.pa[0]));
+    row("py", "p_y, kg·m/s", V(mom.pb[1]), V(mom.J[1]), V(mom.pa[1]));
+    row("H", `H_${mom.pinName}, kg·m²/s`, V(mom.H0), V(mom.JH), V(mom.H1));
   }
   const Ta = report?.kinetics?.energy?.kinetic;
   const loss = event.energy_before - event.energy_after;
-  if (Ta != null) row("T", "T", V(Ta + loss, "J"), null, V(Ta, "J"));
-  row("E", "T + V", V(event.energy_before, "J"), V(-loss, "J"), V(event.energy_after, "J"));
+  if (Ta != null) row("T", "T, J", V(Ta + loss), null, V(Ta));
+  row("E", "T + V, J", V(event.energy_before), V(-loss), V(event.energy_after));
   const imps = el("ul", { class: "kin-impulses" }, wrap);
   for (const [name, v] of event.impulses ?? []) {
     const li = el("li", {}, imps, `impulse ${name}: (${fmt(v[0])}, ${fmt(v[1])}) N·s, |J| = ${u(norm(v), "N·s")}`);
