@@ -25,7 +25,7 @@ const SHOT_IDS = new Set(["8.3", "8.6", "9.6", "10.6"]);
 const near = (a, b, rel = 1e-6) => Number.isFinite(a) && Math.abs(a - b) <= (Math.abs(b) < 1e-9 ? rel : rel * Math.abs(b));
 
 const server = await serve(dist);
-const browser = await launch();
+const browser = await launch({ webgpu: process.env.RBKIN_WEBGPU === "1" }); // RBKIN_WEBGPU=1: the WebGPU bundle (swiftshader)
 const LOAD = 90000;
 
 /** Opens `path`, waits for the page (and its widget) to be ready; returns { page, errors }. */
@@ -149,7 +149,7 @@ try {
     if (id === "10.6") {
       await setParam(page, 0, 0.5);
       const g = await shown(page);
-      t.check(Number.isFinite(g["rebound: bar angle at rest after impact"].value) && g["rebound: bar angle at rest after impact"].value < 179, `10.6 with e = 0.5: the rebound stops below the horizontal (${g["rebound: bar angle at rest after impact"].value}°)`);
+      t.check(Number.isFinite(g["rebound: bar angle at rest after impact"].value) && g["rebound: bar angle at rest after impact"].value > 181 && g["rebound: bar angle at rest after impact"].value < 270, `10.6 with e = 0.5: the rebound stops below the horizontal, between 180° and 270° (${g["rebound: bar angle at rest after impact"].value}°)`);
       t.check(near(g["coefficient of restitution e"].value, Math.SQRT1_2), `10.6 with e = 0.5: the e that reaches the horizontal is still 1/√2 (${g["coefficient of restitution e"].value})`);
       t.check(near(g["omega just after impact / sqrt(g/L)"].value, -0.5 * Math.sqrt(6)), `10.6 with e = 0.5: ω after = −e ω before (${g["omega just after impact / sqrt(g/L)"].value})`);
     }

@@ -414,19 +414,40 @@ async function renderKinetics() {
   }
   out.textContent = "";
   out.append(h("div", { class: "ex-kin-grid" }, frag));
-  renderVisuals(reports);
+  await renderVisuals(reports);
 }
 
-function renderVisuals(reports) {
+async function renderVisuals(reports) {
   const box = $("kinetics-visuals");
   if (!kin || !reports.length) { box.hidden = true; return; }
   box.hidden = false;
   box.textContent = "";
   const [st, r] = reports[reports.length - 1];
+  const part = (cls, title) => {
+    const sec = h("section", { class: `ex-visual ${cls}` }, h("h3", {}, title));
+    const inner = h("div");
+    sec.append(inner);
+    box.append(sec);
+    return inner;
+  };
   try {
-    if (kin.fbd && r.kinetics) kin.fbd(box.appendChild(h("div", { class: "ex-fbd" })), r, scene, { title: st.label });
-    for (const c of r.kinetics?.contacts ?? []) kin.rollingIndicator?.(box.appendChild(h("div", { class: "ex-roll" })), c, { scene });
-    if (kin.energyBars && r.kinetics) kin.energyBars(box.appendChild(h("div", { class: "ex-energy" })), r.kinetics.energy, { t: r.t });
+    if (kin.fbd && r.kinetics) kin.fbd(part("ex-fbd", `Free-body and kinetic diagrams, ${st.label}`), r, scene, { title: st.label });
+    for (const c of r.kinetics?.contacts ?? []) kin.rollingIndicator?.(part("ex-roll", `Roll or slide? Contact ${c.joint}`), c, { scene });
+    if (example.chapter === 10 && rb.simulate) {
+      // The run up to the answer's instant: the energy ledger (work of each load included),
+      // the impacts' momentum account and time plots.
+      const series = await rb.simulate(JSON.stringify(scene), { until: Math.max(r.t, 1e-3) });
+      if (kin.energyBars && series?.energy) kin.energyBars(part("ex-energy", `Energy ledger at t = ${formatNumber(r.t, 4)} s`), series.energy, { t: r.t, initial: series.samples?.[0]?.energy });
+      for (const ev of series?.events ?? []) {
+        if (!ev.impulses?.length || !kin.impactAccount) continue;
+        let after = null;
+        try { after = await ctx.report("impact"); } catch { /* no such state */ }
+        kin.impactAccount(part("ex-impact", `Impact: ${ev.name}`), ev, { scene, report: after });
+      }
+      if (kin.timePlot && series?.samples?.length > 2) kin.timePlot(part("ex-plot", "Time history"), series, { scene, quantities: ["omega", "energy"] });
+    } else if (kin.energyBars && r.kinetics) {
+      kin.energyBars(part("ex-energy", "Energy at this instant"), r.kinetics.energy, { t: r.t });
+    }
   } catch (e) {
     console.warn("example: kinetics visuals:", e.message ?? e);
   }
