@@ -1,0 +1,258 @@
+// Shared behaviour of the textbook pages: the theme and type-size switches, KaTeX for the
+// $…$ and $$…$$ in the text, and an "Embed" button under every live figure that shows the
+// snippets a course author copies. No inline script anywhere; the page content is ours, and
+// scene text only ever reaches the widget (never innerHTML).
+import { SITE, attr, buildHash, activeOverlays, pack, copyText } from "./share.js";
+
+const root = document.documentElement;
+
+// ---------- preferences ----------
+function store(key, value) {
+  try { value === null ? localStorage.removeItem(key) : localStorage.setItem(key, value); } catch { /* storage off */ }
+}
+
+function setupPrefs() {
+  for (const button of document.querySelectorAll("[data-pref]")) {
+    const pref = button.dataset.pref;
+    const sync = () => {
+      const on = pref === "theme" ? root.dataset.theme === "dark" : root.dataset.size === "large";
+      button.setAttribute("aria-pressed", String(on));
+    };
+    button.addEventListener("click", () => {
+      if (pref === "theme") {
+        const next = root.dataset.theme === "dark" ? "light" : "dark";
+        root.dataset.theme = next;
+        store("rbkin-theme", next);
+      } else {
+        if (root.dataset.size === "large") { delete root.dataset.size; store("rbkin-size", null); }
+        else { root.dataset.size = "large"; store("rbkin-size", "large"); }
+      }
+      sync();
+    });
+    sync();
+    new MutationObserver(sync).observe(root, { attributes: true, attributeFilter: ["data-theme", "data-size"] });
+  }
+}
+
+// ---------- KaTeX ----------
+const SKIP = new Set(["SCRIPT", "STYLE", "PRE", "CODE", "TEXTAREA", "RBKIN-WIDGET", "KBD", "SAMP", "NOSCRIPT", "IFRAME"]);
+const MATH = /\$\$([\s\S]+?)\$\$|\$([^$]+?)\$/g;
+export const MACROS = {
+  "\\v": "\\mathbf{#1}",
+  "\\w": "\\boldsymbol{\\omega}",
+  "\\al": "\\boldsymbol{\\alpha}",
+  "\\kk": "\\mathbf{k}",
+  "\\rel": "{#1/#2}",
+};
+
+function katexReady() {
+  if (window.katex) return Promise.resolve(window.katex);
+  return new Promise((resolve) => {
+    const done = () => resolve(window.katex ?? null);
+    if (document.readyState === "complete") done();
+    else addEventListener("load", done, { once: true });
+  });
+}
+
+/** Typesets every $…$ / $$…$$ in the text nodes under `scope`. Returns the number rendered. */
+export async function typeset(scope = document.body) {
+  if (!scope.textContent.includes("$")) { root.classList.add("math-done"); return 0; }
+  const katex = await katexReady();
+  if (!katex) { console.warn("textbook: KaTeX is missing (run scripts/vendor-web.sh)"); return 0; }
+  const nodes = [];
+  const walker = document.createTreeWalker(scope, NodeFilter.SHOW_TEXT, {
+    acceptNode(node) {
+      if (!node.nodeValue.includes("$")) return NodeFilter.FILTER_REJECT;
+      for (let p = node.parentElement; p && p !== scope.parentElement; p = p.parentElement) {
+        if (SKIP.has(p.tagName) || p.classList.contains("katex") || p.classList.contains("no-math")) return NodeFilter.FILTER_REJECT;
+      }
+      return NodeFilter.FILTER_ACCEPT;
+    },
+  });
+  while (walker.nextNode()) nodes.push(walker.currentNode);
+  let count = 0;
+  for (const node of nodes) {
+    const text = node.nodeValue;
+    const frag = document.createDocumentFragment();
+    let last = 0;
+    for (const m of text.matchAll(MATH)) {
+      if (m.index > last) frag.append(text.slice(last, m.index));
+      const display = m[1] !== undefined;
+      const span = document.createElement(display ? "div" : "span");
+      span.className = display ? "eq" : "math";
+      try {
+        katex.render(display ? m[1] : m[2], span, { displayMode: display, throwOnError: false, macros: { ...MACROS }, strict: "ignore" });
+        count++;
+      } catch (e) {
+        span.textContent = m[0];
+        console.warn("textbook: KaTeX:", e.message);
+      }
+      frag.append(span);
+      last = m.index + m[0].length;
+    }
+    if (last === 0) continue;
+    if (last < text.length) frag.append(text.slice(last));
+    // A display equation cannot sit inside <p>: lift it out by splitting the paragraph is
+    // overkill here; a block <div> inside <p> renders fine once built through the DOM.
+    node.replaceWith(frag);
+  }
+  root.classList.add("math-done");
+  return count;
+}
+
+// ---------- Embed dialog ----------
+let dialog;
+
+function snippetBlock(title, text, help) {
+  const wrap = document.createElement("section");
+  const h = document.createElement("h3");
+  h.textContent = title;
+  wrap.append(h);
+  if (help) { const p = document.createElement("p"); p.textContent = help; wrap.append(p); }
+  const box = document.createElement("div");
+  box.className = "snippet";
+  const pre = document.createElement("pre");
+  pre.tabIndex = 0;
+  pre.textContent = text;
+  const button = document.createElement("button");
+  button.type = "button";
+  button.className = "button copy";
+  button.textContent = "Copy";
+  button.setAttribute("aria-label", `Copy: ${title}`);
+  button.addEventListener("click", async () => {
+    const ok = await copyText(text);
+    if (!ok) {
+      const range = document.createRange();
+      range.selectNodeContents(pre);
+      getSelection().removeAllRanges();
+      getSelection().addRange(range);
+    }
+    button.textContent = ok ? "Copied" : "Selected";
+    setTimeout(() => { button.textContent = "Copy"; }, 1600);
+  });
+  box.append(pre, button);
+  wrap.append(box);
+  return wrap;
+}
+
+/** What a widget shows now, as embed-page state. */
+export async function widgetState(el) {
+  const state = { overlays: [], t: 0, src: null, scene: null };
+  const src = el.getAttribute("src");
+  if (src) state.src = new URL(src, location.href).href;
+  else if (el.getAttribute("scene")) state.scene = await pack(el.getAttribute("scene"));
+  try { state.overlays = activeOverlays(el); } catch { /* not ready */ }
+  if (!state.overlays.length && el.getAttribute("overlays")) state.overlays = el.getAttribute("overlays").split(",").map((s) => s.trim()).filter(Boolean);
+  try { state.t = Number(el.time()) || 0; } catch { state.t = 0; }
+  return state;
+}
+
+/** A path relative to the site root where possible (shorter links that survive a move). */
+function siteRelative(href) {
+  return href.startsWith(SITE) ? href.slice(SITE.length) : href;
+}
+
+export async function showEmbed(el) {
+  const state = await widgetState(el);
+  const label = el.getAttribute("label") || el.closest("figure")?.querySelector("figcaption b, figcaption strong")?.textContent || "rbkin figure";
+  const height = Number(el.getAttribute("height")) || 360;
+  const overlays = state.overlays.join(",");
+  const sceneAttr = state.src ? `src="${attr(state.src)}"` : `scene="${attr(el.getAttribute("scene") || "")}"`;
+  const element = `<script type="module" src="${SITE}js/rbkin.js"></script>\n` +
+    `<rbkin-widget ${sceneAttr}${overlays ? ` overlays="${attr(overlays)}"` : ""} controls height="${height}"></rbkin-widget>`;
+  const start = { src: state.src ? siteRelative(state.src) : null, scene: state.scene, overlays: state.overlays };
+  const frameSrc = `${SITE}embed.html#${buildHash(start)}`;
+  const iframe = `<iframe src="${attr(frameSrc)}" title="${attr(label)}" width="100%" height="${height + 90}" loading="lazy" style="border:1px solid #ccc;border-radius:6px"></iframe>`;
+  const view = `${SITE}embed.html#${buildHash({ ...start, t: state.t })}`;
+
+  if (!dialog) {
+    dialog = document.createElement("dialog");
+    dialog.className = "embed-dialog";
+    dialog.setAttribute("aria-labelledby", "embed-dialog-title");
+    document.body.append(dialog);
+    dialog.addEventListener("click", (e) => { if (e.target === dialog) dialog.close(); });
+  }
+  dialog.replaceChildren();
+  const h = document.createElement("h2");
+  h.id = "embed-dialog-title";
+  h.textContent = "Embed this figure";
+  const close = document.createElement("button");
+  close.type = "button";
+  close.className = "button close";
+  close.textContent = "Close";
+  close.addEventListener("click", () => dialog.close());
+  const intro = document.createElement("p");
+  intro.textContent = `“${label}” — with the overlays switched on now. See the author guide (docs.html) for every attribute.`;
+  dialog.append(h, close, intro,
+    snippetBlock("Custom element", element, "For pages that may load a script: one module tag, then the element."),
+    snippetBlock("Iframe", iframe, "For course sites that strip scripts (most LMS editors accept an iframe)."),
+    snippetBlock("Link to exactly this view", view, "Overlays and time as you see them now: paste it in a forum post or an e-mail."));
+  dialog.showModal();
+  close.focus();
+}
+
+function setupFigures() {
+  for (const el of document.querySelectorAll(".figure rbkin-widget")) {
+    const figure = el.closest(".figure");
+    if (figure.querySelector(".figure-tools")) continue;
+    const tools = document.createElement("div");
+    tools.className = "figure-tools";
+    const b = document.createElement("button");
+    b.type = "button";
+    b.className = "button embed-button";
+    b.textContent = "Embed / share";
+    const name = figure.querySelector("figcaption b, figcaption strong")?.textContent;
+    b.setAttribute("aria-label", name ? `Embed or share: ${name}` : "Embed or share this figure");
+    b.setAttribute("aria-haspopup", "dialog");
+    b.addEventListener("click", () => showEmbed(el).catch((e) => console.error("textbook: embed:", e)));
+    tools.append(b);
+    el.after(tools);
+  }
+}
+
+// ---------- kinetics panels (free-body diagrams, rolling check, energy) ----------
+// A figure's widget may carry data-fbd="body", data-rolling="joint,joint" and data-energy;
+// the panels are drawn by js/kinetics.js under the widget and follow it on every change.
+async function setupKinetics() {
+  const els = [...document.querySelectorAll(".figure rbkin-widget")].filter((el) =>
+    el.dataset.fbd !== undefined || el.dataset.rolling !== undefined || el.dataset.energy !== undefined);
+  if (!els.length) return;
+  const kin = await import("./kinetics.js");
+  for (const el of els) {
+    const panel = document.createElement("div");
+    panel.className = "kin-panel";
+    const boxes = {};
+    if (el.dataset.fbd !== undefined) { boxes.fbd = document.createElement("div"); boxes.fbd.className = "kin-box kin-box-fbd"; panel.append(boxes.fbd); }
+    const joints = (el.dataset.rolling ?? "").split(",").map((s) => s.trim()).filter(Boolean);
+    boxes.rolling = joints.map(() => { const d = document.createElement("div"); d.className = "kin-box kin-box-rolling"; panel.append(d); return d; });
+    if (el.dataset.energy !== undefined) { boxes.energy = document.createElement("div"); boxes.energy.className = "kin-box kin-box-energy"; panel.append(boxes.energy); }
+    el.after(panel);
+    let scene = null;
+    try { scene = JSON.parse(await (await fetch(new URL(el.getAttribute("src"), location.href))).text()); } catch { scene = null; }
+    let pending = false;
+    const draw = () => {
+      pending = false;
+      const report = el.report();
+      if (!report || !report.kinetics) return;
+      try {
+        if (boxes.fbd) kin.fbd(boxes.fbd, report, scene, { body: el.dataset.fbd || undefined });
+        joints.forEach((j, i) => {
+          const contact = (report.kinetics.contacts ?? []).find((c) => c.joint === j);
+          kin.rollingIndicator(boxes.rolling[i], contact, { scene });
+        });
+        if (boxes.energy) kin.energyBars(boxes.energy, { ...report.kinetics.energy, work: [] }, { t: report.t });
+      } catch (e) {
+        console.error("textbook: kinetics panel:", e);
+      }
+    };
+    el.ready.then(() => {
+      draw();
+      el.addEventListener("rbkin-change", () => { if (!pending) { pending = true; requestAnimationFrame(draw); } });
+    }, () => { /* the widget shows its own error */ });
+  }
+}
+
+setupPrefs();
+setupFigures();
+setupKinetics().catch((e) => console.error("textbook: kinetics:", e));
+export const typesetDone = typeset().catch((e) => { console.error("textbook:", e); return 0; });
