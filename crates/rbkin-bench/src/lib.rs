@@ -325,6 +325,8 @@ pub struct Metrics {
     pub crank_angle_rad: Vec<f64>,
     /// The simulator's own max |Φ| (for comparison only).
     pub solver_max_violation: f64,
+    /// The simulator's work counts over the run (substeps, right-hand sides, projections).
+    pub stats: rbkin_core::simulate::SimStats,
 }
 
 /// Steps `steps` × [`DT`] with `sim.advance(k * dt)`, reading the metrics after every step,
@@ -362,6 +364,7 @@ pub fn measure_with(w: &Workload, model: &Model, steps: usize, opts: SimOptions)
         m.steps = k;
     }
     m.solver_max_violation = sim.max_violation;
+    m.stats = sim.stats;
     Ok(m)
 }
 

@@ -21,16 +21,21 @@
 //! λ₁, G being the generalized direction of a unit tangential force at the contact.
 //!
 //! # Sizes
-//! Small systems are solved densely (LU). Above [`crate::linalg::DENSE_LIMIT`] coordinates,
-//! with every body massive and no sliding contact, the Schur complement
-//! (Φq M⁻¹ Φqᵀ) λ = Φq M⁻¹ Q − γ is solved with a sparse Cholesky factorization whose
-//! symbolic part is computed once ([`crate::linalg::SparseNormal`]), so a chain costs time
-//! linear in its length.
+//! [`Kinetics::solve`] (reports, reactions) solves small systems densely (LU). Above
+//! [`crate::linalg::DENSE_LIMIT`] coordinates, with every body massive and no sliding
+//! contact, it solves the Schur complement (Φq M⁻¹ Φqᵀ) λ = Φq M⁻¹ Q − γ.
+//!
+//! The simulator's right-hand side, [`Kinetics::accel_into`], uses the Schur complement
+//! at every size wherever every body is massive and every row is on: M is block-diagonal,
+//! so S = Φq M⁻¹ Φqᵀ is assembled from a precomputed list of products and factored by
+//! the envelope Cholesky of [`crate::linalg::Envelope`] into preallocated storage, with no
+//! allocation per call. In body order a chain's S is banded, so a chain costs time linear
+//! in its length. Massless links and sliding or open contacts take the dense path.
 
 use crate::constraint::{ConstraintKind, Row};
 use crate::error::SolveError;
 use crate::kinematics::{Kinematics, SolveOptions};
-use crate::linalg::{row_dot, SparseNormal, DENSE_LIMIT, RANK_TOL};
+use crate::linalg::{row_dot, Envelope, DENSE_LIMIT, RANK_TOL};
 use crate::math::{cross, perp, Vec2};
 use crate::model::{BodyId, Frame, Model};
 use nalgebra::{DMatrix, DVector};
@@ -81,7 +86,21 @@ pub struct Kinetics<'m> {
     pub separated: Vec<bool>,
     /// Index of each constraint's first row ([`row_offsets`], computed once).
     pub offsets: Vec<usize>,
-    sparse: Option<SparseNormal>,
+    fast: Fast,
+}
+
+/// Workspace of the allocation-free Schur-complement path ([`Kinetics::accel_into`]).
+struct Fast {
+    env: Option<Envelope>,
+    /// M⁻¹ per body and the masses it was computed from.
+    w: Vec<[f64; 3]>,
+    w_of: Vec<[f64; 3]>,
+    /// (q, t) of the factorization in `env`, if it is valid.
+    at_q: Vec<f64>,
+    at_t: f64,
+    valid: bool,
+    force: Vec<f64>,
+    lam: Vec<f64>,
 }
 
 /// Row index of each constraint's first row.
@@ -112,7 +131,16 @@ impl<'m> Kinetics<'m> {
             regimes: vec![Regime::Rolling; model.constraints.len()],
             separated: model.constraints.iter().map(|c| c.kind.starts_open()).collect(),
             offsets: row_offsets(model),
-            sparse: None,
+            fast: Fast {
+                env: None,
+                w: Vec::new(),
+                w_of: Vec::new(),
+                at_q: Vec::new(),
+                at_t: f64::NAN,
+                valid: false,
+                force: vec![0.0; model.n_coords()],
+                lam: vec![0.0; model.n_rows()],
+            },
         }
     }
 
@@ -125,6 +153,7 @@ impl<'m> Kinetics<'m> {
     /// projections leave the slip alone) and re-zeroed at pose `q` when it rolls again.
     pub fn set_regime(&mut self, ci: usize, regime: Regime, q: &[f64], t: f64) -> Result<(), SolveError> {
         self.regimes[ci] = regime;
+        self.fast.valid = false;
         let row = self.offsets[ci] + 1;
         self.kin.set_row_off(row, self.separated[ci] || matches!(regime, Regime::Sliding { .. }), q, t)
     }
@@ -132,6 +161,7 @@ impl<'m> Kinetics<'m> {
     /// Opens (true) or closes a one-sided contact; closing re-zeroes its rows at pose `q`.
     pub fn set_separated(&mut self, ci: usize, open: bool, q: &[f64], t: f64) -> Result<(), SolveError> {
         self.separated[ci] = open;
+        self.fast.valid = false;
         let o = self.offsets[ci];
         let rows = self.model.constraints[ci].kind.rows();
         for r in o..o + rows {
@@ -315,14 +345,15 @@ impl<'m> Kinetics<'m> {
     fn solve_sparse(&mut self, rows: &[Row], applied: &[f64], t: f64) -> Result<(Vec<f64>, Vec<f64>), SolveError> {
         let n = applied.len();
         let w: Vec<[f64; 3]> = self.mass.iter().map(|m| [1.0 / m[0], 1.0 / m[1], 1.0 / m[2]]).collect();
-        let sp = self.sparse.get_or_insert_with(|| SparseNormal::new(rows, n));
-        if !sp.factor(rows, &w) {
+        let env = self.fast.env.get_or_insert_with(|| Envelope::new(rows));
+        self.fast.valid = false;
+        if !env.factor(rows, &w) {
             return Err(SolveError::Singular { t, rank: 0, needed: rows.len(), what: "kinetics (Schur complement)".into() });
         }
         // rhs = J M⁻¹ Q − γ
         let minv_q: Vec<f64> = (0..n).map(|k| applied[k] * w[k / 3][k % 3]).collect();
-        let rhs: Vec<f64> = rows.iter().map(|r| row_dot(r, &minv_q) - r.gamma).collect();
-        let lambda = sp.solve(&rhs);
+        let mut lambda: Vec<f64> = rows.iter().map(|r| row_dot(r, &minv_q) - r.gamma).collect();
+        env.solve_mut(&mut lambda);
         // q̈ = M⁻¹ (Q − Jᵀ λ)
         let mut force = applied.to_vec();
         for (r, l) in rows.iter().zip(&lambda) {
@@ -336,6 +367,190 @@ impl<'m> Kinetics<'m> {
         }
         let qdd = (0..n).map(|k| force[k] * w[k / 3][k % 3]).collect();
         Ok((qdd, lambda))
+    }
+
+    /// True when the Schur-complement path applies: every body massive (M⁻¹ exists) and
+    /// every row on (no open or sliding contact, so no friction column either).
+    fn fast_applies(&self) -> bool {
+        self.mass.iter().all(|m| m[0] > 0.0 && m[1] > 0.0 && m[2] > 0.0) && !self.kin.any_row_off()
+    }
+
+    /// M⁻¹ up to date with `mass` (a mass change invalidates the factorization).
+    fn update_weights(&mut self) {
+        let f = &mut self.fast;
+        if f.w_of != self.mass {
+            f.w_of.clone_from(&self.mass);
+            f.w = self.mass.iter().map(|m| [1.0 / m[0], 1.0 / m[1], 1.0 / m[2]]).collect();
+            f.valid = false;
+        }
+    }
+
+    /// Factors S = Φq M⁻¹ Φqᵀ of the rows in the kinematics workspace (evaluated at (q, t))
+    /// unless the factorization in the workspace is of exactly this (q, t). False when S
+    /// is singular.
+    fn factor_at(&mut self, q: &[f64], t: f64) -> bool {
+        let f = &mut self.fast;
+        if f.valid && f.at_t == t && f.at_q == q {
+            return true;
+        }
+        let rows = self.kin.rows();
+        let env = f.env.get_or_insert_with(|| Envelope::new(rows));
+        f.valid = env.factor(rows, &f.w);
+        f.at_q.clear();
+        f.at_q.extend_from_slice(q);
+        f.at_t = t;
+        f.valid
+    }
+
+    /// q += M⁻¹ Φqᵀ S⁻¹ b with the rows in the workspace and the factorization in `fast`.
+    fn apply_correction(&mut self, b: &mut [f64], x: &mut [f64]) {
+        let f = &mut self.fast;
+        if let Some(env) = f.env.as_mut() {
+            env.solve_mut(b);
+        }
+        for (r, l) in self.kin.rows().iter().zip(b.iter()) {
+            for (body, g) in [(r.a, r.ja), (r.b, r.jb)] {
+                if let Some(c) = body.col() {
+                    let w = &f.w[c / 3];
+                    for d in 0..3 {
+                        x[c + d] += w[d] * g[d] * l;
+                    }
+                }
+            }
+        }
+    }
+
+    /// q̈ at (q, q̇, t) without allocating, by the Schur complement
+    /// (Φq M⁻¹ Φqᵀ) λ = Φq M⁻¹ Q − γ, q̈ = M⁻¹ (Q − Φqᵀ λ), with the envelope Cholesky
+    /// factorization of [`Envelope`] (reused when (q, t) has not changed, as for the first
+    /// stage after a projection). Also writes each load's power and impulse rates and
+    /// each constraint's power (drivers). Returns `Ok(false)`, writing nothing, where the
+    /// path does not apply (a massless body, an open or sliding contact, a singular S):
+    /// [`Kinetics::solve`] then gives the answer or the error.
+    pub fn accel_into(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        t: f64,
+        qdd: &mut [f64],
+        load_power: &mut [f64],
+        load_impulse_rate: &mut [[f64; 3]],
+        constraint_power: &mut [f64],
+    ) -> Result<bool, SolveError> {
+        if !self.fast_applies() {
+            return Ok(false);
+        }
+        self.update_weights();
+        self.kin.eval(q, qd, t)?;
+        if !self.factor_at(q, t) {
+            return Ok(false);
+        }
+        let model = self.model;
+        let n = q.len();
+        let fw = &mut self.fast;
+        let (force, lam) = (&mut fw.force, &mut fw.lam);
+        let g = model.gravity;
+        for (k, m) in self.mass.iter().enumerate() {
+            force[3 * k] = m[0] * g.x;
+            force[3 * k + 1] = m[0] * g.y;
+            force[3 * k + 2] = 0.0;
+        }
+        let frames = self.kin.frames();
+        for (k, l) in model.loads.iter().enumerate() {
+            let (p, fo, moment) = l.apply_full(frames, t, force);
+            load_power[k] = p;
+            load_impulse_rate[k] = [fo.x, fo.y, moment];
+        }
+        let rows = self.kin.rows();
+        for (x, r) in lam.iter_mut().zip(rows) {
+            let mut s = -r.gamma;
+            for (b, gr) in [(r.a, &r.ja), (r.b, &r.jb)] {
+                if let Some(c) = b.col() {
+                    let w = &fw.w[c / 3];
+                    s += gr[0] * w[0] * force[c] + gr[1] * w[1] * force[c + 1] + gr[2] * w[2] * force[c + 2];
+                }
+            }
+            *x = s;
+        }
+        if let Some(env) = fw.env.as_mut() {
+            env.solve_mut(lam);
+        }
+        for (r, l) in rows.iter().zip(lam.iter()) {
+            for (b, gr) in [(r.a, &r.ja), (r.b, &r.jb)] {
+                if let Some(c) = b.col() {
+                    for d in 0..3 {
+                        force[c + d] -= gr[d] * l;
+                    }
+                }
+            }
+        }
+        for k in 0..n {
+            qdd[k] = force[k] * fw.w[k / 3][k % 3];
+        }
+        if !qdd.iter().chain(lam.iter()).all(|x| x.is_finite()) {
+            return Err(SolveError::NotFinite { t, what: "kinetics".into() });
+        }
+        for (ci, c) in model.constraints.iter().enumerate() {
+            let o = self.offsets[ci];
+            // Power of a driver's reaction −Φqᵀλ on q̇ = λ Φt (as in `solve`).
+            constraint_power[ci] = if c.kind.is_driver() { lam[o] * rows[o].phi_t } else { 0.0 };
+        }
+        Ok(true)
+    }
+
+    /// Projects q onto Φ(q, t) = 0 and q̇ onto Φq q̇ = −Φt in the metric of M, where the
+    /// Schur-complement path applies: Newton (chord) steps Δq = −M⁻¹ Φqᵀ S⁻¹ Φ with S
+    /// factored at the starting pose (after a step, the factorization of its last stage
+    /// is of exactly that pose and is reused), then Δq̇ = M⁻¹ Φqᵀ S⁻¹ (−Φt − Φq q̇).
+    /// Returns the largest |Φ| at the projected pose, or `None` where the path does not
+    /// apply or the chord iteration did not converge (the caller then projects with
+    /// [`Kinematics`]; q may have moved closer to the manifold).
+    pub fn project_into(&mut self, q: &mut [f64], qd: &mut [f64], t: f64) -> Result<Option<f64>, SolveError> {
+        if !self.fast_applies() {
+            return Ok(None);
+        }
+        self.update_weights();
+        let tol = self.kin.newton_tolerance(q);
+        let mut lam = std::mem::take(&mut self.fast.lam);
+        let mut res = f64::INFINITY;
+        let mut factored = false;
+        let mut converged = false;
+        for it in 0..8 {
+            self.kin.eval(q, &[], t)?;
+            res = self.kin.rows().iter().map(|r| r.phi.abs()).fold(0.0, f64::max);
+            if res <= 0.1 * tol || (it > 0 && res <= tol) {
+                converged = true;
+                break;
+            }
+            if !res.is_finite() {
+                break;
+            }
+            if !factored {
+                if !self.factor_at(q, t) {
+                    break;
+                }
+                factored = true;
+            }
+            for (x, r) in lam.iter_mut().zip(self.kin.rows()) {
+                *x = -r.phi;
+            }
+            self.apply_correction(&mut lam, q);
+        }
+        if !converged {
+            self.fast.lam = lam;
+            return Ok(None);
+        }
+        self.kin.eval(q, qd, t)?;
+        if !factored && !self.factor_at(q, t) {
+            self.fast.lam = lam;
+            return Ok(None);
+        }
+        for (x, r) in lam.iter_mut().zip(self.kin.rows()) {
+            *x = -r.phi_t - row_dot(r, qd);
+        }
+        self.apply_correction(&mut lam, qd);
+        self.fast.lam = lam;
+        Ok(Some(res))
     }
 
     /// Solves and settles each frictional contact's regime: a rolling contact that needs

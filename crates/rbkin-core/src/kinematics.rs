@@ -138,6 +138,26 @@ impl<'m> Kinematics<'m> {
         self.off[row]
     }
 
+    /// True when any row is switched off (a sliding or open contact).
+    pub fn any_row_off(&self) -> bool {
+        self.off.iter().any(|o| *o)
+    }
+
+    /// The rows of the last [`Kinematics::eval`].
+    pub fn rows(&self) -> &[Row] {
+        &self.rows
+    }
+
+    /// The body frames of the last [`Kinematics::eval`] (ground first).
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    /// The Newton tolerance of [`Kinematics::assemble`] at pose `q` (m or rad).
+    pub fn newton_tolerance(&self, q: &[f64]) -> f64 {
+        self.opts.tolerance * self.scale(q)
+    }
+
     /// Factors Φq of the rows in the workspace, reusing the sparse pattern and symbolic
     /// factorization between calls for large models.
     fn factor(&mut self) -> Factored {

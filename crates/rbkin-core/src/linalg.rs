@@ -340,3 +340,248 @@ impl SparseNormal {
     }
 }
 
+
+/// S = J W Jᵀ (W = diag of 3 weights per body) in envelope (skyline) storage, with its
+/// Cholesky factor computed in place: the allocation-free solver of the simulation's hot
+/// path, for systems of any size.
+///
+/// Rows are ordered as in [`SparseNormal`] (by the lowest, then the highest moving body
+/// they touch), so a chain's S is banded (each pin's rows couple with its neighbours' only)
+/// and the factorization costs O(m b²) with a band b of a few rows; a closed loop adds a
+/// short profile. Row i of the factor stores columns `first[i] ..= i`; Cholesky fills only
+/// inside that envelope, so the storage, the pattern and the list of products that fill S
+/// are computed once, and every [`Envelope::factor`] only refills values and refactors.
+#[derive(Clone, Debug)]
+pub struct Envelope {
+    m: usize,
+    /// Bodies (a, b) of each row the pattern was built for.
+    key: Vec<(usize, usize)>,
+    /// Position of each row in the factored ordering.
+    pos: Vec<usize>,
+    /// First stored column of each (ordered) row.
+    first: Vec<usize>,
+    /// Index of element (i, first[i]) in `vals`.
+    start: Vec<usize>,
+    vals: Vec<f64>,
+    /// (value index, row r, slot of the body in r, row s, slot in s, body) for every product
+    /// g_r W g_s of two rows sharing a body, lower triangle only.
+    terms: Vec<(usize, u32, u8, u32, u8, u32)>,
+    work: Vec<f64>,
+    ok: bool,
+}
+
+impl Envelope {
+    /// Builds the envelope of J W Jᵀ for `rows`.
+    pub fn new(rows: &[Row]) -> Self {
+        let m = rows.len();
+        let body_key = |row: &Row| {
+            let a = row.a.col().unwrap_or(usize::MAX);
+            let b = row.b.col().unwrap_or(usize::MAX);
+            (a.min(b), if a.max(b) == usize::MAX { a.min(b) } else { a.max(b) })
+        };
+        let mut order: Vec<usize> = (0..m).collect();
+        order.sort_by_key(|r| body_key(&rows[*r]));
+        let mut pos = vec![0; m];
+        for (k, r) in order.iter().enumerate() {
+            pos[*r] = k;
+        }
+        let nb = rows.iter().flat_map(|r| [r.a.0, r.b.0]).max().unwrap_or(0) + 1;
+        let mut touching: Vec<Vec<(usize, u8)>> = vec![Vec::new(); nb];
+        for (r, row) in rows.iter().enumerate() {
+            for (slot, body) in [(0u8, row.a), (1u8, row.b)] {
+                if body.col().is_some() {
+                    touching[body.0].push((r, slot));
+                }
+            }
+        }
+        let mut first: Vec<usize> = (0..m).collect();
+        for t in &touching {
+            for (r, _) in t {
+                for (s, _) in t {
+                    let (pr, ps) = (pos[*r], pos[*s]);
+                    if ps < pr {
+                        first[pr] = first[pr].min(ps);
+                    }
+                }
+            }
+        }
+        let mut start = Vec::with_capacity(m + 1);
+        let mut len = 0;
+        for i in 0..m {
+            start.push(len);
+            len += i - first[i] + 1;
+        }
+        start.push(len);
+        let mut terms = Vec::new();
+        for (b, t) in touching.iter().enumerate() {
+            for (r, sr) in t {
+                for (s, ss) in t {
+                    let (pr, ps) = (pos[*r], pos[*s]);
+                    if ps <= pr {
+                        terms.push((start[pr] + ps - first[pr], *r as u32, *sr, *s as u32, *ss, b as u32));
+                    }
+                }
+            }
+        }
+        terms.sort_unstable_by_key(|t| t.0);
+        Envelope {
+            m,
+            key: rows.iter().map(|r| (r.a.0, r.b.0)).collect(),
+            pos,
+            first,
+            start,
+            vals: vec![0.0; len],
+            terms,
+            work: vec![0.0; m],
+            ok: false,
+        }
+    }
+
+    /// True when `rows` touch the bodies this envelope was built for.
+    pub fn fits(&self, rows: &[Row]) -> bool {
+        rows.len() == self.m && rows.iter().zip(&self.key).all(|(r, k)| (r.a.0, r.b.0) == *k)
+    }
+
+    /// Fills S = J W Jᵀ (`w[k]`: the weights of body k + 1, the first moving body) and
+    /// factors it; false if it is not (numerically) positive definite, with the same test
+    /// as [`SparseNormal::factor`].
+    pub fn factor(&mut self, rows: &[Row], w: &[[f64; 3]]) -> bool {
+        if !self.fits(rows) {
+            *self = Envelope::new(rows);
+        }
+        self.vals.iter_mut().for_each(|v| *v = 0.0);
+        for &(k, r, sr, s, ss, b) in &self.terms {
+            let (r, s) = (&rows[r as usize], &rows[s as usize]);
+            let gr = if sr == 0 { &r.ja } else { &r.jb };
+            let gs = if ss == 0 { &s.ja } else { &s.jb };
+            let wb = &w[b as usize - 1];
+            self.vals[k] += gr[0] * wb[0] * gs[0] + gr[1] * wb[1] * gs[1] + gr[2] * wb[2] * gs[2];
+        }
+        let (mut dmin, mut dmax) = (f64::INFINITY, 0.0f64);
+        for i in 0..self.m {
+            let (fi, si) = (self.first[i], self.start[i]);
+            let (done, rest) = self.vals.split_at_mut(si);
+            let li = &mut rest[..i - fi + 1];
+            // Row i of L: L_ij = (S_ij − Σ_k L_ik L_jk) / L_jj over the common envelope.
+            for j in fi..i {
+                let (fj, sj) = (self.first[j], self.start[j]);
+                let lj = &done[sj..sj + j - fj + 1];
+                let k0 = fi.max(fj);
+                let dot: f64 = li[k0 - fi..j - fi].iter().zip(&lj[k0 - fj..j - fj]).map(|(a, b)| a * b).sum();
+                li[j - fi] = (li[j - fi] - dot) / lj[j - fj];
+            }
+            let (off, diag) = li.split_at_mut(i - fi);
+            let d = diag[0] - off.iter().map(|l| l * l).sum::<f64>();
+            if !(d > 0.0) {
+                self.ok = false;
+                return false;
+            }
+            let d = d.sqrt();
+            diag[0] = d;
+            dmin = dmin.min(d);
+            dmax = dmax.max(d);
+        }
+        // Reject a numerically singular S: its pivots are squares of J's scale.
+        self.ok = self.m == 0 || (dmin.is_finite() && dmin > RANK_TOL.sqrt() * dmax);
+        self.ok
+    }
+
+    /// True after a successful [`Envelope::factor`].
+    pub fn is_factored(&self) -> bool {
+        self.ok
+    }
+
+    /// Solves S y = b in place with the last factorization.
+    pub fn solve_mut(&mut self, b: &mut [f64]) {
+        let m = self.m;
+        let x = &mut self.work;
+        for r in 0..m {
+            x[self.pos[r]] = b[r];
+        }
+        // L z = x
+        for i in 0..m {
+            let (fi, si) = (self.first[i], self.start[i]);
+            let li = &self.vals[si..si + i - fi + 1];
+            let (head, tail) = x.split_at_mut(i);
+            let dot: f64 = li[..i - fi].iter().zip(&head[fi..]).map(|(a, b)| a * b).sum();
+            tail[0] = (tail[0] - dot) / li[i - fi];
+        }
+        // Lᵀ y = z
+        for i in (0..m).rev() {
+            let (fi, si) = (self.first[i], self.start[i]);
+            let li = &self.vals[si..si + i - fi + 1];
+            let (head, tail) = x.split_at_mut(i);
+            let yi = tail[0] / li[i - fi];
+            tail[0] = yi;
+            for (xk, l) in head[fi..].iter_mut().zip(&li[..i - fi]) {
+                *xk -= l * yi;
+            }
+        }
+        for r in 0..m {
+            b[r] = x[self.pos[r]];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::BodyId;
+
+    /// Deterministic pseudo-random numbers in [−1, 1).
+    fn lcg(seed: &mut u64) -> f64 {
+        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    fn rows_between(pairs: &[(usize, usize)], seed: &mut u64) -> Vec<Row> {
+        pairs
+            .iter()
+            .map(|&(a, b)| Row {
+                a: BodyId(a),
+                b: BodyId(b),
+                phi: 0.0,
+                ja: [lcg(seed), lcg(seed), lcg(seed)],
+                jb: if b == 0 { [0.0; 3] } else { [lcg(seed), lcg(seed), lcg(seed)] },
+                phi_t: 0.0,
+                gamma: 0.0,
+            })
+            .collect()
+    }
+
+    /// The envelope solve against a dense solve of J W Jᵀ y = b, for a chain, a closed
+    /// loop with a driver listed last, and rows listed out of body order.
+    #[test]
+    fn envelope_solves_like_dense() {
+        let mut seed = 7;
+        let cases: Vec<(usize, Vec<(usize, usize)>)> = vec![
+            (12, (1..=12).flat_map(|k| [(k, k - 1), (k, k - 1)]).collect()),
+            (3, vec![(1, 0), (1, 0), (2, 1), (2, 1), (3, 2), (3, 2), (3, 0), (3, 0), (1, 0)]),
+            (4, vec![(4, 3), (2, 0), (4, 0), (1, 2), (3, 1), (4, 2), (2, 0), (1, 0), (3, 4), (1, 0), (3, 2)]),
+        ];
+        for (nb, pairs) in cases {
+            let rows = rows_between(&pairs, &mut seed);
+            let w: Vec<[f64; 3]> = (0..nb).map(|_| [1.0 + lcg(&mut seed).abs(), 1.5, 0.5 + lcg(&mut seed).abs()]).collect();
+            let j = dense(&rows, 3 * nb);
+            let wd = DMatrix::from_diagonal(&DVector::from_iterator(3 * nb, w.iter().flatten().cloned()));
+            let s = &j * wd * j.transpose();
+            let b: Vec<f64> = (0..rows.len()).map(|_| lcg(&mut seed)).collect();
+            let expect = s.clone().lu().solve(&DVector::from_column_slice(&b)).expect("regular");
+            let mut env = Envelope::new(&rows);
+            assert!(env.factor(&rows, &w));
+            let mut y = b.clone();
+            env.solve_mut(&mut y);
+            let scale = expect.amax().max(1.0);
+            for (a, e) in y.iter().zip(expect.iter()) {
+                assert!((a - e).abs() <= 1e-9 * scale, "{a} vs {e}");
+            }
+            // A refill with other values reuses the envelope.
+            let w2: Vec<[f64; 3]> = w.iter().map(|x| [x[0] * 2.0, x[1], x[2] * 3.0]).collect();
+            assert!(env.factor(&rows, &w2));
+        }
+        // A rank-deficient S (a row repeated) is refused.
+        let mut rows = rows_between(&[(1, 0), (2, 1)], &mut seed);
+        rows.push(rows[1]);
+        assert!(!Envelope::new(&rows).factor(&rows, &[[1.0; 3]; 2]));
+    }
+}

@@ -7,7 +7,11 @@
 //! tolerance [`SimOptions::rtol`]); after every accepted substep q is projected back onto
 //! Φ(q, t) = 0 by Newton's method and q̇ onto Φq q̇ = −Φt, so joints stay closed to the
 //! Newton tolerance instead of drifting, and high order keeps the energy error small
-//! without any energy correction (the energy ledger is a check, never an input).
+//! without any energy correction (the energy ledger is a check, never an input). Where
+//! every body is massive and every row on, the projection is taken in the metric of M
+//! (Δq = −M⁻¹ Φqᵀ S⁻¹ Φ) and reuses the factorization of the substep's last stage, which
+//! was evaluated at exactly the pose being projected; elsewhere it is the minimum-norm
+//! projection of [`crate::kinematics::Kinematics`].
 //!
 //! # Events
 //! After each substep every event function g (a scene event's quantity minus its value,
@@ -138,6 +142,35 @@ pub struct Simulator<'m> {
     /// After a bounce, the next substep is kept within the rebound's rise (half its flight),
     /// so a landing cannot hide inside the substep during which the slot is not watched.
     h_cap: Option<f64>,
+    /// Work counts since the start (for benchmarks and profiles).
+    pub stats: SimStats,
+    /// False when the model has no event function that can cross (no scene event, no
+    /// contact with friction or a one-sided contact): then none is evaluated.
+    watch: bool,
+    /// Runge–Kutta stages k1 … k7, the stage state and the substep's start state.
+    ks: Vec<Y>,
+    yi: Y,
+    y0: Y,
+    /// (t, y) at which ks[0] is the derivative, if it is current.
+    k1_at: Option<f64>,
+    k1_y: Y,
+    /// Per-evaluation outputs of the kinetics: load power, load impulse rates, constraint power.
+    lp: Vec<f64>,
+    rates: Vec<[f64; 3]>,
+    cp: Vec<f64>,
+}
+
+/// Work done by a [`Simulator`] so far.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct SimStats {
+    /// Runge–Kutta substeps tried (accepted and rejected, event location excluded).
+    pub substeps: u64,
+    /// Of them rejected by the error control.
+    pub rejected: u64,
+    /// Right-hand sides evaluated (one kinetics solve each).
+    pub rhs: u64,
+    /// Projections onto the constraints.
+    pub projections: u64,
 }
 
 type Y = Vec<f64>;
@@ -199,6 +232,21 @@ impl<'m> Simulator<'m> {
             stopped: false,
             skip: vec![false; nev],
             h_cap: None,
+            stats: SimStats::default(),
+            watch: !model.events.is_empty()
+                || model.constraints.iter().any(|c| match &c.kind {
+                    ConstraintKind::RollingLine(r) => r.friction.is_some() || r.unilateral.is_some(),
+                    ConstraintKind::PinInSlot(p) => p.unilateral.is_some(),
+                    _ => false,
+                }),
+            ks: vec![Vec::new(); 7],
+            yi: Vec::new(),
+            y0: Vec::new(),
+            k1_at: None,
+            k1_y: Vec::new(),
+            lp: vec![0.0; model.loads.len()],
+            rates: vec![[0.0; 3]; model.loads.len()],
+            cp: vec![0.0; model.constraints.len()],
         };
         s.kin.solve_settled(&s.q, &s.qd, 0.0)?;
         s.e0 = s.mechanical_energy();
@@ -213,6 +261,7 @@ impl<'m> Simulator<'m> {
 
     /// The kinetics (masses, regimes) in their current state.
     pub fn kinetics(&mut self) -> &mut Kinetics<'m> {
+        self.k1_at = None;
         &mut self.kin
     }
 
@@ -259,25 +308,75 @@ impl<'m> Simulator<'m> {
         Ok(rows.iter().map(|r| r.phi.abs()).fold(0.0, f64::max))
     }
 
-    /// dy/dt = [q̇, q̈, P] at (t, y).
-    fn deriv(&mut self, t: f64, y: &[f64]) -> Result<Y, SolveError> {
+    /// dy/dt = [q̇, q̈, P] at (t, y), written into `d` (of y's length).
+    fn deriv_into(&mut self, t: f64, y: &[f64], d: &mut [f64]) -> Result<(), SolveError> {
         let n = self.q.len();
         let (q, qd) = (&y[..n], &y[n..2 * n]);
+        self.stats.rhs += 1;
+        d[..n].copy_from_slice(qd);
+        let (head, tail) = d[n..].split_at_mut(n);
+        if self.kin.accel_into(q, qd, t, head, &mut self.lp, &mut self.rates, &mut self.cp)? {
+            let mut x = 0;
+            for e in &self.entries {
+                tail[x] = match e {
+                    Entry::Load(k) => self.lp[*k],
+                    Entry::Constraint(k) => self.cp[*k],
+                    Entry::Event(_) => 0.0,
+                };
+                x += 1;
+            }
+            for r in &self.rates {
+                tail[x..x + 3].copy_from_slice(r);
+                x += 3;
+            }
+            return Ok(());
+        }
         let sol = self.kin.solve(q, qd, t)?;
-        let mut d = Vec::with_capacity(y.len());
-        d.extend_from_slice(qd);
-        d.extend_from_slice(&sol.qdd);
+        head.copy_from_slice(&sol.qdd);
+        let mut x = 0;
         for e in &self.entries {
-            d.push(match e {
+            tail[x] = match e {
                 Entry::Load(k) => sol.load_power[*k],
                 Entry::Constraint(k) => sol.constraint_power[*k],
                 Entry::Event(_) => 0.0,
-            });
+            };
+            x += 1;
         }
         for r in &sol.load_impulse_rate {
-            d.extend_from_slice(r);
+            tail[x..x + 3].copy_from_slice(r);
+            x += 3;
         }
-        Ok(d)
+        Ok(())
+    }
+
+    /// ks[0] = dy/dt at the current state (kept from the end of the last substep when the
+    /// state has not changed since).
+    fn current_k1(&mut self) -> Result<(), SolveError> {
+        let mut y = std::mem::take(&mut self.yi);
+        self.pack_into(&mut y);
+        if self.k1_at == Some(self.t) && self.k1_y == y && self.ks[0].len() == y.len() {
+            self.yi = y;
+            return Ok(());
+        }
+        let mut k1 = std::mem::take(&mut self.ks[0]);
+        k1.resize(y.len(), 0.0);
+        let r = self.deriv_into(self.t, &y, &mut k1);
+        self.ks[0] = k1;
+        r?;
+        self.k1_at = Some(self.t);
+        self.k1_y.clone_from(&y);
+        self.yi = y;
+        Ok(())
+    }
+
+    fn pack_into(&self, y: &mut Y) {
+        y.clear();
+        y.extend_from_slice(&self.q);
+        y.extend_from_slice(&self.qd);
+        y.extend_from_slice(&self.work);
+        for i in &self.impulse {
+            y.extend_from_slice(i);
+        }
     }
 
     fn pack(&self) -> Y {
@@ -301,9 +400,10 @@ impl<'m> Simulator<'m> {
         }
     }
 
-    /// One Dormand–Prince 5(4) step of size h from (t, y) with derivative k1 at its start.
-    /// Returns the 5th-order result and the error estimate's scaled norm.
-    fn dp_step(&mut self, t: f64, y: &[f64], k1: &[f64], h: f64) -> Result<(Y, f64, Y), SolveError> {
+    /// One Dormand–Prince 5(4) step of size h from (t0, y0) (`self.y0`) with derivative
+    /// k1 (`self.ks[0]`) at its start. Leaves the 5th-order result in `self.yi` and its
+    /// derivative in `self.ks[6]`; returns the error estimate's scaled norm.
+    fn dp_step(&mut self, t: f64, h: f64) -> Result<f64, SolveError> {
         const C: [f64; 6] = [1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
         const A: [[f64; 6]; 6] = [
             [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -314,45 +414,65 @@ impl<'m> Simulator<'m> {
             [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
         ];
         const E: [f64; 7] = [71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
+        let y = std::mem::take(&mut self.y0);
+        let mut k = std::mem::take(&mut self.ks);
+        let mut yi = std::mem::take(&mut self.yi);
         let len = y.len();
-        let mut k: Vec<Y> = vec![k1.to_vec()];
-        let mut yi = vec![0.0; len];
+        yi.resize(len, 0.0);
+        let mut result = Ok(());
         for s in 0..6 {
             for x in 0..len {
                 let mut acc = 0.0;
-                for (j, kj) in k.iter().enumerate() {
+                for (j, kj) in k[..=s].iter().enumerate() {
                     acc += A[s][j] * kj[x];
                 }
                 yi[x] = y[x] + h * acc;
             }
-            let d = self.deriv(t + C[s] * h, &yi)?;
-            k.push(d);
+            k[s + 1].resize(len, 0.0);
+            let (done, next) = k.split_at_mut(s + 1);
+            let _ = done;
+            result = self.deriv_into(t + C[s] * h, &yi, &mut next[0]);
+            if result.is_err() {
+                break;
+            }
         }
         // yi now holds the 5th-order solution (row 6 of A is the b vector; FSAL).
         let n2 = 2 * self.q.len();
         let mut err: f64 = 0.0;
-        for x in 0..n2 {
-            let mut e = 0.0;
-            for (j, kj) in k.iter().enumerate() {
-                e += E[j] * kj[x];
+        if result.is_ok() {
+            for x in 0..n2 {
+                let mut e = 0.0;
+                for (j, kj) in k.iter().enumerate() {
+                    e += E[j] * kj[x];
+                }
+                let sc = self.opts.atol + self.opts.rtol * y[x].abs().max(yi[x].abs());
+                err = err.max((h * e / sc).abs());
             }
-            let sc = self.opts.atol + self.opts.rtol * y[x].abs().max(yi[x].abs());
-            err = err.max((h * e / sc).abs());
         }
-        let k7 = k.pop().unwrap_or_default();
-        Ok((yi, err, k7))
+        self.y0 = y;
+        self.ks = k;
+        self.yi = yi;
+        result.map(|_| err)
     }
 
-    /// Projects q onto Φ = 0 and q̇ onto Φq q̇ = −Φt at the current time.
-    fn project(&mut self) -> Result<(), SolveError> {
+    /// Projects q onto Φ = 0 and q̇ onto Φq q̇ = −Φt at the current time: in the metric
+    /// of M where every body is massive and every row on ([`Kinetics::project_into`],
+    /// which returns the largest |Φ| left), otherwise minimum-norm by [`Kinematics`].
+    ///
+    /// [`Kinematics`]: crate::kinematics::Kinematics
+    fn project(&mut self) -> Result<Option<f64>, SolveError> {
         let t = self.t;
+        self.stats.projections += 1;
+        if let Some(res) = self.kin.project_into(&mut self.q, &mut self.qd, t)? {
+            return Ok(Some(res));
+        }
         let mut q = self.q.clone();
         self.kin.kinematics().assemble(&mut q, t)?;
         let mut qd = self.qd.clone();
         self.kin.kinematics().velocity(&q, &mut qd, t)?;
         self.q = q;
         self.qd = qd;
-        Ok(())
+        Ok(None)
     }
 
     /// Event functions now: scene events, then two per constraint: a rolling contact's
@@ -395,24 +515,30 @@ impl<'m> Simulator<'m> {
     /// Advances to time `t_end` (or to a stop event), locating events on the way.
     pub fn advance(&mut self, t_end: f64) -> Result<(), SolveError> {
         let mut substeps = 0;
-        let mut k1 = self.deriv(self.t, &self.pack())?;
+        self.current_k1()?;
         while self.t < t_end && !self.stopped {
             substeps += 1;
             if substeps > self.opts.max_substeps {
                 return Err(SolveError::Stiff { t: self.t, h_min: self.opts.min_step });
             }
             let h = self.h.min(t_end - self.t).min(self.h_cap.take().unwrap_or(f64::INFINITY));
-            let y0 = self.pack();
-            let (t0, g0) = (self.t, self.event_values()?);
-            let (y1, err, _) = match self.dp_step(t0, &y0, &k1, h) {
+            let mut y0 = std::mem::take(&mut self.y0);
+            self.pack_into(&mut y0);
+            self.y0 = y0;
+            let t0 = self.t;
+            let g0 = if self.watch { self.event_values()? } else { Vec::new() };
+            self.stats.substeps += 1;
+            let err = match self.dp_step(t0, h) {
                 Ok(r) => r,
                 Err(_) if h > self.opts.min_step => {
+                    self.stats.rejected += 1;
                     self.h = h * 0.25;
                     continue;
                 }
                 Err(e) => return Err(e),
             };
             if !(err <= 1.0) {
+                self.stats.rejected += 1;
                 self.h = h * (0.9 * err.powf(-0.2)).clamp(0.1, 0.5);
                 if self.h < self.opts.min_step && h < t_end - t0 {
                     return Err(SolveError::Stiff { t: t0, h_min: self.opts.min_step });
@@ -421,49 +547,61 @@ impl<'m> Simulator<'m> {
             }
             let grow = if err > 0.0 { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) } else { 5.0 };
             let t1 = if h == t_end - t0 { t_end } else { t0 + h };
+            let y1 = std::mem::take(&mut self.yi);
             self.unpack(&y1);
+            self.yi = y1;
             self.t = t1;
-            self.project()?;
-            let g1 = self.event_values()?;
-            // The first crossing in (t0, t1].
-            let mut first: Option<(usize, f64)> = None;
-            for (k, (a, b)) in g0.iter().zip(&g1).enumerate() {
-                if self.skip[k] {
-                    continue;
-                }
-                let dir = if k < self.model().events.len() { self.model().events[k].direction } else { Crossing::Falling };
-                let crossed = match dir {
-                    Crossing::Any => (*a < 0.0 && *b >= 0.0) || (*a > 0.0 && *b <= 0.0),
-                    Crossing::Rising => *a < 0.0 && *b >= 0.0,
-                    Crossing::Falling => *a > 0.0 && *b <= 0.0,
-                };
-                if crossed {
-                    let tk = self.locate(t0, &y0, &k1, h, k, *a, *b)?;
-                    if first.map(|f| tk < f.1).unwrap_or(true) {
-                        first = Some((k, tk));
+            let mut residual = self.project()?;
+            if self.watch {
+                let g1 = self.event_values()?;
+                // The first crossing in (t0, t1].
+                let mut first: Option<(usize, f64)> = None;
+                for (k, (a, b)) in g0.iter().zip(&g1).enumerate() {
+                    if self.skip[k] {
+                        continue;
+                    }
+                    let dir = if k < self.model().events.len() { self.model().events[k].direction } else { Crossing::Falling };
+                    let crossed = match dir {
+                        Crossing::Any => (*a < 0.0 && *b >= 0.0) || (*a > 0.0 && *b <= 0.0),
+                        Crossing::Rising => *a < 0.0 && *b >= 0.0,
+                        Crossing::Falling => *a > 0.0 && *b <= 0.0,
+                    };
+                    if crossed {
+                        let tk = self.locate(t0, h, k, *a, *b)?;
+                        if first.map(|f| tk < f.1).unwrap_or(true) {
+                            first = Some((k, tk));
+                        }
                     }
                 }
+                self.skip.iter_mut().for_each(|s| *s = false);
+                if let Some((k, tk)) = first {
+                    // Move to the event.
+                    self.dp_step(t0, tk - t0)?;
+                    let yk = std::mem::take(&mut self.yi);
+                    self.unpack(&yk);
+                    self.yi = yk;
+                    self.t = tk;
+                    self.project()?;
+                    self.fire(k)?;
+                    self.skip[k] = true;
+                    residual = None;
+                }
             }
-            self.skip.iter_mut().for_each(|s| *s = false);
-            if let Some((k, tk)) = first {
-                // Move to the event.
-                let (yk, _, _) = self.dp_step(t0, &y0, &k1, tk - t0)?;
-                self.unpack(&yk);
-                self.t = tk;
-                self.project()?;
-                self.fire(k)?;
-                self.skip[k] = true;
-            }
-            self.max_violation = self.max_violation.max(self.violation()?);
+            let v = match residual {
+                Some(r) => r,
+                None => self.violation()?,
+            };
+            self.max_violation = self.max_violation.max(v);
             self.h = (h * grow).max(1e-9);
-            k1 = self.deriv(self.t, &self.pack())?;
+            self.k1_at = None;
+            self.current_k1()?;
         }
         Ok(())
     }
 
-    /// Illinois iteration on the step length τ ∈ (0, h] for g_k(t0 + τ) = 0.
-    #[allow(clippy::too_many_arguments)]
-    fn locate(&mut self, t0: f64, y0: &[f64], k1: &[f64], h: f64, k: usize, g0: f64, g1: f64) -> Result<f64, SolveError> {
+    /// Illinois iteration on the step length τ ∈ (0, h] for g_k(t0 + τ) = 0, from the
+    /// substep's start (`self.y0`, `self.ks[0]`).
+    fn locate(&mut self, t0: f64, h: f64, k: usize, g0: f64, g1: f64) -> Result<f64, SolveError> {
         let saved = (self.t, self.pack());
         let (mut a, mut ga, mut b, mut gb) = (0.0, g0, h, g1);
         let mut side = 0i8;
@@ -474,8 +612,10 @@ impl<'m> Simulator<'m> {
             }
             let c = (a * gb - b * ga) / (gb - ga);
             tau = if c.is_finite() && c > a && c < b { c } else { 0.5 * (a + b) };
-            let (y, _, _) = self.dp_step(t0, y0, k1, tau)?;
+            self.dp_step(t0, tau)?;
+            let y = std::mem::take(&mut self.yi);
             self.unpack(&y);
+            self.yi = y;
             self.t = t0 + tau;
             self.project()?;
             let gc = self.event_values()?[k];

@@ -88,6 +88,12 @@ fn run_one(w: &Workload, args: &Args) -> Value {
         "e0_j": m.e0,
         "energy_scale_j": m.energy_scale,
         "solver_reported_max_violation": m.solver_max_violation,
+        "per_step": {
+            "substeps": m.stats.substeps as f64 / m.steps as f64,
+            "rejected_substeps": m.stats.rejected as f64 / m.steps as f64,
+            "right_hand_sides": m.stats.rhs as f64 / m.steps as f64,
+            "projections": m.stats.projections as f64 / m.steps as f64,
+        },
     });
     if !m.crank_angle_rad.is_empty() {
         v["crank_angle_rad"] = json!(m.crank_angle_rad);
