@@ -9,7 +9,7 @@ R=target/release/rbkin
 S=www/scenes/lecture
 O=www/kinetics-fixtures
 mkdir -p "$O"
-for ex in ex9-1 ex9-4 ex9-5 ex9-6; do
+for ex in ex9-1 ex9-2 ex9-3 ex9-4 ex9-5 ex9-6 ex10-1 ex10-2 ex10-3 ex10-4 ex10-6; do
   "$R" analyze "$S/$ex.json" --json > "$O/$ex.analyze.json"
 done
 "$R" simulate "$S/ex10-1.json" --json --every 0.02 > "$O/ex10-1.simulate.json"

@@ -51,7 +51,8 @@ try {
       if (!sign) continue;
       const drawn = a.filter((x) => x.kind === "reaction" && (x.name === re.joint || x.name.startsWith(`${re.joint}.`)) && !x.name.endsWith(".M"));
       const fx = drawn.reduce((s, x) => s + Number(x.fx), 0), fy = drawn.reduce((s, x) => s + Number(x.fy), 0);
-      t.check(drawn.length > 0 && near(fx, sign * re.force[0], 1e-9) && near(fy, sign * re.force[1], 1e-9),
+      const zero = Math.hypot(...re.force) < 1e-9;
+      t.check((drawn.length > 0 || zero) && near(fx, sign * re.force[0], 1e-9) && near(fy, sign * re.force[1], 1e-9),
         `${ex} ${body}: reaction ${re.joint} drawn as (${fx.toFixed(4)}, ${fy.toFixed(4)}) N = report ${sign > 0 ? "" : "−"}(${re.force.map((v) => v.toFixed(4))})`);
       const nArrow = drawn.find((x) => x.name === `${re.joint}.N`);
       if (nArrow && re.normal != null) t.check(near(Number(nArrow.value), Math.abs(re.normal)), `${ex}: N at ${re.joint} labelled ${Number(nArrow.value).toFixed(4)} = |report normal| ${Math.abs(re.normal).toFixed(4)}`);
@@ -71,10 +72,21 @@ try {
   await checkFbd("fbd-ex9-5", "ex9-5", "wheel");
   await checkFbd("fbd-ex9-6", "ex9-6", "disk");
   for (const body of ["plate", "AB", "CD"]) {
-    await page.selectOption("#body-ex9-1", body);
+    await page.selectOption("#fbd-ex9-1 .kin-body-select", body);
     await checkFbd("fbd-ex9-1", "ex9-1", body);
   }
-  await page.selectOption("#body-ex9-1", "plate");
+  await page.selectOption("#fbd-ex9-1 .kin-body-select", "plate");
+  // every body of every Chapter 9–10 scene: ΣF = m a_G and ΣM_G = I_G α close with what is drawn
+  for (const ex of await page.$$eval("#gallery-scene option", (os) => os.map((o) => o.value))) {
+    await page.selectOption("#gallery-scene", ex);
+    await page.waitForFunction((ex) => kineticsDemo.gallery[ex] && document.querySelector("#fbd-gallery .kin-balance"), ex);
+    data.reports[ex] ??= await page.evaluate((ex) => JSON.parse(JSON.stringify(kineticsDemo.gallery[ex])), ex);
+    for (const body of await page.$$eval("#fbd-gallery .kin-body-select option", (os) => os.map((o) => o.value))) {
+      await page.selectOption("#fbd-gallery .kin-body-select", body);
+      await checkFbd("fbd-gallery", ex, body);
+    }
+  }
+  await page.selectOption("#gallery-scene", "ex9-2");
   await checkFbd("fbd-ex9-4", "ex9-4", "bar");
   const appliedM = await page.$$eval("#fbd-ex9-4 .kin-free .kin-arc.kin-applied", (es) => es.map((e) => Number(e.dataset.value)));
   const M94 = data.scenes["ex9-4"].loads.find((l) => l.type === "couple").moment;
@@ -148,7 +160,7 @@ try {
   t.check(fbdAria.includes("N_C = 252.7 N") && fbdAria.includes("F_C = 9.467 N") && fbdAria.includes("W = 294.3 N"), `FBD aria-label: “${fbdAria}”`);
 
   await page.screenshot({ path: join(shots, "kinetics-1280.png"), fullPage: true });
-  for (const id of ["ex9-5", "ex9-6", "ex9-1", "ex9-4", "ex10-1", "ex10-6"]) await page.locator(`#${id}`).screenshot({ path: join(shots, `kinetics-1280-${id}.png`) });
+  for (const id of ["ex9-5", "ex9-6", "ex9-1", "ex9-4", "gallery", "ex10-1", "ex10-6"]) await page.locator(`#${id}`).screenshot({ path: join(shots, `kinetics-1280-${id}.png`) });
   await page.click("#theme");
   await page.waitForTimeout(150);
   const darkBg = await page.evaluate(() => getComputedStyle(document.body).backgroundColor);
@@ -163,7 +175,7 @@ try {
   const minFont = await phone.page.$$eval(".kin-free svg", (es) => es.map((s) => s.getBoundingClientRect().width / s.viewBox.baseVal.width * 12.5));
   t.check(minFont.every((f) => f >= 9.5), `375 px: FBD labels render at ${minFont.map((f) => f.toFixed(1)).join(", ")} px`);
   await phone.page.screenshot({ path: join(shots, "kinetics-375.png"), fullPage: true });
-  for (const id of ["ex9-5", "ex9-6", "ex9-1", "ex9-4", "ex10-1", "ex10-6"]) await phone.page.locator(`#${id}`).screenshot({ path: join(shots, `kinetics-375-${id}.png`) });
+  for (const id of ["ex9-5", "ex9-6", "ex9-1", "ex9-4", "gallery", "ex10-1", "ex10-6"]) await phone.page.locator(`#${id}`).screenshot({ path: join(shots, `kinetics-375-${id}.png`) });
   t.check(phone.errors.length === 0, `no console errors at 375 px${phone.errors.length ? ": " + phone.errors.join(" | ") : ""}`);
   await phone.ctx.close();
   const dk = await open({ width: 375, height: 812 }, "&theme=dark");

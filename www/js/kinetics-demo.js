@@ -90,14 +90,30 @@ async function main() {
 
   // Ex. 9.1: reactions of every pin, per body
   const r91 = state.reports["ex9-1"] = await get.analyze("ex9-1");
-  const sel = $("body-ex9-1");
-  const draw91 = () => fbd($("fbd-ex9-1"), r91, state.scenes["ex9-1"], { body: sel.value });
-  sel.addEventListener("change", draw91);
-  draw91();
+  fbd($("fbd-ex9-1"), r91, state.scenes["ex9-1"], { body: "plate" }); // with its own body selector
 
   // Ex. 9.4
   const r94 = state.reports["ex9-4"] = await get.analyze("ex9-4");
   fbd($("fbd-ex9-4"), r94, state.scenes["ex9-4"], { body: "bar", components: "nt" });
+
+  // every Chapter 9–10 scene: the diagrams of any body
+  const all = ["ex9-1", "ex9-2", "ex9-3", "ex9-4", "ex9-5", "ex9-6", "ex10-1", "ex10-2", "ex10-3", "ex10-4", "ex10-6"];
+  const gsel = $("gallery-scene");
+  for (const n of all) {
+    if (!texts[n]) { texts[n] = await text(`scenes/lecture/${n}.json`); state.scenes[n] = JSON.parse(texts[n]); }
+    const o = document.createElement("option");
+    o.value = n; o.textContent = state.scenes[n].title;
+    gsel.append(o);
+  }
+  state.gallery = {};
+  const drawGallery = async () => {
+    const n = gsel.value;
+    const r = state.gallery[n] ??= await get.analyze(n);
+    fbd($("fbd-gallery"), r, state.scenes[n], { selector: true });
+  };
+  gsel.value = params.get("gallery") ?? "ex9-2";
+  gsel.addEventListener("change", drawGallery);
+  await drawGallery();
 
   // Ex. 10.1: the ledger at the end and the time plots
   const s101 = state.series["ex10-1"] = await get.simulate("ex10-1", 0.02);

@@ -21,7 +21,8 @@
 //   opts.body: body name (default: the first body with a reaction). opts.components:
 //   "auto" (contacts and sliders as N and F along n, t; pins as one resultant R) | "nt"
 //   (pins too, as O_n and O_t along the joint's n, t) | "xy" (world components) |
-//   "resultant". opts.title: caption. Draws weight m g at G, every joint reaction (force
+//   "resultant". opts.title: a heading above the pair. opts.selector: a <select> of the
+//   report's bodies that redraws the pair for the chosen one (default: when it has several). Draws weight m g at G, every joint reaction (force
 //   arrows at the joint point, couples as arcs), applied forces/couples/springs/dampers and
 //   driver torques; on the kinetic diagram m a_G at G and the I_G α couple; below, the
 //   check ΣF − m a_G and ΣM_G − I_G α. Data attributes on each arrow/arc: data-kind,
@@ -255,7 +256,8 @@ function loadsOn(report, scene, body, opts) {
       if (Math.abs(T) > 1e-9 * Math.max(1, Math.abs(N)))
         forces.push({ kind: "reaction", name: `${r.joint}.F`, label: `F${sub_(r.joint)}`, at: r.point, F: mul(r.t, T), joint: r.joint, other });
     } else if (norm(F) > 1e-12) {
-      forces.push({ kind: "reaction", name: r.joint, label: `R${sub_(r.joint)}`, at: r.point, F, joint: r.joint, other });
+      const label = type === "cord" ? `T${sub_(r.joint)}` : `R${sub_(r.joint)}`;
+      forces.push({ kind: "reaction", name: r.joint, label, at: r.point, F, joint: r.joint, other, slide: type === "cord" });
     }
     if (Math.abs(r.couple) > 1e-9) couples.push({ kind: "reaction", name: `${r.joint}.M`, label: `M${sub_(r.joint)}`, at: r.point, M: r.couple * sign });
   }
@@ -457,7 +459,7 @@ function diagram(parent, { title, outline, forces, couples, scale, fmax, mmax, b
   grow(gx, gy, 10);
 
   const gF = sv("g", { class: "kin-forces" }, s);
-  const labels = [];
+  const labels = [], heads_ = [];
   const Lmax = bodySize * 0.75, Lmin = 22;
   for (const f of forces) {
     const mag = norm(f.F);
@@ -477,6 +479,7 @@ function diagram(parent, { title, outline, forces, couples, scale, fmax, mmax, b
     line.dataset.fx = String(f.F[0]); line.dataset.fy = String(f.F[1]);
     sv("title", {}, line, `${plain(f.label)}: ${u(mag, "N")}`);
     grow(a[0], a[1], 4); grow(b[0], b[1], 4);
+    heads_.push({ x0: b[0] - 7, x1: b[0] + 7, y0: b[1] - 7, y1: b[1] + 7 });
     const far = push ? a : b;
     const ld = push ? [-dir[0], -dir[1]] : dir; // the label sits beyond the free end
     labels.push({ x: far[0] + ld[0] * 6, y: far[1] + ld[1] * 6, dir: ld, text: `${f.label} = ${u(mag, "N")}`, kind: f.kind });
@@ -506,7 +509,7 @@ function diagram(parent, { title, outline, forces, couples, scale, fmax, mmax, b
   }
   // labels: anchored by direction, nudged apart vertically when they would overlap
   const gL = sv("g", { class: "kin-labels" }, s);
-  const placed = [];
+  const placed = [...heads_]; // labels keep off arrow heads and each other
   const FS = 12.5, CW = 6.9;
   for (const l of labels) {
     const anchor = l.dir[0] > 0.35 ? "start" : l.dir[0] < -0.35 ? "end" : "middle";
@@ -547,6 +550,20 @@ export function fbd(container, report, scene = null, opts = {}) {
   const body = opts.body ?? kin.reactions.flatMap((r) => r.bodies).find((b) => b !== "ground" && report.bodies[b]) ?? Object.keys(report.bodies)[0];
   const rb = report.bodies[body];
   if (!rb) { el("p", { class: "kin-note" }, container, `No body “${body}” in the report.`); return null; }
+  const moving = Object.keys(report.bodies);
+  if (opts.title || (opts.selector ?? moving.length > 1)) {
+    const top = el("div", { class: "kin-fbd-top" }, container);
+    if (opts.title) el("span", { class: "kin-fbd-title" }, top, opts.title);
+    if (opts.selector ?? moving.length > 1) {
+      const lab = el("label", { class: "kin-pick" }, top, "body ");
+      const sel = el("select", { class: "kin-body-select", "aria-label": "Body of the free-body diagram" }, lab);
+      for (const b of moving) { const o = el("option", { value: b }, sel, b); if (b === body) o.selected = true; }
+      sel.addEventListener("change", () => {
+        fbd(container, report, scene, { ...opts, body: sel.value });
+        container.querySelector(".kin-body-select")?.focus();
+      });
+    }
+  }
   const { forces, couples, notes, mp } = loadsOn(report, scene, body, opts);
   const m = mp?.m ?? NaN, I = mp?.I ?? NaN;
   const ma = mul(rb.acceleration, m), Ia = I * rb.alpha;
@@ -560,6 +577,15 @@ export function fbd(container, report, scene = null, opts = {}) {
   let size = 0;
   for (const p of [...outline.pts.map((q) => q.pos), ...outline.items.flatMap((it) => it.ps ?? [add(it.c, [it.r, it.r]), sub(it.c, [it.r, it.r])])]) size = Math.max(size, norm(sub(p, G)));
   size = Math.max(size, 1e-6);
+  // a force that acts on the body through a point off it (a cord's end on the other body) is
+  // drawn where its line of action comes nearest G (a cord: where it leaves the drum); the
+  // moment about G is the same
+  for (const f of forces) {
+    if (!(f.slide || norm(sub(f.at, G)) > 1.05 * size) || !(norm(f.F) > 0)) continue;
+    const e = mul(f.F, 1 / norm(f.F));
+    const foot = add(f.at, mul(e, dot(sub(G, f.at), e)));
+    if (norm(sub(foot, G)) <= 1.05 * size) f.at = foot;
+  }
   const bodySize = 150;
   const scale = bodySize / 2 / size;
   const fmax = Math.max(1e-12, ...forces.map((f) => norm(f.F)), norm(ma));
