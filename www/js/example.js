@@ -228,10 +228,10 @@ function renderAnswerRows() {
     const unit = a.unit ? ` ${a.unit}` : "";
     const tr = h("tr", { dataset: { name: a.name } },
       mathText(h("th", { scope: "row" }), a.label),
-      h("td", { class: "num computed", dataset: { name: a.name, value: "" } }, "…"),
-      h("td", { class: "num lecture", dataset: { lecture: a.lecture ?? "" } }, a.lecture !== null && a.lecture !== undefined ? `${a.lecture.replace(/^-/, "−")}${unit}` : "—"),
+      h("td", { class: "num computed", dataset: { name: a.name, value: "", label: "computed" } }, "…"),
+      h("td", { class: "num lecture", dataset: { lecture: a.lecture ?? "", label: "lecture" } }, a.lecture !== null && a.lecture !== undefined ? `${a.lecture.replace(/^-/, "−")}${unit}` : "—"),
       h("td", { class: "agree" }, ""),
-      h("td", { class: "ex-note" }, a.note ?? ""));
+      h("td", { class: "ex-note", dataset: { empty: a.note ? null : "1" } }, a.note ?? ""));
     tbody.append(tr);
   }
 }
@@ -330,13 +330,28 @@ function selectStep(i) {
     b.parentElement.classList.toggle("selected", on);
   }
   if (!widget) return;
-  const want = i >= 0 ? example.steps[i].overlays : defaultOverlays();
+  const want = i >= 0 ? overlaysFor(example.steps[i]) : defaultOverlays();
   try {
     for (const name of OVERLAYS) widget.setOverlay?.(name, want.includes(name));
     widget.highlight?.(i >= 0 ? example.steps[i].highlight : []);
   } catch (e) {
     console.warn("example: highlight:", e.message ?? e);
   }
+}
+
+/** A step's overlays plus those its highlighted vectors need to be seen at all. */
+function overlaysFor(step) {
+  const need = new Set([...step.overlays, "labels"]);
+  for (const entry of step.highlight) {
+    const kind = entry.split(":")[0];
+    if (kind === "v") need.add("velocity");
+    if (kind === "vrel") { need.add("velocity"); need.add("relative"); }
+    if (kind === "a" || kind === "arel") need.add("acceleration");
+    if (kind === "an" || kind === "at") { need.add("acceleration"); need.add("components"); }
+    if (kind === "ic") need.add("centres");
+    if (kind === "omega" || kind === "alpha") need.add("arcs");
+  }
+  return [...need];
 }
 
 const OVERLAYS = ["velocity", "acceleration", "components", "relative", "centres", "kennedy", "arcs", "labels", "traces", "forces"];
@@ -353,13 +368,13 @@ function defaultOverlays() {
 // ---------- kinetics numbers ----------
 const f3 = (v, unit = "") => (Number.isFinite(v) ? `${formatNumber(v, 4)}${unit ? ` ${unit}` : ""}` : "—");
 
-function table(caption, head, rows) {
+function table(caption, head, rows, cls = "") {
   const t = h("table", { class: "ex-kin-table" }, h("caption", {}, caption));
-  t.append(h("thead", {}, h("tr", {}, ...head.map((x, i) => h("th", { scope: "col", class: i ? "num" : null }, x)))));
+  if (head) t.append(h("thead", {}, h("tr", {}, ...head.map((x, i) => h("th", { scope: "col", class: i ? "num" : null }, x)))));
   const tb = h("tbody");
   for (const r of rows) tb.append(h("tr", {}, ...r.map((x, i) => (i ? h("td", { class: "num" }, x) : h("th", { scope: "row" }, x)))));
   t.append(tb);
-  return h("div", { class: "table-wrap" }, t);
+  return h("div", { class: `table-wrap ${cls}` }, t);
 }
 
 function frictionOf(joint) {
@@ -381,17 +396,18 @@ async function renderKinetics() {
     reports.push([st, r]);
     const k = r.kinetics;
     const box = h("section", { class: "ex-kin-state", dataset: { state: st.q } }, h("h3", {}, `${st.label[0].toUpperCase()}${st.label.slice(1)} (t = ${formatNumber(r.t, 4)} s)`));
+    const tables = h("div", { class: "ex-kin-tables" });
     if (!k) { box.append(h("p", { class: "muted" }, "This scene has no masses, so there is no kinetics.")); frag.append(box); continue; }
     const reactions = k.reactions.filter((x) => Math.hypot(...x.force) > 1e-9 || Math.abs(x.couple) > 1e-9);
     if (reactions.length) {
-      box.append(table("Joint reactions (force on the first body named)", ["joint", "on", "Fx (N)", "Fy (N)", "|F| (N)"],
-        reactions.map((x) => [x.joint, x.bodies[0], f3(x.force[0]), f3(x.force[1]), f3(Math.hypot(...x.force))])));
+      tables.append(table("Joint reactions (force on the first body named)", ["joint", "on", "Fx (N)", "Fy (N)", "|F| (N)"],
+        reactions.map((x) => [x.joint, x.bodies[0], f3(x.force[0]), f3(x.force[1]), f3(Math.hypot(...x.force))]), "ex-kin-wide"));
     }
     for (const c of k.contacts ?? []) {
       const fr = frictionOf(c.joint);
       const available = fr?.static !== undefined ? fr.static * c.normal : null;
       const regime = c.regime === "sliding" ? "sliding" : c.regime === "rolling" ? "rolling (no slip)" : c.regime;
-      box.append(table(`Contact ${c.joint}: ${regime}`, ["quantity", "value"], [
+      tables.append(table(`Contact ${c.joint}: ${regime}`, null, [
         ["normal force N", f3(c.normal, "N")],
         ["friction acting (along the line)", f3(c.friction, "N")],
         ["friction needed to roll", f3(Math.abs(c.friction_needed), "N")],
@@ -402,14 +418,15 @@ async function renderKinetics() {
     }
     const e = k.energy;
     const V = (e.gravity ?? 0) + (e.elastic ?? 0);
-    box.append(table("Energy", ["term", "value"], [
+    tables.append(table("Energy", null, [
       ["kinetic T", f3(e.kinetic, "J")], ["gravity V_g", f3(e.gravity, "J")], ["elastic V_e", f3(e.elastic, "J")], ["T + V", f3(e.kinetic + V, "J")],
     ]));
-    box.append(table("Momentum", ["quantity", "value"], [
+    tables.append(table("Momentum", null, [
       ["linear, x", f3(k.linear_momentum[0], "kg·m/s")], ["linear, y", f3(k.linear_momentum[1], "kg·m/s")],
       ["angular about the origin", f3(k.angular_momentum_origin, "kg·m²/s")],
       ...Object.entries(k.angular_momentum_g ?? {}).map(([b, v]) => [`angular about G of ${b}`, f3(v, "kg·m²/s")]),
     ]));
+    box.append(tables);
     frag.append(box);
   }
   out.textContent = "";
@@ -436,8 +453,9 @@ async function renderVisuals(reports) {
     if (example.chapter === 10 && rb.simulate) {
       // The run up to the answer's instant: the energy ledger (work of each load included),
       // the impacts' momentum account and time plots.
-      const series = await rb.simulate(JSON.stringify(scene), { until: Math.max(r.t, 1e-3) });
-      if (kin.energyBars && series?.energy) kin.energyBars(part("ex-energy", `Energy ledger at t = ${formatNumber(r.t, 4)} s`), series.energy, { t: r.t, initial: series.samples?.[0]?.energy });
+      const tEnd = (await ctx.report("main")).t;
+      const series = await rb.simulate(JSON.stringify(scene), { until: Math.max(tEnd, 1e-3) + 1e-6 });
+      if (kin.energyBars && series?.energy) kin.energyBars(part("ex-energy", `Energy ledger of the run, up to t = ${formatNumber(series.final?.t ?? tEnd, 4)} s`), series.energy, { t: series.final?.t ?? tEnd, initial: series.samples?.[0]?.energy });
       for (const ev of series?.events ?? []) {
         if (!ev.impulses?.length || !kin.impactAccount) continue;
         let after = null;
