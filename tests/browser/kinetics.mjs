@@ -86,6 +86,13 @@ try {
       await checkFbd("fbd-gallery", ex, body);
     }
   }
+  // the test scene with every load kind: driver torque, springs, dampers, a body-fixed force
+  await page.selectOption("#gallery-scene", "driven-bar");
+  await page.waitForFunction(() => kineticsDemo.gallery["driven-bar"] && document.querySelector("#fbd-gallery .kin-balance"));
+  const dv = await page.$$eval("#fbd-gallery .kin-free [data-kind]", (es) => es.map((e) => ({ ...e.dataset })));
+  const eff = data.reports["driven-bar"].kinetics.drivers[0].effort;
+  t.check(dv.some((x) => x.kind === "driver" && near(Number(x.value), eff)) && ["k", "c", "F"].every((n) => dv.some((x) => x.kind === "applied" && x.name === n)) && ["kt", "ct"].every((n) => dv.some((x) => x.name === n)),
+    `driven-bar: driver torque ${eff.toFixed(4)} N·m, spring, damper, force, torsion spring and rotary damper drawn (${dv.map((x) => x.name).join(", ")})`);
   await page.selectOption("#gallery-scene", "ex9-2");
   await checkFbd("fbd-ex9-4", "ex9-4", "bar");
   const appliedM = await page.$$eval("#fbd-ex9-4 .kin-free .kin-arc.kin-applied", (es) => es.map((e) => Number(e.dataset.value)));

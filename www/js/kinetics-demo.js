@@ -97,10 +97,14 @@ async function main() {
   fbd($("fbd-ex9-4"), r94, state.scenes["ex9-4"], { body: "bar", components: "nt" });
 
   // every Chapter 9–10 scene: the diagrams of any body
-  const all = ["ex9-1", "ex9-2", "ex9-3", "ex9-4", "ex9-5", "ex9-6", "ex10-1", "ex10-2", "ex10-3", "ex10-4", "ex10-6"];
+  const all = ["ex9-1", "ex9-2", "ex9-3", "ex9-4", "ex9-5", "ex9-6", "ex10-1", "ex10-2", "ex10-3", "ex10-4", "ex10-6",
+    "c9-flywheel", "c9-incline", "c9-parallel-axis", "c9-pendulum", "c9-roll-slide", "c9-thrown", "c9-unbalanced",
+    "c10-impact", "c10-pulley", "c10-race", "c10-spring-bar", "c10-winch", "driven-bar"];
+  const where = (n) => (n === "driven-bar" ? "kinetics-fixtures/driven-bar.scene.json" : `scenes/${n.startsWith("ex") ? "lecture" : "concepts"}/${n}.json`);
+  const at = { "driven-bar": { t: 0.7 } };
   const gsel = $("gallery-scene");
   for (const n of all) {
-    if (!texts[n]) { texts[n] = await text(`scenes/lecture/${n}.json`); state.scenes[n] = JSON.parse(texts[n]); }
+    if (!texts[n]) { texts[n] = await text(where(n)); state.scenes[n] = JSON.parse(texts[n]); }
     const o = document.createElement("option");
     o.value = n; o.textContent = state.scenes[n].title;
     gsel.append(o);
@@ -108,7 +112,7 @@ async function main() {
   state.gallery = {};
   const drawGallery = async () => {
     const n = gsel.value;
-    const r = state.gallery[n] ??= await get.analyze(n);
+    const r = state.gallery[n] ??= await get.analyze(n, at[n] ?? { t: 0 });
     fbd($("fbd-gallery"), r, state.scenes[n], { selector: true });
   };
   gsel.value = params.get("gallery") ?? "ex9-2";

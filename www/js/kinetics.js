@@ -384,6 +384,10 @@ function bodyOutline(report, scene, body) {
     }
   }
   const pts = names.map((k) => ({ name: k.slice(body.length + 1), pos: report.points[k].position }));
+  if (!items.length && sb && !sb.shapes && pts.length >= 2) {
+    // the scene's default: a bar through all the points, in their order
+    items.push({ type: "bar", ps: Object.keys(sb.points ?? {}).map(ptByName).filter(Boolean) });
+  }
   if (!items.length) {
     const all = [...pts.map((p) => p.pos), G];
     const hull = convexHull(all);
@@ -484,10 +488,14 @@ function diagram(parent, { title, outline, forces, couples, scale, fmax, mmax, b
     const ld = push ? [-dir[0], -dir[1]] : dir; // the label sits beyond the free end
     labels.push({ x: far[0] + ld[0] * 6, y: far[1] + ld[1] * 6, dir: ld, text: `${f.label} = ${u(mag, "N")}`, kind: f.kind });
   }
+  const ringAt = [];
   for (const c of couples) {
     if (!(Math.abs(c.M) > 0)) continue;
     const [cx, cy] = X(c.at);
-    const r = Math.max(16, Math.min(bodySize * 0.42, 14 + 26 * Math.sqrt(Math.abs(c.M) / mmax)));
+    // several couples about one point: nested arcs
+    const k = ringAt.filter((q) => Math.hypot(q[0] - cx, q[1] - cy) < 1).length;
+    ringAt.push([cx, cy]);
+    const r = Math.max(16, Math.min(bodySize * 0.42, 14 + 26 * Math.sqrt(Math.abs(c.M) / mmax))) + 10 * k;
     // arc of 270° from -135° (world ccw positive); on screen y flips, so sweep flag flips
     const ccw = c.M > 0;
     const a0 = (-3 * Math.PI) / 4 + (c.kind === "applied" ? Math.PI / 2 : 0), a1 = a0 + (3 * Math.PI) / 2;
