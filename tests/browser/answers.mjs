@@ -86,6 +86,24 @@ for (const id of wanted) {
     t.check(a.lecture === r.lecture_str && a.note === r.note && a.agree === r.agree, `${id} ${a.name}: lecture string, agree and note as in examples.json`);
     walk(a.value);
   }
+  // Every highlighted vector names points and bodies of the scene (API.md: a point name is
+  // `body.point` where two bodies share it; a relative one `X/Y` names points of one body).
+  const main = analyze(sceneText, ex.query);
+  const pts = Object.keys(main.points);
+  const bodyOf = (name) => (name.includes(".") ? (pts.includes(name) ? [name.split(".")[0]] : []) : pts.filter((k) => k.endsWith(`.${name}`)).map((k) => k.split(".")[0]));
+  const bad = [];
+  for (const entry of ex.steps.flatMap((st) => st.highlight)) {
+    const [kind, name = ""] = entry.split(":");
+    let ok;
+    if (["v", "a"].includes(kind)) ok = bodyOf(name).length === 1;
+    else if (["vrel", "arel", "an", "at"].includes(kind)) {
+      const [p, q] = name.split("/");
+      ok = q !== undefined && bodyOf(p).some((b) => bodyOf(q).includes(b));
+    } else if (["ic", "omega", "alpha"].includes(kind)) ok = name in main.bodies;
+    else ok = false;
+    if (!ok) bad.push(entry);
+  }
+  t.check(bad.length === 0, `${id}: every highlight names the scene's points and bodies${bad.length ? `; not: ${bad.join(", ")}` : ""}`);
   const got = await computeAnswers(ex, scene, analyze);
   for (const a of got) {
     const r = ref.asked.find((x) => x.name === a.name);

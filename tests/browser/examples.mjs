@@ -90,6 +90,8 @@ try {
       const g = got[a.name];
       t.check(g && near(g.value, a.value), `${id} ${a.name}: page shows ${g?.value} (${g?.error || g?.flag}), exact ${a.value}`);
     }
+    const state = await page.evaluate(() => document.getElementById("answers").dataset.state);
+    t.check(state === "lecture", `${id}: at load the givens are the lecture's (answers table state ${state})`);
     const flags = Object.values(got).map((g) => g.flag);
     t.check(!flags.some((f) => /differs|no value/.test(f)), `${id}: no answer flagged as differing (${[...new Set(flags)].join(", ")})`);
     // Steps: click each; keyboard from the first.
@@ -101,6 +103,8 @@ try {
       if ((await steps.nth(k).getAttribute("aria-pressed")) === "true") clicks++;
     }
     t.check(n >= 2 && clicks === n, `${id}: all ${n} steps select on click`);
+    const unknown = await steps.evaluateAll((bs) => bs.map((b) => b.dataset.unknown ?? "?").filter((u) => u !== ""));
+    t.check(unknown.length === 0, `${id}: the figure knows every highlighted vector${unknown.length ? ` (unknown: ${unknown.join(" | ")})` : ""}`);
     await steps.nth(0).focus();
     await page.keyboard.press("Enter");
     await page.keyboard.press("ArrowDown");

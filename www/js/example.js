@@ -101,6 +101,7 @@ function pager(index, id) {
 
 function renderIndex(index) {
   document.title = "Worked examples — rbkin";
+  $("kicker").textContent = "Chapters 8–10";
   $("index").hidden = false;
   const list = $("index-list");
   const names = { 8: "Chapter 8 — plane kinematics", 9: "Chapter 9 — Newton's second law", 10: "Chapter 10 — energy and momentum" };
@@ -208,7 +209,7 @@ function paramInputs() {
 function changedGivens() {
   return (example.params ?? []).some((p, i) => {
     const typed = Number($("params").querySelector(`input[type=number][data-param="${i}"]`)?.value);
-    return Math.abs(typed - paramValue(p, baseScene)) > 1e-12 * Math.max(1, Math.abs(typed));
+    return !(Math.abs(typed - paramValue(p, baseScene)) <= 1e-9 * Math.max(1, Math.abs(typed)));
   });
 }
 
@@ -332,8 +333,14 @@ function selectStep(i) {
   if (!widget) return;
   const want = i >= 0 ? overlaysFor(example.steps[i]) : defaultOverlays();
   try {
-    for (const name of OVERLAYS) widget.setOverlay?.(name, want.includes(name));
-    widget.highlight?.(i >= 0 ? example.steps[i].highlight : []);
+    const known = rb?.OVERLAYS ? rb.OVERLAYS.map((o) => (Array.isArray(o) ? o[0] : o)) : OVERLAYS;
+    for (const name of known) {
+      try { widget.setOverlay?.(name, want.includes(name)); } catch (e) { console.warn(`example: overlay ${name}:`, e.message ?? e); }
+    }
+    const unknown = widget.highlight?.(i >= 0 ? example.steps[i].highlight : []);
+    const b = $("steps").querySelector(`.ex-step[data-step="${i}"]`);
+    if (b) b.dataset.unknown = Array.isArray(unknown) ? unknown.join(",") : "";
+    if (Array.isArray(unknown) && unknown.length) console.warn(`example ${example.id}, step ${i + 1}: the figure does not know ${unknown.join(", ")}`);
   } catch (e) {
     console.warn("example: highlight:", e.message ?? e);
   }
