@@ -99,6 +99,18 @@ try {
   const M94 = data.scenes["ex9-4"].loads.find((l) => l.type === "couple").moment;
   t.check(appliedM.length === 1 && near(appliedM[0], M94), `ex9-4: applied couple drawn ${appliedM} = scene M ${M94} N·m`);
 
+  if (source !== "fixtures" && await page.evaluate(() => kineticsDemo.source === "live")) {
+    // live: the diagram follows the motion (analyze at the slider's time)
+    await page.fill("#time-ex9-5", "0.3");
+    await page.waitForFunction(() => Math.abs(kineticsDemo.reports["ex9-5"].t - 0.3) < 1e-9, null, { timeout: 20000 });
+    data.reports["ex9-5"] = await page.evaluate(() => JSON.parse(JSON.stringify(kineticsDemo.reports["ex9-5"])));
+    await page.waitForTimeout(50);
+    await checkFbd("fbd-ex9-5", "ex9-5", "wheel");
+    await page.fill("#time-ex9-5", "0");
+    await page.waitForFunction(() => kineticsDemo.reports["ex9-5"].t === 0, null, { timeout: 20000 });
+    data.reports["ex9-5"] = await page.evaluate(() => JSON.parse(JSON.stringify(kineticsDemo.reports["ex9-5"])));
+  }
+
   // ---- rolling indicator ----
   const roll = (id) => page.$eval(`#${id} .kin-roll`, (e) => ({ ...e.dataset, aria: e.getAttribute("aria-label") }));
   const c95 = data.reports["ex9-5"].kinetics.contacts[0];
