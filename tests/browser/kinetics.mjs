@@ -12,8 +12,9 @@ import { join } from "node:path";
 
 const shots = "/tmp/rbkin-shots";
 mkdirSync(shots, { recursive: true });
-// live (rbkin.js with its wasm bundle in the site) when the site has it, else the CLI's JSON
-const source = process.env.KIN_SOURCE ?? (existsSync(join(dist, "js/rbkin.js")) && existsSync(join(dist, "pkg")) ? "live" : "fixtures");
+// auto (live through rbkin.js where it loads and solves, else the CLI's JSON) when the site has
+// the wasm bundle, else the CLI's JSON; KIN_SOURCE=live insists on live
+const source = process.env.KIN_SOURCE ?? (existsSync(join(dist, "js/rbkin.js")) && existsSync(join(dist, "pkg")) ? "auto" : "fixtures");
 const t = tally("kinetics");
 const server = await serve(dist);
 const browser = await launch();
@@ -33,7 +34,9 @@ try {
   const ready = await page.evaluate(() => document.body.dataset.ready);
   t.check(ready === "1", `demo page drew everything (source ${await page.evaluate(() => document.body.dataset.source)}; ready=${ready})`);
   const data = await page.evaluate(() => JSON.parse(JSON.stringify({ reports: kineticsDemo.reports, series: kineticsDemo.series, impact: kineticsDemo.impact, scenes: kineticsDemo.scenes })));
-  if (source === "fixtures") {
+  const shown = await page.evaluate(() => kineticsDemo.source);
+  if (source === "live") t.check(shown === "live", "the page computes live with rbkin.js");
+  if (shown === "fixtures") {
     // the page's data are the CLI's JSON, byte for byte
     const fx = JSON.parse(readFileSync(join(dist, "kinetics-fixtures/ex9-5.analyze.json"), "utf8"));
     t.check(JSON.stringify(fx.kinetics) === JSON.stringify(data.reports["ex9-5"].kinetics), "fixture mode: ex9-5 report is the CLI's");
@@ -99,7 +102,7 @@ try {
   const M94 = data.scenes["ex9-4"].loads.find((l) => l.type === "couple").moment;
   t.check(appliedM.length === 1 && near(appliedM[0], M94), `ex9-4: applied couple drawn ${appliedM} = scene M ${M94} N·m`);
 
-  if (source !== "fixtures" && await page.evaluate(() => kineticsDemo.source === "live")) {
+  if (shown === "live") {
     // live: the diagram follows the motion (analyze at the slider's time)
     await page.fill("#time-ex9-5", "0.3");
     await page.waitForFunction(() => Math.abs(kineticsDemo.reports["ex9-5"].t - 0.3) < 1e-9, null, { timeout: 20000 });

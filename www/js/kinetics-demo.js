@@ -39,6 +39,7 @@ async function liveApi(probeText) {
     return api;
   } catch (e) {
     if (wanted === "live") throw e;
+    state.liveError = String(e?.message ?? e); // why the page shows the saved output instead
     return null;
   }
 }
@@ -53,7 +54,7 @@ async function main() {
     analyze: api ? (n, o = { t: 0 }) => api.analyze(texts[n], o) : (n, o = {}) => json(`kinetics-fixtures/${n}${o.event ? ".impact" : ""}.analyze.json`),
     simulate: api ? (n, every) => api.simulate(texts[n], { until: state.scenes[n].simulation?.until ?? 5, every }) : (n) => json(`kinetics-fixtures/${n}.simulate.json`),
   };
-  $("source").textContent = api ? "Live: computed in this page by rbkin.js." : "From saved solver output (kinetics-fixtures/): rbkin.js is not loaded.";
+  $("source").textContent = api ? "Live: computed in this page by rbkin.js." : `From saved solver output (kinetics-fixtures/)${state.liveError ? `: rbkin.js did not load or solve (${state.liveError})` : ""}.`;
   document.body.dataset.source = state.source;
 
   // Ex. 9.5: the wheel, and its contact against a chosen μs
