@@ -71,6 +71,18 @@ try {
     await page.close();
   }
 
+  if (!only || only.includes("8.3")) {
+    // URL state: the givens and the step a student shares come back.
+    const { page, errors } = await open("example.html?id=8.3&p0=6&step=2");
+    const g = await shown(page);
+    t.check(near(g.omega_BD.value, -3) && g.omega_BD.flag === "givens changed", `8.3 from the URL with ω_AB = 6: ω_BD = ${g.omega_BD.value}`);
+    t.check((await page.locator("#steps .ex-step").nth(1).getAttribute("aria-pressed")) === "true", "8.3 from the URL: step 2 selected");
+    await page.locator("#steps .ex-step").nth(2).click();
+    t.check(new URL(page.url()).searchParams.get("step") === "3" && new URL(page.url()).searchParams.get("p0") === "6", `the URL follows the page (${new URL(page.url()).search})`);
+    t.check(errors.length === 0, `8.3 from the URL: no console errors ${errors.join(" | ")}`);
+    await page.close();
+  }
+
   for (const id of ids) {
     const ref = reference.find((e) => e.id === id);
     const { page, errors } = await open(`example.html?id=${id}`);

@@ -158,7 +158,8 @@ function renderStatic() {
   form.textContent = "";
   if (!(example.params ?? []).length) $("params-section").hidden = true;
   (example.params ?? []).forEach((p, i) => {
-    const v = paramValue(p, baseScene);
+    const fromUrl = params.get(`p${i}`);
+    const v = fromUrl !== null && fromUrl.trim() !== "" && Number.isFinite(Number(fromUrl)) ? Number(fromUrl) : paramValue(p, baseScene);
     const id = `param-${i}`;
     const unit = p.unit ? ` (${p.unit})` : "";
     const range = h("input", { type: "range", min: p.min, max: p.max, step: p.step, value: v, "aria-label": `${p.label}${unit}, slider`, dataset: { param: String(i) } });
@@ -311,6 +312,7 @@ async function solveNow() {
     await renderKinetics();
     showError("param-error", failed ? `${failed.label.replace(/\$/g, "")}: ${failed.error}` : "");
     $("solve-state").textContent = "Up to date.";
+    saveState();
   } catch (e) {
     if (seq !== solveSeq) return;
     showError("param-error", `These givens cannot be solved: ${e.message ?? e}`);
@@ -323,8 +325,21 @@ async function solveNow() {
 }
 
 // ---------- steps ----------
+/** Puts the givens that differ from the lecture's and the selected step into the URL. */
+function saveState() {
+  if (!example) return;
+  const q = new URLSearchParams({ id: example.id });
+  (example.params ?? []).forEach((p, i) => {
+    const typed = $("params").querySelector(`input[type=number][data-param="${i}"]`)?.value;
+    if (typed !== undefined && typed !== "" && !(Math.abs(Number(typed) - paramValue(p, baseScene)) <= 1e-9 * Math.max(1, Math.abs(Number(typed))))) q.set(`p${i}`, typed);
+  });
+  if (selected >= 0) q.set("step", String(selected + 1));
+  try { history.replaceState(null, "", `?${q}`); } catch { /* file: URLs */ }
+}
+
 function selectStep(i) {
   selected = i;
+  saveState();
   for (const b of $("steps").querySelectorAll(".ex-step")) {
     const on = Number(b.dataset.step) === i;
     b.setAttribute("aria-pressed", String(on));
@@ -533,6 +548,8 @@ async function start() {
     showError("page-error", `The figure could not start: ${e.message ?? e}`);
   }
   await solveNow();
+  const step = Number(params.get("step"));
+  if (Number.isInteger(step) && step >= 1 && step <= example.steps.length) selectStep(step - 1);
   document.body.dataset.ready = "1";
 }
 
