@@ -172,6 +172,8 @@ try {
   const resH = Number(await page.$eval("#impact-ex10-6 .kin-balance", (e) => e.dataset.residualMoment));
   const IA = 1 / 3; // m L²/3 of the 1 kg, 1 m rod about A
   t.check(near(Number(imp.H.before), IA * wb.bar, 1e-9) && near(Number(imp.H.after), IA * wa.bar, 1e-9) && resH < 1e-9, `ex10-6 H_A ${Number(imp.H.before).toFixed(4)} + angular impulse = ${Number(imp.H.after).toFixed(4)} (= I_A ω), balance ${resH.toExponential(2)}`);
+  const eScene = data.scenes["ex10-6"].events[0].actions[0].restitution;
+  t.check(imp.vn && near(Number(imp.vn.impulse), eScene, 1e-9), `ex10-6: v_K along n ${Number(imp.vn?.before).toFixed(4)} → ${Number(imp.vn?.after).toFixed(4)} m/s, −v′/v = ${imp.vn?.impulse} = scene e ${eScene}`);
   const eShown = await page.$eval("#impact-ex10-6 caption", (e) => e.textContent);
   t.check(eShown.includes("e = 0.7071"), `impact caption: ${eShown}`);
 
@@ -188,6 +190,10 @@ try {
   const darkBg = await page.evaluate(() => getComputedStyle(document.body).backgroundColor);
   t.check(darkBg === "rgb(23, 24, 27)", `dark theme button: body background ${darkBg}`);
   await page.screenshot({ path: join(shots, "kinetics-1280-dark.png"), fullPage: true });
+  await page.locator("#ex10-6").screenshot({ path: join(shots, "kinetics-1280-dark-ex10-6.png") });
+  // the plots were redrawn in the dark colours (uPlot draws on a canvas: its axis colour)
+  const axisColour = await page.evaluate(() => { const u = document.querySelector("#plots-ex10-1")._kinPlots[0]; const st = u.axes[0].stroke; return typeof st === "function" ? st(u, 0) : st; });
+  t.check(axisColour === "#ececef", `time plots follow the theme: axis colour ${axisColour}`);
   t.check(errors.length === 0, `no console errors at 1280 px${errors.length ? ": " + errors.join(" | ") : ""}`);
   await ctx.close();
 
@@ -200,6 +206,16 @@ try {
   for (const id of ["ex9-5", "ex9-6", "ex9-1", "ex9-4", "gallery", "ex10-1", "ex10-6"]) await phone.page.locator(`#${id}`).screenshot({ path: join(shots, `kinetics-375-${id}.png`) });
   t.check(phone.errors.length === 0, `no console errors at 375 px${phone.errors.length ? ": " + phone.errors.join(" | ") : ""}`);
   await phone.ctx.close();
+  // prefers-color-scheme: dark with no data-theme on the page
+  {
+    const ctx2 = await browser.newContext({ viewport: { width: 800, height: 600 }, colorScheme: "dark" });
+    const p2 = await ctx2.newPage();
+    await p2.goto(`${server.url}/kinetics-demo.html?source=${source}`);
+    await p2.waitForFunction(() => document.body.dataset.ready);
+    const bg = await p2.evaluate(() => getComputedStyle(document.body).backgroundColor);
+    t.check(bg === "rgb(23, 24, 27)", `prefers-color-scheme: dark gives the dark theme (body ${bg})`);
+    await ctx2.close();
+  }
   const dk = await open({ width: 375, height: 812 }, "&theme=dark");
   await dk.page.screenshot({ path: join(shots, "kinetics-375-dark.png"), fullPage: true });
   for (const id of ["ex9-5", "ex9-1", "ex10-1"]) await dk.page.locator(`#${id}`).screenshot({ path: join(shots, `kinetics-375-dark-${id}.png`) });

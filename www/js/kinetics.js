@@ -53,7 +53,22 @@
 //
 // Helpers: massProperties(scene, body) → { m, I } (SI); contactFriction(scene, joint) →
 // { static, kinetic } | null; seriesColumns(series, opts) → { t, columns: [{ key, label,
-// unit, group, values }] }; fmt(x) → the label text of a number.
+// unit, group, values }] }; fmt(x) → the label text of a number (4 significant figures,
+// true minus); fexp(x) → a residual in exponent form.
+//
+// Following a widget (the diagrams update with the motion):
+//   const scene = JSON.parse(sceneText), box = document.querySelector("#fbd");
+//   widget.addEventListener("rbkin-change", () => fbd(box, widget.report(), scene));
+//   // the body picked in the diagram's own selector is kept from call to call
+// A series for the plots and the ledger: `await simulate(sceneText, { until, every: 0.02 })`;
+// an impact: `ev = series.events.find((e) => e.impulses.length)` and
+// `impactAccount(box, ev, { scene, report: await analyze(sceneText, { event: ev.name }) })`.
+//
+// Sign conventions are the report's: a reaction acts on its joint's first body (the second
+// feels the opposite); couples and α are counter-clockwise positive; arrows are drawn with a
+// square-root length scale shared by both diagrams (their labels carry the values); a force
+// that pushes into the body is drawn with its head at the point, others with their tail.
+// Labels write subscripts as N_C / R_{axle1} (rendered as subscripts; aria-labels keep "_").
 
 import uPlot from "../vendor/uplot/uPlot.esm.js";
 
@@ -555,8 +570,11 @@ export function fbd(container, report, scene = null, opts = {}) {
   clear(container, "kin-fbd");
   const kin = report?.kinetics;
   if (!kin) { el("p", { class: "kin-note" }, container, "No kinetics in this report (the scene has no masses)."); return null; }
-  const body = opts.body ?? kin.reactions.flatMap((r) => r.bodies).find((b) => b !== "ground" && report.bodies[b]) ?? Object.keys(report.bodies)[0];
+  // called again (rbkin-change) without opts.body: the body chosen last in this container
+  const keep = container._kinBody && report.bodies?.[container._kinBody] ? container._kinBody : null;
+  const body = opts.body ?? keep ?? kin.reactions.flatMap((r) => r.bodies).find((b) => b !== "ground" && report.bodies[b]) ?? Object.keys(report.bodies)[0];
   const rb = report.bodies[body];
+  container._kinBody = body;
   if (!rb) { el("p", { class: "kin-note" }, container, `No body “${body}” in the report.`); return null; }
   const moving = Object.keys(report.bodies);
   if (opts.title || (opts.selector ?? moving.length > 1)) {
@@ -567,7 +585,8 @@ export function fbd(container, report, scene = null, opts = {}) {
       const sel = el("select", { class: "kin-body-select", "aria-label": "Body of the free-body diagram" }, lab);
       for (const b of moving) { const o = el("option", { value: b }, sel, b); if (b === body) o.selected = true; }
       sel.addEventListener("change", () => {
-        fbd(container, report, scene, { ...opts, body: sel.value });
+        container._kinBody = sel.value;
+        fbd(container, report, scene, { ...opts, body: undefined });
         container.querySelector(".kin-body-select")?.focus();
       });
     }
@@ -920,6 +939,12 @@ export function impactAccount(container, event, opts = {}) {
         J = add(J, mul(v, sgn)); JH += cross(sub(at, O), mul(v, sgn));
       }
       mom = { O, pinName: pin?.joint ?? "O", pb: mul(p, k), pa: p, H0: H * k, H1: H, J, JH };
+      // the striking point's normal velocity: e = −v′_n / v_n
+      const vK = act && report.points?.[act.point]?.velocity;
+      if (vK && norm(act.normal) > 0) {
+        const nn = mul(act.normal, 1 / norm(act.normal));
+        mom.vn = { point: act.point.split(".").pop(), before: dot(vK, nn) * k, after: dot(vK, nn) };
+      }
     }
   }
   const wrap = el("div", { class: "kin-impact-box" }, container);
@@ -944,6 +969,7 @@ export function impactAccount(container, event, opts = {}) {
     row("px", "p_x, kg·m/s", V(mom.pb[0]), V(mom.J[0]), V(mom.pa[0]));
     row("py", "p_y, kg·m/s", V(mom.pb[1]), V(mom.J[1]), V(mom.pa[1]));
     row("H", `H_${mom.pinName}, kg·m²/s`, V(mom.H0), V(mom.JH), V(mom.H1));
+    if (mom.vn) row("vn", `v_${mom.vn.point} along n, m/s`, V(mom.vn.before), { text: `e = ${fmt(-mom.vn.after / mom.vn.before)}`, value: -mom.vn.after / mom.vn.before }, V(mom.vn.after));
   }
   const Ta = report?.kinetics?.energy?.kinetic;
   const loss = event.energy_before - event.energy_after;
