@@ -16,7 +16,14 @@ mkdirSync(shots, { recursive: true });
 // the wasm bundle, else the CLI's JSON; KIN_SOURCE=live insists on live
 const source = process.env.KIN_SOURCE ?? (existsSync(join(dist, "js/rbkin.js")) && existsSync(join(dist, "pkg")) ? "auto" : "fixtures");
 const t = tally("kinetics");
-const server = await serve(dist);
+// a bare page that links no stylesheet: kinetics.js adds its own (and uPlot's for plots)
+const bare = {
+  "/kin-bare.html": { body: '<!doctype html><html lang="en"><head><meta charset="utf-8"><title>bare</title><link rel="icon" href="data:,"><script type="module" src="kin-bare.js"></script></head><body><div id="a"></div><div id="b"></div></body></html>' },
+  "/kin-bare.js": { type: "text/javascript", body: 'import { fbd, timePlot } from "./js/kinetics.js";\n'
+    + 'const [r, sc, s] = await Promise.all(["kinetics-fixtures/ex9-5.analyze.json", "scenes/lecture/ex9-5.json", "kinetics-fixtures/ex10-1.simulate.json"].map((u) => fetch(u).then((x) => x.json())));\n'
+    + 'fbd(document.getElementById("a"), r, sc); timePlot(document.getElementById("b"), s, { quantities: ["omega"] }); document.body.dataset.ready = "1";\n' },
+};
+const server = await serve(dist, { extra: bare });
 const browser = await launch();
 const near = (a, b, tol = 1e-9) => Number.isFinite(a) && Math.abs(a - b) <= tol * Math.max(1, Math.abs(b));
 
@@ -206,6 +213,17 @@ try {
   for (const id of ["ex9-5", "ex9-6", "ex9-1", "ex9-4", "gallery", "ex10-1", "ex10-6"]) await phone.page.locator(`#${id}`).screenshot({ path: join(shots, `kinetics-375-${id}.png`) });
   t.check(phone.errors.length === 0, `no console errors at 375 px${phone.errors.length ? ": " + phone.errors.join(" | ") : ""}`);
   await phone.ctx.close();
+  {
+    const ctx3 = await browser.newContext({ viewport: { width: 800, height: 600 } });
+    const p3 = await ctx3.newPage();
+    const e3 = watchErrors(p3);
+    await p3.goto(`${server.url}/kin-bare.html`);
+    await p3.waitForFunction(() => document.body.dataset.ready);
+    const links = await p3.$$eval("link[rel=stylesheet]", (ls) => ls.map((l) => l.getAttribute("href").split("/").pop()));
+    await p3.waitForFunction(() => getComputedStyle(document.querySelector(".kin-diagram")).borderTopStyle === "solid");
+    t.check(links.includes("kinetics.css") && links.includes("uPlot.min.css") && e3.length === 0, `a page without the stylesheets gets them: ${links.join(", ")}${e3.length ? " — " + e3.join(" | ") : ""}`);
+    await ctx3.close();
+  }
   // prefers-color-scheme: dark with no data-theme on the page
   {
     const ctx2 = await browser.newContext({ viewport: { width: 800, height: 600 }, colorScheme: "dark" });

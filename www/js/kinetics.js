@@ -1,7 +1,8 @@
 // kinetics.js — the kinetics visuals of the rbkin textbook (issue 5, deliverable 3).
 //
 // An ES module with no dependencies but the vendored uPlot (../vendor/uplot/uPlot.esm.js,
-// styles ../vendor/uplot/uPlot.min.css + ../css/kinetics.css). Every function is pure with
+// styles ../vendor/uplot/uPlot.min.css + ../css/kinetics.css; a page that does not link them
+// gets them added to its <head> on the first draw). Every function is pure with
 // respect to its data: it takes the JSON objects that `analyze()` / `simulate()` of js/rbkin.js
 // (or `rbkin analyze|simulate --json`) return, plus optionally the scene object (parsed scene
 // JSON; needed for masses, applied loads and friction coefficients), and (re)draws into
@@ -90,7 +91,20 @@ function sv(tag, attrs = {}, parent = null, text = null) {
   if (parent) parent.appendChild(e);
   return e;
 }
+/** Adds css/kinetics.css (and uPlot's CSS for plots) to the page unless it links them already. */
+function ensureStyles(uplot = false) {
+  if (typeof document === "undefined") return;
+  const want = [["kinetics.css", "../css/kinetics.css"], ...(uplot ? [["uPlot.min.css", "../vendor/uplot/uPlot.min.css"]] : [])];
+  for (const [name, rel] of want) {
+    if ([...document.querySelectorAll('link[rel="stylesheet"]')].some((l) => l.href.endsWith(name))) continue;
+    const l = document.createElement("link");
+    l.rel = "stylesheet";
+    l.href = new URL(rel, import.meta.url).href;
+    document.head.appendChild(l);
+  }
+}
 function clear(container, cls) {
+  ensureStyles(cls === "kin-plots");
   while (container.firstChild) container.removeChild(container.firstChild);
   container.classList.add("kin", cls);
 }
@@ -704,6 +718,7 @@ export function energyBars(container, ledger, opts = {}) {
   const V = ledger.gravity + el_.reduce((s, [, v]) => s + v, 0);
   const U = (ledger.work ?? []).reduce((s, [, v]) => s + v, 0);
   if (ledger.work) rows.push({ key: "E", label: "T + V − ΣU", value: ledger.kinetic + V - U, cls: "kin-e-sum" });
+  else rows.push({ key: "E", label: "T + V", value: ledger.kinetic + V, cls: "kin-e-sum" });
   if (opts.initial) {
     const i = opts.initial, Vi = i.gravity + (Array.isArray(i.elastic) ? i.elastic.reduce((s, [, v]) => s + v, 0) : i.elastic ?? 0);
     rows.push({ key: "E0", label: "E₀ = T₀ + V₀", value: i.kinetic + Vi - (i.work ?? []).reduce((s, [, v]) => s + v, 0), cls: "kin-e-sum" });
