@@ -155,7 +155,9 @@ function showProblems(text, problems) {
     const b = document.createElement("button");
     b.type = "button";
     b.className = "path";
-    b.textContent = pr.path || "$";
+    const code = document.createElement("code");
+    code.textContent = pr.path || "$";
+    b.append(code);
     b.setAttribute("aria-label", `Go to ${pr.path || "$"}, line ${line}`);
     b.addEventListener("click", () => goToLine(line));
     li.append(b, ` (line ${line}): `, String(pr.message ?? ""));

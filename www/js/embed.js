@@ -71,6 +71,19 @@ function widgetHeight() {
   return Math.max(180, Math.round(innerHeight - bar.offsetHeight - controls));
 }
 
+/** Once the controls have their real size, make the figure fill the frame exactly. The
+ *  height attribute is read once by the element, so the canvas is resized directly. */
+function fitHeight() {
+  if (state.height) return;
+  const canvas = widget.shadowRoot?.querySelector("canvas");
+  if (!canvas) return;
+  const spare = innerHeight - document.documentElement.scrollHeight;
+  if (Math.abs(spare) < 4) return;
+  const h = Math.max(160, canvas.getBoundingClientRect().height + spare);
+  canvas.style.height = `${Math.floor(h) - 2}px`;
+}
+addEventListener("resize", () => { if (widget) fitHeight(); });
+
 async function start() {
   state = parseHash(location.hash);
   selected = state.select;
@@ -97,6 +110,7 @@ async function start() {
   stage.append(widget);
 
   try { await widget.ready; } catch (e) { fail(e.message); return; }
+  fitHeight();
   if (state.t) { try { widget.setTime(state.t); } catch { /* keep t = 0 */ } }
   if (selected) { try { widget.select(selected); } catch { selected = null; } }
   fillSelect(widget.report());
@@ -120,9 +134,10 @@ copyButton.addEventListener("click", async () => {
   const url = location.href.split("#")[0] + "#" + currentHash();
   history.replaceState(null, "", "#" + currentHash());
   const ok = await copyText(url);
-  copyButton.textContent = ok ? "Link copied" : "Copy the address bar";
+  const label = copyButton.firstChild;
+  label.nodeValue = ok ? "Link copied" : "Copy the address bar";
   statusEl.textContent = ok ? "Link to this view copied." : "Copying was refused; the address of this page is the link.";
-  setTimeout(() => { copyButton.textContent = "Copy link to this view"; }, 1800);
+  setTimeout(() => { label.nodeValue = "Copy link"; }, 1800);
 });
 
 $("embed-open").href = new URL("index.html", location.href).href;
