@@ -133,6 +133,17 @@ try {
   r = await roll("roll-ex9-5");
   t.check(r.verdict.startsWith("sliding") && near(Number(r.available), 0.03 * c95.normal), `ex9-5 with μs = 0.03 < ${c95.min_mu_static.toFixed(4)}: ${r.verdict}`);
   await page.fill("#mu-ex9-5", "0.12");
+  // Ex. 9.5's scene gives no μs: without opts.mu_s the indicator says what rolling needs instead of a bar
+  const noMu = await page.evaluate(async () => {
+    const k = await import("./js/kinetics.js");
+    const d = document.createElement("div"); document.body.append(d);
+    const c = kineticsDemo.reports["ex9-5"].kinetics.contacts[0];
+    k.rollingIndicator(d, c);
+    const out = { text: d.querySelector(".kin-roll-need")?.textContent, svg: !!d.querySelector("svg"), aria: d.querySelector(".kin-roll").getAttribute("aria-label") };
+    d.remove();
+    return out;
+  });
+  t.check(noMu.text?.includes("μs ≥ 0.03746") && !noMu.svg && /μs not given: rolling/.test(noMu.aria), `no μs: “${noMu.text}” (no bar)`);
   const c96 = data.reports["ex9-6"].kinetics.contacts[0];
   r = await roll("roll-ex9-6");
   const mu96 = data.scenes["ex9-6"].joints[0].friction.static;

@@ -679,26 +679,34 @@ export function rollingIndicator(container, contact, opts = {}) {
   const head = el("div", { class: "kin-roll-head" }, box);
   el("span", { class: "kin-badge" }, head, sliding ? "Sliding" : verdict === "contact lost" ? "Contact lost" : "Rolling");
   el("span", { class: "kin-roll-title" }, head, `contact ${contact.joint}: N = ${u(N, "N")}`);
-  const W = 320, H = 64;
-  const s = sv("svg", { viewBox: `0 0 ${W} ${H}`, class: "kin-roll-svg", "aria-hidden": "true" }, box);
-  const top = Math.max(needed, available ?? 0, Math.abs(contact.friction)) * 1.15 || 1;
-  const x = (v) => 8 + ((W - 16) * v) / top;
-  sv("rect", { x: 8, y: 14, width: W - 16, height: 18, rx: 3, class: "kin-track" }, s);
-  const bar = sv("rect", { x: 8, y: 14, width: Math.max(1, x(needed) - 8), height: 18, rx: 3, class: "kin-need" }, s);
-  bar.dataset.value = String(needed);
-  if (available != null) {
-    sv("line", { x1: x(available), x2: x(available), y1: 8, y2: 38, class: "kin-avail" }, s);
-    sv("text", { x: Math.min(x(available), W - 4), y: 52, "text-anchor": x(available) > W * 0.6 ? "end" : "middle", class: "kin-small" }, s, `μs N = ${u(available, "N")}`);
+  if (available == null) {
+    // no μs to compare with: what rolling needs, in words
+    const p = el("p", { class: "kin-roll-need" }, box, `Rolling needs a friction force of ${u(needed, "N")}`
+      + (contact.min_mu_static != null ? `, so μs ≥ ${fmt(contact.min_mu_static)}` : "") + " (the scene gives no μs).");
+    p.dataset.value = String(needed);
   }
-  const needText = `needed ${u(needed, "N")}`;
-  const inside = x(needed) - 8 > needText.length * 6.6 + 8;
-  sv("text", inside ? { x: 14, y: 27.5, class: "kin-small kin-on-bar" } : { x: x(needed) + 5, y: 27.5, class: "kin-small" }, s, needText);
+  const W = 320, H = 64;
+  const s = available == null ? null : sv("svg", { viewBox: `0 0 ${W} ${H}`, class: "kin-roll-svg", "aria-hidden": "true" }, box);
+  if (s) {
+    const top = Math.max(needed, available ?? 0, Math.abs(contact.friction)) * 1.15 || 1;
+    const x = (v) => 8 + ((W - 16) * v) / top;
+    sv("rect", { x: 8, y: 14, width: W - 16, height: 18, rx: 3, class: "kin-track" }, s);
+    const bar = sv("rect", { x: 8, y: 14, width: Math.max(1, x(needed) - 8), height: 18, rx: 3, class: "kin-need" }, s);
+    bar.dataset.value = String(needed);
+    if (available != null) {
+      sv("line", { x1: x(available), x2: x(available), y1: 8, y2: 38, class: "kin-avail" }, s);
+      sv("text", { x: Math.min(x(available), W - 4), y: 52, "text-anchor": x(available) > W * 0.6 ? "end" : "middle", class: "kin-small" }, s, `μs N = ${u(available, "N")}`);
+    }
+    const needText = `needed ${u(needed, "N")}`;
+    const inside = x(needed) - 8 > needText.length * 6.6 + 8;
+    sv("text", inside ? { x: 14, y: 27.5, class: "kin-small kin-on-bar" } : { x: x(needed) + 5, y: 27.5, class: "kin-small" }, s, needText);
+  }
   const dl = el("dl", { class: "kin-facts" }, box);
   const fact = (k, v) => { el("dt", {}, dl, k); el("dd", {}, dl, v); };
   fact("friction needed to roll", u(needed, "N"));
-  fact("friction available μs N", available != null ? `${u(available, "N")} (μs = ${fmt(mus)})` : "μs not given");
+  if (available != null) fact("friction available μs N", `${u(available, "N")} (μs = ${fmt(mus)})`);
   if (sliding) fact("friction acting μk N", `${u(Math.abs(contact.friction), "N")}${muk != null ? ` (μk = ${fmt(muk)})` : ""}`);
-  fact("least μs to roll", contact.min_mu_static != null ? fmt(contact.min_mu_static) : "—");
+  if (available != null) fact("least μs to roll", contact.min_mu_static != null ? fmt(contact.min_mu_static) : "—");
   if (Math.abs(contact.slip_velocity) > 1e-9) fact("slip velocity", u(contact.slip_velocity, "m/s"));
   el("p", { class: "kin-sr" }, box, aria);
   return { verdict, needed, available, minMu: contact.min_mu_static };
