@@ -218,8 +218,20 @@ try {
   const phone = await open({ width: 375, height: 812 });
   const sw = await phone.page.evaluate(() => document.documentElement.scrollWidth);
   t.check(sw <= 375, `375 px: no sideways scrolling (scrollWidth ${sw})`);
-  const minFont = await phone.page.$$eval(".kin-free svg", (es) => es.map((s) => s.getBoundingClientRect().width / s.viewBox.baseVal.width * 12.5));
-  t.check(minFont.every((f) => f >= 9.5), `375 px: FBD labels render at ${minFont.map((f) => f.toFixed(1)).join(", ")} px`);
+  // label size on a phone, over every body of every gallery scene
+  const sizes = [];
+  for (const ex of await phone.page.$$eval("#gallery-scene option", (os) => os.map((o) => o.value))) {
+    await phone.page.selectOption("#gallery-scene", ex);
+    await phone.page.waitForFunction((ex) => kineticsDemo.gallery[ex] && document.querySelector("#fbd-gallery svg"), ex);
+    for (const body of await phone.page.$$eval("#fbd-gallery .kin-body-select option", (os) => os.map((o) => o.value))) {
+      await phone.page.selectOption("#fbd-gallery .kin-body-select", body);
+      const px = await phone.page.$$eval("#fbd-gallery svg.kin-svg", (es) => Math.min(...es.map((s) => s.getBoundingClientRect().width / s.viewBox.baseVal.width * 12.5)));
+      sizes.push([`${ex}/${body}`, px]);
+    }
+  }
+  const small = sizes.filter(([, px]) => px < 9.5);
+  t.check(small.length === 0, `375 px: diagram labels of ${sizes.length} bodies render at ≥ 9.5 px (smallest ${Math.min(...sizes.map(([, p]) => p)).toFixed(1)} px)${small.length ? ": " + small.map(([n, p]) => `${n} ${p.toFixed(1)}`).join(", ") : ""}`);
+  await phone.page.selectOption("#gallery-scene", "ex9-2");
   await phone.page.screenshot({ path: join(shots, "kinetics-375.png"), fullPage: true });
   for (const id of ["ex9-5", "ex9-6", "ex9-1", "ex9-4", "gallery", "ex10-1", "ex10-6"]) await phone.page.locator(`#${id}`).screenshot({ path: join(shots, `kinetics-375-${id}.png`) });
   t.check(phone.errors.length === 0, `no console errors at 375 px${phone.errors.length ? ": " + phone.errors.join(" | ") : ""}`);

@@ -436,7 +436,7 @@ function convexHull(P) {
 }
 
 /** One diagram (FBD or kinetic) in its own <svg>. */
-function diagram(parent, { title, outline, forces, couples, scale, fmax, mmax, bodySize, ground, aria, kind }) {
+function diagram(parent, { title, outline, forces, couples, scale, fmax, mmax, bodySize, ground, aria, kind, minWidth = 0 }) {
   const fig = el("figure", { class: `kin-diagram kin-${kind}` }, parent);
   const s = sv("svg", { role: "img", "aria-label": aria, class: "kin-svg" }, fig);
   sv("title", {}, s, aria);
@@ -566,6 +566,7 @@ function diagram(parent, { title, outline, forces, couples, scale, fmax, mmax, b
   const pad = 8;
   if (![box.x0, box.x1, box.y0, box.y1].every(Number.isFinite)) Object.assign(box, { x0: -50, y0: -50, x1: 50, y1: 50 });
   const vb = [box.x0 - pad, box.y0 - pad, box.x1 - box.x0 + 2 * pad, box.y1 - box.y0 + 2 * pad];
+  if (vb[2] < minWidth) { vb[0] -= (minWidth - vb[2]) / 2; vb[2] = minWidth; } // the same scale as its partner
   s.setAttribute("viewBox", vb.map((v) => v.toFixed(1)).join(" "));
   s.style.aspectRatio = `${vb[2]} / ${vb[3]}`;
   s.style.maxWidth = `${(vb[2] * 1.3).toFixed(0)}px`; // labels no larger than ~16 px
@@ -627,8 +628,8 @@ export function fbd(container, report, scene = null, opts = {}) {
     const foot = add(f.at, mul(e, dot(sub(G, f.at), e)));
     if (norm(sub(foot, G)) <= 1.05 * size) f.at = foot;
   }
-  const bodySize = 150;
-  const scale = bodySize / 2 / size;
+  let bodySize = 150;
+  let scale = bodySize / 2 / size;
   const fmax = Math.max(1e-12, ...forces.map((f) => norm(f.F)), norm(ma));
   const mmax = Math.max(1e-12, ...couples.map((c) => Math.abs(c.M)), Math.abs(Ia));
   const ground = [];
@@ -637,11 +638,22 @@ export function fbd(container, report, scene = null, opts = {}) {
   const describeF = forces.map((f) => `${plain(f.label)} = ${u(norm(f.F), "N")} at ${dirWord(f.F)}`);
   const describeM = couples.map((c) => `${plain(c.label)} = ${u(Math.abs(c.M), "N·m")} ${c.M > 0 ? "counter-clockwise" : "clockwise"}`);
   const aria1 = `Free-body diagram of ${body}: ${[...describeF, ...describeM].join("; ") || "no forces"}.`;
-  diagram(wrap, { kind: "free", title: `Free-body diagram — ${body}`, outline, forces, couples, scale, fmax, mmax, bodySize, ground, aria: aria1 });
+  // labels are of fixed size: where they spread the diagram wider than a phone shows at a
+  // readable size, the drawing (body and arrows) shrinks instead of the text
+  const MAXW = 370;
+  let freeWidth = 0;
+  for (let k = 0; ; k++) {
+    const f = diagram(wrap, { kind: "free", title: `Free-body diagram — ${body}`, outline, forces, couples, scale, fmax, mmax, bodySize, ground, aria: aria1 });
+    const w = freeWidth = Number(f.querySelector("svg").dataset.width);
+    if (w <= MAXW || k >= 5 || bodySize < 60) break;
+    f.remove();
+    const shrink = Math.max(0.55, Math.min(0.9, MAXW / w));
+    bodySize *= shrink; scale *= shrink;
+  }
   const kforces = Number.isFinite(m) && norm(ma) > 1e-12 ? [{ kind: "inertial", name: "ma", label: "m a_G", at: G, F: ma }] : [];
   const kcouples = Number.isFinite(Ia) && Math.abs(Ia) > 1e-12 ? [{ kind: "inertial", name: "Ialpha", label: "I_G α", at: G, M: Ia }] : [];
   const aria2 = `Kinetic diagram of ${body}: m a_G = ${u(norm(ma), "N")}${norm(ma) > 1e-12 ? ` at ${dirWord(ma)}` : ""}, I_G α = ${u(Math.abs(Ia), "N·m")}${Math.abs(Ia) > 1e-12 ? (Ia > 0 ? " counter-clockwise" : " clockwise") : ""}.`;
-  const k = diagram(wrap, { kind: "kinetic", title: `Kinetic diagram — m a_G and I_G α`, outline: { ...outline, pts: [] }, forces: kforces, couples: kcouples, scale, fmax, mmax, bodySize, ground: null, aria: aria2 });
+  const k = diagram(wrap, { kind: "kinetic", title: `Kinetic diagram — m a_G and I_G α`, outline: { ...outline, pts: [] }, forces: kforces, couples: kcouples, scale, fmax, mmax, bodySize, ground: null, aria: aria2, minWidth: freeWidth });
   if (!kforces.length && !kcouples.length) el("p", { class: "kin-note kin-zero" }, k, "m a_G = 0 and I_G α = 0: the forces balance.");
   const eq = el("p", { class: "kin-balance" }, container);
   if (mp?.massless) eq.dataset.massless = "1";
