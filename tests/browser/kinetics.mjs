@@ -167,7 +167,7 @@ try {
   const csv = readFileSync(await dl.path(), "utf8").trim().split("\n");
   const head = csv[0].split(",");
   t.check(dl.suggestedFilename() === "ex10-1-omega.csv" && head[0] === "t (s)" && head[1] === "ω leg1 (rad/s)" && head[2] === "ω platform (rad/s)", `CSV ${dl.suggestedFilename()} header: ${csv[0]}`);
-  const li = Object.keys(s101.final.bodies).indexOf("leg1");
+  const li = (s101.bodies ?? Object.keys(s101.final.bodies)).indexOf("leg1");
   const csvOk = csv.length - 1 === s101.samples.length && s101.samples.every((s, k) => { const c = csv[k + 1].split(",").map(Number); return c[0] === s.t && c[1] === s.qd[3 * li + 2]; });
   t.check(csvOk, `CSV rows ${csv.length - 1} = samples ${s101.samples.length}, t and ω leg1 equal the series' t and q̇ exactly`);
   const [dlE] = await Promise.all([page.waitForEvent("download"), page.click("#plots-ex10-1 .kin-plot:nth-of-type(3) [data-export=csv]")]);

@@ -777,7 +777,8 @@ function cssVar(node, name, fallback) {
 export function seriesColumns(series, opts = {}) {
   const samples = series?.samples ?? [];
   const t = samples.map((s) => s.t);
-  const names = Object.keys(series?.final?.bodies ?? {});
+  // the bodies in the order of q (3 coordinates each: x_G, y_G, φ); older series lack the list
+  const names = series?.bodies ?? Object.keys(series?.final?.bodies ?? {});
   const bodies = opts.bodies ?? names;
   const scene = opts.scene ?? null;
   const cols = [];
