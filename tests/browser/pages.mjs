@@ -175,6 +175,7 @@ try {
     t.check(/^[A-Za-z0-9_-]+$/.test(packed), `embed: pack() gives base64url (${packed.length} chars)`);
     await page.goto("about:blank");
     await page.goto(`${server.url}/embed.html#scene=${packed}&overlays=velocity,ic&t=0.2&select=BD`);
+    await page.waitForSelector("rbkin-widget", { state: "attached", timeout: 30000 });
     const r = await widgetsReady(page);
     t.check(r.length === 1 && r[0].ok, `embed: #scene= renders (${r[0]?.message ?? "ok"})`);
     const st = await page.evaluate(() => {
@@ -193,6 +194,7 @@ try {
     const hash = await page.evaluate(() => location.hash);
     t.check(/t=0\.35/.test(hash) && /overlays=[^&]*acceleration/.test(hash) && /select=BD/.test(hash) && /scene=/.test(hash), `embed: the hash follows the view (${hash.replace(/scene=[^&]+/, "scene=…")})`);
     await page.reload();
+    await page.waitForSelector("rbkin-widget", { state: "attached", timeout: 30000 });
     await widgetsReady(page);
     const back = await page.evaluate(() => { const el = document.querySelector("rbkin-widget"); const o = el.overlays(); return { t: el.time(), on: Array.isArray(o) ? o : Object.keys(o).filter((k) => o[k]) }; });
     t.check(Math.abs(back.t - 0.35) < 1e-6 && back.on.includes("acceleration"), `embed: reloading the link restores the view (t ${back.t}, ${back.on})`);

@@ -1,9 +1,21 @@
 // The author guide: writes this site's own address into the copy-paste snippets, so that
-// what an author copies from docs.html works as it stands.
-import { SITE } from "./share.js";
+// what an author copies from docs.html works as it stands, and gives each a Copy button.
+import { SITE, copyText } from "./share.js";
 
-for (const pre of document.querySelectorAll("[data-site-snippet], [data-site]")) {
+for (const pre of document.querySelectorAll("[data-site-snippet]")) {
   for (const node of [...pre.childNodes]) {
     if (node.nodeType === Node.TEXT_NODE) node.nodeValue = node.nodeValue.replaceAll("https://your.site/rbkin/", SITE);
   }
+  const box = pre.closest(".snippet");
+  if (!box) continue;
+  const b = document.createElement("button");
+  b.type = "button";
+  b.className = "button copy";
+  b.textContent = "Copy";
+  b.setAttribute("aria-label", "Copy this snippet");
+  b.addEventListener("click", async () => {
+    b.textContent = (await copyText(pre.textContent)) ? "Copied" : "Select it";
+    setTimeout(() => { b.textContent = "Copy"; }, 1600);
+  });
+  box.append(b);
 }

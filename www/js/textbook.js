@@ -226,10 +226,11 @@ async function setupKinetics() {
     const joints = (el.dataset.rolling ?? "").split(",").map((s) => s.trim()).filter(Boolean);
     boxes.rolling = joints.map(() => { const d = document.createElement("div"); d.className = "kin-box kin-box-rolling"; panel.append(d); return d; });
     if (el.dataset.energy !== undefined) { boxes.energy = document.createElement("div"); boxes.energy.className = "kin-box kin-box-energy"; panel.append(boxes.energy); }
-    el.after(panel);
+    (el.closest(".figure")?.querySelector(".figure-tools") ?? el).after(panel);
     let scene = null;
     try { scene = JSON.parse(await (await fetch(new URL(el.getAttribute("src"), location.href))).text()); } catch { scene = null; }
     let pending = false;
+    let initial = null;
     const draw = () => {
       pending = false;
       const report = el.report();
@@ -240,7 +241,11 @@ async function setupKinetics() {
           const contact = (report.kinetics.contacts ?? []).find((c) => c.joint === j);
           kin.rollingIndicator(boxes.rolling[i], contact, { scene });
         });
-        if (boxes.energy) kin.energyBars(boxes.energy, { ...report.kinetics.energy, work: [] }, { t: report.t });
+        if (boxes.energy) {
+          const ledger = { ...report.kinetics.energy, work: [] };
+          if (!initial || report.t === 0) initial = ledger;
+          kin.energyBars(boxes.energy, ledger, { t: report.t, initial });
+        }
       } catch (e) {
         console.error("textbook: kinetics panel:", e);
       }
