@@ -10,26 +10,30 @@
 //! `workloads` binary.
 //!
 //! `parts/…` time the pieces a step is made of, at the state 1 s into the run: one
-//! `Kinetics::solve` (q̈ and λ from the augmented system: one right-hand side of the
-//! integrator, seven per Dormand–Prince substep) and one velocity projection
-//! (`Kinematics::velocity`, once per substep).
+//! right-hand side of the integrator (`Kinetics::accel_into`: q̈ from the Schur complement,
+//! six per Dormand–Prince substep), one projection onto the constraints
+//! (`Kinetics::project_into`, once per substep) and, for comparison, one public
+//! `Kinetics::solve` (q̈, λ and every reaction, as reports use it).
+//!
+//! Every bench runs with `rbkin_bench::bench_options()` (rtol 1e-8), as the `workloads`
+//! binary does by default.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use rbkin_bench::{Workload, DT, STEPS};
 use rbkin_core::dynamics::Kinetics;
-use rbkin_core::simulate::{SimOptions, Simulator};
+use rbkin_core::simulate::Simulator;
 use std::hint::black_box;
 use std::time::Duration;
 
 fn step_bench(c: &mut Criterion, w: &Workload) {
     let model = w.model().expect("scene loads");
-    let fresh = || Simulator::new(&model, SimOptions::default()).expect("simulator starts");
+    let fresh = || Simulator::new(&model, rbkin_bench::bench_options()).expect("simulator starts");
     let mut sim = fresh();
     let (mut k, mut total) = (0usize, 0usize);
     let mut g = c.benchmark_group("step");
     if w.rods.len() > 32 {
-        // Tens of ms per step: criterion's minimum of 10 samples, over about 20 s.
-        g.sample_size(10).measurement_time(Duration::from_secs(20));
+        // Milliseconds per step: fewer samples, over about 20 s.
+        g.sample_size(20).measurement_time(Duration::from_secs(20));
     }
     g.bench_function(&w.name, |b| {
         b.iter(|| {
@@ -54,18 +58,30 @@ fn step_bench(c: &mut Criterion, w: &Workload) {
 
 fn parts_bench(c: &mut Criterion, w: &Workload) {
     let model = w.model().expect("scene loads");
-    let mut sim = Simulator::new(&model, SimOptions::default()).expect("simulator starts");
+    let mut sim = Simulator::new(&model, rbkin_bench::bench_options()).expect("simulator starts");
     sim.advance(1.0).expect("runs to 1 s");
     let (q, qd, t) = (sim.q.clone(), sim.qd.clone(), sim.t);
     let mut kin = Kinetics::new(&model);
-    c.bench_function(&format!("parts/{} kinetics solve", w.name), |b| b.iter(|| black_box(kin.solve(black_box(&q), &qd, t).expect("solves"))));
-    let mut v = qd.clone();
-    c.bench_function(&format!("parts/{} velocity projection", w.name), |b| {
+    let n = q.len();
+    let (mut qdd, mut lp, mut rates, mut cp) = (vec![0.0; n], vec![0.0; model.loads.len()], vec![[0.0; 3]; model.loads.len()], vec![0.0; model.constraints.len()]);
+    c.bench_function(&format!("parts/{} right-hand side", w.name), |b| {
+        // A new time each call, so the factorization is not reused from the previous call.
+        let mut k = 0u64;
         b.iter(|| {
-            v.copy_from_slice(&qd);
-            black_box(kin.kinematics().velocity(black_box(&q), &mut v, t).expect("solves"))
+            k += 1;
+            let tk = t + (k % 2) as f64 * 1e-9;
+            black_box(kin.accel_into(black_box(&q), &qd, tk, &mut qdd, &mut lp, &mut rates, &mut cp).expect("solves"))
         })
     });
+    c.bench_function(&format!("parts/{} projection", w.name), |b| {
+        let (mut qp, mut vp) = (q.clone(), qd.clone());
+        b.iter(|| {
+            qp.copy_from_slice(&q);
+            vp.copy_from_slice(&qd);
+            black_box(kin.project_into(black_box(&mut qp), &mut vp, t).expect("projects"))
+        })
+    });
+    c.bench_function(&format!("parts/{} kinetics solve", w.name), |b| b.iter(|| black_box(kin.solve(black_box(&q), &qd, t).expect("solves"))));
 }
 
 fn all(c: &mut Criterion) {

@@ -329,6 +329,16 @@ pub struct Metrics {
     pub stats: rbkin_core::simulate::SimStats,
 }
 
+/// The integrator tolerances the benchmarks run with: chosen from the workloads' accuracy
+/// target (energy drift ≤ 1e-6 over 10 s) rather than from the lecture's: rtol 1e-8 keeps
+/// the drift one and a half to two orders of magnitude below the target on every workload
+/// (BENCHMARKS.md), while joints are held by the projection at the Newton tolerance
+/// whatever the tolerance. `SimOptions::default()` (rtol 1e-11) is what scenes, the CLI and
+/// the lecture harness get.
+pub fn bench_options() -> SimOptions {
+    SimOptions { rtol: 1e-8, atol: 1e-10, ..SimOptions::default() }
+}
+
 /// Steps `steps` × [`DT`] with `sim.advance(k * dt)`, reading the metrics after every step,
 /// with the simulator's default options.
 pub fn measure(w: &Workload, model: &Model, steps: usize) -> Result<Metrics, String> {

@@ -484,10 +484,13 @@ impl<'m> Kinetics<'m> {
                 }
             }
         }
-        for k in 0..n {
-            qdd[k] = force[k] * fw.w[k / 3][k % 3];
+        for ((a, f), w) in qdd.chunks_exact_mut(3).zip(force.chunks_exact(3)).zip(&fw.w) {
+            a[0] = f[0] * w[0];
+            a[1] = f[1] * w[1];
+            a[2] = f[2] * w[2];
         }
-        if !qdd.iter().chain(lam.iter()).all(|x| x.is_finite()) {
+        let _ = n;
+        if !qdd.iter().all(|x| x.is_finite()) {
             return Err(SolveError::NotFinite { t, what: "kinetics".into() });
         }
         for (ci, c) in model.constraints.iter().enumerate() {

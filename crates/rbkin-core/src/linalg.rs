@@ -363,9 +363,15 @@ pub struct Envelope {
     /// Index of element (i, first[i]) in `vals`.
     start: Vec<usize>,
     vals: Vec<f64>,
-    /// (value index, row r, slot of the body in r, row s, slot in s, body) for every product
-    /// g_r W g_s of two rows sharing a body, lower triangle only.
-    terms: Vec<(usize, u32, u8, u32, u8, u32)>,
+    /// (value index, block of row r, block of row s) for every product g_r W g_s of two
+    /// rows sharing a body, lower triangle only; block 2 r + slot is row r's gradient on
+    /// its first (slot 0) or second body.
+    terms: Vec<(u32, u32, u32)>,
+    /// Body of each block (0 for the ground, which has no block entries).
+    block_body: Vec<u32>,
+    /// Per block: g and W g.
+    g: Vec<[f64; 3]>,
+    wg: Vec<[f64; 3]>,
     work: Vec<f64>,
     ok: bool,
 }
@@ -418,12 +424,14 @@ impl Envelope {
                 for (s, ss) in t {
                     let (pr, ps) = (pos[*r], pos[*s]);
                     if ps <= pr {
-                        terms.push((start[pr] + ps - first[pr], *r as u32, *sr, *s as u32, *ss, b as u32));
+                        let _ = b;
+                        terms.push(((start[pr] + ps - first[pr]) as u32, (2 * r + *sr as usize) as u32, (2 * s + *ss as usize) as u32));
                     }
                 }
             }
         }
         terms.sort_unstable_by_key(|t| t.0);
+        let block_body = rows.iter().flat_map(|r| [r.a.0 as u32, r.b.0 as u32]).collect();
         Envelope {
             m,
             key: rows.iter().map(|r| (r.a.0, r.b.0)).collect(),
@@ -432,6 +440,9 @@ impl Envelope {
             start,
             vals: vec![0.0; len],
             terms,
+            block_body,
+            g: vec![[0.0; 3]; 2 * m],
+            wg: vec![[0.0; 3]; 2 * m],
             work: vec![0.0; m],
             ok: false,
         }
@@ -449,13 +460,21 @@ impl Envelope {
         if !self.fits(rows) {
             *self = Envelope::new(rows);
         }
+        for (r, row) in rows.iter().enumerate() {
+            for (slot, jac) in [(0, &row.ja), (1, &row.jb)] {
+                let x = 2 * r + slot;
+                let b = self.block_body[x] as usize;
+                self.g[x] = *jac;
+                self.wg[x] = if b == 0 { [0.0; 3] } else {
+                    let wb = &w[b - 1];
+                    [wb[0] * jac[0], wb[1] * jac[1], wb[2] * jac[2]]
+                };
+            }
+        }
         self.vals.iter_mut().for_each(|v| *v = 0.0);
-        for &(k, r, sr, s, ss, b) in &self.terms {
-            let (r, s) = (&rows[r as usize], &rows[s as usize]);
-            let gr = if sr == 0 { &r.ja } else { &r.jb };
-            let gs = if ss == 0 { &s.ja } else { &s.jb };
-            let wb = &w[b as usize - 1];
-            self.vals[k] += gr[0] * wb[0] * gs[0] + gr[1] * wb[1] * gs[1] + gr[2] * wb[2] * gs[2];
+        for &(k, x, y) in &self.terms {
+            let (a, b) = (&self.g[x as usize], &self.wg[y as usize]);
+            self.vals[k as usize] += a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
         }
         let (mut dmin, mut dmax) = (f64::INFINITY, 0.0f64);
         for i in 0..self.m {

@@ -421,12 +421,14 @@ impl<'m> Simulator<'m> {
         yi.resize(len, 0.0);
         let mut result = Ok(());
         for s in 0..6 {
-            for x in 0..len {
-                let mut acc = 0.0;
-                for (j, kj) in k[..=s].iter().enumerate() {
-                    acc += A[s][j] * kj[x];
+            yi.copy_from_slice(&y);
+            for (j, kj) in k[..=s].iter().enumerate() {
+                let a = h * A[s][j];
+                if a != 0.0 {
+                    for (v, kx) in yi.iter_mut().zip(kj) {
+                        *v += a * kx;
+                    }
                 }
-                yi[x] = y[x] + h * acc;
             }
             k[s + 1].resize(len, 0.0);
             let (done, next) = k.split_at_mut(s + 1);
@@ -440,12 +442,10 @@ impl<'m> Simulator<'m> {
         let n2 = 2 * self.q.len();
         let mut err: f64 = 0.0;
         if result.is_ok() {
+            let (atol, rtol) = (self.opts.atol, self.opts.rtol);
             for x in 0..n2 {
-                let mut e = 0.0;
-                for (j, kj) in k.iter().enumerate() {
-                    e += E[j] * kj[x];
-                }
-                let sc = self.opts.atol + self.opts.rtol * y[x].abs().max(yi[x].abs());
+                let e = E[0] * k[0][x] + E[2] * k[2][x] + E[3] * k[3][x] + E[4] * k[4][x] + E[5] * k[5][x] + E[6] * k[6][x];
+                let sc = atol + rtol * y[x].abs().max(yi[x].abs());
                 err = err.max((h * e / sc).abs());
             }
         }
@@ -593,8 +593,19 @@ impl<'m> Simulator<'m> {
             };
             self.max_violation = self.max_violation.max(v);
             self.h = (h * grow).max(1e-9);
-            self.k1_at = None;
-            self.current_k1()?;
+            if residual.is_some() {
+                // First same as last: the last stage, evaluated at the pose just projected
+                // (the projection moved it by the Newton tolerance and the velocities by the
+                // integration error), starts the next substep.
+                self.ks.swap(0, 6);
+                let mut y = std::mem::take(&mut self.k1_y);
+                self.pack_into(&mut y);
+                self.k1_y = y;
+                self.k1_at = Some(self.t);
+            } else {
+                self.k1_at = None;
+                self.current_k1()?;
+            }
         }
         Ok(())
     }

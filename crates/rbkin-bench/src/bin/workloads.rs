@@ -26,17 +26,23 @@ struct Args {
     /// chain_8, chain_32, chain_128.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
-    /// Simulator relative tolerance per substep (default: `SimOptions::default()`).
+    /// Simulator relative tolerance per substep (default: `rbkin_bench::bench_options()`,
+    /// 1e-8).
     #[arg(long)]
     rtol: Option<f64>,
-    /// Simulator absolute tolerance per substep (default: `SimOptions::default()`).
+    /// Simulator absolute tolerance per substep (default: `rbkin_bench::bench_options()`,
+    /// 1e-10).
     #[arg(long)]
     atol: Option<f64>,
+    /// Start from `SimOptions::default()` (rtol 1e-11, atol 1e-13: what scenes, the CLI
+    /// and the lecture harness use) instead of the benchmark tolerances.
+    #[arg(long)]
+    default_options: bool,
 }
 
 impl Args {
     fn sim_options(&self) -> SimOptions {
-        let d = SimOptions::default();
+        let d = if self.default_options { SimOptions::default() } else { rbkin_bench::bench_options() };
         SimOptions { rtol: self.rtol.unwrap_or(d.rtol), atol: self.atol.unwrap_or(d.atol), ..d }
     }
 }
@@ -133,7 +139,8 @@ fn main() {
             "four_bar_e0_expected_j": 0.844338,
             "sim_rtol": args.sim_options().rtol,
             "sim_atol": args.sim_options().atol,
-            "sim_options_default": args.rtol.is_none() && args.atol.is_none(),
+            "sim_options_default": args.default_options && args.rtol.is_none() && args.atol.is_none(),
+            "sim_options_bench": !args.default_options && args.rtol.is_none() && args.atol.is_none(),
         },
         "machine": {
             "nproc": std::thread::available_parallelism().map(|n| n.get()).unwrap_or(0),
