@@ -182,7 +182,10 @@ export async function showEmbed(el) {
   close.textContent = "Close";
   close.addEventListener("click", () => dialog.close());
   const intro = document.createElement("p");
-  intro.textContent = `“${label}” — with the overlays switched on now. See the author guide (docs.html) for every attribute.`;
+  const guide = document.createElement("a");
+  guide.href = `${SITE}docs.html`;
+  guide.textContent = "author guide";
+  intro.append(`“${label}” — with the overlays switched on now. The `, guide, " explains every attribute.");
   dialog.append(h, close, intro,
     snippetBlock("Custom element", element, "For pages that may load a script: one module tag, then the element."),
     snippetBlock("Iframe", iframe, "For course sites that strip scripts (most LMS editors accept an iframe)."),
