@@ -331,7 +331,8 @@ fn simulate(path: &str, until: Option<f64>, dt: Option<f64>, every: Option<f64>,
         }
     }
     if json {
-        let v = serde_json::json!({ "events": sim.events, "samples": samples, "final": report, "energy": sim.energy(), "max_violation": sim.max_violation });
+        let bodies: Vec<&str> = model.moving_bodies().map(|(_, b)| b.name.as_str()).collect();
+        let v = serde_json::json!({ "bodies": bodies, "events": sim.events, "samples": samples, "final": report, "energy": sim.energy(), "max_violation": sim.max_violation });
         out!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
         return ExitCode::SUCCESS;
     }

@@ -49,6 +49,8 @@ pub enum Style {
     Alpha,
     /// The selection highlight.
     Selected,
+    /// The path traced by a point.
+    Trace,
 }
 
 /// A drawing primitive, world coordinates; widths in pixels.
@@ -167,6 +169,13 @@ pub struct DrawOptions {
     pub acceleration_scale: f64,
     /// The selected body (highlighted).
     pub selected: Option<BodyId>,
+    /// When not empty, only these vectors are drawn, each labelled with its value (the
+    /// overlays above are ignored): `v:B`, `a:B`, `vrel:D/B`, `arel:D/B`, `an:D/B`,
+    /// `at:D/B`, `ic:BD`, `omega:BD`, `alpha:BD`. Points are `P` or `BODY.P`. Entries that
+    /// name nothing are skipped ([`unknown_highlights`] lists them).
+    pub highlight: Vec<String>,
+    /// Polylines of traced points (world), drawn under the mechanism.
+    pub traces: Vec<Vec<[f64; 2]>>,
 }
 
 impl Default for DrawOptions {
@@ -183,6 +192,8 @@ impl Default for DrawOptions {
             velocity_scale: 0.0,
             acceleration_scale: 0.0,
             selected: None,
+            highlight: Vec::new(),
+            traces: Vec::new(),
         }
     }
 }
@@ -239,6 +250,9 @@ pub fn build(model: &Model, s: &State, opt: &DrawOptions) -> DrawList {
     let (lo, hi) = extent(model, &frames);
     let size = (hi - lo).norm().max(1e-6);
     let mut out = Vec::new();
+    for t in opt.traces.iter().filter(|t| t.len() > 1) {
+        out.push(Prim::Line { points: t.clone(), closed: false, width: 1.5, dash: None, style: Style::Trace });
+    }
     ground(model, &frames, size, &mut out);
     for (id, b) in model.moving_bodies() {
         let f = &frames[id.0];
@@ -252,8 +266,18 @@ pub fn build(model: &Model, s: &State, opt: &DrawOptions) -> DrawList {
     let fr = &frames;
     let vmax = model.moving_bodies().flat_map(|(id, b)| b.points.iter().map(move |p| fr[id.0].vel(p.local).norm())).fold(0.0, f64::max);
     let amax = model.moving_bodies().flat_map(|(id, b)| b.points.iter().map(move |p| fr[id.0].acc(p.local).norm())).fold(0.0, f64::max);
-    let vs = if opt.velocity_scale > 0.0 { opt.velocity_scale } else if vmax > 0.0 { 0.25 * size / vmax } else { 0.0 };
-    let asc = if opt.acceleration_scale > 0.0 { opt.acceleration_scale } else if amax > 0.0 { 0.25 * size / amax } else { 0.0 };
+    // Below these a mechanism is at rest (or not accelerating): rounding noise is not drawn
+    // as full-size arrows.
+    const REST: f64 = 1e-9;
+    let vs = if opt.velocity_scale > 0.0 { opt.velocity_scale } else if vmax > REST { 0.25 * size / vmax } else { 0.0 };
+    let asc = if opt.acceleration_scale > 0.0 { opt.acceleration_scale } else if amax > REST { 0.25 * size / amax } else { 0.0 };
+    if !opt.highlight.is_empty() {
+        highlights(model, &frames, opt, vs, asc, &mut out);
+        if opt.labels {
+            point_labels(model, &frames, &mut out);
+        }
+        return DrawList { prims: out, min: a(lo), max: a(hi) };
+    }
     if opt.centres || opt.kennedy {
         centres(model, &frames, opt, size, &mut out);
     }
@@ -301,8 +325,152 @@ pub fn build(model: &Model, s: &State, opt: &DrawOptions) -> DrawList {
     DrawList { prims: out, min: a(lo), max: a(hi) }
 }
 
+fn point_labels(model: &Model, frames: &[Frame], out: &mut Vec<Prim>) {
+    for (id, b) in model.moving_bodies() {
+        for p in &b.points {
+            let x = frames[id.0].pos(p.local);
+            let labelled = out.iter().any(|q| matches!(q, Prim::Label { at, text, .. } if *text == p.name && (at[0] - x.x).abs() < 1e-9 && (at[1] - x.y).abs() < 1e-9));
+            if !labelled {
+                out.push(Prim::Label { at: a(x), offset: [8.0, 8.0], text: p.name.clone(), style: Style::Body });
+            }
+        }
+    }
+}
+
+/// A point named `P` (the first moving body that has it) or `BODY.P`.
+fn find_point(model: &Model, name: &str) -> Option<(BodyId, Vec2)> {
+    if let Some(r) = model.point_ref(name) {
+        return Some((r.body, r.local));
+    }
+    model.moving_bodies().find_map(|(id, b)| b.point(name).map(|l| (id, l)))
+}
+
+/// The body that carries both points `d` and `b` (`D/B`), with their body coordinates.
+fn find_pair(model: &Model, pair: &str) -> Option<(BodyId, Vec2, Vec2)> {
+    let (d, b) = pair.split_once('/')?;
+    let strip = |n: &str| n.rsplit('.').next().unwrap_or(n).to_string();
+    let body_of = |n: &str| n.split_once('.').map(|(bd, _)| bd.to_string());
+    let want = body_of(d).or_else(|| body_of(b));
+    let (d, b) = (strip(d), strip(b));
+    model.moving_bodies().find_map(|(id, body)| {
+        if want.as_ref().is_some_and(|w| *w != body.name) {
+            return None;
+        }
+        Some((id, body.point(&d)?, body.point(&b)?))
+    })
+}
+
+/// The entries of `highlight` that name no vector of the model.
+pub fn unknown_highlights(model: &Model, highlight: &[String]) -> Vec<String> {
+    highlight
+        .iter()
+        .filter(|h| {
+            let Some((kind, what)) = h.split_once(':') else { return true };
+            match kind {
+                "v" | "a" => find_point(model, what).is_none(),
+                "vrel" | "arel" | "an" | "at" => find_pair(model, what).is_none(),
+                "ic" | "omega" | "alpha" => model.body_id(what).is_none_or(|id| id.is_ground()),
+                _ => true,
+            }
+        })
+        .cloned()
+        .collect()
+}
+
+fn magnitude_label(at: Vec2, name: &str, value: f64, unit: &str, style: Style, out: &mut Vec<Prim>) {
+    out.push(Prim::Label { at: a(at), offset: [6.0, -6.0], text: format!("{name} = {} {unit}", short(value)), style });
+}
+
+/// Four significant digits, no trailing zeros.
+fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let digits = (3 - x.abs().log10().floor() as i32).clamp(0, 9) as usize;
+    let s = format!("{x:.digits$}");
+    if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
+}
+
+fn highlights(model: &Model, frames: &[Frame], opt: &DrawOptions, vs: f64, asc: f64, out: &mut Vec<Prim>) {
+    for h in &opt.highlight {
+        let Some((kind, what)) = h.split_once(':') else { continue };
+        match kind {
+            "v" | "a" => {
+                let Some((id, l)) = find_point(model, what) else { continue };
+                let f = &frames[id.0];
+                let x = f.pos(l);
+                let short_name = what.rsplit('.').next().unwrap_or(what);
+                if kind == "v" {
+                    let v = f.vel(l);
+                    arrow(x, v * vs, Style::Velocity, out);
+                    magnitude_label(x + v * vs, &format!("v_{short_name}"), v.norm(), "m/s", Style::Velocity, out);
+                } else {
+                    let acc = f.acc(l);
+                    arrow(x, acc * asc, Style::Acceleration, out);
+                    magnitude_label(x + acc * asc, &format!("a_{short_name}"), acc.norm(), "m/s²", Style::Acceleration, out);
+                }
+            }
+            "vrel" | "arel" | "an" | "at" => {
+                let Some((id, ld, lb)) = find_pair(model, what) else { continue };
+                let f = &frames[id.0];
+                let x = f.pos(ld);
+                let (_, v, an, at) = crate::report::relative(f, lb, ld);
+                let (d, b) = what.split_once('/').unwrap_or((what, ""));
+                let (d, b) = (d.rsplit('.').next().unwrap_or(d), b.rsplit('.').next().unwrap_or(b));
+                match kind {
+                    "vrel" => {
+                        let vb = f.vel(lb) * vs;
+                        arrow(x, vb, Style::Velocity, out);
+                        arrow(x + vb, v * vs, Style::RelativeVelocity, out);
+                        magnitude_label(x + vb + v * vs, &format!("v_{d}/{b}"), v.norm(), "m/s", Style::RelativeVelocity, out);
+                    }
+                    "arel" => {
+                        let ab = f.acc(lb) * asc;
+                        arrow(x, ab, Style::Acceleration, out);
+                        arrow(x + ab, an * asc, Style::AccelerationNormal, out);
+                        arrow(x + ab + an * asc, at * asc, Style::AccelerationTangential, out);
+                        magnitude_label(x + ab + an * asc, &format!("(a_{d}/{b})n"), an.norm(), "m/s²", Style::AccelerationNormal, out);
+                        magnitude_label(x + ab + (an + at) * asc, &format!("(a_{d}/{b})t"), at.norm(), "m/s²", Style::AccelerationTangential, out);
+                    }
+                    "an" => {
+                        arrow(x, an * asc, Style::AccelerationNormal, out);
+                        magnitude_label(x + an * asc, &format!("(a_{d}/{b})n"), an.norm(), "m/s²", Style::AccelerationNormal, out);
+                    }
+                    _ => {
+                        arrow(x, at * asc, Style::AccelerationTangential, out);
+                        magnitude_label(x + at * asc, &format!("(a_{d}/{b})t"), at.norm(), "m/s²", Style::AccelerationTangential, out);
+                    }
+                }
+            }
+            "ic" => {
+                let Some(id) = model.body_id(what).filter(|id| !id.is_ground()) else { continue };
+                let all = ic::all(model, frames);
+                let Some(p) = all.iter().find(|c| c.a == BodyId::GROUND && c.b == id).and_then(|c| c.point.as_ref()).and_then(ic::finite) else { continue };
+                out.push(Prim::Circle { center: a(p), radius: 6.0, screen_radius: true, fill: false, width: 2.5, style: Style::Centre });
+                out.push(Prim::Label { at: a(p), offset: [8.0, -16.0], text: format!("IC {what}"), style: Style::Centre });
+                let f = &frames[id.0];
+                for q in &model.body(id).points {
+                    out.push(Prim::Line { points: vec![a(p), a(f.pos(q.local))], closed: false, width: 1.5, dash: Some([6.0, 4.0]), style: Style::Centre });
+                }
+            }
+            "omega" | "alpha" => {
+                let Some(id) = model.body_id(what).filter(|id| !id.is_ground()) else { continue };
+                let f = &frames[id.0];
+                let (w, style, r, sym, unit) = if kind == "omega" { (f.omega, Style::Omega, 22.0f32, "ω", "rad/s") } else { (f.alpha, Style::Alpha, 30.0, "α", "rad/s²") };
+                if w.abs() > 1e-12 {
+                    out.push(Prim::Arc { center: a(f.r), radius: r, start: 0.3, sweep: 1.6 * w.signum() * std::f64::consts::PI / 2.0, width: 2.0, style });
+                }
+                let sense = if w > 0.0 { " CCW" } else if w < 0.0 { " CW" } else { "" };
+                out.push(Prim::Label { at: a(f.r), offset: [r + 6.0, r], text: format!("{sym}_{what} = {} {unit}{sense}", short(w.abs())), style });
+            }
+            _ => {}
+        }
+    }
+}
+
 fn arrow(from: Vec2, d: Vec2, style: Style, out: &mut Vec<Prim>) {
-    if d.norm() > 0.0 && d.norm().is_finite() {
+    // Arrows shorter than a millionth of a metre-scaled unit are noise of a zero vector.
+    if d.norm() > 1e-12 && d.norm().is_finite() {
         out.push(Prim::Arrow { from: a(from), to: a(from + d), width: 2.5, head: 10.0, style });
     }
 }

@@ -182,6 +182,37 @@ impl Scene {
     }
 }
 
+impl Scene {
+    /// Simulates the scene from t = 0 to `until` (default: the scene's duration), sampling
+    /// every `every` seconds (default: the scene's step), and returns the JSON that
+    /// `rbkin simulate --json` prints: `bodies` (moving bodies in q order, three coordinates
+    /// each), `samples` (t, q, qd, energy ledger, largest violation so far), `events`,
+    /// `energy`, `max_violation` and `final` (the report of the last state).
+    pub fn simulation(&self, until: Option<f64>, every: Option<f64>) -> Result<serde_json::Value, SolveError> {
+        let model = &self.model;
+        let until = until.unwrap_or(model.duration);
+        let every = every.unwrap_or(model.sim_dt);
+        let (samples, mut sim) = simulate::run(model, until, every, Default::default())?;
+        let state = sim.state()?;
+        let mut report = report::build(model, &self.structure, &state);
+        report.dof = self.structure.dof;
+        report.warnings.clear();
+        match report::kinetics(model, &state, sim.kinetics()) {
+            Ok(k) => report.kinetics = Some(k),
+            Err(e) => report.warnings.push(format!("kinetics at the final state: {e}")),
+        }
+        let bodies: Vec<&str> = model.moving_bodies().map(|(_, b)| b.name.as_str()).collect();
+        Ok(serde_json::json!({
+            "bodies": bodies,
+            "events": sim.events,
+            "samples": samples,
+            "final": report,
+            "energy": sim.energy(),
+            "max_violation": sim.max_violation,
+        }))
+    }
+}
+
 /// The JSON Schema of scene files, generated from [`spec::SceneSpec`].
 pub fn scene_schema() -> serde_json::Value {
     let schema = schemars::schema_for!(spec::SceneSpec);
