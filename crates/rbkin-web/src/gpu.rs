@@ -1,4 +1,4 @@
-//! wgpu on one canvas: one instance, surface, device and pipeline per widget (a WebGL2
+//! wgpu on one canvas (WebGPU or WebGL2, whichever backend this bundle was built with): one instance, surface, device and pipeline per widget (a WebGL2
 //! context belongs to one canvas anyway), 4× MSAA when the surface format allows it.
 
 use crate::tess::{Mesh, Vertex};
@@ -33,7 +33,8 @@ impl Gpu {
         let w = canvas.width().max(1);
         let h = canvas.height().max(1);
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-        desc.backends = wgpu::Backends::GL;
+        // One backend per bundle (crates/rbkin-web-webgpu, crates/rbkin-web-webgl).
+        desc.backends = if cfg!(feature = "webgpu") { wgpu::Backends::BROWSER_WEBGPU } else { wgpu::Backends::GL };
         let instance = wgpu::Instance::new(desc);
         let surface = instance
             .create_surface(wgpu::SurfaceTarget::Canvas(canvas))

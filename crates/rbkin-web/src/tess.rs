@@ -68,16 +68,18 @@ impl View {
     }
 }
 
-/// Colours of the styles, sRGB 0..1 with alpha.
-#[derive(Clone, Debug)]
+/// Colours of the styles, sRGB 0..1 with alpha: a light (paper) and a dark theme.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Theme {
     /// The canvas background.
     pub background: [f32; 4],
+    /// Dark theme (light strokes on a dark background).
+    pub dark: bool,
 }
 
 impl Default for Theme {
     fn default() -> Self {
-        Theme { background: rgb(0xfbfaf6, 1.0) }
+        Theme::light()
     }
 }
 
@@ -86,34 +88,67 @@ fn rgb(hex: u32, a: f32) -> [f32; 4] {
 }
 
 impl Theme {
+    /// Dark ink on paper.
+    pub fn light() -> Theme {
+        Theme { background: rgb(0xfbfaf6, 1.0), dark: false }
+    }
+
+    /// Light ink on a dark slate (contrast ≥ 4.5:1 for every stroke colour).
+    pub fn dark() -> Theme {
+        Theme { background: rgb(0x1b1f24, 1.0), dark: true }
+    }
+
     /// Colour of strokes (lines, outlines, arrows) of a style.
     pub fn stroke(&self, s: Style) -> [f32; 4] {
-        match s {
-            Style::Ground => rgb(0x2b2b2b, 1.0),
-            Style::Hatch => rgb(0x6b6b6b, 1.0),
-            Style::Body => rgb(0x1f4e79, 1.0),
-            Style::Joint => rgb(0x1f4e79, 1.0),
-            Style::Velocity => rgb(0x1b7f3b, 1.0),
-            Style::RelativeVelocity => rgb(0x7cb342, 1.0),
-            Style::Acceleration => rgb(0xc62828, 1.0),
-            Style::AccelerationNormal => rgb(0xef6c00, 1.0),
-            Style::AccelerationTangential => rgb(0x8e24aa, 1.0),
-            Style::Centre => rgb(0x0277bd, 1.0),
-            Style::Kennedy => rgb(0x8d8d8d, 1.0),
-            Style::Omega => rgb(0x1b7f3b, 1.0),
-            Style::Alpha => rgb(0xc62828, 1.0),
-            Style::Selected => rgb(0xc2185b, 1.0),
-        }
+        let hex = if self.dark {
+            match s {
+                Style::Ground => 0xd6d6d6,
+                Style::Hatch => 0x9a9a9a,
+                Style::Body | Style::Joint => 0x8cc4ff,
+                Style::Velocity | Style::Omega => 0x5fd38a,
+                Style::RelativeVelocity => 0xc5e478,
+                Style::Acceleration | Style::Alpha => 0xff7b7b,
+                Style::AccelerationNormal => 0xffb259,
+                Style::AccelerationTangential => 0xd99bff,
+                Style::Centre => 0x6fc8ff,
+                Style::Kennedy => 0xb0b0b0,
+                Style::Selected => 0xff6fae,
+                Style::Trace => 0xe0c060,
+            }
+        } else {
+            match s {
+                Style::Ground => 0x2b2b2b,
+                Style::Hatch => 0x6b6b6b,
+                Style::Body | Style::Joint => 0x1f4e79,
+                Style::Velocity | Style::Omega => 0x1b7f3b,
+                Style::RelativeVelocity => 0x5b8f22,
+                Style::Acceleration | Style::Alpha => 0xc62828,
+                Style::AccelerationNormal => 0xd35f00,
+                Style::AccelerationTangential => 0x8e24aa,
+                Style::Centre => 0x0277bd,
+                Style::Kennedy => 0x767676,
+                Style::Selected => 0xc2185b,
+                Style::Trace => 0x9c6d00,
+            }
+        };
+        rgb(hex, 1.0)
     }
 
     /// Colour of fills (plates, disks, pins, blocks, pivots) of a style.
     pub fn fill(&self, s: Style) -> [f32; 4] {
-        match s {
-            Style::Body => rgb(0x1f4e79, 0.22),
-            Style::Selected => rgb(0xc2185b, 0.22),
-            Style::Joint => rgb(0xffffff, 1.0),
-            Style::Ground => rgb(0x4a4a4a, 1.0),
-            other => self.stroke(other),
+        match (s, self.dark) {
+            (Style::Body, false) => rgb(0x1f4e79, 0.22),
+            (Style::Body, true) => rgb(0x8cc4ff, 0.25),
+            (Style::Selected, _) => {
+                let mut c = self.stroke(Style::Selected);
+                c[3] = 0.25;
+                c
+            }
+            (Style::Joint, false) => rgb(0xffffff, 1.0),
+            (Style::Joint, true) => rgb(0x1b1f24, 1.0),
+            (Style::Ground, false) => rgb(0x4a4a4a, 1.0),
+            (Style::Ground, true) => rgb(0xbdbdbd, 1.0),
+            (other, _) => self.stroke(other),
         }
     }
 

@@ -5,14 +5,17 @@
 
 use crate::gpu::Gpu;
 use crate::tess::{tessellate, Theme, View};
-use rbkin_core::draw::{build, DrawOptions};
-use rbkin_core::model::PointRef;
+use rbkin_core::draw::{build, DrawOptions, Prim, Style};
+use rbkin_core::load::{Load, LoadKind};
+use rbkin_core::math::Vec2;
+use rbkin_core::model::{BodyId, Model, PointRef};
+use rbkin_core::simulate::{SimOptions, Simulator};
 use rbkin_core::{Kinematics, Scene, SolveOptions, State};
 use std::cell::RefCell;
 use std::rc::{Rc, Weak};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
-use web_sys::{HtmlCanvasElement, HtmlElement, PointerEvent};
+use web_sys::{HtmlCanvasElement, HtmlElement, KeyboardEvent, PointerEvent, WheelEvent};
 
 thread_local! {
     /// The message boxes of the widgets whose code is running now (innermost last): where the
@@ -70,6 +73,53 @@ fn js_err(e: impl std::fmt::Display) -> JsValue {
 
 type Listener = (HtmlElement, &'static str, Closure<dyn FnMut(web_sys::Event)>);
 
+type SimOf<'m> = Simulator<'m>;
+
+self_cell::self_cell!(
+    /// A running simulation together with the model it borrows (the scene's model, or a copy
+    /// with a new initial pose or with the pulling spring of a drag).
+    struct LiveSim {
+        owner: Model,
+        #[covariant]
+        dependent: SimOf,
+    }
+);
+
+impl LiveSim {
+    fn start(model: Model) -> Result<LiveSim, String> {
+        LiveSim::try_new(model, |m| Simulator::new(m, SimOptions::default())).map_err(|e| e.to_string())
+    }
+
+    fn state(&mut self, dof: usize) -> Result<State, String> {
+        let mut s = self.with_dependent_mut(|_, sim| sim.state()).map_err(|e| e.to_string())?;
+        s.dof = dof;
+        Ok(s)
+    }
+}
+
+/// What the readout shows.
+#[derive(Clone, Debug, PartialEq)]
+enum Selection {
+    Point { at: PointRef, name: String },
+    Body(BodyId),
+}
+
+/// A pointer gesture in progress.
+#[derive(Clone, Copy, Debug)]
+enum Gesture {
+    /// Dragging a body point.
+    Point { id: i32, at: PointRef },
+    /// Panning: the pointer's CSS position and the view centre when it went down.
+    Pan { id: i32, start: [f64; 2], center: [f64; 2], moved: bool },
+    /// Two pointers: pinch zoom; the distance and zoom when the second went down.
+    Pinch { a: i32, b: i32, dist: f64, zoom: f64 },
+}
+
+/// Seconds of scene time the arrow keys move the driver.
+const KEY_STEP: f64 = 1.0 / 30.0;
+/// The most points kept per trace.
+const TRACE_LEN: usize = 2000;
+
 struct Inner {
     canvas: HtmlCanvasElement,
     overlay: HtmlElement,
@@ -79,16 +129,30 @@ struct Inner {
     state: Option<State>,
     /// The pose and time the drivers were last rebased to (after a drag).
     rebase: Option<(Vec<f64>, f64)>,
+    /// The simulation of a dynamic scene (None for driven scenes).
+    sim: Option<LiveSim>,
+    /// Scene time at which `sim` started (a drag restarts it from the current state).
+    sim_t0: f64,
+    /// The model a dynamic scene starts from (the scene's, or one posed by a drag).
+    sim_model: Option<Model>,
     opts: DrawOptions,
-    /// The world box the view fits (the drawn pose's).
+    /// The world box the view fits: the mechanism over its motion.
     world: ([f64; 2], [f64; 2]),
+    /// User zoom (× the fitted scale) and pan (world offset of the centre).
+    zoom: f64,
+    pan: [f64; 2],
     view: Option<View>,
     theme: Theme,
     playing: bool,
     speed: f64,
     step: f64,
     last_ts: Option<f64>,
-    drag: Option<(i32, PointRef)>,
+    gesture: Option<Gesture>,
+    pointers: Vec<(i32, [f64; 2])>,
+    hover: Option<PointRef>,
+    selected: Option<Selection>,
+    traces_on: bool,
+    traces: Vec<(PointRef, Vec<[f64; 2]>)>,
     gpu: Option<Gpu>,
     gpu_error: Option<String>,
     frames: u32,
@@ -96,6 +160,13 @@ struct Inner {
     destroyed: bool,
     raf: Option<i32>,
     listeners: Vec<Listener>,
+    /// Milliseconds of solving since the last drawn frame, and per drawn frame solve + draw.
+    solve_ms: f64,
+    frame_ms: Vec<f64>,
+}
+
+fn now_ms() -> f64 {
+    web_sys::window().and_then(|w| w.performance()).map_or(0.0, |p| p.now())
 }
 
 impl Inner {
@@ -107,16 +178,33 @@ impl Inner {
         Ok(k)
     }
 
+    fn dynamic(&self) -> bool {
+        self.scene.as_ref().is_some_and(|s| s.is_dynamic())
+    }
+
     fn notify(&self) {
         let init = web_sys::CustomEventInit::new();
         let t = self.state.as_ref().map_or(0.0, |s| s.t);
-        init.set_detail(&JsValue::from_f64(t));
+        let detail = js_sys::Object::new();
+        let _ = js_sys::Reflect::set(&detail, &"t".into(), &t.into());
+        init.set_detail(&detail);
         if let Ok(ev) = web_sys::CustomEvent::new_with_event_init_dict("rbkin-change", &init) {
             let _ = self.canvas.dispatch_event(&ev);
         }
     }
 
     fn solved(&mut self, s: State) {
+        if self.traces_on {
+            let nb = s.q.len() / 3 + 1;
+            let frames = s.frames(nb);
+            for (p, pts) in &mut self.traces {
+                let x = frames[p.body.0].pos(p.local);
+                pts.push([x.x, x.y]);
+                if pts.len() > TRACE_LEN {
+                    pts.drain(..pts.len() - TRACE_LEN);
+                }
+            }
+        }
         self.state = Some(s);
         self.dirty = true;
         if self.message.get_attribute("data-fatal").as_deref() != Some("1") {
@@ -131,25 +219,114 @@ impl Inner {
         self.dirty = true;
     }
 
-    fn advance_to(&mut self, t: f64) {
-        let Some(scene) = self.scene.as_ref() else { return };
-        let Some(s) = self.state.clone() else { return };
-        if scene.is_dynamic() {
-            self.warn("playing a simulated scene is not supported yet; drag to set its pose");
-            return;
+    /// Loads a scene (or shows why it cannot be loaded, keeping nothing half-built).
+    fn load(&mut self, text: &str) {
+        self.playing = false;
+        self.rebase = None;
+        self.sim = None;
+        self.sim_model = None;
+        self.sim_t0 = 0.0;
+        self.gesture = None;
+        self.hover = None;
+        self.selected = None;
+        self.traces.clear();
+        self.zoom = 1.0;
+        self.pan = [0.0, 0.0];
+        show(&self.message, "", false);
+        self.scene = None;
+        self.state = None;
+        match rbkin_core::load(text) {
+            Ok(scene) => {
+                let r = if scene.is_dynamic() {
+                    LiveSim::start(scene.model.clone()).and_then(|mut sim| {
+                        let s = sim.state(scene.structure.dof)?;
+                        self.sim = Some(sim);
+                        self.sim_model = Some(scene.model.clone());
+                        Ok(s)
+                    })
+                } else {
+                    scene.initial_state().map_err(|e| e.to_string())
+                };
+                match r {
+                    Ok(s) => {
+                        self.world = motion_box(&scene, &s);
+                        self.scene = Some(scene);
+                        self.solved(s);
+                    }
+                    Err(e) => {
+                        show(&self.message, &format!("the scene does not assemble: {e}"), true);
+                        self.scene = Some(scene);
+                    }
+                }
+            }
+            Err(e) => show(&self.message, &format!("the scene does not load:\n{e}"), true),
         }
-        let r = self.kin(scene).and_then(|mut k| k.advance(&s, t).map_err(|e| e.to_string()));
-        match r {
-            Ok(ns) => self.solved(ns),
+        self.dirty = true;
+    }
+
+    fn advance_to(&mut self, t: f64) {
+        let t0 = now_ms();
+        let Some(s) = self.state.clone() else { return };
+        if self.dynamic() {
+            self.sim_to(t);
+        } else if let Some(scene) = self.scene.as_ref() {
+            let r = self.kin(scene).and_then(|mut k| k.advance(&s, t).map_err(|e| e.to_string()));
+            match r {
+                Ok(ns) => self.solved(ns),
+                Err(e) => self.warn(&format!("stopped: {e}")),
+            }
+        }
+        self.solve_ms += now_ms() - t0;
+    }
+
+    /// Simulates to scene time `t`: forward from the running simulation, or again from the
+    /// start pose for an earlier time (scrubbing back).
+    fn sim_to(&mut self, t: f64) {
+        let dof = self.scene.as_ref().map_or(0, |s| s.structure.dof);
+        let t = t.max(0.0);
+        let restart = self.sim.as_ref().is_none_or(|s| t + 1e-12 < self.sim_t0 + s.borrow_dependent().t);
+        if restart {
+            let Some(m) = self.sim_model.clone() else { return };
+            match LiveSim::start(m) {
+                Ok(sim) => {
+                    self.sim = Some(sim);
+                    self.sim_t0 = 0.0;
+                }
+                Err(e) => return self.warn(&format!("stopped: {e}")),
+            }
+        }
+        let t0 = self.sim_t0;
+        let Some(sim) = self.sim.as_mut() else { return };
+        let r = sim.with_dependent_mut(|_, s| {
+            if s.stopped {
+                return Ok(true);
+            }
+            s.advance(t - t0).map(|_| s.stopped)
+        });
+        match r.map_err(|e| e.to_string()).and_then(|stopped| sim.state(dof).map(|st| (stopped, st))) {
+            Ok((stopped, mut st)) => {
+                st.t += t0;
+                if stopped {
+                    self.playing = false;
+                }
+                self.solved(st);
+            }
             Err(e) => self.warn(&format!("stopped: {e}")),
         }
     }
 
     fn drag_to(&mut self, p: PointRef, target: [f64; 2]) -> Result<f64, String> {
+        let t0 = now_ms();
+        let r = if self.dynamic() { self.drag_dynamic(p, target) } else { self.drag_driven(p, target) };
+        self.solve_ms += now_ms() - t0;
+        r
+    }
+
+    fn drag_driven(&mut self, p: PointRef, target: [f64; 2]) -> Result<f64, String> {
         let scene = self.scene.as_ref().ok_or("no scene")?;
         let s = self.state.clone().ok_or("no solved state")?;
         let mut k = self.kin(scene)?;
-        let d = k.drag(&s.q, s.t, p, rbkin_core::math::Vec2::new(target[0], target[1])).map_err(|e| e.to_string())?;
+        let d = k.drag(&s.q, s.t, p, Vec2::new(target[0], target[1])).map_err(|e| e.to_string())?;
         k.rebase_drivers(&d.q, s.t).map_err(|e| e.to_string())?;
         let ns = k.solve_at(d.q.clone(), &s.qd, s.t).map_err(|e| e.to_string())?;
         self.rebase = Some((d.q, s.t));
@@ -157,38 +334,165 @@ impl Inner {
         Ok(d.distance)
     }
 
-    /// The named point of a moving body nearest to the CSS pixel `c`, within `radius` px.
-    fn pick(&self, c: [f64; 2], radius: f64) -> Option<PointRef> {
+    /// A dynamic scene: paused, the drag poses the mechanism (at rest) and that pose becomes
+    /// the start of the simulation; running, the point is pulled toward the target by a
+    /// stiff, well-damped spring while the simulation goes on.
+    fn drag_dynamic(&mut self, p: PointRef, target: [f64; 2]) -> Result<f64, String> {
+        let scene = self.scene.as_ref().ok_or("no scene")?;
+        let s = self.state.clone().ok_or("no solved state")?;
+        let dof = scene.structure.dof;
+        let mut m = self.sim_model.clone().unwrap_or_else(|| scene.model.clone());
+        if !self.playing {
+            let mut k = Kinematics::new(&scene.model, SolveOptions::default());
+            let d = k.drag(&s.q, s.t, p, Vec2::new(target[0], target[1])).map_err(|e| e.to_string())?;
+            m.q0 = d.q;
+            m.qd0 = vec![0.0; m.qd0.len()];
+            let mut sim = LiveSim::start(m.clone())?;
+            let st = sim.state(dof)?;
+            self.sim = Some(sim);
+            self.sim_model = Some(m);
+            self.sim_t0 = 0.0;
+            self.solved(st);
+            let x = self.state.as_ref().map(|s| s.frame(p.body).pos(p.local)).unwrap_or_default();
+            return Ok((x - Vec2::new(target[0], target[1])).norm());
+        }
+        // Running: restart from the current state with the pulling spring added.
+        let mass: f64 = m.bodies.iter().filter_map(|b| b.mass.map(|mp| mp.mass)).sum::<f64>().max(1e-6);
+        let k = mass * (2.0 * std::f64::consts::PI * 2.0f64).powi(2);
+        let c = 2.0 * 0.7 * (k * mass).sqrt();
+        let anchor = PointRef { body: BodyId::GROUND, local: Vec2::new(target[0], target[1]) };
+        m.loads.push(Load { name: "drag spring".into(), kind: LoadKind::Spring { a: anchor, b: p, k, l0: 0.0 } });
+        m.loads.push(Load { name: "drag damper".into(), kind: LoadKind::Damper { a: anchor, b: p, c } });
+        m.q0 = s.q.clone();
+        m.qd0 = s.qd.clone();
+        m.events.clear();
+        let mut sim = LiveSim::start(m)?;
+        let mut st = sim.state(dof)?;
+        st.t = s.t;
+        self.sim_t0 = s.t;
+        self.sim = Some(sim);
+        self.state = Some(st);
+        self.dirty = true;
+        let x = s.frame(p.body).pos(p.local);
+        Ok((x - Vec2::new(target[0], target[1])).norm())
+    }
+
+    /// Ends a pull: the simulation goes on from the current state without the spring.
+    fn release_dynamic(&mut self) {
+        if !self.dynamic() || !self.playing {
+            return;
+        }
+        let (Some(s), Some(mut m)) = (self.state.clone(), self.sim_model.clone()) else { return };
+        let dof = self.scene.as_ref().map_or(0, |s| s.structure.dof);
+        m.q0 = s.q.clone();
+        m.qd0 = s.qd.clone();
+        m.events.clear();
+        match LiveSim::start(m).and_then(|mut sim| sim.state(dof).map(|st| (sim, st))) {
+            Ok((sim, mut st)) => {
+                st.t = s.t;
+                self.sim_t0 = s.t;
+                self.sim = Some(sim);
+                self.state = Some(st);
+            }
+            Err(e) => self.warn(&format!("stopped: {e}")),
+        }
+    }
+
+    /// Distance from CSS point `c` to each named point of the moving bodies; the nearest
+    /// within `radius` px.
+    fn pick(&self, c: [f64; 2], radius: f64) -> Option<(PointRef, String)> {
         let (scene, s, view) = (self.scene.as_ref()?, self.state.as_ref()?, self.view.as_ref()?);
-        let mut best: Option<(f64, PointRef)> = None;
+        let mut best: Option<(f64, PointRef, String)> = None;
         for (id, b) in scene.model.moving_bodies() {
             let f = s.frame(id);
             for p in &b.points {
                 let w = f.pos(p.local);
                 let sc = view.to_css([w.x, w.y]);
                 let d = (sc[0] - c[0]).hypot(sc[1] - c[1]);
-                if d <= radius && best.as_ref().is_none_or(|(bd, _)| d < *bd) {
-                    best = Some((d, PointRef { body: id, local: p.local }));
+                if d <= radius && best.as_ref().is_none_or(|(bd, _, _)| d < *bd) {
+                    best = Some((d, PointRef { body: id, local: p.local }, format!("{}.{}", b.name, p.name)));
                 }
+            }
+        }
+        best.map(|b| (b.1, b.2))
+    }
+
+    /// The moving body whose outline (segments between its points, or its centre) passes
+    /// within `radius` px of `c`.
+    fn pick_body(&self, c: [f64; 2], radius: f64) -> Option<BodyId> {
+        let (scene, s, view) = (self.scene.as_ref()?, self.state.as_ref()?, self.view.as_ref()?);
+        let mut best: Option<(f64, BodyId)> = None;
+        for (id, b) in scene.model.moving_bodies() {
+            let f = s.frame(id);
+            let mut pts: Vec<[f64; 2]> = b.points.iter().map(|p| f.pos(p.local)).map(|w| view.to_css([w.x, w.y])).collect();
+            pts.push(view.to_css([f.r.x, f.r.y]));
+            let mut d = f64::INFINITY;
+            for (i, p) in pts.iter().enumerate() {
+                d = d.min((p[0] - c[0]).hypot(p[1] - c[1]));
+                for q in &pts[i + 1..] {
+                    d = d.min(segment_distance(c, *p, *q));
+                }
+            }
+            if d <= radius && best.is_none_or(|(bd, _)| d < bd) {
+                best = Some((d, id));
             }
         }
         best.map(|b| b.1)
     }
 
-    fn find_point(&self, name: &str) -> Option<PointRef> {
+    fn find_point(&self, name: &str) -> Option<(PointRef, String)> {
         let scene = self.scene.as_ref()?;
         let (body, point) = name.split_once('.').map_or((None, name), |(b, p)| (Some(b), p));
         scene.model.moving_bodies().find_map(|(id, b)| {
             if body.is_some_and(|n| n != b.name) {
                 return None;
             }
-            b.points.iter().find(|p| p.name == point).map(|p| PointRef { body: id, local: p.local })
+            b.points.iter().find(|p| p.name == point).map(|p| (PointRef { body: id, local: p.local }, format!("{}.{}", b.name, p.name)))
         })
+    }
+
+    fn select(&mut self, sel: Option<Selection>) {
+        if self.selected != sel {
+            self.selected = sel;
+            self.opts.selected = match &self.selected {
+                Some(Selection::Body(b)) => Some(*b),
+                Some(Selection::Point { at, .. }) => Some(at.body),
+                None => None,
+            };
+            if let Some(Selection::Point { at, .. }) = &self.selected {
+                if !self.traces.iter().any(|(p, _)| p == at) {
+                    self.traces.push((*at, Vec::new()));
+                }
+            }
+            self.dirty = true;
+            self.notify();
+        }
+    }
+
+    fn current_view(&self, css: [f64; 2], dpr: f64) -> View {
+        let mut v = View::fit(self.world.0, self.world.1, css, dpr, 0.08);
+        v.scale *= self.zoom;
+        v.center = [v.center[0] + self.pan[0], v.center[1] + self.pan[1]];
+        v
+    }
+
+    /// Zooms by `factor` keeping the world point under CSS point `c` in place.
+    fn zoom_at(&mut self, c: [f64; 2], factor: f64) {
+        let Some(v) = self.view else { return };
+        let before = v.to_world(c);
+        let zoom = (self.zoom * factor).clamp(0.05, 200.0);
+        let mut nv = v;
+        nv.scale = v.scale / self.zoom * zoom;
+        let after = nv.to_world(c);
+        self.zoom = zoom;
+        self.pan = [self.pan[0] + before[0] - after[0], self.pan[1] + before[1] - after[1]];
+        self.dirty = true;
     }
 
     fn frame(&mut self, ts: f64) {
         if let Some(last) = self.last_ts {
-            if self.playing && self.drag.is_none() {
+            let dragging = matches!(self.gesture, Some(Gesture::Point { .. }));
+            if self.playing && (!dragging || self.dynamic()) {
                 let dt = ((ts - last) / 1000.0).clamp(0.0, 0.1) * self.speed;
                 let t = self.state.as_ref().map_or(0.0, |s| s.t) + dt;
                 if dt > 0.0 {
@@ -201,7 +505,7 @@ impl Inner {
         let Some(window) = web_sys::window() else { return };
         let dpr = window.device_pixel_ratio().max(0.5);
         let css = [self.canvas.client_width().max(1) as f64, self.canvas.client_height().max(1) as f64];
-        let view = View::fit(self.world.0, self.world.1, css, dpr, 0.12);
+        let view = self.current_view(css, dpr);
         if self.view != Some(view) {
             self.view = Some(view);
             self.dirty = true;
@@ -209,6 +513,7 @@ impl Inner {
         if !self.dirty {
             return;
         }
+        let t0 = now_ms();
         let [w, h] = view.device();
         if self.canvas.width() != w || self.canvas.height() != h {
             self.canvas.set_width(w);
@@ -217,7 +522,15 @@ impl Inner {
         let (Some(scene), Some(state)) = (self.scene.as_ref(), self.state.as_ref()) else { return };
         let Some(gpu) = self.gpu.as_mut() else { return };
         gpu.resize(w, h);
-        let list = build(&scene.model, state, &self.opts);
+        self.opts.traces = if self.traces_on { self.traces.iter().map(|t| t.1.clone()).collect() } else { Vec::new() };
+        let mut list = build(&scene.model, state, &self.opts);
+        let ring = |x: Vec2, r: f64| Prim::Circle { center: [x.x, x.y], radius: r, screen_radius: true, fill: false, width: 2.0, style: Style::Selected };
+        if let Some(Selection::Point { at, .. }) = &self.selected {
+            list.prims.push(ring(state.frame(at.body).pos(at.local), 8.0));
+        }
+        if let Some(p) = self.hover.filter(|_| self.gesture.is_none()) {
+            list.prims.push(ring(state.frame(p.body).pos(p.local), 11.0));
+        }
         let mesh = tessellate(&list, &view, &self.theme, gpu.linear());
         if let Err(e) = gpu.draw(&mesh, self.theme.background) {
             show(&self.message, &e, false);
@@ -227,6 +540,12 @@ impl Inner {
         self.place_overlay();
         self.dirty = false;
         self.frames += 1;
+        let ms = self.solve_ms + (now_ms() - t0);
+        self.solve_ms = 0.0;
+        if self.frame_ms.len() >= 4096 {
+            self.frame_ms.remove(0);
+        }
+        self.frame_ms.push(ms);
         let _ = self.canvas.set_attribute("data-frames", &self.frames.to_string());
     }
 
@@ -253,6 +572,7 @@ impl Inner {
             let _ = self.overlay.append_child(&el);
             self.labels.push(el);
         }
+        let halo = if self.theme.dark { "0 0 3px #1b1f24, 0 0 2px #1b1f24" } else { "0 0 3px #fbfaf6, 0 0 2px #fbfaf6" };
         for (k, el) in self.labels.iter().enumerate() {
             let st = el.style();
             match labels.get(k) {
@@ -264,6 +584,7 @@ impl Inner {
                     let _ = st.set_property("left", &format!("{:.1}px", l.x));
                     let _ = st.set_property("top", &format!("{:.1}px", l.y));
                     let _ = st.set_property("color", &self.theme.label_css(l.style));
+                    let _ = st.set_property("text-shadow", halo);
                 }
                 None => {
                     let _ = st.set_property("display", "none");
@@ -282,9 +603,208 @@ impl Inner {
         }
         self.overlay.remove();
         self.gpu = None;
+        self.sim = None;
         self.scene = None;
         self.state = None;
     }
+
+    // ---- input ------------------------------------------------------------------------
+
+    fn pointer_down(&mut self, e: &PointerEvent) {
+        let c = [e.offset_x() as f64, e.offset_y() as f64];
+        let _ = self.canvas.focus();
+        self.pointers.retain(|p| p.0 != e.pointer_id());
+        self.pointers.push((e.pointer_id(), c));
+        let _ = self.canvas.set_pointer_capture(e.pointer_id());
+        e.prevent_default();
+        if self.pointers.len() == 2 {
+            let (a, b) = (self.pointers[0], self.pointers[1]);
+            self.gesture = Some(Gesture::Pinch { a: a.0, b: b.0, dist: (a.1[0] - b.1[0]).hypot(a.1[1] - b.1[1]).max(1.0), zoom: self.zoom });
+            return;
+        }
+        let radius = if e.pointer_type() == "touch" { 28.0 } else { 16.0 };
+        if let Some((p, name)) = self.pick(c, radius) {
+            self.gesture = Some(Gesture::Point { id: e.pointer_id(), at: p });
+            self.select(Some(Selection::Point { at: p, name }));
+            let _ = self.canvas.set_attribute("data-dragging", "1");
+        } else if let Some(v) = self.view {
+            self.gesture = Some(Gesture::Pan { id: e.pointer_id(), start: c, center: v.center, moved: false });
+        }
+    }
+
+    fn pointer_move(&mut self, e: &PointerEvent) {
+        let c = [e.offset_x() as f64, e.offset_y() as f64];
+        if let Some(p) = self.pointers.iter_mut().find(|p| p.0 == e.pointer_id()) {
+            p.1 = c;
+        }
+        match self.gesture {
+            Some(Gesture::Point { id, at }) if id == e.pointer_id() => {
+                let Some(view) = self.view else { return };
+                if let Err(err) = self.drag_to(at, view.to_world(c)) {
+                    show(&self.message, &format!("drag: {err} (the last valid pose is kept)"), false);
+                }
+            }
+            Some(Gesture::Pan { id, start, center, .. }) if id == e.pointer_id() => {
+                let Some(v) = self.view else { return };
+                let (dx, dy) = (c[0] - start[0], c[1] - start[1]);
+                if dx.hypot(dy) > 3.0 {
+                    let fit = self.current_view(v.css, v.dpr);
+                    let base = [fit.center[0] - self.pan[0], fit.center[1] - self.pan[1]];
+                    let want = [center[0] - dx / v.scale, center[1] + dy / v.scale];
+                    self.pan = [want[0] - base[0], want[1] - base[1]];
+                    self.gesture = Some(Gesture::Pan { id, start, center, moved: true });
+                    self.dirty = true;
+                }
+            }
+            Some(Gesture::Pinch { a, b, dist, zoom }) => {
+                let pa = self.pointers.iter().find(|p| p.0 == a).map(|p| p.1);
+                let pb = self.pointers.iter().find(|p| p.0 == b).map(|p| p.1);
+                if let (Some(pa), Some(pb)) = (pa, pb) {
+                    let d = (pa[0] - pb[0]).hypot(pa[1] - pb[1]).max(1.0);
+                    let mid = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])];
+                    let target = (zoom * d / dist).clamp(0.05, 200.0);
+                    self.zoom_at(mid, target / self.zoom);
+                }
+            }
+            None => {
+                let h = self.pick(c, 16.0).map(|p| p.0);
+                if h != self.hover {
+                    self.hover = h;
+                    self.dirty = true;
+                    let _ = self.canvas.style().set_property("cursor", if h.is_some() { "grab" } else { "default" });
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn pointer_up(&mut self, e: &PointerEvent) {
+        let c = [e.offset_x() as f64, e.offset_y() as f64];
+        self.pointers.retain(|p| p.0 != e.pointer_id());
+        let _ = self.canvas.release_pointer_capture(e.pointer_id());
+        match self.gesture {
+            Some(Gesture::Point { id, .. }) if id == e.pointer_id() => {
+                self.gesture = None;
+                let _ = self.canvas.remove_attribute("data-dragging");
+                self.release_dynamic();
+            }
+            Some(Gesture::Pan { id, moved, .. }) if id == e.pointer_id() => {
+                self.gesture = None;
+                if !moved {
+                    // A tap on a body selects it; on empty space clears the selection.
+                    let b = self.pick_body(c, if e.pointer_type() == "touch" { 20.0 } else { 10.0 });
+                    self.select(b.map(Selection::Body));
+                }
+            }
+            Some(Gesture::Pinch { a, b, .. }) if a == e.pointer_id() || b == e.pointer_id() => self.gesture = None,
+            _ => {}
+        }
+    }
+
+    fn key(&mut self, e: &KeyboardEvent) {
+        let key = e.key();
+        let t = self.state.as_ref().map_or(0.0, |s| s.t);
+        let mut handled = true;
+        match key.as_str() {
+            "ArrowRight" | "ArrowUp" | "ArrowLeft" | "ArrowDown" if e.shift_key() => {
+                // Shift + arrows move the selected point (1 % of the view per press).
+                let sel = match &self.selected {
+                    Some(Selection::Point { at, .. }) => Some(*at),
+                    _ => None,
+                };
+                if let (Some(p), Some(s), Some(v)) = (sel, self.state.as_ref(), self.view) {
+                    let x = s.frame(p.body).pos(p.local);
+                    let d = 0.01 * v.css[0].max(v.css[1]) / v.scale;
+                    let (dx, dy) = match key.as_str() {
+                        "ArrowRight" => (d, 0.0),
+                        "ArrowLeft" => (-d, 0.0),
+                        "ArrowUp" => (0.0, d),
+                        _ => (0.0, -d),
+                    };
+                    if let Err(err) = self.drag_to(p, [x.x + dx, x.y + dy]) {
+                        show(&self.message, &format!("drag: {err} (the last valid pose is kept)"), false);
+                    }
+                }
+            }
+            // The arrows move the driver (its motion in time) one step forward or back.
+            "ArrowRight" | "ArrowUp" => {
+                self.playing = false;
+                self.advance_to(t + KEY_STEP);
+            }
+            "ArrowLeft" | "ArrowDown" => {
+                self.playing = false;
+                self.advance_to((t - KEY_STEP).max(if self.dynamic() { 0.0 } else { f64::NEG_INFINITY }));
+            }
+            " " | "k" => self.playing = !self.playing,
+            "+" | "=" => {
+                let c = self.view.map_or([0.0, 0.0], |v| [0.5 * v.css[0], 0.5 * v.css[1]]);
+                self.zoom_at(c, 1.25);
+            }
+            "-" | "_" => {
+                let c = self.view.map_or([0.0, 0.0], |v| [0.5 * v.css[0], 0.5 * v.css[1]]);
+                self.zoom_at(c, 0.8);
+            }
+            "0" => {
+                self.zoom = 1.0;
+                self.pan = [0.0, 0.0];
+                self.dirty = true;
+            }
+            "Escape" => self.select(None),
+            _ => handled = false,
+        }
+        if handled {
+            e.prevent_default();
+        }
+    }
+}
+
+fn segment_distance(c: [f64; 2], p: [f64; 2], q: [f64; 2]) -> f64 {
+    let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+    let l2 = dx * dx + dy * dy;
+    let t = if l2 > 0.0 { (((c[0] - p[0]) * dx + (c[1] - p[1]) * dy) / l2).clamp(0.0, 1.0) } else { 0.0 };
+    (c[0] - p[0] - t * dx).hypot(c[1] - p[1] - t * dy)
+}
+
+/// The world box of the mechanism over its motion: sampled along the driven motion (or the
+/// simulation) over the scene's duration, so the view does not jump while it plays.
+fn motion_box(scene: &Scene, s0: &State) -> ([f64; 2], [f64; 2]) {
+    let m = &scene.model;
+    let nb = m.bodies.len();
+    let (mut lo, mut hi) = rbkin_core::draw::extent(m, &s0.frames(nb));
+    let (lo0, hi0) = (lo, hi);
+    let mut grow = |s: &State| {
+        let (a, b) = rbkin_core::draw::extent(m, &s.frames(nb));
+        lo = lo.inf(&a);
+        hi = hi.sup(&b);
+    };
+    let samples = 48;
+    let until = m.duration.clamp(0.0, 60.0);
+    if scene.is_dynamic() {
+        if let Ok((runs, _)) = rbkin_core::simulate::run(m, until, until / samples as f64, SimOptions { rtol: 1e-6, atol: 1e-9, ..Default::default() }) {
+            for r in runs {
+                grow(&State { t: r.t, q: r.q, qd: r.qd, qdd: vec![0.0; s0.q.len()], dof: 0 });
+            }
+        }
+    } else if s0.dof == 0 {
+        let mut k = Kinematics::new(m, SolveOptions::default());
+        let mut last = s0.clone();
+        for i in 1..=samples {
+            match k.advance(&last, until * i as f64 / samples as f64) {
+                Ok(s) => {
+                    grow(&s);
+                    last = s;
+                }
+                Err(_) => break,
+            }
+        }
+    }
+    // A body that travels far (a fall, a long roll) would shrink the mechanism to a dot:
+    // keep the view within three times the drawn pose's size around it.
+    let c0 = (lo0 + hi0) * 0.5;
+    let half = (hi0 - lo0).norm().max(1e-6) * 1.5;
+    let cap = Vec2::new(half, half);
+    let (lo, hi) = (lo.sup(&(c0 - cap)), hi.inf(&(c0 + cap)));
+    ([lo.x, lo.y], [hi.x, hi.y])
 }
 
 fn option_bool(opts: &JsValue, key: &str) -> Option<bool> {
@@ -292,26 +812,33 @@ fn option_bool(opts: &JsValue, key: &str) -> Option<bool> {
 }
 
 fn option_f64(opts: &JsValue, key: &str) -> Option<f64> {
-    js_sys::Reflect::get(opts, &JsValue::from_str(key)).ok().and_then(|v| v.as_f64())
+    js_sys::Reflect::get(opts, &JsValue::from_str(key)).ok().and_then(|v| v.as_f64()).filter(|x| x.is_finite())
 }
 
-fn set_overlay(o: &mut DrawOptions, name: &str, on: bool) -> bool {
+fn set_overlay(i: &mut Inner, name: &str, on: bool) -> bool {
+    let o = &mut i.opts;
     let slot = match name {
         "velocity" => &mut o.velocity,
         "acceleration" => &mut o.acceleration,
         "components" => &mut o.components,
         "relative" => &mut o.relative,
-        "centres" | "centers" => &mut o.centres,
+        "centres" | "centers" | "ic" => &mut o.centres,
         "kennedy" => &mut o.kennedy,
         "arcs" => &mut o.arcs,
         "labels" => &mut o.labels,
+        "traces" => &mut i.traces_on,
         _ => return false,
     };
     *slot = on;
+    if name == "traces" && !on {
+        for t in &mut i.traces {
+            t.1.clear();
+        }
+    }
     true
 }
 
-const OVERLAYS: [&str; 8] = ["velocity", "acceleration", "components", "relative", "centres", "kennedy", "arcs", "labels"];
+const OVERLAYS: [&str; 9] = ["velocity", "acceleration", "components", "relative", "centres", "kennedy", "arcs", "labels", "traces"];
 
 /// One interactive mechanism figure on a canvas.
 #[wasm_bindgen]
@@ -323,10 +850,11 @@ pub struct Widget {
 #[wasm_bindgen]
 impl Widget {
     /// Mounts a widget on `canvas` with the scene file `scene_json` (text) and `options`
-    /// (an object: `velocity`, `acceleration`, `components`, `relative`, `centres`,
-    /// `kennedy`, `arcs`, `labels` booleans; `autoplay`; `speed` (scene seconds per second);
-    /// `step` (s per `step()`)). A scene that does not load shows its problems in the widget;
-    /// the constructor fails only when the page has no document.
+    /// (an object: the overlay names as booleans — `velocity`, `acceleration`, `components`,
+    /// `relative`, `centres`, `kennedy`, `arcs`, `labels`, `traces`; `autoplay`; `speed`
+    /// (scene seconds per second); `step` (s per `step()`); `time` (start time); `dark`).
+    /// A scene that does not load shows its problems in the widget; the constructor fails
+    /// only when the page has no document.
     #[wasm_bindgen(constructor)]
     pub fn new(canvas: HtmlCanvasElement, scene_json: &str, options: JsValue) -> Result<Widget, JsValue> {
         let doc = web_sys::window().and_then(|w| w.document()).ok_or_else(|| js_err("no document"))?;
@@ -337,6 +865,7 @@ impl Widget {
         }
         let message: HtmlElement = doc.create_element("div")?.unchecked_into();
         message.set_class_name("rbkin-message");
+        message.set_attribute("role", "alert")?;
         for (k, v) in [
             ("position", "absolute"), ("left", "8px"), ("right", "8px"), ("bottom", "8px"), ("display", "none"), ("padding", "6px 8px"),
             ("font", "13px/1.3 system-ui, sans-serif"), ("color", "#5d1010"), ("border", "1px solid #d9a0a0"), ("border-radius", "4px"),
@@ -345,23 +874,16 @@ impl Widget {
             message.style().set_property(k, v)?;
         }
         overlay.append_child(&message)?;
-        if let Some(parent) = canvas.parent_element() {
-            let parent: HtmlElement = parent.unchecked_into();
-            let pos = web_sys::window().and_then(|w| w.get_computed_style(&parent).ok().flatten()).and_then(|s| s.get_property_value("position").ok());
-            if pos.as_deref() == Some("static") || pos.as_deref() == Some("") {
-                parent.style().set_property("position", "relative")?;
+        if let Some(parent) = canvas.parent_node() {
+            if let Some(el) = parent.dyn_ref::<HtmlElement>() {
+                let pos = web_sys::window().and_then(|w| w.get_computed_style(el).ok().flatten()).and_then(|s| s.get_property_value("position").ok());
+                if pos.as_deref() == Some("static") || pos.as_deref() == Some("") {
+                    el.style().set_property("position", "relative")?;
+                }
             }
             parent.insert_before(&overlay, canvas.next_sibling().as_ref())?;
         }
         let _guard = Running::enter(&message);
-        let mut opts = DrawOptions::default();
-        if !options.is_undefined() && !options.is_null() {
-            for name in OVERLAYS {
-                if let Some(b) = option_bool(&options, name) {
-                    set_overlay(&mut opts, name, b);
-                }
-            }
-        }
         let mut inner = Inner {
             canvas: canvas.clone(),
             overlay,
@@ -370,15 +892,25 @@ impl Widget {
             scene: None,
             state: None,
             rebase: None,
-            opts,
+            sim: None,
+            sim_t0: 0.0,
+            sim_model: None,
+            opts: DrawOptions::default(),
             world: ([-1.0, -1.0], [1.0, 1.0]),
+            zoom: 1.0,
+            pan: [0.0, 0.0],
             view: None,
-            theme: Theme::default(),
-            playing: option_bool(&options, "autoplay").unwrap_or(false),
+            theme: if option_bool(&options, "dark").unwrap_or(false) { Theme::dark() } else { Theme::light() },
+            playing: false,
             speed: option_f64(&options, "speed").unwrap_or(1.0),
             step: option_f64(&options, "step").unwrap_or(1.0 / 30.0),
             last_ts: None,
-            drag: None,
+            gesture: None,
+            pointers: Vec::new(),
+            hover: None,
+            selected: None,
+            traces_on: false,
+            traces: Vec::new(),
             gpu: None,
             gpu_error: None,
             frames: 0,
@@ -386,22 +918,21 @@ impl Widget {
             destroyed: false,
             raf: None,
             listeners: Vec::new(),
+            solve_ms: 0.0,
+            frame_ms: Vec::new(),
         };
-        match rbkin_core::load(scene_json) {
-            Ok(scene) => match scene.initial_state() {
-                Ok(s) => {
-                    let list = build(&scene.model, &s, &DrawOptions { labels: false, ..Default::default() });
-                    inner.world = (list.min, list.max);
-                    inner.state = Some(s);
-                    inner.scene = Some(scene);
+        if options.is_object() {
+            for name in OVERLAYS {
+                if let Some(b) = option_bool(&options, name) {
+                    set_overlay(&mut inner, name, b);
                 }
-                Err(e) => {
-                    show(&message, &format!("the scene does not assemble: {e}"), true);
-                    inner.scene = Some(scene);
-                }
-            },
-            Err(e) => show(&message, &format!("the scene does not load:\n{e}"), true),
+            }
         }
+        inner.load(scene_json);
+        if let Some(t) = option_f64(&options, "time").filter(|t| *t != 0.0) {
+            inner.advance_to(t);
+        }
+        inner.playing = option_bool(&options, "autoplay").unwrap_or(false) && inner.state.is_some();
         let _ = canvas.set_attribute("data-frames", "0");
         let _ = canvas.set_attribute("tabindex", "0");
         let _ = canvas.style().set_property("touch-action", "none");
@@ -432,6 +963,7 @@ impl Widget {
                 }
                 Err(e) => {
                     show(&i.message, &e, true);
+                    let _ = i.canvas.set_attribute("data-gpu-error", &e);
                     i.gpu_error = Some(e);
                 }
             }
@@ -442,48 +974,67 @@ impl Widget {
 
     fn listen(&self) -> Result<(), JsValue> {
         let canvas: HtmlElement = self.inner.borrow().canvas.clone().unchecked_into();
-        let add = |name: &'static str, f: fn(&mut Inner, &PointerEvent)| -> Result<(), JsValue> {
+        let add = |name: &'static str, f: fn(&mut Inner, &web_sys::Event)| -> Result<(), JsValue> {
             let weak = Rc::downgrade(&self.inner);
             let msg = self.message.clone();
             let cb = Closure::<dyn FnMut(web_sys::Event)>::new(move |e: web_sys::Event| {
                 let _guard = Running::enter(&msg);
-                let (Some(inner), Some(pe)) = (weak.upgrade(), e.dyn_ref::<PointerEvent>()) else { return };
+                let Some(inner) = weak.upgrade() else { return };
                 let Ok(mut i) = inner.try_borrow_mut() else { return };
-                f(&mut i, pe);
+                if !i.destroyed {
+                    f(&mut i, &e);
+                }
             });
             canvas.add_event_listener_with_callback(name, cb.as_ref().unchecked_ref())?;
             self.inner.borrow_mut().listeners.push((canvas.clone(), name, cb));
             Ok(())
         };
         add("pointerdown", |i, e| {
-            let c = [e.offset_x() as f64, e.offset_y() as f64];
-            if let Some(p) = i.pick(c, 24.0) {
-                i.drag = Some((e.pointer_id(), p));
-                let _ = i.canvas.set_pointer_capture(e.pointer_id());
-                let _ = i.canvas.set_attribute("data-dragging", "1");
-                e.prevent_default();
+            if let Some(pe) = e.dyn_ref::<PointerEvent>() {
+                i.pointer_down(pe)
             }
         })?;
         add("pointermove", |i, e| {
-            let Some((id, p)) = i.drag else { return };
-            if id != e.pointer_id() {
-                return;
-            }
-            let Some(view) = i.view else { return };
-            let target = view.to_world([e.offset_x() as f64, e.offset_y() as f64]);
-            if let Err(err) = i.drag_to(p, target) {
-                show(&i.message, &format!("drag: {err}"), false);
+            if let Some(pe) = e.dyn_ref::<PointerEvent>() {
+                i.pointer_move(pe)
             }
         })?;
-        let end: fn(&mut Inner, &PointerEvent) = |i, e| {
-            if i.drag.is_some_and(|(id, _)| id == e.pointer_id()) {
-                i.drag = None;
-                let _ = i.canvas.release_pointer_capture(e.pointer_id());
-                let _ = i.canvas.remove_attribute("data-dragging");
+        add("pointerup", |i, e| {
+            if let Some(pe) = e.dyn_ref::<PointerEvent>() {
+                i.pointer_up(pe)
             }
-        };
-        add("pointerup", end)?;
-        add("pointercancel", end)?;
+        })?;
+        add("pointercancel", |i, e| {
+            if let Some(pe) = e.dyn_ref::<PointerEvent>() {
+                i.pointer_up(pe)
+            }
+        })?;
+        add("pointerleave", |i, _| {
+            if i.hover.take().is_some() {
+                i.dirty = true;
+            }
+        })?;
+        add("keydown", |i, e| {
+            if let Some(ke) = e.dyn_ref::<KeyboardEvent>() {
+                i.key(ke)
+            }
+        })?;
+        add("wheel", |i, e| {
+            if let Some(we) = e.dyn_ref::<WheelEvent>() {
+                // Zoom only with a modifier or inside a focused figure, so the page still scrolls.
+                let focused = web_sys::window().and_then(|w| w.document()).and_then(|d| d.active_element()).is_some_and(|a| &a == i.canvas.unchecked_ref::<web_sys::Element>());
+                if we.ctrl_key() || we.meta_key() || focused {
+                    we.prevent_default();
+                    let f = (-we.delta_y() * 0.0015).exp().clamp(0.5, 2.0);
+                    i.zoom_at([we.offset_x() as f64, we.offset_y() as f64], f);
+                }
+            }
+        })?;
+        add("dblclick", |i, _| {
+            i.zoom = 1.0;
+            i.pan = [0.0, 0.0];
+            i.dirty = true;
+        })?;
         Ok(())
     }
 
@@ -496,9 +1047,23 @@ impl Widget {
         Ok(f(&mut i))
     }
 
-    /// Plays the scene (driven scenes: their drivers' motion in time).
+    /// Replaces the scene (JSON text), keeping the overlays and the theme. A scene that does
+    /// not load shows its problems in the widget and returns them as the error.
+    pub fn set_scene(&self, scene_json: &str) -> Result<(), JsValue> {
+        self.with(|i| {
+            let _ = i.message.remove_attribute("data-fatal");
+            i.load(scene_json);
+            match i.state {
+                Some(_) => Ok(()),
+                None => Err(js_err(i.message.text_content().unwrap_or_default())),
+            }
+        })?
+    }
+
+    /// Plays the scene: driven scenes follow their drivers' motion, dynamic scenes are
+    /// simulated (their events act on the way).
     pub fn play(&self) -> Result<(), JsValue> {
-        self.with(|i| i.playing = true)
+        self.with(|i| i.playing = i.state.is_some())
     }
 
     /// Pauses.
@@ -520,8 +1085,12 @@ impl Widget {
         })
     }
 
-    /// Moves to time `t` (s) along the current assembly branch.
+    /// Moves to time `t` (s): along the current assembly branch for a driven scene, by
+    /// simulating (again from the start for an earlier time) for a dynamic one.
     pub fn set_time(&self, t: f64) -> Result<(), JsValue> {
+        if !t.is_finite() {
+            return Err(js_err("the time must be a finite number"));
+        }
         self.with(|i| i.advance_to(t))
     }
 
@@ -530,11 +1099,35 @@ impl Widget {
         self.with(|i| i.state.as_ref().map_or(0.0, |s| s.t))
     }
 
-    /// Back to the drawn pose at t = 0 (drags forgotten).
+    /// The scene's duration (the time slider's range), s.
+    pub fn duration(&self) -> Result<f64, JsValue> {
+        self.with(|i| i.scene.as_ref().map_or(0.0, |s| s.model.duration))
+    }
+
+    /// True for a scene whose motion comes from forces (simulated).
+    pub fn dynamic(&self) -> Result<bool, JsValue> {
+        self.with(|i| i.dynamic())
+    }
+
+    /// Back to the drawn pose at t = 0 (drags forgotten, view fitted again).
     pub fn reset(&self) -> Result<(), JsValue> {
         self.with(|i| {
             i.playing = false;
             i.rebase = None;
+            i.zoom = 1.0;
+            i.pan = [0.0, 0.0];
+            for t in &mut i.traces {
+                t.1.clear();
+            }
+            if let Some(sc) = i.scene.as_ref() {
+                i.sim_model = Some(sc.model.clone());
+                i.sim = None;
+                i.sim_t0 = 0.0;
+            }
+            if i.dynamic() {
+                i.sim_to(0.0);
+                return;
+            }
             let s = i.scene.as_ref().map(|sc| sc.initial_state());
             match s {
                 Some(Ok(s)) => i.solved(s),
@@ -549,7 +1142,18 @@ impl Widget {
     pub fn report(&self) -> Result<JsValue, JsValue> {
         let text = self.with(|i| {
             let (Some(sc), Some(s)) = (i.scene.as_ref(), i.state.as_ref()) else { return Ok(None) };
-            let r = sc.report(s).map_err(js_err)?;
+            let r = match i.sim.as_mut() {
+                // A running simulation knows its contact regimes and changed masses.
+                Some(sim) => sim.with_dependent_mut(|m, k| {
+                    let mut r = rbkin_core::report::build(m, &sc.structure, s);
+                    r.warnings.clear();
+                    if let Ok(kin) = rbkin_core::report::kinetics(m, s, k.kinetics()) {
+                        r.kinetics = Some(kin);
+                    }
+                    r
+                }),
+                None => sc.report(s).map_err(js_err)?,
+            };
             serde_json::to_string(&r).map(Some).map_err(js_err)
         })??;
         match text {
@@ -559,10 +1163,10 @@ impl Widget {
     }
 
     /// Switches an overlay (`velocity`, `acceleration`, `components`, `relative`, `centres`,
-    /// `kennedy`, `arcs`, `labels`) on or off.
+    /// `kennedy`, `arcs`, `labels`, `traces`) on or off.
     pub fn set_overlay(&self, name: &str, on: bool) -> Result<(), JsValue> {
         self.with(|i| {
-            if set_overlay(&mut i.opts, name, on) {
+            if set_overlay(i, name, on) {
                 i.dirty = true;
                 Ok(())
             } else {
@@ -573,24 +1177,108 @@ impl Widget {
 
     /// The overlays and whether each is on, as an object.
     pub fn overlays(&self) -> Result<JsValue, JsValue> {
-        let o = self.with(|i| i.opts.clone())?;
+        let (o, traces) = self.with(|i| (i.opts.clone(), i.traces_on))?;
         let obj = js_sys::Object::new();
         for (k, v) in [
             ("velocity", o.velocity), ("acceleration", o.acceleration), ("components", o.components), ("relative", o.relative),
-            ("centres", o.centres), ("kennedy", o.kennedy), ("arcs", o.arcs), ("labels", o.labels),
+            ("centres", o.centres), ("kennedy", o.kennedy), ("arcs", o.arcs), ("labels", o.labels), ("traces", traces),
         ] {
             js_sys::Reflect::set(&obj, &k.into(), &v.into())?;
         }
         Ok(obj.into())
     }
 
+    /// Draws only these vectors, labelled with their values (`v:B`, `a:B`, `vrel:D/B`,
+    /// `arel:D/B`, `an:D/B`, `at:D/B`, `ic:BD`, `omega:BD`, `alpha:BD`); an empty list goes
+    /// back to the overlays. Returns the entries that name nothing in this scene.
+    pub fn set_highlight(&self, names: Vec<String>) -> Result<Vec<String>, JsValue> {
+        self.with(|i| {
+            let unknown = i.scene.as_ref().map(|s| rbkin_core::draw::unknown_highlights(&s.model, &names)).unwrap_or_default();
+            i.opts.highlight = names;
+            i.dirty = true;
+            unknown
+        })
+    }
+
+    /// Selects a point (`P` or `BODY.P`) or a body (`BODY`) for the readout; `""` clears.
+    pub fn select(&self, name: &str) -> Result<(), JsValue> {
+        self.with(|i| {
+            if name.is_empty() {
+                i.select(None);
+                return Ok(());
+            }
+            let body = i.scene.as_ref().and_then(|s| s.model.body_id(name)).filter(|b| !b.is_ground());
+            if let Some(b) = body {
+                i.select(Some(Selection::Body(b)));
+                return Ok(());
+            }
+            match i.find_point(name) {
+                Some((at, name)) => {
+                    i.select(Some(Selection::Point { at, name }));
+                    Ok(())
+                }
+                None => Err(js_err(format!("no point or moving body `{name}`"))),
+            }
+        })?
+    }
+
+    /// The selection: `{ kind: "point", name: "BODY.P", body }`, `{ kind: "body", body }`,
+    /// or `null`.
+    pub fn selected(&self) -> Result<JsValue, JsValue> {
+        self.with(|i| {
+            let Some(sel) = i.selected.clone() else { return Ok(JsValue::NULL) };
+            let Some(scene) = i.scene.as_ref() else { return Ok(JsValue::NULL) };
+            let obj = js_sys::Object::new();
+            match sel {
+                Selection::Point { at, name } => {
+                    js_sys::Reflect::set(&obj, &"kind".into(), &"point".into())?;
+                    js_sys::Reflect::set(&obj, &"name".into(), &name.into())?;
+                    js_sys::Reflect::set(&obj, &"body".into(), &scene.model.body(at.body).name.clone().into())?;
+                }
+                Selection::Body(b) => {
+                    js_sys::Reflect::set(&obj, &"kind".into(), &"body".into())?;
+                    js_sys::Reflect::set(&obj, &"body".into(), &scene.model.body(b).name.clone().into())?;
+                }
+            }
+            Ok(obj.into())
+        })?
+    }
+
+    /// Light or dark colours.
+    pub fn set_dark(&self, dark: bool) -> Result<(), JsValue> {
+        self.with(|i| {
+            i.theme = if dark { Theme::dark() } else { Theme::light() };
+            i.dirty = true;
+        })
+    }
+
     /// Drags the point `name` (`POINT` or `BODY.POINT`) toward the world point (x, y) in
     /// metres, as a pointer drag does; returns the distance left (0 when reachable).
     pub fn drag_point(&self, name: &str, x: f64, y: f64) -> Result<f64, JsValue> {
+        if !x.is_finite() || !y.is_finite() {
+            return Err(js_err("the drag target must be finite"));
+        }
         self.with(|i| {
-            let p = i.find_point(name).ok_or_else(|| js_err(format!("no point `{name}` on a moving body")))?;
+            let (p, _) = i.find_point(name).ok_or_else(|| js_err(format!("no point `{name}` on a moving body")))?;
             i.drag_to(p, [x, y]).map_err(js_err)
         })?
+    }
+
+    /// Zoom factor of the view over the fitted one, and the pan (world m); `zoom(1, 0, 0)`
+    /// fits the motion again.
+    pub fn set_view(&self, zoom: f64, pan_x: f64, pan_y: f64) -> Result<(), JsValue> {
+        self.with(|i| {
+            if zoom.is_finite() && zoom > 0.0 && pan_x.is_finite() && pan_y.is_finite() {
+                i.zoom = zoom.clamp(0.05, 200.0);
+                i.pan = [pan_x, pan_y];
+                i.dirty = true;
+            }
+        })
+    }
+
+    /// `[zoom, pan_x, pan_y]`.
+    pub fn view(&self) -> Result<Vec<f64>, JsValue> {
+        self.with(|i| vec![i.zoom, i.pan[0], i.pan[1]])
     }
 
     /// World metres → CSS pixels relative to the canvas's content box.
@@ -608,13 +1296,23 @@ impl Widget {
         self.with(|i| i.frames)
     }
 
+    /// Milliseconds of solve + draw of each drawn frame (the last 4096), oldest first.
+    pub fn frame_times(&self) -> Result<Vec<f64>, JsValue> {
+        self.with(|i| i.frame_ms.clone())
+    }
+
+    /// Forgets the frame times.
+    pub fn clear_frame_times(&self) -> Result<(), JsValue> {
+        self.with(|i| i.frame_ms.clear())
+    }
+
     /// The message shown in the widget, if any (a load error, a solver stop).
     pub fn message(&self) -> Option<String> {
         let t = self.message.text_content().unwrap_or_default();
         (!t.is_empty()).then_some(t)
     }
 
-    /// The wgpu backend drawing this widget (`Gl` for WebGL2), once the GPU is ready.
+    /// The wgpu backend drawing this widget (`BrowserWebGpu` or `Gl`), once the GPU is ready.
     pub fn backend(&self) -> Result<Option<String>, JsValue> {
         self.with(|i| i.gpu.as_ref().map(|g| g.backend.clone()))
     }
