@@ -2,49 +2,14 @@
 // www/dist) and a headless Chromium launched with the flags of ../shared/toolchain/NOTES.md.
 //   import { serve, launch, watchErrors } from "./lib.mjs";
 import { chromium } from "playwright-core";
-import { createServer } from "node:http";
-import { readFile } from "node:fs/promises";
-import { join, extname, resolve, dirname } from "node:path";
+import { join, resolve, dirname } from "node:path";
 import { fileURLToPath } from "node:url";
 
 export const here = dirname(fileURLToPath(import.meta.url));
 export const root = resolve(here, "../..");
 export const dist = resolve(process.env.RBKIN_DIST ?? join(root, "www/dist"));
 
-const TYPES = {
-  ".html": "text/html; charset=utf-8", ".js": "text/javascript", ".mjs": "text/javascript", ".wasm": "application/wasm",
-  ".json": "application/json", ".css": "text/css", ".svg": "image/svg+xml", ".png": "image/png",
-  ".woff2": "font/woff2", ".woff": "font/woff", ".ttf": "font/ttf", ".txt": "text/plain",
-};
-
-/** The strict policy every page must work under (issue 5). */
-export const CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; style-src 'self' 'unsafe-inline'; img-src 'self' data: blob:; font-src 'self'; connect-src 'self'; frame-src *";
-
-/**
- * Serves `folder` on 127.0.0.1 (port 0 = any free port) with the strict CSP header.
- * `extra` maps URL paths to { type, body } for pages made up by a test (a foreign page).
- * Returns { url, port, close }.
- */
-export async function serve(folder = dist, { port = 0, csp = CSP, extra = {} } = {}) {
-  const base = resolve(folder);
-  const server = createServer(async (req, res) => {
-    const path = decodeURIComponent(new URL(req.url, "http://x").pathname);
-    const headers = csp ? { "content-security-policy": csp } : {};
-    if (extra[path]) {
-      res.writeHead(200, { ...headers, "content-type": extra[path].type ?? "text/html; charset=utf-8" }).end(extra[path].body);
-      return;
-    }
-    const file = join(base, path.endsWith("/") ? path + "index.html" : path);
-    if (!file.startsWith(base)) { res.writeHead(403).end(); return; }
-    try {
-      const body = await readFile(file);
-      res.writeHead(200, { ...headers, "content-type": TYPES[extname(file)] ?? "application/octet-stream", "access-control-allow-origin": "*" }).end(body);
-    } catch { res.writeHead(404).end("not found"); }
-  });
-  await new Promise((r) => server.listen(port, "127.0.0.1", r));
-  const p = server.address().port;
-  return { url: `http://127.0.0.1:${p}`, port: p, close: () => new Promise((r) => server.close(r)) };
-}
+export { serve, CSP } from "../../scripts/serve-site.mjs";
 
 const BASE_ARGS = ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking",
   "--disable-component-update", "--disable-sync"];
@@ -64,7 +29,12 @@ export function launch({ webgpu = false } = {}) {
 export function watchErrors(page) {
   const errors = [];
   page.on("pageerror", (e) => errors.push(`pageerror: ${e}`));
-  page.on("console", (m) => { if (m.type() === "error" && !/favicon/i.test(m.text())) errors.push(`console: ${m.text()}`); });
+  page.on("console", (m) => {
+    // A failed load is reported below with its URL.
+    if (m.type() === "error" && !/favicon|Failed to load resource/i.test(m.text())) errors.push(`console: ${m.text()}`);
+  });
+  page.on("response", (r) => { if (r.status() >= 400 && !/favicon/i.test(r.url())) errors.push(`HTTP ${r.status()}: ${r.url()}`); });
+  page.on("requestfailed", (r) => { if (!/favicon/i.test(r.url())) errors.push(`request failed: ${r.url()} (${r.failure()?.errorText})`); });
   return errors;
 }
 

@@ -1,0 +1,56 @@
+// Frame-time benchmark of the widget in headless Chromium (not a test: it asserts nothing
+// about time). For every lecture scene: mount one widget, then for 120 animation frames drag
+// a point of its last moving body around a small circle (a scripted drag through the same
+// solver path as the pointer), and read the widget's own per-frame solve + draw times.
+// Also the first-frame time after navigation. Prints a table and JSON.
+//   node tests/browser/frames.mjs [--webgpu] [--out FILE.json]
+import { readdirSync, writeFileSync } from "node:fs";
+import { join } from "node:path";
+import { serve, launch, dist } from "./lib.mjs";
+
+const webgpu = process.argv.includes("--webgpu");
+const outArg = process.argv.indexOf("--out");
+const scenes = readdirSync(join(dist, "scenes/lecture")).filter((f) => f.endsWith(".json")).sort((a, b) => a.localeCompare(b, "en", { numeric: true }));
+const PAGE = `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>frames</title>
+<script type="module" src="js/rbkin.js"></script></head><body style="margin:0;width:800px">
+</body></html>`;
+const server = await serve(dist, { extra: { "/frames.html": { body: PAGE } } });
+const browser = await launch({ webgpu });
+const rows = [];
+const median = (a) => { const s = [...a].sort((x, y) => x - y); return s.length ? s[Math.floor(s.length / 2)] : NaN; };
+const pct = (a, p) => { const s = [...a].sort((x, y) => x - y); return s.length ? s[Math.min(s.length - 1, Math.floor(p * s.length))] : NaN; };
+try {
+  for (const f of scenes) {
+    const page = await browser.newPage({ viewport: { width: 820, height: 600 } });
+    const t0 = Date.now();
+    await page.goto(`${server.url}/frames.html`);
+    await page.evaluate((src) => { const w = document.createElement("rbkin-widget"); w.id = "v"; w.setAttribute("src", src); w.setAttribute("height", "420"); document.body.replaceChildren(w); }, `scenes/lecture/${f}`);
+    await page.waitForFunction(() => document.getElementById("v")?.widget?.frames() > 0, null, { timeout: 60000 });
+    const first = Date.now() - t0;
+    const r = await page.evaluate(async () => {
+      const el = document.getElementById("v");
+      const w = el.widget;
+      const rep = w.report();
+      const names = Object.keys(rep.points);
+      const name = names[names.length - 1];
+      const p0 = rep.points[name].position;
+      const size = Math.max(...Object.values(rep.points).map((p) => Math.hypot(p.position[0] - p0[0], p.position[1] - p0[1])), 0.05);
+      w.clear_frame_times();
+      let unreachable = 0;
+      for (let k = 0; k < 120; k++) {
+        const th = (2 * Math.PI * k) / 120;
+        try { if (w.drag_point(name, p0[0] + 0.05 * size * Math.sin(th), p0[1] + 0.05 * size * (1 - Math.cos(th))) > 1e-6) unreachable++; } catch { unreachable++; }
+        await new Promise((res) => requestAnimationFrame(res));
+      }
+      return { name, unreachable, times: w.frame_times(), backend: el.dataset.backend, dynamic: w.dynamic() };
+    });
+    rows.push({ scene: f, point: r.name, backend: r.backend, dynamic: r.dynamic, frames: r.times.length, median_ms: median(r.times), p95_ms: pct(r.times, 0.95), first_frame_ms: first, unreachable_targets: r.unreachable });
+    await page.close();
+  }
+} finally {
+  await browser.close();
+  await server.close();
+}
+console.log("scene            point        backend  frames  median ms  p95 ms  first frame ms");
+for (const r of rows) console.log(`${r.scene.padEnd(16)} ${r.point.padEnd(12)} ${r.backend.padEnd(8)} ${String(r.frames).padStart(6)} ${r.median_ms.toFixed(3).padStart(10)} ${r.p95_ms.toFixed(3).padStart(7)} ${String(r.first_frame_ms).padStart(15)}`);
+if (outArg > 0) writeFileSync(process.argv[outArg + 1], JSON.stringify(rows, null, 1));

@@ -1,0 +1,216 @@
+// End-to-end checks of the widget (issue 4) in headless Chromium, on the built site (www/dist)
+// served under the strict CSP:
+//  - the bundle budgets (gzip: WebGPU ≤ 250 KB, WebGL2 ≤ 900 KB, JS glue included);
+//  - a page with two widgets renders both: pixel probes where the scenes put bars;
+//  - the Ex. 8.3 crank dragged with the mouse: the readout equals `rbkin analyze` at the
+//    crank angle reached (the CLI is the native build of the same core);
+//  - every overlay toggles and changes the picture; highlight() draws only what it names;
+//  - a broken scene shows its JSON path in its widget while the other widget keeps working;
+//  - the WebGL2 path (forced, and in a browser without WebGPU) and the WebGPU path (with the
+//    flags of ../shared/toolchain/NOTES.md) both draw;
+//  - keyboard: the arrow keys move the driver, focus is visible.
+//   node tests/browser/widget.mjs        (needs www/dist and target/release/rbkin)
+import { execFileSync } from "node:child_process";
+import { readFileSync, writeFileSync, mkdirSync } from "node:fs";
+import { gzipSync } from "node:zlib";
+import { join } from "node:path";
+import { serve, launch, watchErrors, tally, dist, root } from "./lib.mjs";
+import { decodePng } from "./png.mjs";
+
+const t = tally("widget");
+const shots = "/tmp/rbkin-shots";
+mkdirSync(shots, { recursive: true });
+const rbkin = process.env.RBKIN_CLI ?? join(root, "target/release/rbkin");
+
+// ---- bundle budgets ---------------------------------------------------------------------
+const gz = (f) => gzipSync(readFileSync(join(dist, f)), { level: 9 }).length;
+const sizes = {};
+for (const b of ["webgpu", "webgl"]) {
+  const js = gz(`pkg/rbkin-web-${b}.js`), wasm = gz(`pkg/rbkin-web-${b}_bg.wasm`), loader = gz("js/rbkin.js");
+  sizes[b] = { js, wasm, loader, total: js + wasm + loader };
+}
+console.log("bundle sizes, gzip -9 bytes:", JSON.stringify(sizes));
+t.check(sizes.webgpu.total <= 250 * 1024, `WebGPU bundle ${(sizes.webgpu.total / 1024).toFixed(1)} KB ≤ 250 KB`);
+t.check(sizes.webgl.total <= 900 * 1024, `WebGL2 bundle ${(sizes.webgl.total / 1024).toFixed(1)} KB ≤ 900 KB`);
+
+const TWO = `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>two widgets</title>
+<script type="module" src="js/rbkin.js"></script>
+<style>body{margin:0;padding:8px;width:900px} rbkin-widget{margin-bottom:12px}</style></head><body>
+<rbkin-widget id="w83" src="scenes/lecture/ex8-3.json" controls readout height="340"></rbkin-widget>
+<rbkin-widget id="w81" src="scenes/lecture/ex8-1.json" controls height="340"></rbkin-widget>
+<rbkin-widget id="broken" scene='{"format":"rbkin-scene","version":1,"bodies":[{"name":"bar","points":{"A":[0,"x"]}}]}' height="200"></rbkin-widget>
+</body></html>`;
+const server = await serve(dist, { extra: { "/two.html": { body: TWO } } });
+
+const BODY = [0x1f, 0x4e, 0x79], BG = [0xfb, 0xfa, 0xf6];
+const near = (rgb, want, tol) => rgb.every((v, k) => Math.abs(v - want[k]) <= tol);
+
+async function open(browser, query = "") {
+  const page = await browser.newPage({ viewport: { width: 920, height: 1300 }, deviceScaleFactor: 1 });
+  const errors = watchErrors(page);
+  const t0 = Date.now();
+  await page.goto(`${server.url}/two.html${query}`);
+  await page.waitForFunction(() => ["w83", "w81"].every((id) => document.getElementById(id)?.widget?.frames() > 0), null, { timeout: 60000 });
+  const firstFrame = Date.now() - t0;
+  return { page, errors, firstFrame };
+}
+
+// Page coordinates (CSS px) of world points of a widget.
+const where = (page, id, pts) => page.evaluate(([id, pts]) => {
+  const el = document.getElementById(id);
+  const c = el.shadowRoot.querySelector("canvas");
+  const r = c.getBoundingClientRect();
+  return pts.map(([x, y]) => { const s = el.widget.to_screen(x, y); return [r.left + c.clientLeft + s[0], r.top + c.clientTop + s[1]]; });
+}, [id, pts]);
+
+async function shot(page, name) {
+  const png = await page.screenshot({ path: join(shots, name) });
+  return decodePng(png);
+}
+const probe = (img, [x, y], want, tol = 45, r = 2) => {
+  for (let dy = -r; dy <= r; dy++) for (let dx = -r; dx <= r; dx++) if (near(img.pixel(Math.round(x) + dx, Math.round(y) + dy), want, tol)) return true;
+  return false;
+};
+async function canvasPixels(page, id) {
+  const box = await page.evaluate((id) => { const r = document.getElementById(id).shadowRoot.querySelector("canvas").getBoundingClientRect(); return [r.left, r.top, r.width, r.height]; }, id);
+  const img = decodePng(await page.screenshot());
+  const px = [];
+  for (let y = Math.ceil(box[1]) + 2; y < box[1] + box[3] - 2; y += 2) for (let x = Math.ceil(box[0]) + 2; x < box[0] + box[2] - 2; x += 2) px.push(img.pixel(x, y).join(","));
+  return px;
+}
+const differs = (a, b) => a.filter((v, i) => v !== b[i]).length;
+
+async function probeBars(page, label, backendWant) {
+  const info = await page.evaluate(() => ["w83", "w81"].map((id) => { const e = document.getElementById(id); return { backend: e.dataset.backend, wgpu: e.widget.backend() }; }));
+  t.check(info.every((i) => i.backend === backendWant.js && i.wgpu === backendWant.wgpu), `${label}: both widgets on ${backendWant.js} (${JSON.stringify(info)})`);
+  await page.waitForTimeout(100);
+  const img = await shot(page, `widget-${label}.png`);
+  const bars = { AB: [-0.05, 0.0], BD: [0.0, -0.075], DE: [0.04, -0.12] };
+  const p = await where(page, "w83", Object.values(bars));
+  Object.keys(bars).forEach((k, i) => t.check(probe(img, p[i], BODY), `${label}: Ex. 8.3 bar ${k} drawn at its midpoint ${p[i].map(Math.round)} (${img.pixel(...p[i].map(Math.round))})`));
+  const [empty] = await where(page, "w83", [[0.05, -0.03]]);
+  t.check(probe(img, empty, BG, 8, 0), `${label}: Ex. 8.3 background between the bars (${img.pixel(...empty.map(Math.round))})`);
+  const w81 = { "rim top": [0, 0.6], "bar OA": [-0.0866, 0.35] };
+  const p81 = await where(page, "w81", Object.values(w81));
+  Object.keys(w81).forEach((k, i) => t.check(probe(img, p81[i], BODY, 80), `${label}: Ex. 8.1 ${k} drawn (${img.pixel(...p81[i].map(Math.round))})`));
+}
+
+// ---- WebGL2 (a browser without WebGPU: --disable-gpu) -------------------------------------
+{
+  const browser = await launch();
+  try {
+    const { page, errors, firstFrame } = await open(browser);
+    console.log(`first frame of both widgets ${firstFrame} ms after navigation (WebGL2, headless, software GL)`);
+    await probeBars(page, "webgl2", { js: "webgl2", wgpu: "Gl" });
+
+    // The broken scene: its problem with its JSON path, in its own widget.
+    const broken = await page.evaluate(() => { const e = document.getElementById("broken"); return e.widget?.message() ?? e.shadowRoot.textContent; });
+    t.check(/\$\.bodies\[0\]\.points/.test(broken ?? ""), `broken scene shows its JSON path: ${JSON.stringify(broken)}`);
+
+    // Drag B of Ex. 8.3 with the mouse to about 60° on the crank circle (AB = 0.1 m about A).
+    const target = [-0.1 + 0.1 * Math.cos(Math.PI / 3), 0.1 * Math.sin(Math.PI / 3)];
+    const [[bx, by]] = await where(page, "w83", [[0, 0]]);
+    await page.mouse.move(bx, by);
+    await page.mouse.down();
+    for (let k = 1; k <= 24; k++) {
+      const th = (Math.PI / 3) * (k / 24);
+      const [[x, y]] = await where(page, "w83", [[-0.1 + 0.1 * Math.cos(th), 0.1 * Math.sin(th)]]);
+      await page.mouse.move(x, y);
+    }
+    await page.mouse.up();
+    const r = await page.evaluate(() => document.getElementById("w83").report());
+    const phi = r.bodies.AB.angle;
+    t.check(Math.abs(phi - Math.PI / 3) < 0.03, `drag: crank AB at ${((phi * 180) / Math.PI).toFixed(2)}° (target 60°)`);
+    // The crank turns at 3 rad/s from 0: the CLI's state at t = φ/3 is the same pose.
+    const cli = JSON.parse(execFileSync(rbkin, ["analyze", join(root, "www/scenes/lecture/ex8-3.json"), "--t", String(phi / 3), "--json"], { encoding: "utf8" }));
+    for (const b of ["AB", "BD", "DE"]) {
+      for (const k of ["omega", "alpha", "angle"]) t.near(r.bodies[b][k], cli.bodies[b][k], 1e-7, `drag vs rbkin analyze: ${b}.${k}`);
+    }
+    for (const p of ["BD.D", "DE.D", "AB.B"]) t.near(r.points[p].speed, cli.points[p].speed, 1e-7, `drag vs rbkin analyze: |v_${p}|`);
+    // The readout shows the selected point (B, grabbed by the drag) live.
+    const readout = await page.evaluate(() => document.getElementById("w83").shadowRoot.querySelector(".readout").textContent);
+    t.check(/Point AB · B|Point BD · B/.test(readout) && readout.includes(r.points["AB.B"].speed.toPrecision(4).replace(/0+$/, "").replace(/\.$/, "")), `readout shows the dragged point: ${readout.slice(0, 120)}`);
+    // The other widget is untouched and still works.
+    const d81 = await page.evaluate(() => document.getElementById("w81").widget.drag_point("A", -0.2, 0.4));
+    t.check(Number.isFinite(d81), `Ex. 8.1 still drags after the other widgets' drag and error (distance left ${d81})`);
+
+    // An unreachable drag: the nearest pose, never NaN.
+    const far = await page.evaluate(() => { const w = document.getElementById("w83"); const d = w.widget.drag_point("AB.B", 5, 5); return { d, r: w.report() }; });
+    const finite = Object.values(far.r.bodies).every((b) => [b.angle, b.omega, b.alpha, ...b.position].every(Number.isFinite));
+    const ab = Math.hypot(far.r.points["AB.B"].position[0] + 0.1, far.r.points["AB.B"].position[1]);
+    t.check(far.d > 1 && finite && Math.abs(ab - 0.1) < 1e-9, `unreachable drag keeps a valid pose: finite, |AB| = ${ab} (distance left ${far.d.toFixed(3)} m)`);
+    await page.evaluate(() => document.getElementById("w83").reset());
+
+    // Every overlay toggles and changes the picture.
+    await page.evaluate(() => { const w = document.getElementById("w83"); w.setTime(0.2); });
+    for (const name of ["velocity", "acceleration", "components", "relative", "centres", "kennedy", "arcs", "labels", "traces"]) {
+      const box = `#w83 >> input[data-overlay=${name}]`;
+      if (name === "traces") await page.evaluate(() => document.getElementById("w83").select("DE.D"));
+      const before = await canvasPixels(page, "w83");
+      const wasOn = await page.evaluate((n) => document.getElementById("w83").overlays()[n], name);
+      await page.locator(box).click();
+      if (name === "traces") { for (let k = 1; k <= 10; k++) await page.evaluate((k) => document.getElementById("w83").setTime(0.2 + 0.05 * k), k); }
+      await page.waitForTimeout(120);
+      const after = await canvasPixels(page, "w83");
+      const isOn = await page.evaluate((n) => document.getElementById("w83").overlays()[n], name);
+      const labelsChanged = name === "labels" ? await page.evaluate(() => [...document.getElementById("w83").shadowRoot.querySelectorAll(".rbkin-label")].filter((e) => e.style.display !== "none").length) : null;
+      const changed = differs(before, after);
+      t.check(isOn === !wasOn && (name === "labels" ? labelsChanged === 0 || changed > 0 : changed > 20), `overlay ${name}: ${wasOn} → ${isOn}, ${changed} sampled pixels changed${labelsChanged !== null ? `, ${labelsChanged} labels shown` : ""}`);
+      await shot(page, `widget-overlay-${name}.png`);
+      await page.locator(box).click();
+    }
+    // highlight(): only the named vectors, with their values.
+    const unknown = await page.evaluate(() => document.getElementById("w83").highlight(["v:B", "vrel:D/B", "omega:BD", "v:Nope"]));
+    t.check(JSON.stringify(unknown) === JSON.stringify(["v:Nope"]), `highlight reports names it cannot draw: ${JSON.stringify(unknown)}`);
+    await page.waitForTimeout(120);
+    const hl = await page.evaluate(() => [...document.getElementById("w83").shadowRoot.querySelectorAll(".rbkin-label")].filter((e) => e.style.display !== "none").map((e) => e.textContent));
+    t.check(hl.some((s) => s.startsWith("v_B =")) && hl.some((s) => s.startsWith("v_D/B =")) && hl.some((s) => s.startsWith("ω_BD =")), `highlight labels: ${hl.join(" | ")}`);
+    await shot(page, "widget-highlight.png");
+    await page.evaluate(() => document.getElementById("w83").highlight([]));
+
+    // Keyboard: focus the canvas, → moves the driver one step, focus ring visible.
+    await page.evaluate(() => document.getElementById("w83").reset());
+    await page.locator("#w83 >> canvas").focus();
+    const a0 = await page.evaluate(() => document.getElementById("w83").report().bodies.AB.angle);
+    await page.keyboard.press("ArrowRight");
+    await page.keyboard.press("ArrowRight");
+    await page.waitForTimeout(60);
+    const a1 = await page.evaluate(() => document.getElementById("w83").report().bodies.AB.angle);
+    t.near(a1 - a0, 2 * 3 / 30, 1e-6, "two → presses turn the crank by 2 × ω/30 s");
+    const outline = await page.evaluate(() => getComputedStyle(document.getElementById("w83").shadowRoot.querySelector("canvas")).outlineStyle);
+    t.check(outline !== "none", `focused canvas shows an outline (${outline})`);
+    const live = await page.evaluate(() => document.getElementById("w83").shadowRoot.querySelector("[aria-live]").textContent);
+    t.check(/ω_BD = [\d.]+ rad\/s (clockwise|counter-clockwise)/.test(live), `live description: ${live}`);
+    await shot(page, "widget-keyboard.png");
+    t.check(errors.length === 0, `no page errors, WebGL2 (${errors.join(" | ")})`);
+    await page.close();
+
+    // Forced WebGL2 in the same browser.
+    const forced = await open(browser, "?backend=webgl2");
+    await probeBars(forced.page, "webgl2-forced", { js: "webgl2", wgpu: "Gl" });
+    await forced.page.close();
+  } finally {
+    await browser.close();
+  }
+}
+
+// ---- WebGPU (SwiftShader Vulkan) ---------------------------------------------------------
+{
+  const browser = await launch({ webgpu: true });
+  try {
+    const { page, errors, firstFrame } = await open(browser);
+    console.log(`first frame of both widgets ${firstFrame} ms after navigation (WebGPU, SwiftShader)`);
+    await probeBars(page, "webgpu", { js: "webgpu", wgpu: "BrowserWebGpu" });
+    const d = await page.evaluate(() => document.getElementById("w83").widget.drag_point("AB.B", -0.05, 0.1 * Math.sin(Math.PI / 3)));
+    t.check(d < 1e-6, `WebGPU: drag reaches the target (distance left ${d})`);
+    t.check(errors.length === 0, `no page errors, WebGPU (${errors.join(" | ")})`);
+    const forced = await open(browser, "?backend=webgl2");
+    await probeBars(forced.page, "webgl2-under-webgpu-flags", { js: "webgl2", wgpu: "Gl" });
+  } finally {
+    await browser.close();
+  }
+}
+
+writeFileSync(join(shots, "bundle-sizes.json"), JSON.stringify(sizes, null, 1));
+await server.close();
+t.done();

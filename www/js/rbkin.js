@@ -1,0 +1,449 @@
+// rbkin in a page: loads the widget's wasm bundle (WebGPU where the browser has it, the
+// WebGL2 bundle only where it does not), defines <rbkin-widget>, and exports the canvas-free
+// functions analyze / check / simulate / schema. The contract is in js/API.md.
+//
+// No inline script, no eval: works under `script-src 'self' 'wasm-unsafe-eval'`. Scene text
+// and every string from a report are written with textContent, never parsed as HTML.
+
+const SITE = new URL("../", import.meta.url);
+const BUNDLES = {
+  webgpu: { js: "pkg/rbkin-web-webgpu.js", wasm: "pkg/rbkin-web-webgpu_bg.wasm" },
+  webgl2: { js: "pkg/rbkin-web-webgl.js", wasm: "pkg/rbkin-web-webgl_bg.wasm" },
+};
+
+function forcedBackend(el) {
+  const attr = el?.getAttribute?.("backend");
+  const q = new URLSearchParams(location.search).get("backend");
+  const v = attr || q || globalThis.RBKIN_BACKEND;
+  return v === "webgl2" || v === "webgl" ? "webgl2" : v === "webgpu" ? "webgpu" : null;
+}
+
+let detected;
+/** "webgpu" when navigator.gpu gives an adapter, else "webgl2" (cached). */
+export function detectBackend() {
+  detected ??= (async () => {
+    if (!("gpu" in navigator)) return "webgl2";
+    try {
+      const a = await navigator.gpu.requestAdapter();
+      return a ? "webgpu" : "webgl2";
+    } catch {
+      return "webgl2";
+    }
+  })();
+  return detected;
+}
+
+const modules = {};
+/** The wasm bindings for `backend` (default: the detected one), initialised once. */
+export async function bindings(backend) {
+  const b = backend ?? forcedBackend(null) ?? (await detectBackend());
+  modules[b] ??= (async () => {
+    const t0 = performance.now();
+    const m = await import(new URL(BUNDLES[b].js, SITE).href);
+    await m.default({ module_or_path: new URL(BUNDLES[b].wasm, SITE) });
+    // A module namespace is read-only: hand out a plain object with the exports.
+    return Object.freeze(Object.assign(Object.create(null), m, { __backend: b, __loadMs: performance.now() - t0 }));
+  })();
+  return modules[b];
+}
+
+async function call(name, ...args) {
+  const m = await bindings();
+  try {
+    return m[name](...args);
+  } catch (e) {
+    throw e instanceof Error ? e : new Error(String(e));
+  }
+}
+
+/** The report of `sceneText` at `{ t }` or at `{ event }` (null if it does not happen). */
+export const analyze = (sceneText, opts = {}) => call("analyze", String(sceneText), opts);
+/** `{ ok, dof, title, problems: [{ path, message }] }`. */
+export const check = (sceneText) => call("check", String(sceneText));
+/** The time series of `rbkin simulate --json`. */
+export const simulate = (sceneText, opts = {}) => call("simulate", String(sceneText), opts);
+/** The JSON Schema of scene files (the site's scene.schema.json). */
+export const schema = async () => (await fetch(new URL("scene.schema.json", SITE))).json();
+
+// ---------------------------------------------------------------------------------------
+// <rbkin-widget>
+
+export const OVERLAYS = [
+  ["velocity", "v", "Velocity vectors"],
+  ["acceleration", "a", "Acceleration vectors"],
+  ["components", "aₙ aₜ", "Normal and tangential parts of a_B/A"],
+  ["relative", "v_B/A", "Relative-velocity chains v_B = v_A + v_B/A"],
+  ["centres", "IC", "Each body's instantaneous centre with rays to its points"],
+  ["kennedy", "Kennedy", "All instantaneous centres with Kennedy lines"],
+  ["arcs", "ω α", "ω and α arcs"],
+  ["labels", "Names", "Point names"],
+  ["traces", "Trace", "Paths of selected points"],
+];
+
+const CSS = `
+:host { display: block; --ink: #1d1d1d; --muted: #555; --line: #d0d0d0; --panel: #f6f5f0; --accent: #1f4e79;
+  --bg: #fbfaf6; --err: #7a1010; font: 14px/1.4 system-ui, sans-serif; color: var(--ink); }
+:host([data-dark]) { --ink: #e6e6e6; --muted: #b0b0b0; --line: #3a4048; --panel: #22272e; --accent: #8cc4ff; --bg: #1b1f24; --err: #ffb4b4; }
+.stage { position: relative; }
+canvas { display: block; width: 100%; border: 1px solid var(--line); border-radius: 6px; background: var(--bg); touch-action: none; }
+canvas:focus-visible { outline: 3px solid var(--accent); outline-offset: 2px; }
+.bar { display: flex; flex-wrap: wrap; gap: .35rem .5rem; align-items: center; margin-top: .45rem; }
+button, .chip { font: inherit; font-size: 13px; color: var(--ink); background: var(--panel); border: 1px solid var(--line);
+  border-radius: 999px; padding: .3rem .75rem; min-height: 32px; cursor: pointer; }
+button:focus-visible, .chip:focus-within { outline: 3px solid var(--accent); outline-offset: 1px; }
+.chip { display: inline-flex; gap: .3rem; align-items: center; padding: .25rem .65rem; }
+.chip input { margin: 0; accent-color: var(--accent); }
+.chip:has(input:checked) { border-color: var(--accent); box-shadow: inset 0 0 0 1px var(--accent); }
+.time { display: flex; align-items: center; gap: .5rem; flex: 1 1 14rem; min-width: 12rem; }
+.time input { flex: 1; accent-color: var(--accent); }
+.time output { font-variant-numeric: tabular-nums; min-width: 6.5em; color: var(--muted); }
+.readout { margin-top: .5rem; border: 1px solid var(--line); border-radius: 6px; background: var(--panel); padding: .5rem .7rem; }
+.readout h3 { margin: 0 0 .3rem; font-size: 13px; font-weight: 600; }
+.readout table { border-collapse: collapse; font-variant-numeric: tabular-nums; }
+.readout td, .readout th { padding: .1rem .6rem .1rem 0; text-align: left; vertical-align: baseline; }
+.readout th { font-weight: 500; color: var(--muted); }
+.readout .hint { color: var(--muted); margin: 0; }
+.arrow { display: inline-block; width: 1.1em; text-align: center; }
+.status { position: absolute; width: 1px; height: 1px; overflow: hidden; clip: rect(0 0 0 0); white-space: nowrap; }
+.fatal { color: var(--err); white-space: pre-wrap; margin: .4rem 0 0; }
+@media (max-width: 480px) { button, .chip { padding: .3rem .55rem; } }
+`;
+
+let sheet;
+function styles() {
+  if (!sheet) {
+    sheet = new CSSStyleSheet();
+    sheet.replaceSync(CSS);
+  }
+  return sheet;
+}
+
+function isDark() {
+  const t = document.documentElement.dataset.theme;
+  if (t === "dark") return true;
+  if (t === "light") return false;
+  return matchMedia("(prefers-color-scheme: dark)").matches;
+}
+
+const fmt = (x, unit = "") => {
+  if (!Number.isFinite(x)) return "—";
+  const a = Math.abs(x);
+  const s = a !== 0 && (a < 1e-3 || a >= 1e5) ? x.toExponential(3) : x.toPrecision(4).replace(/(\.\d*?)0+$/, "$1").replace(/\.$/, "");
+  return unit ? `${s} ${unit}` : s;
+};
+const norm = (v) => Math.hypot(v[0], v[1]);
+const ARROWS = ["→", "↗", "↑", "↖", "←", "↙", "↓", "↘"];
+function direction(v) {
+  if (norm(v) < 1e-12) return { glyph: "·", deg: null };
+  const deg = (Math.atan2(v[1], v[0]) * 180) / Math.PI;
+  return { glyph: ARROWS[((Math.round(deg / 45) % 8) + 8) % 8], deg };
+}
+const sense = (w) => (Math.abs(w) < 1e-12 ? "" : w > 0 ? "counter-clockwise" : "clockwise");
+const senseShort = (w) => (Math.abs(w) < 1e-12 ? "" : w > 0 ? "CCW ↺" : "CW ↻");
+
+function el(tag, attrs = {}, ...kids) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (k === "text") e.textContent = v;
+    else if (k.startsWith("on")) e.addEventListener(k.slice(2), v);
+    else e.setAttribute(k, v);
+  }
+  e.append(...kids);
+  return e;
+}
+
+export class RbkinWidget extends HTMLElement {
+  static observedAttributes = ["src", "scene", "overlays"];
+
+  constructor() {
+    super();
+    this._root = this.attachShadow({ mode: "open" });
+    this._root.adoptedStyleSheets = [styles()];
+    this.ready = new Promise((res, rej) => { this._resolve = res; this._reject = rej; });
+    this.ready.catch(() => {}); // an unhandled rejection would be noise; the element shows it
+    this.widget = null;
+    this._sceneText = null;
+  }
+
+  connectedCallback() {
+    if (this._built) return;
+    this._built = true;
+    const h = Math.max(160, Number(this.getAttribute("height")) || 360);
+    this._canvas = el("canvas", { role: "img", "aria-roledescription": "interactive mechanism" });
+    this._canvas.style.height = `${h}px`;
+    this._status = el("div", { class: "status", "aria-live": "polite" });
+    this._fatal = el("p", { class: "fatal", role: "alert", hidden: "" });
+    this._stage = el("div", { class: "stage" }, this._canvas);
+    this._root.append(this._stage, this._status, this._fatal);
+    this._applyTheme();
+    this._themeObserver = new MutationObserver(() => this._applyTheme());
+    this._themeObserver.observe(document.documentElement, { attributes: true, attributeFilter: ["data-theme"] });
+    this._mq = matchMedia("(prefers-color-scheme: dark)");
+    this._mqListener = () => this._applyTheme();
+    this._mq.addEventListener("change", this._mqListener);
+    this._start().catch((e) => this._fail(e));
+  }
+
+  disconnectedCallback() {
+    // A move within the page reconnects at once; only a real removal tears down.
+    queueMicrotask(() => {
+      if (this.isConnected) return;
+      this._themeObserver?.disconnect();
+      this._mq?.removeEventListener("change", this._mqListener);
+      try { this.widget?.destroy(); } catch { /* already gone */ }
+      this.widget = null;
+      this._built = false;
+      this._root.replaceChildren();
+    });
+  }
+
+  attributeChangedCallback(name, old, value) {
+    if (!this.widget || old === value) return;
+    if (name === "overlays") this._applyOverlays(value);
+    else if (name === "scene" && value != null) this.setScene(value);
+    else if (name === "src" && value) this._fetch(value).then((t) => this.setScene(t)).catch((e) => this._fail(e));
+  }
+
+  async _fetch(src) {
+    const url = new URL(src, document.baseURI);
+    const r = await fetch(url);
+    if (!r.ok) throw new Error(`cannot load the scene ${src}: HTTP ${r.status}`);
+    return r.text();
+  }
+
+  async _start() {
+    const m = await bindings(forcedBackend(this) ?? undefined);
+    const text = this.hasAttribute("scene") ? this.getAttribute("scene") : await this._fetch(this.getAttribute("src") ?? "");
+    this._sceneText = text;
+    const opts = { dark: isDark(), time: Number(this.getAttribute("time")) || 0, autoplay: this.hasAttribute("autoplay") && !matchMedia("(prefers-reduced-motion: reduce)").matches };
+    for (const name of (this.getAttribute("overlays") ?? "").split(",").map((s) => s.trim()).filter(Boolean)) {
+      opts[name === "ic" ? "centres" : name] = true;
+    }
+    this.widget = new m.Widget(this._canvas, text, opts);
+    this.backend = m.__backend;
+    this.dataset.backend = m.__backend;
+    this._canvas.addEventListener("rbkin-change", (e) => this._changed(e));
+    // Events from the canvas may fire while the widget is inside a call (focus from a
+    // pointerdown): read it only after the call returned.
+    this._canvas.addEventListener("focus", () => queueMicrotask(() => this._describe(true)));
+    this._buildControls();
+    this._label();
+    const msg = this.widget.message();
+    const firstFrame = () => new Promise((res) => {
+      const t0 = performance.now();
+      const tick = () => {
+        if (!this.widget) return res();
+        if (this.widget.frames() > 0 || this._canvas.dataset.gpuError || performance.now() - t0 > 20000) return res();
+        requestAnimationFrame(tick);
+      };
+      tick();
+    });
+    await firstFrame();
+    this.firstFrameMs = performance.now();
+    if (msg && !this.widget.report()) {
+      const e = new Error(msg);
+      this._emit("rbkin-error", { message: msg });
+      this._reject(e);
+      return;
+    }
+    if (this._canvas.dataset.gpuError) {
+      this._emit("rbkin-error", { message: this._canvas.dataset.gpuError });
+    }
+    this._update();
+    this._emit("rbkin-ready", {});
+    this._resolve(this);
+  }
+
+  _fail(e) {
+    const message = e?.message ?? String(e);
+    this._fatal.textContent = `This figure could not start: ${message}`;
+    this._fatal.hidden = false;
+    this._emit("rbkin-error", { message });
+    this._reject(e instanceof Error ? e : new Error(message));
+  }
+
+  _emit(type, detail) {
+    this.dispatchEvent(new CustomEvent(type, { detail, bubbles: true, composed: true }));
+  }
+
+  _applyTheme() {
+    const dark = isDark();
+    this.toggleAttribute("data-dark", dark);
+    try { this.widget?.set_dark(dark); } catch { /* destroyed */ }
+  }
+
+  _applyOverlays(list) {
+    const on = new Set((list ?? "").split(",").map((s) => s.trim()).filter(Boolean).map((s) => (s === "ic" ? "centres" : s)));
+    for (const [name] of OVERLAYS) this.setOverlay(name, on.has(name));
+  }
+
+  _label() {
+    let title = this.getAttribute("label");
+    if (!title) {
+      try { title = JSON.parse(this._sceneText)?.title; } catch { /* shown by the widget */ }
+    }
+    const name = `${title || "Mechanism"}: interactive figure. Drag points; arrow keys move the driver.`;
+    this._canvas.setAttribute("aria-label", name);
+  }
+
+  _buildControls() {
+    const mode = this.getAttribute("controls");
+    this._bar?.remove();
+    this._readout?.remove();
+    if (mode !== null && mode !== "none") {
+      const play = el("button", { type: "button", "aria-pressed": "false", text: "▶ Play" });
+      play.addEventListener("click", () => (this.widget.playing() ? this.pause() : this.play()));
+      const step = el("button", { type: "button", text: "Step", title: "Advance one step" });
+      step.addEventListener("click", () => this.step());
+      const reset = el("button", { type: "button", text: "Reset", title: "Back to the drawn pose, view fitted" });
+      reset.addEventListener("click", () => this.reset());
+      const dur = this.widget.duration() || 10;
+      const slider = el("input", { type: "range", min: "0", max: String(dur), step: String(dur / 1000), value: "0", "aria-label": "Time, seconds" });
+      slider.addEventListener("input", () => { this.pause(); this.setTime(Number(slider.value)); });
+      const out = el("output", { text: "t = 0 s" });
+      const time = el("label", { class: "time" }, slider, out);
+      const chips = OVERLAYS.map(([name, short, long]) => {
+        const box = el("input", { type: "checkbox", "data-overlay": name });
+        box.checked = !!this.widget.overlays()[name];
+        box.addEventListener("change", () => this.setOverlay(name, box.checked));
+        return el("label", { class: "chip", title: long }, box, el("span", { text: short }));
+      });
+      const bar1 = el("div", { class: "bar", role: "toolbar", "aria-label": "Playback" }, play, step, reset, time);
+      const bar2 = el("div", { class: "bar", role: "group", "aria-label": "Overlays" }, ...chips);
+      this._bar = el("div", {}, bar1, bar2);
+      this._controls = { play, slider, out, chips };
+      this._stage.after(this._bar);
+    }
+    if (this.hasAttribute("readout")) {
+      this._readout = el("section", { class: "readout", "aria-label": "Readout" });
+      (this._bar ?? this._stage).after(this._readout);
+    }
+  }
+
+  _changed() {
+    if (this._pending) return;
+    this._pending = true;
+    requestAnimationFrame(() => {
+      this._pending = false;
+      this._update();
+      this._emit("rbkin-change", { t: this.time() });
+    });
+  }
+
+  _update() {
+    if (!this.widget) return;
+    const c = this._controls;
+    if (c) {
+      const t = this.widget.time();
+      const playing = this.widget.playing();
+      c.play.textContent = playing ? "❚❚ Pause" : "▶ Play";
+      c.play.setAttribute("aria-pressed", String(playing));
+      if (document.activeElement !== this || this._root.activeElement !== c.slider) c.slider.value = String(Math.min(t, Number(c.slider.max)));
+      c.out.textContent = `t = ${fmt(t)} s`;
+      const ov = this.widget.overlays();
+      for (const chip of c.chips) {
+        const box = chip.querySelector("input");
+        box.checked = !!ov[box.dataset.overlay];
+      }
+    }
+    this._renderReadout();
+    this._describe(false);
+  }
+
+  _describe(force) {
+    const r = this.widget?.report();
+    if (!r) return;
+    const parts = Object.entries(r.bodies).map(([name, b]) => {
+      const s = sense(b.omega);
+      return `ω_${name} = ${fmt(Math.abs(b.omega))} rad/s${s ? " " + s : ""}`;
+    });
+    const text = `t = ${fmt(r.t)} s. ${parts.join("; ")}.`;
+    // Announce on focus and when paused; not on every animation frame.
+    if (force || !this.widget.playing()) {
+      if (this._status.textContent !== text) this._status.textContent = text;
+    }
+    this.dataset.description = text;
+  }
+
+  _renderReadout() {
+    if (!this._readout) return;
+    const r = this.widget.report();
+    const sel = this.widget.selected();
+    const box = this._readout;
+    box.replaceChildren();
+    if (!r) return;
+    const row = (label, value, extra = "") => el("tr", {}, el("th", { scope: "row", text: label }), el("td", { text: value }), el("td", { text: extra }));
+    const vecRows = (sym, v, unit) => {
+      const d = direction(v);
+      return row(sym, `${fmt(norm(v))} ${unit}`, `${d.glyph} ${d.deg === null ? "" : fmt(d.deg) + "°"}  (${fmt(v[0])}, ${fmt(v[1])})`);
+    };
+    if (!sel) {
+      box.append(el("p", { class: "hint", text: "Select a point or a body (click or tap it) for its velocity and acceleration." }));
+      const t = el("table");
+      for (const [name, b] of Object.entries(r.bodies)) {
+        t.append(row(`ω_${name}`, `${fmt(b.omega)} rad/s`, senseShort(b.omega)));
+      }
+      box.append(t);
+      return;
+    }
+    const body = r.bodies[sel.body];
+    const t = el("table");
+    if (sel.kind === "point") {
+      const p = r.points[sel.name];
+      if (!p) return;
+      const vhat = norm(p.velocity) > 1e-12 ? [p.velocity[0] / norm(p.velocity), p.velocity[1] / norm(p.velocity)] : null;
+      const at = vhat ? p.acceleration[0] * vhat[0] + p.acceleration[1] * vhat[1] : NaN;
+      const an = vhat ? Math.abs(p.acceleration[0] * -vhat[1] + p.acceleration[1] * vhat[0]) : NaN;
+      box.append(el("h3", { text: `Point ${sel.name.replace(".", " · ")}` }));
+      t.append(
+        row("position", `(${fmt(p.position[0])}, ${fmt(p.position[1])}) m`),
+        vecRows("v", p.velocity, "m/s"),
+        vecRows("a", p.acceleration, "m/s²"),
+        row("aₜ (along v)", vhat ? `${fmt(at)} m/s²` : "— (at rest)"),
+        row("aₙ (toward the centre of curvature)", vhat ? `${fmt(an)} m/s²` : "— (at rest)"),
+      );
+    } else {
+      box.append(el("h3", { text: `Body ${sel.body}` }));
+    }
+    if (body) {
+      t.append(
+        row(`ω_${sel.body}`, `${fmt(body.omega)} rad/s`, senseShort(body.omega)),
+        row(`α_${sel.body}`, `${fmt(body.alpha)} rad/s²`, senseShort(body.alpha)),
+      );
+      if (sel.kind === "body") t.append(vecRows("v_G", body.velocity, "m/s"), vecRows("a_G", body.acceleration, "m/s²"));
+      if (body.ic) t.append(row(`IC of ${sel.body}`, `(${fmt(body.ic[0])}, ${fmt(body.ic[1])}) m`));
+      else if (body.ic_direction) t.append(row(`IC of ${sel.body}`, "at infinity (translation)"));
+    }
+    box.append(t);
+  }
+
+  // ---- the API of js/API.md ----------------------------------------------------------
+  report() { return this.widget?.report() ?? null; }
+  setScene(text) {
+    this._sceneText = String(text);
+    try {
+      this.widget.set_scene(this._sceneText);
+      this._fatal.hidden = true;
+    } catch (e) {
+      const message = e?.message ?? String(e);
+      this._emit("rbkin-error", { message });
+      this._update();
+      throw e instanceof Error ? e : new Error(message);
+    }
+    this._label();
+    this._update();
+    this._emit("rbkin-change", { t: this.time() });
+  }
+  setOverlay(name, on) { this.widget.set_overlay(name === "ic" ? "centres" : name, !!on); this._update(); }
+  overlays() { return this.widget.overlays(); }
+  highlight(list) { return this.widget.set_highlight(Array.from(list ?? [], String)); }
+  play() { this.widget.play(); this._update(); }
+  pause() { this.widget.pause(); this._update(); }
+  step() { this.widget.step(); this._update(); }
+  reset() { this.widget.reset(); this._update(); }
+  setTime(t) { this.widget.set_time(Number(t)); this._update(); }
+  time() { return this.widget?.time() ?? 0; }
+  select(name) { this.widget.select(String(name ?? "")); this._update(); }
+}
+
+if (!customElements.get("rbkin-widget")) customElements.define("rbkin-widget", RbkinWidget);
