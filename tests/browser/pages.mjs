@@ -147,6 +147,30 @@ try {
     await ctx.close();
   }
 
+  // ---------- keyboard: skip link first, visible focus; reduced motion ----------
+  {
+    const ctx = await browser.newContext({ viewport: { width: 1280, height: 900 }, reducedMotion: "reduce" });
+    const page = await ctx.newPage();
+    const errors = watchErrors(page);
+    await page.goto(`${server.url}/ch8.html`);
+    await widgetsReady(page);
+    await page.keyboard.press("Tab");
+    const first = await page.evaluate(() => {
+      const a = document.activeElement;
+      const r = a.getBoundingClientRect();
+      const cs = getComputedStyle(a);
+      return { cls: a.className, top: r.top, outline: cs.outlineStyle, width: parseFloat(cs.outlineWidth) };
+    });
+    t.check(first.cls === "skip-link" && first.top >= 0, `ch8: the first Tab reaches the skip link, which shows (${first.cls}, top ${first.top})`);
+    t.check(first.outline !== "none" && first.width >= 2, `ch8: keyboard focus is outlined (${first.outline} ${first.width}px)`);
+    await page.keyboard.press("Enter");
+    t.check(await page.evaluate(() => document.activeElement?.id === "main" || location.hash === "#main"), "ch8: the skip link moves to the main content");
+    const motion = await page.evaluate(() => getComputedStyle(document.documentElement).scrollBehavior);
+    t.check(motion === "auto", `ch8: no smooth scrolling under prefers-reduced-motion (${motion})`);
+    t.check(errors.length === 0, `ch8 keyboard: no errors${errors.length ? `: ${errors.join(" | ")}` : ""}`);
+    await ctx.close();
+  }
+
   // ---------- Embed dialog on a chapter page ----------
   {
     const { ctx, page, errors } = await open("ch8.html", { width: 1280, height: 900 });
