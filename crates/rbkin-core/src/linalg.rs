@@ -372,6 +372,8 @@ pub struct Envelope {
     /// Per block: g and W g.
     g: Vec<[f64; 3]>,
     wg: Vec<[f64; 3]>,
+    /// 1 / L_ii.
+    dinv: Vec<f64>,
     work: Vec<f64>,
     ok: bool,
 }
@@ -443,6 +445,7 @@ impl Envelope {
             block_body,
             g: vec![[0.0; 3]; 2 * m],
             wg: vec![[0.0; 3]; 2 * m],
+            dinv: vec![0.0; m],
             work: vec![0.0; m],
             ok: false,
         }
@@ -477,26 +480,34 @@ impl Envelope {
             self.vals[k as usize] += a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
         }
         let (mut dmin, mut dmax) = (f64::INFINITY, 0.0f64);
+        let vals = &mut self.vals;
         for i in 0..self.m {
             let (fi, si) = (self.first[i], self.start[i]);
-            let (done, rest) = self.vals.split_at_mut(si);
-            let li = &mut rest[..i - fi + 1];
             // Row i of L: L_ij = (S_ij − Σ_k L_ik L_jk) / L_jj over the common envelope.
+            let mut dsum = 0.0;
             for j in fi..i {
                 let (fj, sj) = (self.first[j], self.start[j]);
-                let lj = &done[sj..sj + j - fj + 1];
                 let k0 = fi.max(fj);
-                let dot: f64 = li[k0 - fi..j - fi].iter().zip(&lj[k0 - fj..j - fj]).map(|(a, b)| a * b).sum();
-                li[j - fi] = (li[j - fi] - dot) / lj[j - fj];
+                let end = si + j - fi;
+                let mut acc = vals[end];
+                let (mut x, mut y) = (si + k0 - fi, sj + k0 - fj);
+                while x < end {
+                    acc -= vals[x] * vals[y];
+                    x += 1;
+                    y += 1;
+                }
+                let l = acc * self.dinv[j];
+                vals[end] = l;
+                dsum += l * l;
             }
-            let (off, diag) = li.split_at_mut(i - fi);
-            let d = diag[0] - off.iter().map(|l| l * l).sum::<f64>();
+            let d = vals[si + i - fi] - dsum;
             if !(d > 0.0) {
                 self.ok = false;
                 return false;
             }
             let d = d.sqrt();
-            diag[0] = d;
+            vals[si + i - fi] = d;
+            self.dinv[i] = 1.0 / d;
             dmin = dmin.min(d);
             dmax = dmax.max(d);
         }
@@ -518,22 +529,26 @@ impl Envelope {
             x[self.pos[r]] = b[r];
         }
         // L z = x
+        let vals = &self.vals;
         for i in 0..m {
             let (fi, si) = (self.first[i], self.start[i]);
-            let li = &self.vals[si..si + i - fi + 1];
-            let (head, tail) = x.split_at_mut(i);
-            let dot: f64 = li[..i - fi].iter().zip(&head[fi..]).map(|(a, b)| a * b).sum();
-            tail[0] = (tail[0] - dot) / li[i - fi];
+            let mut acc = x[i];
+            let mut v = si;
+            for k in fi..i {
+                acc -= vals[v] * x[k];
+                v += 1;
+            }
+            x[i] = acc * self.dinv[i];
         }
         // Lᵀ y = z
         for i in (0..m).rev() {
             let (fi, si) = (self.first[i], self.start[i]);
-            let li = &self.vals[si..si + i - fi + 1];
-            let (head, tail) = x.split_at_mut(i);
-            let yi = tail[0] / li[i - fi];
-            tail[0] = yi;
-            for (xk, l) in head[fi..].iter_mut().zip(&li[..i - fi]) {
-                *xk -= l * yi;
+            let yi = x[i] * self.dinv[i];
+            x[i] = yi;
+            let mut v = si;
+            for k in fi..i {
+                x[k] -= vals[v] * yi;
+                v += 1;
             }
         }
         for r in 0..m {
