@@ -292,7 +292,7 @@ $("share").addEventListener("click", async () => {
   const box = $("share-snippets");
   box.replaceChildren(
     snippet("Link (the scene is inside the link)", link),
-    snippet("Iframe", `<iframe src="${attr(link)}" title="${attr(title)}" width="100%" height="460" loading="lazy" style="border:1px solid #ccc;border-radius:6px"></iframe>`),
+    snippet("Iframe", `<iframe src="${attr(link)}" title="${attr(title)}" width="100%" height="460" loading="lazy" allow="clipboard-write" style="border:1px solid #ccc;border-radius:6px"></iframe>`),
     snippet("Custom element (scene inline)", `<script type="module" src="${SITE}js/rbkin.js"></script>\n<rbkin-widget controls height="360" scene="${attr(compact)}"></rbkin-widget>`),
   );
   const p = document.createElement("p");

@@ -135,8 +135,24 @@ copyButton.addEventListener("click", async () => {
   history.replaceState(null, "", "#" + currentHash());
   const ok = await copyText(url);
   const label = copyButton.firstChild;
-  label.nodeValue = ok ? "Link copied" : "Copy the address bar";
-  statusEl.textContent = ok ? "Link to this view copied." : "Copying was refused; the address of this page is the link.";
+  label.nodeValue = ok ? "Link copied" : "Copy it below";
+  statusEl.textContent = ok ? "Link to this view copied." : "The browser refused the clipboard; the link is selected in the box for copying by hand.";
+  if (!ok) {
+    // Inside a frame there is no address bar to copy from: offer the link in a box.
+    let box = document.getElementById("embed-link");
+    if (!box) {
+      box = document.createElement("input");
+      box.id = "embed-link";
+      box.type = "text";
+      box.readOnly = true;
+      box.setAttribute("aria-label", "Link to this view");
+      box.style.flex = "1 1 100%";
+      bar.append(box);
+    }
+    box.value = url;
+    box.focus();
+    box.select();
+  }
   setTimeout(() => { label.nodeValue = "Copy link"; }, 1800);
 });
 

@@ -162,7 +162,7 @@ export async function showEmbed(el) {
     `<rbkin-widget ${sceneAttr}${overlays ? ` overlays="${attr(overlays)}"` : ""} controls height="${height}"></rbkin-widget>`;
   const start = { src: state.src ? siteRelative(state.src) : null, scene: state.scene, overlays: state.overlays };
   const frameSrc = `${SITE}embed.html#${buildHash(start)}`;
-  const iframe = `<iframe src="${attr(frameSrc)}" title="${attr(label)}" width="100%" height="${height + 90}" loading="lazy" style="border:1px solid #ccc;border-radius:6px"></iframe>`;
+  const iframe = `<iframe src="${attr(frameSrc)}" title="${attr(label)}" width="100%" height="${height + 90}" loading="lazy" allow="clipboard-write" style="border:1px solid #ccc;border-radius:6px"></iframe>`;
   const view = `${SITE}embed.html#${buildHash({ ...start, t: state.t })}`;
 
   if (!dialog) {
