@@ -217,6 +217,12 @@ try {
     await page.waitForFunction(() => /t=0\.35/.test(location.hash) && /acceleration/.test(location.hash), null, { timeout: 5000 }).catch(() => {});
     const hash = await page.evaluate(() => location.hash);
     t.check(/t=0\.35/.test(hash) && /overlays=[^&]*acceleration/.test(hash) && /select=BD/.test(hash) && /scene=/.test(hash), `embed: the hash follows the view (${hash.replace(/scene=[^&]+/, "scene=…")})`);
+    // a point picked in the figure (the widget's own selection) reaches the hash too
+    await page.evaluate(() => { const el = document.querySelector("rbkin-widget"); el.select("BD.D"); el.setTime(0.3); });
+    await page.waitForFunction(() => /select=BD\.D/.test(location.hash), null, { timeout: 5000 }).catch(() => {});
+    t.check(/select=BD\.D/.test(await page.evaluate(() => location.hash)), "embed: a selection made in the widget reaches the hash");
+    await page.evaluate(() => { const el = document.querySelector("rbkin-widget"); el.select("BD"); el.setTime(0.35); });
+    await page.waitForFunction(() => /select=BD(&|$)/.test(location.hash) && /t=0\.35/.test(location.hash), null, { timeout: 5000 }).catch(() => {});
     await page.reload();
     await page.waitForSelector("rbkin-widget", { state: "attached", timeout: 30000 });
     await widgetsReady(page);
@@ -258,6 +264,7 @@ try {
     const omega = await page.evaluate(() => document.querySelector("#preview").report()?.bodies?.crank?.omega);
     t.near(omega, -2, 1e-9, "author: the preview follows a valid edit (ω of the crank)");
     await page.click("#share");
+    await page.waitForSelector("#share-snippets pre", { timeout: 10000 }).catch(() => {});
     const link = await page.evaluate(() => document.querySelector("#share-snippets pre")?.textContent ?? "");
     t.check(/embed\.html#scene=[A-Za-z0-9_-]+$/.test(link), "author: share gives an embed.html#scene= link");
     const download = page.waitForEvent("download", { timeout: 5000 }).catch(() => null);

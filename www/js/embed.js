@@ -3,7 +3,7 @@
 // the reader sees — overlays, time, the followed point — so the address bar (or the
 // "Copy link" button) always holds a link to this exact view. Scene text only ever goes to
 // the widget and to textContent.
-import { parseHash, buildHash, unpack, pack, activeOverlays, copyText } from "./share.js";
+import { parseHash, buildHash, unpack, pack, activeOverlays, copyText, selectionName } from "./share.js";
 
 const $ = (id) => document.getElementById(id);
 const stage = $("embed-stage"), bar = document.querySelector(".embed-bar");
@@ -32,8 +32,16 @@ async function loadScene(s) {
   throw new Error("the link names no scene (expected #scene=… or #src=…)");
 }
 
+/** The point or body selected in the figure (a tap on the canvas selects too). */
+function currentSelection() {
+  const s = selectionName(widget);
+  return s === undefined ? selected : s;
+}
+
 function currentHash() {
   const t = widget ? Number(widget.time()) || 0 : state.t;
+  selected = currentSelection();
+  if (select.value !== (selected ?? "") && [...select.options].some((o) => o.value === (selected ?? ""))) select.value = selected ?? "";
   let overlays = state.overlays ?? [];
   if (widget) { try { overlays = activeOverlays(widget); } catch { /* not ready */ } }
   return buildHash({

@@ -54,6 +54,19 @@ export function activeOverlays(el) {
   return [];
 }
 
+/** The name of what the figure has selected ("BD.D", "BD") or null, from the wasm
+ *  widget's selected() ({ kind: "point", name } | { kind: "body", body } | a string). */
+export function selectionName(el) {
+  let s;
+  try { s = el?.widget?.selected?.(); } catch { return undefined; }
+  if (s === undefined) return undefined;
+  if (!s) return null;
+  if (typeof s === "string") return s;
+  if (s.kind === "point") return s.name ?? null;
+  if (s.kind === "body") return s.body ?? null;
+  return s.name ?? s.body ?? null;
+}
+
 /** Parses an embed hash (with or without '#') into a state object. */
 export function parseHash(hash) {
   const p = new URLSearchParams(hash.replace(/^#/, ""));

@@ -2,7 +2,7 @@
 // $…$ and $$…$$ in the text, and an "Embed" button under every live figure that shows the
 // snippets a course author copies. No inline script anywhere; the page content is ours, and
 // scene text only ever reaches the widget (never innerHTML).
-import { SITE, attr, buildHash, activeOverlays, pack, copyText } from "./share.js";
+import { SITE, attr, buildHash, activeOverlays, pack, copyText, selectionName } from "./share.js";
 
 const root = document.documentElement;
 
@@ -144,6 +144,7 @@ export async function widgetState(el) {
   try { state.overlays = activeOverlays(el); } catch { /* not ready */ }
   if (!state.overlays.length && el.getAttribute("overlays")) state.overlays = el.getAttribute("overlays").split(",").map((s) => s.trim()).filter(Boolean);
   try { state.t = Number(el.time()) || 0; } catch { state.t = 0; }
+  state.select = selectionName(el) ?? null;
   return state;
 }
 
@@ -163,7 +164,7 @@ export async function showEmbed(el) {
   const start = { src: state.src ? siteRelative(state.src) : null, scene: state.scene, overlays: state.overlays };
   const frameSrc = `${SITE}embed.html#${buildHash(start)}`;
   const iframe = `<iframe src="${attr(frameSrc)}" title="${attr(label)}" width="100%" height="${height + 90}" loading="lazy" allow="clipboard-write" style="border:1px solid #ccc;border-radius:6px"></iframe>`;
-  const view = `${SITE}embed.html#${buildHash({ ...start, t: state.t })}`;
+  const view = `${SITE}embed.html#${buildHash({ ...start, t: state.t, select: state.select })}`;
 
   if (!dialog) {
     dialog = document.createElement("dialog");
@@ -189,7 +190,7 @@ export async function showEmbed(el) {
   dialog.append(h, close, intro,
     snippetBlock("Custom element", element, "For pages that may load a script: one module tag, then the element."),
     snippetBlock("Iframe", iframe, "For course sites that strip scripts (most LMS editors accept an iframe)."),
-    snippetBlock("Link to exactly this view", view, "Overlays and time as you see them now: paste it in a forum post or an e-mail."));
+    snippetBlock("Link to exactly this view", view, "Overlays, time and the selected point as you see them now: paste it in a forum post or an e-mail."));
   dialog.showModal();
   close.focus();
 }
