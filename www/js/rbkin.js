@@ -101,6 +101,8 @@ button:focus-visible, .chip:focus-within { outline: 3px solid var(--accent); out
 .readout h3 { margin: 0 0 .3rem; font-size: 13px; font-weight: 600; }
 .readout table { border-collapse: collapse; font-variant-numeric: tabular-nums; }
 .readout td, .readout th { padding: .1rem .6rem .1rem 0; text-align: left; vertical-align: baseline; }
+.readout .v, .readout .d { white-space: nowrap; }
+.readout .d { color: var(--muted); }
 .readout th { font-weight: 500; color: var(--muted); }
 .readout .hint { color: var(--muted); margin: 0; }
 .arrow { display: inline-block; width: 1.1em; text-align: center; }
@@ -153,7 +155,7 @@ function el(tag, attrs = {}, ...kids) {
 }
 
 export class RbkinWidget extends HTMLElement {
-  static observedAttributes = ["src", "scene", "overlays"];
+  static observedAttributes = ["src", "scene", "overlays", "height"];
 
   constructor() {
     super();
@@ -199,7 +201,8 @@ export class RbkinWidget extends HTMLElement {
 
   attributeChangedCallback(name, old, value) {
     if (!this.widget || old === value) return;
-    if (name === "overlays") this._applyOverlays(value);
+    if (name === "height") this._canvas.style.height = `${Math.max(160, Number(value) || 360)}px`;
+    else if (name === "overlays") this._applyOverlays(value);
     else if (name === "scene" && value != null) this.setScene(value);
     else if (name === "src" && value) this._fetch(value).then((t) => this.setScene(t)).catch((e) => this._fail(e));
   }
@@ -372,10 +375,12 @@ export class RbkinWidget extends HTMLElement {
     const box = this._readout;
     box.replaceChildren();
     if (!r) return;
-    const row = (label, value, extra = "") => el("tr", {}, el("th", { scope: "row", text: label }), el("td", { text: value }), el("td", { text: extra }));
+    // A value and its direction are unbreakable pieces; a narrow panel wraps between them.
+    const row = (label, value, extra = "") => el("tr", {}, el("th", { scope: "row", text: label }),
+      el("td", {}, el("span", { class: "v", text: value }), " ", el("span", { class: "d", text: extra })));
     const vecRows = (sym, v, unit) => {
       const d = direction(v);
-      return row(sym, `${fmt(norm(v))} ${unit}`, `${d.glyph} ${d.deg === null ? "" : fmt(d.deg) + "°"}  (${fmt(v[0])}, ${fmt(v[1])})`);
+      return row(sym, `${fmt(norm(v))} ${unit}`, `${d.glyph} ${d.deg === null ? "" : fmt(d.deg) + "°"} (${fmt(v[0])}, ${fmt(v[1])})`);
     };
     if (!sel) {
       box.append(el("p", { class: "hint", text: "Select a point or a body (click or tap it) for its velocity and acceleration." }));
@@ -400,7 +405,7 @@ export class RbkinWidget extends HTMLElement {
         vecRows("v", p.velocity, "m/s"),
         vecRows("a", p.acceleration, "m/s²"),
         row("aₜ (along v)", vhat ? `${fmt(at)} m/s²` : "— (at rest)"),
-        row("aₙ (toward the centre of curvature)", vhat ? `${fmt(an)} m/s²` : "— (at rest)"),
+        row("aₙ (normal to the path)", vhat ? `${fmt(an)} m/s²` : "— (at rest)"),
       );
     } else {
       box.append(el("h3", { text: `Body ${sel.body}` }));
@@ -444,6 +449,8 @@ export class RbkinWidget extends HTMLElement {
   setTime(t) { this.widget.set_time(Number(t)); this._update(); }
   time() { return this.widget?.time() ?? 0; }
   select(name) { this.widget.select(String(name ?? "")); this._update(); }
+  /** `{ kind: "point", name: "BODY.P", body }`, `{ kind: "body", body }` or null. */
+  selected() { return this.widget?.selected() ?? null; }
 }
 
 if (!customElements.get("rbkin-widget")) customElements.define("rbkin-widget", RbkinWidget);
