@@ -193,6 +193,37 @@ async function probeBars(page, label, backendWant) {
     t.check(errors.length === 0, `no page errors, WebGL2 (${errors.join(" | ")})`);
     await page.close();
 
+    // A simulated scene (Ex. 9.4: a bar on a pin with a torsion spring). Paused, a drag
+    // poses it: t back to 0, the bar at the dragged angle, at rest. Playing, the dragged
+    // point is pulled toward the target by a spring while the simulation runs.
+    {
+      const dyn = await browser.newPage({ viewport: { width: 700, height: 600 } });
+      const derr = watchErrors(dyn);
+      await dyn.goto(`${server.url}/two.html`);
+      await dyn.evaluate(() => { const w = document.createElement("rbkin-widget"); w.id = "d"; w.setAttribute("src", "scenes/lecture/ex9-4.json"); w.setAttribute("controls", ""); document.body.replaceChildren(w); });
+      await dyn.waitForFunction(() => document.getElementById("d")?.widget?.frames() > 0, null, { timeout: 60000 });
+      const th = Math.PI / 6; // 30° from hanging down, toward +x
+      const posed = await dyn.evaluate((th) => { const e = document.getElementById("d"); e.widget.drag_point("bar.E", 1.2 * Math.sin(th), -1.2 * Math.cos(th)); return e.report(); }, th);
+      t.check(posed.t === 0 && Math.abs(posed.bodies.bar.angle - th) < 1e-6 && Math.abs(posed.bodies.bar.omega) < 1e-12, `simulated scene, paused drag: poses at t = ${posed.t}, angle ${posed.bodies.bar.angle.toFixed(6)} (want ${th.toFixed(6)}), ω = ${posed.bodies.bar.omega}`);
+      await dyn.evaluate(() => document.getElementById("d").play());
+      await dyn.waitForTimeout(300);
+      const free = await dyn.evaluate(() => document.getElementById("d").report());
+      t.check(free.t > 0.05 && Math.abs(free.bodies.bar.omega) > 1e-3, `simulated scene plays from the posed start (t = ${free.t.toFixed(3)} s, ω = ${free.bodies.bar.omega.toFixed(3)})`);
+      const goal = [1.2 * Math.sin(Math.PI / 3), -1.2 * Math.cos(Math.PI / 3)];
+      const d0 = Math.hypot(free.points["bar.E"].position[0] - goal[0], free.points["bar.E"].position[1] - goal[1]);
+      for (let k = 0; k < 60; k++) await dyn.evaluate((g) => new Promise((res) => { document.getElementById("d").widget.drag_point("bar.E", g[0], g[1]); requestAnimationFrame(res); }), goal);
+      const pulled = await dyn.evaluate(() => document.getElementById("d").report());
+      const d1 = Math.hypot(pulled.points["bar.E"].position[0] - goal[0], pulled.points["bar.E"].position[1] - goal[1]);
+      t.check(pulled.t > free.t && d1 < 0.5 * d0, `running drag pulls E toward the target: ${d0.toFixed(3)} m → ${d1.toFixed(3)} m while t goes ${free.t.toFixed(2)} → ${pulled.t.toFixed(2)} s`);
+      const len = Math.hypot(...pulled.points["bar.E"].position);
+      t.near(len, 1.2, 1e-7, "the pin holds while pulled (|OE|)");
+      await dyn.evaluate(() => { const e = document.getElementById("d"); e.widget.end_drag(); e.pause(); });
+      const back = await dyn.evaluate(() => { const e = document.getElementById("d"); e.setTime(0.1); return e.report(); });
+      t.check(Math.abs(back.t - 0.1) < 1e-9, `scrubbing back in a simulated scene re-simulates from the start pose (t = ${back.t})`);
+      t.check(derr.length === 0, `no page errors, simulated scene (${derr.join(" | ")})`);
+      await dyn.close();
+    }
+
     // Forced WebGL2 in the same browser.
     const forced = await open(browser, "?backend=webgl2");
     await probeBars(forced.page, "webgl2-forced", { js: "webgl2", wgpu: "Gl" });

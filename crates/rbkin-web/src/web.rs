@@ -163,6 +163,7 @@ struct Inner {
     /// Milliseconds of solving since the last drawn frame, and per drawn frame solve + draw.
     solve_ms: f64,
     frame_ms: Vec<f64>,
+    frame_solve_ms: Vec<f64>,
 }
 
 fn now_ms() -> f64 {
@@ -470,7 +471,7 @@ impl Inner {
     }
 
     fn current_view(&self, css: [f64; 2], dpr: f64) -> View {
-        let mut v = View::fit(self.world.0, self.world.1, css, dpr, 0.08);
+        let mut v = View::fit(self.world.0, self.world.1, css, dpr, 0.12);
         v.scale *= self.zoom;
         v.center = [v.center[0] + self.pan[0], v.center[1] + self.pan[1]];
         v
@@ -541,11 +542,13 @@ impl Inner {
         self.dirty = false;
         self.frames += 1;
         let ms = self.solve_ms + (now_ms() - t0);
-        self.solve_ms = 0.0;
         if self.frame_ms.len() >= 4096 {
             self.frame_ms.remove(0);
+            self.frame_solve_ms.remove(0);
         }
         self.frame_ms.push(ms);
+        self.frame_solve_ms.push(self.solve_ms);
+        self.solve_ms = 0.0;
         let _ = self.canvas.set_attribute("data-frames", &self.frames.to_string());
     }
 
@@ -920,6 +923,7 @@ impl Widget {
             listeners: Vec::new(),
             solve_ms: 0.0,
             frame_ms: Vec::new(),
+            frame_solve_ms: Vec::new(),
         };
         if options.is_object() {
             for name in OVERLAYS {
@@ -1264,6 +1268,12 @@ impl Widget {
         })?
     }
 
+    /// Ends a drag made with `drag_point` (a pointer drag ends by itself): a running
+    /// simulation lets go of the point (its pulling spring is removed).
+    pub fn end_drag(&self) -> Result<(), JsValue> {
+        self.with(|i| i.release_dynamic())
+    }
+
     /// Zoom factor of the view over the fitted one, and the pan (world m); `zoom(1, 0, 0)`
     /// fits the motion again.
     pub fn set_view(&self, zoom: f64, pan_x: f64, pan_y: f64) -> Result<(), JsValue> {
@@ -1301,9 +1311,17 @@ impl Widget {
         self.with(|i| i.frame_ms.clone())
     }
 
+    /// The solving part of each of `frame_times()` (the rest is tessellation and drawing).
+    pub fn frame_solve_times(&self) -> Result<Vec<f64>, JsValue> {
+        self.with(|i| i.frame_solve_ms.clone())
+    }
+
     /// Forgets the frame times.
     pub fn clear_frame_times(&self) -> Result<(), JsValue> {
-        self.with(|i| i.frame_ms.clear())
+        self.with(|i| {
+            i.frame_ms.clear();
+            i.frame_solve_ms.clear();
+        })
     }
 
     /// The message shown in the widget, if any (a load error, a solver stop).
