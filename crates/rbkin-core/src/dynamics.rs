@@ -427,6 +427,7 @@ impl<'m> Kinetics<'m> {
     /// each constraint's power (drivers). Returns `Ok(false)`, writing nothing, where the
     /// path does not apply (a massless body, an open or sliding contact, a singular S):
     /// [`Kinetics::solve`] then gives the answer or the error.
+    #[allow(clippy::too_many_arguments)]
     pub fn accel_into(
         &mut self,
         q: &[f64],

@@ -415,9 +415,9 @@ impl Envelope {
         }
         let mut start = Vec::with_capacity(m + 1);
         let mut len = 0;
-        for i in 0..m {
+        for (i, f) in first.iter().enumerate() {
             start.push(len);
-            len += i - first[i] + 1;
+            len += i - f + 1;
         }
         start.push(len);
         let mut terms = Vec::new();
@@ -532,23 +532,21 @@ impl Envelope {
         let vals = &self.vals;
         for i in 0..m {
             let (fi, si) = (self.first[i], self.start[i]);
-            let mut acc = x[i];
-            let mut v = si;
-            for k in fi..i {
-                acc -= vals[v] * x[k];
-                v += 1;
+            let (head, tail) = x.split_at_mut(i);
+            let mut acc = tail[0];
+            for (l, xk) in vals[si..si + i - fi].iter().zip(&head[fi..]) {
+                acc -= l * xk;
             }
-            x[i] = acc * self.dinv[i];
+            tail[0] = acc * self.dinv[i];
         }
         // Lᵀ y = z
         for i in (0..m).rev() {
             let (fi, si) = (self.first[i], self.start[i]);
-            let yi = x[i] * self.dinv[i];
-            x[i] = yi;
-            let mut v = si;
-            for k in fi..i {
-                x[k] -= vals[v] * yi;
-                v += 1;
+            let (head, tail) = x.split_at_mut(i);
+            let yi = tail[0] * self.dinv[i];
+            tail[0] = yi;
+            for (xk, l) in head[fi..].iter_mut().zip(&vals[si..si + i - fi]) {
+                *xk -= l * yi;
             }
         }
         for r in 0..m {
