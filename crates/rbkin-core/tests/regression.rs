@@ -273,8 +273,10 @@ fn a_stiff_spring_fails_fast() {
 /// Found while sizing the limits: a scene at the body limit (a chain of 2000 pinned links,
 /// each driven; a 250 kB file) takes about seven minutes to load in release. The loader's
 /// `structure` step ranks Φq with a dense SVD of a 6000 × 6000 matrix (and again for the
-/// joints alone), which is cubic: 400 links load in ~2.7 s, 2000 in ~415 s. The guard: a
-/// scene within the limits loads within 20 s.
+/// joints alone), which is cubic: 400 links load in ~2.7 s, 2000 in ~415 s. The guard is a
+/// hang guard, not a timing: the linear loader takes ~5–16 s here in a debug build on a
+/// busy machine, the cubic one took minutes in release (hours in debug); 120 s separates
+/// the two without depending on the machine's load.
 #[test]
 fn a_scene_at_the_body_limit_loads_in_seconds() {
     let n = 2000;
@@ -295,9 +297,9 @@ fn a_scene_at_the_body_limit_loads_in_seconds() {
     std::thread::spawn(move || {
         let _ = tx.send(load(&text).map(|s| s.structure.dof).map_err(|e| e.to_string()));
     });
-    match rx.recv_timeout(Duration::from_secs(20)) {
+    match rx.recv_timeout(Duration::from_secs(120)) {
         Ok(r) => assert_eq!(r, Ok(0)),
-        Err(_) => panic!("a 2000-link chain has not loaded after 20 s"),
+        Err(_) => panic!("a 2000-link chain has not loaded after 120 s (a superlinear loader?)"),
     }
 }
 
