@@ -42,15 +42,15 @@ try {
         try { if (w.drag_point(name, p0[0] + 0.05 * size * Math.sin(th), p0[1] + 0.05 * size * (1 - Math.cos(th))) > 1e-6) unreachable++; } catch { unreachable++; }
         await new Promise((res) => requestAnimationFrame(res));
       }
-      return { name, unreachable, times: w.frame_times(), backend: el.dataset.backend, dynamic: w.dynamic() };
+      return { name, unreachable, times: w.frame_times(), solve: w.frame_solve_times?.() ?? [], backend: el.dataset.backend, dynamic: w.dynamic() };
     });
-    rows.push({ scene: f, point: r.name, backend: r.backend, dynamic: r.dynamic, frames: r.times.length, median_ms: median(r.times), p95_ms: pct(r.times, 0.95), first_frame_ms: first, unreachable_targets: r.unreachable });
+    rows.push({ scene: f, point: r.name, backend: r.backend, dynamic: r.dynamic, frames: r.times.length, median_ms: median(r.times), solve_median_ms: median(r.solve), p95_ms: pct(r.times, 0.95), first_frame_ms: first, unreachable_targets: r.unreachable });
     await page.close();
   }
 } finally {
   await browser.close();
   await server.close();
 }
-console.log("scene            point        backend  frames  median ms  p95 ms  first frame ms");
-for (const r of rows) console.log(`${r.scene.padEnd(16)} ${r.point.padEnd(12)} ${r.backend.padEnd(8)} ${String(r.frames).padStart(6)} ${r.median_ms.toFixed(3).padStart(10)} ${r.p95_ms.toFixed(3).padStart(7)} ${String(r.first_frame_ms).padStart(15)}`);
+console.log("scene            point        backend  frames  median ms  (solve)  p95 ms  first frame ms");
+for (const r of rows) console.log(`${r.scene.padEnd(16)} ${r.point.padEnd(12)} ${r.backend.padEnd(8)} ${String(r.frames).padStart(6)} ${r.median_ms.toFixed(3).padStart(10)} ${r.solve_median_ms.toFixed(3).padStart(8)} ${r.p95_ms.toFixed(3).padStart(7)} ${String(r.first_frame_ms).padStart(15)}`);
 if (outArg > 0) writeFileSync(process.argv[outArg + 1], JSON.stringify(rows, null, 1));

@@ -51,6 +51,8 @@ pub enum Style {
     Selected,
     /// The path traced by a point.
     Trace,
+    /// Springs and dampers.
+    Load,
 }
 
 /// A drawing primitive, world coordinates; widths in pixels.
@@ -254,6 +256,7 @@ pub fn build(model: &Model, s: &State, opt: &DrawOptions) -> DrawList {
         out.push(Prim::Line { points: t.clone(), closed: false, width: 1.5, dash: None, style: Style::Trace });
     }
     ground(model, &frames, size, &mut out);
+    springs(model, &frames, size, &mut out);
     for (id, b) in model.moving_bodies() {
         let f = &frames[id.0];
         let style = if opt.selected == Some(id) { Style::Selected } else { Style::Body };
@@ -504,6 +507,88 @@ fn ground(model: &Model, frames: &[Frame], size: f64, out: &mut Vec<Prim>) {
                     pivot(frames[0].pos(pr.local), size, out);
                 }
             }
+        }
+    }
+    // Ground lines no joint uses (a floor a body may land on, a wall): drawn over the
+    // mechanism's extent, hatched on the side away from the mechanism's centre.
+    let same = |r: &crate::model::LineRef, l: &crate::model::NamedLine| r.body.is_ground() && (r.local - l.local).norm() < 1e-12 && (r.dir - l.dir).norm() < 1e-12;
+    let used = |l: &crate::model::NamedLine| {
+        model.constraints.iter().any(|c| match &c.kind {
+            ConstraintKind::Slider(j) => same(&j.line, l),
+            ConstraintKind::PinInSlot(j) => same(&j.line, l),
+            ConstraintKind::RollingLine(j) => same(&j.line, l),
+            _ => false,
+        })
+    };
+    let centre = {
+        let (lo, hi) = extent(model, frames);
+        (lo + hi) * 0.5
+    };
+    for l in model.bodies[0].lines.iter().filter(|l| !used(l)) {
+        let mut n = perp(l.dir);
+        if n.dot(&(centre - l.local)) > 0.0 {
+            n = -n;
+        }
+        let t = l.dir.dot(&(centre - l.local));
+        let half = 0.6 * size;
+        let (x0, x1) = (l.local + l.dir * (t - half), l.local + l.dir * (t + half));
+        out.push(Prim::Line { points: vec![a(x0), a(x1)], closed: false, width: 2.0, dash: None, style: Style::Ground });
+        out.push(Prim::Hatch { from: a(x0), to: a(x1), normal: a(n), style: Style::Hatch });
+    }
+}
+
+/// Springs as zigzags and dampers as dashpots between their two points; torsion springs as
+/// a coil at the joint of the two bodies (drawn at the first body's origin).
+fn springs(model: &Model, frames: &[Frame], size: f64, out: &mut Vec<Prim>) {
+    use crate::load::LoadKind;
+    for l in &model.loads {
+        match &l.kind {
+            LoadKind::Spring { a: pa, b: pb, .. } | LoadKind::Damper { a: pa, b: pb, .. } => {
+                let (x0, x1) = (frames[pa.body.0].pos(pa.local), frames[pb.body.0].pos(pb.local));
+                let d = x1 - x0;
+                let len = d.norm();
+                if !(len > 1e-9 * size) || !len.is_finite() {
+                    continue;
+                }
+                let u = d / len;
+                let n = perp(u);
+                let w = (0.025 * size).min(0.25 * len);
+                let lead = 0.15 * len;
+                if matches!(l.kind, LoadKind::Spring { .. }) {
+                    // Leads at both ends, a zigzag of 12 half-turns between.
+                    let mut pts = vec![a(x0), a(x0 + u * lead)];
+                    let turns = 12;
+                    for k in 0..turns {
+                        let t = lead + (len - 2.0 * lead) * (k as f64 + 0.5) / turns as f64;
+                        let side = if k % 2 == 0 { 1.0 } else { -1.0 };
+                        pts.push(a(x0 + u * t + n * (w * side)));
+                    }
+                    pts.push(a(x1 - u * lead));
+                    pts.push(a(x1));
+                    out.push(Prim::Line { points: pts, closed: false, width: 1.8, dash: None, style: Style::Load });
+                } else {
+                    // A rod into an open cylinder.
+                    let mid = x0 + u * (0.5 * len);
+                    out.push(Prim::Line { points: vec![a(x0), a(mid - u * (0.1 * len))], closed: false, width: 1.8, dash: None, style: Style::Load });
+                    out.push(Prim::Line { points: vec![a(mid - u * (0.1 * len) + n * w * 0.7), a(mid - u * (0.1 * len) - n * w * 0.7)], closed: false, width: 2.5, dash: None, style: Style::Load });
+                    let cup = vec![a(mid - u * (0.2 * len) + n * w), a(mid + u * (0.1 * len) + n * w), a(mid + u * (0.1 * len) - n * w), a(mid - u * (0.2 * len) - n * w)];
+                    out.push(Prim::Line { points: cup, closed: false, width: 1.8, dash: None, style: Style::Load });
+                    out.push(Prim::Line { points: vec![a(mid + u * (0.1 * len)), a(x1)], closed: false, width: 1.8, dash: None, style: Style::Load });
+                }
+            }
+            LoadKind::TorsionSpring { a: ba, .. } => {
+                let c = frames[ba.0].r;
+                let r = 0.03 * size;
+                let pts: Vec<[f64; 2]> = (0..=48)
+                    .map(|k| {
+                        let th = std::f64::consts::TAU * 2.0 * k as f64 / 48.0;
+                        let rr = r * (0.35 + 0.65 * k as f64 / 48.0);
+                        a(c + Vec2::new(th.cos(), th.sin()) * rr)
+                    })
+                    .collect();
+                out.push(Prim::Line { points: pts, closed: false, width: 1.5, dash: None, style: Style::Load });
+            }
+            _ => {}
         }
     }
 }

@@ -114,6 +114,7 @@ impl Theme {
                 Style::Kennedy => 0xb0b0b0,
                 Style::Selected => 0xff6fae,
                 Style::Trace => 0xe0c060,
+                Style::Load => 0xc8a2ff,
             }
         } else {
             match s {
@@ -129,6 +130,7 @@ impl Theme {
                 Style::Kennedy => 0x767676,
                 Style::Selected => 0xc2185b,
                 Style::Trace => 0x9c6d00,
+                Style::Load => 0x6a3d9a,
             }
         };
         rgb(hex, 1.0)
