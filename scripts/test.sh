@@ -43,7 +43,7 @@ step "browser: Playwright (playwright-core + /usr/bin/chromium) over www/dist"
 failed=()
 for t in widget answers examples pages kinetics; do
   f="tests/browser/$t.mjs"
-  [ -f "$f" ] || continue
+  [ -f "$f" ] || { echo "missing $f" >&2; failed+=("$f"); continue; }
   step "browser: $f"
   node "$f" || failed+=("$f")
 done

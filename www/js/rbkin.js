@@ -129,6 +129,7 @@ function isDark() {
 
 const fmt = (x, unit = "") => {
   if (!Number.isFinite(x)) return "—";
+  if (Math.abs(x) < 1e-12) x = 0; // rounding noise of a zero (SI values of textbook mechanisms)
   const a = Math.abs(x);
   const s = a !== 0 && (a < 1e-3 || a >= 1e5) ? x.toExponential(3) : x.toPrecision(4).replace(/(\.\d*?)0+$/, "$1").replace(/\.$/, "");
   return unit ? `${s} ${unit}` : s;
