@@ -25,7 +25,7 @@ try {
     const t0 = Date.now();
     await page.goto(`${server.url}/frames.html`);
     await page.evaluate((src) => { const w = document.createElement("rbkin-widget"); w.id = "v"; w.setAttribute("src", src); w.setAttribute("height", "420"); document.body.replaceChildren(w); }, `scenes/lecture/${f}`);
-    await page.waitForFunction(() => document.getElementById("v")?.widget?.frames() > 0, null, { timeout: 60000 });
+    await page.waitForFunction(() => document.getElementById("v")?.widget?.frames() > 1, null, { timeout: 60000 });
     const first = Date.now() - t0;
     const r = await page.evaluate(async () => {
       const el = document.getElementById("v");
@@ -42,9 +42,9 @@ try {
         try { if (w.drag_point(name, p0[0] + 0.05 * size * Math.sin(th), p0[1] + 0.05 * size * (1 - Math.cos(th))) > 1e-6) unreachable++; } catch { unreachable++; }
         await new Promise((res) => requestAnimationFrame(res));
       }
-      return { name, unreachable, times: w.frame_times(), solve: w.frame_solve_times?.() ?? [], backend: el.dataset.backend, dynamic: w.dynamic() };
+      return { name, unreachable, times: w.frame_times(), solve: w.frame_solve_times?.() ?? [], backend: el.dataset.backend, dynamic: w.dynamic(), timings: el.timings };
     });
-    rows.push({ scene: f, point: r.name, backend: r.backend, dynamic: r.dynamic, frames: r.times.length, median_ms: median(r.times), solve_median_ms: median(r.solve), p95_ms: pct(r.times, 0.95), first_frame_ms: first, unreachable_targets: r.unreachable });
+    rows.push({ scene: f, point: r.name, backend: r.backend, dynamic: r.dynamic, frames: r.times.length, median_ms: median(r.times), solve_median_ms: median(r.solve), p95_ms: pct(r.times, 0.95), first_frame_ms: first, timings: r.timings, unreachable_targets: r.unreachable });
     await page.close();
   }
 } finally {
@@ -53,4 +53,6 @@ try {
 }
 console.log("scene            point        backend  frames  median ms  (solve)  p95 ms  first frame ms");
 for (const r of rows) console.log(`${r.scene.padEnd(16)} ${r.point.padEnd(12)} ${r.backend.padEnd(8)} ${String(r.frames).padStart(6)} ${r.median_ms.toFixed(3).padStart(10)} ${r.solve_median_ms.toFixed(3).padStart(8)} ${r.p95_ms.toFixed(3).padStart(7)} ${String(r.first_frame_ms).padStart(15)}`);
+console.log("first frame, ms: module (fetch + compile) / scene fetch / widget (load, solve, fit) / GPU set-up + first draw");
+for (const r of rows) { const m = r.timings ?? {}; console.log(`${r.scene.padEnd(16)} ${[m.module, m.scene, m.widget, m.gpuAndFirstDraw].map((x) => (x ?? NaN).toFixed(0).padStart(6)).join(" ")}`); }
 if (outArg > 0) writeFileSync(process.argv[outArg + 1], JSON.stringify(rows, null, 1));

@@ -58,7 +58,7 @@ async function open(browser, query = "") {
   const errors = watchErrors(page);
   const t0 = Date.now();
   await page.goto(`${server.url}/two.html${query}`);
-  await page.waitForFunction(() => ["w83", "w81"].every((id) => document.getElementById(id)?.widget?.frames() > 0), null, { timeout: 60000 });
+  await page.waitForFunction(() => ["w83", "w81"].every((id) => document.getElementById(id)?.widget?.frames() > 1), null, { timeout: 60000 });
   const firstFrame = Date.now() - t0;
   return { page, errors, firstFrame };
 }
@@ -201,7 +201,7 @@ async function probeBars(page, label, backendWant) {
       const derr = watchErrors(dyn);
       await dyn.goto(`${server.url}/two.html`);
       await dyn.evaluate(() => { const w = document.createElement("rbkin-widget"); w.id = "d"; w.setAttribute("src", "scenes/lecture/ex9-4.json"); w.setAttribute("controls", ""); document.body.replaceChildren(w); });
-      await dyn.waitForFunction(() => document.getElementById("d")?.widget?.frames() > 0, null, { timeout: 60000 });
+      await dyn.waitForFunction(() => document.getElementById("d")?.widget?.frames() > 1, null, { timeout: 60000 });
       const th = Math.PI / 6; // 30° from hanging down, toward +x
       const posed = await dyn.evaluate((th) => { const e = document.getElementById("d"); e.widget.drag_point("bar.E", 1.2 * Math.sin(th), -1.2 * Math.cos(th)); return e.report(); }, th);
       t.check(posed.t === 0 && Math.abs(posed.bodies.bar.angle - th) < 1e-6 && Math.abs(posed.bodies.bar.omega) < 1e-12, `simulated scene, paused drag: poses at t = ${posed.t}, angle ${posed.bodies.bar.angle.toFixed(6)} (want ${th.toFixed(6)}), ω = ${posed.bodies.bar.omega}`);

@@ -216,14 +216,18 @@ export class RbkinWidget extends HTMLElement {
   }
 
   async _start() {
+    const t0 = performance.now();
     const m = await bindings(forcedBackend(this) ?? undefined);
+    const t1 = performance.now();
     const text = this.hasAttribute("scene") ? this.getAttribute("scene") : await this._fetch(this.getAttribute("src") ?? "");
+    const t2 = performance.now();
     this._sceneText = text;
     const opts = { dark: isDark(), time: Number(this.getAttribute("time")) || 0, autoplay: this.hasAttribute("autoplay") && !matchMedia("(prefers-reduced-motion: reduce)").matches };
     for (const name of (this.getAttribute("overlays") ?? "").split(",").map((s) => s.trim()).filter(Boolean)) {
       opts[name === "ic" ? "centres" : name] = true;
     }
     this.widget = new m.Widget(this._canvas, text, opts);
+    const t3 = performance.now();
     this.backend = m.__backend;
     this.dataset.backend = m.__backend;
     this._canvas.addEventListener("rbkin-change", (e) => this._changed(e));
@@ -233,17 +237,23 @@ export class RbkinWidget extends HTMLElement {
     this._buildControls();
     this._label();
     const msg = this.widget.message();
-    const firstFrame = () => new Promise((res) => {
+    const frames = (n) => new Promise((res) => {
       const t0 = performance.now();
       const tick = () => {
         if (!this.widget) return res();
-        if (this.widget.frames() > 0 || this._canvas.dataset.gpuError || performance.now() - t0 > 20000) return res();
+        if (this.widget.frames() >= n || this._canvas.dataset.gpuError || performance.now() - t0 > 20000) return res();
         requestAnimationFrame(tick);
       };
       tick();
     });
-    await firstFrame();
-    this.firstFrameMs = performance.now();
+    await frames(1);
+    const t4 = performance.now();
+    // The second frame has the view fitted over the whole motion: ready from then on.
+    await frames(2);
+    // Where the first frame's time went (ms): the module (fetch + compile, shared by the
+    // page's widgets), the scene file, the widget (load, solve, fitting the view over the
+    // motion), then the GPU set-up and the first draw.
+    this.timings = { module: t1 - t0, scene: t2 - t1, widget: t3 - t2, gpuAndFirstDraw: t4 - t3, total: t4 - t0, sincePageStart: t4 };
     if (msg && !this.widget.report()) {
       const e = new Error(msg);
       this._emit("rbkin-error", { message: msg });

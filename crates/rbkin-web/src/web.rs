@@ -138,6 +138,8 @@ struct Inner {
     opts: DrawOptions,
     /// The world box the view fits: the mechanism over its motion.
     world: ([f64; 2], [f64; 2]),
+    /// The state the motion is sampled from once the first frame is drawn.
+    fit_from: Option<State>,
     /// User zoom (× the fitted scale) and pan (world offset of the centre).
     zoom: f64,
     pan: [f64; 2],
@@ -222,6 +224,7 @@ impl Inner {
 
     /// Loads a scene (or shows why it cannot be loaded, keeping nothing half-built).
     fn load(&mut self, text: &str) {
+        self.fit_from = None;
         self.playing = false;
         self.rebase = None;
         self.sim = None;
@@ -250,7 +253,11 @@ impl Inner {
                 };
                 match r {
                     Ok(s) => {
-                        self.world = motion_box(&scene, &s);
+                        // The first frame fits the drawn pose; the view is widened to the
+                        // whole motion right after it (sampling the motion costs 30–200 ms).
+                        let (lo, hi) = rbkin_core::draw::extent(&scene.model, &s.frames(scene.model.bodies.len()));
+                        self.world = ([lo.x, lo.y], [hi.x, hi.y]);
+                        self.fit_from = Some(s.clone());
                         self.scene = Some(scene);
                         self.solved(s);
                     }
@@ -541,6 +548,10 @@ impl Inner {
         self.place_overlay();
         self.dirty = false;
         self.frames += 1;
+        if let (Some(s0), Some(scene)) = (self.fit_from.take(), self.scene.as_ref()) {
+            self.world = motion_box(scene, &s0);
+            self.dirty = true;
+        }
         let ms = self.solve_ms + (now_ms() - t0);
         if self.frame_ms.len() >= 4096 {
             self.frame_ms.remove(0);
@@ -900,6 +911,7 @@ impl Widget {
             sim_model: None,
             opts: DrawOptions::default(),
             world: ([-1.0, -1.0], [1.0, 1.0]),
+            fit_from: None,
             zoom: 1.0,
             pan: [0.0, 0.0],
             view: None,
