@@ -257,6 +257,7 @@ pub fn build(model: &Model, s: &State, opt: &DrawOptions) -> DrawList {
     }
     ground(model, &frames, size, &mut out);
     springs(model, &frames, size, &mut out);
+    cords(model, &frames, &mut out);
     for (id, b) in model.moving_bodies() {
         let f = &frames[id.0];
         let style = if opt.selected == Some(id) { Style::Selected } else { Style::Body };
@@ -593,6 +594,23 @@ fn springs(model: &Model, frames: &[Frame], size: f64, out: &mut Vec<Prim>) {
     }
 }
 
+/// A cord: the straight run from where it leaves its drum (the tangent point on the side
+/// of the tied point) to the tied point.
+fn cords(model: &Model, frames: &[Frame], out: &mut Vec<Prim>) {
+    for c in &model.constraints {
+        if let ConstraintKind::Cord(j) = &c.kind {
+            let centre = frames[j.drum.body.0].pos(j.drum.center);
+            let end = frames[j.end.body.0].pos(j.end.local);
+            let n = perp(j.dir);
+            let side = if n.dot(&(end - centre)) >= 0.0 { 1.0 } else { -1.0 };
+            let leave = centre + n * (side * j.drum.radius);
+            if (end - leave).norm().is_finite() {
+                out.push(Prim::Line { points: vec![a(leave), a(end)], closed: false, width: 1.8, dash: None, style: Style::Ground });
+            }
+        }
+    }
+}
+
 /// A fixed pivot: a small triangle over a hatched base.
 fn pivot(x: Vec2, size: f64, out: &mut Vec<Prim>) {
     let h = 0.04 * size;
@@ -805,5 +823,31 @@ mod tests {
         }
         assert!(list.min[0] <= -0.1 && list.max[0] >= 0.08 && list.min[1] <= -0.15 && list.max[1] >= 0.0, "{:?} {:?}", list.min, list.max);
         assert!(list.prims.iter().any(|p| matches!(p, Prim::Hatch { .. })), "ground is hatched");
+    }
+
+    #[test]
+    fn every_cord_of_ex9_2_is_drawn_from_its_drum_tangent_to_its_end() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../www/scenes/lecture/ex9-2.json");
+        let sc = crate::load(&std::fs::read_to_string(path).expect("scene")).expect("loads");
+        let s = sc.initial_state().expect("assembles");
+        let frames = s.frames(sc.model.bodies.len());
+        let list = build(&sc.model, &s, &DrawOptions::default());
+        let mut cords = 0;
+        for c in &sc.model.constraints {
+            let ConstraintKind::Cord(j) = &c.kind else { continue };
+            cords += 1;
+            let centre = frames[j.drum.body.0].pos(j.drum.center);
+            let end = frames[j.end.body.0].pos(j.end.local);
+            let drawn = list.prims.iter().any(|p| match p {
+                Prim::Line { points, style: Style::Ground, .. } if points.len() == 2 => {
+                    let (p0, p1) = (Vec2::new(points[0][0], points[0][1]), Vec2::new(points[1][0], points[1][1]));
+                    // Leaves the drum on its rim, along the cord's direction, and ends at the tied point.
+                    ((p0 - centre).norm() - j.drum.radius).abs() < 1e-12 && (p1 - end).norm() < 1e-12 && (p1 - p0).normalize().dot(&j.dir).abs() > 1.0 - 1e-9
+                }
+                _ => false,
+            });
+            assert!(drawn, "cord {} is drawn", c.name);
+        }
+        assert!(cords > 0, "Ex. 9.2 has cords");
     }
 }
