@@ -812,10 +812,11 @@ fn motion_box(scene: &Scene, s0: &State) -> ([f64; 2], [f64; 2]) {
             }
         }
     }
-    // A body that travels far (a fall, a long roll) would shrink the mechanism to a dot:
-    // keep the view within three times the drawn pose's size around it.
+    // A body that travels far (a fall, a long roll, a slider driven off) would shrink the
+    // mechanism to a dot: keep the view within 1.5 (simulated scenes) or 4 (driven ones,
+    // whose motion is mostly a bounded cycle) times the drawn pose's size around it.
     let c0 = (lo0 + hi0) * 0.5;
-    let half = (hi0 - lo0).norm().max(1e-6) * 1.5;
+    let half = (hi0 - lo0).norm().max(1e-6) * if scene.is_dynamic() { 0.75 } else { 2.0 };
     let cap = Vec2::new(half, half);
     let (lo, hi) = (lo.sup(&(c0 - cap)), hi.inf(&(c0 + cap)));
     ([lo.x, lo.y], [hi.x, hi.y])
