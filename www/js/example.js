@@ -4,6 +4,8 @@
 // Scene text and data strings only ever reach the page through textContent (and KaTeX,
 // which builds its own DOM from the $…$ segments); nothing is parsed as HTML.
 import { context, answersIn, withParams, paramValue, formatNumber, roundsTo } from "./answers.js";
+// The theme and type-size buttons, the Embed dialog, and KaTeX for all text on the page.
+import { mathText, typeset } from "./textbook.js";
 
 const $ = (id) => document.getElementById(id);
 const h = (tag, attrs = {}, ...kids) => {
@@ -17,46 +19,6 @@ const h = (tag, attrs = {}, ...kids) => {
   for (const c of kids) if (c !== null && c !== undefined) e.append(c);
   return e;
 };
-
-// ---------- KaTeX on $…$ segments ----------
-function katexReady() {
-  if (window.katex) return Promise.resolve(window.katex);
-  return new Promise((resolve) => {
-    const done = () => resolve(window.katex ?? null);
-    if (document.readyState === "complete") done();
-    else addEventListener("load", done, { once: true });
-  });
-}
-let katex = null;
-
-/** Fills `el` with `text`, its $…$ segments typeset (text outside them as text nodes). */
-function mathText(el, text) {
-  el.textContent = "";
-  const re = /\$([^$]+)\$/g;
-  let last = 0;
-  for (const m of String(text).matchAll(re)) {
-    if (m.index > last) el.append(text.slice(last, m.index));
-    const span = h("span", { class: "math" });
-    if (katex) {
-      try { katex.render(m[1], span, { throwOnError: false, strict: "ignore" }); } catch { span.textContent = m[1]; }
-    } else span.textContent = m[1];
-    el.append(span);
-    last = m.index + m[0].length;
-  }
-  if (last < text.length) el.append(text.slice(last));
-  return el;
-}
-
-/** Typesets the $…$ in the text nodes of a static element of this page. */
-function typesetStatic(el) {
-  for (const node of [...el.childNodes]) {
-    if (node.nodeType === Node.TEXT_NODE && node.nodeValue.includes("$")) {
-      const span = h("span");
-      mathText(span, node.nodeValue);
-      node.replaceWith(...span.childNodes);
-    }
-  }
-}
 
 // ---------- page state ----------
 const params = new URLSearchParams(location.search);
@@ -509,9 +471,7 @@ function mountWidget(sceneText, t) {
 }
 
 async function start() {
-  katex = await katexReady();
-  typesetStatic(document.querySelector(".ex-conv"));
-  import("./textbook.js").catch(() => null); // theme and type-size buttons, when present
+  await typeset(document.querySelector(".ex-conv"));
   const index = await fetchJSON("examples/index.json");
   if (!wantedId) { renderIndex(index); return; }
   const entry = index.find((e) => e.id === wantedId);

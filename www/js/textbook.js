@@ -100,6 +100,13 @@ export async function typeset(scope = document.body) {
   return count;
 }
 
+/** Fills `el` with `text` and typesets its $…$ / $$…$$ (for text a page builds itself). */
+export function mathText(el, text) {
+  el.textContent = String(text);
+  typeset(el).catch((e) => console.warn("textbook: KaTeX:", e?.message ?? e));
+  return el;
+}
+
 // ---------- Embed dialog ----------
 let dialog;
 

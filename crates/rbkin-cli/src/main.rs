@@ -265,33 +265,15 @@ fn simulate(path: &str, until: Option<f64>, dt: Option<f64>, every: Option<f64>,
         (Ok(u), Ok(d), Ok(e)) => (u, d, e),
         _ => return ExitCode::from(2),
     };
-    let mut model = s.model.clone();
-    if let Some(d) = dt {
-        model.sim_dt = d;
-    }
-    let until = until.unwrap_or(model.duration);
-    let every = every.unwrap_or(model.sim_dt);
-    let (samples, mut sim) = match rbkin_core::simulate::run(&model, until, every, Default::default()) {
+    // `--dt` is the scene's sampling step (`simulation.dt`), the default of `--every`.
+    let run = match s.simulation(until, every.or(dt)) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("rbkin: {e}");
             return ExitCode::from(3);
         }
     };
-    let state = match sim.state() {
-        Ok(st) => st,
-        Err(e) => {
-            eprintln!("rbkin: {e}");
-            return ExitCode::from(3);
-        }
-    };
-    let mut report = rbkin_core::report::build(&model, &s.structure, &state);
-    report.dof = s.structure.dof;
-    report.warnings.clear();
-    match rbkin_core::report::kinetics(&model, &state, sim.kinetics()) {
-        Ok(k) => report.kinetics = Some(k),
-        Err(e) => report.warnings.push(format!("kinetics at the final state: {e}")),
-    }
+    let (model, samples) = (&s.model, &run.samples);
     if let Some(file) = csv {
         let mut out = String::from("t");
         for (_, b) in model.moving_bodies() {
@@ -311,7 +293,7 @@ fn simulate(path: &str, until: Option<f64>, dt: Option<f64>, every: Option<f64>,
             }
         }
         out.push_str(",residual,max_violation\n");
-        for sm in &samples {
+        for sm in samples {
             out.push_str(&format!("{}", sm.t));
             for v in sm.q.iter().chain(&sm.qd) {
                 out.push_str(&format!(",{v}"));
@@ -331,25 +313,23 @@ fn simulate(path: &str, until: Option<f64>, dt: Option<f64>, every: Option<f64>,
         }
     }
     if json {
-        let bodies: Vec<&str> = model.moving_bodies().map(|(_, b)| b.name.as_str()).collect();
-        let v = serde_json::json!({ "bodies": bodies, "events": sim.events, "samples": samples, "final": report, "energy": sim.energy(), "max_violation": sim.max_violation });
-        out!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        out!("{}", serde_json::to_string_pretty(&run).unwrap_or_default());
         return ExitCode::SUCCESS;
     }
-    out!("simulated {path} to t = {} s ({} samples), largest constraint violation {:.2e}", sim.t, samples.len(), sim.max_violation);
-    for e in &sim.events {
+    out!("simulated {path} to t = {} s ({} samples), largest constraint violation {:.2e}", run.t, samples.len(), run.max_violation);
+    for e in &run.events {
         out!("event {:<24} t = {:.12} s  {}  (T+V {:.6} -> {:.6} J)", e.name, e.t, e.actions.join("; "), e.energy_before, e.energy_after);
         for (name, p) in &e.impulses {
             out!("    impulse {name:<12} ({:.6}, {:.6}) N s", p[0], p[1]);
         }
     }
-    let en = sim.energy();
+    let en = &run.energy;
     out!("energy: T {:.9} J, Vg {:.9} J, Ve {:.9} J, residual {:.3e} J", en.kinetic, en.gravity, en.elastic.iter().map(|x| x.1).sum::<f64>(), en.residual);
     for (n, w) in &en.work {
         out!("    work of {n}: {w:.9} J");
     }
     out!();
-    print_table(&report);
+    print_table(&run.last);
     ExitCode::SUCCESS
 }
 

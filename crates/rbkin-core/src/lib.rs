@@ -182,34 +182,53 @@ impl Scene {
     }
 }
 
+/// A finished run: what `rbkin simulate` prints (as text, JSON or CSV) and what the
+/// browser's `simulate()` returns. Serialized, it is the JSON of `rbkin simulate --json`.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Simulation {
+    /// Moving bodies in q order (three coordinates each).
+    pub bodies: Vec<String>,
+    /// Events that happened.
+    pub events: Vec<simulate::EventRecord>,
+    /// t, q, q̇, the energy ledger and the largest violation so far, every `every` seconds.
+    pub samples: Vec<simulate::Sample>,
+    /// The report of the last state.
+    #[serde(rename = "final")]
+    pub last: Report,
+    /// The energy ledger at the end.
+    pub energy: simulate::Energy,
+    /// Largest constraint violation of the run.
+    pub max_violation: f64,
+    /// Time reached, s.
+    #[serde(skip)]
+    pub t: f64,
+}
+
 impl Scene {
     /// Simulates the scene from t = 0 to `until` (default: the scene's duration), sampling
-    /// every `every` seconds (default: the scene's step), and returns the JSON that
-    /// `rbkin simulate --json` prints: `bodies` (moving bodies in q order, three coordinates
-    /// each), `samples` (t, q, qd, energy ledger, largest violation so far), `events`,
-    /// `energy`, `max_violation` and `final` (the report of the last state).
-    pub fn simulation(&self, until: Option<f64>, every: Option<f64>) -> Result<serde_json::Value, SolveError> {
+    /// every `every` seconds (default: the scene's step), every event acting on the way.
+    pub fn simulation(&self, until: Option<f64>, every: Option<f64>) -> Result<Simulation, SolveError> {
         let model = &self.model;
         let until = until.unwrap_or(model.duration);
         let every = every.unwrap_or(model.sim_dt);
         let (samples, mut sim) = simulate::run(model, until, every, Default::default())?;
         let state = sim.state()?;
-        let mut report = report::build(model, &self.structure, &state);
-        report.dof = self.structure.dof;
-        report.warnings.clear();
+        let mut last = report::build(model, &self.structure, &state);
+        last.dof = self.structure.dof;
+        last.warnings.clear();
         match report::kinetics(model, &state, sim.kinetics()) {
-            Ok(k) => report.kinetics = Some(k),
-            Err(e) => report.warnings.push(format!("kinetics at the final state: {e}")),
+            Ok(k) => last.kinetics = Some(k),
+            Err(e) => last.warnings.push(format!("kinetics at the final state: {e}")),
         }
-        let bodies: Vec<&str> = model.moving_bodies().map(|(_, b)| b.name.as_str()).collect();
-        Ok(serde_json::json!({
-            "bodies": bodies,
-            "events": sim.events,
-            "samples": samples,
-            "final": report,
-            "energy": sim.energy(),
-            "max_violation": sim.max_violation,
-        }))
+        Ok(Simulation {
+            bodies: model.moving_bodies().map(|(_, b)| b.name.clone()).collect(),
+            energy: sim.energy(),
+            max_violation: sim.max_violation,
+            t: sim.t,
+            events: sim.events,
+            samples,
+            last,
+        })
     }
 }
 

@@ -191,6 +191,23 @@ pub fn row_dot(r: &Row, x: &[f64]) -> f64 {
     s
 }
 
+/// The rows in body order (by the lowest, then the highest moving body a row touches), so
+/// a chain's matrix is banded: the place of each row.
+fn body_places(rows: &[Row]) -> Vec<usize> {
+    let body_key = |row: &Row| {
+        let a = row.a.col().unwrap_or(usize::MAX);
+        let b = row.b.col().unwrap_or(usize::MAX);
+        (a.min(b), if a.max(b) == usize::MAX { a.min(b) } else { a.max(b) })
+    };
+    let mut order: Vec<usize> = (0..rows.len()).collect();
+    order.sort_by_key(|r| body_key(&rows[*r]));
+    let mut pos = vec![0; rows.len()];
+    for (k, r) in order.iter().enumerate() {
+        pos[*r] = k;
+    }
+    pos
+}
+
 /// The sparse matrix S = J W Jᵀ (W = diag of 3 weights per body: 1 for the kinematic
 /// normal equations, M⁻¹ for the kinetic Schur complement) and its Cholesky factor.
 ///
@@ -230,18 +247,7 @@ impl SparseNormal {
                 }
             }
         }
-        // Ordering: by the lowest and then the highest moving body a row touches.
-        let body_key = |row: &Row| {
-            let a = row.a.col().unwrap_or(usize::MAX);
-            let b = row.b.col().unwrap_or(usize::MAX);
-            (a.min(b), if a.max(b) == usize::MAX { a.min(b) } else { a.max(b) })
-        };
-        let mut order: Vec<usize> = (0..m).collect();
-        order.sort_by_key(|r| body_key(&rows[*r]));
-        let mut pos = vec![0; m];
-        for (k, r) in order.iter().enumerate() {
-            pos[*r] = k;
-        }
+        let pos = body_places(rows);
         let mut cols: Vec<Vec<usize>> = vec![Vec::new(); m];
         for t in &touching {
             for (r, _) in t {
@@ -382,17 +388,7 @@ impl Envelope {
     /// Builds the envelope of J W Jᵀ for `rows`.
     pub fn new(rows: &[Row]) -> Self {
         let m = rows.len();
-        let body_key = |row: &Row| {
-            let a = row.a.col().unwrap_or(usize::MAX);
-            let b = row.b.col().unwrap_or(usize::MAX);
-            (a.min(b), if a.max(b) == usize::MAX { a.min(b) } else { a.max(b) })
-        };
-        let mut order: Vec<usize> = (0..m).collect();
-        order.sort_by_key(|r| body_key(&rows[*r]));
-        let mut pos = vec![0; m];
-        for (k, r) in order.iter().enumerate() {
-            pos[*r] = k;
-        }
+        let pos = body_places(rows);
         let nb = rows.iter().flat_map(|r| [r.a.0, r.b.0]).max().unwrap_or(0) + 1;
         let mut touching: Vec<Vec<(usize, u8)>> = vec![Vec::new(); nb];
         for (r, row) in rows.iter().enumerate() {
