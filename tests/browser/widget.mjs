@@ -1,6 +1,6 @@
 // End-to-end checks of the widget (issue 4) in headless Chromium, on the built site (www/dist)
 // served under the strict CSP:
-//  - the bundle budgets (gzip: WebGPU ≤ 250 KB, WebGL2 ≤ 900 KB, JS glue included);
+//  - the bundle budgets (gzip: WebGPU ≤ 250 KB, not met yet, so a no-growth guard; WebGL2 ≤ 900 KB; JS glue included);
 //  - a page with two widgets renders both: pixel probes where the scenes put bars;
 //  - the Ex. 8.3 crank dragged with the mouse: the readout equals `rbkin analyze` at the
 //    crank angle reached (the CLI is the native build of the same core);
@@ -30,14 +30,15 @@ for (const b of ["webgpu", "webgl"]) {
   sizes[b] = { js, wasm, loader, total: js + wasm + loader };
 }
 console.log("bundle sizes, gzip -9 bytes:", JSON.stringify(sizes));
-// Issue 4's budgets are 250 KB (WebGPU) and 900 KB (WebGL2); they are NOT met yet (see
-// BENCHMARKS.md, "Bundle sizes"). Until they are, these guards keep the bundles from growing
-// past what was measured when the split build landed (343 KB and 947 KB).
-const BUDGET = { webgpu: 250, webgl: 900 }, GUARD = { webgpu: 352, webgl: 956 };
+// Issue 4's budgets are 250 KB (WebGPU) and 900 KB (WebGL2). The WebGL2 one is met (834 KB
+// since its bundle takes the shader as naga IR) and is enforced here; the WebGPU one is NOT
+// met yet (see BENCHMARKS.md, "Bundle sizes"), and until it is, its guard keeps the bundle
+// from growing past what was measured when the split build landed (343 KB).
+const BUDGET = { webgpu: 250, webgl: 900 }, GUARD = { webgpu: 352, webgl: 900 };
 for (const b of ["webgpu", "webgl"]) {
   const kb = sizes[b].total / 1024;
   console.log(`${b}: ${kb.toFixed(1)} KB gzip; issue budget ${BUDGET[b]} KB ${kb <= BUDGET[b] ? "met" : `NOT met (${(kb - BUDGET[b]).toFixed(1)} KB over)`}`);
-  t.check(kb <= GUARD[b], `${b} bundle ${kb.toFixed(1)} KB ≤ ${GUARD[b]} KB (no growth)`);
+  t.check(kb <= GUARD[b], `${b} bundle ${kb.toFixed(1)} KB ≤ ${GUARD[b]} KB (${GUARD[b] === BUDGET[b] ? "the budget" : "no growth"})`);
 }
 t.check(sizes.webgpu.total < sizes.webgl.total / 2, "the WebGPU bundle is less than half the WebGL2 one (the split pays)");
 

@@ -4,16 +4,18 @@
 use crate::tess::{Mesh, Vertex};
 use web_sys::HtmlCanvasElement;
 
-const SHADER: &str = r#"
-struct Out { @builtin(position) pos: vec4<f32>, @location(0) color: vec4<f32> };
-@vertex fn vs(@location(0) pos: vec2<f32>, @location(1) color: vec4<f32>) -> Out {
-    var o: Out;
-    o.pos = vec4<f32>(pos, 0.0, 1.0);
-    o.color = color;
-    return o;
+/// WGSL for the WebGPU bundle (the browser compiles it).
+#[cfg(not(feature = "webgl"))]
+fn shader() -> wgpu::ShaderSource<'static> {
+    wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into())
 }
-@fragment fn fs(i: Out) -> @location(0) vec4<f32> { return i.color; }
-"#;
+
+/// The same shader as naga IR for the WebGL2 bundle ([`crate::shader_ir`]): wgpu writes
+/// GLSL from it without a WGSL parser in the bundle.
+#[cfg(feature = "webgl")]
+fn shader() -> wgpu::ShaderSource<'static> {
+    wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(crate::shader_ir::module()))
+}
 
 pub struct Gpu {
     surface: wgpu::Surface<'static>,
@@ -60,7 +62,7 @@ impl Gpu {
         config.alpha_mode = caps.alpha_modes.first().copied().unwrap_or(config.alpha_mode);
         surface.configure(&device, &config);
         let samples = if adapter.get_texture_format_features(config.format).flags.sample_count_supported(4) { 4 } else { 1 };
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some("rbkin"), source: wgpu::ShaderSource::Wgsl(SHADER.into()) });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some("rbkin"), source: shader() });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: None, bind_group_layouts: &[], immediate_size: 0 });
         let attrs = wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x4];
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {

@@ -12,7 +12,12 @@ pub mod tess;
 pub mod api;
 #[cfg(target_arch = "wasm32")]
 mod gpu;
+#[cfg(any(test, all(target_arch = "wasm32", feature = "webgl")))]
+mod shader_ir;
 #[cfg(target_arch = "wasm32")]
 mod web;
 #[cfg(target_arch = "wasm32")]
 pub use web::Widget;
+
+#[cfg(all(target_arch = "wasm32", not(any(feature = "webgpu", feature = "webgl"))))]
+compile_error!("build rbkin-web for wasm32 with its `webgpu` or `webgl` feature (or build crates/rbkin-web-webgpu or crates/rbkin-web-webgl)");
