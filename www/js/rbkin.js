@@ -34,13 +34,26 @@ export function detectBackend() {
 }
 
 const modules = {};
+// The first fetch of each bundle (JS glue and wasm), started as early as the backend is
+// guessed so that downloading and compiling overlap the adapter request.
+const fetched = {};
+function prefetch(b) {
+  fetched[b] ??= { js: import(new URL(BUNDLES[b].js, SITE).href), wasm: fetch(new URL(BUNDLES[b].wasm, SITE)) };
+  return fetched[b];
+}
+
 /** The wasm bindings for `backend` (default: the detected one), initialised once. */
 export async function bindings(backend) {
-  const b = backend ?? forcedBackend(null) ?? (await detectBackend());
+  const t0 = performance.now();
+  let b = backend ?? forcedBackend(null);
+  // A browser that has navigator.gpu almost always gives an adapter: fetch the WebGPU
+  // bundle while asking (a wrong guess costs one unused download, never a wrong bundle).
+  if (!b && "gpu" in navigator) prefetch("webgpu");
+  b ??= await detectBackend();
   modules[b] ??= (async () => {
-    const t0 = performance.now();
-    const m = await import(new URL(BUNDLES[b].js, SITE).href);
-    await m.default({ module_or_path: new URL(BUNDLES[b].wasm, SITE) });
+    const f = prefetch(b);
+    const m = await f.js;
+    await m.default({ module_or_path: f.wasm });
     // A module namespace is read-only: hand out a plain object with the exports.
     return Object.freeze(Object.assign(Object.create(null), m, { __backend: b, __loadMs: performance.now() - t0 }));
   })();
@@ -217,9 +230,12 @@ export class RbkinWidget extends HTMLElement {
 
   async _start() {
     const t0 = performance.now();
+    // The scene file downloads while the module compiles.
+    const scene = this.hasAttribute("scene") ? Promise.resolve(this.getAttribute("scene")) : this._fetch(this.getAttribute("src") ?? "");
+    scene.catch(() => {}); // reported below, after the module
     const m = await bindings(forcedBackend(this) ?? undefined);
     const t1 = performance.now();
-    const text = this.hasAttribute("scene") ? this.getAttribute("scene") : await this._fetch(this.getAttribute("src") ?? "");
+    const text = await scene;
     const t2 = performance.now();
     this._sceneText = text;
     const opts = { dark: isDark(), time: Number(this.getAttribute("time")) || 0, autoplay: this.hasAttribute("autoplay") && !matchMedia("(prefers-reduced-motion: reduce)").matches };
@@ -251,8 +267,9 @@ export class RbkinWidget extends HTMLElement {
     // The second frame has the view fitted over the whole motion: ready from then on.
     await frames(2);
     // Where the first frame's time went (ms): the module (fetch + compile, shared by the
-    // page's widgets), the scene file, the widget (load, solve, fitting the view over the
-    // motion), then the GPU set-up and the first draw.
+    // page's widgets), the wait for the scene file still downloading after that (it is
+    // fetched alongside the module), the widget (load, validate, assemble), then the GPU
+    // set-up and the first draw.
     this.timings = { module: t1 - t0, scene: t2 - t1, widget: t3 - t2, gpuAndFirstDraw: t4 - t3, total: t4 - t0, sincePageStart: t4 };
     if (msg && !this.widget.report()) {
       const e = new Error(msg);
