@@ -53,6 +53,13 @@ try {
 }
 console.log("scene            point        backend  frames  median ms  (solve)  p95 ms  first frame ms");
 for (const r of rows) console.log(`${r.scene.padEnd(16)} ${r.point.padEnd(12)} ${r.backend.padEnd(8)} ${String(r.frames).padStart(6)} ${r.median_ms.toFixed(3).padStart(10)} ${r.solve_median_ms.toFixed(3).padStart(8)} ${r.p95_ms.toFixed(3).padStart(7)} ${String(r.first_frame_ms).padStart(15)}`);
-console.log("first frame, ms: module (fetch + compile) / scene fetch / widget (load, solve, fit) / GPU set-up + first draw");
-for (const r of rows) { const m = r.timings ?? {}; console.log(`${r.scene.padEnd(16)} ${[m.module, m.scene, m.widget, m.gpuAndFirstDraw].map((x) => (x ?? NaN).toFixed(0).padStart(6)).join(" ")}`); }
+console.log("first frame, ms: module (fetch + compile) / scene (wait left after the module) / widget (load, validate, assemble) / GPU set-up + first draw / total;");
+console.log("  then from the GPU set-up's start (inside the widget's time): adapter / device / pipeline; and the first frame's solve + draw");
+for (const r of rows) {
+  const m = r.timings ?? {};
+  const g = m.gpu ?? {};
+  console.log(`${r.scene.padEnd(16)} ${[m.module, m.scene, m.widget, m.gpuAndFirstDraw, m.total, g.adapter, g.device, g.pipeline, m.firstDraw].map((x) => (x ?? NaN).toFixed(0).padStart(6)).join(" ")}`);
+}
+const totals = rows.map((r) => r.timings?.total).filter(Number.isFinite);
+console.log(`widget inserted → first frame: median ${median(totals).toFixed(0)} ms, ${totals.filter((x) => x <= 300).length} of ${totals.length} scenes within 300 ms`);
 if (outArg > 0) writeFileSync(process.argv[outArg + 1], JSON.stringify(rows, null, 1));

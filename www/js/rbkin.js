@@ -270,7 +270,14 @@ export class RbkinWidget extends HTMLElement {
     // page's widgets), the wait for the scene file still downloading after that (it is
     // fetched alongside the module), the widget (load, validate, assemble), then the GPU
     // set-up and the first draw.
-    this.timings = { module: t1 - t0, scene: t2 - t1, widget: t3 - t2, gpuAndFirstDraw: t4 - t3, total: t4 - t0, sincePageStart: t4 };
+    // `gpu`: from the start of the GPU set-up (early in `new Widget`, so it overlaps the
+    // widget's own time) to the adapter, the device and the pipeline; `firstDraw`: the first
+    // frame's solve + draw.
+    const [adapter, device, pipeline] = this.widget.gpu_setup_times?.() ?? [];
+    this.timings = {
+      module: t1 - t0, scene: t2 - t1, widget: t3 - t2, gpuAndFirstDraw: t4 - t3, total: t4 - t0, sincePageStart: t4,
+      gpu: { adapter, device, pipeline }, firstDraw: this.widget.frame_times()[0],
+    };
     if (msg && !this.widget.report()) {
       const e = new Error(msg);
       this._emit("rbkin-error", { message: msg });

@@ -28,23 +28,45 @@ pub struct Gpu {
     vbuf: Option<(wgpu::Buffer, u64)>,
     ibuf: Option<(wgpu::Buffer, u64)>,
     pub backend: String,
+    /// Milliseconds from the start of the set-up to the adapter, the device, and the pipeline.
+    pub setup_ms: [f64; 3],
+}
+
+fn now_ms() -> f64 {
+    web_sys::window().and_then(|w| w.performance()).map_or(0.0, |p| p.now())
 }
 
 impl Gpu {
-    pub async fn new(canvas: HtmlCanvasElement) -> Result<Gpu, String> {
+    /// Starts setting up the GPU for `canvas`: the surface is made and the adapter requested
+    /// before this returns, so the browser works on them while the widget loads its scene;
+    /// the future finishes the set-up.
+    pub fn start(canvas: HtmlCanvasElement) -> impl std::future::Future<Output = Result<Gpu, String>> {
         let w = canvas.width().max(1);
         let h = canvas.height().max(1);
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
         // One backend per bundle (crates/rbkin-web-webgpu, crates/rbkin-web-webgl).
         desc.backends = if cfg!(feature = "webgpu") { wgpu::Backends::BROWSER_WEBGPU } else { wgpu::Backends::GL };
+        let t0 = now_ms();
         let instance = wgpu::Instance::new(desc);
-        let surface = instance
+        let begun = instance
             .create_surface(wgpu::SurfaceTarget::Canvas(canvas))
-            .map_err(|e| format!("this browser offers neither WebGPU nor WebGL2 for the figure ({e})"))?;
-        let adapter = instance
-            .request_adapter(&wgpu::RequestAdapterOptions { compatible_surface: Some(&surface), ..Default::default() })
-            .await
-            .map_err(|e| format!("no graphics adapter (neither WebGPU nor WebGL2): {e}"))?;
+            .map_err(|e| format!("this browser offers neither WebGPU nor WebGL2 for the figure ({e})"))
+            .map(|surface| {
+                let adapter = instance.request_adapter(&wgpu::RequestAdapterOptions { compatible_surface: Some(&surface), ..Default::default() });
+                (surface, adapter)
+            });
+        async move { Gpu::finish(instance, begun?, w, h, t0).await }
+    }
+
+    async fn finish(
+        _instance: wgpu::Instance,
+        (surface, adapter): (wgpu::Surface<'static>, impl std::future::Future<Output = Result<wgpu::Adapter, wgpu::RequestAdapterError>>),
+        w: u32,
+        h: u32,
+        t0: f64,
+    ) -> Result<Gpu, String> {
+        let adapter = adapter.await.map_err(|e| format!("no graphics adapter (neither WebGPU nor WebGL2): {e}"))?;
+        let t_adapter = now_ms() - t0;
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("rbkin"),
@@ -53,6 +75,7 @@ impl Gpu {
             })
             .await
             .map_err(|e| format!("no graphics device: {e}"))?;
+        let t_device = now_ms() - t0;
         let mut config = surface.get_default_config(&adapter, w, h).ok_or("the canvas cannot be drawn on by this adapter")?;
         let caps = surface.get_capabilities(&adapter);
         // Prefer a non-sRGB format (colours are given in sRGB; tess converts for sRGB targets).
@@ -95,7 +118,8 @@ impl Gpu {
             cache: None,
         });
         let backend = format!("{:?}", adapter.get_info().backend);
-        let mut g = Gpu { surface, device, queue, config, pipeline, samples, msaa: None, vbuf: None, ibuf: None, backend };
+        let setup_ms = [t_adapter, t_device, now_ms() - t0];
+        let mut g = Gpu { surface, device, queue, config, pipeline, samples, msaa: None, vbuf: None, ibuf: None, backend, setup_ms };
         g.make_msaa();
         Ok(g)
     }

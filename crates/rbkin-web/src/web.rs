@@ -945,6 +945,13 @@ impl Widget {
                 }
             }
         }
+        // The GPU comes asynchronously; frames start drawing once it is there. Its adapter is
+        // requested now, so the browser sets it up while the scene loads. Size the canvas
+        // before the surface is made from it.
+        let dpr = web_sys::window().map_or(1.0, |w| w.device_pixel_ratio());
+        canvas.set_width((canvas.client_width().max(1) as f64 * dpr).round() as u32);
+        canvas.set_height((canvas.client_height().max(1) as f64 * dpr).round() as u32);
+        let gpu = Gpu::start(canvas.clone());
         inner.load(scene_json);
         if let Some(t) = option_f64(&options, "time").filter(|t| *t != 0.0) {
             inner.advance_to(t);
@@ -956,15 +963,10 @@ impl Widget {
         let inner = Rc::new(RefCell::new(inner));
         let widget = Widget { inner: inner.clone(), message: message.clone() };
         widget.listen()?;
-        // The GPU comes asynchronously; frames start drawing once it is there.
         let weak = Rc::downgrade(&inner);
         let msg = message.clone();
-        // Size the canvas before the surface is made from it.
-        let dpr = web_sys::window().map_or(1.0, |w| w.device_pixel_ratio());
-        canvas.set_width((canvas.client_width().max(1) as f64 * dpr).round() as u32);
-        canvas.set_height((canvas.client_height().max(1) as f64 * dpr).round() as u32);
         wasm_bindgen_futures::spawn_local(async move {
-            let r = Gpu::new(canvas).await;
+            let r = gpu.await;
             let _guard = Running::enter(&msg);
             let Some(inner) = weak.upgrade() else { return };
             let Ok(mut i) = inner.try_borrow_mut() else { return };
@@ -1322,6 +1324,12 @@ impl Widget {
     /// Milliseconds of solve + draw of each drawn frame (the last 4096), oldest first.
     pub fn frame_times(&self) -> Result<Vec<f64>, JsValue> {
         self.with(|i| i.frame_ms.clone())
+    }
+
+    /// Milliseconds from the start of the GPU set-up (in `new`) to the adapter, the device and
+    /// the pipeline; empty until the GPU is there.
+    pub fn gpu_setup_times(&self) -> Result<Vec<f64>, JsValue> {
+        self.with(|i| i.gpu.as_ref().map_or(Vec::new(), |g| g.setup_ms.to_vec()))
     }
 
     /// The solving part of each of `frame_times()` (the rest is tessellation and drawing).
