@@ -49,7 +49,10 @@ const TWO = `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>t
 <rbkin-widget id="w81" src="scenes/lecture/ex8-1.json" controls height="340"></rbkin-widget>
 <rbkin-widget id="broken" scene='{"format":"rbkin-scene","version":1,"bodies":[{"name":"bar","points":{"A":[0,"x"]}}]}' height="200"></rbkin-widget>
 </body></html>`;
-const server = await serve(dist, { extra: { "/two.html": { body: TWO } } });
+// A phone-width page: one figure across the whole width.
+const PHONE = `<!doctype html><html lang="en"><head><meta charset="utf-8"><meta name="viewport" content="width=device-width, initial-scale=1">
+<title>phone</title><script type="module" src="js/rbkin.js"></script></head><body style="margin:0"></body></html>`;
+const server = await serve(dist, { extra: { "/two.html": { body: TWO }, "/phone.html": { body: PHONE } } });
 
 const BODY = [0x1f, 0x4e, 0x79], BG = [0xfb, 0xfa, 0xf6];
 const near = (rgb, want, tol) => rgb.every((v, k) => Math.abs(v - want[k]) <= tol);
@@ -223,6 +226,37 @@ async function probeBars(page, label, backendWant) {
       t.check(Math.abs(back.t - 0.1) < 1e-9, `scrubbing back in a simulated scene re-simulates from the start pose (t = ${back.t})`);
       t.check(derr.length === 0, `no page errors, simulated scene (${derr.join(" | ")})`);
       await dyn.close();
+    }
+
+    // At phone width the centre of BD in Ex. 8.3 lies far outside the canvas: its label is
+    // pinned inside the right edge with an arrow towards it, and every label stays inside.
+    {
+      const phone = await browser.newPage({ viewport: { width: 375, height: 700 }, deviceScaleFactor: 2 });
+      await phone.goto(`${server.url}/phone.html`);
+      await phone.evaluate(() => { const w = document.createElement("rbkin-widget"); w.id = "p"; w.setAttribute("src", "scenes/lecture/ex8-3.json"); w.setAttribute("overlays", "centres,kennedy"); w.setAttribute("height", "300"); document.body.replaceChildren(w); return w.ready; });
+      await phone.waitForTimeout(200);
+      const ls = await phone.evaluate(() => {
+        const w = document.getElementById("p");
+        const c = w.shadowRoot.querySelector("canvas").getBoundingClientRect();
+        return [...w.shadowRoot.querySelectorAll(".rbkin-label")].filter((l) => l.style.display !== "none").map((l) => {
+          const r = l.getBoundingClientRect();
+          return { text: l.textContent, box: [r.left, r.top, r.right, r.bottom], inside: r.left >= c.left - 0.5 && r.right <= c.right + 0.5 && r.top >= c.top - 0.5 && r.bottom <= c.bottom + 0.5 };
+        });
+      });
+      const bd = ls.find((l) => l.text.endsWith("IC BD"));
+      t.check(bd?.text === "→ IC BD" && bd.inside, `phone width: the far centre of BD is labelled inside the right edge (${JSON.stringify(bd)})`);
+      const out = ls.filter((l) => !l.inside).map((l) => l.text);
+      t.check(ls.length >= 8 && out.length === 0, `phone width: all ${ls.length} labels inside the canvas (outside: ${out.join(", ")})`);
+      // No two labels on top of each other (the Kennedy pole numbers at B and D sit beside the
+      // pins' names, not on them).
+      const clash = [];
+      for (let i = 0; i < ls.length; i++) for (let j = i + 1; j < ls.length; j++) {
+        const [a, b] = [ls[i].box, ls[j].box];
+        if (Math.min(a[2], b[2]) - Math.max(a[0], b[0]) > 1 && Math.min(a[3], b[3]) - Math.max(a[1], b[1]) > 1) clash.push(`${ls[i].text}/${ls[j].text}`);
+      }
+      t.check(clash.length === 0, `phone width: no labels overlap (${clash.join(", ")})`);
+      await phone.screenshot({ path: join(shots, "phone-ic-8-3.png") });
+      await phone.close();
     }
 
     // Forced WebGL2 in the same browser.

@@ -687,7 +687,10 @@ fn centres(model: &Model, frames: &[Frame], opt: &DrawOptions, size: f64, out: &
         } else if opt.kennedy {
             out.push(Prim::Circle { center: a(p), radius: 4.0, screen_radius: true, fill: true, width: 0.0, style: Style::Kennedy });
             let label = format!("{}{}", c.a.0, c.b.0);
-            out.push(Prim::Label { at: a(p), offset: [6.0, 6.0], text: label, style: Style::Kennedy });
+            // Up and to the left (about 7 px a character): a pole often sits on a pin, whose
+            // name is up and to the right.
+            let left = -(6.0 + 7.0 * label.len() as f32);
+            out.push(Prim::Label { at: a(p), offset: [left, 6.0], text: label, style: Style::Kennedy });
         }
     }
     if opt.kennedy {

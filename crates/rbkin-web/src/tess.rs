@@ -174,6 +174,32 @@ pub struct PlacedLabel {
     pub style: Style,
 }
 
+/// Rough width of a label's character at the overlay's 13 px font, CSS px (the DOM lays the
+/// text out; this only keeps a pinned label inside the canvas).
+const CHAR_PX: f64 = 7.0;
+/// Height of a label line, CSS px.
+const LINE_PX: f64 = 15.0;
+
+/// A label of an instantaneous centre whose point lies outside the canvas (a centre far from
+/// the mechanism, common at phone width) is pinned inside the nearest edge with an arrow
+/// towards where the centre is, so it is not lost. `at` is the labelled point, `(x, y)` the
+/// label's usual place (left, bottom), both in CSS px. Gives the new place and text, or
+/// `None` when the point is in view.
+fn pin_to_edge(at: [f64; 2], x: f64, y: f64, text: &str, css: [f64; 2]) -> Option<(f64, f64, String)> {
+    let [w, h] = css;
+    if (0.0..=w).contains(&at[0]) && (0.0..=h).contains(&at[1]) {
+        return None;
+    }
+    // Direction from the canvas centre, y down: one of eight arrows.
+    let ang = (-(at[1] - h / 2.0)).atan2(at[0] - w / 2.0);
+    let k = ((ang / std::f64::consts::FRAC_PI_4).round() as i64).rem_euclid(8) as usize;
+    let arrow = ["→", "↗", "↑", "↖", "←", "↙", "↓", "↘"][k];
+    let text = format!("{arrow} {text}");
+    let width = text.chars().count() as f64 * CHAR_PX;
+    let m = 4.0;
+    Some((x.clamp(m, (w - width - m).max(m)), y.clamp(LINE_PX + m, (h - m).max(LINE_PX + m)), text))
+}
+
 /// The triangles and labels of one frame.
 #[derive(Default, Debug)]
 pub struct Mesh {
@@ -420,7 +446,13 @@ pub fn tessellate(list: &DrawList, view: &View, theme: &Theme, linear: bool) -> 
             Prim::Label { at, offset, text, style } => {
                 let c = view.to_css(*at);
                 if c[0].is_finite() && c[1].is_finite() {
-                    labels.push(PlacedLabel { x: c[0] + offset[0] as f64, y: c[1] - offset[1] as f64, text: text.clone(), style: *style });
+                    let (x, y) = (c[0] + offset[0] as f64, c[1] - offset[1] as f64);
+                    let pinned = match style {
+                        Style::Centre | Style::Kennedy => pin_to_edge(c, x, y, text, view.css),
+                        _ => None,
+                    };
+                    let (x, y, text) = pinned.unwrap_or_else(|| (x, y, text.clone()));
+                    labels.push(PlacedLabel { x, y, text, style: *style });
                 }
             }
         }
@@ -434,6 +466,24 @@ pub fn tessellate(list: &DrawList, view: &View, theme: &Theme, linear: bool) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_centre_out_of_view_is_labelled_at_the_edge_towards_it() {
+        let css = [360.0, 300.0];
+        // In view: left alone.
+        assert!(pin_to_edge([100.0, 100.0], 108.0, 116.0, "IC BD", css).is_none());
+        // Far to the left: pinned inside the left edge, at its own height, pointing left.
+        let (x, y, text) = pin_to_edge([-900.0, 150.0], -892.0, 166.0, "IC BD", css).expect("pinned");
+        assert_eq!(text, "← IC BD");
+        assert!(x >= 4.0 && x + text.chars().count() as f64 * CHAR_PX <= 360.0, "{x}");
+        assert_eq!(y, 166.0);
+        // Below and to the right: pinned in the corner, pointing down-right, inside the canvas.
+        let (x, y, text) = pin_to_edge([2000.0, 2000.0], 2008.0, 2016.0, "IC AB", css).expect("pinned");
+        assert_eq!(text, "↘ IC AB");
+        assert!(x + text.chars().count() as f64 * CHAR_PX <= 356.0 + 1e-9 && y <= 296.0, "{x} {y}");
+        // Straight up.
+        assert!(pin_to_edge([180.0, -5000.0], 188.0, -4984.0, "IC", css).expect("pinned").2.starts_with('↑'));
+    }
     use rbkin_core::draw::{build, DrawOptions};
 
     fn scene(name: &str) -> rbkin_core::Scene {
