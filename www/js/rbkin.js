@@ -38,7 +38,13 @@ const modules = {};
 // guessed so that downloading and compiling overlap the adapter request.
 const fetched = {};
 function prefetch(b) {
-  fetched[b] ??= { js: import(new URL(BUNDLES[b].js, SITE).href), wasm: fetch(new URL(BUNDLES[b].wasm, SITE)) };
+  if (!fetched[b]) {
+    fetched[b] = { js: import(new URL(BUNDLES[b].js, SITE).href), wasm: fetch(new URL(BUNDLES[b].wasm, SITE)) };
+    // A guess that is never used must not report a failed download; a used one still
+    // rejects where it is awaited.
+    fetched[b].js.catch(() => {});
+    fetched[b].wasm.catch(() => {});
+  }
   return fetched[b];
 }
 
