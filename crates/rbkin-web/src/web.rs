@@ -120,11 +120,19 @@ const KEY_STEP: f64 = 1.0 / 30.0;
 /// The most points kept per trace.
 const TRACE_LEN: usize = 2000;
 
+/// What a label element last showed: its text, left, top and colour.
+type Written = [String; 4];
+
 struct Inner {
     canvas: HtmlCanvasElement,
     overlay: HtmlElement,
     message: HtmlElement,
-    labels: Vec<HtmlElement>,
+    /// The label elements, with what was last written to each, so a frame writes only what
+    /// changed.
+    labels: Vec<(HtmlElement, Option<Written>)>,
+    /// The overlay's last box (left, top, width, height, CSS px) and label halo.
+    overlay_box: Option<[i32; 4]>,
+    halo: &'static str,
     scene: Option<Scene>,
     state: Option<State>,
     /// The pose and time the drivers were last rebased to (after a drag).
@@ -512,7 +520,12 @@ impl Inner {
         // Size: CSS box × devicePixelRatio, checked every frame (resize, zoom, moving screens).
         let Some(window) = web_sys::window() else { return };
         let dpr = window.device_pixel_ratio().max(0.5);
-        let css = [self.canvas.client_width().max(1) as f64, self.canvas.client_height().max(1) as f64];
+        // Every layout read of the frame comes before its first DOM write (the labels), so
+        // the browser never has to lay the page out again inside the frame.
+        let c: &HtmlElement = self.canvas.unchecked_ref();
+        let (cw, ch) = (c.client_width(), c.client_height());
+        let boxed = [c.offset_left() + c.client_left(), c.offset_top() + c.client_top(), cw, ch];
+        let css = [cw.max(1) as f64, ch.max(1) as f64];
         let view = self.current_view(css, dpr);
         if self.view != Some(view) {
             self.view = Some(view);
@@ -545,7 +558,7 @@ impl Inner {
             return;
         }
         self.place_labels(&mesh.labels);
-        self.place_overlay();
+        self.place_overlay(boxed);
         self.dirty = false;
         self.frames += 1;
         if let (Some(s0), Some(scene)) = (self.fit_from.take(), self.scene.as_ref()) {
@@ -563,14 +576,17 @@ impl Inner {
         let _ = self.canvas.set_attribute("data-frames", &self.frames.to_string());
     }
 
-    /// Keeps the overlay exactly over the canvas's content box.
-    fn place_overlay(&self) {
+    /// Keeps the overlay exactly over the canvas's content box (`boxed`: left, top, width,
+    /// height in CSS px, read at the start of the frame).
+    fn place_overlay(&mut self, boxed: [i32; 4]) {
+        if self.overlay_box == Some(boxed) {
+            return;
+        }
+        self.overlay_box = Some(boxed);
         let st = self.overlay.style();
-        let c: &HtmlElement = self.canvas.unchecked_ref();
-        let _ = st.set_property("left", &format!("{}px", c.offset_left() + c.client_left()));
-        let _ = st.set_property("top", &format!("{}px", c.offset_top() + c.client_top()));
-        let _ = st.set_property("width", &format!("{}px", c.client_width()));
-        let _ = st.set_property("height", &format!("{}px", c.client_height()));
+        for (k, v) in ["left", "top", "width", "height"].into_iter().zip(boxed) {
+            let _ = st.set_property(k, &format!("{v}px"));
+        }
     }
 
     fn place_labels(&mut self, labels: &[crate::tess::PlacedLabel]) {
@@ -584,24 +600,36 @@ impl Inner {
                 let _ = st.set_property(k, v);
             }
             let _ = self.overlay.append_child(&el);
-            self.labels.push(el);
+            self.labels.push((el, None));
         }
+        // The halo that keeps labels readable over lines, from the theme's background.
         let halo = if self.theme.dark { "0 0 3px #1b1f24, 0 0 2px #1b1f24" } else { "0 0 3px #fbfaf6, 0 0 2px #fbfaf6" };
-        for (k, el) in self.labels.iter().enumerate() {
+        if self.halo != halo {
+            self.halo = halo;
+            let _ = self.overlay.style().set_property("text-shadow", halo);
+        }
+        for (k, (el, last)) in self.labels.iter_mut().enumerate() {
             let st = el.style();
-            match labels.get(k) {
-                Some(l) => {
-                    if el.text_content().as_deref() != Some(l.text.as_str()) {
-                        el.set_text_content(Some(&l.text));
-                    }
-                    let _ = st.set_property("display", "block");
-                    let _ = st.set_property("left", &format!("{:.1}px", l.x));
-                    let _ = st.set_property("top", &format!("{:.1}px", l.y));
-                    let _ = st.set_property("color", &self.theme.label_css(l.style));
-                    let _ = st.set_property("text-shadow", halo);
-                }
-                None => {
+            let Some(l) = labels.get(k) else {
+                if last.take().is_some() {
                     let _ = st.set_property("display", "none");
+                }
+                continue;
+            };
+            let now: Written = [l.text.clone(), format!("{:.1}px", l.x), format!("{:.1}px", l.y), self.theme.label_css(l.style)];
+            let old = last.replace(now.clone());
+            if old.is_none() {
+                let _ = st.set_property("display", "block");
+            }
+            for (i, v) in now.iter().enumerate() {
+                if old.as_ref().map(|o| &o[i]) == Some(v) {
+                    continue;
+                }
+                match i {
+                    0 => el.set_text_content(Some(v)),
+                    1 => drop(st.set_property("left", v)),
+                    2 => drop(st.set_property("top", v)),
+                    _ => drop(st.set_property("color", v)),
                 }
             }
         }
@@ -884,7 +912,7 @@ impl Widget {
         for (k, v) in [
             ("position", "absolute"), ("left", "8px"), ("right", "8px"), ("bottom", "8px"), ("display", "none"), ("padding", "6px 8px"),
             ("font", "13px/1.3 system-ui, sans-serif"), ("color", "#5d1010"), ("border", "1px solid #d9a0a0"), ("border-radius", "4px"),
-            ("white-space", "pre-wrap"), ("max-height", "60%"), ("overflow", "auto"),
+            ("white-space", "pre-wrap"), ("max-height", "60%"), ("overflow", "auto"), ("text-shadow", "none"),
         ] {
             message.style().set_property(k, v)?;
         }
@@ -904,6 +932,8 @@ impl Widget {
             overlay,
             message: message.clone(),
             labels: Vec::new(),
+            overlay_box: None,
+            halo: "",
             scene: None,
             state: None,
             rebase: None,
