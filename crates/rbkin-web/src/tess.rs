@@ -195,9 +195,17 @@ fn pin_to_edge(at: [f64; 2], x: f64, y: f64, text: &str, css: [f64; 2]) -> Optio
     let k = ((ang / std::f64::consts::FRAC_PI_4).round() as i64).rem_euclid(8) as usize;
     let arrow = ["→", "↗", "↑", "↖", "←", "↙", "↓", "↘"][k];
     let text = format!("{arrow} {text}");
+    let (x, y) = keep_inside(x, y, &text, css);
+    Some((x, y, text))
+}
+
+/// Moves a label's place (left, bottom; CSS px) the least that keeps its text inside a canvas
+/// of `css` pixels, 4 px from each edge.
+fn keep_inside(x: f64, y: f64, text: &str, css: [f64; 2]) -> (f64, f64) {
+    let [w, h] = css;
     let width = text.chars().count() as f64 * CHAR_PX;
     let m = 4.0;
-    Some((x.clamp(m, (w - width - m).max(m)), y.clamp(LINE_PX + m, (h - m).max(LINE_PX + m)), text))
+    (x.clamp(m, (w - width - m).max(m)), y.clamp(LINE_PX + m, (h - m).max(LINE_PX + m)))
 }
 
 /// The triangles and labels of one frame.
@@ -451,7 +459,13 @@ pub fn tessellate(list: &DrawList, view: &View, theme: &Theme, linear: bool) -> 
                         Style::Centre | Style::Kennedy => pin_to_edge(c, x, y, text, view.css),
                         _ => None,
                     };
-                    let (x, y, text) = pinned.unwrap_or_else(|| (x, y, text.clone()));
+                    let (x, y, text) = pinned.unwrap_or_else(|| {
+                        // A point in view keeps its whole label in view.
+                        let [w, h] = view.css;
+                        let in_view = (0.0..=w).contains(&c[0]) && (0.0..=h).contains(&c[1]);
+                        let (x, y) = if in_view { keep_inside(x, y, text, view.css) } else { (x, y) };
+                        (x, y, text.clone())
+                    });
                     labels.push(PlacedLabel { x, y, text, style: *style });
                 }
             }
@@ -481,6 +495,9 @@ mod tests {
         let (x, y, text) = pin_to_edge([2000.0, 2000.0], 2008.0, 2016.0, "IC AB", css).expect("pinned");
         assert_eq!(text, "↘ IC AB");
         assert!(x + text.chars().count() as f64 * CHAR_PX <= 356.0 + 1e-9 && y <= 296.0, "{x} {y}");
+        // A label of a point in view near the left edge is moved in, not cut off.
+        assert_eq!(keep_inside(-12.0, 100.0, "23", css), (4.0, 100.0));
+        assert_eq!(keep_inside(350.0, 5.0, "B", css), (349.0, 19.0));
         // Straight up.
         assert!(pin_to_edge([180.0, -5000.0], 188.0, -4984.0, "IC", css).expect("pinned").2.starts_with('↑'));
     }
