@@ -21,8 +21,10 @@ pub const VERSION: u32 = 1;
 #[serde(deny_unknown_fields)]
 pub struct SceneSpec {
     /// Always `"rbkin-scene"`.
+    #[schemars(extend("const" = "rbkin-scene"))]
     pub format: String,
     /// Format version; this build reads version 1.
+    #[schemars(extend("const" = 1))]
     pub version: u32,
     /// Title shown above the widget.
     #[serde(default)]

@@ -250,8 +250,11 @@ fn the_schema_rejects_structural_mistakes() {
     bad(&|v| drop(v.as_object_mut().map(|o| o.remove("bodies"))), "$: missing bodies");
     bad(&|v| v["drivers"][0]["law"] = json!({ "type": "rate" }), "$.drivers[0].law");
     bad(&|v| v["units"] = json!({ "length": "inch" }), "$.units.length");
-    // `format` is a plain string in the schema: only the loader holds it to "rbkin-scene".
-    let mut v = good.clone();
-    v["format"] = json!("other");
-    assert!(schema_problems(&v).is_empty());
+    // `format` and `version` are pinned: an editor that reads the schema flags a file of
+    // another format or version, as the loader does.
+    bad(&|v| v["format"] = json!("other"), "$.format");
+    bad(&|v| v["version"] = json!(2), "$.version");
+    let s = scene_schema();
+    assert_eq!(s["properties"]["format"]["const"], rbkin_core::spec::FORMAT);
+    assert_eq!(s["properties"]["version"]["const"], rbkin_core::spec::VERSION);
 }
