@@ -312,8 +312,8 @@ pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -
         // Generalized reaction on body a: −Σ ja λ.
         let mut q = [0.0; 3];
         for r in o..o + nr {
-            for d in 0..3 {
-                q[d] -= sol.rows[r].ja[d] * sol.lambda[r];
+            for (qd, ja) in q.iter_mut().zip(sol.rows[r].ja) {
+                *qd -= ja * sol.lambda[r];
             }
         }
         let fa = &frames[a.0];
