@@ -158,6 +158,8 @@ async function probeBars(page, label, backendWant) {
     for (const name of ["velocity", "acceleration", "components", "relative", "centres", "kennedy", "arcs", "labels", "traces"]) {
       const box = `#w83 >> input[data-overlay=${name}]`;
       if (name === "traces") await page.evaluate(() => document.getElementById("w83").select("DE.D"));
+      const shownLabels = () => page.evaluate(() => [...document.getElementById("w83").shadowRoot.querySelectorAll(".rbkin-label")].filter((e) => e.style.display !== "none").length);
+      const labelsBefore = name === "labels" ? await shownLabels() : null;
       const before = await canvasPixels(page, "w83");
       const wasOn = await page.evaluate((n) => document.getElementById("w83").overlays()[n], name);
       await page.locator(box).click();
@@ -165,9 +167,12 @@ async function probeBars(page, label, backendWant) {
       await page.waitForTimeout(120);
       const after = await canvasPixels(page, "w83");
       const isOn = await page.evaluate((n) => document.getElementById("w83").overlays()[n], name);
-      const labelsChanged = name === "labels" ? await page.evaluate(() => [...document.getElementById("w83").shadowRoot.querySelectorAll(".rbkin-label")].filter((e) => e.style.display !== "none").length) : null;
+      const labelsChanged = name === "labels" ? await shownLabels() : null;
       const changed = differs(before, after);
-      t.check(isOn === !wasOn && (name === "labels" ? labelsChanged === 0 || changed > 0 : changed > 20), `overlay ${name}: ${wasOn} → ${isOn}, ${changed} sampled pixels changed${labelsChanged !== null ? `, ${labelsChanged} labels shown` : ""}`);
+      // Point names are DOM labels, not canvas pixels: switching them off hides every one of
+      // them, switching them on shows more.
+      const labelsOk = () => (wasOn ? labelsBefore > 0 && labelsChanged === 0 : labelsChanged > labelsBefore);
+      t.check(isOn === !wasOn && (name === "labels" ? labelsOk() : changed > 20), `overlay ${name}: ${wasOn} → ${isOn}, ${changed} sampled pixels changed${labelsChanged !== null ? `, labels shown ${labelsBefore} → ${labelsChanged}` : ""}`);
       await shot(page, `widget-overlay-${name}.png`);
       await page.locator(box).click();
     }

@@ -4,7 +4,7 @@
 // and embed snippets with the scene packed into the link. The draft is kept in
 // localStorage. Scene text goes only to the widget, to textarea.value and to textContent.
 import { check } from "./rbkin.js";
-import { pack, attr, SITE, copyText } from "./share.js";
+import { pack, attr, SITE, copyText, iframeSnippet } from "./share.js";
 
 const $ = (id) => document.getElementById(id);
 const source = $("source"), gutter = $("gutter"), status = $("status"), problemsEl = $("problems");
@@ -292,7 +292,7 @@ $("share").addEventListener("click", async () => {
   const box = $("share-snippets");
   box.replaceChildren(
     snippet("Link (the scene is inside the link)", link),
-    snippet("Iframe", `<iframe src="${attr(link)}" title="${attr(title)}" width="100%" height="460" loading="lazy" allow="clipboard-write" style="border:1px solid #ccc;border-radius:6px"></iframe>`),
+    snippet("Iframe", iframeSnippet(link, title, 460)),
     snippet("Custom element (scene inline)", `<script type="module" src="${SITE}js/rbkin.js"></script>\n<rbkin-widget controls height="360" scene="${attr(compact)}"></rbkin-widget>`),
   );
   const p = document.createElement("p");

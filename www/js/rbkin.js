@@ -99,6 +99,9 @@ export const OVERLAYS = [
   ["traces", "Trace", "Paths of selected points"],
 ];
 
+/** The widget's name of an overlay (`ic` is the short name of `centres`). */
+const overlayName = (s) => (s === "ic" ? "centres" : s);
+
 const CSS = `
 :host { display: block; --ink: #1d1d1d; --muted: #555; --line: #d0d0d0; --panel: #f6f5f0; --accent: #1f4e79;
   --bg: #fbfaf6; --err: #7a1010; font: 14px/1.4 system-ui, sans-serif; color: var(--ink); }
@@ -246,7 +249,7 @@ export class RbkinWidget extends HTMLElement {
     this._sceneText = text;
     const opts = { dark: isDark(), time: Number(this.getAttribute("time")) || 0, autoplay: this.hasAttribute("autoplay") && !matchMedia("(prefers-reduced-motion: reduce)").matches };
     for (const name of (this.getAttribute("overlays") ?? "").split(",").map((s) => s.trim()).filter(Boolean)) {
-      opts[name === "ic" ? "centres" : name] = true;
+      opts[overlayName(name)] = true;
     }
     this.widget = new m.Widget(this._canvas, text, opts);
     const t3 = performance.now();
@@ -317,7 +320,7 @@ export class RbkinWidget extends HTMLElement {
   }
 
   _applyOverlays(list) {
-    const on = new Set((list ?? "").split(",").map((s) => s.trim()).filter(Boolean).map((s) => (s === "ic" ? "centres" : s)));
+    const on = new Set((list ?? "").split(",").map((s) => s.trim()).filter(Boolean).map(overlayName));
     for (const [name] of OVERLAYS) this.setOverlay(name, on.has(name));
   }
 
@@ -390,12 +393,14 @@ export class RbkinWidget extends HTMLElement {
         box.checked = !!ov[box.dataset.overlay];
       }
     }
-    this._renderReadout();
-    this._describe(false);
+    // One report per update: it is computed (and for a simulated scene its kinetics solved)
+    // in the widget and parsed here.
+    const r = this.widget.report();
+    this._renderReadout(r);
+    this._describe(false, r);
   }
 
-  _describe(force) {
-    const r = this.widget?.report();
+  _describe(force, r = this.widget?.report()) {
     if (!r) return;
     const parts = Object.entries(r.bodies).map(([name, b]) => {
       const s = sense(b.omega);
@@ -409,9 +414,8 @@ export class RbkinWidget extends HTMLElement {
     this.dataset.description = text;
   }
 
-  _renderReadout() {
+  _renderReadout(r) {
     if (!this._readout) return;
-    const r = this.widget.report();
     const sel = this.widget.selected();
     const box = this._readout;
     box.replaceChildren();
@@ -480,7 +484,7 @@ export class RbkinWidget extends HTMLElement {
     this._update();
     this._emit("rbkin-change", { t: this.time() });
   }
-  setOverlay(name, on) { this.widget.set_overlay(name === "ic" ? "centres" : name, !!on); this._update(); }
+  setOverlay(name, on) { this.widget.set_overlay(overlayName(name), !!on); this._update(); }
   overlays() { return this.widget.overlays(); }
   highlight(list) { return this.widget.set_highlight(Array.from(list ?? [], String)); }
   play() { this.widget.play(); this._update(); }

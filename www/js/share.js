@@ -43,28 +43,27 @@ export function overlayNames(list) {
   return [...new Set((list || []).map((s) => s.trim().toLowerCase()).filter(Boolean).map((s) => OVERLAY_ALIASES[s] ?? s))];
 }
 
-/** Reads the overlays switched on from the element, whatever shape overlays() returns. */
+/** The overlays switched on in the element (its overlays() is `{ name: on }`). */
 export function activeOverlays(el) {
   let o;
   try { o = el.overlays(); } catch { return []; }
-  if (Array.isArray(o)) return o.map(String);
-  if (o instanceof Map) return [...o].filter(([, on]) => on).map(([k]) => k);
-  if (o && typeof o === "object") return Object.keys(o).filter((k) => o[k]);
-  if (typeof o === "string") return overlayNames(o.split(","));
-  return [];
+  return o && typeof o === "object" ? Object.keys(o).filter((k) => o[k]) : [];
 }
 
 /** The name of what the figure has selected ("BD.D", "BD") or null, from the wasm
- *  widget's selected() ({ kind: "point", name } | { kind: "body", body } | a string). */
+ *  widget's selected() ({ kind: "point", name } | { kind: "body", body } | null);
+ *  undefined while the figure has no widget. */
 export function selectionName(el) {
   let s;
   try { s = el?.widget?.selected?.(); } catch { return undefined; }
   if (s === undefined) return undefined;
   if (!s) return null;
-  if (typeof s === "string") return s;
-  if (s.kind === "point") return s.name ?? null;
-  if (s.kind === "body") return s.body ?? null;
-  return s.name ?? s.body ?? null;
+  return (s.kind === "point" ? s.name : s.body) ?? null;
+}
+
+/** The iframe snippet of embed.html for course pages. */
+export function iframeSnippet(src, title, height) {
+  return `<iframe src="${attr(src)}" title="${attr(title)}" width="100%" height="${height}" loading="lazy" allow="clipboard-write" style="border:1px solid #ccc;border-radius:6px"></iframe>`;
 }
 
 /** Parses an embed hash (with or without '#') into a state object. */

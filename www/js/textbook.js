@@ -2,7 +2,7 @@
 // $…$ and $$…$$ in the text, and an "Embed" button under every live figure that shows the
 // snippets a course author copies. No inline script anywhere; the page content is ours, and
 // scene text only ever reaches the widget (never innerHTML).
-import { SITE, attr, buildHash, activeOverlays, pack, copyText, selectionName } from "./share.js";
+import { SITE, attr, buildHash, activeOverlays, pack, copyText, selectionName, iframeSnippet } from "./share.js";
 
 const root = document.documentElement;
 
@@ -170,7 +170,7 @@ export async function showEmbed(el) {
     `<rbkin-widget ${sceneAttr}${overlays ? ` overlays="${attr(overlays)}"` : ""} controls height="${height}"></rbkin-widget>`;
   const start = { src: state.src ? siteRelative(state.src) : null, scene: state.scene, overlays: state.overlays };
   const frameSrc = `${SITE}embed.html#${buildHash(start)}`;
-  const iframe = `<iframe src="${attr(frameSrc)}" title="${attr(label)}" width="100%" height="${height + 90}" loading="lazy" allow="clipboard-write" style="border:1px solid #ccc;border-radius:6px"></iframe>`;
+  const iframe = iframeSnippet(frameSrc, label, height + 90);
   const view = `${SITE}embed.html#${buildHash({ ...start, t: state.t, select: state.select })}`;
 
   if (!dialog) {

@@ -255,7 +255,7 @@ pub fn build(model: &Model, s: &State, opt: &DrawOptions) -> DrawList {
     for t in opt.traces.iter().filter(|t| t.len() > 1) {
         out.push(Prim::Line { points: t.clone(), closed: false, width: 1.5, dash: None, style: Style::Trace });
     }
-    ground(model, &frames, size, &mut out);
+    ground(model, &frames, (lo + hi) * 0.5, size, &mut out);
     springs(model, &frames, size, &mut out);
     cords(model, &frames, &mut out);
     for (id, b) in model.moving_bodies() {
@@ -289,9 +289,7 @@ pub fn build(model: &Model, s: &State, opt: &DrawOptions) -> DrawList {
         let f = &frames[id.0];
         if opt.arcs {
             for (w, style, r) in [(f.omega, Style::Omega, 22.0f32), (f.alpha, Style::Alpha, 30.0)] {
-                if w.abs() > 1e-12 {
-                    out.push(Prim::Arc { center: a(f.r), radius: r, start: 0.3, sweep: 1.6 * w.signum() * std::f64::consts::PI / 2.0, width: 2.0, style });
-                }
+                rate_arc(f, w, style, r, &mut out);
             }
         }
         let first = b.points.first().map(|p| p.local);
@@ -341,12 +339,10 @@ fn point_labels(model: &Model, frames: &[Frame], out: &mut Vec<Prim>) {
     }
 }
 
-/// A point named `P` (the first moving body that has it) or `BODY.P`.
+/// A point named `P` (the first moving body that has it) or `BODY.P` (the ground's too).
 fn find_point(model: &Model, name: &str) -> Option<(BodyId, Vec2)> {
-    if let Some(r) = model.point_ref(name) {
-        return Some((r.body, r.local));
-    }
-    model.moving_bodies().find_map(|(id, b)| b.point(name).map(|l| (id, l)))
+    let r = model.point_ref(name).or_else(|| model.moving_point(name).map(|(r, _)| r))?;
+    Some((r.body, r.local))
 }
 
 /// The body that carries both points `d` and `b` (`D/B`), with their body coordinates.
@@ -450,25 +446,25 @@ fn highlights(model: &Model, frames: &[Frame], opt: &DrawOptions, vs: f64, asc: 
                 let Some(id) = model.body_id(what).filter(|id| !id.is_ground()) else { continue };
                 let all = ic::all(model, frames);
                 let Some(p) = all.iter().find(|c| c.a == BodyId::GROUND && c.b == id).and_then(|c| c.point.as_ref()).and_then(ic::finite) else { continue };
-                out.push(Prim::Circle { center: a(p), radius: 6.0, screen_radius: true, fill: false, width: 2.5, style: Style::Centre });
-                out.push(Prim::Label { at: a(p), offset: [8.0, -16.0], text: format!("IC {what}"), style: Style::Centre });
-                let f = &frames[id.0];
-                for q in &model.body(id).points {
-                    out.push(Prim::Line { points: vec![a(p), a(f.pos(q.local))], closed: false, width: 1.5, dash: Some([6.0, 4.0]), style: Style::Centre });
-                }
+                body_centre(model, frames, id, p, out);
             }
             "omega" | "alpha" => {
                 let Some(id) = model.body_id(what).filter(|id| !id.is_ground()) else { continue };
                 let f = &frames[id.0];
                 let (w, style, r, sym, unit) = if kind == "omega" { (f.omega, Style::Omega, 22.0f32, "ω", "rad/s") } else { (f.alpha, Style::Alpha, 30.0, "α", "rad/s²") };
-                if w.abs() > 1e-12 {
-                    out.push(Prim::Arc { center: a(f.r), radius: r, start: 0.3, sweep: 1.6 * w.signum() * std::f64::consts::PI / 2.0, width: 2.0, style });
-                }
+                rate_arc(f, w, style, r, out);
                 let sense = if w > 0.0 { " CCW" } else if w < 0.0 { " CW" } else { "" };
                 out.push(Prim::Label { at: a(f.r), offset: [r + 6.0, r], text: format!("{sym}_{what} = {} {unit}{sense}", short(w.abs())), style });
             }
             _ => {}
         }
+    }
+}
+
+/// The arc of an angular rate `w` (ω or α) around a body's origin, turning its way.
+fn rate_arc(f: &Frame, w: f64, style: Style, r: f32, out: &mut Vec<Prim>) {
+    if w.abs() > 1e-12 {
+        out.push(Prim::Arc { center: a(f.r), radius: r, start: 0.3, sweep: 1.6 * w.signum() * std::f64::consts::PI / 2.0, width: 2.0, style });
     }
 }
 
@@ -479,7 +475,7 @@ fn arrow(from: Vec2, d: Vec2, style: Style, out: &mut Vec<Prim>) {
     }
 }
 
-fn ground(model: &Model, frames: &[Frame], size: f64, out: &mut Vec<Prim>) {
+fn ground(model: &Model, frames: &[Frame], centre: Vec2, size: f64, out: &mut Vec<Prim>) {
     // Hatched segments under ground lines used by joints, and under ground pivots.
     for c in &model.constraints {
         let (line, wheel_side) = match &c.kind {
@@ -520,10 +516,6 @@ fn ground(model: &Model, frames: &[Frame], size: f64, out: &mut Vec<Prim>) {
             ConstraintKind::RollingLine(j) => same(&j.line, l),
             _ => false,
         })
-    };
-    let centre = {
-        let (lo, hi) = extent(model, frames);
-        (lo + hi) * 0.5
     };
     for l in model.bodies[0].lines.iter().filter(|l| !used(l)) {
         let mut n = perp(l.dir);
@@ -667,6 +659,17 @@ fn joints(model: &Model, frames: &[Frame], out: &mut Vec<Prim>) {
     }
 }
 
+/// A body's instantaneous centre `p`: a ring, its label, and dashed rays to the body's
+/// points (v ⟂ r).
+fn body_centre(model: &Model, frames: &[Frame], id: BodyId, p: Vec2, out: &mut Vec<Prim>) {
+    out.push(Prim::Circle { center: a(p), radius: 6.0, screen_radius: true, fill: false, width: 2.5, style: Style::Centre });
+    out.push(Prim::Label { at: a(p), offset: [8.0, -16.0], text: format!("IC {}", model.body(id).name), style: Style::Centre });
+    let f = &frames[id.0];
+    for q in &model.body(id).points {
+        out.push(Prim::Line { points: vec![a(p), a(f.pos(q.local))], closed: false, width: 1.5, dash: Some([6.0, 4.0]), style: Style::Centre });
+    }
+}
+
 fn centres(model: &Model, frames: &[Frame], opt: &DrawOptions, size: f64, out: &mut Vec<Prim>) {
     let all = ic::all(model, frames);
     for c in &all {
@@ -677,13 +680,7 @@ fn centres(model: &Model, frames: &[Frame], opt: &DrawOptions, size: f64, out: &
         }
         let own = c.a == BodyId::GROUND;
         if own && opt.centres {
-            out.push(Prim::Circle { center: a(p), radius: 6.0, screen_radius: true, fill: false, width: 2.5, style: Style::Centre });
-            let name = &model.body(c.b).name;
-            out.push(Prim::Label { at: a(p), offset: [8.0, -16.0], text: format!("IC {name}"), style: Style::Centre });
-            let f = &frames[c.b.0];
-            for q in &model.body(c.b).points {
-                out.push(Prim::Line { points: vec![a(p), a(f.pos(q.local))], closed: false, width: 1.5, dash: Some([6.0, 4.0]), style: Style::Centre });
-            }
+            body_centre(model, frames, c.b, p, out);
         } else if opt.kennedy {
             out.push(Prim::Circle { center: a(p), radius: 4.0, screen_radius: true, fill: true, width: 0.0, style: Style::Kennedy });
             let label = format!("{}{}", c.a.0, c.b.0);

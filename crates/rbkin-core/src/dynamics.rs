@@ -447,7 +447,6 @@ impl<'m> Kinetics<'m> {
             return Ok(false);
         }
         let model = self.model;
-        let n = q.len();
         let fw = &mut self.fast;
         let (force, lam) = (&mut fw.force, &mut fw.lam);
         let g = model.gravity;
@@ -490,7 +489,6 @@ impl<'m> Kinetics<'m> {
             a[1] = f[1] * w[1];
             a[2] = f[2] * w[2];
         }
-        let _ = n;
         if !qdd.iter().all(|x| x.is_finite()) {
             return Err(SolveError::NotFinite { t, what: "kinetics".into() });
         }

@@ -417,12 +417,11 @@ impl Envelope {
         }
         start.push(len);
         let mut terms = Vec::new();
-        for (b, t) in touching.iter().enumerate() {
+        for t in &touching {
             for (r, sr) in t {
                 for (s, ss) in t {
                     let (pr, ps) = (pos[*r], pos[*s]);
                     if ps <= pr {
-                        let _ = b;
                         terms.push(((start[pr] + ps - first[pr]) as u32, (2 * r + *sr as usize) as u32, (2 * s + *ss as usize) as u32));
                     }
                 }

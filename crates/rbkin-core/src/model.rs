@@ -170,6 +170,18 @@ impl Model {
         Some(PointRef { body: id, local: self.body(id).point(p)? })
     }
 
+    /// The point `P` of the first moving body that has it, or `BODY.P` of a moving body,
+    /// with its full name `BODY.P`.
+    pub fn moving_point(&self, name: &str) -> Option<(PointRef, String)> {
+        let (body, point) = name.split_once('.').map_or((None, name), |(b, p)| (Some(b), p));
+        self.moving_bodies().find_map(|(id, b)| {
+            if body.is_some_and(|n| n != b.name) {
+                return None;
+            }
+            b.points.iter().find(|p| p.name == point).map(|p| (PointRef { body: id, local: p.local }, format!("{}.{}", b.name, p.name)))
+        })
+    }
+
     /// Iterates moving bodies with their ids.
     pub fn moving_bodies(&self) -> impl Iterator<Item = (BodyId, &Body)> {
         self.bodies.iter().enumerate().skip(1).map(|(i, b)| (BodyId(i), b))

@@ -1,7 +1,9 @@
-//! wgpu on one canvas (WebGPU or WebGL2, whichever backend this bundle was built with): one instance, surface, device and pipeline per widget (a WebGL2
-//! context belongs to one canvas anyway), 4× MSAA when the surface format allows it.
+//! wgpu on one canvas (WebGPU or WebGL2, whichever backend this bundle was built with): one
+//! instance, surface, device and pipeline per widget (a WebGL2 context belongs to one canvas
+//! anyway), 4× MSAA when the surface format allows it.
 
 use crate::tess::{Mesh, Vertex};
+use crate::web::now_ms;
 use web_sys::HtmlCanvasElement;
 
 /// WGSL for the WebGPU bundle (the browser compiles it).
@@ -32,9 +34,6 @@ pub struct Gpu {
     pub setup_ms: [f64; 3],
 }
 
-fn now_ms() -> f64 {
-    web_sys::window().and_then(|w| w.performance()).map_or(0.0, |p| p.now())
-}
 
 impl Gpu {
     /// Starts setting up the GPU for `canvas`: the surface is made and the adapter requested

@@ -180,23 +180,24 @@ const CHAR_PX: f64 = 7.0;
 /// Height of a label line, CSS px.
 const LINE_PX: f64 = 15.0;
 
-/// A label of an instantaneous centre whose point lies outside the canvas (a centre far from
-/// the mechanism, common at phone width) is pinned inside the nearest edge with an arrow
-/// towards where the centre is, so it is not lost. `at` is the labelled point, `(x, y)` the
-/// label's usual place (left, bottom), both in CSS px. Gives the new place and text, or
-/// `None` when the point is in view.
-fn pin_to_edge(at: [f64; 2], x: f64, y: f64, text: &str, css: [f64; 2]) -> Option<(f64, f64, String)> {
+/// True when CSS point `p` lies on a canvas of `css` pixels.
+fn in_view(p: [f64; 2], css: [f64; 2]) -> bool {
+    (0.0..=css[0]).contains(&p[0]) && (0.0..=css[1]).contains(&p[1])
+}
+
+/// The label of an instantaneous centre whose point `at` lies outside the canvas (a centre
+/// far from the mechanism, common at phone width), pinned inside the nearest edge with an
+/// arrow towards where the centre is, so it is not lost. `(x, y)` is the label's usual place
+/// (left, bottom), CSS px. Gives the new place and text.
+fn pin_to_edge(at: [f64; 2], x: f64, y: f64, text: &str, css: [f64; 2]) -> (f64, f64, String) {
     let [w, h] = css;
-    if (0.0..=w).contains(&at[0]) && (0.0..=h).contains(&at[1]) {
-        return None;
-    }
     // Direction from the canvas centre, y down: one of eight arrows.
     let ang = (-(at[1] - h / 2.0)).atan2(at[0] - w / 2.0);
     let k = ((ang / std::f64::consts::FRAC_PI_4).round() as i64).rem_euclid(8) as usize;
     let arrow = ["→", "↗", "↑", "↖", "←", "↙", "↓", "↘"][k];
     let text = format!("{arrow} {text}");
     let (x, y) = keep_inside(x, y, &text, css);
-    Some((x, y, text))
+    (x, y, text)
 }
 
 /// Moves a label's place (left, bottom; CSS px) the least that keeps its text inside a canvas
@@ -455,17 +456,15 @@ pub fn tessellate(list: &DrawList, view: &View, theme: &Theme, linear: bool) -> 
                 let c = view.to_css(*at);
                 if c[0].is_finite() && c[1].is_finite() {
                     let (x, y) = (c[0] + offset[0] as f64, c[1] - offset[1] as f64);
-                    let pinned = match style {
-                        Style::Centre | Style::Kennedy => pin_to_edge(c, x, y, text, view.css),
-                        _ => None,
-                    };
-                    let (x, y, text) = pinned.unwrap_or_else(|| {
+                    let (x, y, text) = if in_view(c, view.css) {
                         // A point in view keeps its whole label in view.
-                        let [w, h] = view.css;
-                        let in_view = (0.0..=w).contains(&c[0]) && (0.0..=h).contains(&c[1]);
-                        let (x, y) = if in_view { keep_inside(x, y, text, view.css) } else { (x, y) };
+                        let (x, y) = keep_inside(x, y, text, view.css);
                         (x, y, text.clone())
-                    });
+                    } else if matches!(style, Style::Centre | Style::Kennedy) {
+                        pin_to_edge(c, x, y, text, view.css)
+                    } else {
+                        (x, y, text.clone())
+                    };
                     labels.push(PlacedLabel { x, y, text, style: *style });
                 }
             }
@@ -480,28 +479,28 @@ pub fn tessellate(list: &DrawList, view: &View, theme: &Theme, linear: bool) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rbkin_core::draw::{build, DrawOptions};
 
     #[test]
     fn a_centre_out_of_view_is_labelled_at_the_edge_towards_it() {
         let css = [360.0, 300.0];
-        // In view: left alone.
-        assert!(pin_to_edge([100.0, 100.0], 108.0, 116.0, "IC BD", css).is_none());
+        // In view: left alone (only a point outside the canvas is pinned).
+        assert!(in_view([100.0, 100.0], css) && !in_view([-900.0, 150.0], css) && !in_view([180.0, -5000.0], css));
         // Far to the left: pinned inside the left edge, at its own height, pointing left.
-        let (x, y, text) = pin_to_edge([-900.0, 150.0], -892.0, 166.0, "IC BD", css).expect("pinned");
+        let (x, y, text) = pin_to_edge([-900.0, 150.0], -892.0, 166.0, "IC BD", css);
         assert_eq!(text, "← IC BD");
         assert!(x >= 4.0 && x + text.chars().count() as f64 * CHAR_PX <= 360.0, "{x}");
         assert_eq!(y, 166.0);
         // Below and to the right: pinned in the corner, pointing down-right, inside the canvas.
-        let (x, y, text) = pin_to_edge([2000.0, 2000.0], 2008.0, 2016.0, "IC AB", css).expect("pinned");
+        let (x, y, text) = pin_to_edge([2000.0, 2000.0], 2008.0, 2016.0, "IC AB", css);
         assert_eq!(text, "↘ IC AB");
         assert!(x + text.chars().count() as f64 * CHAR_PX <= 356.0 + 1e-9 && y <= 296.0, "{x} {y}");
         // A label of a point in view near the left edge is moved in, not cut off.
         assert_eq!(keep_inside(-12.0, 100.0, "23", css), (4.0, 100.0));
         assert_eq!(keep_inside(350.0, 5.0, "B", css), (349.0, 19.0));
         // Straight up.
-        assert!(pin_to_edge([180.0, -5000.0], 188.0, -4984.0, "IC", css).expect("pinned").2.starts_with('↑'));
+        assert!(pin_to_edge([180.0, -5000.0], 188.0, -4984.0, "IC", css).2.starts_with('↑'));
     }
-    use rbkin_core::draw::{build, DrawOptions};
 
     fn scene(name: &str) -> rbkin_core::Scene {
         let path = format!("{}/../../www/scenes/lecture/{name}.json", env!("CARGO_MANIFEST_DIR"));

@@ -12,6 +12,7 @@ use rbkin_core::model::{BodyId, Model, PointRef};
 use rbkin_core::simulate::{SimOptions, Simulator};
 use rbkin_core::{Kinematics, Scene, SolveOptions, State};
 use std::cell::RefCell;
+use std::collections::VecDeque;
 use std::rc::{Rc, Weak};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -73,6 +74,18 @@ fn js_err(e: impl std::fmt::Display) -> JsValue {
 
 type Listener = (HtmlElement, &'static str, Closure<dyn FnMut(web_sys::Event)>);
 
+/// What a canvas listener does with its event.
+type Handler = Box<dyn Fn(&mut Inner, &web_sys::Event)>;
+
+/// A handler for events of type `E`; an event of another type (a synthetic one) is ignored.
+fn typed<E: JsCast + 'static>(f: fn(&mut Inner, &E)) -> Handler {
+    Box::new(move |i, e| {
+        if let Some(x) = e.dyn_ref::<E>() {
+            f(i, x)
+        }
+    })
+}
+
 type SimOf<'m> = Simulator<'m>;
 
 self_cell::self_cell!(
@@ -115,6 +128,8 @@ enum Gesture {
     Pinch { a: i32, b: i32, dist: f64, zoom: f64 },
 }
 
+/// The user zoom's range (× the fitted scale).
+const ZOOM: (f64, f64) = (0.05, 200.0);
 /// Seconds of scene time the arrow keys move the driver.
 const KEY_STEP: f64 = 1.0 / 30.0;
 /// The most points kept per trace.
@@ -162,7 +177,9 @@ struct Inner {
     hover: Option<PointRef>,
     selected: Option<Selection>,
     traces_on: bool,
-    traces: Vec<(PointRef, Vec<[f64; 2]>)>,
+    /// The traced points; their paths are `opts.traces` (same order), which the draw list
+    /// reads directly.
+    traced: Vec<PointRef>,
     gpu: Option<Gpu>,
     gpu_error: Option<String>,
     frames: u32,
@@ -172,11 +189,12 @@ struct Inner {
     listeners: Vec<Listener>,
     /// Milliseconds of solving since the last drawn frame, and per drawn frame solve + draw.
     solve_ms: f64,
-    frame_ms: Vec<f64>,
-    frame_solve_ms: Vec<f64>,
+    frame_ms: VecDeque<f64>,
+    frame_solve_ms: VecDeque<f64>,
 }
 
-fn now_ms() -> f64 {
+/// Milliseconds on the page's clock (`performance.now()`).
+pub(crate) fn now_ms() -> f64 {
     web_sys::window().and_then(|w| w.performance()).map_or(0.0, |p| p.now())
 }
 
@@ -208,7 +226,7 @@ impl Inner {
         if self.traces_on {
             let nb = s.q.len() / 3 + 1;
             let frames = s.frames(nb);
-            for (p, pts) in &mut self.traces {
+            for (p, pts) in self.traced.iter().zip(&mut self.opts.traces) {
                 let x = frames[p.body.0].pos(p.local);
                 pts.push([x.x, x.y]);
                 if pts.len() > TRACE_LEN {
@@ -241,7 +259,8 @@ impl Inner {
         self.gesture = None;
         self.hover = None;
         self.selected = None;
-        self.traces.clear();
+        self.traced.clear();
+        self.opts.traces.clear();
         self.zoom = 1.0;
         self.pan = [0.0, 0.0];
         show(&self.message, "", false);
@@ -379,6 +398,15 @@ impl Inner {
         let anchor = PointRef { body: BodyId::GROUND, local: Vec2::new(target[0], target[1]) };
         m.loads.push(Load { name: "drag spring".into(), kind: LoadKind::Spring { a: anchor, b: p, k, l0: 0.0 } });
         m.loads.push(Load { name: "drag damper".into(), kind: LoadKind::Damper { a: anchor, b: p, c } });
+        self.continue_with(m, &s)?;
+        let x = s.frame(p.body).pos(p.local);
+        Ok((x - Vec2::new(target[0], target[1])).norm())
+    }
+
+    /// Goes on simulating from state `s` with model `m` (its events dropped: they belong to
+    /// the run from t = 0), scene time continuing from `s.t`.
+    fn continue_with(&mut self, mut m: Model, s: &State) -> Result<(), String> {
+        let dof = self.scene.as_ref().map_or(0, |s| s.structure.dof);
         m.q0 = s.q.clone();
         m.qd0 = s.qd.clone();
         m.events.clear();
@@ -389,8 +417,7 @@ impl Inner {
         self.sim = Some(sim);
         self.state = Some(st);
         self.dirty = true;
-        let x = s.frame(p.body).pos(p.local);
-        Ok((x - Vec2::new(target[0], target[1])).norm())
+        Ok(())
     }
 
     /// Ends a pull: the simulation goes on from the current state without the spring.
@@ -398,19 +425,9 @@ impl Inner {
         if !self.dynamic() || !self.playing {
             return;
         }
-        let (Some(s), Some(mut m)) = (self.state.clone(), self.sim_model.clone()) else { return };
-        let dof = self.scene.as_ref().map_or(0, |s| s.structure.dof);
-        m.q0 = s.q.clone();
-        m.qd0 = s.qd.clone();
-        m.events.clear();
-        match LiveSim::start(m).and_then(|mut sim| sim.state(dof).map(|st| (sim, st))) {
-            Ok((sim, mut st)) => {
-                st.t = s.t;
-                self.sim_t0 = s.t;
-                self.sim = Some(sim);
-                self.state = Some(st);
-            }
-            Err(e) => self.warn(&format!("stopped: {e}")),
+        let (Some(s), Some(m)) = (self.state.clone(), self.sim_model.clone()) else { return };
+        if let Err(e) = self.continue_with(m, &s) {
+            self.warn(&format!("stopped: {e}"));
         }
     }
 
@@ -418,19 +435,19 @@ impl Inner {
     /// within `radius` px.
     fn pick(&self, c: [f64; 2], radius: f64) -> Option<(PointRef, String)> {
         let (scene, s, view) = (self.scene.as_ref()?, self.state.as_ref()?, self.view.as_ref()?);
-        let mut best: Option<(f64, PointRef, String)> = None;
+        let mut best: Option<(f64, BodyId, &rbkin_core::model::NamedPoint)> = None;
         for (id, b) in scene.model.moving_bodies() {
             let f = s.frame(id);
             for p in &b.points {
                 let w = f.pos(p.local);
                 let sc = view.to_css([w.x, w.y]);
                 let d = (sc[0] - c[0]).hypot(sc[1] - c[1]);
-                if d <= radius && best.as_ref().is_none_or(|(bd, _, _)| d < *bd) {
-                    best = Some((d, PointRef { body: id, local: p.local }, format!("{}.{}", b.name, p.name)));
+                if d <= radius && best.is_none_or(|(bd, _, _)| d < bd) {
+                    best = Some((d, id, p));
                 }
             }
         }
-        best.map(|b| (b.1, b.2))
+        best.map(|(_, id, p)| (PointRef { body: id, local: p.local }, format!("{}.{}", scene.model.body(id).name, p.name)))
     }
 
     /// The moving body whose outline (segments between its points, or its centre) passes
@@ -457,14 +474,7 @@ impl Inner {
     }
 
     fn find_point(&self, name: &str) -> Option<(PointRef, String)> {
-        let scene = self.scene.as_ref()?;
-        let (body, point) = name.split_once('.').map_or((None, name), |(b, p)| (Some(b), p));
-        scene.model.moving_bodies().find_map(|(id, b)| {
-            if body.is_some_and(|n| n != b.name) {
-                return None;
-            }
-            b.points.iter().find(|p| p.name == point).map(|p| (PointRef { body: id, local: p.local }, format!("{}.{}", b.name, p.name)))
-        })
+        self.scene.as_ref()?.model.moving_point(name)
     }
 
     fn select(&mut self, sel: Option<Selection>) {
@@ -476,13 +486,21 @@ impl Inner {
                 None => None,
             };
             if let Some(Selection::Point { at, .. }) = &self.selected {
-                if !self.traces.iter().any(|(p, _)| p == at) {
-                    self.traces.push((*at, Vec::new()));
+                if !self.traced.contains(at) {
+                    self.traced.push(*at);
+                    self.opts.traces.push(Vec::new());
                 }
             }
             self.dirty = true;
             self.notify();
         }
+    }
+
+    /// Back to the fitted view (no user zoom or pan).
+    fn refit(&mut self) {
+        self.zoom = 1.0;
+        self.pan = [0.0, 0.0];
+        self.dirty = true;
     }
 
     fn current_view(&self, css: [f64; 2], dpr: f64) -> View {
@@ -496,7 +514,7 @@ impl Inner {
     fn zoom_at(&mut self, c: [f64; 2], factor: f64) {
         let Some(v) = self.view else { return };
         let before = v.to_world(c);
-        let zoom = (self.zoom * factor).clamp(0.05, 200.0);
+        let zoom = (self.zoom * factor).clamp(ZOOM.0, ZOOM.1);
         let mut nv = v;
         nv.scale = v.scale / self.zoom * zoom;
         let after = nv.to_world(c);
@@ -543,7 +561,6 @@ impl Inner {
         let (Some(scene), Some(state)) = (self.scene.as_ref(), self.state.as_ref()) else { return };
         let Some(gpu) = self.gpu.as_mut() else { return };
         gpu.resize(w, h);
-        self.opts.traces = if self.traces_on { self.traces.iter().map(|t| t.1.clone()).collect() } else { Vec::new() };
         let mut list = build(&scene.model, state, &self.opts);
         let ring = |x: Vec2, r: f64| Prim::Circle { center: [x.x, x.y], radius: r, screen_radius: true, fill: false, width: 2.0, style: Style::Selected };
         if let Some(Selection::Point { at, .. }) = &self.selected {
@@ -567,11 +584,11 @@ impl Inner {
         }
         let ms = self.solve_ms + (now_ms() - t0);
         if self.frame_ms.len() >= 4096 {
-            self.frame_ms.remove(0);
-            self.frame_solve_ms.remove(0);
+            self.frame_ms.pop_front();
+            self.frame_solve_ms.pop_front();
         }
-        self.frame_ms.push(ms);
-        self.frame_solve_ms.push(self.solve_ms);
+        self.frame_ms.push_back(ms);
+        self.frame_solve_ms.push_back(self.solve_ms);
         self.solve_ms = 0.0;
         let _ = self.canvas.set_attribute("data-frames", &self.frames.to_string());
     }
@@ -704,7 +721,7 @@ impl Inner {
                 if let (Some(pa), Some(pb)) = (pa, pb) {
                     let d = (pa[0] - pb[0]).hypot(pa[1] - pb[1]).max(1.0);
                     let mid = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])];
-                    let target = (zoom * d / dist).clamp(0.05, 200.0);
+                    let target = (zoom * d / dist).clamp(ZOOM.0, ZOOM.1);
                     self.zoom_at(mid, target / self.zoom);
                 }
             }
@@ -740,6 +757,22 @@ impl Inner {
             }
             Some(Gesture::Pinch { a, b, .. }) if a == e.pointer_id() || b == e.pointer_id() => self.gesture = None,
             _ => {}
+        }
+    }
+
+    fn pointer_leave(&mut self) {
+        if self.hover.take().is_some() {
+            self.dirty = true;
+        }
+    }
+
+    fn wheel(&mut self, we: &WheelEvent) {
+        // Zoom only with a modifier or inside a focused figure, so the page still scrolls.
+        let focused = web_sys::window().and_then(|w| w.document()).and_then(|d| d.active_element()).is_some_and(|a| &a == self.canvas.unchecked_ref::<web_sys::Element>());
+        if we.ctrl_key() || we.meta_key() || focused {
+            we.prevent_default();
+            let f = (-we.delta_y() * 0.0015).exp().clamp(0.5, 2.0);
+            self.zoom_at([we.offset_x() as f64, we.offset_y() as f64], f);
         }
     }
 
@@ -786,11 +819,7 @@ impl Inner {
                 let c = self.view.map_or([0.0, 0.0], |v| [0.5 * v.css[0], 0.5 * v.css[1]]);
                 self.zoom_at(c, 0.8);
             }
-            "0" => {
-                self.zoom = 1.0;
-                self.pan = [0.0, 0.0];
-                self.dirty = true;
-            }
+            "0" => self.refit(),
             "Escape" => self.select(None),
             _ => handled = false,
         }
@@ -874,9 +903,7 @@ fn set_overlay(i: &mut Inner, name: &str, on: bool) -> bool {
     };
     *slot = on;
     if name == "traces" && !on {
-        for t in &mut i.traces {
-            t.1.clear();
-        }
+        i.opts.traces.iter_mut().for_each(Vec::clear);
     }
     true
 }
@@ -956,7 +983,7 @@ impl Widget {
             hover: None,
             selected: None,
             traces_on: false,
-            traces: Vec::new(),
+            traced: Vec::new(),
             gpu: None,
             gpu_error: None,
             frames: 0,
@@ -965,8 +992,8 @@ impl Widget {
             raf: None,
             listeners: Vec::new(),
             solve_ms: 0.0,
-            frame_ms: Vec::new(),
-            frame_solve_ms: Vec::new(),
+            frame_ms: VecDeque::new(),
+            frame_solve_ms: VecDeque::new(),
         };
         if options.is_object() {
             for name in OVERLAYS {
@@ -1023,7 +1050,7 @@ impl Widget {
 
     fn listen(&self) -> Result<(), JsValue> {
         let canvas: HtmlElement = self.inner.borrow().canvas.clone().unchecked_into();
-        let add = |name: &'static str, f: fn(&mut Inner, &web_sys::Event)| -> Result<(), JsValue> {
+        let add = |name: &'static str, f: Handler| -> Result<(), JsValue> {
             let weak = Rc::downgrade(&self.inner);
             let msg = self.message.clone();
             let cb = Closure::<dyn FnMut(web_sys::Event)>::new(move |e: web_sys::Event| {
@@ -1038,52 +1065,14 @@ impl Widget {
             self.inner.borrow_mut().listeners.push((canvas.clone(), name, cb));
             Ok(())
         };
-        add("pointerdown", |i, e| {
-            if let Some(pe) = e.dyn_ref::<PointerEvent>() {
-                i.pointer_down(pe)
-            }
-        })?;
-        add("pointermove", |i, e| {
-            if let Some(pe) = e.dyn_ref::<PointerEvent>() {
-                i.pointer_move(pe)
-            }
-        })?;
-        add("pointerup", |i, e| {
-            if let Some(pe) = e.dyn_ref::<PointerEvent>() {
-                i.pointer_up(pe)
-            }
-        })?;
-        add("pointercancel", |i, e| {
-            if let Some(pe) = e.dyn_ref::<PointerEvent>() {
-                i.pointer_up(pe)
-            }
-        })?;
-        add("pointerleave", |i, _| {
-            if i.hover.take().is_some() {
-                i.dirty = true;
-            }
-        })?;
-        add("keydown", |i, e| {
-            if let Some(ke) = e.dyn_ref::<KeyboardEvent>() {
-                i.key(ke)
-            }
-        })?;
-        add("wheel", |i, e| {
-            if let Some(we) = e.dyn_ref::<WheelEvent>() {
-                // Zoom only with a modifier or inside a focused figure, so the page still scrolls.
-                let focused = web_sys::window().and_then(|w| w.document()).and_then(|d| d.active_element()).is_some_and(|a| &a == i.canvas.unchecked_ref::<web_sys::Element>());
-                if we.ctrl_key() || we.meta_key() || focused {
-                    we.prevent_default();
-                    let f = (-we.delta_y() * 0.0015).exp().clamp(0.5, 2.0);
-                    i.zoom_at([we.offset_x() as f64, we.offset_y() as f64], f);
-                }
-            }
-        })?;
-        add("dblclick", |i, _| {
-            i.zoom = 1.0;
-            i.pan = [0.0, 0.0];
-            i.dirty = true;
-        })?;
+        add("pointerdown", typed(Inner::pointer_down))?;
+        add("pointermove", typed(Inner::pointer_move))?;
+        add("pointerup", typed(Inner::pointer_up))?;
+        add("pointercancel", typed(Inner::pointer_up))?;
+        add("pointerleave", Box::new(|i, _| i.pointer_leave()))?;
+        add("keydown", typed(Inner::key))?;
+        add("wheel", typed(Inner::wheel))?;
+        add("dblclick", Box::new(|i, _| i.refit()))?;
         Ok(())
     }
 
@@ -1163,11 +1152,8 @@ impl Widget {
         self.with(|i| {
             i.playing = false;
             i.rebase = None;
-            i.zoom = 1.0;
-            i.pan = [0.0, 0.0];
-            for t in &mut i.traces {
-                t.1.clear();
-            }
+            i.refit();
+            i.opts.traces.iter_mut().for_each(Vec::clear);
             if let Some(sc) = i.scene.as_ref() {
                 i.sim_model = Some(sc.model.clone());
                 i.sim = None;
@@ -1226,12 +1212,12 @@ impl Widget {
 
     /// The overlays and whether each is on, as an object.
     pub fn overlays(&self) -> Result<JsValue, JsValue> {
-        let (o, traces) = self.with(|i| (i.opts.clone(), i.traces_on))?;
+        let on = self.with(|i| {
+            let o = &i.opts;
+            [o.velocity, o.acceleration, o.components, o.relative, o.centres, o.kennedy, o.arcs, o.labels, i.traces_on]
+        })?;
         let obj = js_sys::Object::new();
-        for (k, v) in [
-            ("velocity", o.velocity), ("acceleration", o.acceleration), ("components", o.components), ("relative", o.relative),
-            ("centres", o.centres), ("kennedy", o.kennedy), ("arcs", o.arcs), ("labels", o.labels), ("traces", traces),
-        ] {
+        for (k, v) in OVERLAYS.into_iter().zip(on) {
             js_sys::Reflect::set(&obj, &k.into(), &v.into())?;
         }
         Ok(obj.into())
@@ -1324,7 +1310,7 @@ impl Widget {
     pub fn set_view(&self, zoom: f64, pan_x: f64, pan_y: f64) -> Result<(), JsValue> {
         self.with(|i| {
             if zoom.is_finite() && zoom > 0.0 && pan_x.is_finite() && pan_y.is_finite() {
-                i.zoom = zoom.clamp(0.05, 200.0);
+                i.zoom = zoom.clamp(ZOOM.0, ZOOM.1);
                 i.pan = [pan_x, pan_y];
                 i.dirty = true;
             }
@@ -1353,7 +1339,7 @@ impl Widget {
 
     /// Milliseconds of solve + draw of each drawn frame (the last 4096), oldest first.
     pub fn frame_times(&self) -> Result<Vec<f64>, JsValue> {
-        self.with(|i| i.frame_ms.clone())
+        self.with(|i| i.frame_ms.iter().copied().collect())
     }
 
     /// Milliseconds from the start of the GPU set-up (in `new`) to the adapter, the device and
@@ -1364,7 +1350,7 @@ impl Widget {
 
     /// The solving part of each of `frame_times()` (the rest is tessellation and drawing).
     pub fn frame_solve_times(&self) -> Result<Vec<f64>, JsValue> {
-        self.with(|i| i.frame_solve_ms.clone())
+        self.with(|i| i.frame_solve_ms.iter().copied().collect())
     }
 
     /// Forgets the frame times.
