@@ -132,6 +132,14 @@ pub enum SolveError {
         /// Which solve.
         what: String,
     },
+    /// The chosen integrator cannot run this scene.
+    #[error("{method} cannot simulate this scene: it has {what}; use the default Dormand–Prince method")]
+    Unsupported {
+        /// What the scene has.
+        what: String,
+        /// The integrator.
+        method: String,
+    },
     /// A query named something the model does not have.
     #[error("unknown {what} `{name}`")]
     Unknown {

@@ -32,6 +32,7 @@ pub mod linalg;
 pub mod massprops;
 pub mod load;
 pub mod math;
+pub mod midpoint;
 pub mod model;
 pub mod report;
 pub mod scene;

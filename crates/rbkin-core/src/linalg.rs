@@ -382,6 +382,9 @@ pub struct Envelope {
     dinv: Vec<f64>,
     work: Vec<f64>,
     ok: bool,
+    /// For [`Envelope::factor_lu`]: the upper triangle, column i stored as rows
+    /// `first[i] ..= i` at the same indices as row i of the lower one (`vals`).
+    up: Vec<f64>,
 }
 
 impl Envelope {
@@ -443,6 +446,7 @@ impl Envelope {
             dinv: vec![0.0; m],
             work: vec![0.0; m],
             ok: false,
+            up: Vec::new(),
         }
     }
 
@@ -509,6 +513,105 @@ impl Envelope {
         // Reject a numerically singular S: its pivots are squares of J's scale.
         self.ok = self.m == 0 || (dmin.is_finite() && dmin > RANK_TOL.sqrt() * dmax);
         self.ok
+    }
+
+    /// Fills the unsymmetric S = A W Bᵀ, where the rows of A (`left`) and B (`right`) touch
+    /// the same bodies as the rows the envelope was built for, and factors it as L U (L
+    /// unit lower) without pivoting, inside the same envelope; false if a pivot is
+    /// (numerically) zero. For A close to B, S is close to the positive definite A W Aᵀ,
+    /// so no pivoting is needed. Solve with [`Envelope::solve_lu_mut`].
+    pub fn factor_lu(&mut self, left: &[Row], right: &[Row], w: &[[f64; 3]]) -> bool {
+        if !self.fits(left) || !self.fits(right) {
+            *self = Envelope::new(left);
+            if !self.fits(right) {
+                return false;
+            }
+        }
+        self.up.resize(self.vals.len(), 0.0);
+        // Per block: g = A's, wg = W B's. S(r, s) = a_r · W b_s summed over shared bodies:
+        // the lower entry (r, s) takes g[x] · wg[y], the upper one (s, r) g[y] · wg[x].
+        for r in 0..self.m {
+            for (slot, ja, jb) in [(0, &left[r].ja, &right[r].ja), (1, &left[r].jb, &right[r].jb)] {
+                let x = 2 * r + slot;
+                let b = self.block_body[x] as usize;
+                self.g[x] = *ja;
+                self.wg[x] = if b == 0 { [0.0; 3] } else {
+                    let wb = &w[b - 1];
+                    [wb[0] * jb[0], wb[1] * jb[1], wb[2] * jb[2]]
+                };
+            }
+        }
+        self.vals.iter_mut().for_each(|v| *v = 0.0);
+        self.up.iter_mut().for_each(|v| *v = 0.0);
+        for &(k, x, y) in &self.terms {
+            let (x, y) = (x as usize, y as usize);
+            let (ax, wy, ay, wx) = (&self.g[x], &self.wg[y], &self.g[y], &self.wg[x]);
+            self.vals[k as usize] += ax[0] * wy[0] + ax[1] * wy[1] + ax[2] * wy[2];
+            self.up[k as usize] += ay[0] * wx[0] + ay[1] * wx[1] + ay[2] * wx[2];
+        }
+        let (mut umin, mut umax) = (f64::INFINITY, 0.0f64);
+        let (lo, up) = (&mut self.vals, &mut self.up);
+        for i in 0..self.m {
+            let (fi, si) = (self.first[i], self.start[i]);
+            for j in fi..i {
+                let (fj, sj) = (self.first[j], self.start[j]);
+                let k0 = fi.max(fj);
+                let (mut l, mut u) = (lo[si + j - fi], up[si + j - fi]);
+                for k in k0..j {
+                    l -= lo[si + k - fi] * up[sj + k - fj];
+                    u -= lo[sj + k - fj] * up[si + k - fi];
+                }
+                lo[si + j - fi] = l / up[sj + j - fj];
+                up[si + j - fi] = u;
+            }
+            let mut d = up[si + i - fi];
+            for k in fi..i {
+                d -= lo[si + k - fi] * up[si + k - fi];
+            }
+            if !(d.is_finite() && d != 0.0) {
+                self.ok = false;
+                return false;
+            }
+            up[si + i - fi] = d;
+            self.dinv[i] = 1.0 / d;
+            umin = umin.min(d.abs());
+            umax = umax.max(d.abs());
+        }
+        self.ok = self.m == 0 || umin > RANK_TOL * umax;
+        self.ok
+    }
+
+    /// Solves S y = b in place with the last [`Envelope::factor_lu`].
+    pub fn solve_lu_mut(&mut self, b: &mut [f64]) {
+        let m = self.m;
+        let x = &mut self.work;
+        for r in 0..m {
+            x[self.pos[r]] = b[r];
+        }
+        let (lo, up) = (&self.vals, &self.up);
+        // L z = x (unit diagonal), by rows.
+        for i in 0..m {
+            let (fi, si) = (self.first[i], self.start[i]);
+            let (head, tail) = x.split_at_mut(i);
+            let mut acc = tail[0];
+            for (l, xk) in lo[si..si + i - fi].iter().zip(&head[fi..]) {
+                acc -= l * xk;
+            }
+            tail[0] = acc;
+        }
+        // U y = z, by columns.
+        for i in (0..m).rev() {
+            let (fi, si) = (self.first[i], self.start[i]);
+            let (head, tail) = x.split_at_mut(i);
+            let yi = tail[0] * self.dinv[i];
+            tail[0] = yi;
+            for (xk, u) in head[fi..].iter_mut().zip(&up[si..si + i - fi]) {
+                *xk -= u * yi;
+            }
+        }
+        for r in 0..m {
+            b[r] = x[self.pos[r]];
+        }
     }
 
     /// True after a successful [`Envelope::factor`].
@@ -610,5 +713,52 @@ mod tests {
         let mut rows = rows_between(&[(1, 0), (2, 1)], &mut seed);
         rows.push(rows[1]);
         assert!(!Envelope::new(&rows).factor(&rows, &[[1.0; 3]; 2]));
+    }
+
+    /// The unsymmetric A W Bᵀ (B a perturbed A, as in a Newton matrix) solved by the
+    /// envelope LU against a dense LU, on the same three patterns.
+    #[test]
+    fn envelope_lu_solves_like_dense() {
+        let mut seed = 11;
+        let cases: Vec<(usize, Vec<(usize, usize)>)> = vec![
+            (12, (1..=12).flat_map(|k| [(k, k - 1), (k, k - 1)]).collect()),
+            (3, vec![(1, 0), (1, 0), (2, 1), (2, 1), (3, 2), (3, 2), (3, 0), (3, 0), (1, 0)]),
+            (4, vec![(4, 3), (2, 0), (4, 0), (1, 2), (3, 1), (4, 2), (2, 0), (1, 0), (3, 4), (1, 0), (3, 2)]),
+        ];
+        for (nb, pairs) in cases {
+            let a = rows_between(&pairs, &mut seed);
+            let b: Vec<Row> = a
+                .iter()
+                .map(|r| {
+                    let mut r = *r;
+                    for k in 0..3 {
+                        r.ja[k] += 0.2 * lcg(&mut seed);
+                        if r.b.0 != 0 {
+                            r.jb[k] += 0.2 * lcg(&mut seed);
+                        }
+                    }
+                    r
+                })
+                .collect();
+            let w: Vec<[f64; 3]> = (0..nb).map(|_| [1.0 + lcg(&mut seed).abs(), 1.5, 0.5 + lcg(&mut seed).abs()]).collect();
+            let wd = DMatrix::from_diagonal(&DVector::from_iterator(3 * nb, w.iter().flatten().cloned()));
+            let s = dense(&a, 3 * nb) * wd * dense(&b, 3 * nb).transpose();
+            let rhs: Vec<f64> = (0..a.len()).map(|_| lcg(&mut seed)).collect();
+            let expect = s.clone().lu().solve(&DVector::from_column_slice(&rhs)).expect("regular");
+            let mut env = Envelope::new(&a);
+            assert!(env.factor_lu(&a, &b, &w));
+            let mut y = rhs.clone();
+            env.solve_lu_mut(&mut y);
+            let scale = expect.amax().max(1.0);
+            for (got, e) in y.iter().zip(expect.iter()) {
+                assert!((got - e).abs() <= 1e-9 * scale, "{got} vs {e}");
+            }
+            // The symmetric factorization still works on the same envelope afterwards.
+            assert!(env.factor(&a, &w));
+        }
+        // A singular S (a row repeated) is refused.
+        let mut rows = rows_between(&[(1, 0), (2, 1)], &mut seed);
+        rows.push(rows[1]);
+        assert!(!Envelope::new(&rows).factor_lu(&rows, &rows, &[[1.0; 3]; 2]));
     }
 }

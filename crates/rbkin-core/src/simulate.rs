@@ -28,14 +28,30 @@ use crate::error::SolveError;
 use crate::event::Action;
 use crate::linalg::RANK_TOL;
 use crate::math::{perp, Vec2};
+use crate::midpoint::{Midpoint, MidpointCounts, MidpointOptions};
 use crate::model::{BodyId, Frame, Model};
 use crate::spec::Crossing;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
+/// How the motion is integrated.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Method {
+    /// Dormand–Prince 5(4) with step-size control and projection (the default: any scene,
+    /// events, contacts, friction).
+    #[default]
+    DormandPrince,
+    /// The energy-conserving implicit midpoint method of [`crate::midpoint`]: fixed steps,
+    /// energy and joints held to the Newton tolerance at any step; second-order motion. For
+    /// scenes of joints, drivers and loads on massive bodies, without events or contacts.
+    Midpoint(MidpointOptions),
+}
+
 /// Integration settings.
 #[derive(Clone, Debug)]
 pub struct SimOptions {
+    /// The integrator.
+    pub method: Method,
     /// Relative error tolerance per substep.
     pub rtol: f64,
     /// Absolute error tolerance per substep (m, rad, m/s, rad/s).
@@ -49,7 +65,7 @@ pub struct SimOptions {
 
 impl Default for SimOptions {
     fn default() -> Self {
-        SimOptions { rtol: 1e-11, atol: 1e-13, max_substeps: 1_000_000, min_step: 1e-7 }
+        SimOptions { method: Method::DormandPrince, rtol: 1e-11, atol: 1e-13, max_substeps: 1_000_000, min_step: 1e-7 }
     }
 }
 
@@ -108,6 +124,22 @@ pub struct Sample {
     pub max_violation: f64,
 }
 
+/// Why the midpoint method cannot run `model`, if it cannot.
+fn midpoint_unsupported(model: &Model, mass: &[[f64; 3]]) -> Option<String> {
+    if let Some((_, b)) = model.moving_bodies().zip(mass).find(|(_, m)| !(m[0] > 0.0 && m[2] > 0.0)).map(|(b, _)| b) {
+        return Some(format!("body {} without mass or moment of inertia", b.name));
+    }
+    if let Some(e) = model.events.first() {
+        return Some(format!("event {}", e.name));
+    }
+    model.constraints.iter().find_map(|c| match &c.kind {
+        ConstraintKind::RollingLine(r) if r.friction.is_some() => Some(format!("rolling contact {} with friction", c.name)),
+        ConstraintKind::RollingLine(r) if r.unilateral.is_some() => Some(format!("one-sided contact {}", c.name)),
+        ConstraintKind::PinInSlot(p) if p.unilateral.is_some() => Some(format!("one-sided contact {}", c.name)),
+        _ => None,
+    })
+}
+
 /// A ledger entry: what does work.
 #[derive(Clone, Debug, PartialEq)]
 enum Entry {
@@ -158,6 +190,8 @@ pub struct Simulator<'m> {
     lp: Vec<f64>,
     rates: Vec<[f64; 3]>,
     cp: Vec<f64>,
+    /// The midpoint method's workspace, when it is the method.
+    mid: Option<Box<Midpoint>>,
 }
 
 /// Work done by a [`Simulator`] so far.
@@ -171,6 +205,9 @@ pub struct SimStats {
     pub rhs: u64,
     /// Projections onto the constraints.
     pub projections: u64,
+    /// The midpoint method's Newton iterations, matrices and split steps (zero for
+    /// Dormand–Prince; its steps are counted as substeps).
+    pub midpoint: MidpointCounts,
 }
 
 type Y = Vec<f64>;
@@ -247,8 +284,20 @@ impl<'m> Simulator<'m> {
             lp: vec![0.0; model.loads.len()],
             rates: vec![[0.0; 3]; model.loads.len()],
             cp: vec![0.0; model.constraints.len()],
+            mid: None,
         };
-        s.kin.solve_settled(&s.q, &s.qd, 0.0)?;
+        let sol = s.kin.solve_settled(&s.q, &s.qd, 0.0)?;
+        if let Method::Midpoint(mo) = s.opts.method {
+            if let Some(what) = midpoint_unsupported(model, &s.kin.mass) {
+                return Err(SolveError::Unsupported { what, method: "the energy-conserving midpoint method".into() });
+            }
+            if !(mo.max_step > 0.0 && mo.max_step.is_finite() && mo.tol > 0.0) {
+                return Err(SolveError::Unsupported { what: format!("a step of {} s and a tolerance of {}", mo.max_step, mo.tol), method: "the midpoint method".into() });
+            }
+            let mut mid = Midpoint::new(model, &s.kin.mass, mo);
+            mid.seed(&sol.qdd, &sol.lambda);
+            s.mid = Some(Box::new(mid));
+        }
         s.e0 = s.mechanical_energy();
         s.max_violation = s.violation()?;
         Ok(s)
@@ -262,6 +311,9 @@ impl<'m> Simulator<'m> {
     /// The kinetics (masses, regimes) in their current state.
     pub fn kinetics(&mut self) -> &mut Kinetics<'m> {
         self.k1_at = None;
+        if let Some(m) = self.mid.as_mut() {
+            m.reset();
+        }
         &mut self.kin
     }
 
@@ -514,6 +566,9 @@ impl<'m> Simulator<'m> {
 
     /// Advances to time `t_end` (or to a stop event), locating events on the way.
     pub fn advance(&mut self, t_end: f64) -> Result<(), SolveError> {
+        if self.mid.is_some() {
+            return self.advance_midpoint(t_end);
+        }
         let mut substeps = 0;
         self.current_k1()?;
         while self.t < t_end && !self.stopped {
@@ -608,6 +663,49 @@ impl<'m> Simulator<'m> {
             }
         }
         Ok(())
+    }
+
+    /// [`Simulator::advance`] by the midpoint method: equal steps no longer than its
+    /// `max_step`, landing on `t_end`.
+    fn advance_midpoint(&mut self, t_end: f64) -> Result<(), SolveError> {
+        let Some(mut mid) = self.mid.take() else { return Ok(()) };
+        if !mid.has_masses(&self.kin.mass) {
+            let counts = mid.counts;
+            *mid = Midpoint::new(self.kin.model(), &self.kin.mass, mid.opts);
+            mid.counts = counts;
+        }
+        let result = (|| {
+            let span = t_end - self.t;
+            if !(span > 0.0) {
+                return Ok(());
+            }
+            let steps = (span / mid.opts.max_step * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+            let h = span / steps as f64;
+            let t0 = self.t;
+            for k in 1..=steps {
+                let model = self.kin.model();
+                let ledger = mid.step(model, self.t, h, &mut self.q, &mut self.qd)?;
+                self.stats.substeps += 1;
+                for (x, e) in self.entries.iter().enumerate() {
+                    self.work[x] += match e {
+                        Entry::Load(l) => ledger.load_work[*l],
+                        Entry::Constraint(c) => ledger.constraint_work[*c],
+                        Entry::Event(_) => 0.0,
+                    };
+                }
+                for (i, d) in self.impulse.iter_mut().zip(&ledger.load_impulse) {
+                    for j in 0..3 {
+                        i[j] += d[j];
+                    }
+                }
+                self.max_violation = self.max_violation.max(ledger.violation);
+                self.t = if k == steps { t_end } else { t0 + k as f64 * h };
+            }
+            Ok(())
+        })();
+        self.stats.midpoint = mid.counts;
+        self.mid = Some(mid);
+        result
     }
 
     /// Illinois iteration on the step length τ ∈ (0, h] for g_k(t0 + τ) = 0, from the

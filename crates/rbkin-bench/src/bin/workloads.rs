@@ -9,7 +9,8 @@
 
 use clap::Parser;
 use rbkin_bench::{measure_with, median, time_loop, Workload, DT, STEPS};
-use rbkin_core::simulate::SimOptions;
+use rbkin_core::midpoint::MidpointOptions;
+use rbkin_core::simulate::{Method, SimOptions};
 use serde_json::{json, Value};
 use std::time::Instant;
 
@@ -38,12 +39,23 @@ struct Args {
     /// and the lecture harness use) instead of the benchmark tolerances.
     #[arg(long)]
     default_options: bool,
+    /// Integrator: `dormand-prince` (default) or `midpoint` (energy-conserving implicit
+    /// midpoint, one step per 1/240 s).
+    #[arg(long, default_value = "dormand-prince")]
+    method: String,
+    /// Newton tolerance of the midpoint method (m or rad).
+    #[arg(long, default_value_t = rbkin_core::midpoint::MidpointOptions::default().tol)]
+    newton_tol: f64,
 }
 
 impl Args {
     fn sim_options(&self) -> SimOptions {
         let d = if self.default_options { SimOptions::default() } else { rbkin_bench::bench_options() };
-        SimOptions { rtol: self.rtol.unwrap_or(d.rtol), atol: self.atol.unwrap_or(d.atol), ..d }
+        let method = match self.method.as_str() {
+            "midpoint" => Method::Midpoint(MidpointOptions { max_step: DT, tol: self.newton_tol, ..MidpointOptions::default() }),
+            _ => Method::DormandPrince,
+        };
+        SimOptions { method, rtol: self.rtol.unwrap_or(d.rtol), atol: self.atol.unwrap_or(d.atol), ..d }
     }
 }
 
@@ -99,6 +111,9 @@ fn run_one(w: &Workload, args: &Args) -> Value {
             "rejected_substeps": m.stats.rejected as f64 / m.steps as f64,
             "right_hand_sides": m.stats.rhs as f64 / m.steps as f64,
             "projections": m.stats.projections as f64 / m.steps as f64,
+            "newton_iterations": m.stats.midpoint.iterations as f64 / m.steps as f64,
+            "newton_matrices": m.stats.midpoint.factorizations as f64 / m.steps as f64,
+            "split_steps": m.stats.midpoint.splits as f64 / m.steps as f64,
         },
     });
     if !m.crank_angle_rad.is_empty() {
