@@ -17,17 +17,20 @@
 //!
 //! Φ̄ is a *discrete gradient* of each constraint row: a row vector with
 //! Φ̄ Δq + Φₜ(q̄, t̄) h = Φ(q₁, t₁) − Φ(q₀, t₀) exactly, built (after Gonzalez) from the
-//! gradient at the midpoint q̄ = q₀ + Δq/2 and a correction along D Δz, z being the six
-//! coordinates of the row's two bodies and D = diag(m, m, I) the mass metric:
+//! gradient at the midpoint q̄ = q₀ + Δq/2 and a correction along a direction c of the
+//! six coordinates z of the row's two bodies:
 //!
 //! ```text
-//! Φ̄ = ∇Φ(q̄) + [(ΔΦ − ∇Φ(q̄)·Δz − Φₜ h) / (Δzᵀ D Δz)] (D Δz)ᵀ
+//! Φ̄ = ∇Φ(q̄) + [(ΔΦ − ∇Φ(q̄)·Δz − Φₜ h) / (c·Δz)] cᵀ
 //! ```
 //!
-//! The correction is third order in Δz and needs only Φ and Φq, so every constraint kind
-//! gets its discrete gradient from its one `eval`. Springs get theirs the same way from
-//! V and Q (Q̄ = −∇̄V); gravity is linear and exact. Non-conservative loads (forces,
-//! couples, dampers) are evaluated at the midpoint (q̄, Δq/h, t̄).
+//! c is the mass metric applied to Δz, taken on the bodies' relative translation (with
+//! their reduced mass) and on each one's rotation: c = [μ Δd, I_a Δφ_a | −μ Δd, I_b Δφ_b]
+//! with Δd = Δr_a − Δr_b (with the ground, m Δr of the moving body). The correction is
+//! third order in Δz and needs only Φ and Φq, so every constraint kind gets its discrete
+//! gradient from its one `eval`. Springs get theirs the same way from V and Q
+//! (Q̄ = −∇̄V); gravity is linear and exact. Non-conservative loads (forces, couples,
+//! dampers) are evaluated at the midpoint (q̄, Δq/h, t̄).
 //!
 //! # Energy
 //! M is constant in absolute coordinates, so ½ (v₁ + v₀)ᵀ M (v₁ − v₀) = T₁ − T₀, and with
@@ -35,22 +38,25 @@
 //! T₁ − T₀ = Q̄·Δq − λᵀ Φ̄ Δq = −ΔV + U_nc + λᵀ Φₜ h, because Φ(q₀) = Φ(q₁) = 0. So
 //! T + V − U is conserved to the Newton tolerance at any step size: the energy error does
 //! not grow with the length of the run, and the joint gaps stay at the tolerance. The
-//! motion itself is second order (errors in phase, not in energy). The x, y entries of Φ̄
-//! of a row whose ∇Φ sums to zero over x and y (every joint between two moving bodies)
-//! also sum to zero when only angles contribute to the mismatch, as for pins, so such
-//! joints exert no net force and linear momentum is conserved too.
+//! motion itself is second order (errors in phase, not in energy). A joint between two
+//! moving bodies puts equal and opposite forces on them (its ∇Φ and its correction both
+//! do), so without external forces linear momentum is conserved exactly too; angular
+//! momentum only to the third-order error of the corrections.
 //!
 //! # Solve
-//! Newton's method on (Δq, λ) with the matrix
-//! `[M̃, (h²/2) Jᵀ; J, 0]`, J = Φ̄ at the first iterate and M̃ = M plus the angle–angle part
-//! of (h²/4) Σ λᵣ ∇²Φᵣ (the geometric stiffness of loaded joints, which is what keeps the
-//! iteration converging when a chain is under high tension; it is found by differencing
-//! Φq in the angles). Its Schur complement J M̃⁻¹ Jᵀ is the banded matrix the explicit
-//! integrator factors ([`Envelope`]), so a step costs time linear in the number of
-//! bodies. The matrix is kept for the whole step (simplified Newton) and rebuilt at the
-//! current iterate when the iteration slows; a step that still does not converge is split
-//! in two halves. The predictor extrapolates the last steps' accelerations and
-//! multipliers.
+//! Newton's method on (Δq, λ) with the matrix `[M̃, (h²/2) J̄ᵀ; J₁, 0]`: J₁ = Φq(q₁) and
+//! J̄ = Φ̄ at the iterate the matrix is built at, and M̃ = M plus the angle–angle part of
+//! (h²/4) Σ λᵣ ∇²Φᵣ, the geometric stiffness of loaded joints (found by differencing Φq
+//! in the angles), without which the iteration diverges on a chain under high tension.
+//! Its Schur complement J₁ M̃⁻¹ J̄ᵀ has the pattern of the explicit integrator's banded
+//! J M⁻¹ Jᵀ and is factored in the same envelope, by LU without pivoting
+//! ([`Envelope::factor_lu`]: it is a small perturbation of a positive definite matrix), so
+//! a step costs time linear in the number of bodies. The matrix is kept while the residual
+//! falls at least fourfold per iteration and rebuilt at the current iterate when it does
+//! not; a step that still does not converge is split in two halves.
+//!
+//! The predictor extrapolates the last two steps, from
+//! accelerations or from positions, whichever predicted the last step better.
 
 use crate::constraint::Row;
 use crate::error::SolveError;
@@ -76,7 +82,7 @@ impl Default for MidpointOptions {
     }
 }
 
-/// Work a [`Midpoint`] has done (for benchmarks).
+/// Work the midpoint method has done (for benchmarks).
 #[derive(Clone, Copy, Debug, Default, serde::Serialize)]
 pub struct MidpointCounts {
     /// Newton iterations (residual evaluations), all steps.
@@ -200,6 +206,29 @@ fn load_bodies(k: &LoadKind) -> (BodyId, BodyId) {
         LoadKind::Spring { a, b, .. } | LoadKind::Damper { a, b, .. } => (a.body, b.body),
         LoadKind::TorsionSpring { a, b, .. } | LoadKind::RotaryDamper { a, b, .. } => (*a, *b),
     }
+}
+
+/// The direction c (on bodies a and b) of the correction that turns the midpoint
+/// gradient into a discrete gradient, and c·Δz: the mass metric on the bodies' relative
+/// translation (reduced mass) and on each one's rotation, so that the correction of a
+/// joint between two moving bodies puts equal and opposite forces on them and linear
+/// momentum is kept. With one body on the ground, its own mass.
+fn correction_direction(a: BodyId, b: BodyId, dq: &[f64], mass: &[f64]) -> ([f64; 3], [f64; 3], f64) {
+    let rot = |body: BodyId| body.col().map(|c| mass[c + 2] * dq[c + 2]).unwrap_or(0.0);
+    let (ra, rb) = (rot(a), rot(b));
+    let (ca, cb) = match (a.col(), b.col()) {
+        (Some(i), Some(j)) => {
+            let mu = mass[i] * mass[j] / (mass[i] + mass[j]);
+            let d = [dq[i] - dq[j], dq[i + 1] - dq[j + 1]];
+            ([mu * d[0], mu * d[1], ra], [-mu * d[0], -mu * d[1], rb])
+        }
+        (Some(i), None) => ([mass[i] * dq[i], mass[i + 1] * dq[i + 1], ra], [0.0; 3]),
+        (None, Some(j)) => ([0.0; 3], [mass[j] * dq[j], mass[j + 1] * dq[j + 1], rb]),
+        (None, None) => ([0.0; 3], [0.0; 3]),
+    };
+    let dot = |body: BodyId, c: &[f64; 3]| body.col().map(|k| c[0] * dq[k] + c[1] * dq[k + 1] + c[2] * dq[k + 2]).unwrap_or(0.0);
+    let den = dot(a, &ca) + dot(b, &cb);
+    (ca, cb, den)
 }
 
 fn fill_frames(out: &mut Vec<Frame>, nbodies: usize, q: &[f64], qd: &[f64]) {
@@ -441,25 +470,20 @@ impl Midpoint {
         let mass = &self.mass;
         let q1 = &self.q1;
         for (r, bar) in self.rowsbar.iter_mut().enumerate() {
-            let (mut lin, mut den, mut scale) = (0.0, 0.0, 1.0f64);
+            let (ca, cb, den) = correction_direction(bar.a, bar.b, dq, mass);
+            let (mut lin, mut scale) = (0.0, 1.0f64);
             for (body, g) in [(bar.a, bar.ja), (bar.b, bar.jb)] {
                 if let Some(c) = body.col() {
-                    for k in 0..3 {
-                        lin += g[k] * dq[c + k];
-                        den += mass[c + k] * dq[c + k] * dq[c + k];
-                    }
+                    lin += g[0] * dq[c] + g[1] * dq[c + 1] + g[2] * dq[c + 2];
                     scale = scale.max(q1[c].abs()).max(q1[c + 1].abs());
                 }
             }
             let mis = self.rows1[r].phi - self.rows0[r].phi - lin - bar.phi_t * h;
             if mis.abs() > 1e-15 * scale && den > 0.0 {
                 let s = mis / den;
-                for (body, g) in [(bar.a, &mut bar.ja), (bar.b, &mut bar.jb)] {
-                    if let Some(c) = body.col() {
-                        for k in 0..3 {
-                            g[k] += s * mass[c + k] * dq[c + k];
-                        }
-                    }
+                for k in 0..3 {
+                    bar.ja[k] += s * ca[k];
+                    bar.jb[k] += s * cb[k];
                 }
             }
         }
@@ -491,24 +515,24 @@ impl Midpoint {
             if l.is_conservative() {
                 let (a, b) = load_bodies(&l.kind);
                 let cols = [a.col(), b.col()];
-                let cols = cols.iter().flatten();
-                for &c in cols.clone() {
-                    self.scratch[c..c + 3].iter_mut().for_each(|x| *x = 0.0);
+                for c in cols.iter().flatten() {
+                    self.scratch[*c..*c + 3].iter_mut().for_each(|x| *x = 0.0);
                 }
-                let (p, f, mo) = l.apply_full(&self.framesm, tm, &mut self.scratch);
-                let _ = p;
-                let (mut qdz, mut den) = (0.0, 0.0);
-                for &c in cols.clone() {
-                    for k in c..c + 3 {
+                let (_, f, mo) = l.apply_full(&self.framesm, tm, &mut self.scratch);
+                let (ca, cb, den) = correction_direction(a, b, dq, mass);
+                let mut qdz = 0.0;
+                for c in cols.iter().flatten() {
+                    for k in *c..*c + 3 {
                         qdz += self.scratch[k] * dq[k];
-                        den += mass[k] * dq[k] * dq[k];
                     }
                 }
                 let mis = l.potential(&self.frames1) - self.v0[li] + qdz;
                 let s = if den > 0.0 && mis.abs() > 1e-15 * (1.0 + self.v0[li].abs()) { mis / den } else { 0.0 };
-                for &c in cols {
-                    for k in c..c + 3 {
-                        self.qbar[k] += self.scratch[k] - s * mass[k] * dq[k];
+                for (col, cd) in [(cols[0], ca), (cols[1], cb)] {
+                    if let Some(c) = col {
+                        for k in 0..3 {
+                            self.qbar[c + k] += self.scratch[c + k] - s * cd[k];
+                        }
                     }
                 }
                 force = f;

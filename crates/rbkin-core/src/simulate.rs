@@ -286,7 +286,6 @@ impl<'m> Simulator<'m> {
             cp: vec![0.0; model.constraints.len()],
             mid: None,
         };
-        let sol = s.kin.solve_settled(&s.q, &s.qd, 0.0)?;
         if let Method::Midpoint(mo) = s.opts.method {
             if let Some(what) = midpoint_unsupported(model, &s.kin.mass) {
                 return Err(SolveError::Unsupported { what, method: "the energy-conserving midpoint method".into() });
@@ -294,6 +293,9 @@ impl<'m> Simulator<'m> {
             if !(mo.max_step > 0.0 && mo.max_step.is_finite() && mo.tol > 0.0) {
                 return Err(SolveError::Unsupported { what: format!("a step of {} s and a tolerance of {}", mo.max_step, mo.tol), method: "the midpoint method".into() });
             }
+        }
+        let sol = s.kin.solve_settled(&s.q, &s.qd, 0.0)?;
+        if let Method::Midpoint(mo) = s.opts.method {
             let mut mid = Midpoint::new(model, &s.kin.mass, mo);
             mid.seed(&sol.qdd, &sol.lambda);
             s.mid = Some(Box::new(mid));

@@ -1,0 +1,222 @@
+//! The energy-conserving midpoint method ([`rbkin_core::midpoint`]):
+//! - T + V is conserved to the Newton tolerance at any step, also at steps far too long
+//!   to resolve the motion, and joints stay closed;
+//! - the ledger T + V − ΣU holds with drivers, dampers and forces doing work;
+//! - the motion converges at second order to the Dormand–Prince reference;
+//! - without external forces linear momentum is conserved exactly (to rounding) and
+//!   angular momentum to the third-order error of the discrete gradients;
+//! - what it cannot run is refused with a clear error.
+
+use proptest::prelude::*;
+use rbkin_core::midpoint::MidpointOptions;
+use rbkin_core::simulate::{Method, SimOptions, Simulator};
+use rbkin_core::SolveError;
+use serde_json::json;
+
+fn load(v: serde_json::Value) -> rbkin_core::Scene {
+    match rbkin_core::load(&v.to_string()) {
+        Ok(s) => s,
+        Err(e) => panic!("scene does not load: {e}\n{v}"),
+    }
+}
+
+fn midpoint(step: f64) -> SimOptions {
+    SimOptions { method: Method::Midpoint(MidpointOptions { max_step: step, ..MidpointOptions::default() }), ..SimOptions::default() }
+}
+
+/// A chain of rods pinned to the ground at the origin, laid out at the given angles, with
+/// optional springs from each link's end to a ground point.
+fn chain(lens: &[f64], angles: &[f64], spring: Option<f64>, gravity: bool) -> serde_json::Value {
+    let mut bodies = Vec::new();
+    let mut joints = Vec::new();
+    let mut loads = Vec::new();
+    let (mut x, mut y) = (0.0, 0.0);
+    for (i, (l, a)) in lens.iter().zip(angles).enumerate() {
+        let (x1, y1) = (x + l * a.cos(), y + l * a.sin());
+        bodies.push(json!({ "name": format!("L{i}"), "position": [(x + x1) / 2.0, (y + y1) / 2.0],
+            "mass": l, "inertia": l * l * l / 12.0, "points": { "P": [x, y], "Q": [x1, y1] } }));
+        let prev = if i == 0 { "ground.O".to_string() } else { format!("L{}.Q", i - 1) };
+        joints.push(json!({ "type": "pin", "name": format!("J{i}"), "a": format!("L{i}.P"), "b": prev }));
+        if let Some(k) = spring {
+            loads.push(json!({ "type": "spring", "name": format!("S{i}"), "a": format!("L{i}.Q"), "b": "ground.A", "stiffness": k, "free_length": 0.2 }));
+        }
+        x = x1;
+        y = y1;
+    }
+    json!({ "format": "rbkin-scene", "version": 1, "gravity": if gravity { [0.0, -9.81] } else { [0.0, 0.0] },
+        "ground": { "points": { "O": [0, 0], "A": [0.3, -0.4] } },
+        "bodies": bodies, "joints": joints, "loads": loads })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(16))]
+
+    // Conservative chains with springs, at 1/30 s steps (the fastest motions here turn
+    // several radians per step): T + V stays within 1e-9 of its start over 2 s, relative
+    // to m g L + the springs' scale, and the joints stay closed. Dormand–Prince's property
+    // test allows 1e-7 at its tightest tolerance.
+    #[test]
+    fn energy_is_conserved_at_any_step(
+        lens in prop::collection::vec(0.1f64..0.6, 1..4),
+        angles in prop::collection::vec(-3.0f64..3.0, 4),
+        k in prop::option::of(1.0f64..200.0),
+        step in prop::sample::select(vec![1.0 / 30.0, 1.0 / 240.0]),
+    ) {
+        let scene = load(chain(&lens, &angles[..lens.len()], k, true));
+        let mut sim = Simulator::new(&scene.model, midpoint(step)).expect("starts");
+        let e0 = sim.mechanical_energy();
+        let scale = lens.iter().sum::<f64>().powi(2) * 9.81 + k.unwrap_or(0.0) * 0.5;
+        let mut worst: f64 = 0.0;
+        for s in 1..=40 {
+            sim.advance(s as f64 * 0.05).expect("advances");
+            worst = worst.max((sim.mechanical_energy() - e0).abs());
+        }
+        prop_assert!(worst <= 1e-9 * scale, "energy drift {worst} (scale {scale})");
+        prop_assert!(sim.energy().residual.abs() <= 1e-9 * scale);
+        prop_assert!(sim.max_violation <= 1e-11, "violation {}", sim.max_violation);
+    }
+
+    // A free chain (no ground joint, no gravity), spinning and drifting, at 1/240 s steps:
+    // Σ m v stays constant to rounding, and the angular momentum about the origin to the
+    // third-order error of the discrete gradients (1e-10 relative seen; 1e-7 allowed).
+    #[test]
+    fn momentum_is_conserved_without_external_forces(
+        lens in prop::collection::vec(0.1f64..0.6, 2..4),
+        angles in prop::collection::vec(-3.0f64..3.0, 4),
+        v in prop::collection::vec(-1.0f64..1.0, 8),
+    ) {
+        let mut sc = chain(&lens, &angles[..lens.len()], None, false);
+        sc["joints"].as_array_mut().expect("joints").remove(0);
+        for (i, b) in sc["bodies"].as_array_mut().expect("bodies").iter_mut().enumerate() {
+            b["velocity"] = json!([v[2 * i], v[2 * i + 1]]);
+            b["omega"] = json!(v[(2 * i + 3) % 8] * 3.0);
+        }
+        let scene = load(sc);
+        let mut sim = Simulator::new(&scene.model, midpoint(1.0 / 240.0)).expect("starts");
+        let mass = sim.kinetics().mass.clone();
+        let p0 = rbkin_core::dynamics::linear_momentum(&mass, &sim.qd);
+        let h0 = rbkin_core::dynamics::angular_momentum(&mass, &sim.q, &sim.qd, Default::default());
+        let e0 = sim.mechanical_energy();
+        sim.advance(1.0).expect("advances");
+        let p1 = rbkin_core::dynamics::linear_momentum(&mass, &sim.qd);
+        let h1 = rbkin_core::dynamics::angular_momentum(&mass, &sim.q, &sim.qd, Default::default());
+        let scale = 1.0 + p0.norm() + h0.abs();
+        prop_assert!((p1 - p0).norm() <= 1e-12 * scale, "linear momentum {p0:?} -> {p1:?}");
+        prop_assert!((h1 - h0).abs() <= 1e-7 * scale, "angular momentum {h0} -> {h1}");
+        prop_assert!((sim.mechanical_energy() - e0).abs() <= 1e-10 * (1.0 + e0.abs()));
+    }
+}
+
+/// A driven rotor (constant rate) carrying a pendulum through a pin, with a rotary damper
+/// between them, a couple and a force on the pendulum: the ledger's residual stays at the
+/// Newton tolerance while the driver, the damper and the loads do work, and the work
+/// totals agree with Dormand–Prince's to the method's second-order error.
+#[test]
+fn the_ledger_balances_with_drivers_and_dampers() {
+    let scene = load(json!({
+        "format": "rbkin-scene", "version": 1, "gravity": [0.0, -9.81],
+        "ground": { "points": { "O": [0, 0] } },
+        "bodies": [
+            { "name": "rotor", "position": [0, 0], "mass": 2.0, "inertia": 0.02, "points": { "O": [0, 0], "A": [0.1, 0] } },
+            { "name": "bob", "position": [0.1, -0.15], "mass": 0.5, "inertia": 0.004, "points": { "A": [0.1, 0], "B": [0.1, -0.3] } }
+        ],
+        "joints": [
+            { "type": "pin", "name": "axle", "a": "rotor.O", "b": "ground.O" },
+            { "type": "pin", "name": "hinge", "a": "bob.A", "b": "rotor.A" }
+        ],
+        "drivers": [ { "name": "motor", "target": { "type": "angle", "body": "rotor" }, "law": { "type": "rate", "rate": 4.0 } } ],
+        "loads": [
+            { "type": "rotary_damper", "name": "friction", "a": "bob", "b": "rotor", "coefficient": 0.01 },
+            { "type": "couple", "name": "twist", "body": "bob", "moment": 0.05 },
+            { "type": "force", "name": "push", "at": "bob.B", "vector": [0.3, 0.0] }
+        ]
+    }));
+    let mut mid = Simulator::new(&scene.model, midpoint(1.0 / 240.0)).expect("starts");
+    let mut dp = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
+    mid.advance(2.0).expect("advances");
+    dp.advance(2.0).expect("advances");
+    let (em, ed) = (mid.energy(), dp.energy());
+    assert!(em.residual.abs() <= 1e-10, "ledger residual {}", em.residual);
+    assert_eq!(em.work.len(), 4, "{:?}", em.work);
+    for ((name, wm), (_, wd)) in em.work.iter().zip(&ed.work) {
+        assert!(wm.abs() > 1e-4, "{name} did no work");
+        assert!((wm - wd).abs() <= 5e-3 * wd.abs().max(0.01), "{name}: midpoint {wm} J, Dormand–Prince {wd} J");
+    }
+    assert!(mid.max_violation <= 1e-11, "violation {}", mid.max_violation);
+}
+
+/// The four-bar of WORKLOADS.md at t = 0.5 s against Dormand–Prince at rtol 1e-11: the
+/// error falls by 4 (between 3 and 5) each time the step is halved, and it is small.
+#[test]
+fn the_motion_converges_at_second_order() {
+    let (a, b) = ((0.05, 0.0866025404), (0.301600765044, 0.249994875050));
+    let rod = |name: &str, p: (&str, (f64, f64)), q: (&str, (f64, f64)), m: f64| {
+        let l = ((q.1 .0 - p.1 .0).powi(2) + (q.1 .1 - p.1 .1).powi(2)).sqrt();
+        json!({ "name": name, "position": [(p.1 .0 + q.1 .0) / 2.0, (p.1 .1 + q.1 .1) / 2.0], "mass": m, "inertia": m * l * l / 12.0,
+            "points": { p.0: [p.1 .0, p.1 .1], q.0: [q.1 .0, q.1 .1] } })
+    };
+    let scene = load(json!({
+        "format": "rbkin-scene", "version": 1, "gravity": [0.0, -9.81],
+        "ground": { "points": { "O2": [0, 0], "O4": [0.3, 0] } },
+        "bodies": [rod("crank", ("O2", (0.0, 0.0)), ("A", a), 0.1), rod("coupler", ("A", a), ("B", b), 0.3), rod("rocker", ("O4", (0.3, 0.0)), ("B", b), 0.25)],
+        "joints": [
+            { "type": "pin", "a": "crank.O2", "b": "ground.O2" },
+            { "type": "pin", "a": "crank.A", "b": "coupler.A" },
+            { "type": "pin", "a": "coupler.B", "b": "rocker.B" },
+            { "type": "pin", "a": "rocker.O4", "b": "ground.O4" }
+        ]
+    }));
+    let mut reference = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
+    reference.advance(0.5).expect("advances");
+    let error = |step: f64| {
+        let mut sim = Simulator::new(&scene.model, midpoint(step)).expect("starts");
+        sim.advance(0.5).expect("advances");
+        sim.q.iter().zip(&reference.q).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    };
+    let errors: Vec<f64> = [1.0 / 60.0, 1.0 / 120.0, 1.0 / 240.0].iter().map(|h| error(*h)).collect();
+    for w in errors.windows(2) {
+        let ratio = w[0] / w[1];
+        assert!((3.0..=5.0).contains(&ratio), "errors {errors:?}: ratio {ratio}");
+    }
+    assert!(errors[2] < 1e-3, "errors {errors:?}");
+}
+
+/// A very stiff spring at a step 30 times its period: Newton's method needs the step
+/// split, and the energy is still conserved and the joint closed.
+#[test]
+fn unresolved_stiff_motion_is_split_and_still_conserves_energy() {
+    let mut sc = chain(&[0.3], &[-0.5], Some(5e4), true);
+    sc["bodies"][0]["omega"] = json!(2.0);
+    let scene = load(sc);
+    let mut sim = Simulator::new(&scene.model, midpoint(0.2)).expect("starts");
+    let e0 = sim.mechanical_energy();
+    sim.advance(2.0).expect("advances");
+    let e1 = sim.mechanical_energy();
+    assert!((e1 - e0).abs() <= 1e-9 * e0.abs().max(1.0), "energy {e0} -> {e1}");
+    assert!(sim.max_violation <= 1e-11, "violation {}", sim.max_violation);
+    assert!(sim.stats.midpoint.splits > 0, "{:?}", sim.stats.midpoint);
+}
+
+/// Scenes the method cannot run are refused by name, never simulated wrongly.
+#[test]
+fn what_it_cannot_run_is_refused_by_name() {
+    let mut with_event = chain(&[0.3], &[0.0], None, true);
+    with_event["events"] = json!([{ "name": "down", "quantity": { "type": "angle", "body": "L0" }, "equals": -1.0 }]);
+    let scene = load(with_event);
+    match Simulator::new(&scene.model, midpoint(0.01)) {
+        Err(e @ SolveError::Unsupported { .. }) => assert!(e.to_string().contains("event down"), "{e}"),
+        Err(e) => panic!("wrong error: {e}"),
+        Ok(_) => panic!("an event was accepted"),
+    }
+    let mut massless = chain(&[0.3, 0.2, 0.2], &[0.0, 0.5, -0.5], None, true);
+    massless["bodies"][1].as_object_mut().expect("body").remove("mass");
+    massless["bodies"][1].as_object_mut().expect("body").remove("inertia");
+    let scene = load(massless);
+    match Simulator::new(&scene.model, midpoint(0.01)) {
+        Err(e @ SolveError::Unsupported { .. }) => assert!(e.to_string().contains("body L1 without mass"), "{e}"),
+        Err(e) => panic!("wrong error: {e}"),
+        Ok(_) => panic!("a massless body was accepted"),
+    }
+    let scene = load(chain(&[0.3], &[0.0], None, true));
+    assert!(matches!(Simulator::new(&scene.model, midpoint(0.0)), Err(SolveError::Unsupported { .. })));
+}
