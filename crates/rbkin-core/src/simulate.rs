@@ -296,7 +296,7 @@ impl<'m> Simulator<'m> {
         }
         let sol = s.kin.solve_settled(&s.q, &s.qd, 0.0)?;
         if let Method::Midpoint(mo) = s.opts.method {
-            let mut mid = Midpoint::new(model, &s.kin.mass, mo);
+            let mut mid = Midpoint::new(model, &s.kin.mass, mo)?;
             mid.seed(&sol.qdd, &sol.lambda);
             s.mid = Some(Box::new(mid));
         }
@@ -672,16 +672,14 @@ impl<'m> Simulator<'m> {
     fn advance_midpoint(&mut self, t_end: f64) -> Result<(), SolveError> {
         let Some(mut mid) = self.mid.take() else { return Ok(()) };
         if !mid.has_masses(&self.kin.mass) {
-            let counts = mid.counts;
-            *mid = Midpoint::new(self.kin.model(), &self.kin.mass, mid.opts);
-            mid.counts = counts;
+            mid.rebuild(self.kin.model(), &self.kin.mass);
         }
         let result = (|| {
             let span = t_end - self.t;
             if !(span > 0.0) {
                 return Ok(());
             }
-            let steps = (span / mid.opts.max_step * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+            let steps = (span / mid.opts().max_step * (1.0 - 1e-12)).ceil().max(1.0) as usize;
             let h = span / steps as f64;
             let t0 = self.t;
             for k in 1..=steps {
@@ -705,7 +703,7 @@ impl<'m> Simulator<'m> {
             }
             Ok(())
         })();
-        self.stats.midpoint = mid.counts;
+        self.stats.midpoint = mid.counts();
         self.mid = Some(mid);
         result
     }

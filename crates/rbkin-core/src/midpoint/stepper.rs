@@ -1,0 +1,581 @@
+//! The midpoint method's workspace and Newton iteration (see the parent module for the
+//! scheme).
+
+use super::{MidpointCounts, MidpointOptions, StepLedger};
+use crate::constraint::Row;
+use crate::error::SolveError;
+use crate::linalg::Envelope;
+use crate::load::LoadKind;
+use crate::model::{BodyId, Frame, Model};
+
+impl StepLedger {
+    pub(crate) fn new(model: &Model) -> Self {
+        StepLedger {
+            load_work: vec![0.0; model.loads.len()],
+            load_impulse: vec![[0.0; 3]; model.loads.len()],
+            constraint_work: vec![0.0; model.constraints.len()],
+            violation: 0.0,
+        }
+    }
+
+    pub(crate) fn clear(&mut self) {
+        self.load_work.iter_mut().for_each(|x| *x = 0.0);
+        self.load_impulse.iter_mut().for_each(|x| *x = [0.0; 3]);
+        self.constraint_work.iter_mut().for_each(|x| *x = 0.0);
+        self.violation = 0.0;
+    }
+
+    pub(crate) fn add(&mut self, o: &StepLedger) {
+        for (a, b) in self.load_work.iter_mut().zip(&o.load_work) {
+            *a += b;
+        }
+        for (a, b) in self.load_impulse.iter_mut().zip(&o.load_impulse) {
+            for k in 0..3 {
+                a[k] += b[k];
+            }
+        }
+        for (a, b) in self.constraint_work.iter_mut().zip(&o.constraint_work) {
+            *a += b;
+        }
+        self.violation = self.violation.max(o.violation);
+    }
+}
+
+/// Workspace of the midpoint method for one model.
+pub(crate) struct Midpoint {
+    opts: MidpointOptions,
+    counts: MidpointCounts,
+    /// (m, m, I) flattened, one triple per moving body.
+    mass: Vec<f64>,
+    /// m g.
+    gravity: Vec<f64>,
+    frames0: Vec<Frame>,
+    frames1: Vec<Frame>,
+    framesm: Vec<Frame>,
+    /// Rows at q₀ (kept from the end of the last step while the state is unchanged).
+    rows0: Vec<Row>,
+    rows1: Vec<Row>,
+    rowsm: Vec<Row>,
+    /// Φ̄: the discrete gradients.
+    rowsbar: Vec<Row>,
+    /// The Jacobians the factored matrix was built from: Φq(q₁) (the constraint block)
+    /// and Φ̄ (the force block).
+    rowsj1: Vec<Row>,
+    rowsj: Vec<Row>,
+    /// (t, q) at which `rows0` was evaluated, if it is current.
+    rows0_t: f64,
+    rows0_q: Vec<f64>,
+    rows0_ok: bool,
+    /// Frames at the perturbed angles (geometric stiffness).
+    framesp: Vec<Frame>,
+    /// Σ λᵣ ∂²Φᵣ/∂φ² per body.
+    stiff: Vec<f64>,
+    env: Option<Envelope>,
+    /// 1 / M̃ per body.
+    w: Vec<[f64; 3]>,
+    dq: Vec<f64>,
+    q1: Vec<f64>,
+    qm: Vec<f64>,
+    vm: Vec<f64>,
+    qbar: Vec<f64>,
+    r1: Vec<f64>,
+    b: Vec<f64>,
+    scratch: Vec<f64>,
+    lam: Vec<f64>,
+    /// Potential of each load at q₀.
+    v0: Vec<f64>,
+    /// The last two steps' mean accelerations (v₁ − v₀)/h, mean velocities Δq/h and
+    /// multipliers, newest first, with their step lengths (0 for values at an instant),
+    /// for the predictor; `known` of them are set.
+    hist_h: [f64; 2],
+    hist_acc: [Vec<f64>; 2],
+    hist_vbar: [Vec<f64>; 2],
+    /// This step's two predictions of Δq, and which one was better last step.
+    pred_acc: Vec<f64>,
+    pred_pos: Vec<f64>,
+    pred_pos_valid: bool,
+    positions_better: bool,
+    hist_lam: [Vec<f64>; 2],
+    known: usize,
+    ledger: StepLedger,
+    total: StepLedger,
+}
+
+/// The two bodies a load acts on (the second may be the ground).
+fn load_bodies(k: &LoadKind) -> (BodyId, BodyId) {
+    match k {
+        LoadKind::Force { body, .. } | LoadKind::Couple { body, .. } => (*body, BodyId(0)),
+        LoadKind::Spring { a, b, .. } | LoadKind::Damper { a, b, .. } => (a.body, b.body),
+        LoadKind::TorsionSpring { a, b, .. } | LoadKind::RotaryDamper { a, b, .. } => (*a, *b),
+    }
+}
+
+/// The direction c (on bodies a and b) of the correction that turns the midpoint
+/// gradient into a discrete gradient, and c·Δz: the mass metric on the bodies' relative
+/// translation (reduced mass) and on each one's rotation, so that the correction of a
+/// joint between two moving bodies puts equal and opposite forces on them and linear
+/// momentum is kept. With one body on the ground, its own mass.
+fn correction_direction(a: BodyId, b: BodyId, dq: &[f64], mass: &[f64]) -> ([f64; 3], [f64; 3], f64) {
+    let rot = |body: BodyId| body.col().map(|c| mass[c + 2] * dq[c + 2]).unwrap_or(0.0);
+    let (ra, rb) = (rot(a), rot(b));
+    let (ca, cb) = match (a.col(), b.col()) {
+        (Some(i), Some(j)) => {
+            let mu = mass[i] * mass[j] / (mass[i] + mass[j]);
+            let d = [dq[i] - dq[j], dq[i + 1] - dq[j + 1]];
+            ([mu * d[0], mu * d[1], ra], [-mu * d[0], -mu * d[1], rb])
+        }
+        (Some(i), None) => ([mass[i] * dq[i], mass[i + 1] * dq[i + 1], ra], [0.0; 3]),
+        (None, Some(j)) => ([0.0; 3], [mass[j] * dq[j], mass[j + 1] * dq[j + 1], rb]),
+        (None, None) => ([0.0; 3], [0.0; 3]),
+    };
+    let dot = |body: BodyId, c: &[f64; 3]| body.col().map(|k| c[0] * dq[k] + c[1] * dq[k + 1] + c[2] * dq[k + 2]).unwrap_or(0.0);
+    let den = dot(a, &ca) + dot(b, &cb);
+    (ca, cb, den)
+}
+
+fn fill_frames(out: &mut Vec<Frame>, nbodies: usize, q: &[f64], qd: &[f64]) {
+    out.clear();
+    out.extend((0..nbodies).map(|k| Frame::of(BodyId(k), q, qd, &[])));
+}
+
+fn eval_rows(model: &Model, frames: &[Frame], t: f64, out: &mut Vec<Row>) -> Result<(), SolveError> {
+    out.clear();
+    for c in &model.constraints {
+        c.kind.eval(frames, t, out).map_err(|_| SolveError::Degenerate { t, constraint: c.name.clone() })?;
+    }
+    Ok(())
+}
+
+impl Midpoint {
+    /// A workspace for `model` with the masses `mass` ([m, m, I] per moving body), which
+    /// must all be positive, and no contacts or events (checked by the simulator).
+    pub fn new(model: &Model, mass: &[[f64; 3]], opts: MidpointOptions) -> Result<Self, SolveError> {
+        Ok(Self::build(model, mass, opts))
+    }
+
+    fn build(model: &Model, mass: &[[f64; 3]], opts: MidpointOptions) -> Self {
+        let n = model.n_coords();
+        let m = model.n_rows();
+        let g = model.gravity;
+        Midpoint {
+            opts,
+            counts: MidpointCounts::default(),
+            mass: mass.iter().flatten().cloned().collect(),
+            gravity: mass.iter().flat_map(|x| [x[0] * g.x, x[0] * g.y, 0.0]).collect(),
+            frames0: Vec::new(),
+            frames1: Vec::new(),
+            framesm: Vec::new(),
+            rows0: Vec::with_capacity(m),
+            rows1: Vec::with_capacity(m),
+            rowsm: Vec::with_capacity(m),
+            rowsbar: Vec::with_capacity(m),
+            rowsj1: Vec::with_capacity(m),
+            rowsj: Vec::with_capacity(m),
+            rows0_t: f64::NAN,
+            rows0_q: vec![0.0; n],
+            rows0_ok: false,
+            framesp: Vec::new(),
+            stiff: vec![0.0; mass.len()],
+            env: None,
+            w: vec![[0.0; 3]; mass.len()],
+            dq: vec![0.0; n],
+            q1: vec![0.0; n],
+            qm: vec![0.0; n],
+            vm: vec![0.0; n],
+            qbar: vec![0.0; n],
+            r1: vec![0.0; n],
+            b: vec![0.0; m],
+            scratch: vec![0.0; n],
+            lam: vec![0.0; m],
+            v0: vec![0.0; model.loads.len()],
+            hist_h: [0.0; 2],
+            hist_acc: [vec![0.0; n], vec![0.0; n]],
+            hist_vbar: [vec![0.0; n], vec![0.0; n]],
+            pred_acc: vec![0.0; n],
+            pred_pos: vec![0.0; n],
+            pred_pos_valid: false,
+            positions_better: false,
+            hist_lam: [vec![0.0; m], vec![0.0; m]],
+            known: 0,
+            ledger: StepLedger::new(model),
+            total: StepLedger::new(model),
+        }
+    }
+
+    /// Seeds the predictor with the accelerations and multipliers at the current state.
+    pub fn seed(&mut self, qdd: &[f64], lambda: &[f64]) {
+        self.hist_h[0] = 0.0;
+        self.hist_acc[0].copy_from_slice(qdd);
+        self.hist_lam[0].copy_from_slice(lambda);
+        self.known = 1;
+    }
+
+    /// A workspace for new masses, with the same options and counts.
+    pub fn rebuild(&mut self, model: &Model, mass: &[[f64; 3]]) {
+        let counts = self.counts;
+        *self = Self::build(model, mass, self.opts);
+        self.counts = counts;
+    }
+
+    /// The options.
+    pub fn opts(&self) -> MidpointOptions {
+        self.opts
+    }
+
+    /// Work done so far.
+    pub fn counts(&self) -> MidpointCounts {
+        self.counts
+    }
+
+    /// True when this workspace was built for these masses.
+    pub fn has_masses(&self, mass: &[[f64; 3]]) -> bool {
+        self.mass.len() == 3 * mass.len() && self.mass.chunks(3).zip(mass).all(|(a, b)| a == b)
+    }
+
+    /// Forgets everything tied to the current state (after an outside change of it).
+    pub fn reset(&mut self) {
+        self.known = 0;
+        self.rows0_ok = false;
+    }
+
+    /// Advances (q, q̇) from t₀ by one step of length h, splitting it when Newton's
+    /// method does not converge. Returns the ledger of the whole step.
+    pub fn step(&mut self, model: &Model, t0: f64, h: f64, q: &mut [f64], qd: &mut [f64]) -> Result<&StepLedger, SolveError> {
+        self.total.clear();
+        self.step_split(model, t0, h, q, qd, 0)?;
+        Ok(&self.total)
+    }
+
+    fn step_split(&mut self, model: &Model, t0: f64, h: f64, q: &mut [f64], qd: &mut [f64], depth: u32) -> Result<(), SolveError> {
+        if self.attempt(model, t0, h, q, qd)? {
+            self.total.add(&self.ledger);
+            return Ok(());
+        }
+        if depth >= 12 {
+            return Err(SolveError::Stiff { t: t0, h_min: h });
+        }
+        self.counts.splits += 1;
+        self.step_split(model, t0, 0.5 * h, q, qd, depth + 1)?;
+        self.step_split(model, t0 + 0.5 * h, 0.5 * h, q, qd, depth + 1)
+    }
+
+    /// The predicted Δq (into `dq`) and multipliers (into `lam`) for a step of length h
+    /// from velocities `qd`.
+    ///
+    /// Two predictions of Δq are made, and the one that was closer to the converged Δq
+    /// of the last step is used:
+    /// - from the velocity and the mean acceleration: Δq = h q̇ + (h²/2) ā, with ā
+    ///   extrapolated linearly from the last two steps (third order for smooth motion);
+    /// - from positions only: Δq/h extrapolated linearly from the last two steps' mean
+    ///   velocities Δq/h. The midpoint rule keeps unresolved fast vibrations (a taut
+    ///   chain's) undamped; their velocities and accelerations flip from step to step
+    ///   while the positions they move stay small, so this one wins there.
+    ///
+    /// λ is extrapolated linearly from the last two steps.
+    fn predict(&mut self, h: f64, qd: &[f64]) {
+        let hh = 0.5 * h * h;
+        let (h1, h2) = (self.hist_h[0], self.hist_h[1]);
+        // Values of a step belong to its midpoint.
+        let s = if self.known >= 2 && h1 > 0.0 && h2 > 0.0 { (h + h1) / (h1 + h2) } else { 0.0 };
+        let (a0, a1) = (&self.hist_acc[0], &self.hist_acc[1]);
+        let from_acc = self.known >= 1;
+        for (k, p) in self.pred_acc.iter_mut().enumerate() {
+            let a = if !from_acc { 0.0 } else if s > 0.0 { a0[k] + s * (a0[k] - a1[k]) } else { a0[k] };
+            *p = h * qd[k] + hh * a;
+        }
+        let positions = self.known >= 2 && s > 0.0;
+        if positions {
+            for (p, (a, b)) in self.pred_pos.iter_mut().zip(self.hist_vbar[0].iter().zip(&self.hist_vbar[1])) {
+                *p = h * (a + s * (a - b));
+            }
+        }
+        self.dq.copy_from_slice(if positions && self.positions_better { &self.pred_pos } else { &self.pred_acc });
+        match self.known {
+            0 => self.lam.iter_mut().for_each(|x| *x = 0.0),
+            _ => {
+                for (x, (a, b)) in self.lam.iter_mut().zip(self.hist_lam[0].iter().zip(&self.hist_lam[1])) {
+                    *x = if s > 0.0 { a + s * (a - b) } else { *a };
+                }
+            }
+        }
+        self.pred_pos_valid = positions;
+    }
+
+    /// One step of length h without splitting: Ok(true) and the state moved when Newton
+    /// converged, Ok(false) and the state untouched when it did not.
+    fn attempt(&mut self, model: &Model, t0: f64, h: f64, q: &mut [f64], qd: &mut [f64]) -> Result<bool, SolveError> {
+        let nbodies = model.bodies.len();
+        // The state at the start: rows and potentials.
+        let fresh = self.rows0_ok && self.rows0_t == t0 && self.rows0_q.as_slice() == &*q;
+        if !fresh || !model.loads.is_empty() {
+            fill_frames(&mut self.frames0, nbodies, q, qd);
+        }
+        if !fresh {
+            eval_rows(model, &self.frames0, t0, &mut self.rows0)?;
+        }
+        for (v, l) in self.v0.iter_mut().zip(&model.loads) {
+            *v = l.potential(&self.frames0);
+        }
+        self.predict(h, qd);
+        let max_iter = 4 * self.opts.iterations_per_matrix.max(1);
+        let mut since_matrix = usize::MAX;
+        let mut updated = false;
+        let mut last = f64::INFINITY;
+        for _ in 0..max_iter {
+            self.counts.iterations += 1;
+            self.end_rows(model, t0, h, q)?;
+            let res_phi = self.rows1.iter().map(|r| r.phi.abs()).fold(0.0, f64::max);
+            self.mid_terms(model, t0, h, q, qd)?;
+            let res_q = self.r1.iter().enumerate().map(|(k, r)| (r * self.wk(k)).abs()).fold(0.0, f64::max);
+            if !(res_phi.is_finite() && res_q.is_finite()) {
+                return Ok(false);
+            }
+            // Converged: the joints close and the momentum balance holds to the tolerance
+            // (after at least one update, so that λ belongs to this step).
+            if updated && res_phi <= self.opts.tol && res_q <= self.opts.tol {
+                self.accept(model, t0, h, q, qd, res_phi);
+                return Ok(true);
+            }
+            let res = res_phi.max(res_q);
+            // Rebuild the matrix at the start, after `iterations_per_matrix` iterations with
+            // it, or when the residual stopped falling fast.
+            if since_matrix >= self.opts.iterations_per_matrix || (since_matrix > 0 && res > 0.25 * last) {
+                if !self.factor(model, t0 + 0.5 * h, h)? {
+                    return Ok(false);
+                }
+                since_matrix = 0;
+            }
+            last = res;
+            since_matrix += 1;
+            updated = true;
+            self.update(h);
+        }
+        Ok(false)
+    }
+
+    /// 1 / M̃ of coordinate k (as factored).
+    fn wk(&self, k: usize) -> f64 {
+        match self.w.get(k / 3) {
+            Some(w) if w[k % 3] > 0.0 => w[k % 3],
+            _ => 1.0 / self.mass[k],
+        }
+    }
+
+    /// q₁ = q₀ + Δq and the rows there (r₂ = Φ(q₁, t₁) in `rows1`).
+    fn end_rows(&mut self, model: &Model, t0: f64, h: f64, q0: &[f64]) -> Result<(), SolveError> {
+        for ((x, a), d) in self.q1.iter_mut().zip(q0).zip(&self.dq) {
+            *x = a + d;
+        }
+        fill_frames(&mut self.frames1, model.bodies.len(), &self.q1, &[]);
+        eval_rows(model, &self.frames1, t0 + h, &mut self.rows1)
+    }
+
+    /// The midpoint q̄, Δq/h and its frames.
+    fn midpoint_frames(&mut self, model: &Model, h: f64, q0: &[f64]) {
+        for (k, (a, d)) in q0.iter().zip(&self.dq).enumerate() {
+            self.qm[k] = a + 0.5 * d;
+            self.vm[k] = d / h;
+        }
+        fill_frames(&mut self.framesm, model.bodies.len(), &self.qm, &self.vm);
+    }
+
+    /// After [`Midpoint::end_rows`]: Φ̄ (in `rowsbar`, with Φq(q̄) in `rowsm`), Q̄ and the
+    /// loads' ledger, and r₁ at the current iterate Δq.
+    fn mid_terms(&mut self, model: &Model, t0: f64, h: f64, q0: &[f64], v0: &[f64]) -> Result<(), SolveError> {
+        let n = q0.len();
+        let (tm, hh) = (t0 + 0.5 * h, 0.5 * h * h);
+        self.midpoint_frames(model, h, q0);
+        eval_rows(model, &self.framesm, tm, &mut self.rowsm)?;
+        // Discrete gradients of the rows.
+        self.rowsbar.clear();
+        self.rowsbar.extend_from_slice(&self.rowsm);
+        let dq = &self.dq;
+        let mass = &self.mass;
+        let q1 = &self.q1;
+        for (r, bar) in self.rowsbar.iter_mut().enumerate() {
+            let (ca, cb, den) = correction_direction(bar.a, bar.b, dq, mass);
+            let (mut lin, mut scale) = (0.0, 1.0f64);
+            for (body, g) in [(bar.a, bar.ja), (bar.b, bar.jb)] {
+                if let Some(c) = body.col() {
+                    lin += g[0] * dq[c] + g[1] * dq[c + 1] + g[2] * dq[c + 2];
+                    scale = scale.max(q1[c].abs()).max(q1[c + 1].abs());
+                }
+            }
+            let mis = self.rows1[r].phi - self.rows0[r].phi - lin - bar.phi_t * h;
+            if mis.abs() > 1e-15 * scale && den > 0.0 {
+                let s = mis / den;
+                for k in 0..3 {
+                    bar.ja[k] += s * ca[k];
+                    bar.jb[k] += s * cb[k];
+                }
+            }
+        }
+        self.loads(model, tm, h);
+        let dq = &self.dq;
+        for k in 0..n {
+            self.r1[k] = self.mass[k] * (dq[k] - h * v0[k]) - hh * self.qbar[k];
+        }
+        for (bar, lam) in self.rowsbar.iter().zip(&self.lam) {
+            let s = hh * lam;
+            for (body, g) in [(bar.a, bar.ja), (bar.b, bar.jb)] {
+                if let Some(c) = body.col() {
+                    for (r, gk) in self.r1[c..c + 3].iter_mut().zip(g) {
+                        *r += s * gk;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Q̄ (gravity, springs by their discrete gradients, other loads at the midpoint) and
+    /// the loads' work and impulses over the step, from the midpoint frames.
+    fn loads(&mut self, model: &Model, tm: f64, h: f64) {
+        let (dq, mass) = (&self.dq, &self.mass);
+        self.qbar.copy_from_slice(&self.gravity);
+        for (li, l) in model.loads.iter().enumerate() {
+            let (force, moment, power);
+            if l.is_conservative() {
+                let (a, b) = load_bodies(&l.kind);
+                let cols = [a.col(), b.col()];
+                for c in cols.iter().flatten() {
+                    self.scratch[*c..*c + 3].iter_mut().for_each(|x| *x = 0.0);
+                }
+                let (_, f, mo) = l.apply_full(&self.framesm, tm, &mut self.scratch);
+                let (ca, cb, den) = correction_direction(a, b, dq, mass);
+                let mut qdz = 0.0;
+                for c in cols.iter().flatten() {
+                    for k in *c..*c + 3 {
+                        qdz += self.scratch[k] * dq[k];
+                    }
+                }
+                let mis = l.potential(&self.frames1) - self.v0[li] + qdz;
+                let s = if den > 0.0 && mis.abs() > 1e-15 * (1.0 + self.v0[li].abs()) { mis / den } else { 0.0 };
+                for (col, cd) in [(cols[0], ca), (cols[1], cb)] {
+                    if let Some(c) = col {
+                        for k in 0..3 {
+                            self.qbar[c + k] += self.scratch[c + k] - s * cd[k];
+                        }
+                    }
+                }
+                force = f;
+                moment = mo;
+                power = 0.0;
+            } else {
+                let (p, f, mo) = l.apply_full(&self.framesm, tm, &mut self.qbar);
+                force = f;
+                moment = mo;
+                power = p;
+            }
+            self.ledger.load_work[li] = power * h;
+            self.ledger.load_impulse[li] = [force.x * h, force.y * h, moment * h];
+        }
+    }
+
+    /// Builds and factors the Schur complement J M̃⁻¹ Jᵀ at the current iterate.
+    fn factor(&mut self, model: &Model, tm: f64, h: f64) -> Result<bool, SolveError> {
+        self.counts.factorizations += 1;
+        let nbodies = model.bodies.len();
+        // Geometric stiffness: Σ λᵣ ∂²Φᵣ/∂φ² per body, by differencing Φq in the angles.
+        const DPHI: f64 = 1e-6;
+        for k in 0..self.w.len() {
+            self.scratch[3 * k..3 * k + 3].copy_from_slice(&self.qm[3 * k..3 * k + 3]);
+            self.scratch[3 * k + 2] += DPHI;
+        }
+        let mut rows = std::mem::take(&mut self.rowsj);
+        fill_frames(&mut self.framesp, nbodies, &self.scratch, &[]);
+        let evaluated = eval_rows(model, &self.framesp, tm, &mut rows);
+        let stiff = &mut self.stiff;
+        stiff.iter_mut().for_each(|x| *x = 0.0);
+        if evaluated.is_ok() {
+            for ((rp, rm), lam) in rows.iter().zip(&self.rowsm).zip(&self.lam) {
+                if let Some(c) = rp.a.col() {
+                    stiff[c / 3] += lam * (rp.ja[2] - rm.ja[2]) / DPHI;
+                }
+                if let Some(c) = rp.b.col() {
+                    stiff[c / 3] += lam * (rp.jb[2] - rm.jb[2]) / DPHI;
+                }
+            }
+        }
+        rows.clear();
+        rows.extend_from_slice(&self.rowsbar);
+        self.rowsj = rows;
+        self.rowsj1.clear();
+        self.rowsj1.extend_from_slice(&self.rows1);
+        let quarter = 0.25 * h * h;
+        for (k, w) in self.w.iter_mut().enumerate() {
+            let m = &self.mass[3 * k..3 * k + 3];
+            // M̃ is kept at least half of M so that the Schur complement stays positive.
+            let mt = (m[2] + quarter * self.stiff[k]).max(0.5 * m[2]);
+            *w = [1.0 / m[0], 1.0 / m[1], 1.0 / mt];
+        }
+        let env = self.env.get_or_insert_with(|| Envelope::new(&self.rowsj));
+        Ok(env.factor_lu(&self.rowsj1, &self.rowsj, &self.w))
+    }
+
+    /// One Newton update of Δq and λ with the factored matrix.
+    fn update(&mut self, h: f64) {
+        let hh = 0.5 * h * h;
+        let Some(env) = self.env.as_mut() else { return };
+        // With J₁ = Φq(q₁) and J̄ = Φ̄ as factored: μ = (J₁ W J̄ᵀ)⁻¹ (r₂ − J₁ W r₁),
+        // δq = −W (r₁ + J̄ᵀ μ),  δλ = μ / (h²/2).
+        for k in 0..self.r1.len() {
+            self.scratch[k] = self.r1[k] * self.w[k / 3][k % 3];
+        }
+        for (r, (row, b)) in self.rowsj1.iter().zip(self.b.iter_mut()).enumerate() {
+            *b = self.rows1[r].phi - crate::linalg::row_dot(row, &self.scratch);
+        }
+        env.solve_lu_mut(&mut self.b);
+        self.scratch.copy_from_slice(&self.r1);
+        for (row, mu) in self.rowsj.iter().zip(&self.b) {
+            for (body, g) in [(row.a, row.ja), (row.b, row.jb)] {
+                if let Some(c) = body.col() {
+                    for (x, gk) in self.scratch[c..c + 3].iter_mut().zip(g) {
+                        *x += gk * mu;
+                    }
+                }
+            }
+        }
+        for k in 0..self.dq.len() {
+            self.dq[k] -= self.w[k / 3][k % 3] * self.scratch[k];
+        }
+        for (l, mu) in self.lam.iter_mut().zip(&self.b) {
+            *l += mu / hh;
+        }
+    }
+
+    /// Moves the state to the converged iterate and records the step.
+    fn accept(&mut self, model: &Model, t0: f64, h: f64, q: &mut [f64], qd: &mut [f64], violation: f64) {
+        if self.pred_pos_valid {
+            let miss = |p: &[f64]| p.iter().zip(&self.dq).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            self.positions_better = miss(&self.pred_pos) < miss(&self.pred_acc);
+        }
+        self.hist_acc.swap(0, 1);
+        self.hist_vbar.swap(0, 1);
+        self.hist_lam.swap(0, 1);
+        self.hist_h.swap(0, 1);
+        for k in 0..q.len() {
+            let v1 = 2.0 * self.dq[k] / h - qd[k];
+            self.hist_acc[0][k] = (v1 - qd[k]) / h;
+            self.hist_vbar[0][k] = self.dq[k] / h;
+            q[k] = self.q1[k];
+            qd[k] = v1;
+        }
+        self.hist_lam[0].copy_from_slice(&self.lam);
+        self.hist_h[0] = h;
+        self.known = (self.known + 1).min(2);
+        let mut r = 0;
+        for (ci, c) in model.constraints.iter().enumerate() {
+            self.ledger.constraint_work[ci] = 0.0;
+            for _ in 0..c.kind.rows() {
+                self.ledger.constraint_work[ci] += self.lam[r] * self.rowsm[r].phi_t * h;
+                r += 1;
+            }
+        }
+        self.ledger.violation = violation;
+        std::mem::swap(&mut self.rows0, &mut self.rows1);
+        self.rows0_t = t0 + h;
+        self.rows0_q.copy_from_slice(q);
+        self.rows0_ok = true;
+    }
+}
