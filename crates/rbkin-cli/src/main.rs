@@ -5,6 +5,8 @@
 
 use clap::{Parser, Subcommand};
 use rbkin_core::{Report, Scene};
+use rbkin_core::midpoint::MidpointOptions;
+use rbkin_core::simulate::{Method, SimOptions};
 use std::process::ExitCode;
 
 /// `println!` that ignores a closed pipe (`rbkin analyze … | head`) instead of panicking.
@@ -63,6 +65,14 @@ enum Cmd {
         /// Write the time series as CSV to this file.
         #[arg(long)]
         csv: Option<String>,
+        /// Integrator: `dormand-prince` (adaptive, 5th order, any scene) or `midpoint`
+        /// (fixed steps of --step, energy conserved to the Newton tolerance at any step,
+        /// 2nd order; scenes without events or contacts).
+        #[arg(long, value_enum, default_value_t = MethodArg::DormandPrince)]
+        method: MethodArg,
+        /// Longest step of the midpoint method, s.
+        #[arg(long, default_value_t = 1.0 / 240.0)]
+        step: f64,
     },
     /// Validate a scene: report every problem with its JSON path.
     Check {
@@ -117,7 +127,16 @@ fn main() -> ExitCode {
             }
             Err(c) => c,
         },
-        Cmd::Simulate { scene, until, dt, every, json, csv } => simulate(&scene, until, dt, every, json, csv),
+        Cmd::Simulate { scene, until, dt, every, json, csv, method, step } => {
+            let opts = match method {
+                MethodArg::DormandPrince => SimOptions::default(),
+                MethodArg::Midpoint => match positive("step", Some(step)) {
+                    Ok(_) => SimOptions { method: Method::Midpoint(MidpointOptions { max_step: step, ..MidpointOptions::default() }), ..SimOptions::default() },
+                    Err(_) => return ExitCode::from(2),
+                },
+            };
+            simulate(&scene, until, dt, every, json, csv, opts)
+        }
         Cmd::Analyze { scene, t, event, points, json } => {
             let s = match read_scene(&scene) {
                 Ok(s) => s,
@@ -256,7 +275,14 @@ fn positive(name: &str, v: Option<f64>) -> Result<Option<f64>, ExitCode> {
     }
 }
 
-fn simulate(path: &str, until: Option<f64>, dt: Option<f64>, every: Option<f64>, json: bool, csv: Option<String>) -> ExitCode {
+/// `rbkin simulate --method`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum MethodArg {
+    DormandPrince,
+    Midpoint,
+}
+
+fn simulate(path: &str, until: Option<f64>, dt: Option<f64>, every: Option<f64>, json: bool, csv: Option<String>, opts: SimOptions) -> ExitCode {
     let s = match read_scene(path) {
         Ok(s) => s,
         Err(c) => return c,
@@ -266,7 +292,7 @@ fn simulate(path: &str, until: Option<f64>, dt: Option<f64>, every: Option<f64>,
         _ => return ExitCode::from(2),
     };
     // `--dt` is the scene's sampling step (`simulation.dt`), the default of `--every`.
-    let run = match s.simulation(until, every.or(dt)) {
+    let run = match s.simulation_with(until, every.or(dt), opts) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("rbkin: {e}");

@@ -209,10 +209,15 @@ impl Scene {
     /// Simulates the scene from t = 0 to `until` (default: the scene's duration), sampling
     /// every `every` seconds (default: the scene's step), every event acting on the way.
     pub fn simulation(&self, until: Option<f64>, every: Option<f64>) -> Result<Simulation, SolveError> {
+        self.simulation_with(until, every, Default::default())
+    }
+
+    /// [`Scene::simulation`] with given integrator settings.
+    pub fn simulation_with(&self, until: Option<f64>, every: Option<f64>, opts: simulate::SimOptions) -> Result<Simulation, SolveError> {
         let model = &self.model;
         let until = until.unwrap_or(model.duration);
         let every = every.unwrap_or(model.sim_dt);
-        let (samples, mut sim) = simulate::run(model, until, every, Default::default())?;
+        let (samples, mut sim) = simulate::run(model, until, every, opts)?;
         let state = sim.state()?;
         let mut last = report::build(model, &self.structure, &state);
         last.dof = self.structure.dof;

@@ -73,13 +73,17 @@ pub struct MidpointOptions {
     /// Newton tolerance: on |Φ| (m or rad) and on the momentum residual in position
     /// units, |r₁ / M̃| (m or rad).
     pub tol: f64,
+    /// Energy the Newton tolerance may cost, per second of simulated time, relative to
+    /// the mechanical energy scale (T + |V_g| + |V_e|): the ledger's error over a run
+    /// then does not grow as the step shrinks.
+    pub energy_tol: f64,
     /// Newton iterations before the matrix is rebuilt at the current iterate.
     pub iterations_per_matrix: usize,
 }
 
 impl Default for MidpointOptions {
     fn default() -> Self {
-        MidpointOptions { max_step: 1.0 / 240.0, tol: 1e-12, iterations_per_matrix: 6 }
+        MidpointOptions { max_step: 1.0 / 240.0, tol: 1e-12, energy_tol: 1e-11, iterations_per_matrix: 6 }
     }
 }
 

@@ -222,3 +222,44 @@ fn what_it_cannot_run_is_refused_by_name() {
     let scene = load(chain(&[0.3], &[0.0], None, true));
     assert!(matches!(Simulator::new(&scene.model, midpoint(0.0)), Err(SolveError::Unsupported { .. })));
 }
+
+/// Every lecture and concept scene the method accepts, run for 1 s (or its duration) by
+/// both methods: the midpoint run keeps its ledger balanced and its joints closed, and its
+/// kinetic energy at the end agrees with Dormand–Prince's to the second-order (phase)
+/// error of 1/960 s steps (at 1/240 s, the bar swinging against a spring at 12 rad/s is
+/// 0.5 % off after 1 s, and 0.01 % at 1/3840 s: the error of the method, not of its
+/// solve). Every scene it refuses is refused with `Unsupported`, not
+/// another error.
+#[test]
+fn lecture_scenes_agree_with_dormand_prince() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../www/scenes");
+    let mut ran = Vec::new();
+    for dir in ["lecture", "concepts"] {
+        let mut files: Vec<_> = std::fs::read_dir(root.join(dir)).expect("scene folder").flatten().map(|e| e.path()).collect();
+        files.sort();
+        for path in files.into_iter().filter(|p| p.extension().is_some_and(|x| x == "json")) {
+            let text = std::fs::read_to_string(&path).expect("scene");
+            let scene = rbkin_core::load(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            if !scene.is_dynamic() {
+                continue;
+            }
+            let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            let mut mid = match Simulator::new(&scene.model, midpoint(1.0 / 960.0)) {
+                Ok(s) => s,
+                Err(SolveError::Unsupported { .. }) => continue,
+                Err(e) => panic!("{name}: {e}"),
+            };
+            let mut dp = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
+            let until = scene.model.duration.min(1.0);
+            mid.advance(until).unwrap_or_else(|e| panic!("{name}: {e}"));
+            dp.advance(until).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let (em, ed) = (mid.energy(), dp.energy());
+            let scale = 1.0 + ed.kinetic.abs() + ed.gravity.abs();
+            assert!(em.residual.abs() <= 1e-9 * scale, "{name}: ledger residual {} J", em.residual);
+            assert!(mid.max_violation <= 1e-10, "{name}: violation {}", mid.max_violation);
+            assert!((em.kinetic - ed.kinetic).abs() <= 1e-3 * scale, "{name}: T {} J, Dormand–Prince {} J", em.kinetic, ed.kinetic);
+            ran.push(name);
+        }
+    }
+    assert!(ran.len() >= 8, "only {ran:?} ran");
+}

@@ -41,6 +41,14 @@ impl StepLedger {
     }
 }
 
+/// The momentum residual |r₁/M̃| may be this many times the tolerance on Φ. Its rounding
+/// floor is far higher than Φ's: the discrete gradients' corrections come from
+/// differences of Φ at coordinates of metres (rounding 1e-15), and for a light link
+/// (I = 1e-4 kg·m²) under 1 kN those reach 1e-12 rad. The energy, which the tolerance is
+/// for, is checked directly (`energy_tol`), and a residual of 1e-10 m moves the
+/// second-order trajectory by far less than its own error.
+const MOMENTUM_TOL: f64 = 100.0;
+
 /// Workspace of the midpoint method for one model.
 pub(crate) struct Midpoint {
     opts: MidpointOptions,
@@ -317,9 +325,19 @@ impl Midpoint {
             *v = l.potential(&self.frames0);
         }
         self.predict(h, qd);
+        // The energy the step may lose to the Newton tolerance: a share of the mechanical
+        // energy scale proportional to the step, so that the ledger's error over a run
+        // does not depend on the step length.
+        let scale = {
+            let kinetic: f64 = self.mass.iter().zip(qd.iter()).map(|(m, v)| 0.5 * m * v * v).sum();
+            let gravity: f64 = self.gravity.iter().zip(q.iter()).map(|(f, x)| (f * x).abs()).sum();
+            kinetic + gravity + self.v0.iter().map(|v| v.abs()).sum::<f64>()
+        };
+        let energy_tol = self.opts.energy_tol * h * scale;
         let max_iter = 4 * self.opts.iterations_per_matrix.max(1);
         let mut since_matrix = usize::MAX;
         let mut updated = false;
+        let mut polish = 0;
         let mut last = f64::INFINITY;
         for _ in 0..max_iter {
             self.counts.iterations += 1;
@@ -331,15 +349,20 @@ impl Midpoint {
                 return Ok(false);
             }
             // Converged: the joints close and the momentum balance holds to the tolerance
-            // (after at least one update, so that λ belongs to this step).
-            if updated && res_phi <= self.opts.tol && res_q <= self.opts.tol {
+            // (after at least one update, so that λ belongs to this step), and so does the
+            // energy balance: its defect is (2/h²) Δqᵀ r₁ − λᵀ (Φ(q₁) − Φ(q₀)).
+            // Rounding can keep the defect above a tight share, so two iterations past the
+            // position tolerance are the most it gets.
+            let within = updated && res_phi <= self.opts.tol && res_q <= MOMENTUM_TOL * self.opts.tol;
+            polish = if within { polish + 1 } else { 0 };
+            if within && (polish > 2 || self.energy_defect(h).abs() <= energy_tol) {
                 self.accept(model, t0, h, q, qd, res_phi);
                 return Ok(true);
             }
             let res = res_phi.max(res_q);
             // Rebuild the matrix at the start, after `iterations_per_matrix` iterations with
             // it, or when the residual stopped falling fast.
-            if since_matrix >= self.opts.iterations_per_matrix || (since_matrix > 0 && res > 0.25 * last) {
+            if polish == 0 && (since_matrix >= self.opts.iterations_per_matrix || (since_matrix > 0 && res > 0.25 * last)) {
                 if !self.factor(model, t0 + 0.5 * h, h)? {
                     return Ok(false);
                 }
@@ -351,6 +374,13 @@ impl Midpoint {
             self.update(h);
         }
         Ok(false)
+    }
+
+    /// T₁ + V₁ − T₀ − V₀ − U of the current iterate, J (zero at the solution).
+    fn energy_defect(&self, h: f64) -> f64 {
+        let work: f64 = self.dq.iter().zip(&self.r1).map(|(d, r)| d * r).sum();
+        let gap: f64 = self.lam.iter().zip(self.rows1.iter().zip(&self.rows0)).map(|(l, (a, b))| l * (a.phi - b.phi)).sum();
+        2.0 / (h * h) * work - gap
     }
 
     /// 1 / M̃ of coordinate k (as factored).
