@@ -1,5 +1,5 @@
 //! Criterion bench of one 1/240 s step (`Simulator::advance` to the next multiple of dt)
-//! of the WORKLOADS.md four-bar and the 8- and 128-link chains.
+//! of the WORKLOADS.md four-bar and the 8- and 128-link chains, by each integrator.
 //!
 //! `cargo bench -p rbkin-bench --bench step`
 //!
@@ -15,19 +15,21 @@
 //! (`Kinetics::project_into`, once per substep) and, for comparison, one public
 //! `Kinetics::solve` (q̈, λ and every reaction, as reports use it).
 //!
-//! Every bench runs with `rbkin_bench::bench_options()` (rtol 1e-8), as the `workloads`
-//! binary does by default.
+//! `step/…` runs each workload with both methods, as the `workloads` binary does:
+//! Dormand–Prince with `rbkin_bench::bench_options()` (rtol 1e-8) and the midpoint method
+//! with `rbkin_bench::midpoint_options()` (one step per 1/240 s); `parts/…` are the
+//! Dormand–Prince pieces.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use rbkin_bench::{Workload, DT, STEPS};
 use rbkin_core::dynamics::Kinetics;
-use rbkin_core::simulate::Simulator;
+use rbkin_core::simulate::{SimOptions, Simulator};
 use std::hint::black_box;
 use std::time::Duration;
 
-fn step_bench(c: &mut Criterion, w: &Workload) {
+fn step_bench(c: &mut Criterion, w: &Workload, method: &str, opts: SimOptions) {
     let model = w.model().expect("scene loads");
-    let fresh = || Simulator::new(&model, rbkin_bench::bench_options()).expect("simulator starts");
+    let fresh = || Simulator::new(&model, opts.clone()).expect("simulator starts");
     let mut sim = fresh();
     let (mut k, mut total) = (0usize, 0usize);
     let mut g = c.benchmark_group("step");
@@ -35,7 +37,7 @@ fn step_bench(c: &mut Criterion, w: &Workload) {
         // Milliseconds per step: fewer samples, over about 20 s.
         g.sample_size(20).measurement_time(Duration::from_secs(20));
     }
-    g.bench_function(&w.name, |b| {
+    g.bench_function(format!("{} {method}", w.name), |b| {
         b.iter(|| {
             if k == STEPS {
                 sim = fresh();
@@ -49,7 +51,7 @@ fn step_bench(c: &mut Criterion, w: &Workload) {
     });
     g.finish();
     eprintln!(
-        "step/{}: {total} steps benched ({} full 10 s runs, then up to t = {:.2} s)",
+        "step/{} {method}: {total} steps benched ({} full 10 s runs, then up to t = {:.2} s)",
         w.name,
         total / STEPS,
         (total % STEPS) as f64 * DT
@@ -85,9 +87,10 @@ fn parts_bench(c: &mut Criterion, w: &Workload) {
 }
 
 fn all(c: &mut Criterion) {
-    step_bench(c, &Workload::four_bar());
-    step_bench(c, &Workload::chain(8));
-    step_bench(c, &Workload::chain(128));
+    for w in [Workload::four_bar(), Workload::chain(8), Workload::chain(128)] {
+        step_bench(c, &w, "dormand-prince", rbkin_bench::bench_options());
+        step_bench(c, &w, "midpoint", rbkin_bench::midpoint_options());
+    }
     parts_bench(c, &Workload::four_bar());
     parts_bench(c, &Workload::chain(8));
     parts_bench(c, &Workload::chain(128));

@@ -339,6 +339,15 @@ pub fn bench_options() -> SimOptions {
     SimOptions { rtol: 1e-8, atol: 1e-10, ..SimOptions::default() }
 }
 
+/// The midpoint method as the benchmarks run it: one step per 1/240 s (no substeps), the
+/// default Newton and energy tolerances.
+pub fn midpoint_options() -> SimOptions {
+    SimOptions {
+        method: rbkin_core::simulate::Method::Midpoint(rbkin_core::midpoint::MidpointOptions { max_step: DT, ..Default::default() }),
+        ..SimOptions::default()
+    }
+}
+
 /// Steps `steps` × [`DT`] with `sim.advance(k * dt)`, reading the metrics after every step,
 /// with the simulator's default options.
 pub fn measure(w: &Workload, model: &Model, steps: usize) -> Result<Metrics, String> {

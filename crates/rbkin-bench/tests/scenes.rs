@@ -1,11 +1,11 @@
-//! Each workload scene loads as specified in WORKLOADS.md, and a short run keeps its pins
-//! closed. Expected values come from WORKLOADS.md, never from our own output.
+//! Each workload scene loads as specified in WORKLOADS.md, and a short run by each method
+//! keeps its pins closed and its energy. Expected values come from WORKLOADS.md, never from our own output.
 //!
 //! Short runs are 24 steps (0.1 s); in debug builds the chains of 8 links and more take 4
 //! (a debug 1/240 s step of the 8-link chain costs about 0.1–0.3 s, and loading the
 //! 128-link chain about 2 s), so the file stays well under 10 s.
 
-use rbkin_bench::{four_bar_points, measure, Meter, Workload};
+use rbkin_bench::{four_bar_points, measure, measure_with, midpoint_options, Meter, Workload};
 use rbkin_core::model::{BodyId, Frame};
 
 fn short_run(w: &Workload, model: &rbkin_core::Model) {
@@ -13,10 +13,13 @@ fn short_run(w: &Workload, model: &rbkin_core::Model) {
         rbkin_bench::Kind::Chain(n) if n >= 8 && cfg!(debug_assertions) => 4,
         _ => 24,
     };
-    let m = measure(w, model, steps).expect("runs");
-    assert_eq!(m.steps, steps);
-    assert!(m.max_joint_violation_m <= 1e-9, "{}: joints open by {} m", w.name, m.max_joint_violation_m);
-    assert!(m.max_energy_drift.is_finite() && m.max_energy_drift < 1e-6, "{}: energy drift {}", w.name, m.max_energy_drift);
+    let dp = measure(w, model, steps).expect("runs");
+    let mid = measure_with(w, model, steps, midpoint_options()).expect("runs");
+    for (method, m) in [("Dormand–Prince", dp), ("midpoint", mid)] {
+        assert_eq!(m.steps, steps);
+        assert!(m.max_joint_violation_m <= 1e-9, "{} ({method}): joints open by {} m", w.name, m.max_joint_violation_m);
+        assert!(m.max_energy_drift.is_finite() && m.max_energy_drift < 1e-6, "{} ({method}): energy drift {}", w.name, m.max_energy_drift);
+    }
 }
 
 #[test]

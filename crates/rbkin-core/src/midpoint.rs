@@ -83,7 +83,7 @@ pub struct MidpointOptions {
 
 impl Default for MidpointOptions {
     fn default() -> Self {
-        MidpointOptions { max_step: 1.0 / 240.0, tol: 1e-12, energy_tol: 1e-11, iterations_per_matrix: 6 }
+        MidpointOptions { max_step: 1.0 / 240.0, tol: 1e-12, energy_tol: 1e-10, iterations_per_matrix: 6 }
     }
 }
 
@@ -126,7 +126,7 @@ mod absent {
         pub fn new(_: &Model, _: &[[f64; 3]], _: MidpointOptions) -> Result<Self, SolveError> {
             Err(SolveError::Unsupported { what: "no `midpoint` feature in this build".into(), method: "the midpoint method".into() })
         }
-        pub fn seed(&mut self, _: &[f64], _: &[f64]) {
+        pub fn seed(&mut self, _: &[f64], _: &[f64], _: &[f64]) {
             match *self {}
         }
         pub fn reset(&mut self) {

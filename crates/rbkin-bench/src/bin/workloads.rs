@@ -1,8 +1,10 @@
 //! Runs the workloads of `shared/bench/WORKLOADS.md` and prints one JSON document.
 //!
-//! `cargo run --release -p rbkin-bench --bin workloads [-- --runs 5 --steps 2400 --only chain_8]`
+//! `cargo run --release -p rbkin-bench --bin workloads [-- --runs 5 --steps 2400 --only chain_8 --method midpoint]`
 //!
-//! Per workload: one pass reading the metrics after every step (not timed), then `--runs`
+//! Every workload runs with each method (`--method both`, the default): Dormand–Prince 5(4)
+//! at the benchmark tolerances and the energy-conserving midpoint method at one step per
+//! 1/240 s. Per workload and method: one pass reading the metrics after every step (not timed), then `--runs`
 //! timed passes of the bare stepping loop (`sim.advance(k * dt)` for k = 1..=steps, the
 //! simulator built before the clock starts); `step_time_us_median` is the median over
 //! those passes of loop time / steps.
@@ -39,23 +41,44 @@ struct Args {
     /// and the lecture harness use) instead of the benchmark tolerances.
     #[arg(long)]
     default_options: bool,
-    /// Integrator: `dormand-prince` (default) or `midpoint` (energy-conserving implicit
-    /// midpoint, one step per 1/240 s).
-    #[arg(long, default_value = "dormand-prince")]
-    method: String,
+    /// Integrator: `both` (each workload with each method), `dormand-prince` or
+    /// `midpoint` (the energy-conserving implicit midpoint method, one step per 1/240 s).
+    #[arg(long, value_enum, default_value_t = Which::Both)]
+    method: Which,
     /// Newton tolerance of the midpoint method (m or rad).
-    #[arg(long, default_value_t = rbkin_core::midpoint::MidpointOptions::default().tol)]
+    #[arg(long, default_value_t = MidpointOptions::default().tol)]
     newton_tol: f64,
 }
 
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Which {
+    Both,
+    DormandPrince,
+    Midpoint,
+}
+
 impl Args {
-    fn sim_options(&self) -> SimOptions {
+    /// Dormand–Prince with the benchmark (or given) tolerances.
+    fn dp_options(&self) -> SimOptions {
         let d = if self.default_options { SimOptions::default() } else { rbkin_bench::bench_options() };
-        let method = match self.method.as_str() {
-            "midpoint" => Method::Midpoint(MidpointOptions { max_step: DT, tol: self.newton_tol, ..MidpointOptions::default() }),
-            _ => Method::DormandPrince,
-        };
-        SimOptions { method, rtol: self.rtol.unwrap_or(d.rtol), atol: self.atol.unwrap_or(d.atol), ..d }
+        SimOptions { rtol: self.rtol.unwrap_or(d.rtol), atol: self.atol.unwrap_or(d.atol), ..d }
+    }
+
+    /// The midpoint method, one step per 1/240 s.
+    fn midpoint_options(&self) -> SimOptions {
+        SimOptions { method: Method::Midpoint(MidpointOptions { max_step: DT, tol: self.newton_tol, ..MidpointOptions::default() }), ..SimOptions::default() }
+    }
+
+    /// The methods to run, with their names in the output.
+    fn methods(&self) -> Vec<(&'static str, SimOptions)> {
+        let mut v = Vec::new();
+        if self.method != Which::Midpoint {
+            v.push(("dormand-prince", self.dp_options()));
+        }
+        if self.method != Which::DormandPrince {
+            v.push(("midpoint", self.midpoint_options()));
+        }
+        v
     }
 }
 
@@ -66,30 +89,31 @@ fn cpu_model() -> String {
         .unwrap_or_else(|| "unknown".into())
 }
 
-fn run_one(w: &Workload, args: &Args) -> Value {
+fn run_one(w: &Workload, args: &Args, method: &str, opts: &SimOptions) -> Value {
     let model = match w.model() {
         Ok(m) => m,
-        Err(e) => return json!({ "name": w.name, "error": format!("scene does not load: {e}") }),
+        Err(e) => return json!({ "name": w.name, "method": method, "error": format!("scene does not load: {e}") }),
     };
     let t0 = Instant::now();
-    let m = match measure_with(w, &model, args.steps, args.sim_options()) {
+    let m = match measure_with(w, &model, args.steps, opts.clone()) {
         Ok(m) => m,
-        Err(e) => return json!({ "name": w.name, "error": e }),
+        Err(e) => return json!({ "name": w.name, "method": method, "error": e }),
     };
-    eprintln!("{}: metrics pass {:.2} s", w.name, t0.elapsed().as_secs_f64());
+    eprintln!("{} ({method}): metrics pass {:.2} s", w.name, t0.elapsed().as_secs_f64());
     let mut per_step = Vec::new();
     for r in 0..args.runs {
-        match time_loop(&model, args.steps, args.sim_options()) {
+        match time_loop(&model, args.steps, opts.clone()) {
             Ok(d) => {
                 let us = d.as_secs_f64() * 1e6 / args.steps as f64;
-                eprintln!("{}: run {} {:.3} µs/step", w.name, r + 1, us);
+                eprintln!("{} ({method}): run {} {:.3} µs/step", w.name, r + 1, us);
                 per_step.push(us);
             }
-            Err(e) => return json!({ "name": w.name, "error": format!("timed run {}: {e}", r + 1) }),
+            Err(e) => return json!({ "name": w.name, "method": method, "error": format!("timed run {}: {e}", r + 1) }),
         }
     }
     let mut v = json!({
         "name": w.name,
+        "method": method,
         "bodies": w.rods.len(),
         "coordinates": model.n_coords(),
         "constraint_rows": model.n_rows(),
@@ -139,7 +163,8 @@ fn main() {
         eprintln!("--runs and --steps must be at least 1");
         std::process::exit(2);
     }
-    let results: Vec<Value> = workloads.iter().map(|w| run_one(w, &args)).collect();
+    let methods = args.methods();
+    let results: Vec<Value> = workloads.iter().flat_map(|w| methods.iter().map(|(name, o)| run_one(w, &args, name, o)).collect::<Vec<_>>()).collect();
     let four_bar_e0 = results.iter().find(|r| r["name"] == "four_bar").map(|r| r["e0_j"].clone()).unwrap_or(Value::Null);
     let doc = json!({
         "benchmark": "rbkin WORKLOADS.md",
@@ -152,8 +177,11 @@ fn main() {
             "gravity_m_s2": [0.0, -rbkin_bench::G],
             "four_bar_e0_j": four_bar_e0,
             "four_bar_e0_expected_j": 0.844338,
-            "sim_rtol": args.sim_options().rtol,
-            "sim_atol": args.sim_options().atol,
+            "methods": methods.iter().map(|m| m.0).collect::<Vec<_>>(),
+            "dormand_prince_rtol": args.dp_options().rtol,
+            "dormand_prince_atol": args.dp_options().atol,
+            "midpoint_newton_tol": args.newton_tol,
+            "midpoint_energy_tol_per_s": MidpointOptions::default().energy_tol,
             "sim_options_default": args.default_options && args.rtol.is_none() && args.atol.is_none(),
             "sim_options_bench": !args.default_options && args.rtol.is_none() && args.atol.is_none(),
         },

@@ -49,6 +49,9 @@ impl StepLedger {
 /// second-order trajectory by far less than its own error.
 const MOMENTUM_TOL: f64 = 100.0;
 
+/// Steps the predictor extrapolates from (3: quadratically).
+const HISTORY: usize = 3;
+
 /// Workspace of the midpoint method for one model.
 pub(crate) struct Midpoint {
     opts: MidpointOptions,
@@ -95,15 +98,15 @@ pub(crate) struct Midpoint {
     /// The last two steps' mean accelerations (v₁ − v₀)/h, mean velocities Δq/h and
     /// multipliers, newest first, with their step lengths (0 for values at an instant),
     /// for the predictor; `known` of them are set.
-    hist_h: [f64; 2],
-    hist_acc: [Vec<f64>; 2],
-    hist_vbar: [Vec<f64>; 2],
+    hist_h: [f64; HISTORY],
+    hist_acc: [Vec<f64>; HISTORY],
+    hist_vbar: [Vec<f64>; HISTORY],
     /// This step's two predictions of Δq, and which one was better last step.
     pred_acc: Vec<f64>,
     pred_pos: Vec<f64>,
     pred_pos_valid: bool,
     positions_better: bool,
-    hist_lam: [Vec<f64>; 2],
+    hist_lam: [Vec<f64>; HISTORY],
     known: usize,
     ledger: StepLedger,
     total: StepLedger,
@@ -196,14 +199,14 @@ impl Midpoint {
             scratch: vec![0.0; n],
             lam: vec![0.0; m],
             v0: vec![0.0; model.loads.len()],
-            hist_h: [0.0; 2],
-            hist_acc: [vec![0.0; n], vec![0.0; n]],
-            hist_vbar: [vec![0.0; n], vec![0.0; n]],
+            hist_h: [0.0; HISTORY],
+            hist_acc: std::array::from_fn(|_| vec![0.0; n]),
+            hist_vbar: std::array::from_fn(|_| vec![0.0; n]),
             pred_acc: vec![0.0; n],
             pred_pos: vec![0.0; n],
             pred_pos_valid: false,
             positions_better: false,
-            hist_lam: [vec![0.0; m], vec![0.0; m]],
+            hist_lam: std::array::from_fn(|_| vec![0.0; m]),
             known: 0,
             ledger: StepLedger::new(model),
             total: StepLedger::new(model),
@@ -211,9 +214,10 @@ impl Midpoint {
     }
 
     /// Seeds the predictor with the accelerations and multipliers at the current state.
-    pub fn seed(&mut self, qdd: &[f64], lambda: &[f64]) {
+    pub fn seed(&mut self, qd: &[f64], qdd: &[f64], lambda: &[f64]) {
         self.hist_h[0] = 0.0;
         self.hist_acc[0].copy_from_slice(qdd);
+        self.hist_vbar[0].copy_from_slice(qd);
         self.hist_lam[0].copy_from_slice(lambda);
         self.known = 1;
     }
@@ -282,29 +286,32 @@ impl Midpoint {
     /// λ is extrapolated linearly from the last two steps.
     fn predict(&mut self, h: f64, qd: &[f64]) {
         let hh = 0.5 * h * h;
-        let (h1, h2) = (self.hist_h[0], self.hist_h[1]);
-        // Values of a step belong to its midpoint.
-        let s = if self.known >= 2 && h1 > 0.0 && h2 > 0.0 { (h + h1) / (h1 + h2) } else { 0.0 };
-        let (a0, a1) = (&self.hist_acc[0], &self.hist_acc[1]);
-        let from_acc = self.known >= 1;
-        for (k, p) in self.pred_acc.iter_mut().enumerate() {
-            let a = if !from_acc { 0.0 } else if s > 0.0 { a0[k] + s * (a0[k] - a1[k]) } else { a0[k] };
-            *p = h * qd[k] + hh * a;
+        // Lagrange extrapolation to this step's midpoint from the known values: a step's
+        // mean values belong to its midpoint, the seed's to its instant.
+        let p = self.known.min(HISTORY);
+        let mut at = [0.0; HISTORY];
+        let mut back = 0.0;
+        for i in 0..p {
+            at[i] = -back - 0.5 * self.hist_h[i];
+            back += self.hist_h[i];
         }
-        let positions = self.known >= 2 && s > 0.0;
+        let mut w = [0.0; HISTORY];
+        for i in 0..p {
+            w[i] = (0..p).filter(|j| *j != i).map(|j| (0.5 * h - at[j]) / (at[i] - at[j])).product();
+        }
+        let ex = |hist: &[Vec<f64>; HISTORY], k: usize| (0..p).map(|i| w[i] * hist[i][k]).sum::<f64>();
+        for (k, d) in self.pred_acc.iter_mut().enumerate() {
+            *d = h * qd[k] + hh * ex(&self.hist_acc, k);
+        }
+        let positions = p >= 2;
         if positions {
-            for (p, (a, b)) in self.pred_pos.iter_mut().zip(self.hist_vbar[0].iter().zip(&self.hist_vbar[1])) {
-                *p = h * (a + s * (a - b));
+            for (k, d) in self.pred_pos.iter_mut().enumerate() {
+                *d = h * ex(&self.hist_vbar, k);
             }
         }
         self.dq.copy_from_slice(if positions && self.positions_better { &self.pred_pos } else { &self.pred_acc });
-        match self.known {
-            0 => self.lam.iter_mut().for_each(|x| *x = 0.0),
-            _ => {
-                for (x, (a, b)) in self.lam.iter_mut().zip(self.hist_lam[0].iter().zip(&self.hist_lam[1])) {
-                    *x = if s > 0.0 { a + s * (a - b) } else { *a };
-                }
-            }
+        for k in 0..self.lam.len() {
+            self.lam[k] = ex(&self.hist_lam, k);
         }
         self.pred_pos_valid = positions;
     }
@@ -580,10 +587,10 @@ impl Midpoint {
             let miss = |p: &[f64]| p.iter().zip(&self.dq).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             self.positions_better = miss(&self.pred_pos) < miss(&self.pred_acc);
         }
-        self.hist_acc.swap(0, 1);
-        self.hist_vbar.swap(0, 1);
-        self.hist_lam.swap(0, 1);
-        self.hist_h.swap(0, 1);
+        self.hist_acc.rotate_right(1);
+        self.hist_vbar.rotate_right(1);
+        self.hist_lam.rotate_right(1);
+        self.hist_h.rotate_right(1);
         for k in 0..q.len() {
             let v1 = 2.0 * self.dq[k] / h - qd[k];
             self.hist_acc[0][k] = (v1 - qd[k]) / h;
@@ -593,7 +600,7 @@ impl Midpoint {
         }
         self.hist_lam[0].copy_from_slice(&self.lam);
         self.hist_h[0] = h;
-        self.known = (self.known + 1).min(2);
+        self.known = (self.known + 1).min(HISTORY);
         let mut r = 0;
         for (ci, c) in model.constraints.iter().enumerate() {
             self.ledger.constraint_work[ci] = 0.0;
