@@ -291,9 +291,9 @@ impl Midpoint {
         let p = self.known.min(HISTORY);
         let mut at = [0.0; HISTORY];
         let mut back = 0.0;
-        for i in 0..p {
-            at[i] = -back - 0.5 * self.hist_h[i];
-            back += self.hist_h[i];
+        for (a, hi) in at.iter_mut().zip(&self.hist_h).take(p) {
+            *a = -back - 0.5 * hi;
+            back += hi;
         }
         let mut w = [0.0; HISTORY];
         for i in 0..p {
@@ -481,17 +481,15 @@ impl Midpoint {
                 let (_, f, mo) = l.apply_full(&self.framesm, tm, &mut self.scratch);
                 let (ca, cb, den) = correction_direction(a, b, dq, mass);
                 let mut qdz = 0.0;
-                for c in cols.iter().flatten() {
-                    for k in *c..*c + 3 {
-                        qdz += self.scratch[k] * dq[k];
-                    }
+                for &c in cols.iter().flatten() {
+                    qdz += self.scratch[c..c + 3].iter().zip(&dq[c..c + 3]).map(|(f, d)| f * d).sum::<f64>();
                 }
                 let mis = l.potential(&self.frames1) - self.v0[li] + qdz;
                 let s = if den > 0.0 && mis.abs() > 1e-15 * (1.0 + self.v0[li].abs()) { mis / den } else { 0.0 };
                 for (col, cd) in [(cols[0], ca), (cols[1], cb)] {
                     if let Some(c) = col {
-                        for k in 0..3 {
-                            self.qbar[c + k] += self.scratch[c + k] - s * cd[k];
+                        for (k, ck) in cd.iter().enumerate() {
+                            self.qbar[c + k] += self.scratch[c + k] - s * ck;
                         }
                     }
                 }
