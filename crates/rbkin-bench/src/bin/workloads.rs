@@ -48,6 +48,10 @@ struct Args {
     /// Newton tolerance of the midpoint method (m or rad).
     #[arg(long, default_value_t = MidpointOptions::default().tol)]
     newton_tol: f64,
+    /// Energy the midpoint method's Newton tolerance may cost per simulated second,
+    /// relative to the energy scale.
+    #[arg(long, default_value_t = MidpointOptions::default().energy_tol)]
+    energy_tol: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -66,7 +70,7 @@ impl Args {
 
     /// The midpoint method, one step per 1/240 s.
     fn midpoint_options(&self) -> SimOptions {
-        SimOptions { method: Method::Midpoint(MidpointOptions { max_step: DT, tol: self.newton_tol, ..MidpointOptions::default() }), ..SimOptions::default() }
+        SimOptions { method: Method::Midpoint(MidpointOptions { max_step: DT, tol: self.newton_tol, energy_tol: self.energy_tol, ..MidpointOptions::default() }), ..SimOptions::default() }
     }
 
     /// The methods to run, with their names in the output.
@@ -181,7 +185,7 @@ fn main() {
             "dormand_prince_rtol": args.dp_options().rtol,
             "dormand_prince_atol": args.dp_options().atol,
             "midpoint_newton_tol": args.newton_tol,
-            "midpoint_energy_tol_per_s": MidpointOptions::default().energy_tol,
+            "midpoint_energy_tol_per_s": args.energy_tol,
             "sim_options_default": args.default_options && args.rtol.is_none() && args.atol.is_none(),
             "sim_options_bench": !args.default_options && args.rtol.is_none() && args.atol.is_none(),
         },

@@ -49,6 +49,9 @@ impl StepLedger {
 /// second-order trajectory by far less than its own error.
 const MOMENTUM_TOL: f64 = 100.0;
 
+/// Steps whose first Newton matrix reuses the joint curvatures of an earlier one.
+const CURVATURE_REUSE: usize = 4;
+
 /// Steps the predictor extrapolates from (3: quadratically).
 const HISTORY: usize = 3;
 
@@ -79,8 +82,11 @@ pub(crate) struct Midpoint {
     rows0_ok: bool,
     /// Frames at the perturbed angles (geometric stiffness).
     framesp: Vec<Frame>,
-    /// Σ λᵣ ∂²Φᵣ/∂φ² per body.
+    /// Σ λᵣ ∂²Φᵣ/∂φ² per body, and ∂²Φᵣ/∂φ² of each row's two bodies with the number of
+    /// steps since they were found.
     stiff: Vec<f64>,
+    curv: Vec<[f64; 2]>,
+    curv_age: usize,
     env: Option<Envelope>,
     /// 1 / M̃ per body.
     w: Vec<[f64; 3]>,
@@ -187,6 +193,8 @@ impl Midpoint {
             rows0_ok: false,
             framesp: Vec::new(),
             stiff: vec![0.0; mass.len()],
+            curv: Vec::with_capacity(m),
+            curv_age: CURVATURE_REUSE,
             env: None,
             w: vec![[0.0; 3]; mass.len()],
             dq: vec![0.0; n],
@@ -247,6 +255,7 @@ impl Midpoint {
     /// Forgets everything tied to the current state (after an outside change of it).
     pub fn reset(&mut self) {
         self.known = 0;
+        self.curv_age = CURVATURE_REUSE;
         self.rows0_ok = false;
     }
 
@@ -370,7 +379,7 @@ impl Midpoint {
             // Rebuild the matrix at the start, after `iterations_per_matrix` iterations with
             // it, or when the residual stopped falling fast.
             if polish == 0 && (since_matrix >= self.opts.iterations_per_matrix || (since_matrix > 0 && res > 0.25 * last)) {
-                if !self.factor(model, t0 + 0.5 * h, h)? {
+                if !self.factor(model, t0 + 0.5 * h, h, since_matrix == usize::MAX)? {
                     return Ok(false);
                 }
                 since_matrix = 0;
@@ -508,28 +517,39 @@ impl Midpoint {
     }
 
     /// Builds and factors the Schur complement J M̃⁻¹ Jᵀ at the current iterate.
-    fn factor(&mut self, model: &Model, tm: f64, h: f64) -> Result<bool, SolveError> {
+    fn factor(&mut self, model: &Model, tm: f64, h: f64, first_of_step: bool) -> Result<bool, SolveError> {
         self.counts.factorizations += 1;
         let nbodies = model.bodies.len();
-        // Geometric stiffness: Σ λᵣ ∂²Φᵣ/∂φ² per body, by differencing Φq in the angles.
-        const DPHI: f64 = 1e-6;
-        for k in 0..self.w.len() {
-            self.scratch[3 * k..3 * k + 3].copy_from_slice(&self.qm[3 * k..3 * k + 3]);
-            self.scratch[3 * k + 2] += DPHI;
-        }
         let mut rows = std::mem::take(&mut self.rowsj);
-        fill_frames(&mut self.framesp, nbodies, &self.scratch, &[]);
-        let evaluated = eval_rows(model, &self.framesp, tm, &mut rows);
+        // Geometric stiffness Σ λᵣ ∂²Φᵣ/∂φ² per body. The curvatures ∂²Φᵣ/∂φ² change with
+        // the pose only, slowly from step to step, so those found by differencing Φq in
+        // the angles serve the first matrix of up to CURVATURE_REUSE further steps; a step
+        // that needs a second matrix, or the next one after that, finds them afresh.
+        if !(first_of_step && self.curv_age < CURVATURE_REUSE) {
+            const DPHI: f64 = 1e-6;
+            for k in 0..self.w.len() {
+                self.scratch[3 * k..3 * k + 3].copy_from_slice(&self.qm[3 * k..3 * k + 3]);
+                self.scratch[3 * k + 2] += DPHI;
+            }
+            fill_frames(&mut self.framesp, nbodies, &self.scratch, &[]);
+            self.curv.clear();
+            if eval_rows(model, &self.framesp, tm, &mut rows).is_ok() {
+                self.curv.extend(rows.iter().zip(&self.rowsm).map(|(rp, rm)| [(rp.ja[2] - rm.ja[2]) / DPHI, (rp.jb[2] - rm.jb[2]) / DPHI]));
+            } else {
+                self.curv.resize(self.rowsm.len(), [0.0; 2]);
+            }
+            self.curv_age = if first_of_step { 0 } else { CURVATURE_REUSE };
+        } else {
+            self.curv_age += 1;
+        }
         let stiff = &mut self.stiff;
         stiff.iter_mut().for_each(|x| *x = 0.0);
-        if evaluated.is_ok() {
-            for ((rp, rm), lam) in rows.iter().zip(&self.rowsm).zip(&self.lam) {
-                if let Some(c) = rp.a.col() {
-                    stiff[c / 3] += lam * (rp.ja[2] - rm.ja[2]) / DPHI;
-                }
-                if let Some(c) = rp.b.col() {
-                    stiff[c / 3] += lam * (rp.jb[2] - rm.jb[2]) / DPHI;
-                }
+        for ((row, c), lam) in self.rowsm.iter().zip(&self.curv).zip(&self.lam) {
+            if let Some(k) = row.a.col() {
+                stiff[k / 3] += lam * c[0];
+            }
+            if let Some(k) = row.b.col() {
+                stiff[k / 3] += lam * c[1];
             }
         }
         rows.clear();
