@@ -16,26 +16,31 @@
 //! ```
 //!
 //! Φ̄ is a *discrete gradient* of each constraint row: a row vector with
-//! Φ̄ Δq + Φₜ(q̄, t̄) h = Φ(q₁, t₁) − Φ(q₀, t₀) exactly, built (after Gonzalez) from the
-//! gradient at the midpoint q̄ = q₀ + Δq/2 and a correction along a direction c of the
-//! six coordinates z of the row's two bodies:
+//! Φ̄ Δq + Φ̄ₜ h = Φ(q₁, t₁) − Φ(q₀, t₀) exactly, built (after Gonzalez) from the mean G of
+//! the gradients at the two ends and a correction along a direction c of the six
+//! coordinates z of the row's two bodies:
 //!
 //! ```text
-//! Φ̄ = ∇Φ(q̄) + [(ΔΦ − ∇Φ(q̄)·Δz − Φₜ h) / (c·Δz)] cᵀ
+//! G = ½ (∇Φ(q₀) + ∇Φ(q₁)),   Φ̄ₜ = ½ (Φₜ(q₀) + Φₜ(q₁))
+//! Φ̄ = G + [(ΔΦ − G·Δz − Φ̄ₜ h) / (c·Δz)] cᵀ
 //! ```
+//!
+//! (The gradient at q₀ is the last step's at its end, so a Newton iteration evaluates the
+//! rows once, at q₁; the gradient at the midpoint q̄ would serve as well and cost a second
+//! evaluation: 18 % more instructions on the four-bar.)
 //!
 //! c is the mass metric applied to Δz, taken on the bodies' relative translation (with
 //! their reduced mass) and on each one's rotation: c = [μ Δd, I_a Δφ_a | −μ Δd, I_b Δφ_b]
 //! with Δd = Δr_a − Δr_b (with the ground, m Δr of the moving body). The correction is
 //! third order in Δz and needs only Φ and Φq, so every constraint kind gets its discrete
-//! gradient from its one `eval`. Springs get theirs the same way from V and Q
-//! (Q̄ = −∇̄V); gravity is linear and exact. Non-conservative loads (forces, couples,
+//! gradient from its one `eval`. Springs get theirs the same way from V and from Q at
+//! the midpoint q̄ (Q̄ = −∇̄V); gravity is linear and exact. Non-conservative loads (forces, couples,
 //! dampers) are evaluated at the midpoint (q̄, Δq/h, t̄).
 //!
 //! # Energy
 //! M is constant in absolute coordinates, so ½ (v₁ + v₀)ᵀ M (v₁ − v₀) = T₁ − T₀, and with
 //! v₁ + v₀ = 2 Δq / h the momentum balance gives
-//! T₁ − T₀ = Q̄·Δq − λᵀ Φ̄ Δq = −ΔV + U_nc + λᵀ Φₜ h, because Φ(q₀) = Φ(q₁) = 0. So
+//! T₁ − T₀ = Q̄·Δq − λᵀ Φ̄ Δq = −ΔV + U_nc + λᵀ Φ̄ₜ h, because Φ(q₀) = Φ(q₁) = 0. So
 //! T + V − U is conserved to the Newton tolerance at any step size: the energy error does
 //! not grow with the length of the run, and the joint gaps stay at the tolerance. The
 //! motion itself is second order (errors in phase, not in energy). A joint between two
@@ -46,8 +51,8 @@
 //! # Solve
 //! Newton's method on (Δq, λ) with the matrix `[M̃, (h²/2) J̄ᵀ; J₁, 0]`: J₁ = Φq(q₁) and
 //! J̄ = Φ̄ at the iterate the matrix is built at, and M̃ = M plus the angle–angle part of
-//! (h²/4) Σ λᵣ ∇²Φᵣ, the geometric stiffness of loaded joints (found by differencing Φq
-//! in the angles), without which the iteration diverges on a chain under high tension.
+//! (h²/4) Σ λᵣ ∇²Φᵣ(q₁), the geometric stiffness of loaded joints (found by differencing
+//! Φq in the angles), without which the iteration diverges on a chain under high tension.
 //! Its Schur complement J₁ M̃⁻¹ J̄ᵀ has the pattern of the explicit integrator's banded
 //! J M⁻¹ Jᵀ and is factored in the same envelope, by LU without pivoting
 //! ([`Envelope::factor_lu`]: it is a small perturbation of a positive definite matrix), so

@@ -65,11 +65,11 @@ pub(crate) struct Midpoint {
     gravity: Vec<f64>,
     frames0: Vec<Frame>,
     frames1: Vec<Frame>,
+    /// Frames at the midpoint (for the loads).
     framesm: Vec<Frame>,
     /// Rows at q₀ (kept from the end of the last step while the state is unchanged).
     rows0: Vec<Row>,
     rows1: Vec<Row>,
-    rowsm: Vec<Row>,
     /// Φ̄: the discrete gradients.
     rowsbar: Vec<Row>,
     /// The Jacobians the factored matrix was built from: Φq(q₁) (the constraint block)
@@ -184,7 +184,6 @@ impl Midpoint {
             framesm: Vec::new(),
             rows0: Vec::with_capacity(m),
             rows1: Vec::with_capacity(m),
-            rowsm: Vec::with_capacity(m),
             rowsbar: Vec::with_capacity(m),
             rowsj1: Vec::with_capacity(m),
             rowsj: Vec::with_capacity(m),
@@ -379,7 +378,7 @@ impl Midpoint {
             // Rebuild the matrix at the start, after `iterations_per_matrix` iterations with
             // it, or when the residual stopped falling fast.
             if polish == 0 && (since_matrix >= self.opts.iterations_per_matrix || (since_matrix > 0 && res > 0.25 * last)) {
-                if !self.factor(model, t0 + 0.5 * h, h, since_matrix == usize::MAX)? {
+                if !self.factor(model, t0 + h, h, since_matrix == usize::MAX)? {
                     return Ok(false);
                 }
                 since_matrix = 0;
@@ -425,16 +424,25 @@ impl Midpoint {
         fill_frames(&mut self.framesm, model.bodies.len(), &self.qm, &self.vm);
     }
 
-    /// After [`Midpoint::end_rows`]: Φ̄ (in `rowsbar`, with Φq(q̄) in `rowsm`), Q̄ and the
+    /// After [`Midpoint::end_rows`]: Φ̄ (in `rowsbar`), Q̄ and the
     /// loads' ledger, and r₁ at the current iterate Δq.
     fn mid_terms(&mut self, model: &Model, t0: f64, h: f64, q0: &[f64], v0: &[f64]) -> Result<(), SolveError> {
         let n = q0.len();
         let (tm, hh) = (t0 + 0.5 * h, 0.5 * h * h);
-        self.midpoint_frames(model, h, q0);
-        eval_rows(model, &self.framesm, tm, &mut self.rowsm)?;
-        // Discrete gradients of the rows.
+        if !model.loads.is_empty() {
+            self.midpoint_frames(model, h, q0);
+        }
+        // Discrete gradients of the rows, from the mean of the end points' gradients.
         self.rowsbar.clear();
-        self.rowsbar.extend_from_slice(&self.rowsm);
+        self.rowsbar.extend(self.rows0.iter().zip(&self.rows1).map(|(a, b)| {
+            let mut r = *b;
+            for k in 0..3 {
+                r.ja[k] = 0.5 * (a.ja[k] + b.ja[k]);
+                r.jb[k] = 0.5 * (a.jb[k] + b.jb[k]);
+            }
+            r.phi_t = 0.5 * (a.phi_t + b.phi_t);
+            r
+        }));
         let dq = &self.dq;
         let mass = &self.mass;
         let q1 = &self.q1;
@@ -517,7 +525,7 @@ impl Midpoint {
     }
 
     /// Builds and factors the Schur complement J M̃⁻¹ Jᵀ at the current iterate.
-    fn factor(&mut self, model: &Model, tm: f64, h: f64, first_of_step: bool) -> Result<bool, SolveError> {
+    fn factor(&mut self, model: &Model, t1: f64, h: f64, first_of_step: bool) -> Result<bool, SolveError> {
         self.counts.factorizations += 1;
         let nbodies = model.bodies.len();
         let mut rows = std::mem::take(&mut self.rowsj);
@@ -528,15 +536,15 @@ impl Midpoint {
         if !(first_of_step && self.curv_age < CURVATURE_REUSE) {
             const DPHI: f64 = 1e-6;
             for k in 0..self.w.len() {
-                self.scratch[3 * k..3 * k + 3].copy_from_slice(&self.qm[3 * k..3 * k + 3]);
+                self.scratch[3 * k..3 * k + 3].copy_from_slice(&self.q1[3 * k..3 * k + 3]);
                 self.scratch[3 * k + 2] += DPHI;
             }
             fill_frames(&mut self.framesp, nbodies, &self.scratch, &[]);
             self.curv.clear();
-            if eval_rows(model, &self.framesp, tm, &mut rows).is_ok() {
-                self.curv.extend(rows.iter().zip(&self.rowsm).map(|(rp, rm)| [(rp.ja[2] - rm.ja[2]) / DPHI, (rp.jb[2] - rm.jb[2]) / DPHI]));
+            if eval_rows(model, &self.framesp, t1, &mut rows).is_ok() {
+                self.curv.extend(rows.iter().zip(&self.rows1).map(|(rp, rm)| [(rp.ja[2] - rm.ja[2]) / DPHI, (rp.jb[2] - rm.jb[2]) / DPHI]));
             } else {
-                self.curv.resize(self.rowsm.len(), [0.0; 2]);
+                self.curv.resize(self.rows1.len(), [0.0; 2]);
             }
             self.curv_age = if first_of_step { 0 } else { CURVATURE_REUSE };
         } else {
@@ -544,7 +552,7 @@ impl Midpoint {
         }
         let stiff = &mut self.stiff;
         stiff.iter_mut().for_each(|x| *x = 0.0);
-        for ((row, c), lam) in self.rowsm.iter().zip(&self.curv).zip(&self.lam) {
+        for ((row, c), lam) in self.rows1.iter().zip(&self.curv).zip(&self.lam) {
             if let Some(k) = row.a.col() {
                 stiff[k / 3] += lam * c[0];
             }
@@ -623,7 +631,7 @@ impl Midpoint {
         for (ci, c) in model.constraints.iter().enumerate() {
             self.ledger.constraint_work[ci] = 0.0;
             for _ in 0..c.kind.rows() {
-                self.ledger.constraint_work[ci] += self.lam[r] * self.rowsm[r].phi_t * h;
+                self.ledger.constraint_work[ci] += self.lam[r] * self.rowsbar[r].phi_t * h;
                 r += 1;
             }
         }
