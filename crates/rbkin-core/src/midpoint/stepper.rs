@@ -101,19 +101,19 @@ pub(crate) struct Midpoint {
     lam: Vec<f64>,
     /// Potential of each load at q₀.
     v0: Vec<f64>,
-    /// The last two steps' mean accelerations (v₁ − v₀)/h, mean velocities Δq/h and
-    /// multipliers, newest first, with their step lengths (0 for values at an instant),
-    /// for the predictor; `known` of them are set.
+    /// The last `HISTORY` steps' mean accelerations (v₁ − v₀)/h, mean velocities Δq/h and
+    /// multipliers, newest first, with their step lengths (0 for the values at an instant
+    /// that seed the first step), for the predictor; `known` of them are set.
     hist_h: [f64; HISTORY],
     hist_acc: [Vec<f64>; HISTORY],
     hist_vbar: [Vec<f64>; HISTORY],
+    hist_lam: [Vec<f64>; HISTORY],
+    known: usize,
     /// This step's two predictions of Δq, and which one was better last step.
     pred_acc: Vec<f64>,
     pred_pos: Vec<f64>,
     pred_pos_valid: bool,
     positions_better: bool,
-    hist_lam: [Vec<f64>; HISTORY],
-    known: usize,
     ledger: StepLedger,
     total: StepLedger,
 }
@@ -127,8 +127,8 @@ fn load_bodies(k: &LoadKind) -> (BodyId, BodyId) {
     }
 }
 
-/// The direction c (on bodies a and b) of the correction that turns the midpoint
-/// gradient into a discrete gradient, and c·Δz: the mass metric on the bodies' relative
+/// The direction c (on bodies a and b) of the correction that turns the mean of the end
+/// gradients into a discrete gradient, and c·Δz: the mass metric on the bodies' relative
 /// translation (reduced mass) and on each one's rotation, so that the correction of a
 /// joint between two moving bodies puts equal and opposite forces on them and linear
 /// momentum is kept. With one body on the ground, its own mass.
@@ -209,12 +209,12 @@ impl Midpoint {
             hist_h: [0.0; HISTORY],
             hist_acc: std::array::from_fn(|_| vec![0.0; n]),
             hist_vbar: std::array::from_fn(|_| vec![0.0; n]),
+            hist_lam: std::array::from_fn(|_| vec![0.0; m]),
+            known: 0,
             pred_acc: vec![0.0; n],
             pred_pos: vec![0.0; n],
             pred_pos_valid: false,
             positions_better: false,
-            hist_lam: std::array::from_fn(|_| vec![0.0; m]),
-            known: 0,
             ledger: StepLedger::new(model),
             total: StepLedger::new(model),
         }
@@ -285,13 +285,14 @@ impl Midpoint {
     /// Two predictions of Δq are made, and the one that was closer to the converged Δq
     /// of the last step is used:
     /// - from the velocity and the mean acceleration: Δq = h q̇ + (h²/2) ā, with ā
-    ///   extrapolated linearly from the last two steps (third order for smooth motion);
-    /// - from positions only: Δq/h extrapolated linearly from the last two steps' mean
-    ///   velocities Δq/h. The midpoint rule keeps unresolved fast vibrations (a taut
+    ///   extrapolated from the last steps;
+    /// - from positions only: Δq/h extrapolated from the last steps' mean velocities
+    ///   Δq/h. The midpoint rule keeps unresolved fast vibrations (a taut
     ///   chain's) undamped; their velocities and accelerations flip from step to step
     ///   while the positions they move stay small, so this one wins there.
     ///
-    /// λ is extrapolated linearly from the last two steps.
+    /// Extrapolation is polynomial (Lagrange) through the last `HISTORY` steps, quadratic
+    /// once three are known; λ is extrapolated the same way.
     fn predict(&mut self, h: f64, qd: &[f64]) {
         let hh = 0.5 * h * h;
         // Lagrange extrapolation to this step's midpoint from the known values: a step's
