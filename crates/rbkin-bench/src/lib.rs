@@ -342,10 +342,12 @@ pub fn bench_options() -> SimOptions {
 /// The midpoint method as the benchmarks run it: one step per 1/240 s (no substeps), the
 /// default Newton and energy tolerances.
 pub fn midpoint_options() -> SimOptions {
-    SimOptions {
-        method: rbkin_core::simulate::Method::Midpoint(rbkin_core::midpoint::MidpointOptions { max_step: DT, ..Default::default() }),
-        ..SimOptions::default()
-    }
+    midpoint_options_with(Default::default())
+}
+
+/// [`midpoint_options`] with other tolerances (its `max_step` is set to [`DT`]).
+pub fn midpoint_options_with(m: rbkin_core::midpoint::MidpointOptions) -> SimOptions {
+    SimOptions { method: rbkin_core::simulate::Method::Midpoint(rbkin_core::midpoint::MidpointOptions { max_step: DT, ..m }), ..SimOptions::default() }
 }
 
 /// Steps `steps` × [`DT`] with `sim.advance(k * dt)`, reading the metrics after every step,

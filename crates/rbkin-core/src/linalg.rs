@@ -462,17 +462,7 @@ impl Envelope {
         if !self.fits(rows) {
             *self = Envelope::new(rows);
         }
-        for (r, row) in rows.iter().enumerate() {
-            for (slot, jac) in [(0, &row.ja), (1, &row.jb)] {
-                let x = 2 * r + slot;
-                let b = self.block_body[x] as usize;
-                self.g[x] = *jac;
-                self.wg[x] = if b == 0 { [0.0; 3] } else {
-                    let wb = &w[b - 1];
-                    [wb[0] * jac[0], wb[1] * jac[1], wb[2] * jac[2]]
-                };
-            }
-        }
+        self.fill_blocks(rows, rows, w);
         self.vals.iter_mut().for_each(|v| *v = 0.0);
         for &(k, x, y) in &self.terms {
             let (a, b) = (&self.g[x as usize], &self.wg[y as usize]);
@@ -515,6 +505,23 @@ impl Envelope {
         self.ok
     }
 
+    /// Per block of row r on its first (slot 0) or second body: `g` = the block of
+    /// `left[r]`, `wg` = W times the block of `right[r]` (zero on the ground).
+    #[inline(always)]
+    fn fill_blocks(&mut self, left: &[Row], right: &[Row], w: &[[f64; 3]]) {
+        for (r, (a, b)) in left.iter().zip(right).enumerate() {
+            for (slot, ja, jb) in [(0, &a.ja, &b.ja), (1, &a.jb, &b.jb)] {
+                let x = 2 * r + slot;
+                let body = self.block_body[x] as usize;
+                self.g[x] = *ja;
+                self.wg[x] = if body == 0 { [0.0; 3] } else {
+                    let wb = &w[body - 1];
+                    [wb[0] * jb[0], wb[1] * jb[1], wb[2] * jb[2]]
+                };
+            }
+        }
+    }
+
     /// Fills the unsymmetric S = A W Bᵀ, where the rows of A (`left`) and B (`right`) touch
     /// the same bodies as the rows the envelope was built for, and factors it as L U (L
     /// unit lower) without pivoting, inside the same envelope; false if a pivot is
@@ -528,19 +535,9 @@ impl Envelope {
             }
         }
         self.up.resize(self.vals.len(), 0.0);
-        // Per block: g = A's, wg = W B's. S(r, s) = a_r · W b_s summed over shared bodies:
-        // the lower entry (r, s) takes g[x] · wg[y], the upper one (s, r) g[y] · wg[x].
-        for r in 0..self.m {
-            for (slot, ja, jb) in [(0, &left[r].ja, &right[r].ja), (1, &left[r].jb, &right[r].jb)] {
-                let x = 2 * r + slot;
-                let b = self.block_body[x] as usize;
-                self.g[x] = *ja;
-                self.wg[x] = if b == 0 { [0.0; 3] } else {
-                    let wb = &w[b - 1];
-                    [wb[0] * jb[0], wb[1] * jb[1], wb[2] * jb[2]]
-                };
-            }
-        }
+        // S(r, s) = a_r · W b_s summed over shared bodies: the lower entry (r, s) takes
+        // g[x] · wg[y], the upper one (s, r) g[y] · wg[x].
+        self.fill_blocks(left, right, w);
         self.vals.iter_mut().for_each(|v| *v = 0.0);
         self.up.iter_mut().for_each(|v| *v = 0.0);
         for &(k, x, y) in &self.terms {
@@ -583,35 +580,7 @@ impl Envelope {
 
     /// Solves S y = b in place with the last [`Envelope::factor_lu`].
     pub fn solve_lu_mut(&mut self, b: &mut [f64]) {
-        let m = self.m;
-        let x = &mut self.work;
-        for r in 0..m {
-            x[self.pos[r]] = b[r];
-        }
-        let (lo, up) = (&self.vals, &self.up);
-        // L z = x (unit diagonal), by rows.
-        for i in 0..m {
-            let (fi, si) = (self.first[i], self.start[i]);
-            let (head, tail) = x.split_at_mut(i);
-            let mut acc = tail[0];
-            for (l, xk) in lo[si..si + i - fi].iter().zip(&head[fi..]) {
-                acc -= l * xk;
-            }
-            tail[0] = acc;
-        }
-        // U y = z, by columns.
-        for i in (0..m).rev() {
-            let (fi, si) = (self.first[i], self.start[i]);
-            let (head, tail) = x.split_at_mut(i);
-            let yi = tail[0] * self.dinv[i];
-            tail[0] = yi;
-            for (xk, u) in head[fi..].iter_mut().zip(&up[si..si + i - fi]) {
-                *xk -= u * yi;
-            }
-        }
-        for r in 0..m {
-            b[r] = x[self.pos[r]];
-        }
+        self.substitute::<true>(b);
     }
 
     /// True after a successful [`Envelope::factor`].
@@ -621,30 +590,39 @@ impl Envelope {
 
     /// Solves S y = b in place with the last factorization.
     pub fn solve_mut(&mut self, b: &mut [f64]) {
+        self.substitute::<false>(b);
+    }
+
+    /// Forward and back substitution in the factored ordering: with L Lᵀ (Cholesky: L's
+    /// diagonal is stored, and Lᵀ is read from the rows of L) or with L U (`LU`: L has a
+    /// unit diagonal, and U is stored by columns in `up`, its diagonal inverted in `dinv`).
+    /// `LU` is a constant so that each solve compiles to its own loops.
+    fn substitute<const LU: bool>(&mut self, b: &mut [f64]) {
         let m = self.m;
         let x = &mut self.work;
         for r in 0..m {
             x[self.pos[r]] = b[r];
         }
-        // L z = x
-        let vals = &self.vals;
+        let lo = &self.vals;
+        let up = if LU { &self.up } else { &self.vals };
+        // L z = x, by rows.
         for i in 0..m {
             let (fi, si) = (self.first[i], self.start[i]);
             let (head, tail) = x.split_at_mut(i);
             let mut acc = tail[0];
-            for (l, xk) in vals[si..si + i - fi].iter().zip(&head[fi..]) {
+            for (l, xk) in lo[si..si + i - fi].iter().zip(&head[fi..]) {
                 acc -= l * xk;
             }
-            tail[0] = acc * self.dinv[i];
+            tail[0] = if LU { acc } else { acc * self.dinv[i] };
         }
-        // Lᵀ y = z
+        // U y = z (U = Lᵀ for Cholesky), by columns.
         for i in (0..m).rev() {
             let (fi, si) = (self.first[i], self.start[i]);
             let (head, tail) = x.split_at_mut(i);
             let yi = tail[0] * self.dinv[i];
             tail[0] = yi;
-            for (xk, l) in head[fi..].iter_mut().zip(&vals[si..si + i - fi]) {
-                *xk -= l * yi;
+            for (xk, u) in head[fi..].iter_mut().zip(&up[si..si + i - fi]) {
+                *xk -= u * yi;
             }
         }
         for r in 0..m {

@@ -1,5 +1,9 @@
 //! Forward dynamics with the constraints held exactly.
 //!
+//! This module's integrator is below; [`SimOptions::method`] can pick the
+//! energy-conserving midpoint method of [`crate::midpoint`] instead, which the same
+//! [`Simulator`] drives (its ledger, samples and stats are shared).
+//!
 //! # Scheme
 //! The index-1 equations (the augmented system of [`crate::dynamics`]) give q̈(q, q̇, t).
 //! The state y = [q, q̇, U] (U: the work of each ledger entry, integrated with the motion)
@@ -124,8 +128,11 @@ pub struct Sample {
     pub max_violation: f64,
 }
 
-/// Why the midpoint method cannot run `model`, if it cannot.
-fn midpoint_unsupported(model: &Model, mass: &[[f64; 3]]) -> Option<String> {
+/// Why the midpoint method cannot run `model` with these options, if it cannot.
+fn midpoint_unsupported(model: &Model, mass: &[[f64; 3]], opts: &MidpointOptions) -> Option<String> {
+    if !(opts.max_step > 0.0 && opts.max_step.is_finite() && opts.tol > 0.0) {
+        return Some(format!("a step of {} s and a tolerance of {}", opts.max_step, opts.tol));
+    }
     if let Some((_, b)) = model.moving_bodies().zip(mass).find(|(_, m)| !(m[0] > 0.0 && m[2] > 0.0)).map(|(b, _)| b) {
         return Some(format!("body {} without mass or moment of inertia", b.name));
     }
@@ -146,6 +153,29 @@ enum Entry {
     Load(usize),
     Constraint(usize),
     Event(String),
+}
+
+impl Entry {
+    /// This entry's value among per-load and per-constraint values (powers or works);
+    /// events are entered when they fire, never integrated.
+    fn of(&self, load: &[f64], constraint: &[f64]) -> f64 {
+        match self {
+            Entry::Load(k) => load[*k],
+            Entry::Constraint(k) => constraint[*k],
+            Entry::Event(_) => 0.0,
+        }
+    }
+}
+
+/// The ledger's part of the state derivative: the power of each entry, then the impulse
+/// rates of each load.
+fn write_rates(tail: &mut [f64], entries: &[Entry], load_power: &[f64], constraint_power: &[f64], impulse_rates: &[[f64; 3]]) {
+    for (t, e) in tail.iter_mut().zip(entries) {
+        *t = e.of(load_power, constraint_power);
+    }
+    for (t, r) in tail[entries.len()..].chunks_exact_mut(3).zip(impulse_rates) {
+        t.copy_from_slice(r);
+    }
 }
 
 /// A simulation in progress.
@@ -287,11 +317,8 @@ impl<'m> Simulator<'m> {
             mid: None,
         };
         if let Method::Midpoint(mo) = s.opts.method {
-            if let Some(what) = midpoint_unsupported(model, &s.kin.mass) {
+            if let Some(what) = midpoint_unsupported(model, &s.kin.mass, &mo) {
                 return Err(SolveError::Unsupported { what, method: "the energy-conserving midpoint method".into() });
-            }
-            if !(mo.max_step > 0.0 && mo.max_step.is_finite() && mo.tol > 0.0) {
-                return Err(SolveError::Unsupported { what: format!("a step of {} s and a tolerance of {}", mo.max_step, mo.tol), method: "the midpoint method".into() });
             }
         }
         let sol = s.kin.solve_settled(&s.q, &s.qd, 0.0)?;
@@ -370,36 +397,12 @@ impl<'m> Simulator<'m> {
         d[..n].copy_from_slice(qd);
         let (head, tail) = d[n..].split_at_mut(n);
         if self.kin.accel_into(q, qd, t, head, &mut self.lp, &mut self.rates, &mut self.cp)? {
-            let mut x = 0;
-            for e in &self.entries {
-                tail[x] = match e {
-                    Entry::Load(k) => self.lp[*k],
-                    Entry::Constraint(k) => self.cp[*k],
-                    Entry::Event(_) => 0.0,
-                };
-                x += 1;
-            }
-            for r in &self.rates {
-                tail[x..x + 3].copy_from_slice(r);
-                x += 3;
-            }
+            write_rates(tail, &self.entries, &self.lp, &self.cp, &self.rates);
             return Ok(());
         }
         let sol = self.kin.solve(q, qd, t)?;
         head.copy_from_slice(&sol.qdd);
-        let mut x = 0;
-        for e in &self.entries {
-            tail[x] = match e {
-                Entry::Load(k) => sol.load_power[*k],
-                Entry::Constraint(k) => sol.constraint_power[*k],
-                Entry::Event(_) => 0.0,
-            };
-            x += 1;
-        }
-        for r in &sol.load_impulse_rate {
-            tail[x..x + 3].copy_from_slice(r);
-            x += 3;
-        }
+        write_rates(tail, &self.entries, &sol.load_power, &sol.constraint_power, &sol.load_impulse_rate);
         Ok(())
     }
 
@@ -686,12 +689,8 @@ impl<'m> Simulator<'m> {
                 let model = self.kin.model();
                 let ledger = mid.step(model, self.t, h, &mut self.q, &mut self.qd)?;
                 self.stats.substeps += 1;
-                for (x, e) in self.entries.iter().enumerate() {
-                    self.work[x] += match e {
-                        Entry::Load(l) => ledger.load_work[*l],
-                        Entry::Constraint(c) => ledger.constraint_work[*c],
-                        Entry::Event(_) => 0.0,
-                    };
+                for (w, e) in self.work.iter_mut().zip(&self.entries) {
+                    *w += e.of(&ledger.load_work, &ledger.constraint_work);
                 }
                 for (i, d) in self.impulse.iter_mut().zip(&ledger.load_impulse) {
                     for j in 0..3 {

@@ -8,45 +8,17 @@
 //! - what it cannot run is refused with a clear error.
 #![cfg(feature = "midpoint")]
 
+mod mechanisms;
+
+use mechanisms::{chain, free_chain, load, momenta, worst_energy_drift};
 use proptest::prelude::*;
 use rbkin_core::midpoint::MidpointOptions;
 use rbkin_core::simulate::{Method, SimOptions, Simulator};
 use rbkin_core::SolveError;
 use serde_json::json;
 
-fn load(v: serde_json::Value) -> rbkin_core::Scene {
-    match rbkin_core::load(&v.to_string()) {
-        Ok(s) => s,
-        Err(e) => panic!("scene does not load: {e}\n{v}"),
-    }
-}
-
 fn midpoint(step: f64) -> SimOptions {
     SimOptions { method: Method::Midpoint(MidpointOptions { max_step: step, ..MidpointOptions::default() }), ..SimOptions::default() }
-}
-
-/// A chain of rods pinned to the ground at the origin, laid out at the given angles, with
-/// optional springs from each link's end to a ground point.
-fn chain(lens: &[f64], angles: &[f64], spring: Option<f64>, gravity: bool) -> serde_json::Value {
-    let mut bodies = Vec::new();
-    let mut joints = Vec::new();
-    let mut loads = Vec::new();
-    let (mut x, mut y) = (0.0, 0.0);
-    for (i, (l, a)) in lens.iter().zip(angles).enumerate() {
-        let (x1, y1) = (x + l * a.cos(), y + l * a.sin());
-        bodies.push(json!({ "name": format!("L{i}"), "position": [(x + x1) / 2.0, (y + y1) / 2.0],
-            "mass": l, "inertia": l * l * l / 12.0, "points": { "P": [x, y], "Q": [x1, y1] } }));
-        let prev = if i == 0 { "ground.O".to_string() } else { format!("L{}.Q", i - 1) };
-        joints.push(json!({ "type": "pin", "name": format!("J{i}"), "a": format!("L{i}.P"), "b": prev }));
-        if let Some(k) = spring {
-            loads.push(json!({ "type": "spring", "name": format!("S{i}"), "a": format!("L{i}.Q"), "b": "ground.A", "stiffness": k, "free_length": 0.2 }));
-        }
-        x = x1;
-        y = y1;
-    }
-    json!({ "format": "rbkin-scene", "version": 1, "gravity": if gravity { [0.0, -9.81] } else { [0.0, 0.0] },
-        "ground": { "points": { "O": [0, 0], "A": [0.3, -0.4] } },
-        "bodies": bodies, "joints": joints, "loads": loads })
 }
 
 proptest! {
@@ -65,13 +37,8 @@ proptest! {
     ) {
         let scene = load(chain(&lens, &angles[..lens.len()], k, true));
         let mut sim = Simulator::new(&scene.model, midpoint(step)).expect("starts");
-        let e0 = sim.mechanical_energy();
         let scale = lens.iter().sum::<f64>().powi(2) * 9.81 + k.unwrap_or(0.0) * 0.5;
-        let mut worst: f64 = 0.0;
-        for s in 1..=40 {
-            sim.advance(s as f64 * 0.05).expect("advances");
-            worst = worst.max((sim.mechanical_energy() - e0).abs());
-        }
+        let worst = worst_energy_drift(&mut sim, 0.05, 40);
         prop_assert!(worst <= 1e-9 * scale, "energy drift {worst} (scale {scale})");
         prop_assert!(sim.energy().residual.abs() <= 1e-9 * scale);
         prop_assert!(sim.max_violation <= 1e-11, "violation {}", sim.max_violation);
@@ -86,21 +53,12 @@ proptest! {
         angles in prop::collection::vec(-3.0f64..3.0, 4),
         v in prop::collection::vec(-1.0f64..1.0, 8),
     ) {
-        let mut sc = chain(&lens, &angles[..lens.len()], None, false);
-        sc["joints"].as_array_mut().expect("joints").remove(0);
-        for (i, b) in sc["bodies"].as_array_mut().expect("bodies").iter_mut().enumerate() {
-            b["velocity"] = json!([v[2 * i], v[2 * i + 1]]);
-            b["omega"] = json!(v[(2 * i + 3) % 8] * 3.0);
-        }
-        let scene = load(sc);
+        let scene = load(free_chain(&lens, &angles[..lens.len()], &v));
         let mut sim = Simulator::new(&scene.model, midpoint(1.0 / 240.0)).expect("starts");
-        let mass = sim.kinetics().mass.clone();
-        let p0 = rbkin_core::dynamics::linear_momentum(&mass, &sim.qd);
-        let h0 = rbkin_core::dynamics::angular_momentum(&mass, &sim.q, &sim.qd, Default::default());
+        let (p0, h0) = momenta(&mut sim);
         let e0 = sim.mechanical_energy();
         sim.advance(1.0).expect("advances");
-        let p1 = rbkin_core::dynamics::linear_momentum(&mass, &sim.qd);
-        let h1 = rbkin_core::dynamics::angular_momentum(&mass, &sim.q, &sim.qd, Default::default());
+        let (p1, h1) = momenta(&mut sim);
         let scale = 1.0 + p0.norm() + h0.abs();
         prop_assert!((p1 - p0).norm() <= 1e-12 * scale, "linear momentum {p0:?} -> {p1:?}");
         prop_assert!((h1 - h0).abs() <= 1e-6 * scale, "angular momentum {h0} -> {h1}");

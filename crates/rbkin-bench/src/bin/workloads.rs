@@ -12,7 +12,7 @@
 use clap::Parser;
 use rbkin_bench::{measure_with, median, time_loop, Workload, DT, STEPS};
 use rbkin_core::midpoint::MidpointOptions;
-use rbkin_core::simulate::{Method, SimOptions};
+use rbkin_core::simulate::SimOptions;
 use serde_json::{json, Value};
 use std::time::Instant;
 
@@ -70,7 +70,7 @@ impl Args {
 
     /// The midpoint method, one step per 1/240 s.
     fn midpoint_options(&self) -> SimOptions {
-        SimOptions { method: Method::Midpoint(MidpointOptions { max_step: DT, tol: self.newton_tol, energy_tol: self.energy_tol, ..MidpointOptions::default() }), ..SimOptions::default() }
+        rbkin_bench::midpoint_options_with(MidpointOptions { tol: self.newton_tol, energy_tol: self.energy_tol, ..MidpointOptions::default() })
     }
 
     /// The methods to run, with their names in the output.

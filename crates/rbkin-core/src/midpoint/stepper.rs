@@ -112,7 +112,6 @@ pub(crate) struct Midpoint {
     /// This step's two predictions of Δq, and which one was better last step.
     pred_acc: Vec<f64>,
     pred_pos: Vec<f64>,
-    pred_pos_valid: bool,
     positions_better: bool,
     ledger: StepLedger,
     total: StepLedger,
@@ -213,7 +212,6 @@ impl Midpoint {
             known: 0,
             pred_acc: vec![0.0; n],
             pred_pos: vec![0.0; n],
-            pred_pos_valid: false,
             positions_better: false,
             ledger: StepLedger::new(model),
             total: StepLedger::new(model),
@@ -312,7 +310,7 @@ impl Midpoint {
         for (k, d) in self.pred_acc.iter_mut().enumerate() {
             *d = h * qd[k] + hh * ex(&self.hist_acc, k);
         }
-        let positions = p >= 2;
+        let positions = self.positions_predicted();
         if positions {
             for (k, d) in self.pred_pos.iter_mut().enumerate() {
                 *d = h * ex(&self.hist_vbar, k);
@@ -322,7 +320,12 @@ impl Midpoint {
         for k in 0..self.lam.len() {
             self.lam[k] = ex(&self.hist_lam, k);
         }
-        self.pred_pos_valid = positions;
+    }
+
+    /// True when the history holds two steps, so that `predict` also predicted from
+    /// positions (`known` changes only when a step is accepted).
+    fn positions_predicted(&self) -> bool {
+        self.known >= 2
     }
 
     /// One step of length h without splitting: Ok(true) and the state moved when Newton
@@ -610,7 +613,7 @@ impl Midpoint {
 
     /// Moves the state to the converged iterate and records the step.
     fn accept(&mut self, model: &Model, t0: f64, h: f64, q: &mut [f64], qd: &mut [f64], violation: f64) {
-        if self.pred_pos_valid {
+        if self.positions_predicted() {
             let miss = |p: &[f64]| p.iter().zip(&self.dq).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             self.positions_better = miss(&self.pred_pos) < miss(&self.pred_acc);
         }

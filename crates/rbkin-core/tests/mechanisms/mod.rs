@@ -1,0 +1,72 @@
+//! Random mechanisms shared by the kinetics property tests of both integrators
+//! (`kinetics_properties.rs`, `midpoint.rs`): a pinned chain of rods with optional
+//! springs, the same chain cut free and set spinning, and the energy and momenta read
+//! from a simulator.
+
+#![allow(dead_code)]
+
+use rbkin_core::math::Vec2;
+use rbkin_core::simulate::Simulator;
+use serde_json::json;
+
+/// Loads a scene, panicking with the scene and the error when it does not load.
+pub fn load(v: serde_json::Value) -> rbkin_core::Scene {
+    match rbkin_core::load(&v.to_string()) {
+        Ok(s) => s,
+        Err(e) => panic!("scene does not load: {e}\n{v}"),
+    }
+}
+
+/// A chain of `lens.len()` rods pinned to the ground at the origin, laid out at the given
+/// angles, with optional springs from each link's end to a ground point.
+pub fn chain(lens: &[f64], angles: &[f64], spring: Option<f64>, gravity: bool) -> serde_json::Value {
+    let mut bodies = Vec::new();
+    let mut joints = Vec::new();
+    let mut loads = Vec::new();
+    let (mut x, mut y) = (0.0, 0.0);
+    for (i, (l, a)) in lens.iter().zip(angles).enumerate() {
+        let (x1, y1) = (x + l * a.cos(), y + l * a.sin());
+        bodies.push(json!({ "name": format!("L{i}"), "position": [(x + x1) / 2.0, (y + y1) / 2.0],
+            "mass": l, "inertia": l * l * l / 12.0, "points": { "P": [x, y], "Q": [x1, y1] } }));
+        let prev = if i == 0 { "ground.O".to_string() } else { format!("L{}.Q", i - 1) };
+        joints.push(json!({ "type": "pin", "name": format!("J{i}"), "a": format!("L{i}.P"), "b": prev }));
+        if let Some(k) = spring {
+            loads.push(json!({ "type": "spring", "name": format!("S{i}"), "a": format!("L{i}.Q"), "b": "ground.A", "stiffness": k, "free_length": 0.2 }));
+        }
+        x = x1;
+        y = y1;
+    }
+    json!({ "format": "rbkin-scene", "version": 1, "gravity": if gravity { [0.0, -9.81] } else { [0.0, 0.0] },
+        "ground": { "points": { "O": [0, 0], "A": [0.3, -0.4] } },
+        "bodies": bodies, "joints": joints, "loads": loads })
+}
+
+/// The chain without its ground pin and without gravity, its links given velocities and
+/// spins from `v` (8 numbers): no external force acts on it.
+pub fn free_chain(lens: &[f64], angles: &[f64], v: &[f64]) -> serde_json::Value {
+    let mut sc = chain(lens, angles, None, false);
+    sc["joints"].as_array_mut().expect("joints").remove(0);
+    for (i, b) in sc["bodies"].as_array_mut().expect("bodies").iter_mut().enumerate() {
+        b["velocity"] = json!([v[2 * i], v[2 * i + 1]]);
+        b["omega"] = json!(v[(2 * i + 3) % 8] * 3.0);
+    }
+    sc
+}
+
+/// Σ m v and the angular momentum about the origin now.
+pub fn momenta(sim: &mut Simulator) -> (Vec2, f64) {
+    let mass = sim.kinetics().mass.clone();
+    (rbkin_core::dynamics::linear_momentum(&mass, &sim.qd), rbkin_core::dynamics::angular_momentum(&mass, &sim.q, &sim.qd, Default::default()))
+}
+
+/// The largest |T + V − (T + V)(0)| seen when the simulator is advanced to `every`,
+/// 2 `every`, … `times` × `every`.
+pub fn worst_energy_drift(sim: &mut Simulator, every: f64, times: usize) -> f64 {
+    let e0 = sim.mechanical_energy();
+    (1..=times)
+        .map(|k| {
+            sim.advance(k as f64 * every).expect("advances");
+            (sim.mechanical_energy() - e0).abs()
+        })
+        .fold(0.0, f64::max)
+}
