@@ -55,7 +55,7 @@
 //! Φq in the angles), without which the iteration diverges on a chain under high tension.
 //! Its Schur complement J₁ M̃⁻¹ J̄ᵀ has the pattern of the explicit integrator's banded
 //! J M⁻¹ Jᵀ and is factored in the same envelope, by LU without pivoting
-//! ([`Envelope::factor_lu`]: it is a small perturbation of a positive definite matrix), so
+//! ([`crate::linalg::Envelope::factor_lu`]: it is a small perturbation of a positive definite matrix), so
 //! a step costs time linear in the number of bodies. The matrix is kept while the residual
 //! falls at least fourfold per iteration and rebuilt at the current iterate when it does
 //! not; a step that still does not converge is split in two halves.
