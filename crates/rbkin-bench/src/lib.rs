@@ -4,6 +4,8 @@
 //!
 //! - joint violation: for each pin, the distance between the two bodies' world anchor
 //!   points, read from q with the model's pin definitions;
+//! - joint velocity gap: for each pin, the speed of one body's anchor point relative to
+//!   the other's, read from q and q̇ (zero for velocities that respect the joints);
 //! - energy: E = Σ ½ m |v_G|² + ½ I ω² + m g y_G with the masses of the workload
 //!   definition (m = ρL, I = mL²/12) and G the midpoint of each rod's two end points
 //!   (so it does not rely on the loader putting the frame origin at G);
@@ -271,6 +273,14 @@ impl<'m> Meter<'m> {
             .fold(0.0, f64::max)
     }
 
+    /// Largest relative speed |v_a − v_b| of a pin's two anchor points, m/s.
+    pub fn joint_velocity_gap(&self, q: &[f64], qd: &[f64]) -> f64 {
+        self.pins
+            .iter()
+            .map(|(ba, la, bb, lb)| (Frame::of(*ba, q, qd, &[]).vel(*la) - Frame::of(*bb, q, qd, &[]).vel(*lb)).norm())
+            .fold(0.0, f64::max)
+    }
+
     /// E = Σ ½ m |v_G|² + ½ I ω² + m g y_G, with G the midpoint of each rod's ends, J.
     pub fn energy(&self, q: &[f64], qd: &[f64]) -> f64 {
         self.bodies
@@ -315,6 +325,8 @@ pub struct Metrics {
     pub max_joint_violation_m: f64,
     /// Step at which it happened.
     pub max_joint_violation_step: usize,
+    /// Max over joints and steps of the anchor points' relative speed, m/s.
+    pub max_joint_velocity_gap_mps: f64,
     /// Max over steps of |E − E(0)| / scale.
     pub max_energy_drift: f64,
     /// Step at which it happened.
@@ -371,6 +383,7 @@ pub fn measure_with(w: &Workload, model: &Model, steps: usize, opts: SimOptions)
             m.max_joint_violation_m = v;
             m.max_joint_violation_step = k;
         }
+        m.max_joint_velocity_gap_mps = m.max_joint_velocity_gap_mps.max(meter.joint_velocity_gap(&sim.q, &sim.qd));
         let d = (meter.energy(&sim.q, &sim.qd) - e0) / scale;
         if !(d.abs() <= m.max_energy_drift) {
             m.max_energy_drift = d.abs();

@@ -1,5 +1,5 @@
 //! Each workload scene loads as specified in WORKLOADS.md, and a short run by each method
-//! keeps its pins closed and its energy. Expected values come from WORKLOADS.md, never from our own output.
+//! keeps its pins closed (in position and velocity) and its energy. Expected values come from WORKLOADS.md, never from our own output.
 //!
 //! Short runs are 24 steps (0.1 s); in debug builds the chains of 8 links and more take 4
 //! (a debug 1/240 s step of the 8-link chain costs about 0.1–0.3 s, and loading the
@@ -19,6 +19,7 @@ fn short_run(w: &Workload, model: &rbkin_core::Model) {
         assert_eq!(m.steps, steps);
         assert!(m.max_joint_violation_m <= 1e-9, "{} ({method}): joints open by {} m", w.name, m.max_joint_violation_m);
         assert!(m.max_energy_drift.is_finite() && m.max_energy_drift < 1e-6, "{} ({method}): energy drift {}", w.name, m.max_energy_drift);
+        assert!(m.max_joint_velocity_gap_mps <= 1e-9, "{} ({method}): joints slide apart at {} m/s", w.name, m.max_joint_velocity_gap_mps);
     }
 }
 

@@ -38,15 +38,29 @@
 //! dampers) are evaluated at the midpoint (q̄, Δq/h, t̄).
 //!
 //! # Energy
-//! M is constant in absolute coordinates, so ½ (v₁ + v₀)ᵀ M (v₁ − v₀) = T₁ − T₀, and with
-//! v₁ + v₀ = 2 Δq / h the momentum balance gives
-//! T₁ − T₀ = Q̄·Δq − λᵀ Φ̄ Δq = −ΔV + U_nc + λᵀ Φ̄ₜ h, because Φ(q₀) = Φ(q₁) = 0. So
+//! M is constant in absolute coordinates, so ½ (v* + v₀)ᵀ M (v* − v₀) = T(v*) − T₀, and
+//! with v* + v₀ = 2 Δq / h (v* the trapezoidal end velocity) the momentum balance gives
+//! T(v*) − T₀ = Q̄·Δq − λᵀ Φ̄ Δq = −ΔV + U_nc + λᵀ Φ̄ₜ h, because Φ(q₀) = Φ(q₁) = 0. So
 //! T + V − U is conserved to the Newton tolerance at any step size: the energy error does
 //! not grow with the length of the run, and the joint gaps stay at the tolerance. The
 //! motion itself is second order (errors in phase, not in energy). A joint between two
 //! moving bodies puts equal and opposite forces on them (its ∇Φ and its correction both
 //! do), so without external forces linear momentum is conserved exactly too; angular
 //! momentum only to the third-order error of the corrections.
+//!
+//! # Velocities
+//! v* meets the velocity constraints only on average over the step, Φ̄ (v₀ + v*) = −2 Φ̄ₜ,
+//! so each step would pass its defect on to the next with the sign flipped: on a chain
+//! whipping at 1/240 s steps the joints' two sides would move apart at tens of m/s (in
+//! velocity, not in position), holding up to a quarter of the energy, and the multipliers
+//! would ring from step to step. So the end velocity v₁ is v* projected in the mass
+//! metric onto Φq(q₁) v + Φₜ = 0 by an impulse through the joints, which meets the
+//! velocity constraints exactly; the drivers' share of that impulse's work is booked to
+//! them, and the defect's own energy (O(h⁴) a step) is given back by scaling the free
+//! motion in the null space of Φq, away from the rigid motions whose momenta are
+//! conserved. So energy, linear momentum and both constraint levels all hold; a step
+//! whose free motion is too small to take the defect is split.
+//! (`stepper::Midpoint::end_velocities` has the formulas.)
 //!
 //! # Solve
 //! Newton's method on (Δq, λ) with the matrix `[M̃, (h²/2) J̄ᵀ; J₁, 0]`: J₁ = Φq(q₁) and

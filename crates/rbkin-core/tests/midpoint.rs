@@ -10,7 +10,7 @@
 
 mod mechanisms;
 
-use mechanisms::{chain, free_chain, load, momenta, worst_energy_drift};
+use mechanisms::{chain, free_chain, load, momenta, velocity_defect, worst_drift_and_defect};
 use proptest::prelude::*;
 use rbkin_core::midpoint::MidpointOptions;
 use rbkin_core::simulate::{Method, SimOptions, Simulator};
@@ -27,7 +27,10 @@ proptest! {
     // Conservative chains with springs, at 1/30 s steps (the fastest motions here turn
     // several radians per step): T + V stays within 1e-9 of its start over 2 s, relative
     // to m g L + the springs' scale, and the joints stay closed. Dormand–Prince's property
-    // test allows 1e-7 at its tightest tolerance.
+    // test allows 1e-7 at its tightest tolerance. The velocities meet the joints'
+    // velocity constraints too: the trapezoidal velocities alone do not (one case here
+    // had joints sliding apart at 0.014 m/s, and the 128-link chain of WORKLOADS.md
+    // reaches 66 m/s).
     #[test]
     fn energy_is_conserved_at_any_step(
         lens in prop::collection::vec(0.1f64..0.6, 1..4),
@@ -38,8 +41,9 @@ proptest! {
         let scene = load(chain(&lens, &angles[..lens.len()], k, true));
         let mut sim = Simulator::new(&scene.model, midpoint(step)).expect("starts");
         let scale = lens.iter().sum::<f64>().powi(2) * 9.81 + k.unwrap_or(0.0) * 0.5;
-        let worst = worst_energy_drift(&mut sim, 0.05, 40);
+        let (worst, defect) = worst_drift_and_defect(&mut sim, 0.05, 40);
         prop_assert!(worst <= 1e-9 * scale, "energy drift {worst} (scale {scale})");
+        prop_assert!(defect <= 1e-10, "velocity constraints off by {defect} m/s");
         prop_assert!(sim.energy().residual.abs() <= 1e-9 * scale);
         prop_assert!(sim.max_violation <= 1e-11, "violation {}", sim.max_violation);
     }
@@ -64,6 +68,7 @@ proptest! {
         prop_assert!((h1 - h0).abs() <= 1e-6 * scale, "angular momentum {h0} -> {h1}");
         let e1 = sim.mechanical_energy();
         prop_assert!((e1 - e0).abs() <= 1e-9 * (1.0 + e0.abs()), "energy {e0} -> {e1}");
+        prop_assert!(velocity_defect(&sim) <= 1e-10, "velocity constraints off by {} m/s", velocity_defect(&sim));
     }
 }
 
@@ -103,6 +108,7 @@ fn the_ledger_balances_with_drivers_and_dampers() {
         assert!((wm - wd).abs() <= 5e-3 * wd.abs().max(0.01), "{name}: midpoint {wm} J, Dormand–Prince {wd} J");
     }
     assert!(mid.max_violation <= 1e-11, "violation {}", mid.max_violation);
+    assert!(velocity_defect(&mid) <= 1e-10, "velocity constraints (with the driver's) off by {}", velocity_defect(&mid));
 }
 
 /// The four-bar of WORKLOADS.md at t = 0.5 s against Dormand–Prince at rtol 1e-11: the

@@ -127,6 +127,7 @@ fn run_one(w: &Workload, args: &Args, method: &str, opts: &SimOptions) -> Value 
         "step_time_us_runs": per_step,
         "max_joint_violation_m": m.max_joint_violation_m,
         "max_joint_violation_at_step": m.max_joint_violation_step,
+        "max_joint_velocity_gap_mps": m.max_joint_velocity_gap_mps,
         "initial_joint_violation_m": m.initial_joint_violation_m,
         "max_energy_drift": m.max_energy_drift,
         "max_energy_drift_at_step": m.max_energy_drift_step,

@@ -4,7 +4,7 @@
 //! Φq = [I, k×ρ_P | −I, −k×ρ_Q]
 //! γ = ω_i² ρ_P − ω_j² ρ_Q  (= −d̈₀)
 //!
-//! Each row is the projection of d on a world axis ([`terms::projection`] with a world
+//! Each row is the projection of d on a world axis ([`super::terms::projection`] with a world
 //! direction), which gives exactly these blocks.
 
 use super::terms::{projection, DirOn, Pair};

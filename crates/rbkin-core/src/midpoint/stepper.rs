@@ -52,6 +52,12 @@ const MOMENTUM_TOL: f64 = 100.0;
 /// Steps whose first Newton matrix reuses the joint curvatures of an earlier one.
 const CURVATURE_REUSE: usize = 4;
 
+/// Largest change of the free motion's kinetic energy, as a fraction of it, that the
+/// end-velocity step may make to give back the energy of the velocity-constraint defect;
+/// a step that needs more is split. (The workloads need at most 3.6 %, on the 8-link chain
+/// as it whips; a resolved motion needs far less: 1.7e-5 on the four-bar.)
+const MAX_RESCALE: f64 = 0.25;
+
 /// Steps the predictor extrapolates from (3: quadratically).
 const HISTORY: usize = 3;
 
@@ -90,6 +96,18 @@ pub(crate) struct Midpoint {
     env: Option<Envelope>,
     /// 1 / M̃ per body.
     w: Vec<[f64; 3]>,
+    /// 1 / M per body, and the factored Φq(q₁) M⁻¹ Φqᵀ of the end-velocity step.
+    wmass: Vec<[f64; 3]>,
+    env_v: Option<Envelope>,
+    /// The end velocities v₁, and the velocity step's multipliers and free-motion part.
+    v1: Vec<f64>,
+    mu_v: Vec<f64>,
+    eps_v: Vec<f64>,
+    mu_t: Vec<f64>,
+    vfree: Vec<f64>,
+    /// The rigid motions (translations along x and y, rotation about the origin) along
+    /// which no load acts, whose momenta the scheme then conserves.
+    unloaded: [bool; 3],
     dq: Vec<f64>,
     q1: Vec<f64>,
     qm: Vec<f64>,
@@ -149,6 +167,72 @@ fn correction_direction(a: BodyId, b: BodyId, dq: &[f64], mass: &[f64]) -> ([f64
     (ca, cb, den)
 }
 
+/// x += s M⁻¹ Jᵀ μ for the rows J (`w`: 1 / M per moving body).
+fn add_weighted_rows(rows: &[Row], mu: &[f64], w: &[[f64; 3]], s: f64, x: &mut [f64]) {
+    for (row, m) in rows.iter().zip(mu) {
+        for (body, g) in [(row.a, row.ja), (row.b, row.jb)] {
+            if let Some(c) = body.col() {
+                let wb = &w[c / 3];
+                for k in 0..3 {
+                    x[c + k] += s * wb[k] * g[k] * m;
+                }
+            }
+        }
+    }
+}
+
+/// Removes from v (in the null space of the rows) its M-orthogonal projection on the
+/// rigid motions whose momenta are conserved: the translations along x and y and the
+/// rotation about the origin (body k at (x, y) moves by (−y, x, 1)), each only when no
+/// load acts along it (`unloaded`) and the rows annihilate it (a free mechanism, or one
+/// pinned to the ground at the origin for the rotation). What is left is M-orthogonal to
+/// them, so scaling it keeps the momenta those motions measure (Σ m v and the angular
+/// momentum about the origin).
+fn remove_rigid_part(rows: &[Row], mass: &[f64], q: &[f64], unloaded: [bool; 3], v: &mut [f64]) {
+    let nb = mass.len() / 3;
+    let mode = |i: usize, k: usize| -> [f64; 3] {
+        match i {
+            0 => [1.0, 0.0, 0.0],
+            1 => [0.0, 1.0, 0.0],
+            _ => [-q[3 * k + 1], q[3 * k], 1.0],
+        }
+    };
+    // Which modes the rows annihilate (to a tolerance above the joints' own rounding).
+    let mut free = unloaded;
+    for (i, f) in free.iter_mut().enumerate().filter(|(_, f)| **f) {
+        let size = (0..nb).map(|k| mode(i, k).iter().fold(0.0f64, |a, x| a.max(x.abs()))).fold(1.0f64, f64::max);
+        *f = rows.iter().all(|r| {
+            let dot = |body: crate::model::BodyId, g: &[f64; 3]| {
+                body.col().map(|c| {
+                    let u = mode(i, c / 3);
+                    g[0] * u[0] + g[1] * u[1] + g[2] * u[2]
+                })
+            };
+            (dot(r.a, &r.ja).unwrap_or(0.0) + dot(r.b, &r.jb).unwrap_or(0.0)).abs() <= 1e-9 * size
+        });
+    }
+    if !free.iter().any(|f| *f) {
+        return;
+    }
+    let mut gram = nalgebra::Matrix3::<f64>::identity();
+    let mut rhs = nalgebra::Vector3::<f64>::zeros();
+    for i in (0..3).filter(|i| free[*i]) {
+        rhs[i] = (0..nb).map(|k| (0..3).map(|j| mode(i, k)[j] * mass[3 * k + j] * v[3 * k + j]).sum::<f64>()).sum();
+        for l in (0..3).filter(|l| free[*l]) {
+            gram[(i, l)] = (0..nb).map(|k| (0..3).map(|j| mode(i, k)[j] * mass[3 * k + j] * mode(l, k)[j]).sum::<f64>()).sum();
+        }
+    }
+    let Some(c) = gram.lu().solve(&rhs) else { return };
+    for k in 0..nb {
+        for i in (0..3).filter(|i| free[*i]) {
+            let u = mode(i, k);
+            for j in 0..3 {
+                v[3 * k + j] -= c[i] * u[j];
+            }
+        }
+    }
+}
+
 fn fill_frames(out: &mut Vec<Frame>, nbodies: usize, q: &[f64], qd: &[f64]) {
     out.clear();
     out.extend((0..nbodies).map(|k| Frame::of(BodyId(k), q, qd, &[])));
@@ -195,6 +279,17 @@ impl Midpoint {
             curv_age: CURVATURE_REUSE,
             env: None,
             w: vec![[0.0; 3]; mass.len()],
+            wmass: mass.iter().map(|m| [1.0 / m[0], 1.0 / m[1], 1.0 / m[2]]).collect(),
+            env_v: None,
+            v1: vec![0.0; n],
+            mu_v: vec![0.0; m],
+            eps_v: vec![0.0; m],
+            mu_t: vec![0.0; m],
+            vfree: vec![0.0; n],
+            unloaded: {
+                let none = model.loads.is_empty();
+                [none && g.x == 0.0, none && g.y == 0.0, none && g.x == 0.0 && g.y == 0.0]
+            },
             dq: vec![0.0; n],
             q1: vec![0.0; n],
             qm: vec![0.0; n],
@@ -370,11 +465,15 @@ impl Midpoint {
             // Converged: the joints close and the momentum balance holds to the tolerance
             // (after at least one update, so that λ belongs to this step), and so does the
             // energy balance: its defect is (2/h²) Δqᵀ r₁ − λᵀ (Φ(q₁) − Φ(q₀)).
-            // Rounding can keep the defect above a tight share, so two iterations past the
-            // position tolerance are the most it gets.
+            // Rounding can keep the defect above a tight share, and the matrix leaves out
+            // the springs' stiffness (so a stiff spring slows convergence to linear), so
+            // four iterations past the position tolerance are the most it gets.
             let within = updated && res_phi <= self.opts.tol && res_q <= MOMENTUM_TOL * self.opts.tol;
             polish = if within { polish + 1 } else { 0 };
-            if within && (polish > 2 || self.energy_defect(h).abs() <= energy_tol) {
+            if within && (polish > 4 || self.energy_defect(h).abs() <= energy_tol) {
+                if !self.end_velocities(h, qd, energy_tol) {
+                    return Ok(false);
+                }
                 self.accept(model, t0, h, q, qd, res_phi);
                 return Ok(true);
             }
@@ -611,6 +710,73 @@ impl Midpoint {
         }
     }
 
+    /// The end velocities v₁ (into `v1`) of the converged step.
+    ///
+    /// The trapezoidal v* = 2Δq/h − v₀ meets the joints' velocity constraints only on
+    /// average over the step (Φ̄ (v₀ + v*) = −2 Φ̄ₜ), so each step would hand its defect
+    /// to the next with the sign flipped, and a chain whipping at 1/240 s steps builds up
+    /// relative joint speeds of tens of m/s that hold a fifth of its energy. So v* is
+    /// projected in the mass metric onto Φq(q₁) v + Φₜ = 0 by the impulse −Φqᵀ μ:
+    ///
+    /// ```text
+    /// v_c = v* − M⁻¹ Φqᵀ μ,    S μ = ε,    S = Φq M⁻¹ Φqᵀ,    ε = Φq v* + Φₜ.
+    /// ```
+    ///
+    /// The impulse does the work T(v_c) − T(v*) = μᵀΦₜ − ½ μᵀε. The first part is the
+    /// drivers' (their rows' μ times their imposed rates), booked to them in the ledger.
+    /// The second is the defect's energy, O(h⁴) a step, which the step gives back to the
+    /// free motion so that the energy balance stays exact: v_c splits M-orthogonally into
+    /// the part the drivers impose, v_p = −M⁻¹ Φqᵀ S⁻¹ Φₜ, the rigid motions whose momenta
+    /// are conserved (see [`remove_rigid_part`]), and the rest, v_d, which is scaled by β
+    /// with β² = 1 + ½ μᵀε / T(v_d). Scaling a vector of the null space keeps the velocity
+    /// constraints, and M-orthogonality keeps the other parts' momenta and energies.
+    ///
+    /// False, to split the step, when the scaling would change T(v_d) by more than
+    /// `MAX_RESCALE` of it (there is too little free motion to take the defect) and the
+    /// defect is above the step's energy tolerance.
+    fn end_velocities(&mut self, h: f64, v0: &[f64], energy_tol: f64) -> bool {
+        for ((v, d), a) in self.v1.iter_mut().zip(&self.dq).zip(v0) {
+            *v = 2.0 * d / h - a;
+        }
+        if self.rows1.is_empty() {
+            return true;
+        }
+        let env = self.env_v.get_or_insert_with(|| Envelope::new(&self.rows1));
+        if !env.factor(&self.rows1, &self.wmass) {
+            return false;
+        }
+        for (b, r) in self.mu_v.iter_mut().zip(&self.rows1) {
+            *b = crate::linalg::row_dot(r, &self.v1) + r.phi_t;
+        }
+        self.eps_v.copy_from_slice(&self.mu_v);
+        env.solve_mut(&mut self.mu_v);
+        add_weighted_rows(&self.rows1, &self.mu_v, &self.wmass, -1.0, &mut self.v1);
+        let defect: f64 = 0.5 * self.mu_v.iter().zip(&self.eps_v).map(|(m, e)| m * e).sum::<f64>();
+        if defect == 0.0 {
+            return true;
+        }
+        // The free motion v_h = v_c − v_p.
+        self.vfree.copy_from_slice(&self.v1);
+        if self.rows1.iter().any(|r| r.phi_t != 0.0) {
+            for (b, r) in self.mu_t.iter_mut().zip(&self.rows1) {
+                *b = r.phi_t;
+            }
+            env.solve_mut(&mut self.mu_t);
+            add_weighted_rows(&self.rows1, &self.mu_t, &self.wmass, 1.0, &mut self.vfree);
+        }
+        remove_rigid_part(&self.rows1, &self.mass, &self.q1, self.unloaded, &mut self.vfree);
+        let t_d: f64 = self.mass.iter().zip(&self.vfree).map(|(m, x)| 0.5 * m * x * x).sum();
+        let raise = defect / t_d;
+        if raise.is_finite() && raise.abs() <= MAX_RESCALE {
+            let s = (1.0 + raise).sqrt() - 1.0;
+            for (v, d) in self.v1.iter_mut().zip(&self.vfree) {
+                *v += s * d;
+            }
+            return true;
+        }
+        defect.abs() <= energy_tol
+    }
+
     /// Moves the state to the converged iterate and records the step.
     fn accept(&mut self, model: &Model, t0: f64, h: f64, q: &mut [f64], qd: &mut [f64], violation: f64) {
         if self.positions_predicted() {
@@ -622,7 +788,7 @@ impl Midpoint {
         self.hist_lam.rotate_right(1);
         self.hist_h.rotate_right(1);
         for k in 0..q.len() {
-            let v1 = 2.0 * self.dq[k] / h - qd[k];
+            let v1 = self.v1[k];
             self.hist_acc[0][k] = (v1 - qd[k]) / h;
             self.hist_vbar[0][k] = self.dq[k] / h;
             q[k] = self.q1[k];
@@ -635,7 +801,9 @@ impl Midpoint {
         for (ci, c) in model.constraints.iter().enumerate() {
             self.ledger.constraint_work[ci] = 0.0;
             for _ in 0..c.kind.rows() {
-                self.ledger.constraint_work[ci] += self.lam[r] * self.rowsbar[r].phi_t * h;
+                // The step's multipliers over Δq, and the end-velocity impulse (see
+                // `end_velocities`).
+                self.ledger.constraint_work[ci] += self.lam[r] * self.rowsbar[r].phi_t * h + self.mu_v[r] * self.rows1[r].phi_t;
                 r += 1;
             }
         }

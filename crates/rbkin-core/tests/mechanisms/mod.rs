@@ -70,3 +70,22 @@ pub fn worst_energy_drift(sim: &mut Simulator, every: f64, times: usize) -> f64 
         })
         .fold(0.0, f64::max)
 }
+
+/// The largest velocity-constraint residual |Φq q̇ + Φₜ| now (m/s for a pin's rows): the
+/// joints' relative velocity where they should have none.
+pub fn velocity_defect(sim: &Simulator) -> f64 {
+    let mut kin = rbkin_core::kinematics::Kinematics::new(sim.model(), Default::default());
+    let rows = kin.eval(&sim.q, &sim.qd, sim.t).expect("rows evaluate");
+    rows.iter().map(|r| (rbkin_core::linalg::row_dot(r, &sim.qd) + r.phi_t).abs()).fold(0.0, f64::max)
+}
+
+/// [`worst_energy_drift`] together with the largest [`velocity_defect`] at the same times.
+pub fn worst_drift_and_defect(sim: &mut Simulator, every: f64, times: usize) -> (f64, f64) {
+    let e0 = sim.mechanical_energy();
+    (1..=times)
+        .map(|k| {
+            sim.advance(k as f64 * every).expect("advances");
+            ((sim.mechanical_energy() - e0).abs(), velocity_defect(sim))
+        })
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a.max(x), b.max(y)))
+}
