@@ -74,8 +74,8 @@
 //! falls at least fourfold per iteration and rebuilt at the current iterate when it does
 //! not; a step that still does not converge is split in two halves.
 //!
-//! The predictor extrapolates the last three steps (quadratically), from accelerations or
-//! from positions, whichever predicted the last step better.
+//! The predictor extrapolates the last two steps (linearly), from accelerations or from
+//! positions, whichever predicted the last step better.
 
 #[cfg(feature = "midpoint")]
 mod stepper;

@@ -58,8 +58,11 @@ const CURVATURE_REUSE: usize = 4;
 /// as it whips; a resolved motion needs far less: 1.7e-5 on the four-bar.)
 const MAX_RESCALE: f64 = 0.25;
 
-/// Steps the predictor extrapolates from (3: quadratically).
-const HISTORY: usize = 3;
+/// Steps the predictor extrapolates from (2: linearly). With the end velocities on the
+/// velocity constraints, a quadratic extrapolation cost 9 % more instructions on the 8-
+/// and 128-link chains (it overshoots the whipping tip, which the step does not resolve)
+/// and saved 3 % on the four-bar.
+const HISTORY: usize = 2;
 
 /// Workspace of the midpoint method for one model.
 pub(crate) struct Midpoint {
@@ -380,12 +383,11 @@ impl Midpoint {
     /// - from the velocity and the mean acceleration: Δq = h q̇ + (h²/2) ā, with ā
     ///   extrapolated from the last steps;
     /// - from positions only: Δq/h extrapolated from the last steps' mean velocities
-    ///   Δq/h. The midpoint rule keeps unresolved fast vibrations (a taut
-    ///   chain's) undamped; their velocities and accelerations flip from step to step
-    ///   while the positions they move stay small, so this one wins there.
+    ///   Δq/h, which wins now and then (where the step does not resolve the motion, or
+    ///   near the turning points of the four-bar's rocker).
     ///
-    /// Extrapolation is polynomial (Lagrange) through the last `HISTORY` steps, quadratic
-    /// once three are known; λ is extrapolated the same way.
+    /// Extrapolation is polynomial (Lagrange) through the last `HISTORY` steps, linear
+    /// once two are known; λ is extrapolated the same way.
     fn predict(&mut self, h: f64, qd: &[f64]) {
         let hh = 0.5 * h * h;
         // Lagrange extrapolation to this step's midpoint from the known values: a step's
