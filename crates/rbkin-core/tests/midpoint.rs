@@ -111,17 +111,15 @@ fn the_ledger_balances_with_drivers_and_dampers() {
     assert!(velocity_defect(&mid) <= 1e-10, "velocity constraints (with the driver's) off by {}", velocity_defect(&mid));
 }
 
-/// The four-bar of WORKLOADS.md at t = 0.5 s against Dormand–Prince at rtol 1e-11: the
-/// error falls by 4 (between 3 and 5) each time the step is halved, and it is small.
-#[test]
-fn the_motion_converges_at_second_order() {
+/// The four-bar of WORKLOADS.md, its crank driven at `rate` rad/s if given.
+fn four_bar(rate: Option<f64>) -> rbkin_core::Scene {
     let (a, b) = ((0.05, 0.0866025404), (0.301600765044, 0.249994875050));
     let rod = |name: &str, p: (&str, (f64, f64)), q: (&str, (f64, f64)), m: f64| {
         let l = ((q.1 .0 - p.1 .0).powi(2) + (q.1 .1 - p.1 .1).powi(2)).sqrt();
         json!({ "name": name, "position": [(p.1 .0 + q.1 .0) / 2.0, (p.1 .1 + q.1 .1) / 2.0], "mass": m, "inertia": m * l * l / 12.0,
             "points": { p.0: [p.1 .0, p.1 .1], q.0: [q.1 .0, q.1 .1] } })
     };
-    let scene = load(json!({
+    let mut sc = json!({
         "format": "rbkin-scene", "version": 1, "gravity": [0.0, -9.81],
         "ground": { "points": { "O2": [0, 0], "O4": [0.3, 0] } },
         "bodies": [rod("crank", ("O2", (0.0, 0.0)), ("A", a), 0.1), rod("coupler", ("A", a), ("B", b), 0.3), rod("rocker", ("O4", (0.3, 0.0)), ("B", b), 0.25)],
@@ -131,7 +129,18 @@ fn the_motion_converges_at_second_order() {
             { "type": "pin", "a": "coupler.B", "b": "rocker.B" },
             { "type": "pin", "a": "rocker.O4", "b": "ground.O4" }
         ]
-    }));
+    });
+    if let Some(rate) = rate {
+        sc["drivers"] = json!([{ "name": "motor", "target": { "type": "angle", "body": "crank" }, "law": { "type": "rate", "rate": rate } }]);
+    }
+    load(sc)
+}
+
+/// The four-bar of WORKLOADS.md at t = 0.5 s against Dormand–Prince at rtol 1e-11: the
+/// error falls by 4 (between 3 and 5) each time the step is halved, and it is small.
+#[test]
+fn the_motion_converges_at_second_order() {
+    let scene = four_bar(None);
     let mut reference = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
     reference.advance(0.5).expect("advances");
     let error = |step: f64| {
@@ -145,6 +154,27 @@ fn the_motion_converges_at_second_order() {
         assert!((3.0..=5.0).contains(&ratio), "errors {errors:?}: ratio {ratio}");
     }
     assert!(errors[2] < 1e-3, "errors {errors:?}");
+}
+
+/// The same four-bar with its crank driven (no free motion at all): the end-velocity step
+/// has no free motion to give the projection's energy to, so the driver's share is
+/// booked to the driver and the rest (O(h⁴) a step) must stay within the energy
+/// tolerance; the ledger closes, the velocities meet the constraints, and no step fails.
+#[test]
+fn a_fully_driven_mechanism_keeps_its_ledger_and_its_velocity_constraints() {
+    let scene = four_bar(Some(6.0));
+    let mut mid = Simulator::new(&scene.model, midpoint(1.0 / 240.0)).expect("starts");
+    let mut dp = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
+    mid.advance(5.0).expect("advances");
+    dp.advance(5.0).expect("advances");
+    let (em, ed) = (mid.energy(), dp.energy());
+    assert!(em.residual.abs() <= 1e-9, "ledger residual {} J", em.residual);
+    assert!(velocity_defect(&mid) <= 1e-10, "velocity constraints off by {}", velocity_defect(&mid));
+    // The motion is imposed, so the driver's work is the same for both methods up to the
+    // midpoint method's phase error in the energy (second order).
+    let (wm, wd) = (em.work[0].1, ed.work[0].1);
+    assert!((wm - wd).abs() <= 1e-3 * wd.abs().max(0.01), "driver work: midpoint {wm} J, Dormand–Prince {wd} J");
+    assert!(mid.stats.midpoint.splits < 50, "{:?}", mid.stats.midpoint);
 }
 
 /// A very stiff spring at a step 30 times its period: Newton's method needs the step

@@ -105,6 +105,8 @@ pub(crate) struct Midpoint {
     /// The end velocities v₁, and the velocity step's multipliers and free-motion part.
     v1: Vec<f64>,
     mu_v: Vec<f64>,
+    /// Energy of the velocity defect booked to each driver row (see `end_velocities`).
+    defect_booked: Vec<f64>,
     eps_v: Vec<f64>,
     mu_t: Vec<f64>,
     vfree: Vec<f64>,
@@ -286,6 +288,7 @@ impl Midpoint {
             env_v: None,
             v1: vec![0.0; n],
             mu_v: vec![0.0; m],
+            defect_booked: vec![0.0; m],
             eps_v: vec![0.0; m],
             mu_t: vec![0.0; m],
             vfree: vec![0.0; n],
@@ -733,13 +736,16 @@ impl Midpoint {
     /// with β² = 1 + ½ μᵀε / T(v_d). Scaling a vector of the null space keeps the velocity
     /// constraints, and M-orthogonality keeps the other parts' momenta and energies.
     ///
-    /// False, to split the step, when the scaling would change T(v_d) by more than
-    /// `MAX_RESCALE` of it (there is too little free motion to take the defect) and the
-    /// defect is above the step's energy tolerance.
+    /// When the scaling would change T(v_d) by more than `MAX_RESCALE` of it (too little
+    /// free motion to take the defect: a mechanism its drivers move entirely), the
+    /// drivers take the defect's energy instead, booked in proportion to their rates.
+    /// Without drivers, false, to split the step, if the defect is also above the step's
+    /// energy tolerance.
     fn end_velocities(&mut self, h: f64, v0: &[f64], energy_tol: f64) -> bool {
         for ((v, d), a) in self.v1.iter_mut().zip(&self.dq).zip(v0) {
             *v = 2.0 * d / h - a;
         }
+        self.defect_booked.iter_mut().for_each(|x| *x = 0.0);
         if self.rows1.is_empty() {
             return true;
         }
@@ -776,6 +782,16 @@ impl Midpoint {
             }
             return true;
         }
+        // Too little free motion (a mechanism the drivers move entirely, or one at rest
+        // between them): the drivers, which impose the motion, take the defect's energy
+        // in proportion to their rates.
+        let rates: f64 = self.rows1.iter().map(|r| r.phi_t.abs()).sum();
+        if rates > 0.0 {
+            for (b, r) in self.defect_booked.iter_mut().zip(&self.rows1) {
+                *b = defect * r.phi_t.abs() / rates;
+            }
+            return true;
+        }
         defect.abs() <= energy_tol
     }
 
@@ -805,7 +821,7 @@ impl Midpoint {
             for _ in 0..c.kind.rows() {
                 // The step's multipliers over Δq, and the end-velocity impulse (see
                 // `end_velocities`).
-                self.ledger.constraint_work[ci] += self.lam[r] * self.rowsbar[r].phi_t * h + self.mu_v[r] * self.rows1[r].phi_t;
+                self.ledger.constraint_work[ci] += self.lam[r] * self.rowsbar[r].phi_t * h + self.mu_v[r] * self.rows1[r].phi_t - self.defect_booked[r];
                 r += 1;
             }
         }
