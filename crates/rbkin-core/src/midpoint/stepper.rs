@@ -554,8 +554,17 @@ impl Midpoint {
         let dq = &self.dq;
         let mass = &self.mass;
         let q1 = &self.q1;
+        // A joint's rows share their two bodies, so their direction is found once.
+        let mut last: Option<((BodyId, BodyId), ([f64; 3], [f64; 3], f64))> = None;
         for (r, bar) in self.rowsbar.iter_mut().enumerate() {
-            let (ca, cb, den) = correction_direction(bar.a, bar.b, dq, mass);
+            let (ca, cb, den) = match last {
+                Some((pair, dir)) if pair == (bar.a, bar.b) => dir,
+                _ => {
+                    let dir = correction_direction(bar.a, bar.b, dq, mass);
+                    last = Some(((bar.a, bar.b), dir));
+                    dir
+                }
+            };
             let (mut lin, mut scale) = (0.0, 1.0f64);
             for (body, g) in [(bar.a, bar.ja), (bar.b, bar.jb)] {
                 if let Some(c) = body.col() {
