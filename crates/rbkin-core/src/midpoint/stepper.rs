@@ -58,6 +58,12 @@ const CURVATURE_REUSE: usize = 4;
 /// as it whips; a resolved motion needs far less: 1.7e-5 on the four-bar.)
 const MAX_RESCALE: f64 = 0.25;
 
+/// The Newton matrix is rebuilt at the current iterate when an iteration with it cut the
+/// residual by less than this factor: a fresh matrix converges quadratically, so a smaller
+/// cut means it has gone stale. (0.05 takes 3 % fewer instructions than 0.25 on the 8- and
+/// 128-link chains and the same on the four-bar; 0.1 and 0.02 fall in between.)
+const REBUILD_BELOW: f64 = 0.05;
+
 /// Steps the predictor extrapolates from (2: linearly). With the end velocities on the
 /// velocity constraints, a quadratic extrapolation cost 9 % more instructions on the 8-
 /// and 128-link chains (it overshoots the whipping tip, which the step does not resolve)
@@ -485,7 +491,7 @@ impl Midpoint {
             let res = res_phi.max(res_q);
             // Rebuild the matrix at the start, after `iterations_per_matrix` iterations with
             // it, or when the residual stopped falling fast.
-            if polish == 0 && (since_matrix >= self.opts.iterations_per_matrix || (since_matrix > 0 && res > 0.25 * last)) {
+            if polish == 0 && (since_matrix >= self.opts.iterations_per_matrix || (since_matrix > 0 && res > REBUILD_BELOW * last)) {
                 if !self.factor(model, t0 + h, h, since_matrix == usize::MAX)? {
                     return Ok(false);
                 }
