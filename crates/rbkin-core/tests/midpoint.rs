@@ -21,6 +21,16 @@ fn midpoint(step: f64) -> SimOptions {
     SimOptions { method: Method::Midpoint(MidpointOptions { max_step: step, ..MidpointOptions::default() }), ..SimOptions::default() }
 }
 
+/// The model simulated to `until` by the midpoint method at 1/240 s steps and by
+/// Dormand–Prince at its defaults.
+fn both_methods(model: &rbkin_core::Model, until: f64) -> (Simulator<'_>, Simulator<'_>) {
+    let mut mid = Simulator::new(model, midpoint(1.0 / 240.0)).expect("starts");
+    let mut dp = Simulator::new(model, SimOptions::default()).expect("starts");
+    mid.advance(until).expect("advances");
+    dp.advance(until).expect("advances");
+    (mid, dp)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(16))]
 
@@ -96,10 +106,7 @@ fn the_ledger_balances_with_drivers_and_dampers() {
             { "type": "force", "name": "push", "at": "bob.B", "vector": [0.3, 0.0] }
         ]
     }));
-    let mut mid = Simulator::new(&scene.model, midpoint(1.0 / 240.0)).expect("starts");
-    let mut dp = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
-    mid.advance(2.0).expect("advances");
-    dp.advance(2.0).expect("advances");
+    let (mid, dp) = both_methods(&scene.model, 2.0);
     let (em, ed) = (mid.energy(), dp.energy());
     assert!(em.residual.abs() <= 1e-10, "ledger residual {}", em.residual);
     assert_eq!(em.work.len(), 4, "{:?}", em.work);
@@ -157,16 +164,14 @@ fn the_motion_converges_at_second_order() {
 }
 
 /// The same four-bar with its crank driven (no free motion at all): the end-velocity step
-/// has no free motion to give the projection's energy to, so the driver's share is
-/// booked to the driver and the rest (O(h⁴) a step) must stay within the energy
-/// tolerance; the ledger closes, the velocities meet the constraints, and no step fails.
+/// has no free motion to give the defect's energy to, so the driver takes it (with its
+/// share of the projection's work); the ledger closes, the velocities meet the
+/// constraints, the driver's work is Dormand–Prince's, and steps are not split (22 702
+/// splits in 1200 steps when the defect had to fit the energy tolerance instead).
 #[test]
 fn a_fully_driven_mechanism_keeps_its_ledger_and_its_velocity_constraints() {
     let scene = four_bar(Some(6.0));
-    let mut mid = Simulator::new(&scene.model, midpoint(1.0 / 240.0)).expect("starts");
-    let mut dp = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
-    mid.advance(5.0).expect("advances");
-    dp.advance(5.0).expect("advances");
+    let (mid, dp) = both_methods(&scene.model, 5.0);
     let (em, ed) = (mid.energy(), dp.energy());
     assert!(em.residual.abs() <= 1e-9, "ledger residual {} J", em.residual);
     assert!(velocity_defect(&mid) <= 1e-10, "velocity constraints off by {}", velocity_defect(&mid));
