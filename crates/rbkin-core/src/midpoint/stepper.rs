@@ -54,8 +54,9 @@ const CURVATURE_REUSE: usize = 4;
 
 /// Largest change of the free motion's kinetic energy, as a fraction of it, that the
 /// end-velocity step may make to give back the energy of the velocity-constraint defect;
-/// a step that needs more is split. (The workloads need at most 3.6 %, on the 8-link chain
-/// as it whips; a resolved motion needs far less: 1.7e-5 on the four-bar.)
+/// beyond it the drivers take the energy, or without drivers the step is split. (The
+/// workloads needed at most 3.6 %, on the 8-link chain as it whips; the four-bar at most
+/// 1.7e-5.)
 const MAX_RESCALE: f64 = 0.25;
 
 /// The Newton matrix is rebuilt at the current iterate when an iteration with it cut the
@@ -155,12 +156,15 @@ fn load_bodies(k: &LoadKind) -> (BodyId, BodyId) {
     }
 }
 
+/// A correction direction: its parts on the two bodies and c·Δz.
+type Direction = ([f64; 3], [f64; 3], f64);
+
 /// The direction c (on bodies a and b) of the correction that turns the mean of the end
 /// gradients into a discrete gradient, and c·Δz: the mass metric on the bodies' relative
 /// translation (reduced mass) and on each one's rotation, so that the correction of a
 /// joint between two moving bodies puts equal and opposite forces on them and linear
 /// momentum is kept. With one body on the ground, its own mass.
-fn correction_direction(a: BodyId, b: BodyId, dq: &[f64], mass: &[f64]) -> ([f64; 3], [f64; 3], f64) {
+fn correction_direction(a: BodyId, b: BodyId, dq: &[f64], mass: &[f64]) -> Direction {
     let rot = |body: BodyId| body.col().map(|c| mass[c + 2] * dq[c + 2]).unwrap_or(0.0);
     let (ra, rb) = (rot(a), rot(b));
     let (ca, cb) = match (a.col(), b.col()) {
@@ -561,7 +565,7 @@ impl Midpoint {
         let mass = &self.mass;
         let q1 = &self.q1;
         // A joint's rows share their two bodies, so their direction is found once.
-        let mut last: Option<((BodyId, BodyId), ([f64; 3], [f64; 3], f64))> = None;
+        let mut last: Option<((BodyId, BodyId), Direction)> = None;
         for (r, bar) in self.rowsbar.iter_mut().enumerate() {
             let (ca, cb, den) = match last {
                 Some((pair, dir)) if pair == (bar.a, bar.b) => dir,
