@@ -356,15 +356,7 @@ impl<'m> Kinetics<'m> {
         env.solve_mut(&mut lambda);
         // q̈ = M⁻¹ (Q − Jᵀ λ)
         let mut force = applied.to_vec();
-        for (r, l) in rows.iter().zip(&lambda) {
-            for (body, g) in [(r.a, r.ja), (r.b, r.jb)] {
-                if let Some(c) = body.col() {
-                    for d in 0..3 {
-                        force[c + d] -= g[d] * l;
-                    }
-                }
-            }
-        }
+        crate::linalg::add_rows_t(rows, &lambda, -1.0, &mut force);
         let qdd = (0..n).map(|k| force[k] * w[k / 3][k % 3]).collect();
         Ok((qdd, lambda))
     }
@@ -408,16 +400,7 @@ impl<'m> Kinetics<'m> {
         if let Some(env) = f.env.as_mut() {
             env.solve_mut(b);
         }
-        for (r, l) in self.kin.rows().iter().zip(b.iter()) {
-            for (body, g) in [(r.a, r.ja), (r.b, r.jb)] {
-                if let Some(c) = body.col() {
-                    let w = &f.w[c / 3];
-                    for d in 0..3 {
-                        x[c + d] += w[d] * g[d] * l;
-                    }
-                }
-            }
-        }
+        crate::linalg::add_weighted_rows_t(self.kin.rows(), b, &f.w, 1.0, x);
     }
 
     /// q̈ at (q, q̇, t) without allocating, by the Schur complement

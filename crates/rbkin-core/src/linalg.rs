@@ -191,6 +191,37 @@ pub fn row_dot(r: &Row, x: &[f64]) -> f64 {
     s
 }
 
+/// x += s Φqᵀ μ: the rows' transposes times a vector (the companion of [`row_dot`]).
+#[inline]
+pub fn add_rows_t(rows: &[Row], mu: &[f64], s: f64, x: &mut [f64]) {
+    for (r, m) in rows.iter().zip(mu) {
+        let f = s * m;
+        for (b, g) in [(r.a, r.ja), (r.b, r.jb)] {
+            if let Some(c) = b.col() {
+                for (xk, gk) in x[c..c + 3].iter_mut().zip(g) {
+                    *xk += gk * f;
+                }
+            }
+        }
+    }
+}
+
+/// x += s M⁻¹ Φqᵀ μ, with `w` the weights 1 / M of each moving body (body k + 1 at
+/// `w[k]`).
+#[inline]
+pub fn add_weighted_rows_t(rows: &[Row], mu: &[f64], w: &[[f64; 3]], s: f64, x: &mut [f64]) {
+    for (r, m) in rows.iter().zip(mu) {
+        let f = s * m;
+        for (b, g) in [(r.a, r.ja), (r.b, r.jb)] {
+            if let Some(c) = b.col() {
+                for ((xk, gk), wk) in x[c..c + 3].iter_mut().zip(g).zip(&w[c / 3]) {
+                    *xk += wk * gk * f;
+                }
+            }
+        }
+    }
+}
+
 /// The rows in body order (by the lowest, then the highest moving body a row touches), so
 /// a chain's matrix is banded: the place of each row.
 fn body_places(rows: &[Row]) -> Vec<usize> {
@@ -657,17 +688,22 @@ mod tests {
             .collect()
     }
 
-    /// The envelope solve against a dense solve of J W Jᵀ y = b, for a chain, a closed
-    /// loop with a driver listed last, and rows listed out of body order.
-    #[test]
-    fn envelope_solves_like_dense() {
-        let mut seed = 7;
-        let cases: Vec<(usize, Vec<(usize, usize)>)> = vec![
+    /// (bodies, the body pair of each row) of a 12-link chain, a closed loop with a driver
+    /// listed last, and rows listed out of body order.
+    fn patterns() -> Vec<(usize, Vec<(usize, usize)>)> {
+        vec![
             (12, (1..=12).flat_map(|k| [(k, k - 1), (k, k - 1)]).collect()),
             (3, vec![(1, 0), (1, 0), (2, 1), (2, 1), (3, 2), (3, 2), (3, 0), (3, 0), (1, 0)]),
             (4, vec![(4, 3), (2, 0), (4, 0), (1, 2), (3, 1), (4, 2), (2, 0), (1, 0), (3, 4), (1, 0), (3, 2)]),
-        ];
-        for (nb, pairs) in cases {
+        ]
+    }
+
+    /// The envelope solve against a dense solve of J W Jᵀ y = b, on the three
+    /// [`patterns`].
+    #[test]
+    fn envelope_solves_like_dense() {
+        let mut seed = 7;
+        for (nb, pairs) in patterns() {
             let rows = rows_between(&pairs, &mut seed);
             let w: Vec<[f64; 3]> = (0..nb).map(|_| [1.0 + lcg(&mut seed).abs(), 1.5, 0.5 + lcg(&mut seed).abs()]).collect();
             let j = dense(&rows, 3 * nb);
@@ -698,12 +734,7 @@ mod tests {
     #[test]
     fn envelope_lu_solves_like_dense() {
         let mut seed = 11;
-        let cases: Vec<(usize, Vec<(usize, usize)>)> = vec![
-            (12, (1..=12).flat_map(|k| [(k, k - 1), (k, k - 1)]).collect()),
-            (3, vec![(1, 0), (1, 0), (2, 1), (2, 1), (3, 2), (3, 2), (3, 0), (3, 0), (1, 0)]),
-            (4, vec![(4, 3), (2, 0), (4, 0), (1, 2), (3, 1), (4, 2), (2, 0), (1, 0), (3, 4), (1, 0), (3, 2)]),
-        ];
-        for (nb, pairs) in cases {
+        for (nb, pairs) in patterns() {
             let a = rows_between(&pairs, &mut seed);
             let b: Vec<Row> = a
                 .iter()

@@ -6,7 +6,7 @@
 
 mod mechanisms;
 
-use mechanisms::{chain, free_chain, load, momenta, worst_energy_drift};
+use mechanisms::{chain, chain_energy_scale, free_chain, load, momenta, worst_energy_drift};
 use proptest::prelude::*;
 use rbkin_core::simulate::{SimOptions, Simulator};
 use serde_json::json;
@@ -24,7 +24,7 @@ proptest! {
     ) {
         let scene = load(chain(&lens, &angles[..lens.len()], k, true));
         let mut sim = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
-        let scale = lens.iter().sum::<f64>().powi(2) * 9.81 + k.unwrap_or(0.0) * 0.5;
+        let scale = chain_energy_scale(&lens, k);
         let worst = worst_energy_drift(&mut sim, 0.025, 40);
         prop_assert!(worst <= 1e-7 * scale, "energy drift {worst} (scale {scale})");
         prop_assert!(sim.energy().residual.abs() <= 1e-7 * scale);

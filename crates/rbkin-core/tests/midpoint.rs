@@ -10,7 +10,7 @@
 
 mod mechanisms;
 
-use mechanisms::{chain, free_chain, load, momenta, velocity_defect, worst_drift_and_defect};
+use mechanisms::{chain, chain_energy_scale, free_chain, load, momenta, velocity_defect, worst_drift_and_defect};
 use proptest::prelude::*;
 use rbkin_core::midpoint::MidpointOptions;
 use rbkin_core::simulate::{Method, SimOptions, Simulator};
@@ -50,7 +50,7 @@ proptest! {
     ) {
         let scene = load(chain(&lens, &angles[..lens.len()], k, true));
         let mut sim = Simulator::new(&scene.model, midpoint(step)).expect("starts");
-        let scale = lens.iter().sum::<f64>().powi(2) * 9.81 + k.unwrap_or(0.0) * 0.5;
+        let scale = chain_energy_scale(&lens, k);
         let (worst, defect) = worst_drift_and_defect(&mut sim, 0.05, 40);
         prop_assert!(worst <= 1e-9 * scale, "energy drift {worst} (scale {scale})");
         prop_assert!(defect <= 1e-10, "velocity constraints off by {defect} m/s");

@@ -182,18 +182,9 @@ fn correction_direction(a: BodyId, b: BodyId, dq: &[f64], mass: &[f64]) -> Direc
     (ca, cb, den)
 }
 
-/// x += s M⁻¹ Jᵀ μ for the rows J (`w`: 1 / M per moving body).
-fn add_weighted_rows(rows: &[Row], mu: &[f64], w: &[[f64; 3]], s: f64, x: &mut [f64]) {
-    for (row, m) in rows.iter().zip(mu) {
-        for (body, g) in [(row.a, row.ja), (row.b, row.jb)] {
-            if let Some(c) = body.col() {
-                let wb = &w[c / 3];
-                for k in 0..3 {
-                    x[c + k] += s * wb[k] * g[k] * m;
-                }
-            }
-        }
-    }
+/// ½ vᵀ M v with M flattened (m, m, I per moving body).
+fn kinetic(mass: &[f64], v: &[f64]) -> f64 {
+    mass.iter().zip(v).map(|(m, x)| 0.5 * m * x * x).sum()
 }
 
 /// Removes from v (in the null space of the rows) its M-orthogonal projection on the
@@ -458,7 +449,7 @@ impl Midpoint {
         // energy scale proportional to the step, so that the ledger's error over a run
         // does not depend on the step length.
         let scale = {
-            let kinetic: f64 = self.mass.iter().zip(qd.iter()).map(|(m, v)| 0.5 * m * v * v).sum();
+            let kinetic = kinetic(&self.mass, qd);
             let gravity: f64 = self.gravity.iter().zip(q.iter()).map(|(f, x)| (f * x).abs()).sum();
             kinetic + gravity + self.v0.iter().map(|v| v.abs()).sum::<f64>()
         };
@@ -516,11 +507,11 @@ impl Midpoint {
         2.0 / (h * h) * work - gap
     }
 
-    /// 1 / M̃ of coordinate k (as factored).
+    /// 1 / M̃ of coordinate k (as factored; 1 / M before the first factorization).
     fn wk(&self, k: usize) -> f64 {
         match self.w.get(k / 3) {
             Some(w) if w[k % 3] > 0.0 => w[k % 3],
-            _ => 1.0 / self.mass[k],
+            _ => self.wmass[k / 3][k % 3],
         }
     }
 
@@ -596,16 +587,7 @@ impl Midpoint {
         for k in 0..n {
             self.r1[k] = self.mass[k] * (dq[k] - h * v0[k]) - hh * self.qbar[k];
         }
-        for (bar, lam) in self.rowsbar.iter().zip(&self.lam) {
-            let s = hh * lam;
-            for (body, g) in [(bar.a, bar.ja), (bar.b, bar.jb)] {
-                if let Some(c) = body.col() {
-                    for (r, gk) in self.r1[c..c + 3].iter_mut().zip(g) {
-                        *r += s * gk;
-                    }
-                }
-            }
-        }
+        crate::linalg::add_rows_t(&self.rowsbar, &self.lam, hh, &mut self.r1);
         Ok(())
     }
 
@@ -717,15 +699,7 @@ impl Midpoint {
         }
         env.solve_lu_mut(&mut self.b);
         self.scratch.copy_from_slice(&self.r1);
-        for (row, mu) in self.rowsj.iter().zip(&self.b) {
-            for (body, g) in [(row.a, row.ja), (row.b, row.jb)] {
-                if let Some(c) = body.col() {
-                    for (x, gk) in self.scratch[c..c + 3].iter_mut().zip(g) {
-                        *x += gk * mu;
-                    }
-                }
-            }
-        }
+        crate::linalg::add_rows_t(&self.rowsj, &self.b, 1.0, &mut self.scratch);
         for k in 0..self.dq.len() {
             self.dq[k] -= self.w[k / 3][k % 3] * self.scratch[k];
         }
@@ -777,22 +751,23 @@ impl Midpoint {
         }
         self.eps_v.copy_from_slice(&self.mu_v);
         env.solve_mut(&mut self.mu_v);
-        add_weighted_rows(&self.rows1, &self.mu_v, &self.wmass, -1.0, &mut self.v1);
+        crate::linalg::add_weighted_rows_t(&self.rows1, &self.mu_v, &self.wmass, -1.0, &mut self.v1);
         let defect: f64 = 0.5 * self.mu_v.iter().zip(&self.eps_v).map(|(m, e)| m * e).sum::<f64>();
         if defect == 0.0 {
             return true;
         }
         // The free motion v_h = v_c − v_p.
+        let rates: f64 = self.rows1.iter().map(|r| r.phi_t.abs()).sum();
         self.vfree.copy_from_slice(&self.v1);
-        if self.rows1.iter().any(|r| r.phi_t != 0.0) {
+        if rates > 0.0 {
             for (b, r) in self.mu_t.iter_mut().zip(&self.rows1) {
                 *b = r.phi_t;
             }
             env.solve_mut(&mut self.mu_t);
-            add_weighted_rows(&self.rows1, &self.mu_t, &self.wmass, 1.0, &mut self.vfree);
+            crate::linalg::add_weighted_rows_t(&self.rows1, &self.mu_t, &self.wmass, 1.0, &mut self.vfree);
         }
         remove_rigid_part(&self.rows1, &self.mass, &self.q1, self.unloaded, &mut self.vfree);
-        let t_d: f64 = self.mass.iter().zip(&self.vfree).map(|(m, x)| 0.5 * m * x * x).sum();
+        let t_d = kinetic(&self.mass, &self.vfree);
         let raise = defect / t_d;
         if raise.is_finite() && raise.abs() <= MAX_RESCALE {
             let s = (1.0 + raise).sqrt() - 1.0;
@@ -804,7 +779,6 @@ impl Midpoint {
         // Too little free motion (a mechanism the drivers move entirely, or one at rest
         // between them): the drivers, which impose the motion, take the defect's energy
         // in proportion to their rates.
-        let rates: f64 = self.rows1.iter().map(|r| r.phi_t.abs()).sum();
         if rates > 0.0 {
             for (b, r) in self.defect_booked.iter_mut().zip(&self.rows1) {
                 *b = defect * r.phi_t.abs() / rates;

@@ -41,6 +41,12 @@ pub fn chain(lens: &[f64], angles: &[f64], spring: Option<f64>, gravity: bool) -
         "bodies": bodies, "joints": joints, "loads": loads })
 }
 
+/// The energy scale of [`chain`]: m g L of the whole chain (ρ = 1 kg/m) plus ½ k (1 m)² for
+/// the springs.
+pub fn chain_energy_scale(lens: &[f64], spring: Option<f64>) -> f64 {
+    lens.iter().sum::<f64>().powi(2) * 9.81 + spring.unwrap_or(0.0) * 0.5
+}
+
 /// The chain without its ground pin and without gravity, its links given velocities and
 /// spins from `v` (8 numbers): no external force acts on it.
 pub fn free_chain(lens: &[f64], angles: &[f64], v: &[f64]) -> serde_json::Value {
