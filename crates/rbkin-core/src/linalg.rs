@@ -181,6 +181,7 @@ impl Factored {
 }
 
 /// Φq row times a vector.
+#[inline]
 pub fn row_dot(r: &Row, x: &[f64]) -> f64 {
     let mut s = 0.0;
     for (b, g) in [(r.a, r.ja), (r.b, r.jb)] {
@@ -614,6 +615,39 @@ impl Envelope {
         self.substitute::<true>(b);
     }
 
+    /// For each row r of the last [`Envelope::factor_lu`]: y_r −= a_r · x, with a_r the
+    /// row of A (`left`) it was filled from (x indexed by coordinate).
+    pub fn sub_left_dot(&self, x: &[f64], y: &mut [f64]) {
+        for (r, yr) in y.iter_mut().enumerate().take(self.m) {
+            let mut s = 0.0;
+            for slot in 0..2 {
+                let body = self.block_body[2 * r + slot] as usize;
+                if body != 0 {
+                    let (g, c) = (&self.g[2 * r + slot], 3 * (body - 1));
+                    s += g[0] * x[c] + g[1] * x[c + 1] + g[2] * x[c + 2];
+                }
+            }
+            *yr -= s;
+        }
+    }
+
+    /// x += s W Bᵀ μ with W and the rows of B (`right`) of the last
+    /// [`Envelope::factor_lu`] (x indexed by coordinate).
+    pub fn add_right_weighted_t(&self, mu: &[f64], s: f64, x: &mut [f64]) {
+        for (r, m) in mu.iter().enumerate().take(self.m) {
+            let f = s * m;
+            for slot in 0..2 {
+                let body = self.block_body[2 * r + slot] as usize;
+                if body != 0 {
+                    let (wg, c) = (&self.wg[2 * r + slot], 3 * (body - 1));
+                    for (xk, gk) in x[c..c + 3].iter_mut().zip(wg) {
+                        *xk += gk * f;
+                    }
+                }
+            }
+        }
+    }
+
     /// True after a successful [`Envelope::factor`].
     pub fn is_factored(&self) -> bool {
         self.ok
@@ -751,7 +785,7 @@ mod tests {
                 .collect();
             let w: Vec<[f64; 3]> = (0..nb).map(|_| [1.0 + lcg(&mut seed).abs(), 1.5, 0.5 + lcg(&mut seed).abs()]).collect();
             let wd = DMatrix::from_diagonal(&DVector::from_iterator(3 * nb, w.iter().flatten().cloned()));
-            let s = dense(&a, 3 * nb) * wd * dense(&b, 3 * nb).transpose();
+            let s = dense(&a, 3 * nb) * &wd * dense(&b, 3 * nb).transpose();
             let rhs: Vec<f64> = (0..a.len()).map(|_| lcg(&mut seed)).collect();
             let expect = s.clone().lu().solve(&DVector::from_column_slice(&rhs)).expect("regular");
             let mut env = Envelope::new(&a);
@@ -761,6 +795,17 @@ mod tests {
             let scale = expect.amax().max(1.0);
             for (got, e) in y.iter().zip(expect.iter()) {
                 assert!((got - e).abs() <= 1e-9 * scale, "{got} vs {e}");
+            }
+            // The products with the blocks it was filled from: A x and W Bᵀ μ.
+            let x = DVector::from_iterator(3 * nb, (0..3 * nb).map(|_| lcg(&mut seed)));
+            let mut ax = rhs.clone();
+            env.sub_left_dot(x.as_slice(), &mut ax);
+            let expect_ax = DVector::from_column_slice(&rhs) - dense(&a, 3 * nb) * &x;
+            let mut wbt = x.as_slice().to_vec();
+            env.add_right_weighted_t(&rhs, -0.5, &mut wbt);
+            let expect_wbt = &x - wd.clone() * dense(&b, 3 * nb).transpose() * DVector::from_column_slice(&rhs) * 0.5;
+            for (got, e) in ax.iter().zip(expect_ax.iter()).chain(wbt.iter().zip(expect_wbt.iter())) {
+                assert!((got - e).abs() <= 1e-12 * (1.0 + e.abs()), "{got} vs {e}");
             }
             // The symmetric factorization still works on the same envelope afterwards.
             assert!(env.factor(&a, &w));

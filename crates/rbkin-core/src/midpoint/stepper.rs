@@ -88,10 +88,8 @@ pub(crate) struct Midpoint {
     rows1: Vec<Row>,
     /// Φ̄: the discrete gradients.
     rowsbar: Vec<Row>,
-    /// The Jacobians the factored matrix was built from: Φq(q₁) (the constraint block)
-    /// and Φ̄ (the force block).
-    rowsj1: Vec<Row>,
-    rowsj: Vec<Row>,
+    /// Rows at the perturbed angles (geometric stiffness).
+    rowsp: Vec<Row>,
     /// (t, q) at which `rows0` was evaluated, if it is current.
     rows0_t: f64,
     rows0_q: Vec<f64>,
@@ -274,8 +272,7 @@ impl Midpoint {
             rows0: Vec::with_capacity(m),
             rows1: Vec::with_capacity(m),
             rowsbar: Vec::with_capacity(m),
-            rowsj1: Vec::with_capacity(m),
-            rowsj: Vec::with_capacity(m),
+            rowsp: Vec::with_capacity(m),
             rows0_t: f64::NAN,
             rows0_q: vec![0.0; n],
             rows0_ok: false,
@@ -542,45 +539,39 @@ impl Midpoint {
             self.midpoint_frames(model, h, q0);
         }
         // Discrete gradients of the rows, from the mean of the end points' gradients.
+        let (dq, mass, q1) = (&self.dq, &self.mass, &self.q1);
         self.rowsbar.clear();
-        self.rowsbar.extend(self.rows0.iter().zip(&self.rows1).map(|(a, b)| {
-            let mut r = *b;
-            for k in 0..3 {
-                r.ja[k] = 0.5 * (a.ja[k] + b.ja[k]);
-                r.jb[k] = 0.5 * (a.jb[k] + b.jb[k]);
-            }
-            r.phi_t = 0.5 * (a.phi_t + b.phi_t);
-            r
-        }));
-        let dq = &self.dq;
-        let mass = &self.mass;
-        let q1 = &self.q1;
         // A joint's rows share their two bodies, so their direction is found once.
         let mut last: Option<((BodyId, BodyId), Direction)> = None;
-        for (r, bar) in self.rowsbar.iter_mut().enumerate() {
+        for (r0, r1) in self.rows0.iter().zip(&self.rows1) {
+            let mut ja = [0.5 * (r0.ja[0] + r1.ja[0]), 0.5 * (r0.ja[1] + r1.ja[1]), 0.5 * (r0.ja[2] + r1.ja[2])];
+            let mut jb = [0.5 * (r0.jb[0] + r1.jb[0]), 0.5 * (r0.jb[1] + r1.jb[1]), 0.5 * (r0.jb[2] + r1.jb[2])];
+            let phi_t = 0.5 * (r0.phi_t + r1.phi_t);
             let (ca, cb, den) = match last {
-                Some((pair, dir)) if pair == (bar.a, bar.b) => dir,
+                Some((pair, dir)) if pair == (r1.a, r1.b) => dir,
                 _ => {
-                    let dir = correction_direction(bar.a, bar.b, dq, mass);
-                    last = Some(((bar.a, bar.b), dir));
+                    let dir = correction_direction(r1.a, r1.b, dq, mass);
+                    last = Some(((r1.a, r1.b), dir));
                     dir
                 }
             };
             let (mut lin, mut scale) = (0.0, 1.0f64);
-            for (body, g) in [(bar.a, bar.ja), (bar.b, bar.jb)] {
+            for (body, g) in [(r1.a, &ja), (r1.b, &jb)] {
                 if let Some(c) = body.col() {
-                    lin += g[0] * dq[c] + g[1] * dq[c + 1] + g[2] * dq[c + 2];
-                    scale = scale.max(q1[c].abs()).max(q1[c + 1].abs());
+                    let (z, p) = (&dq[c..c + 3], &q1[c..c + 2]);
+                    lin += g[0] * z[0] + g[1] * z[1] + g[2] * z[2];
+                    scale = scale.max(p[0].abs()).max(p[1].abs());
                 }
             }
-            let mis = self.rows1[r].phi - self.rows0[r].phi - lin - bar.phi_t * h;
+            let mis = r1.phi - r0.phi - lin - phi_t * h;
             if mis.abs() > 1e-15 * scale && den > 0.0 {
                 let s = mis / den;
                 for k in 0..3 {
-                    bar.ja[k] += s * ca[k];
-                    bar.jb[k] += s * cb[k];
+                    ja[k] += s * ca[k];
+                    jb[k] += s * cb[k];
                 }
             }
+            self.rowsbar.push(Row { ja, jb, phi_t, ..*r1 });
         }
         self.loads(model, tm, h);
         let dq = &self.dq;
@@ -636,19 +627,24 @@ impl Midpoint {
     /// Builds and factors the Schur complement J M̃⁻¹ Jᵀ at the current iterate.
     fn factor(&mut self, model: &Model, t1: f64, h: f64, first_of_step: bool) -> Result<bool, SolveError> {
         self.counts.factorizations += 1;
-        let nbodies = model.bodies.len();
-        let mut rows = std::mem::take(&mut self.rowsj);
+        let mut rows = std::mem::take(&mut self.rowsp);
         // Geometric stiffness Σ λᵣ ∂²Φᵣ/∂φ² per body. The curvatures ∂²Φᵣ/∂φ² change with
         // the pose only, slowly from step to step, so those found by differencing Φq in
         // the angles serve the first matrix of up to CURVATURE_REUSE further steps; a step
         // that needs a second matrix, or the next one after that, finds them afresh.
         if !(first_of_step && self.curv_age < CURVATURE_REUSE) {
             const DPHI: f64 = 1e-6;
-            for k in 0..self.w.len() {
-                self.scratch[3 * k..3 * k + 3].copy_from_slice(&self.q1[3 * k..3 * k + 3]);
-                self.scratch[3 * k + 2] += DPHI;
-            }
-            fill_frames(&mut self.framesp, nbodies, &self.scratch, &[]);
+            // The frames at q₁ with every angle turned by DPHI (by a rotation of the
+            // frames, not new sines and cosines).
+            let (cd, sd) = (DPHI.cos(), DPHI.sin());
+            self.framesp.clear();
+            self.framesp.extend(self.frames1.iter().enumerate().map(|(k, f)| {
+                if k == 0 {
+                    return *f;
+                }
+                let (c, s) = f.cs;
+                Frame { phi: f.phi + DPHI, cs: (c * cd - s * sd, s * cd + c * sd), ..*f }
+            }));
             self.curv.clear();
             if eval_rows(model, &self.framesp, t1, &mut rows).is_ok() {
                 self.curv.extend(rows.iter().zip(&self.rows1).map(|(rp, rm)| [(rp.ja[2] - rm.ja[2]) / DPHI, (rp.jb[2] - rm.jb[2]) / DPHI]));
@@ -669,11 +665,7 @@ impl Midpoint {
                 stiff[k / 3] += lam * c[1];
             }
         }
-        rows.clear();
-        rows.extend_from_slice(&self.rowsbar);
-        self.rowsj = rows;
-        self.rowsj1.clear();
-        self.rowsj1.extend_from_slice(&self.rows1);
+        self.rowsp = rows;
         let quarter = 0.25 * h * h;
         for (k, w) in self.w.iter_mut().enumerate() {
             let m = &self.mass[3 * k..3 * k + 3];
@@ -681,8 +673,10 @@ impl Midpoint {
             let mt = (m[2] + quarter * self.stiff[k]).max(0.5 * m[2]);
             *w = [1.0 / m[0], 1.0 / m[1], 1.0 / mt];
         }
-        let env = self.env.get_or_insert_with(|| Envelope::new(&self.rowsj));
-        Ok(env.factor_lu(&self.rowsj1, &self.rowsj, &self.w))
+        // The envelope keeps the blocks of J₁ and W J̄ᵀ it is filled from, which the
+        // updates with this matrix use.
+        let env = self.env.get_or_insert_with(|| Envelope::new(&self.rowsbar));
+        Ok(env.factor_lu(&self.rows1, &self.rowsbar, &self.w))
     }
 
     /// One Newton update of Δq and λ with the factored matrix.
@@ -691,17 +685,20 @@ impl Midpoint {
         let Some(env) = self.env.as_mut() else { return };
         // With J₁ = Φq(q₁) and J̄ = Φ̄ as factored: μ = (J₁ W J̄ᵀ)⁻¹ (r₂ − J₁ W r₁),
         // δq = −W (r₁ + J̄ᵀ μ),  δλ = μ / (h²/2).
-        for k in 0..self.r1.len() {
-            self.scratch[k] = self.r1[k] * self.w[k / 3][k % 3];
+        for ((s, r), w) in self.scratch.chunks_exact_mut(3).zip(self.r1.chunks_exact(3)).zip(&self.w) {
+            for k in 0..3 {
+                s[k] = r[k] * w[k];
+            }
         }
-        for (r, (row, b)) in self.rowsj1.iter().zip(self.b.iter_mut()).enumerate() {
-            *b = self.rows1[r].phi - crate::linalg::row_dot(row, &self.scratch);
+        for (b, row) in self.b.iter_mut().zip(&self.rows1) {
+            *b = row.phi;
         }
+        env.sub_left_dot(&self.scratch, &mut self.b);
         env.solve_lu_mut(&mut self.b);
-        self.scratch.copy_from_slice(&self.r1);
-        crate::linalg::add_rows_t(&self.rowsj, &self.b, 1.0, &mut self.scratch);
-        for k in 0..self.dq.len() {
-            self.dq[k] -= self.w[k / 3][k % 3] * self.scratch[k];
+        // δq = −(W r₁ + W J̄ᵀ μ).
+        env.add_right_weighted_t(&self.b, 1.0, &mut self.scratch);
+        for (d, s) in self.dq.iter_mut().zip(&self.scratch) {
+            *d -= s;
         }
         for (l, mu) in self.lam.iter_mut().zip(&self.b) {
             *l += mu / hh;
