@@ -220,6 +220,7 @@ impl Frame {
     };
 
     /// Reads body `id`'s frame; `qd`/`qdd` may be empty (then zero).
+    #[inline]
     pub fn of(id: BodyId, q: &[f64], qd: &[f64], qdd: &[f64]) -> Frame {
         let Some(c) = id.col() else { return Frame::GROUND };
         let g = |s: &[f64], k: usize| if s.is_empty() { 0.0 } else { s[c + k] };

@@ -47,6 +47,7 @@ pub struct Row {
 
 impl Row {
     /// A row of a time-independent joint from a term: Φ = f − c, γ = −bias.
+    #[inline]
     pub fn joint(a: BodyId, b: BodyId, t: terms::Term, c: f64) -> Row {
         Row { a, b, phi: t.value - c, ja: t.ga, jb: t.gb, phi_t: 0.0, gamma: -t.bias }
     }

@@ -23,6 +23,7 @@ pub struct Pin {
 
 impl Pin {
     /// Writes the two rows.
+    #[inline]
     pub fn eval(&self, f: &[Frame], out: &mut Vec<Row>) {
         let (fi, fj) = (&f[self.a.body.0], &f[self.b.body.0]);
         let p = Pair::new(fi, self.a.local, fj, self.b.local);

@@ -58,6 +58,7 @@ pub struct Pair {
 
 impl Pair {
     /// Builds the pair from two frames and two body points.
+    #[inline]
     pub fn new(fi: &Frame, sp: Vec2, fj: &Frame, sq: Vec2) -> Pair {
         let rho_p = fi.rotate(sp);
         let rho_q = fj.rotate(sq);
@@ -94,6 +95,7 @@ pub enum DirOn {
 /// ∂f/∂d = w, and if w turns with j, ∂f/∂φ_j gains (k×w)·d.
 /// ẇ = ω_k k×w and the q̈-free ẅ is −ω_k² w, so
 /// bias = w·d̈₀ + 2 ω_k (k×w)·ḋ − ω_k² w·d.
+#[inline]
 pub fn projection(p: &Pair, w_local: Vec2, on: DirOn, fj: &Frame) -> Term {
     let (w, wk) = match on {
         DirOn::World => (w_local, 0.0),
