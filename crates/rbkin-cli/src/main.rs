@@ -66,7 +66,7 @@ enum Cmd {
         #[arg(long)]
         csv: Option<String>,
         /// Integrator: `dormand-prince` (adaptive, 5th order, any scene) or `midpoint`
-        /// (fixed steps of --step, energy conserved to the Newton tolerance at any step,
+        /// (fixed steps of --step, energy conserved to rounding at any step,
         /// 2nd order; scenes without events or contacts).
         #[arg(long, value_enum, default_value_t = MethodArg::DormandPrince)]
         method: MethodArg,

@@ -40,10 +40,14 @@
 //! # Energy
 //! M is constant in absolute coordinates, so ½ (v* + v₀)ᵀ M (v* − v₀) = T(v*) − T₀, and
 //! with v* + v₀ = 2 Δq / h (v* the trapezoidal end velocity) the momentum balance gives
-//! T(v*) − T₀ = Q̄·Δq − λᵀ Φ̄ Δq = −ΔV + U_nc + λᵀ Φ̄ₜ h, because Φ(q₀) = Φ(q₁) = 0. So
-//! T + V − U is conserved to the Newton tolerance at any step size: the energy error does
-//! not grow with the length of the run, and the joint gaps stay at the tolerance. The
-//! motion itself is second order (errors in phase, not in energy). A joint between two
+//! T(v*) − T₀ = Q̄·Δq − λᵀ Φ̄ Δq = −ΔV + U_nc + λᵀ Φ̄ₜ h, because Φ(q₀) = Φ(q₁) = 0, at
+//! the exact solution. At the Newton iterate that is accepted the balance misses by
+//! E_N = (2/h²) Δqᵀ r₁ − λᵀ (Φ(q₁) − Φ(q₀)), which is known exactly, so the end-velocity
+//! step (below) takes it out of the kinetic energy together with its own defect. So
+//! T + V − U is conserved to rounding at any step size, whatever the Newton tolerance,
+//! and the error does not grow with the length of the run; the Newton iteration stops
+//! when the joints and the momentum balance meet their tolerances, not later for the
+//! energy. The motion itself is second order (errors in phase, not in energy). A joint between two
 //! moving bodies puts equal and opposite forces on them (its ∇Φ and its correction both
 //! do), so without external forces linear momentum is conserved exactly too; angular
 //! momentum only to the third-order error of the corrections.
@@ -92,9 +96,10 @@ pub struct MidpointOptions {
     /// Newton tolerance: on |Φ| (m or rad) and on the momentum residual in position
     /// units, |r₁ / M̃| (m or rad).
     pub tol: f64,
-    /// Energy the Newton tolerance may cost, per second of simulated time, relative to
-    /// the mechanical energy scale (T + |V_g| + |V_e|): the ledger's error over a run
-    /// then does not grow as the step shrinks.
+    /// Energy a step may leave unbalanced, per second of simulated time, relative to the
+    /// mechanical energy scale (T + |V_g| + |V_e|), where the step can neither give its
+    /// energy defect to free motion nor book it to a driver (a mechanism at rest without
+    /// drivers); a step over it is split. Elsewhere the balance is exact.
     pub energy_tol: f64,
     /// Newton iterations before the matrix is rebuilt at the current iterate.
     pub iterations_per_matrix: usize,

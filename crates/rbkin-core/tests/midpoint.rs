@@ -1,6 +1,6 @@
 //! The energy-conserving midpoint method ([`rbkin_core::midpoint`]):
-//! - T + V is conserved to the Newton tolerance at any step, also at steps far too long
-//!   to resolve the motion, and joints stay closed;
+//! - T + V is conserved to rounding at any step, also at steps far too long to resolve
+//!   the motion, and joints stay closed;
 //! - the ledger T + V − ΣU holds with drivers, dampers and forces doing work;
 //! - the motion converges at second order to the Dormand–Prince reference;
 //! - without external forces linear momentum is conserved exactly (to rounding) and
@@ -35,9 +35,11 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(16))]
 
     // Conservative chains with springs, at 1/30 s steps (the fastest motions here turn
-    // several radians per step): T + V stays within 1e-9 of its start over 2 s, relative
-    // to m g L + the springs' scale, and the joints stay closed. Dormand–Prince's property
-    // test allows 1e-7 at its tightest tolerance. The velocities meet the joints'
+    // several radians per step): T + V stays within 1e-13 of its start over 2 s, relative
+    // to m g L + the springs' scale (rounding: the accepted iterate's energy defect is
+    // taken out exactly; before that, the Newton tolerance let it reach 1.7e-11), and the
+    // joints stay closed. Dormand–Prince's property test allows 1e-7 at its tightest
+    // tolerance. The velocities meet the joints'
     // velocity constraints too: the trapezoidal velocities alone do not (one case here
     // had joints sliding apart at 0.014 m/s, and the 128-link chain of WORKLOADS.md
     // reaches 66 m/s).
@@ -52,9 +54,9 @@ proptest! {
         let mut sim = Simulator::new(&scene.model, midpoint(step)).expect("starts");
         let scale = chain_energy_scale(&lens, k);
         let (worst, defect) = worst_drift_and_defect(&mut sim, 0.05, 40);
-        prop_assert!(worst <= 1e-9 * scale, "energy drift {worst} (scale {scale})");
+        prop_assert!(worst <= 1e-13 * scale, "energy drift {worst} (scale {scale})");
         prop_assert!(defect <= 1e-10, "velocity constraints off by {defect} m/s");
-        prop_assert!(sim.energy().residual.abs() <= 1e-9 * scale);
+        prop_assert!(sim.energy().residual.abs() <= 1e-13 * scale);
         prop_assert!(sim.max_violation <= 1e-11, "violation {}", sim.max_violation);
     }
 
@@ -77,7 +79,7 @@ proptest! {
         prop_assert!((p1 - p0).norm() <= 1e-12 * scale, "linear momentum {p0:?} -> {p1:?}");
         prop_assert!((h1 - h0).abs() <= 1e-6 * scale, "angular momentum {h0} -> {h1}");
         let e1 = sim.mechanical_energy();
-        prop_assert!((e1 - e0).abs() <= 1e-9 * (1.0 + e0.abs()), "energy {e0} -> {e1}");
+        prop_assert!((e1 - e0).abs() <= 1e-13 * (1.0 + e0.abs()), "energy {e0} -> {e1}");
         prop_assert!(velocity_defect(&sim) <= 1e-10, "velocity constraints off by {} m/s", velocity_defect(&sim));
     }
 }

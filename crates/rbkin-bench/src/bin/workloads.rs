@@ -48,8 +48,8 @@ struct Args {
     /// Newton tolerance of the midpoint method (m or rad).
     #[arg(long, default_value_t = MidpointOptions::default().tol)]
     newton_tol: f64,
-    /// Energy the midpoint method's Newton tolerance may cost per simulated second,
-    /// relative to the energy scale.
+    /// Energy a midpoint step may leave unbalanced per simulated second, relative to the
+    /// energy scale, where it has no free motion or driver to take its defect.
     #[arg(long, default_value_t = MidpointOptions::default().energy_tol)]
     energy_tol: f64,
 }

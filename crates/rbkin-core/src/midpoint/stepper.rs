@@ -44,9 +44,9 @@ impl StepLedger {
 /// The momentum residual |r₁/M̃| may be this many times the tolerance on Φ. Its rounding
 /// floor is far higher than Φ's: the discrete gradients' corrections come from
 /// differences of Φ at coordinates of metres (rounding 1e-15), and for a light link
-/// (I = 1e-4 kg·m²) under 1 kN those reach 1e-12 rad. The energy, which the tolerance is
-/// for, is checked directly (`energy_tol`), and a residual of 1e-10 m moves the
-/// second-order trajectory by far less than its own error.
+/// (I = 1e-4 kg·m²) under 1 kN those reach 1e-12 rad. The energy defect the residual
+/// leaves is taken out exactly by the end-velocity step, and a residual of 1e-10 m moves
+/// the second-order trajectory by far less than its own error.
 const MOMENTUM_TOL: f64 = 100.0;
 
 /// Steps whose first Newton matrix reuses the joint curvatures of an earlier one.
@@ -442,9 +442,9 @@ impl Midpoint {
             *v = l.potential(&self.frames0);
         }
         self.predict(h, qd);
-        // The energy the step may lose to the Newton tolerance: a share of the mechanical
-        // energy scale proportional to the step, so that the ledger's error over a run
-        // does not depend on the step length.
+        // The energy a step may leave unbalanced where it has no free motion and no driver
+        // to take its defect: a share of the mechanical energy scale proportional to the
+        // step, so that the ledger's error over a run does not depend on the step length.
         let scale = {
             let kinetic = kinetic(&self.mass, qd);
             let gravity: f64 = self.gravity.iter().zip(q.iter()).map(|(f, x)| (f * x).abs()).sum();
@@ -454,7 +454,6 @@ impl Midpoint {
         let max_iter = 4 * self.opts.iterations_per_matrix.max(1);
         let mut since_matrix = usize::MAX;
         let mut updated = false;
-        let mut polish = 0;
         let mut last = f64::INFINITY;
         for _ in 0..max_iter {
             self.counts.iterations += 1;
@@ -466,15 +465,12 @@ impl Midpoint {
                 return Ok(false);
             }
             // Converged: the joints close and the momentum balance holds to the tolerance
-            // (after at least one update, so that λ belongs to this step), and so does the
-            // energy balance: its defect is (2/h²) Δqᵀ r₁ − λᵀ (Φ(q₁) − Φ(q₀)).
-            // Rounding can keep the defect above a tight share, and the matrix leaves out
-            // the springs' stiffness (so a stiff spring slows convergence to linear), so
-            // four iterations past the position tolerance are the most it gets.
-            let within = updated && res_phi <= self.opts.tol && res_q <= MOMENTUM_TOL * self.opts.tol;
-            polish = if within { polish + 1 } else { 0 };
-            if within && (polish > 4 || self.energy_defect(h).abs() <= energy_tol) {
-                if !self.end_velocities(h, qd, energy_tol) {
+            // (after at least one update, so that λ belongs to this step). The energy
+            // balance misses by the iterate's defect (2/h²) Δqᵀ r₁ − λᵀ (Φ(q₁) − Φ(q₀)),
+            // which the end velocities take out exactly.
+            if updated && res_phi <= self.opts.tol && res_q <= MOMENTUM_TOL * self.opts.tol {
+                let e_newton = self.energy_defect(h);
+                if !self.end_velocities(h, qd, energy_tol, e_newton) {
                     return Ok(false);
                 }
                 self.accept(model, t0, h, q, qd, res_phi);
@@ -483,7 +479,7 @@ impl Midpoint {
             let res = res_phi.max(res_q);
             // Rebuild the matrix at the start, after `iterations_per_matrix` iterations with
             // it, or when the residual stopped falling fast.
-            if polish == 0 && (since_matrix >= self.opts.iterations_per_matrix || (since_matrix > 0 && res > REBUILD_BELOW * last)) {
+            if since_matrix >= self.opts.iterations_per_matrix || (since_matrix > 0 && res > REBUILD_BELOW * last) {
                 if !self.factor(model, t0 + h, h, since_matrix == usize::MAX)? {
                     return Ok(false);
                 }
@@ -719,44 +715,49 @@ impl Midpoint {
     ///
     /// The impulse does the work T(v_c) − T(v*) = μᵀΦₜ − ½ μᵀε. The first part is the
     /// drivers' (their rows' μ times their imposed rates), booked to them in the ledger.
-    /// The second is the defect's energy, O(h⁴) a step, which the step gives back to the
-    /// free motion so that the energy balance stays exact: v_c splits M-orthogonally into
-    /// the part the drivers impose, v_p = −M⁻¹ Φqᵀ S⁻¹ Φₜ, the rigid motions whose momenta
-    /// are conserved (see [`remove_rigid_part`]), and the rest, v_d, which is scaled by β
-    /// with β² = 1 + ½ μᵀε / T(v_d). Scaling a vector of the null space keeps the velocity
-    /// constraints, and M-orthogonality keeps the other parts' momenta and energies.
+    /// The second is the defect's energy, O(h⁴) a step. The Newton iterate itself leaves
+    /// T(v*) off the energy balance by `e_newton` (E_N of the module docs). The step gives
+    /// ½ μᵀε − E_N back to the free motion, so that the energy balance is exact: v_c
+    /// splits M-orthogonally into the part the drivers impose, v_p = −M⁻¹ Φqᵀ S⁻¹ Φₜ,
+    /// the rigid motions whose momenta are conserved (see [`remove_rigid_part`]), and the
+    /// rest, v_d, which is scaled by β with β² = 1 + (½ μᵀε − E_N) / T(v_d). Scaling a
+    /// vector of the null space keeps the velocity constraints, and M-orthogonality keeps
+    /// the other parts' momenta and energies. (Without rows there is no projection, and
+    /// only E_N is taken out.)
     ///
     /// When the scaling would change T(v_d) by more than `MAX_RESCALE` of it (too little
-    /// free motion to take the defect: a mechanism its drivers move entirely), the
-    /// drivers take the defect's energy instead, booked in proportion to their rates.
-    /// Without drivers, false, to split the step, if the defect is also above the step's
-    /// energy tolerance.
-    fn end_velocities(&mut self, h: f64, v0: &[f64], energy_tol: f64) -> bool {
+    /// free motion: a mechanism its drivers move entirely), the drivers take that energy
+    /// instead, booked in proportion to their rates. Without drivers, false, to split the
+    /// step, if it is also above the step's energy tolerance.
+    fn end_velocities(&mut self, h: f64, v0: &[f64], energy_tol: f64, e_newton: f64) -> bool {
         for ((v, d), a) in self.v1.iter_mut().zip(&self.dq).zip(v0) {
             *v = 2.0 * d / h - a;
         }
         self.defect_booked.iter_mut().for_each(|x| *x = 0.0);
-        if self.rows1.is_empty() {
-            return true;
+        // The energy to give back to the free motion: the projection's defect, less the
+        // iterate's own energy defect.
+        let mut give = -e_newton;
+        let mut rates = 0.0;
+        if !self.rows1.is_empty() {
+            let env = self.env_v.get_or_insert_with(|| Envelope::new(&self.rows1));
+            if !env.factor(&self.rows1, &self.wmass) {
+                return false;
+            }
+            for (b, r) in self.mu_v.iter_mut().zip(&self.rows1) {
+                *b = crate::linalg::row_dot(r, &self.v1) + r.phi_t;
+            }
+            self.eps_v.copy_from_slice(&self.mu_v);
+            env.solve_mut(&mut self.mu_v);
+            crate::linalg::add_weighted_rows_t(&self.rows1, &self.mu_v, &self.wmass, -1.0, &mut self.v1);
+            give += 0.5 * self.mu_v.iter().zip(&self.eps_v).map(|(m, e)| m * e).sum::<f64>();
+            rates = self.rows1.iter().map(|r| r.phi_t.abs()).sum();
         }
-        let env = self.env_v.get_or_insert_with(|| Envelope::new(&self.rows1));
-        if !env.factor(&self.rows1, &self.wmass) {
-            return false;
-        }
-        for (b, r) in self.mu_v.iter_mut().zip(&self.rows1) {
-            *b = crate::linalg::row_dot(r, &self.v1) + r.phi_t;
-        }
-        self.eps_v.copy_from_slice(&self.mu_v);
-        env.solve_mut(&mut self.mu_v);
-        crate::linalg::add_weighted_rows_t(&self.rows1, &self.mu_v, &self.wmass, -1.0, &mut self.v1);
-        let defect: f64 = 0.5 * self.mu_v.iter().zip(&self.eps_v).map(|(m, e)| m * e).sum::<f64>();
-        if defect == 0.0 {
+        if give == 0.0 {
             return true;
         }
         // The free motion v_h = v_c − v_p.
-        let rates: f64 = self.rows1.iter().map(|r| r.phi_t.abs()).sum();
         self.vfree.copy_from_slice(&self.v1);
-        if rates > 0.0 {
+        if let (true, Some(env)) = (rates > 0.0, self.env_v.as_mut()) {
             for (b, r) in self.mu_t.iter_mut().zip(&self.rows1) {
                 *b = r.phi_t;
             }
@@ -765,7 +766,7 @@ impl Midpoint {
         }
         remove_rigid_part(&self.rows1, &self.mass, &self.q1, self.unloaded, &mut self.vfree);
         let t_d = kinetic(&self.mass, &self.vfree);
-        let raise = defect / t_d;
+        let raise = give / t_d;
         if raise.is_finite() && raise.abs() <= MAX_RESCALE {
             let s = (1.0 + raise).sqrt() - 1.0;
             for (v, d) in self.v1.iter_mut().zip(&self.vfree) {
@@ -774,15 +775,15 @@ impl Midpoint {
             return true;
         }
         // Too little free motion (a mechanism the drivers move entirely, or one at rest
-        // between them): the drivers, which impose the motion, take the defect's energy
-        // in proportion to their rates.
+        // between them): the drivers, which impose the motion, take the energy in
+        // proportion to their rates.
         if rates > 0.0 {
             for (b, r) in self.defect_booked.iter_mut().zip(&self.rows1) {
-                *b = defect * r.phi_t.abs() / rates;
+                *b = give * r.phi_t.abs() / rates;
             }
             return true;
         }
-        defect.abs() <= energy_tol
+        give.abs() <= energy_tol
     }
 
     /// Moves the state to the converged iterate and records the step.
