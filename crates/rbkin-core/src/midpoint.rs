@@ -75,7 +75,7 @@
 //! J M⁻¹ Jᵀ and is factored in the same envelope, by LU without pivoting
 //! ([`crate::linalg::Envelope::factor_lu`]: it is a small perturbation of a positive definite matrix), so
 //! a step costs time linear in the number of bodies. The matrix is kept while the residual
-//! falls at least twentyfold per iteration and rebuilt at the current iterate when it does
+//! falls at least a hundredfold per iteration and rebuilt at the current iterate when it does
 //! not; a step that still does not converge is split in two halves.
 //!
 //! The predictor extrapolates the last two steps (linearly), from accelerations or from

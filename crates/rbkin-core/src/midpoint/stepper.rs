@@ -61,9 +61,12 @@ const MAX_RESCALE: f64 = 0.25;
 
 /// The Newton matrix is rebuilt at the current iterate when an iteration with it cut the
 /// residual by less than this factor: a fresh matrix converges quadratically, so a smaller
-/// cut means it has gone stale. (0.05 takes 3 % fewer instructions than 0.25 on the 8- and
-/// 128-link chains and the same on the four-bar; 0.1 and 0.02 fall in between.)
-const REBUILD_BELOW: f64 = 0.05;
+/// cut means it has gone stale. (Instructions per step on the 8-, 32- and 128-link chains,
+/// with the energy defect taken out exactly: 0.01 gives 84.0k, 424k and 1687k; 0.05 gives
+/// 87.5k, 433k and 1688k; 0.2 gives 89.1k, 480k and 1723k; 0.003 and 0.02 fall between;
+/// 0, a new matrix every iteration, 92.8k, 456k and 1777k. The four-bar is the same for
+/// all but 0.)
+const REBUILD_BELOW: f64 = 0.01;
 
 /// Steps the predictor extrapolates from (2: linearly). With the end velocities on the
 /// velocity constraints, a quadratic extrapolation cost 9 % more instructions on the 8-
