@@ -673,21 +673,19 @@ impl Envelope {
         // L z = x, by rows.
         for i in 0..m {
             let (fi, si) = (self.first[i], self.start[i]);
-            let (head, tail) = x.split_at_mut(i);
-            let mut acc = tail[0];
-            for (l, xk) in lo[si..si + i - fi].iter().zip(&head[fi..]) {
-                acc -= l * xk;
+            let mut acc = x[i];
+            for k in fi..i {
+                acc -= lo[si + k - fi] * x[k];
             }
-            tail[0] = if LU { acc } else { acc * self.dinv[i] };
+            x[i] = if LU { acc } else { acc * self.dinv[i] };
         }
         // U y = z (U = Lᵀ for Cholesky), by columns.
         for i in (0..m).rev() {
             let (fi, si) = (self.first[i], self.start[i]);
-            let (head, tail) = x.split_at_mut(i);
-            let yi = tail[0] * self.dinv[i];
-            tail[0] = yi;
-            for (xk, u) in head[fi..].iter_mut().zip(&up[si..si + i - fi]) {
-                *xk -= u * yi;
+            let yi = x[i] * self.dinv[i];
+            x[i] = yi;
+            for k in fi..i {
+                x[k] -= up[si + k - fi] * yi;
             }
         }
         for r in 0..m {
