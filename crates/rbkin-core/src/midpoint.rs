@@ -69,8 +69,9 @@
 //! # Solve
 //! Newton's method on (Δq, λ) with the matrix `[M̃, (h²/2) J̄ᵀ; J₁, 0]`: J₁ = Φq(q₁) and
 //! J̄ = Φ̄ at the iterate the matrix is built at, and M̃ = M plus the angle–angle part of
-//! (h²/4) Σ λᵣ ∇²Φᵣ(q₁), the geometric stiffness of loaded joints (found by differencing
-//! Φq in the angles), without which the iteration diverges on a chain under high tension.
+//! (h²/4) Σ λᵣ ∇²Φᵣ(q₁), the geometric stiffness of loaded joints (in closed form for
+//! pins, `ConstraintKind::angle_curvatures`, and by differencing Φq in the angles for the
+//! other kinds), without which the iteration diverges on a chain under high tension.
 //! Its Schur complement J₁ M̃⁻¹ J̄ᵀ has the pattern of the explicit integrator's banded
 //! J M⁻¹ Jᵀ and is factored in the same envelope, by LU without pivoting
 //! ([`crate::linalg::Envelope::factor_lu`]: it is a small perturbation of a positive definite matrix), so

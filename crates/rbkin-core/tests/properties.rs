@@ -1109,6 +1109,33 @@ fn check_rows(kind: Kind, v: &[f64], w: &[f64]) -> Result<(), TestCaseError> {
         }
     }
 
+    // The angle curvatures ∂²Φ/∂φ_a², ∂²Φ/∂φ_b² of the kinds that give them in closed form
+    // (the midpoint method's geometric stiffness): central differences of the rows'
+    // angle gradients in each body's angle.
+    let frames: Vec<Frame> = (0..model.bodies.len()).map(|b| Frame::of(rbkin_core::model::BodyId(b), &q, &qd, &[])).collect();
+    let mut curv = Vec::new();
+    let mut first = 0;
+    for c in &model.constraints {
+        let rows = c.kind.rows();
+        let before = curv.len();
+        if c.kind.angle_curvatures(&frames, &mut curv) {
+            prop_assert_eq!(curv.len() - before, rows);
+            for i in first..first + rows {
+                for (slot, body) in [(0, r0[i].a), (1, r0[i].b)] {
+                    let Some(col) = body.col() else { continue };
+                    let (mut qp, mut qm) = (q.clone(), q.clone());
+                    qp[col + 2] += dl;
+                    qm[col + 2] -= dl;
+                    let (rp, rm) = (rows_at(&mut k, &qp, &qd, t)?, rows_at(&mut k, &qm, &qd, t)?);
+                    let g = |r: &Row| if slot == 0 { r.ja[2] } else { r.jb[2] };
+                    let fd = (g(&rp[i]) - g(&rm[i])) / (2.0 * dl);
+                    prop_assert!(close(fd, curv[before + i - first][slot], tol), "∂²Φ/∂φ² (body slot {slot}) = {} in closed form, {fd} by differences\n{}", curv[before + i - first][slot], ctx(i));
+                }
+            }
+        }
+        first += rows;
+    }
+
     // Φt and Φtt by central differences in t.
     let dt = 1e-5;
     let (tp, tm) = (rows_at(&mut k, &q, &qd, t + dt)?, rows_at(&mut k, &q, &qd, t - dt)?);

@@ -116,6 +116,20 @@ impl ConstraintKind {
         }
     }
 
+    /// Appends [∂²Φᵣ/∂φ_a², ∂²Φᵣ/∂φ_b²] of each row (a, b: the row's two bodies), the
+    /// curvatures of the geometric stiffness, where this kind has them in closed form, and
+    /// returns true; false (nothing appended) for kinds whose curvatures the caller finds
+    /// by differencing the rows.
+    pub fn angle_curvatures(&self, frames: &[Frame], out: &mut Vec<[f64; 2]>) -> bool {
+        match self {
+            ConstraintKind::Pin(c) => {
+                c.angle_curvatures(frames, out);
+                true
+            }
+            _ => false,
+        }
+    }
+
     /// True for a one-sided contact drawn open (its rows start switched off).
     pub fn starts_open(&self) -> bool {
         match self {

@@ -628,27 +628,39 @@ impl Midpoint {
         self.counts.factorizations += 1;
         let mut rows = std::mem::take(&mut self.rowsp);
         // Geometric stiffness Σ λᵣ ∂²Φᵣ/∂φ² per body. The curvatures ∂²Φᵣ/∂φ² change with
-        // the pose only, slowly from step to step, so those found by differencing Φq in
-        // the angles serve the first matrix of up to CURVATURE_REUSE further steps; a step
-        // that needs a second matrix, or the next one after that, finds them afresh.
+        // the pose only, slowly from step to step, so those found at one step serve the
+        // first matrix of up to CURVATURE_REUSE further steps; a step that needs a second
+        // matrix, or the next one after that, finds them afresh.
         if !(first_of_step && self.curv_age < CURVATURE_REUSE) {
+            // In closed form where the constraint kind has them (pins), else by
+            // differencing the rows in the angles.
             const DPHI: f64 = 1e-6;
-            // The frames at q₁ with every angle turned by DPHI (by a rotation of the
-            // frames, not new sines and cosines).
-            let (cd, sd) = (DPHI.cos(), DPHI.sin());
-            self.framesp.clear();
-            self.framesp.extend(self.frames1.iter().enumerate().map(|(k, f)| {
-                if k == 0 {
-                    return *f;
-                }
-                let (c, s) = f.cs;
-                Frame { phi: f.phi + DPHI, cs: (c * cd - s * sd, s * cd + c * sd), ..*f }
-            }));
             self.curv.clear();
-            if eval_rows(model, &self.framesp, t1, &mut rows).is_ok() {
-                self.curv.extend(rows.iter().zip(&self.rows1).map(|(rp, rm)| [(rp.ja[2] - rm.ja[2]) / DPHI, (rp.jb[2] - rm.jb[2]) / DPHI]));
-            } else {
-                self.curv.resize(self.rows1.len(), [0.0; 2]);
+            self.framesp.clear();
+            let mut r = 0;
+            for c in &model.constraints {
+                let k = c.kind.rows();
+                if !c.kind.angle_curvatures(&self.frames1, &mut self.curv) {
+                    if self.framesp.is_empty() {
+                        // The frames at q₁ with every angle turned by DPHI (by a rotation
+                        // of the frames, not new sines and cosines).
+                        let (cd, sd) = (DPHI.cos(), DPHI.sin());
+                        self.framesp.extend(self.frames1.iter().enumerate().map(|(b, f)| {
+                            if b == 0 {
+                                return *f;
+                            }
+                            let (co, si) = f.cs;
+                            Frame { phi: f.phi + DPHI, cs: (co * cd - si * sd, si * cd + co * sd), ..*f }
+                        }));
+                    }
+                    rows.clear();
+                    if c.kind.eval(&self.framesp, t1, &mut rows).is_ok() && rows.len() == k {
+                        self.curv.extend(rows.iter().zip(&self.rows1[r..r + k]).map(|(rp, rm)| [(rp.ja[2] - rm.ja[2]) / DPHI, (rp.jb[2] - rm.jb[2]) / DPHI]));
+                    } else {
+                        self.curv.extend(std::iter::repeat_n([0.0; 2], k));
+                    }
+                }
+                r += k;
             }
             self.curv_age = if first_of_step { 0 } else { CURVATURE_REUSE };
         } else {
