@@ -407,10 +407,17 @@ fn json_arr(v: &[f64]) -> String {
 }
 
 fn main() {
+    // RAPIER_ONLY=<workload> runs only that one (for instruction counts under valgrind).
+    let only = std::env::var("RAPIER_ONLY").ok();
+    let want = |n: &str| only.as_deref().map_or(true, |o| o == n);
     let mut results = Vec::new();
-    results.push(run_workload("four_bar", &build_four_bar, true));
+    if want("four_bar") {
+        results.push(run_workload("four_bar", &build_four_bar, true));
+    }
     for n in [1usize, 2, 8, 32, 128] {
-        results.push(run_workload(&format!("chain_{}", n), &move || build_chain(n), false));
+        if want(&format!("chain_{}", n)) {
+            results.push(run_workload(&format!("chain_{}", n), &move || build_chain(n), false));
+        }
     }
 
     // Hand-written JSON (no serde dependency).
