@@ -183,6 +183,12 @@ fn correction_direction(a: BodyId, b: BodyId, dq: &[f64], mass: &[f64]) -> Direc
     (ca, cb, den)
 }
 
+/// The largest |x|, NaN if any x is NaN (so that a diverged iterate is never taken for a
+/// converged one).
+fn max_abs(xs: impl Iterator<Item = f64>) -> f64 {
+    xs.fold(0.0, |a: f64, x| if x.is_nan() || a.is_nan() { f64::NAN } else { a.max(x.abs()) })
+}
+
 /// ½ vᵀ M v with M flattened (m, m, I per moving body).
 fn kinetic(mass: &[f64], v: &[f64]) -> f64 {
     mass.iter().zip(v).map(|(m, x)| 0.5 * m * x * x).sum()
@@ -461,9 +467,11 @@ impl Midpoint {
         for _ in 0..max_iter {
             self.counts.iterations += 1;
             self.end_rows(model, t0, h, q)?;
-            let res_phi = self.rows1.iter().map(|r| r.phi.abs()).fold(0.0, f64::max);
+            let res_phi = max_abs(self.rows1.iter().map(|r| r.phi));
             self.mid_terms(model, t0, h, q, qd)?;
-            let res_q = self.r1.iter().enumerate().map(|(k, r)| (r * self.wk(k)).abs()).fold(0.0, f64::max);
+            // |r₁ / M̃| (1 / M before the first matrix of the run).
+            let w = if self.w.first().is_some_and(|w| w[0] > 0.0) { &self.w } else { &self.wmass };
+            let res_q = max_abs(self.r1.chunks_exact(3).zip(w).flat_map(|(r, w)| [r[0] * w[0], r[1] * w[1], r[2] * w[2]]));
             if !(res_phi.is_finite() && res_q.is_finite()) {
                 return Ok(false);
             }
@@ -503,13 +511,6 @@ impl Midpoint {
         2.0 / (h * h) * work - gap
     }
 
-    /// 1 / M̃ of coordinate k (as factored; 1 / M before the first factorization).
-    fn wk(&self, k: usize) -> f64 {
-        match self.w.get(k / 3) {
-            Some(w) if w[k % 3] > 0.0 => w[k % 3],
-            _ => self.wmass[k / 3][k % 3],
-        }
-    }
 
     /// q₁ = q₀ + Δq and the rows there (r₂ = Φ(q₁, t₁) in `rows1`).
     fn end_rows(&mut self, model: &Model, t0: f64, h: f64, q0: &[f64]) -> Result<(), SolveError> {
