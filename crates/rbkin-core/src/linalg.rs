@@ -537,6 +537,15 @@ impl Envelope {
         self.ok
     }
 
+    /// The first coordinate of block x's body, `None` for the ground.
+    #[inline(always)]
+    fn block_col(&self, x: usize) -> Option<usize> {
+        match self.block_body[x] {
+            0 => None,
+            body => Some(3 * (body as usize - 1)),
+        }
+    }
+
     /// Per block of row r on its first (slot 0) or second body: `g` = the block of
     /// `left[r]`, `wg` = W times the block of `right[r]` (zero on the ground).
     #[inline(always)]
@@ -544,11 +553,13 @@ impl Envelope {
         for (r, (a, b)) in left.iter().zip(right).enumerate() {
             for (slot, ja, jb) in [(0, &a.ja, &b.ja), (1, &a.jb, &b.jb)] {
                 let x = 2 * r + slot;
-                let body = self.block_body[x] as usize;
                 self.g[x] = *ja;
-                self.wg[x] = if body == 0 { [0.0; 3] } else {
-                    let wb = &w[body - 1];
-                    [wb[0] * jb[0], wb[1] * jb[1], wb[2] * jb[2]]
+                self.wg[x] = match self.block_col(x) {
+                    None => [0.0; 3],
+                    Some(c) => {
+                        let wb = &w[c / 3];
+                        [wb[0] * jb[0], wb[1] * jb[1], wb[2] * jb[2]]
+                    }
                 };
             }
         }
@@ -620,10 +631,9 @@ impl Envelope {
     pub fn sub_left_dot(&self, x: &[f64], y: &mut [f64]) {
         for (r, yr) in y.iter_mut().enumerate().take(self.m) {
             let mut s = 0.0;
-            for slot in 0..2 {
-                let body = self.block_body[2 * r + slot] as usize;
-                if body != 0 {
-                    let (g, c) = (&self.g[2 * r + slot], 3 * (body - 1));
+            for b in [2 * r, 2 * r + 1] {
+                if let Some(c) = self.block_col(b) {
+                    let g = &self.g[b];
                     s += g[0] * x[c] + g[1] * x[c + 1] + g[2] * x[c + 2];
                 }
             }
@@ -636,11 +646,9 @@ impl Envelope {
     pub fn add_right_weighted_t(&self, mu: &[f64], s: f64, x: &mut [f64]) {
         for (r, m) in mu.iter().enumerate().take(self.m) {
             let f = s * m;
-            for slot in 0..2 {
-                let body = self.block_body[2 * r + slot] as usize;
-                if body != 0 {
-                    let (wg, c) = (&self.wg[2 * r + slot], 3 * (body - 1));
-                    for (xk, gk) in x[c..c + 3].iter_mut().zip(wg) {
+            for b in [2 * r, 2 * r + 1] {
+                if let Some(c) = self.block_col(b) {
+                    for (xk, gk) in x[c..c + 3].iter_mut().zip(&self.wg[b]) {
                         *xk += gk * f;
                     }
                 }
@@ -801,7 +809,7 @@ mod tests {
             let expect_ax = DVector::from_column_slice(&rhs) - dense(&a, 3 * nb) * &x;
             let mut wbt = x.as_slice().to_vec();
             env.add_right_weighted_t(&rhs, -0.5, &mut wbt);
-            let expect_wbt = &x - wd.clone() * dense(&b, 3 * nb).transpose() * DVector::from_column_slice(&rhs) * 0.5;
+            let expect_wbt = &x - &wd * dense(&b, 3 * nb).transpose() * DVector::from_column_slice(&rhs) * 0.5;
             for (got, e) in ax.iter().zip(expect_ax.iter()).chain(wbt.iter().zip(expect_wbt.iter())) {
                 assert!((got - e).abs() <= 1e-12 * (1.0 + e.abs()), "{got} vs {e}");
             }

@@ -47,10 +47,10 @@
 //! T + V − U is conserved to rounding at any step size, whatever the Newton tolerance,
 //! and the error does not grow with the length of the run; the Newton iteration stops
 //! when the joints and the momentum balance meet their tolerances, not later for the
-//! energy. The motion itself is second order (errors in phase, not in energy). A joint between two
-//! moving bodies puts equal and opposite forces on them (its ∇Φ and its correction both
-//! do), so without external forces linear momentum is conserved exactly too; angular
-//! momentum only to the third-order error of the corrections.
+//! energy. The motion itself is second order (errors in phase, not in energy). A joint
+//! between two moving bodies puts equal and opposite forces on them (its ∇Φ and its
+//! correction both do), so without external forces linear momentum is conserved exactly
+//! too; angular momentum only to the third-order error of the corrections.
 //!
 //! # Velocities
 //! v* meets the velocity constraints only on average over the step, Φ̄ (v₀ + v*) = −2 Φ̄ₜ,
@@ -76,8 +76,8 @@
 //! J M⁻¹ Jᵀ and is factored in the same envelope, by LU without pivoting
 //! ([`crate::linalg::Envelope::factor_lu`]: it is a small perturbation of a positive definite matrix), so
 //! a step costs time linear in the number of bodies. The matrix is kept while the residual
-//! falls at least a hundredfold per iteration and rebuilt at the current iterate when it does
-//! not; a step that still does not converge is split in two halves.
+//! falls at least a hundredfold per iteration and rebuilt at the current iterate when it
+//! does not; a step that still does not converge is split in two halves.
 //!
 //! The predictor extrapolates the last two steps (linearly), from accelerations or from
 //! positions, whichever predicted the last step better.

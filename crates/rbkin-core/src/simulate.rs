@@ -46,9 +46,9 @@ pub enum Method {
     #[default]
     DormandPrince,
     /// The energy-conserving implicit midpoint method of [`crate::midpoint`]: fixed steps,
-    /// energy held to rounding and joints to the Newton tolerance at any step;
-    /// second-order motion. For
-    /// scenes of joints, drivers and loads on massive bodies, without events or contacts.
+    /// energy held to rounding and joints to the Newton tolerance at any step; second-order
+    /// motion. For scenes of joints, drivers and loads on massive bodies, without events or
+    /// contacts.
     Midpoint(MidpointOptions),
 }
 

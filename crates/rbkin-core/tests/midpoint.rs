@@ -39,10 +39,9 @@ proptest! {
     // to m g L + the springs' scale (rounding: the accepted iterate's energy defect is
     // taken out exactly; before that, the Newton tolerance let it reach 1.7e-11), and the
     // joints stay closed. Dormand–Prince's property test allows 1e-7 at its tightest
-    // tolerance. The velocities meet the joints'
-    // velocity constraints too: the trapezoidal velocities alone do not (one case here
-    // had joints sliding apart at 0.014 m/s, and the 128-link chain of WORKLOADS.md
-    // reaches 66 m/s).
+    // tolerance. The velocities meet the joints' velocity constraints too: the trapezoidal
+    // velocities alone do not (one case here had joints sliding apart at 0.014 m/s, and
+    // the 128-link chain of WORKLOADS.md reaches 66 m/s).
     #[test]
     fn energy_is_conserved_at_any_step(
         lens in prop::collection::vec(0.1f64..0.6, 1..4),

@@ -1095,6 +1095,8 @@ fn check_rows(kind: Kind, v: &[f64], w: &[f64]) -> Result<(), TestCaseError> {
     // Jacobian blocks: central differences of Φ in every coordinate.
     let dl = 1e-6;
     let an: Vec<Vec<f64>> = r0.iter().map(|r| dense_row(r, n)).collect();
+    // The rows at each body's angle ± dl, kept for the curvature check below.
+    let mut at_angle: Vec<(Vec<Row>, Vec<Row>)> = Vec::new();
     for c in 0..n {
         let (mut qp, mut qm) = (q.clone(), q.clone());
         qp[c] += dl;
@@ -1106,6 +1108,9 @@ fn check_rows(kind: Kind, v: &[f64], w: &[f64]) -> Result<(), TestCaseError> {
             prop_assume!(diff.abs() < 0.1, "wrap of a periodic residual");
             let fd = diff / (2.0 * dl);
             prop_assert!(close(fd, an[i][c], tol), "∂Φ/∂q[{c}] = {} analytic, {fd} by differences\n{}", an[i][c], ctx(i));
+        }
+        if c % 3 == 2 {
+            at_angle.push((rp, rm));
         }
     }
 
@@ -1123,10 +1128,7 @@ fn check_rows(kind: Kind, v: &[f64], w: &[f64]) -> Result<(), TestCaseError> {
             for i in first..first + rows {
                 for (slot, body) in [(0, r0[i].a), (1, r0[i].b)] {
                     let Some(col) = body.col() else { continue };
-                    let (mut qp, mut qm) = (q.clone(), q.clone());
-                    qp[col + 2] += dl;
-                    qm[col + 2] -= dl;
-                    let (rp, rm) = (rows_at(&mut k, &qp, &qd, t)?, rows_at(&mut k, &qm, &qd, t)?);
+                    let (rp, rm) = &at_angle[col / 3];
                     let g = |r: &Row| if slot == 0 { r.ja[2] } else { r.jb[2] };
                     let fd = (g(&rp[i]) - g(&rm[i])) / (2.0 * dl);
                     prop_assert!(close(fd, curv[before + i - first][slot], tol), "∂²Φ/∂φ² (body slot {slot}) = {} in closed form, {fd} by differences\n{}", curv[before + i - first][slot], ctx(i));

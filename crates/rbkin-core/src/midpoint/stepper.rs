@@ -105,7 +105,7 @@ pub(crate) struct Midpoint {
     curv: Vec<[f64; 2]>,
     curv_age: usize,
     env: Option<Envelope>,
-    /// 1 / M̃ per body.
+    /// 1 / M̃ per body, as last factored (1 / M before the first matrix).
     w: Vec<[f64; 3]>,
     /// 1 / M per body, and the factored Φq(q₁) M⁻¹ Φqᵀ of the end-velocity step.
     wmass: Vec<[f64; 3]>,
@@ -113,7 +113,8 @@ pub(crate) struct Midpoint {
     /// The end velocities v₁, and the velocity step's multipliers and free-motion part.
     v1: Vec<f64>,
     mu_v: Vec<f64>,
-    /// Energy of the velocity defect booked to each driver row (see `end_velocities`).
+    /// Energy booked to each driver row where the free motion cannot take the step's energy
+    /// defect (see `end_velocities`).
     defect_booked: Vec<f64>,
     eps_v: Vec<f64>,
     mu_t: Vec<f64>,
@@ -270,6 +271,7 @@ impl Midpoint {
         let n = model.n_coords();
         let m = model.n_rows();
         let g = model.gravity;
+        let wmass: Vec<[f64; 3]> = mass.iter().map(|m| [1.0 / m[0], 1.0 / m[1], 1.0 / m[2]]).collect();
         Midpoint {
             opts,
             counts: MidpointCounts::default(),
@@ -290,8 +292,8 @@ impl Midpoint {
             curv: Vec::with_capacity(m),
             curv_age: CURVATURE_REUSE,
             env: None,
-            w: vec![[0.0; 3]; mass.len()],
-            wmass: mass.iter().map(|m| [1.0 / m[0], 1.0 / m[1], 1.0 / m[2]]).collect(),
+            w: wmass.clone(),
+            wmass,
             env_v: None,
             v1: vec![0.0; n],
             mu_v: vec![0.0; m],
@@ -469,9 +471,8 @@ impl Midpoint {
             self.end_rows(model, t0, h, q)?;
             let res_phi = max_abs(self.rows1.iter().map(|r| r.phi));
             self.mid_terms(model, t0, h, q, qd)?;
-            // |r₁ / M̃| (1 / M before the first matrix of the run).
-            let w = if self.w.first().is_some_and(|w| w[0] > 0.0) { &self.w } else { &self.wmass };
-            let res_q = max_abs(self.r1.chunks_exact(3).zip(w).flat_map(|(r, w)| [r[0] * w[0], r[1] * w[1], r[2] * w[2]]));
+            // |r₁ / M̃|.
+            let res_q = max_abs(self.r1.chunks_exact(3).zip(&self.w).flat_map(|(r, w)| [r[0] * w[0], r[1] * w[1], r[2] * w[2]]));
             if !(res_phi.is_finite() && res_q.is_finite()) {
                 return Ok(false);
             }
@@ -510,7 +511,6 @@ impl Midpoint {
         let gap: f64 = self.lam.iter().zip(self.rows1.iter().zip(&self.rows0)).map(|(l, (a, b))| l * (a.phi - b.phi)).sum();
         2.0 / (h * h) * work - gap
     }
-
 
     /// q₁ = q₀ + Δq and the rows there (r₂ = Φ(q₁, t₁) in `rows1`).
     fn end_rows(&mut self, model: &Model, t0: f64, h: f64, q0: &[f64]) -> Result<(), SolveError> {
@@ -773,7 +773,7 @@ impl Midpoint {
         }
         // The free motion v_h = v_c − v_p.
         self.vfree.copy_from_slice(&self.v1);
-        if let (true, Some(env)) = (rates > 0.0, self.env_v.as_mut()) {
+        if let Some(env) = self.env_v.as_mut().filter(|_| rates > 0.0) {
             for (b, r) in self.mu_t.iter_mut().zip(&self.rows1) {
                 *b = r.phi_t;
             }
