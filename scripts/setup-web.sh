@@ -18,6 +18,18 @@ else
   rustup target add wasm32-unknown-unknown
 fi
 
+# The wasm bundles build with the pinned nightly of www/rust-toolchain.toml (build-std, for
+# size); rustup fetches it from the Rust distribution server like any stable target (~15 s).
+WASM_TOOLCHAIN=$(sed -n 's/^channel = "\(.*\)"$/\1/p' www/rust-toolchain.toml)
+wasm_sysroot=$(rustup run "$WASM_TOOLCHAIN" rustc --print sysroot 2>/dev/null || true)
+if [ -n "$wasm_sysroot" ] && [ -d "$wasm_sysroot/lib/rustlib/wasm32-unknown-unknown/lib" ] \
+  && [ -d "$wasm_sysroot/lib/rustlib/src/rust/library" ]; then
+  log "$WASM_TOOLCHAIN (wasm32, rust-src): present"
+else
+  log "installing $WASM_TOOLCHAIN with rust-src and wasm32-unknown-unknown (for the wasm bundles)"
+  rustup toolchain install "$WASM_TOOLCHAIN" --profile minimal -c rust-src -t wasm32-unknown-unknown
+fi
+
 if [ "$(wasm-bindgen --version 2>/dev/null || true)" = "wasm-bindgen $WASM_BINDGEN_VERSION" ]; then
   log "wasm-bindgen-cli $WASM_BINDGEN_VERSION: present"
 else
@@ -41,8 +53,10 @@ else
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y chromium chromium-driver
 fi
 
-# playwright-core (driving /usr/bin/chromium) and binaryen@132 (wasm-opt for trunk --release).
-if [ -x tests/browser/node_modules/.bin/wasm-opt ] && [ -d tests/browser/node_modules/playwright-core ]; then
+# playwright-core (driving /usr/bin/chromium), binaryen@132 (wasm-opt for trunk --release) and
+# terser (trunk's post-build hook, scripts/minify-web.mjs).
+if [ -x tests/browser/node_modules/.bin/wasm-opt ] && [ -d tests/browser/node_modules/playwright-core ] \
+  && [ -d tests/browser/node_modules/terser ]; then
   log "npm packages in tests/browser: present"
 else
   log "npm ci in tests/browser"
