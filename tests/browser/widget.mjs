@@ -200,6 +200,21 @@ async function probeBars(page, label, backendWant) {
     t.check(/ω_BD = [\d.]+ rad\/s (clockwise|counter-clockwise)/.test(live), `live description: ${live}`);
     await shot(page, "widget-keyboard.png");
     t.check(errors.length === 0, `no page errors, WebGL2 (${errors.join(" | ")})`);
+
+    // A panic (a bug) in one widget: its message shows in that widget, the call fails
+    // without taking the page down, and the other widget goes on drawing and dragging.
+    const thrown = await page.evaluate(() => { try { document.getElementById("w81").widget.__panicForTest(); return "returned"; } catch (e) { return String(e); } });
+    const shown = await page.evaluate(() => { const e = document.getElementById("w81"); return { text: e.widget.message(), fatal: e.shadowRoot.querySelector("[data-fatal]")?.getAttribute("data-fatal") }; });
+    t.check(thrown !== "returned" && /^rbkin: internal error: a panic requested by the test hook/.test(shown.text ?? "") && shown.fatal === "1",
+      `a panic shows in its own widget: ${JSON.stringify(shown)} (the call threw ${thrown.slice(0, 60)})`);
+    const later = await page.evaluate(() => { try { return String(document.getElementById("w81").widget.drag_point("A", 0, 0.3)); } catch (e) { return String(e); } });
+    t.check(/busy or broken/.test(later), `the panicked widget refuses further calls with a message: ${later}`);
+    const f0 = await page.evaluate(() => document.getElementById("w83").widget.frames());
+    const dAfter = await page.evaluate(() => document.getElementById("w83").widget.drag_point("AB.B", -0.05, 0.1 * Math.sin(Math.PI / 3)));
+    await page.waitForTimeout(250);
+    const f1 = await page.evaluate(() => document.getElementById("w83").widget.frames());
+    t.check(Number.isFinite(dAfter) && dAfter < 1e-6 && f1 > f0, `after the panic the other widget still drags (distance left ${dAfter}) and draws (frames ${f0} → ${f1})`);
+    await shot(page, "widget-panic.png");
     await page.close();
 
     // A simulated scene (Ex. 9.4: a bar on a pin with a torsion spring). Paused, a drag

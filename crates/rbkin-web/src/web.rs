@@ -47,7 +47,14 @@ fn install_panic_hook() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         std::panic::set_hook(Box::new(|info| {
-            let text = format!("rbkin: internal error: {info}");
+            // The message, then where, if the build kept panic locations (the release
+            // bundles do not: www/.cargo/config.toml).
+            let p = info.payload();
+            let what = p.downcast_ref::<&str>().copied().or_else(|| p.downcast_ref::<String>().map(String::as_str)).unwrap_or("a panic");
+            let text = match info.location() {
+                Some(l) if l.line() > 0 => format!("rbkin: internal error: {what} (at {}:{})", l.file(), l.line()),
+                _ => format!("rbkin: internal error: {what}"),
+            };
             web_sys::console::error_1(&text.clone().into());
             RUNNING.with(|r| {
                 if let Ok(r) = r.try_borrow() {
@@ -1359,6 +1366,14 @@ impl Widget {
             i.frame_ms.clear();
             i.frame_solve_ms.clear();
         })
+    }
+
+    /// For the browser tests only: panics inside this widget's code, as a bug would, so that
+    /// they can check that the panic shows in this widget and the page's other widgets go on.
+    /// The widget is broken afterwards.
+    #[wasm_bindgen(js_name = "__panicForTest")]
+    pub fn panic_for_test(&self) -> Result<(), JsValue> {
+        self.with(|_| panic!("a panic requested by the test hook"))
     }
 
     /// The message shown in the widget, if any (a load error, a solver stop).
