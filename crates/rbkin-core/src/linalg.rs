@@ -407,9 +407,8 @@ pub struct Envelope {
     terms: Vec<(u32, u32, u32)>,
     /// Body of each block (0 for the ground, which has no block entries).
     block_body: Vec<u32>,
-    /// Per block: g and W g.
-    g: Vec<[f64; 3]>,
-    wg: Vec<[f64; 3]>,
+    /// Per block: g in 0..3 and W g in 3..6 (one lookup gives both).
+    gw: Vec<[f64; 6]>,
     /// 1 / L_ii.
     dinv: Vec<f64>,
     work: Vec<f64>,
@@ -473,8 +472,7 @@ impl Envelope {
             vals: vec![0.0; len],
             terms,
             block_body,
-            g: vec![[0.0; 3]; 2 * m],
-            wg: vec![[0.0; 3]; 2 * m],
+            gw: vec![[0.0; 6]; 2 * m],
             dinv: vec![0.0; m],
             work: vec![0.0; m],
             ok: false,
@@ -497,8 +495,8 @@ impl Envelope {
         self.fill_blocks(rows, rows, w);
         self.vals.iter_mut().for_each(|v| *v = 0.0);
         for &(k, x, y) in &self.terms {
-            let (a, b) = (&self.g[x as usize], &self.wg[y as usize]);
-            self.vals[k as usize] += a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+            let (a, b) = (&self.gw[x as usize], &self.gw[y as usize]);
+            self.vals[k as usize] += a[0] * b[3] + a[1] * b[4] + a[2] * b[5];
         }
         let (mut dmin, mut dmax) = (f64::INFINITY, 0.0f64);
         let vals = &mut self.vals;
@@ -553,12 +551,11 @@ impl Envelope {
         for (r, (a, b)) in left.iter().zip(right).enumerate() {
             for (slot, ja, jb) in [(0, &a.ja, &b.ja), (1, &a.jb, &b.jb)] {
                 let x = 2 * r + slot;
-                self.g[x] = *ja;
-                self.wg[x] = match self.block_col(x) {
-                    None => [0.0; 3],
+                self.gw[x] = match self.block_col(x) {
+                    None => [ja[0], ja[1], ja[2], 0.0, 0.0, 0.0],
                     Some(c) => {
                         let wb = &w[c / 3];
-                        [wb[0] * jb[0], wb[1] * jb[1], wb[2] * jb[2]]
+                        [ja[0], ja[1], ja[2], wb[0] * jb[0], wb[1] * jb[1], wb[2] * jb[2]]
                     }
                 };
             }
@@ -585,9 +582,9 @@ impl Envelope {
         self.up.iter_mut().for_each(|v| *v = 0.0);
         for &(k, x, y) in &self.terms {
             let (x, y) = (x as usize, y as usize);
-            let (ax, wy, ay, wx) = (&self.g[x], &self.wg[y], &self.g[y], &self.wg[x]);
-            self.vals[k as usize] += ax[0] * wy[0] + ax[1] * wy[1] + ax[2] * wy[2];
-            self.up[k as usize] += ay[0] * wx[0] + ay[1] * wx[1] + ay[2] * wx[2];
+            let (px, py) = (&self.gw[x], &self.gw[y]);
+            self.vals[k as usize] += px[0] * py[3] + px[1] * py[4] + px[2] * py[5];
+            self.up[k as usize] += py[0] * px[3] + py[1] * px[4] + py[2] * px[5];
         }
         let (mut umin, mut umax) = (f64::INFINITY, 0.0f64);
         let (lo, up) = (&mut self.vals, &mut self.up);
@@ -633,7 +630,7 @@ impl Envelope {
             let mut s = 0.0;
             for b in [2 * r, 2 * r + 1] {
                 if let Some(c) = self.block_col(b) {
-                    let g = &self.g[b];
+                    let g = &self.gw[b];
                     s += g[0] * x[c] + g[1] * x[c + 1] + g[2] * x[c + 2];
                 }
             }
@@ -648,7 +645,7 @@ impl Envelope {
             let f = s * m;
             for b in [2 * r, 2 * r + 1] {
                 if let Some(c) = self.block_col(b) {
-                    for (xk, gk) in x[c..c + 3].iter_mut().zip(&self.wg[b]) {
+                    for (xk, gk) in x[c..c + 3].iter_mut().zip(&self.gw[b][3..]) {
                         *xk += gk * f;
                     }
                 }
