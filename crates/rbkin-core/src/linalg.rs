@@ -544,8 +544,8 @@ impl Envelope {
         }
     }
 
-    /// Per block of row r on its first (slot 0) or second body: `g` = the block of
-    /// `left[r]`, `wg` = W times the block of `right[r]` (zero on the ground).
+    /// Per block of row r on its first (slot 0) or second body: `gw[..3]` = the block of
+    /// `left[r]`, `gw[3..]` = W times the block of `right[r]` (zero on the ground).
     #[inline(always)]
     fn fill_blocks(&mut self, left: &[Row], right: &[Row], w: &[[f64; 3]]) {
         for (r, (a, b)) in left.iter().zip(right).enumerate() {
@@ -576,7 +576,7 @@ impl Envelope {
         }
         self.up.resize(self.vals.len(), 0.0);
         // S(r, s) = a_r · W b_s summed over shared bodies: the lower entry (r, s) takes
-        // g[x] · wg[y], the upper one (s, r) g[y] · wg[x].
+        // g[x] · (W g)[y], the upper one (s, r) g[y] · (W g)[x].
         self.fill_blocks(left, right, w);
         self.vals.iter_mut().for_each(|v| *v = 0.0);
         self.up.iter_mut().for_each(|v| *v = 0.0);
