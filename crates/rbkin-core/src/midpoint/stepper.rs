@@ -453,15 +453,6 @@ impl Midpoint {
             *v = l.potential(&self.frames0);
         }
         self.predict(h, qd);
-        // The energy a step may leave unbalanced where it has no free motion and no driver
-        // to take its defect: a share of the mechanical energy scale proportional to the
-        // step, so that the ledger's error over a run does not depend on the step length.
-        let scale = {
-            let kinetic = kinetic(&self.mass, qd);
-            let gravity: f64 = self.gravity.iter().zip(q.iter()).map(|(f, x)| (f * x).abs()).sum();
-            kinetic + gravity + self.v0.iter().map(|v| v.abs()).sum::<f64>()
-        };
-        let energy_tol = self.opts.energy_tol * h * scale;
         let max_iter = 4 * self.opts.iterations_per_matrix.max(1);
         let mut since_matrix = usize::MAX;
         let mut updated = false;
@@ -482,7 +473,7 @@ impl Midpoint {
             // which the end velocities take out exactly.
             if updated && res_phi <= self.opts.tol && res_q <= MOMENTUM_TOL * self.opts.tol {
                 let e_newton = self.energy_defect(h);
-                if !self.end_velocities(h, qd, energy_tol, e_newton) {
+                if !self.end_velocities(h, q, qd, e_newton) {
                     return Ok(false);
                 }
                 self.accept(model, t0, h, q, qd, res_phi);
@@ -503,6 +494,17 @@ impl Midpoint {
             self.update(h);
         }
         Ok(false)
+    }
+
+    /// The energy a step from (q₀, v₀) may leave unbalanced where it has no free motion and
+    /// no driver to take its defect: a share of the mechanical energy scale proportional to
+    /// the step, so that the ledger's error over a run does not depend on the step length.
+    /// Needs the start's potentials (`v0`, set by `attempt`).
+    fn energy_tol(&self, h: f64, q0: &[f64], v0: &[f64]) -> f64 {
+        let kinetic = kinetic(&self.mass, v0);
+        let gravity: f64 = self.gravity.iter().zip(q0).map(|(f, x)| (f * x).abs()).sum();
+        let scale = kinetic + gravity + self.v0.iter().map(|v| v.abs()).sum::<f64>();
+        self.opts.energy_tol * h * scale
     }
 
     /// T₁ + V₁ − T₀ − V₀ − U of the current iterate, J (zero at the solution).
@@ -744,8 +746,8 @@ impl Midpoint {
     /// When the scaling would change T(v_d) by more than `MAX_RESCALE` of it (too little
     /// free motion: a mechanism its drivers move entirely), the drivers take that energy
     /// instead, booked in proportion to their rates. Without drivers, false, to split the
-    /// step, if it is also above the step's energy tolerance.
-    fn end_velocities(&mut self, h: f64, v0: &[f64], energy_tol: f64, e_newton: f64) -> bool {
+    /// step, if it is also above the step's energy tolerance ([`Midpoint::energy_tol`]).
+    fn end_velocities(&mut self, h: f64, q0: &[f64], v0: &[f64], e_newton: f64) -> bool {
         for ((v, d), a) in self.v1.iter_mut().zip(&self.dq).zip(v0) {
             *v = 2.0 * d / h - a;
         }
@@ -799,7 +801,7 @@ impl Midpoint {
             }
             return true;
         }
-        give.abs() <= energy_tol
+        give.abs() <= self.energy_tol(h, q0, v0)
     }
 
     /// Moves the state to the converged iterate and records the step.
