@@ -19,6 +19,8 @@
 //! drawn pose.
 
 
+#[macro_use]
+mod tagged;
 
 pub mod constraint;
 pub mod draw;

@@ -40,7 +40,7 @@
 use crate::math::Vec2;
 use crate::model::MassProps;
 use schemars::JsonSchema;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use std::f64::consts::{PI, TAU};
 
 /// Deepest nesting of composites: a composite inside a composite … at most this many
@@ -52,14 +52,14 @@ pub const MAX_PARTS: usize = 256;
 /// Errors of [`evaluate`]: every problem found, as (relative JSON path, message).
 pub type MassErrors = Vec<(String, String)>;
 
+tagged_enum! {
 /// The mass properties of one body (or part), as the scene file writes them.
 ///
 /// `at`, where a variant has it, is the world position (drawn pose, length unit) of that
 /// part's own mass centre G; omitted, the part's G is the body's position (see the module
 /// documentation). The moment is always about the axis through G perpendicular to the
 /// plane of motion.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub enum MassSpec {
     /// Slender rod turning in the plane: I_G = m L² / 12. G is the rod's midpoint.
     Rod {
@@ -241,6 +241,7 @@ pub enum MassSpec {
         /// The parts (at least one).
         parts: Vec<MassSpec>,
     },
+}
 }
 
 /// Mass properties in SI, about the mass centre.

@@ -122,67 +122,16 @@ fn part<T: DeserializeOwned>(v: &Value, path: &str, problems: &mut Vec<Problem>)
     match serde_path_to_error::deserialize::<_, T>(v) {
         Ok(t) => Some(t),
         Err(e) => {
-            let inner = e.path().to_string();
-            let p = if inner == "." || inner.is_empty() {
-                path.to_string()
-            } else if inner.starts_with('[') {
-                format!("{path}{inner}")
-            } else {
-                format!("{path}.{inner}")
-            };
-            let message = e.into_inner().to_string();
-            // Inside an internally tagged object serde reports an unknown field at the
-            // object; name the field itself.
-            let p = match message.strip_prefix("unknown field `").and_then(|r| r.split_once('`')) {
-                Some((field, _)) if !p.ends_with(&format!(".{field}")) => child(&p, field),
-                _ => locate_invalid_type(v, &inner, &message).map(|f| child(&p, &f)).unwrap_or(p),
-            };
-            problems.push(Problem { path: p, message });
+            let outer = e.path().to_string();
+            let text = e.into_inner().to_string();
+            // An error inside a tagged object (a joint, a law, …) carries its path within
+            // the object at the head of its message (see `crate::tagged`).
+            let (inner, message) = crate::tagged::split_marked(&text);
+            let inner = crate::tagged::join(if outer == "." { "" } else { &outer }, inner.unwrap_or(""));
+            problems.push(Problem { path: crate::tagged::join(path, &inner), message: message.to_string() });
             None
         }
     }
-}
-
-/// Inside an internally tagged object serde reports a wrongly typed field at the object.
-/// When exactly one field of that object holds the value the message quotes, that field is
-/// where the problem is.
-fn locate_invalid_type(root: &Value, inner: &str, message: &str) -> Option<String> {
-    // "invalid type: string \"fast\", expected f64" or "unknown variant `z`, expected …".
-    let what = if let Some(rest) = message.strip_prefix("invalid type: ") {
-        rest.split_once(", expected")?.0.to_string()
-    } else {
-        let name = message.strip_prefix("unknown variant `")?.split_once('`')?.0;
-        format!("string {}", serde_json::to_string(name).ok()?)
-    };
-    let what = what.as_str();
-    // Walk to the object the error was reported at.
-    let mut v = root;
-    if !(inner == "." || inner.is_empty()) {
-        for seg in inner.split('.') {
-            let (key, idx) = match seg.split_once('[') {
-                Some((k, i)) => (k, i.trim_end_matches(']').parse::<usize>().ok()),
-                None => (seg, None),
-            };
-            if !key.is_empty() {
-                v = v.get(key)?;
-            }
-            if let Some(i) = idx {
-                v = v.get(i)?;
-            }
-        }
-    }
-    let obj = v.as_object()?;
-    let fits = |x: &Value| match x {
-        Value::String(s) => what == format!("string {}", serde_json::to_string(s).unwrap_or_default()),
-        Value::Number(n) if n.is_i64() || n.is_u64() => what == format!("integer `{n}`"),
-        Value::Number(n) => what.starts_with("floating point") && what.contains(&n.to_string()),
-        Value::Bool(b) => what == format!("boolean `{b}`"),
-        Value::Null => what == "null",
-        Value::Array(_) => what == "sequence",
-        Value::Object(_) => what == "map",
-    };
-    let hits: Vec<&String> = obj.iter().filter(|(k, x)| k.as_str() != "type" && fits(x)).map(|(k, _)| k).collect();
-    (hits.len() == 1).then(|| hits[0].clone())
 }
 
 fn parse_list<T: DeserializeOwned>(v: Option<&Value>, path: &str, limit: usize, problems: &mut Vec<Problem>) -> Vec<T> {

@@ -133,13 +133,27 @@ pub struct GroundSpec {
 }
 
 /// A point given by name (of the same body) or by coordinates.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 #[serde(untagged)]
 pub enum PointSpec {
     /// A named point of the same body.
     Name(String),
     /// World coordinates.
     At([f64; 2]),
+}
+
+/// Read by hand rather than by serde's untagged derive, which copies the value into its
+/// private buffer first and then reports only "did not match any variant" (see
+/// [`crate::tagged`]): a string is a name, anything else must be an [x, y] pair.
+impl<'de> Deserialize<'de> for PointSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        match serde_json::Value::deserialize(d)? {
+            serde_json::Value::String(s) => Ok(PointSpec::Name(s)),
+            v @ serde_json::Value::Array(_) => crate::tagged::read::<[f64; 2], D::Error>(&v).map(PointSpec::At),
+            v => Err(D::Error::invalid_type(crate::tagged::unexpected(&v), &"a point name or [x, y]")),
+        }
+    }
 }
 
 /// A line through a point along a direction.
@@ -197,9 +211,9 @@ pub struct BodySpec {
     pub omega: Option<f64>,
 }
 
+tagged_enum! {
 /// A drawable shape.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub enum ShapeSpec {
     /// A bar through points, in order (a bent bar for three or more).
     Bar {
@@ -241,6 +255,7 @@ pub enum ShapeSpec {
         angle: f64,
     },
 }
+}
 
 fn default_spokes() -> u32 {
     6
@@ -256,9 +271,9 @@ pub struct CircleSpec {
     pub radius: f64,
 }
 
+tagged_enum! {
 /// A joint.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub enum JointSpec {
     /// Revolute joint: `a` and `b` (`"body.point"`) coincide.
     Pin {
@@ -356,6 +371,7 @@ pub enum JointSpec {
         b: String,
     },
 }
+}
 
 /// A one-sided contact.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -391,9 +407,9 @@ pub struct DriverSpec {
     pub law: MotionLaw,
 }
 
+tagged_enum! {
 /// A coordinate a driver prescribes.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub enum TargetSpec {
     /// The angle of a body.
     Angle {
@@ -421,6 +437,7 @@ pub enum TargetSpec {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         direction: Option<[f64; 2]>,
     },
+}
 }
 
 /// A world axis.
@@ -470,9 +487,9 @@ pub enum Crossing {
     Falling,
 }
 
+tagged_enum! {
 /// What an event does to a simulation.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub enum ActionSpec {
     /// End the simulation here.
     Stop,
@@ -504,6 +521,7 @@ pub enum ActionSpec {
         surface: Option<String>,
     },
 }
+}
 
 /// Settings of a simulation run.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -517,9 +535,9 @@ pub struct SimulationSpec {
     pub dt: Option<f64>,
 }
 
+tagged_enum! {
 /// A load: gravity acts on every body with a mass; these add to it.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub enum LoadSpec {
     /// A force (N). Applied at a body point (`at`), or at a place given by `offset` from
     /// a body's mass centre in world axes that moves with the centre but does not turn
@@ -618,10 +636,11 @@ pub enum LoadSpec {
         coefficient: f64,
     },
 }
+}
 
+tagged_enum! {
 /// Something measurable on the mechanism at an instant.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub enum QuantitySpec {
     /// Time itself.
     Time,
@@ -674,6 +693,7 @@ pub enum QuantitySpec {
         /// `"body.point"`.
         b: String,
     },
+}
 }
 
 /// A body's velocity field at the place of a point.

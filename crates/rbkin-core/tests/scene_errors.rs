@@ -265,13 +265,10 @@ fn unknown_field_in_the_ground_and_its_lines() {
     );
 }
 
-/// BUG (path): inside an internally tagged object (a joint, a driver's target or law, a
-/// shape, an event's quantity) a problem is located at the object, not at the field: an
-/// unknown field `speed` in joint 2 is reported at `$.joints[2]` (a body's at
-/// `$.bodies[1].colour`), and a wrong type — `"a": 5` in a pin — at `$.joints[1]` with the
-/// message "invalid type: integer `5`, expected a string", which names no field at all.
-/// serde buffers tagged content, so `serde_path_to_error` loses the inner path.
-/// Fails until fixed.
+/// Inside a tagged object (a joint, a driver's target or law, a shape, an event's
+/// quantity) a problem is located at the field, not at the object. (serde's own tagged
+/// enums buffer the object, so `serde_path_to_error` lost the inner path; the scene enums
+/// are read through `rbkin_core::tagged` instead.)
 #[test]
 fn problems_inside_a_tagged_object_have_the_fields_path() {
     check(&with(|v| v["joints"][2]["speed"] = json!(1)), &[("$.joints[2].speed", "unknown field `speed`")]);
@@ -283,6 +280,37 @@ fn problems_inside_a_tagged_object_have_the_fields_path() {
     check(&with(|v| v["joints"][1]["a"] = json!(5)), &[("$.joints[1].a", "invalid type: integer `5`")]);
     check(&with(|v| v["drivers"][0]["law"]["rate"] = json!("fast")), &[("$.drivers[0].law.rate", "invalid type: string \"fast\"")]);
     check(&with(|v| v["events"][0]["quantity"]["axis"] = json!("z")), &[("$.events[0].quantity.axis", "unknown variant `z`")]);
+}
+
+/// Problems deeper inside tagged objects, and inside tagged objects nested in others,
+/// have their full path too (the loader used to guess one field of the outer object and
+/// reported these at the object).
+#[test]
+fn problems_deep_inside_tagged_objects_have_their_full_path() {
+    let rolling = json!({ "type": "rolling", "wheel": { "center": "crank.B", "radius": "big" }, "line": "ground.g" });
+    check(&with(|v| v["joints"][1] = rolling.clone()), &[("$.joints[1].wheel.radius", "invalid type: string \"big\"")]);
+    check(
+        &with(|v| v["bodies"][0]["shapes"] = json!([{ "type": "bar", "points": ["A", 5] }])),
+        &[("$.bodies[0].shapes[0].points[1]", "invalid type: integer `5`, expected a point name or [x, y]")],
+    );
+    check(
+        &with(|v| v["bodies"][0]["shapes"] = json!([{ "type": "disk", "center": [1, "x"], "radius": 1 }])),
+        &[("$.bodies[0].shapes[0].center[1]", "invalid type: string \"x\"")],
+    );
+    let parts = |second: Value| json!({ "type": "composite", "parts": [{ "type": "rod", "mass": 1, "length": 1 }, second] });
+    check(
+        &with(|v| v["bodies"][0]["mass_properties"] = parts(json!({ "type": "disk", "mass": "heavy", "radius": 1 }))),
+        &[("$.bodies[0].mass_properties.parts[1].mass", "invalid type: string \"heavy\"")],
+    );
+    check(
+        &with(|v| v["bodies"][0]["mass_properties"] = parts(json!({ "type": "cube", "mass": 1 }))),
+        &[("$.bodies[0].mass_properties.parts[1].type", "unknown variant `cube`")],
+    );
+    check(
+        &with(|v| v["loads"] = json!([{ "type": "couple", "body": "crank", "moment": 1, "scale": { "type": "rate", "rate": "x" } }])),
+        &[("$.loads[0].scale.rate", "invalid type: string \"x\"")],
+    );
+    check(&with(|v| v["joints"][1] = json!(5)), &[("$.joints[1]", "invalid type: integer `5`, expected an object with a \"type\"")]);
 }
 
 #[test]

@@ -17,7 +17,7 @@ use super::Row;
 use crate::math::Vec2;
 use crate::model::{BodyId, Frame, LineRef, PointRef};
 use schemars::JsonSchema;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 /// What a driver prescribes.
 #[derive(Clone, Debug, PartialEq)]
@@ -66,11 +66,11 @@ impl DriverTarget {
     }
 }
 
+tagged_enum! {
 /// A prescribed motion f(t), in SI units once loaded (the loader converts scene units).
 /// Where `initial` (or `value`, `offset`) is left out, the loader fills in the value the
 /// driven coordinate has in the drawn pose.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub enum MotionLaw {
     /// f = value.
     Constant {
@@ -115,6 +115,7 @@ pub enum MotionLaw {
         #[serde(default)]
         phase: f64,
     },
+}
 }
 
 impl MotionLaw {
