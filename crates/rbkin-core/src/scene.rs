@@ -74,8 +74,8 @@ pub fn load(text: &str) -> Result<Scene, SceneError> {
     if text.len() > limits::FILE_BYTES {
         return Err(SceneError::one("$", format!("the file is {} bytes; the limit is {} bytes", text.len(), limits::FILE_BYTES)));
     }
-    let mut problems = crate::dupkeys::duplicate_keys(text);
-    let value: Value = match serde_json::from_str(text) {
+    let (value, mut problems) = crate::json::parse(text);
+    let value: Value = match value {
         Ok(v) => v,
         Err(e) => {
             problems.push(Problem { path: "$".into(), message: format!("not valid JSON: {e}") });
