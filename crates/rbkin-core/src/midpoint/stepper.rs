@@ -252,6 +252,30 @@ fn fill_frames(out: &mut Vec<Frame>, nbodies: usize, q: &[f64], qd: &[f64]) {
     out.extend((0..nbodies).map(|k| Frame::of(BodyId(k), q, qd, &[])));
 }
 
+/// Moves frames made by [`fill_frames`] (without velocities) to the coordinates q of a
+/// nearby Newton iterate: each body's orientation is turned by δφ = φ − φ_frame, with cos δφ
+/// and sin δφ from their Taylor series where |δφ| ≤ 1e-3 (truncation below 2e-21), and
+/// made afresh from φ where the turn is larger. A step's Newton updates are far smaller
+/// than that, so a step's iterations need one sine and cosine per body, not one per
+/// iteration; each turn adds at most a rounding of (cos φ, sin φ), and every step starts
+/// from fresh frames, so the error never builds up.
+fn turn_frames(frames: &mut [Frame], q: &[f64]) {
+    for (k, f) in frames.iter_mut().enumerate().skip(1) {
+        let c = 3 * (k - 1);
+        let (phi, d) = (q[c + 2], q[c + 2] - f.phi);
+        f.r = crate::math::Vec2::new(q[c], q[c + 1]);
+        f.cs = if d.abs() <= 1e-3 {
+            let d2 = d * d;
+            let (cd, sd) = (1.0 - d2 * (0.5 - d2 / 24.0), d * (1.0 - d2 * (1.0 / 6.0 - d2 / 120.0)));
+            let (co, si) = f.cs;
+            (co * cd - si * sd, si * cd + co * sd)
+        } else {
+            (phi.cos(), phi.sin())
+        };
+        f.phi = phi;
+    }
+}
+
 fn eval_rows(model: &Model, frames: &[Frame], t: f64, out: &mut Vec<Row>) -> Result<(), SolveError> {
     out.clear();
     for c in &model.constraints {
@@ -457,9 +481,9 @@ impl Midpoint {
         let mut since_matrix = usize::MAX;
         let mut updated = false;
         let mut last = f64::INFINITY;
-        for _ in 0..max_iter {
+        for iteration in 0..max_iter {
             self.counts.iterations += 1;
-            self.end_rows(model, t0, h, q)?;
+            self.end_rows(model, t0, h, q, iteration == 0)?;
             let res_phi = max_abs(self.rows1.iter().map(|r| r.phi));
             self.mid_terms(model, t0, h, q, qd)?;
             // |r₁ / M̃|.
@@ -514,12 +538,18 @@ impl Midpoint {
         2.0 / (h * h) * work - gap
     }
 
-    /// q₁ = q₀ + Δq and the rows there (r₂ = Φ(q₁, t₁) in `rows1`).
-    fn end_rows(&mut self, model: &Model, t0: f64, h: f64, q0: &[f64]) -> Result<(), SolveError> {
+    /// q₁ = q₀ + Δq and the rows there (r₂ = Φ(q₁, t₁) in `rows1`). The frames are made
+    /// afresh on a step's first iteration (`first`), and after that turned from the last
+    /// iterate's (see [`turn_frames`]).
+    fn end_rows(&mut self, model: &Model, t0: f64, h: f64, q0: &[f64], first: bool) -> Result<(), SolveError> {
         for ((x, a), d) in self.q1.iter_mut().zip(q0).zip(&self.dq) {
             *x = a + d;
         }
-        fill_frames(&mut self.frames1, model.bodies.len(), &self.q1, &[]);
+        if first || self.frames1.len() != model.bodies.len() {
+            fill_frames(&mut self.frames1, model.bodies.len(), &self.q1, &[]);
+        } else {
+            turn_frames(&mut self.frames1, &self.q1);
+        }
         eval_rows(model, &self.frames1, t0 + h, &mut self.rows1)
     }
 
