@@ -166,22 +166,24 @@ type Direction = ([f64; 3], [f64; 3], f64);
 /// translation (reduced mass) and on each one's rotation, so that the correction of a
 /// joint between two moving bodies puts equal and opposite forces on them and linear
 /// momentum is kept. With one body on the ground, its own mass.
+#[inline]
 fn correction_direction(a: BodyId, b: BodyId, dq: &[f64], mass: &[f64]) -> Direction {
-    let rot = |body: BodyId| body.col().map(|c| mass[c + 2] * dq[c + 2]).unwrap_or(0.0);
-    let (ra, rb) = (rot(a), rot(b));
-    let (ca, cb) = match (a.col(), b.col()) {
+    // c·Δz = μ |Δd|² + I_a Δφ_a² + I_b Δφ_b² (with the ground: m |Δr|² + I Δφ²).
+    match (a.col(), b.col()) {
         (Some(i), Some(j)) => {
             let mu = mass[i] * mass[j] / (mass[i] + mass[j]);
             let d = [dq[i] - dq[j], dq[i + 1] - dq[j + 1]];
-            ([mu * d[0], mu * d[1], ra], [-mu * d[0], -mu * d[1], rb])
+            let (ra, rb) = (mass[i + 2] * dq[i + 2], mass[j + 2] * dq[j + 2]);
+            let (cx, cy) = (mu * d[0], mu * d[1]);
+            ([cx, cy, ra], [-cx, -cy, rb], cx * d[0] + cy * d[1] + ra * dq[i + 2] + rb * dq[j + 2])
         }
-        (Some(i), None) => ([mass[i] * dq[i], mass[i + 1] * dq[i + 1], ra], [0.0; 3]),
-        (None, Some(j)) => ([0.0; 3], [mass[j] * dq[j], mass[j + 1] * dq[j + 1], rb]),
-        (None, None) => ([0.0; 3], [0.0; 3]),
-    };
-    let dot = |body: BodyId, c: &[f64; 3]| body.col().map(|k| c[0] * dq[k] + c[1] * dq[k + 1] + c[2] * dq[k + 2]).unwrap_or(0.0);
-    let den = dot(a, &ca) + dot(b, &cb);
-    (ca, cb, den)
+        (Some(i), None) | (None, Some(i)) => {
+            let c = [mass[i] * dq[i], mass[i + 1] * dq[i + 1], mass[i + 2] * dq[i + 2]];
+            let den = c[0] * dq[i] + c[1] * dq[i + 1] + c[2] * dq[i + 2];
+            if a.col().is_some() { (c, [0.0; 3], den) } else { ([0.0; 3], c, den) }
+        }
+        (None, None) => ([0.0; 3], [0.0; 3], 0.0),
+    }
 }
 
 /// The largest |x|, NaN if any x is NaN (so that a diverged iterate is never taken for a
