@@ -184,9 +184,10 @@ impl Factored {
 #[inline]
 pub fn row_dot(r: &Row, x: &[f64]) -> f64 {
     let mut s = 0.0;
-    for (b, g) in [(r.a, r.ja), (r.b, r.jb)] {
+    for (b, g) in [(r.a, &r.ja), (r.b, &r.jb)] {
         if let Some(c) = b.col() {
-            s += g[0] * x[c] + g[1] * x[c + 1] + g[2] * x[c + 2];
+            let x = &x[c..c + 3];
+            s += g[0] * x[0] + g[1] * x[1] + g[2] * x[2];
         }
     }
     s
@@ -197,11 +198,12 @@ pub fn row_dot(r: &Row, x: &[f64]) -> f64 {
 pub fn add_rows_t(rows: &[Row], mu: &[f64], s: f64, x: &mut [f64]) {
     for (r, m) in rows.iter().zip(mu) {
         let f = s * m;
-        for (b, g) in [(r.a, r.ja), (r.b, r.jb)] {
+        for (b, g) in [(r.a, &r.ja), (r.b, &r.jb)] {
             if let Some(c) = b.col() {
-                for (xk, gk) in x[c..c + 3].iter_mut().zip(g) {
-                    *xk += gk * f;
-                }
+                let x = &mut x[c..c + 3];
+                x[0] += g[0] * f;
+                x[1] += g[1] * f;
+                x[2] += g[2] * f;
             }
         }
     }
@@ -213,11 +215,12 @@ pub fn add_rows_t(rows: &[Row], mu: &[f64], s: f64, x: &mut [f64]) {
 pub fn add_weighted_rows_t(rows: &[Row], mu: &[f64], w: &[[f64; 3]], s: f64, x: &mut [f64]) {
     for (r, m) in rows.iter().zip(mu) {
         let f = s * m;
-        for (b, g) in [(r.a, r.ja), (r.b, r.jb)] {
+        for (b, g) in [(r.a, &r.ja), (r.b, &r.jb)] {
             if let Some(c) = b.col() {
-                for ((xk, gk), wk) in x[c..c + 3].iter_mut().zip(g).zip(&w[c / 3]) {
-                    *xk += wk * gk * f;
-                }
+                let (x, wk) = (&mut x[c..c + 3], &w[c / 3]);
+                x[0] += wk[0] * g[0] * f;
+                x[1] += wk[1] * g[1] * f;
+                x[2] += wk[2] * g[2] * f;
             }
         }
     }
@@ -535,26 +538,17 @@ impl Envelope {
         self.ok
     }
 
-    /// The first coordinate of block x's body, `None` for the ground.
-    #[inline(always)]
-    fn block_col(&self, x: usize) -> Option<usize> {
-        match self.block_body[x] {
-            0 => None,
-            body => Some(3 * (body as usize - 1)),
-        }
-    }
-
     /// Per block of row r on its first (slot 0) or second body: `gw[..3]` = the block of
     /// `left[r]`, `gw[3..]` = W times the block of `right[r]` (zero on the ground).
     #[inline(always)]
     fn fill_blocks(&mut self, left: &[Row], right: &[Row], w: &[[f64; 3]]) {
-        for (r, (a, b)) in left.iter().zip(right).enumerate() {
-            for (slot, ja, jb) in [(0, &a.ja, &b.ja), (1, &a.jb, &b.jb)] {
-                let x = 2 * r + slot;
-                self.gw[x] = match self.block_col(x) {
-                    None => [ja[0], ja[1], ja[2], 0.0, 0.0, 0.0],
-                    Some(c) => {
-                        let wb = &w[c / 3];
+        let blocks = self.gw.chunks_exact_mut(2).zip(self.block_body.chunks_exact(2));
+        for ((a, b), (gw, body)) in left.iter().zip(right).zip(blocks) {
+            for ((g, &body), (ja, jb)) in gw.iter_mut().zip(body).zip([(&a.ja, &b.ja), (&a.jb, &b.jb)]) {
+                *g = match body {
+                    0 => [ja[0], ja[1], ja[2], 0.0, 0.0, 0.0],
+                    body => {
+                        let wb = &w[body as usize - 1];
                         [ja[0], ja[1], ja[2], wb[0] * jb[0], wb[1] * jb[1], wb[2] * jb[2]]
                     }
                 };
@@ -626,12 +620,14 @@ impl Envelope {
     /// For each row r of the last [`Envelope::factor_lu`]: y_r −= a_r · x, with a_r the
     /// row of A (`left`) it was filled from (x indexed by coordinate).
     pub fn sub_left_dot(&self, x: &[f64], y: &mut [f64]) {
-        for (r, yr) in y.iter_mut().enumerate().take(self.m) {
+        let blocks = self.gw.chunks_exact(2).zip(self.block_body.chunks_exact(2));
+        for (yr, (g, body)) in y.iter_mut().zip(blocks) {
             let mut s = 0.0;
-            for b in [2 * r, 2 * r + 1] {
-                if let Some(c) = self.block_col(b) {
-                    let g = &self.gw[b];
-                    s += g[0] * x[c] + g[1] * x[c + 1] + g[2] * x[c + 2];
+            for (g, &body) in g.iter().zip(body) {
+                if body != 0 {
+                    let c = 3 * (body as usize - 1);
+                    let x = &x[c..c + 3];
+                    s += g[0] * x[0] + g[1] * x[1] + g[2] * x[2];
                 }
             }
             *yr -= s;
@@ -641,13 +637,16 @@ impl Envelope {
     /// x += s W Bᵀ μ with W and the rows of B (`right`) of the last
     /// [`Envelope::factor_lu`] (x indexed by coordinate).
     pub fn add_right_weighted_t(&self, mu: &[f64], s: f64, x: &mut [f64]) {
-        for (r, m) in mu.iter().enumerate().take(self.m) {
+        let blocks = self.gw.chunks_exact(2).zip(self.block_body.chunks_exact(2));
+        for (m, (g, body)) in mu.iter().zip(blocks) {
             let f = s * m;
-            for b in [2 * r, 2 * r + 1] {
-                if let Some(c) = self.block_col(b) {
-                    for (xk, gk) in x[c..c + 3].iter_mut().zip(&self.gw[b][3..]) {
-                        *xk += gk * f;
-                    }
+            for (g, &body) in g.iter().zip(body) {
+                if body != 0 {
+                    let c = 3 * (body as usize - 1);
+                    let x = &mut x[c..c + 3];
+                    x[0] += g[3] * f;
+                    x[1] += g[4] * f;
+                    x[2] += g[5] * f;
                 }
             }
         }
