@@ -189,7 +189,15 @@ fn correction_direction(a: BodyId, b: BodyId, dq: &[f64], mass: &[f64]) -> Direc
 /// The largest |x|, NaN if any x is NaN (so that a diverged iterate is never taken for a
 /// converged one).
 fn max_abs(xs: impl Iterator<Item = f64>) -> f64 {
-    xs.fold(0.0, |a: f64, x| if x.is_nan() || a.is_nan() { f64::NAN } else { a.max(x.abs()) })
+    let (mut m, mut nan) = (0.0f64, false);
+    for x in xs {
+        let a = x.abs();
+        nan |= a.is_nan();
+        if a > m {
+            m = a;
+        }
+    }
+    if nan { f64::NAN } else { m }
 }
 
 /// ½ vᵀ M v with M flattened (m, m, I per moving body).
@@ -489,7 +497,7 @@ impl Midpoint {
             let res_phi = max_abs(self.rows1.iter().map(|r| r.phi));
             self.mid_terms(model, t0, h, q, qd)?;
             // |r₁ / M̃|.
-            let res_q = max_abs(self.r1.chunks_exact(3).zip(&self.w).flat_map(|(r, w)| [r[0] * w[0], r[1] * w[1], r[2] * w[2]]));
+            let res_q = max_abs(self.r1.iter().zip(self.w.as_flattened()).map(|(r, w)| r * w));
             if !(res_phi.is_finite() && res_q.is_finite()) {
                 return Ok(false);
             }
@@ -567,7 +575,6 @@ impl Midpoint {
     /// After [`Midpoint::end_rows`]: Φ̄ (in `rowsbar`), Q̄ and the
     /// loads' ledger, and r₁ at the current iterate Δq.
     fn mid_terms(&mut self, model: &Model, t0: f64, h: f64, q0: &[f64], v0: &[f64]) -> Result<(), SolveError> {
-        let n = q0.len();
         let (tm, hh) = (t0 + 0.5 * h, 0.5 * h * h);
         if !model.loads.is_empty() {
             self.midpoint_frames(model, h, q0);
@@ -608,9 +615,8 @@ impl Midpoint {
             self.rowsbar.push(Row { ja, jb, phi_t, ..*r1 });
         }
         self.loads(model, tm, h);
-        let dq = &self.dq;
-        for k in 0..n {
-            self.r1[k] = self.mass[k] * (dq[k] - h * v0[k]) - hh * self.qbar[k];
+        for ((((r, m), d), v), f) in self.r1.iter_mut().zip(&self.mass).zip(&self.dq).zip(v0).zip(&self.qbar) {
+            *r = m * (d - h * v) - hh * f;
         }
         crate::linalg::add_rows_t(&self.rowsbar, &self.lam, hh, &mut self.r1);
         Ok(())
@@ -731,10 +737,8 @@ impl Midpoint {
         let Some(env) = self.env.as_mut() else { return };
         // With J₁ = Φq(q₁) and J̄ = Φ̄ as factored: μ = (J₁ W J̄ᵀ)⁻¹ (r₂ − J₁ W r₁),
         // δq = −W (r₁ + J̄ᵀ μ),  δλ = μ / (h²/2).
-        for ((s, r), w) in self.scratch.chunks_exact_mut(3).zip(self.r1.chunks_exact(3)).zip(&self.w) {
-            for k in 0..3 {
-                s[k] = r[k] * w[k];
-            }
+        for ((s, r), w) in self.scratch.iter_mut().zip(&self.r1).zip(self.w.as_flattened()) {
+            *s = r * w;
         }
         for (b, row) in self.b.iter_mut().zip(&self.rows1) {
             *b = row.phi;
