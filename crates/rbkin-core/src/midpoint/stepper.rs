@@ -581,10 +581,13 @@ impl Midpoint {
         }
         // Discrete gradients of the rows, from the mean of the end points' gradients.
         let (dq, mass, q1) = (&self.dq, &self.mass, &self.q1);
-        self.rowsbar.clear();
+        // Φ̄ is written over the last iterate's rows (the same bodies, row for row).
+        if self.rowsbar.len() != self.rows1.len() {
+            self.rowsbar.clone_from(&self.rows1);
+        }
         // A joint's rows share their two bodies, so their direction is found once.
         let mut last: Option<((BodyId, BodyId), Direction)> = None;
-        for (r0, r1) in self.rows0.iter().zip(&self.rows1) {
+        for ((r0, r1), bar) in self.rows0.iter().zip(&self.rows1).zip(self.rowsbar.iter_mut()) {
             let mut ja = [0.5 * (r0.ja[0] + r1.ja[0]), 0.5 * (r0.ja[1] + r1.ja[1]), 0.5 * (r0.ja[2] + r1.ja[2])];
             let mut jb = [0.5 * (r0.jb[0] + r1.jb[0]), 0.5 * (r0.jb[1] + r1.jb[1]), 0.5 * (r0.jb[2] + r1.jb[2])];
             let phi_t = 0.5 * (r0.phi_t + r1.phi_t);
@@ -601,7 +604,12 @@ impl Midpoint {
                 if let Some(c) = body.col() {
                     let (z, p) = (&dq[c..c + 3], &q1[c..c + 2]);
                     lin += g[0] * z[0] + g[1] * z[1] + g[2] * z[2];
-                    scale = scale.max(p[0].abs()).max(p[1].abs());
+                    // (No NaN check here: a NaN residual stops the iteration anyway.)
+                    for x in [p[0].abs(), p[1].abs()] {
+                        if x > scale {
+                            scale = x;
+                        }
+                    }
                 }
             }
             let mis = r1.phi - r0.phi - lin - phi_t * h;
@@ -612,7 +620,7 @@ impl Midpoint {
                     jb[k] += s * cb[k];
                 }
             }
-            self.rowsbar.push(Row { ja, jb, phi_t, ..*r1 });
+            *bar = Row { ja, jb, phi_t, ..*r1 };
         }
         self.loads(model, tm, h);
         for ((((r, m), d), v), f) in self.r1.iter_mut().zip(&self.mass).zip(&self.dq).zip(v0).zip(&self.qbar) {
