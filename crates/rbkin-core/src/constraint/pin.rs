@@ -33,8 +33,10 @@ impl Pin {
         let d = fi.r + rp - fj.r - rq;
         let gamma = rp * (fi.omega * fi.omega) - rq * (fj.omega * fj.omega);
         let (a, b) = (self.a.body, self.b.body);
-        out.push(Row { a, b, phi: d.x, ja: [1.0, 0.0, -rp.y], jb: [-1.0, 0.0, rq.y], phi_t: 0.0, gamma: gamma.x });
-        out.push(Row { a, b, phi: d.y, ja: [0.0, 1.0, rp.x], jb: [0.0, -1.0, -rq.x], phi_t: 0.0, gamma: gamma.y });
+        out.extend_from_slice(&[
+            Row { a, b, phi: d.x, ja: [1.0, 0.0, -rp.y], jb: [-1.0, 0.0, rq.y], phi_t: 0.0, gamma: gamma.x },
+            Row { a, b, phi: d.y, ja: [0.0, 1.0, rp.x], jb: [0.0, -1.0, -rq.x], phi_t: 0.0, gamma: gamma.y },
+        ]);
     }
 
     /// The two rows as projections of d on the world axes (the general term every
