@@ -399,6 +399,8 @@ pub struct Envelope {
     key: Vec<(usize, usize)>,
     /// Position of each row in the factored ordering.
     pos: Vec<usize>,
+    /// True when that ordering is the rows' own.
+    in_order: bool,
     /// First stored column of each (ordered) row.
     first: Vec<usize>,
     /// Index of element (i, first[i]) in `vals`.
@@ -469,6 +471,7 @@ impl Envelope {
         Envelope {
             m,
             key: rows.iter().map(|r| (r.a.0, r.b.0)).collect(),
+            in_order: pos.iter().enumerate().all(|(r, p)| r == *p),
             pos,
             first,
             start,
@@ -668,10 +671,26 @@ impl Envelope {
     /// `LU` is a constant so that each solve compiles to its own loops.
     fn substitute<const LU: bool>(&mut self, b: &mut [f64]) {
         let m = self.m;
-        let x = &mut self.work;
+        if self.in_order {
+            // Rows already in the factored order (a chain's joints listed from the ground
+            // out) are solved in place.
+            self.substitute_in::<LU>(&mut b[..m]);
+            return;
+        }
+        let mut x = std::mem::take(&mut self.work);
         for r in 0..m {
             x[self.pos[r]] = b[r];
         }
+        self.substitute_in::<LU>(&mut x);
+        for r in 0..m {
+            b[r] = x[self.pos[r]];
+        }
+        self.work = x;
+    }
+
+    /// [`Envelope::substitute`] on a right-hand side in the factored ordering.
+    fn substitute_in<const LU: bool>(&self, x: &mut [f64]) {
+        let m = self.m;
         let lo = &self.vals;
         let up = if LU { &self.up } else { &self.vals };
         // L z = x, by rows.
@@ -691,9 +710,6 @@ impl Envelope {
             for k in fi..i {
                 x[k] -= up[si + k - fi] * yi;
             }
-        }
-        for r in 0..m {
-            b[r] = x[self.pos[r]];
         }
     }
 }
