@@ -166,7 +166,7 @@ type Direction = ([f64; 3], [f64; 3], f64);
 /// translation (reduced mass) and on each one's rotation, so that the correction of a
 /// joint between two moving bodies puts equal and opposite forces on them and linear
 /// momentum is kept. With one body on the ground, its own mass.
-#[inline]
+#[inline(always)]
 fn correction_direction(a: BodyId, b: BodyId, dq: &[f64], mass: &[f64]) -> Direction {
     // c·Δz = μ |Δd|² + I_a Δφ_a² + I_b Δφ_b² (with the ground: m |Δr|² + I Δφ²).
     match (a.col(), b.col()) {
