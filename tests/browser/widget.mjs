@@ -30,10 +30,10 @@ for (const b of ["webgpu", "webgl"]) {
   sizes[b] = { js, wasm, loader, total: js + wasm + loader };
 }
 console.log("bundle sizes, gzip -9 bytes:", JSON.stringify(sizes));
-// Issue 4's budgets are 250 KB (WebGPU) and 900 KB (WebGL2). The WebGL2 one is met (752 KB
+// Issue 4's budgets are 250 KB (WebGPU) and 900 KB (WebGL2). The WebGL2 one is met (751.9 KB
 // in session 8) and is enforced here; the WebGPU one is NOT met yet (see BENCHMARKS.md,
 // "Bundle sizes"), and until it is, its guard keeps the bundle from growing much past what
-// was measured in session 8 (294.5 KB).
+// was measured in session 8 (294.1 KB).
 const BUDGET = { webgpu: 250, webgl: 900 }, GUARD = { webgpu: 300, webgl: 900 };
 for (const b of ["webgpu", "webgl"]) {
   const kb = sizes[b].total / 1024;
