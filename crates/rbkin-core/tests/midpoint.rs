@@ -60,8 +60,15 @@ proptest! {
     }
 
     // A free chain (no ground joint, no gravity), spinning and drifting, at 1/240 s steps:
-    // Σ m v stays constant to rounding, and the angular momentum about the origin to the
-    // error of the discrete gradients (up to 1.3e-7 relative seen; 1e-6 allowed).
+    // Σ m v stays constant to rounding, and so does the energy. The angular momentum about
+    // the origin changes by the error of the discrete gradients, which is second order in
+    // the step over a run: a quarter of the step must cut the largest change seen over 1 s
+    // at least fivefold (16× asymptotically, 4× for a first-order error; one 3-link chain
+    // spinning at about 1 rad/s moves it by 1.5e-6, 5.4e-7, 1.4e-7 and 3.4e-8 at 1/240 …
+    // 1/1920 s), unless it is already below 1e-9 of the momentum scale. A fixed bound (1e-6
+    // of the scale) was exceeded by that chain, 2.3e-6; the order is what the scheme
+    // promises. (Halving the step is not enough to tell the orders apart: one case here cut
+    // a change of 7.5e-11 only to 3.9e-11.)
     #[test]
     fn momentum_is_conserved_without_external_forces(
         lens in prop::collection::vec(0.1f64..0.6, 2..4),
@@ -69,14 +76,28 @@ proptest! {
         v in prop::collection::vec(-1.0f64..1.0, 8),
     ) {
         let scene = load(free_chain(&lens, &angles[..lens.len()], &v));
-        let mut sim = Simulator::new(&scene.model, midpoint(1.0 / 240.0)).expect("starts");
-        let (p0, h0) = momenta(&mut sim);
-        let e0 = sim.mechanical_energy();
-        sim.advance(1.0).expect("advances");
-        let (p1, h1) = momenta(&mut sim);
+        // The largest change of the angular momentum over 1 s, seen every 1/48 s (a whole
+        // number of steps), and the simulator at the end.
+        let run = |step: f64| {
+            let mut sim = Simulator::new(&scene.model, midpoint(step)).expect("starts");
+            let (_, h0) = momenta(&mut sim);
+            let mut worst = 0.0f64;
+            for k in 1..=48 {
+                sim.advance(k as f64 / 48.0).expect("advances");
+                worst = worst.max((momenta(&mut sim).1 - h0).abs());
+            }
+            (worst, sim)
+        };
+        let mut sim0 = Simulator::new(&scene.model, midpoint(1.0 / 240.0)).expect("starts");
+        let (p0, h0) = momenta(&mut sim0);
+        let e0 = sim0.mechanical_energy();
         let scale = 1.0 + p0.norm() + h0.abs();
+        let (coarse, mut sim) = run(1.0 / 240.0);
+        let (fine, _) = run(1.0 / 960.0);
+        let (p1, _) = momenta(&mut sim);
         prop_assert!((p1 - p0).norm() <= 1e-12 * scale, "linear momentum {p0:?} -> {p1:?}");
-        prop_assert!((h1 - h0).abs() <= 1e-6 * scale, "angular momentum {h0} -> {h1}");
+        prop_assert!(coarse <= 1e-4 * scale, "angular momentum {h0} moved by {coarse}");
+        prop_assert!(coarse <= 1e-9 * scale || fine <= 0.2 * coarse, "angular momentum {h0} moved by {coarse} at 1/240 s and {fine} at 1/960 s");
         let e1 = sim.mechanical_energy();
         prop_assert!((e1 - e0).abs() <= 1e-13 * (1.0 + e0.abs()), "energy {e0} -> {e1}");
         prop_assert!(velocity_defect(&sim) <= 1e-10, "velocity constraints off by {} m/s", velocity_defect(&sim));
