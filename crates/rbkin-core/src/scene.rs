@@ -127,7 +127,7 @@ fn part<T: DeserializeOwned>(v: &Value, path: &str, problems: &mut Vec<Problem>)
             // An error inside a tagged object (a joint, a law, …) carries its path within
             // the object at the head of its message (see `crate::tagged`).
             let (inner, message) = crate::tagged::split_marked(&text);
-            let inner = crate::tagged::join(if outer == "." { "" } else { &outer }, inner.unwrap_or(""));
+            let inner = crate::tagged::join(&outer, inner.unwrap_or(""));
             problems.push(Problem { path: crate::tagged::join(path, &inner), message: message.to_string() });
             None
         }

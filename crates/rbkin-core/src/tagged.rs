@@ -32,10 +32,13 @@ pub(crate) fn split_marked(message: &str) -> (Option<&str>, &str) {
     }
 }
 
-/// `inner` appended to `outer`, JSON-path style (`outer.inner` or `outer[0]`).
+/// `inner` appended to `outer`, JSON-path style (`outer.inner` or `outer[0]`); "" and "."
+/// (`serde_path_to_error`'s empty path) are empty on either side.
 pub(crate) fn join(outer: &str, inner: &str) -> String {
-    match (outer.is_empty(), inner.is_empty() || inner == ".") {
-        (_, true) => outer.to_string(),
+    let empty = |p: &str| p.is_empty() || p == ".";
+    match (empty(outer), empty(inner)) {
+        (true, true) => String::new(),
+        (false, true) => outer.to_string(),
         (true, false) => inner.to_string(),
         (false, false) if inner.starts_with('[') => format!("{outer}{inner}"),
         (false, false) => format!("{outer}.{inner}"),

@@ -76,24 +76,21 @@ proptest! {
         v in prop::collection::vec(-1.0f64..1.0, 8),
     ) {
         let scene = load(free_chain(&lens, &angles[..lens.len()], &v));
-        // The largest change of the angular momentum over 1 s, seen every 1/48 s (a whole
-        // number of steps), and the simulator at the end.
+        // The momenta and energy at the start, the largest change of the angular momentum
+        // over 1 s, seen every 1/48 s (a whole number of steps), and the simulator at the end.
         let run = |step: f64| {
             let mut sim = Simulator::new(&scene.model, midpoint(step)).expect("starts");
-            let (_, h0) = momenta(&mut sim);
+            let ((p0, h0), e0) = (momenta(&mut sim), sim.mechanical_energy());
             let mut worst = 0.0f64;
             for k in 1..=48 {
                 sim.advance(k as f64 / 48.0).expect("advances");
                 worst = worst.max((momenta(&mut sim).1 - h0).abs());
             }
-            (worst, sim)
+            (p0, h0, e0, worst, sim)
         };
-        let mut sim0 = Simulator::new(&scene.model, midpoint(1.0 / 240.0)).expect("starts");
-        let (p0, h0) = momenta(&mut sim0);
-        let e0 = sim0.mechanical_energy();
+        let (p0, h0, e0, coarse, mut sim) = run(1.0 / 240.0);
+        let (.., fine, _) = run(1.0 / 960.0);
         let scale = 1.0 + p0.norm() + h0.abs();
-        let (coarse, mut sim) = run(1.0 / 240.0);
-        let (fine, _) = run(1.0 / 960.0);
         let (p1, _) = momenta(&mut sim);
         prop_assert!((p1 - p0).norm() <= 1e-12 * scale, "linear momentum {p0:?} -> {p1:?}");
         prop_assert!(coarse <= 1e-4 * scale, "angular momentum {h0} moved by {coarse}");

@@ -8,9 +8,7 @@
 //! Each row is the projection of d on a world axis ([`super::terms::projection`] with a world
 //! direction), which gives exactly these blocks.
 
-use super::terms::{projection, DirOn, Pair};
 use super::Row;
-use crate::math::Vec2;
 use crate::model::{Frame, PointRef};
 
 /// Revolute joint.
@@ -24,8 +22,8 @@ pub struct Pin {
 
 impl Pin {
     /// Writes the two rows, from the formulas above (the projections of d on the world
-    /// axes, [`Pin::eval_by_projection`], written out: the same numbers for a fraction of the
-    /// work, and pins are most of the rows a simulation evaluates).
+    /// axes written out: the same numbers as the general term for a fraction of the work,
+    /// and pins are most of the rows a simulation evaluates; a test holds the two equal).
     #[inline]
     pub fn eval(&self, f: &[Frame], out: &mut Vec<Row>) {
         let (fi, fj) = (&f[self.a.body.0], &f[self.b.body.0]);
@@ -39,16 +37,6 @@ impl Pin {
         ]);
     }
 
-    /// The two rows as projections of d on the world axes (the general term every
-    /// point-on-point constraint is built from); [`Pin::eval`] must agree with it.
-    pub fn eval_by_projection(&self, f: &[Frame], out: &mut Vec<Row>) {
-        let (fi, fj) = (&f[self.a.body.0], &f[self.b.body.0]);
-        let p = Pair::new(fi, self.a.local, fj, self.b.local);
-        for axis in [Vec2::x(), Vec2::y()] {
-            out.push(Row::joint(self.a.body, self.b.body, projection(&p, axis, DirOn::World, fj), 0.0));
-        }
-    }
-
     /// Writes [∂²Φ/∂φ_i², ∂²Φ/∂φ_j²] of the two rows.
     pub fn angle_curvatures(&self, f: &[Frame], out: &mut Vec<[f64; 2]>) {
         let rho_p = f[self.a.body.0].rotate(self.a.local);
@@ -60,8 +48,20 @@ impl Pin {
 
 #[cfg(test)]
 mod tests {
+    use super::super::terms::{projection, DirOn, Pair};
     use super::*;
+    use crate::math::Vec2;
     use crate::model::BodyId;
+
+    /// The two rows as projections of d on the world axes (the general term every
+    /// point-on-point constraint is built from), which [`Pin::eval`] must agree with.
+    fn eval_by_projection(pin: &Pin, f: &[Frame], out: &mut Vec<Row>) {
+        let (fi, fj) = (&f[pin.a.body.0], &f[pin.b.body.0]);
+        let p = Pair::new(fi, pin.a.local, fj, pin.b.local);
+        for axis in [Vec2::x(), Vec2::y()] {
+            out.push(Row::joint(pin.a.body, pin.b.body, projection(&p, axis, DirOn::World, fj), 0.0));
+        }
+    }
 
     /// The written-out rows equal the projections, on moving and ground frames.
     #[test]
@@ -82,7 +82,7 @@ mod tests {
             };
             let (mut fast, mut slow) = (Vec::new(), Vec::new());
             pin.eval(&frames, &mut fast);
-            pin.eval_by_projection(&frames, &mut slow);
+            eval_by_projection(&pin, &frames, &mut slow);
             assert_eq!(fast.len(), 2);
             for (x, y) in fast.iter().zip(&slow) {
                 let close = |p: f64, q: f64| (p - q).abs() <= 1e-15 * (1.0 + q.abs());

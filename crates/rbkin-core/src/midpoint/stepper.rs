@@ -270,8 +270,8 @@ fn fill_frames(out: &mut Vec<Frame>, nbodies: usize, q: &[f64], qd: &[f64]) {
 /// iteration; each turn adds at most a rounding of (cos φ, sin φ), and every step starts
 /// from fresh frames, so the error never builds up.
 fn turn_frames(frames: &mut [Frame], q: &[f64]) {
-    for (k, f) in frames.iter_mut().enumerate().skip(1) {
-        let c = 3 * (k - 1);
+    for (k, f) in frames.iter_mut().enumerate() {
+        let Some(c) = BodyId(k).col() else { continue };
         let (phi, d) = (q[c + 2], q[c + 2] - f.phi);
         f.r = crate::math::Vec2::new(q[c], q[c + 1]);
         f.cs = if d.abs() <= 1e-3 {
