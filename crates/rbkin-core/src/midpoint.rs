@@ -33,7 +33,10 @@
 //! their reduced mass) and on each one's rotation: c = [μ Δd, I_a Δφ_a | −μ Δd, I_b Δφ_b]
 //! with Δd = Δr_a − Δr_b (with the ground, m Δr of the moving body). The correction is
 //! third order in Δz and needs only Φ and Φq, so every constraint kind gets its discrete
-//! gradient from its one `eval`. Springs get theirs the same way from V and from Q at
+//! gradient from its one `eval`. Pins, most of the rows a simulation has, use their own
+//! discrete gradient in closed form instead (`Pin::discrete_gradient`: the arms at the mean
+//! angle times σ = 2 sin(Δφ/2)/Δφ), which is exact without a correction and whose
+//! derivative the Newton matrix takes exactly. Springs get theirs the same way from V and from Q at
 //! the midpoint q̄ (Q̄ = −∇̄V); gravity is linear and exact. Non-conservative loads (forces, couples,
 //! dampers) are evaluated at the midpoint (q̄, Δq/h, t̄).
 //!
@@ -69,9 +72,12 @@
 //! # Solve
 //! Newton's method on (Δq, λ) with the matrix `[M̃, (h²/2) J̄ᵀ; J₁, 0]`: J₁ = Φq(q₁) and
 //! J̄ = Φ̄ at the iterate the matrix is built at, and M̃ = M plus the angle–angle part of
-//! (h²/4) Σ λᵣ ∇²Φᵣ(q₁), the geometric stiffness of loaded joints (in closed form for
-//! pins, `ConstraintKind::angle_curvatures`, and by differencing Φq in the angles for the
-//! other kinds), without which the iteration diverges on a chain under high tension.
+//! (h²/2) ∂(Φ̄ᵀλ)/∂Δq, the geometric stiffness of loaded joints, without which the
+//! iteration diverges on a chain under high tension. For pins that part is exact and
+//! diagonal (each angle column of their Φ̄ depends on its own body's Δφ only); for the
+//! other kinds it is taken as (h²/4) Σ λᵣ ∂²Φᵣ/∂φ²(q₁) (`ConstraintKind::angle_curvatures`
+//! where a kind has it in closed form, else by differencing Φq in the angles), leaving out
+//! the derivative of the correction.
 //! Its Schur complement J₁ M̃⁻¹ J̄ᵀ has the pattern of the explicit integrator's banded
 //! J M⁻¹ Jᵀ and is factored in the same envelope, by LU without pivoting
 //! ([`crate::linalg::Envelope::factor_lu`]: it is a small perturbation of a positive definite matrix), so

@@ -20,7 +20,7 @@ use crate::model::{BodyId, Frame};
 pub use cord::Cord;
 pub use driver::{Driver, DriverTarget, MotionLaw};
 pub use gear::Gear;
-pub use pin::Pin;
+pub use pin::{Pin, Turn};
 pub use pin_in_slot::PinInSlot;
 pub use rolling::{RollingCircle, RollingLine};
 pub use slider::Slider;

@@ -7,9 +7,67 @@
 //!
 //! Each row is the projection of d on a world axis ([`super::terms::projection`] with a world
 //! direction), which gives exactly these blocks.
+//!
+//! # Discrete gradient (for the midpoint method)
+//! Over a step from q₀ to q₁ a body turns by Δφ, and for any local vector s
+//! A(φ₁) s − A(φ₀) s = 2 sin(Δφ/2) k × A(φ̄) s, with φ̄ = (φ₀ + φ₁)/2. So with
+//! ρ̄ = A(φ̄) s (the point's arm at the mean angle) and σ(Δφ) = 2 sin(Δφ/2)/Δφ, the rows
+//!
+//! ```text
+//! Φ̄ = [I, σ_i k×ρ̄_P | −I, −σ_j k×ρ̄_Q]
+//! ```
+//!
+//! meet Φ(q₁) − Φ(q₀) = Φ̄ Δq exactly, at any Δφ: a discrete gradient in closed form (it
+//! tends to Φq at φ̄ as Δφ → 0). Its angle columns depend only on their own body's Δφ,
+//! through dρ̄/dΔφ = ½ k×ρ̄ and σ′ = (cos(Δφ/2) − σ)/Δφ:
+//!
+//! ```text
+//! ∂(σ k×ρ̄)/∂Δφ = σ′ k×ρ̄ − (σ/2) ρ̄
+//! ```
+//!
+//! so the Newton matrix of the midpoint method, which needs ∂(Φ̄ᵀλ)/∂Δq, stays diagonal
+//! in each body's angle and is exact for pins.
 
 use super::Row;
+use crate::math::Vec2;
 use crate::model::{Frame, PointRef};
+
+/// A body's turn over a step, for [`Pin::discrete_gradient`]: the rotation (cos, sin) at
+/// the mean angle φ̄, σ(Δφ) = 2 sin(Δφ/2)/Δφ and σ′(Δφ).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Turn {
+    /// cos φ̄, sin φ̄.
+    pub cs: (f64, f64),
+    /// σ(Δφ).
+    pub sigma: f64,
+    /// dσ/dΔφ.
+    pub dsigma: f64,
+}
+
+impl Turn {
+    /// No turn, at angle 0 (the ground).
+    pub const NONE: Turn = Turn { cs: (1.0, 0.0), sigma: 1.0, dsigma: 0.0 };
+
+    /// The turn that ended at `end` (the frame at φ₁) after turning by `dphi`.
+    #[inline]
+    pub fn new(end: &Frame, dphi: f64) -> Turn {
+        let x = 0.5 * dphi;
+        let (sh, ch) = x.sin_cos();
+        let (c1, s1) = end.cs;
+        // A(φ̄) = A(φ₁) A(−Δφ/2).
+        let cs = (c1 * ch + s1 * sh, s1 * ch - c1 * sh);
+        // σ = sin(x)/x and σ′ = (cos x − σ)/Δφ; their series below 1e-4 (truncation
+        // under 1e-18), where the quotients would cancel.
+        let (sigma, dsigma) = if dphi.abs() < 1e-4 { (1.0 - dphi * dphi / 24.0, -dphi / 12.0) } else { (sh / x, (ch - sh / x) / dphi) };
+        Turn { cs, sigma, dsigma }
+    }
+
+    #[inline]
+    fn rotate(&self, s: Vec2) -> Vec2 {
+        let (c, si) = self.cs;
+        Vec2::new(c * s.x - si * s.y, si * s.x + c * s.y)
+    }
+}
 
 /// Revolute joint.
 #[derive(Clone, Debug, PartialEq)]
@@ -37,6 +95,21 @@ impl Pin {
         ]);
     }
 
+    /// The discrete gradient Φ̄ of the two rows over a step (module docs), from the turns of
+    /// the bodies (indexed by body): the blocks (ja, jb) of each row, and
+    /// [∂Φ̄_φi/∂Δφ_i, ∂Φ̄_φj/∂Δφ_j] of each.
+    #[inline]
+    pub fn discrete_gradient(&self, turns: &[Turn]) -> [([f64; 3], [f64; 3], [f64; 2]); 2] {
+        let (ti, tj) = (&turns[self.a.body.0], &turns[self.b.body.0]);
+        let (rp, rq) = (ti.rotate(self.a.local), tj.rotate(self.b.local));
+        let (sp, sq) = (ti.sigma, tj.sigma);
+        let (dp, dq) = (ti.dsigma, tj.dsigma);
+        [
+            ([1.0, 0.0, -sp * rp.y], [-1.0, 0.0, sq * rq.y], [-(dp * rp.y + 0.5 * sp * rp.x), dq * rq.y + 0.5 * sq * rq.x]),
+            ([0.0, 1.0, sp * rp.x], [0.0, -1.0, -sq * rq.x], [dp * rp.x - 0.5 * sp * rp.y, 0.5 * sq * rq.y - dq * rq.x]),
+        ]
+    }
+
     /// Writes [∂²Φ/∂φ_i², ∂²Φ/∂φ_j²] of the two rows.
     pub fn angle_curvatures(&self, f: &[Frame], out: &mut Vec<[f64; 2]>) {
         let rho_p = f[self.a.body.0].rotate(self.a.local);
@@ -60,6 +133,67 @@ mod tests {
         let p = Pair::new(fi, pin.a.local, fj, pin.b.local);
         for axis in [Vec2::x(), Vec2::y()] {
             out.push(Row::joint(pin.a.body, pin.b.body, projection(&p, axis, DirOn::World, fj), 0.0));
+        }
+    }
+
+    fn moving(phi: f64, x: f64, y: f64) -> Frame {
+        Frame { r: Vec2::new(x, y), phi, cs: (phi.cos(), phi.sin()), ..Frame::GROUND }
+    }
+
+    /// Φ(q₁) − Φ(q₀) = Φ̄ Δq to rounding, for small and large turns (up to 3 rad, and
+    /// none), between moving bodies and to the ground; and the slopes match central
+    /// differences of Φ̄'s angle columns in Δφ.
+    #[test]
+    fn discrete_gradient_is_exact_and_its_slopes_are_right() {
+        let pin = |ia: usize, ib: usize| Pin {
+            a: PointRef { body: BodyId(ia), local: Vec2::new(0.25, -0.4) },
+            b: PointRef { body: BodyId(ib), local: Vec2::new(-0.6, 0.15) },
+        };
+        let q0 = [(0.7, 0.3, -1.2), (-2.4, 1.1, 0.4)];
+        for dphi in [[0.0, 0.0], [3e-9, -7e-6], [2e-4, -1e-3], [0.8, -0.3], [3.0, -2.9]] {
+            let dr = [(0.05, -0.02), (-0.11, 0.07)];
+            let frames_at = |s: f64, dphi: [f64; 2]| -> Vec<Frame> {
+                let mut f = vec![Frame::GROUND];
+                for k in 0..2 {
+                    f.push(moving(q0[k].0 + s * dphi[k], q0[k].1 + s * dr[k].0, q0[k].2 + s * dr[k].1));
+                }
+                f
+            };
+            let turns_for = |dphi: [f64; 2]| {
+                let f1 = frames_at(1.0, dphi);
+                vec![Turn::NONE, Turn::new(&f1[1], dphi[0]), Turn::new(&f1[2], dphi[1])]
+            };
+            let turns = turns_for(dphi);
+            for (ia, ib) in [(1, 2), (2, 1), (1, 0), (0, 2)] {
+                let p = pin(ia, ib);
+                let (mut r0, mut r1) = (Vec::new(), Vec::new());
+                p.eval(&frames_at(0.0, dphi), &mut r0);
+                p.eval(&frames_at(1.0, dphi), &mut r1);
+                let dz = |body: usize| if body == 0 { [0.0; 3] } else { [dr[body - 1].0, dr[body - 1].1, dphi[body - 1]] };
+                let bar = p.discrete_gradient(&turns);
+                for (k, (ja, jb, _)) in bar.iter().enumerate() {
+                    let (za, zb) = (dz(ia), dz(ib));
+                    let lin: f64 = (0..3).map(|c| ja[c] * za[c] + if ib == 0 { 0.0 } else { jb[c] * zb[c] }).sum();
+                    let delta = r1[k].phi - r0[k].phi;
+                    assert!((delta - lin).abs() <= 2e-16 * 8.0, "Δφ {dphi:?} pin {ia}-{ib} row {k}: ΔΦ {delta} against Φ̄Δz {lin}");
+                }
+                // Slopes by central differences of the angle columns.
+                let eps = 1e-6;
+                for (side, body) in [(0usize, ia), (1, ib)] {
+                    if body == 0 {
+                        continue;
+                    }
+                    let (mut up, mut down) = (dphi, dphi);
+                    up[body - 1] += eps;
+                    down[body - 1] -= eps;
+                    let (bu, bd) = (p.discrete_gradient(&turns_for(up)), p.discrete_gradient(&turns_for(down)));
+                    for k in 0..2 {
+                        let col = |b: &[([f64; 3], [f64; 3], [f64; 2]); 2]| if side == 0 { b[k].0[2] } else { b[k].1[2] };
+                        let fd = (col(&bu) - col(&bd)) / (2.0 * eps);
+                        assert!((fd - bar[k].2[side]).abs() <= 1e-8, "Δφ {dphi:?} pin {ia}-{ib} row {k} side {side}: slope {} against {fd}", bar[k].2[side]);
+                    }
+                }
+            }
         }
     }
 

@@ -2,7 +2,7 @@
 //! scheme).
 
 use super::{MidpointCounts, MidpointOptions, StepLedger};
-use crate::constraint::Row;
+use crate::constraint::{ConstraintKind, Row, Turn};
 use crate::error::SolveError;
 use crate::linalg::Envelope;
 use crate::load::LoadKind;
@@ -100,10 +100,15 @@ pub(crate) struct Midpoint {
     /// Frames at the perturbed angles (geometric stiffness).
     framesp: Vec<Frame>,
     /// Σ λᵣ ∂²Φᵣ/∂φ² per body, and ∂²Φᵣ/∂φ² of each row's two bodies with the number of
-    /// steps since they were found.
+    /// steps since they were found (rows without a closed-form discrete gradient).
     stiff: Vec<f64>,
     curv: Vec<[f64; 2]>,
     curv_age: usize,
+    /// Each body's turn over the step at the current iterate, and for each row whose kind
+    /// has its discrete gradient in closed form (pins) 2 ∂Φ̄_φ/∂Δφ of its two bodies, the
+    /// counterpart of `curv` (NaN for the other rows).
+    turns: Vec<Turn>,
+    slopes: Vec<[f64; 2]>,
     env: Option<Envelope>,
     /// 1 / M̃ per body, as last factored (1 / M before the first matrix).
     w: Vec<[f64; 3]>,
@@ -184,6 +189,47 @@ fn correction_direction(a: BodyId, b: BodyId, dq: &[f64], mass: &[f64]) -> Direc
         }
         (None, None) => ([0.0; 3], [0.0; 3], 0.0),
     }
+}
+
+/// The discrete gradient of a row from its values and gradients at the two ends
+/// (`r0`, `r1`): their mean G, corrected along the mass-metric direction c of its bodies'
+/// coordinates so that Φ̄ Δz + Φ̄ₜ h = Φ(q₁) − Φ(q₀) (see the module docs). `last` keeps the
+/// direction of the last row's bodies, which a joint's next rows share.
+#[inline(always)]
+fn corrected_mean(r0: &Row, r1: &Row, dq: &[f64], q1: &[f64], mass: &[f64], h: f64, last: &mut Option<((BodyId, BodyId), Direction)>) -> Row {
+    let mut ja = [0.5 * (r0.ja[0] + r1.ja[0]), 0.5 * (r0.ja[1] + r1.ja[1]), 0.5 * (r0.ja[2] + r1.ja[2])];
+    let mut jb = [0.5 * (r0.jb[0] + r1.jb[0]), 0.5 * (r0.jb[1] + r1.jb[1]), 0.5 * (r0.jb[2] + r1.jb[2])];
+    let phi_t = 0.5 * (r0.phi_t + r1.phi_t);
+    let (ca, cb, den) = match *last {
+        Some((pair, dir)) if pair == (r1.a, r1.b) => dir,
+        _ => {
+            let dir = correction_direction(r1.a, r1.b, dq, mass);
+            *last = Some(((r1.a, r1.b), dir));
+            dir
+        }
+    };
+    let (mut lin, mut scale) = (0.0, 1.0f64);
+    for (body, g) in [(r1.a, &ja), (r1.b, &jb)] {
+        if let Some(c) = body.col() {
+            let (z, p) = (&dq[c..c + 3], &q1[c..c + 2]);
+            lin += g[0] * z[0] + g[1] * z[1] + g[2] * z[2];
+            // (No NaN check here: a NaN residual stops the iteration anyway.)
+            for x in [p[0].abs(), p[1].abs()] {
+                if x > scale {
+                    scale = x;
+                }
+            }
+        }
+    }
+    let mis = r1.phi - r0.phi - lin - phi_t * h;
+    if mis.abs() > 1e-15 * scale && den > 0.0 {
+        let s = mis / den;
+        for k in 0..3 {
+            ja[k] += s * ca[k];
+            jb[k] += s * cb[k];
+        }
+    }
+    Row { ja, jb, phi_t, ..*r1 }
 }
 
 /// The largest |x|, NaN if any x is NaN (so that a diverged iterate is never taken for a
@@ -325,6 +371,8 @@ impl Midpoint {
             stiff: vec![0.0; mass.len()],
             curv: Vec::with_capacity(m),
             curv_age: CURVATURE_REUSE,
+            turns: Vec::with_capacity(model.bodies.len()),
+            slopes: vec![[f64::NAN; 2]; m],
             env: None,
             w: wmass.clone(),
             wmass,
@@ -579,48 +627,33 @@ impl Midpoint {
         if !model.loads.is_empty() {
             self.midpoint_frames(model, h, q0);
         }
-        // Discrete gradients of the rows, from the mean of the end points' gradients.
-        let (dq, mass, q1) = (&self.dq, &self.mass, &self.q1);
+        // The bodies' turns, for the discrete gradients in closed form.
+        self.turns.clear();
+        self.turns.extend(self.frames1.iter().enumerate().map(|(k, f)| match BodyId(k).col() {
+            Some(c) => Turn::new(f, self.dq[c + 2]),
+            None => Turn::NONE,
+        }));
         // Φ̄ is written over the last iterate's rows (the same bodies, row for row).
         if self.rowsbar.len() != self.rows1.len() {
             self.rowsbar.clone_from(&self.rows1);
         }
-        // A joint's rows share their two bodies, so their direction is found once.
+        let (dq, mass, q1) = (&self.dq, &self.mass, &self.q1);
+        // A joint's rows share their two bodies, so their correction direction is found once.
         let mut last: Option<((BodyId, BodyId), Direction)> = None;
-        for ((r0, r1), bar) in self.rows0.iter().zip(&self.rows1).zip(self.rowsbar.iter_mut()) {
-            let mut ja = [0.5 * (r0.ja[0] + r1.ja[0]), 0.5 * (r0.ja[1] + r1.ja[1]), 0.5 * (r0.ja[2] + r1.ja[2])];
-            let mut jb = [0.5 * (r0.jb[0] + r1.jb[0]), 0.5 * (r0.jb[1] + r1.jb[1]), 0.5 * (r0.jb[2] + r1.jb[2])];
-            let phi_t = 0.5 * (r0.phi_t + r1.phi_t);
-            let (ca, cb, den) = match last {
-                Some((pair, dir)) if pair == (r1.a, r1.b) => dir,
-                _ => {
-                    let dir = correction_direction(r1.a, r1.b, dq, mass);
-                    last = Some(((r1.a, r1.b), dir));
-                    dir
+        let mut r = 0;
+        for c in &model.constraints {
+            let k = c.kind.rows();
+            if let ConstraintKind::Pin(pin) = &c.kind {
+                for (i, (ja, jb, slope)) in pin.discrete_gradient(&self.turns).into_iter().enumerate() {
+                    self.rowsbar[r + i] = Row { ja, jb, phi_t: 0.0, ..self.rows1[r + i] };
+                    self.slopes[r + i] = [2.0 * slope[0], 2.0 * slope[1]];
                 }
-            };
-            let (mut lin, mut scale) = (0.0, 1.0f64);
-            for (body, g) in [(r1.a, &ja), (r1.b, &jb)] {
-                if let Some(c) = body.col() {
-                    let (z, p) = (&dq[c..c + 3], &q1[c..c + 2]);
-                    lin += g[0] * z[0] + g[1] * z[1] + g[2] * z[2];
-                    // (No NaN check here: a NaN residual stops the iteration anyway.)
-                    for x in [p[0].abs(), p[1].abs()] {
-                        if x > scale {
-                            scale = x;
-                        }
-                    }
+            } else {
+                for i in r..r + k {
+                    self.rowsbar[i] = corrected_mean(&self.rows0[i], &self.rows1[i], dq, q1, mass, h, &mut last);
                 }
             }
-            let mis = r1.phi - r0.phi - lin - phi_t * h;
-            if mis.abs() > 1e-15 * scale && den > 0.0 {
-                let s = mis / den;
-                for k in 0..3 {
-                    ja[k] += s * ca[k];
-                    jb[k] += s * cb[k];
-                }
-            }
-            *bar = Row { ja, jb, phi_t, ..*r1 };
+            r += k;
         }
         self.loads(model, tm, h);
         for ((((r, m), d), v), f) in self.r1.iter_mut().zip(&self.mass).zip(&self.dq).zip(v0).zip(&self.qbar) {
@@ -689,7 +722,10 @@ impl Midpoint {
             let mut r = 0;
             for c in &model.constraints {
                 let k = c.kind.rows();
-                if !c.kind.angle_curvatures(&self.frames1, &mut self.curv) {
+                if matches!(c.kind, ConstraintKind::Pin(_)) {
+                    // Pins have their exact slopes instead (`slopes`).
+                    self.curv.extend([[0.0; 2]; 2]);
+                } else if !c.kind.angle_curvatures(&self.frames1, &mut self.curv) {
                     if self.framesp.is_empty() {
                         // The frames at q₁ with every angle turned by DPHI (by a rotation
                         // of the frames, not new sines and cosines).
@@ -717,7 +753,8 @@ impl Midpoint {
         }
         let stiff = &mut self.stiff;
         stiff.iter_mut().for_each(|x| *x = 0.0);
-        for ((row, c), lam) in self.rows1.iter().zip(&self.curv).zip(&self.lam) {
+        for (((row, c), slope), lam) in self.rows1.iter().zip(&self.curv).zip(&self.slopes).zip(&self.lam) {
+            let c = if slope[0].is_nan() { c } else { slope };
             if let Some(k) = row.a.col() {
                 stiff[k / 3] += lam * c[0];
             }
