@@ -27,6 +27,25 @@ pub fn rot(phi: f64) -> Matrix2<f64> {
     Matrix2::new(c, -s, s, c)
 }
 
+/// (sin x, cos x) of a small angle: their Taylor series to x⁹ and x¹⁰ where |x| ≤ 0.1
+/// (to x⁵ and x⁶ below 1e-3; truncation under 3e-19, so the same to rounding as libm), and libm's `sin_cos`
+/// beyond: for a body's turn over a simulation step, which is mostly that small, at a
+/// fraction of the cost.
+#[inline]
+pub fn sin_cos_small(x: f64) -> (f64, f64) {
+    let x2 = x * x;
+    if x2 <= 1e-6 {
+        // |x| ≤ 1e-3, most turns between Newton iterates: two terms fewer suffice.
+        (x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0)), 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0)))
+    } else if x2 <= 0.01 {
+        let s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0))));
+        let c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0))));
+        (s, c)
+    } else {
+        x.sin_cos()
+    }
+}
+
 /// `a` wrapped into (−π, π].
 pub fn wrap_angle(a: f64) -> f64 {
     let tau = std::f64::consts::TAU;
@@ -54,4 +73,17 @@ pub fn join(a: &Homogeneous, b: &Homogeneous) -> Homogeneous {
 pub fn normalize_h(p: Homogeneous) -> Homogeneous {
     let m = p.amax();
     if m > 0.0 && m.is_finite() { p / m } else { p }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The series agree with libm to rounding on both sides of where they hand over.
+    #[test]
+    fn small_angle_sin_cos_matches_libm() {
+        for x in [0.0, 1e-9, -3e-4, 1e-3, -1.0001e-3, 0.01, -0.05, 0.0999, 0.1, -0.1, 0.1001, 0.7, -2.5] {
+            let (s, c) = super::sin_cos_small(x);
+            let (s0, c0) = x.sin_cos();
+            assert!((s - s0).abs() <= 1.2e-17 + 2.3e-16 * s0.abs() && (c - c0).abs() <= 2.3e-16, "x {x}: ({s}, {c}) against ({s0}, {c0})");
+        }
+    }
 }

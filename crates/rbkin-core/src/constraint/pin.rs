@@ -52,7 +52,7 @@ impl Turn {
     #[inline]
     pub fn new(end: &Frame, dphi: f64) -> Turn {
         let x = 0.5 * dphi;
-        let (sh, ch) = x.sin_cos();
+        let (sh, ch) = crate::math::sin_cos_small(x);
         let (c1, s1) = end.cs;
         // A(φ̄) = A(φ₁) A(−Δφ/2).
         let cs = (c1 * ch + s1 * sh, s1 * ch - c1 * sh);
