@@ -400,7 +400,7 @@ impl SparseNormal {
 /// # Band layout (feature `band`)
 /// Where every row's envelope is at most [`MAX_BAND`] wide (chains, four-bars and the
 /// other mechanisms of a few loops, in body order), the rows are instead stored padded to
-/// one width W (4 or 8): row i keeps columns i + 1 − W ..= i, the entries left of its
+/// one width W (2, 4 or 8): row i keeps columns i + 1 − W ..= i, the entries left of its
 /// envelope held at zero, and W − 1 identity rows come first so that the first rows need
 /// no special case. With W a constant, each row's factorization and substitution are
 /// loops of fixed length over fixed-size arrays, without the envelope's index arithmetic
@@ -480,7 +480,7 @@ impl Envelope {
         }
         start.push(len);
         let widest = first.iter().enumerate().map(|(i, f)| i - f + 1).max().unwrap_or(0);
-        let band = if cfg!(feature = "band") { [4, 8].into_iter().find(|w| m > 0 && widest <= *w && *w <= max_band).unwrap_or(0) } else { 0 };
+        let band = if cfg!(feature = "band") { [2, 4, 8].into_iter().find(|w| m > 0 && widest <= *w && *w <= max_band).unwrap_or(0) } else { 0 };
         // Index of entry (i, j), j <= i, of the ordered rows in `vals`.
         let index = |i: usize, j: usize| if band > 0 { (i + band - 1) * band + band - 1 + j - i } else { start[i] + j - first[i] };
         let mut terms = Vec::new();
@@ -535,6 +535,8 @@ impl Envelope {
             self.vals[k as usize] += a[0] * b[3] + a[1] * b[4] + a[2] * b[5];
         }
         let pivots = match self.band {
+            #[cfg(feature = "band")]
+            2 => self.cholesky_band::<2>(),
             #[cfg(feature = "band")]
             4 => self.cholesky_band::<4>(),
             #[cfg(feature = "band")]
@@ -666,6 +668,8 @@ impl Envelope {
             self.up[k as usize] += py[0] * px[3] + py[1] * px[4] + py[2] * px[5];
         }
         let pivots = match self.band {
+            #[cfg(feature = "band")]
+            2 => self.lu_band::<2>(),
             #[cfg(feature = "band")]
             4 => self.lu_band::<4>(),
             #[cfg(feature = "band")]
@@ -825,6 +829,8 @@ impl Envelope {
         }
         match self.band {
             #[cfg(feature = "band")]
+            2 => self.substitute_band::<2, LU>(&mut x),
+            #[cfg(feature = "band")]
             4 => self.substitute_band::<4, LU>(&mut x),
             #[cfg(feature = "band")]
             8 => self.substitute_band::<8, LU>(&mut x),
@@ -919,13 +925,15 @@ mod tests {
 
     /// (bodies, the body pair of each row) of a 12-link chain (band layout of width 4), a
     /// closed loop with a driver listed last and rows listed out of body order (both width
-    /// 8), and a hub body pinned to six others, whose rows all couple (envelope layout).
+    /// 8), a hub body pinned to six others, whose rows all couple (envelope layout), and a
+    /// pendulum (width 2).
     fn patterns() -> Vec<(usize, Vec<(usize, usize)>)> {
         vec![
             (12, (1..=12).flat_map(|k| [(k, k - 1), (k, k - 1)]).collect()),
             (3, vec![(1, 0), (1, 0), (2, 1), (2, 1), (3, 2), (3, 2), (3, 0), (3, 0), (1, 0)]),
             (4, vec![(4, 3), (2, 0), (4, 0), (1, 2), (3, 1), (4, 2), (2, 0), (1, 0), (3, 4), (1, 0), (3, 2)]),
             (7, vec![(1, 0), (1, 0), (2, 1), (2, 1), (3, 1), (3, 1), (4, 1), (4, 1), (5, 1), (5, 1), (6, 1), (6, 1), (7, 1)]),
+            (1, vec![(1, 0), (1, 0)]),
         ]
     }
 
@@ -964,7 +972,7 @@ mod tests {
                 .collect();
             assert_eq!(solves[0], solves[1], "pattern of {nb} bodies, band {}", bands.last().copied().unwrap_or(0));
         }
-        assert_eq!(bands, if cfg!(feature = "band") { [4, 8, 8, 0] } else { [0; 4] });
+        assert_eq!(bands, if cfg!(feature = "band") { [4, 8, 8, 0, 2] } else { [0; 5] });
     }
 
     /// The envelope solve against a dense solve of J W Jᵀ y = b, on the

@@ -33,13 +33,16 @@ pub fn rot(phi: f64) -> Matrix2<f64> {
 /// fraction of the cost.
 #[inline]
 pub fn sin_cos_small(x: f64) -> (f64, f64) {
+    // Nested Horner forms with the factorials' reciprocals as constants (no divisions).
+    const S: [f64; 4] = [1.0 / 6.0, 1.0 / 20.0, 1.0 / 42.0, 1.0 / 72.0];
+    const C: [f64; 5] = [1.0 / 2.0, 1.0 / 12.0, 1.0 / 30.0, 1.0 / 56.0, 1.0 / 90.0];
     let x2 = x * x;
     if x2 <= 1e-6 {
-        // |x| ≤ 1e-3, most turns between Newton iterates: two terms fewer suffice.
-        (x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0)), 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0)))
+        // |x| ≤ 1e-3, two terms fewer suffice.
+        (x * (1.0 - x2 * S[0] * (1.0 - x2 * S[1])), 1.0 - x2 * C[0] * (1.0 - x2 * C[1] * (1.0 - x2 * C[2])))
     } else if x2 <= 0.01 {
-        let s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0))));
-        let c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0))));
+        let s = x * (1.0 - x2 * S[0] * (1.0 - x2 * S[1] * (1.0 - x2 * S[2] * (1.0 - x2 * S[3]))));
+        let c = 1.0 - x2 * C[0] * (1.0 - x2 * C[1] * (1.0 - x2 * C[2] * (1.0 - x2 * C[3] * (1.0 - x2 * C[4]))));
         (s, c)
     } else {
         x.sin_cos()
