@@ -52,8 +52,10 @@
 //! when the joints and the momentum balance meet their tolerances, not later for the
 //! energy. The motion itself is second order (errors in phase, not in energy). A joint
 //! between two moving bodies puts equal and opposite forces on them (its ∇Φ and its
-//! correction both do), so without external forces linear momentum is conserved exactly
-//! too; angular momentum only to the third-order error of the corrections.
+//! correction both do, and a pin's closed-form rows too), so without external forces
+//! linear momentum is conserved exactly too; angular momentum only to third order a step
+//! (the corrections, and a pin's arms σ ρ̄, differ from the lever arms that would conserve
+//! it by O(Δφ²)).
 //!
 //! # Velocities
 //! v* meets the velocity constraints only on average over the step, Φ̄ (v₀ + v*) = −2 Φ̄ₜ,
