@@ -695,7 +695,7 @@ impl Envelope {
                     l -= lo[si + k - fi] * up[sj + k - fj];
                     u -= lo[sj + k - fj] * up[si + k - fi];
                 }
-                lo[si + j - fi] = l / up[sj + j - fj];
+                lo[si + j - fi] = l * self.dinv[j];
                 up[si + j - fi] = u;
             }
             let mut d = up[si + i - fi];
@@ -735,7 +735,7 @@ impl Envelope {
                     a -= l[e] * uj[e + W - 1 - c];
                     b -= lj[e + W - 1 - c] * u[e];
                 }
-                l[c] = a / uj[W - 1];
+                l[c] = a * dinv[j];
                 u[c] = b;
             }
             let mut d = u[W - 1];

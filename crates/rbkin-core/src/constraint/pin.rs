@@ -58,7 +58,13 @@ impl Turn {
         let cs = (c1 * ch + s1 * sh, s1 * ch - c1 * sh);
         // σ = sin(x)/x and σ′ = (cos x − σ)/Δφ; their series below 1e-4 (truncation
         // under 1e-18), where the quotients would cancel.
-        let (sigma, dsigma) = if dphi.abs() < 1e-4 { (1.0 - dphi * dphi / 24.0, -dphi / 12.0) } else { (sh / x, (ch - sh / x) / dphi) };
+        let (sigma, dsigma) = if dphi.abs() < 1e-4 {
+            (1.0 - dphi * dphi * (1.0 / 24.0), dphi * (-1.0 / 12.0))
+        } else {
+            let inv = 1.0 / x;
+            let sigma = sh * inv;
+            (sigma, (ch - sigma) * (0.5 * inv))
+        };
         Turn { cs, sigma, dsigma }
     }
 
