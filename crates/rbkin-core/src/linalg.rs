@@ -21,10 +21,6 @@ use nalgebra_sparse::{factorization::CscCholesky, CscMatrix};
 /// Above this many coordinates the sparse path is used.
 pub const DENSE_LIMIT: usize = 20;
 
-/// Widest envelope row (entries up to the diagonal) that [`Envelope`] stores in its band
-/// layout.
-pub const MAX_BAND: usize = 8;
-
 /// Relative threshold on singular values (and LU pivots) below which J is treated as singular.
 pub const RANK_TOL: f64 = 1e-10;
 
@@ -396,17 +392,6 @@ impl SparseNormal {
 /// short profile. Row i of the factor stores columns `first[i] ..= i`; Cholesky fills only
 /// inside that envelope, so the storage, the pattern and the list of products that fill S
 /// are computed once, and every [`Envelope::factor`] only refills values and refactors.
-///
-/// # Band layout (feature `band`)
-/// Where every row's envelope is at most [`MAX_BAND`] wide (chains, four-bars and the
-/// other mechanisms of a few loops, in body order), the rows are instead stored padded to
-/// one width W (2, 4 or 8): row i keeps columns i + 1 − W ..= i, the entries left of its
-/// envelope held at zero, and W − 1 identity rows come first so that the first rows need
-/// no special case. With W a constant, each row's factorization and substitution are
-/// loops of fixed length over fixed-size arrays, without the envelope's index arithmetic
-/// (a chain's factorization takes about a third of the instructions). The padding entries
-/// are zero and stay zero (fill stays inside the envelope), and the nonzero products are
-/// summed in the same order, so the two layouts give the same results.
 #[derive(Clone, Debug)]
 pub struct Envelope {
     m: usize,
@@ -416,11 +401,9 @@ pub struct Envelope {
     pos: Vec<usize>,
     /// True when that ordering is the rows' own.
     in_order: bool,
-    /// The band width W of the band layout (see the type's docs), 0 for the envelope one.
-    band: usize,
     /// First stored column of each (ordered) row.
     first: Vec<usize>,
-    /// Index of element (i, first[i]) in `vals` (envelope layout).
+    /// Index of element (i, first[i]) in `vals`.
     start: Vec<usize>,
     vals: Vec<f64>,
     /// (value index, block of row r, block of row s) for every product g_r W g_s of two
@@ -431,9 +414,8 @@ pub struct Envelope {
     block_body: Vec<u32>,
     /// Per block: g in 0..3 and W g in 3..6 (one lookup gives both).
     gw: Vec<[f64; 6]>,
-    /// 1 / L_ii (Cholesky) or 1 / U_ii (LU); in the band layout from the first padding row.
+    /// 1 / L_ii.
     dinv: Vec<f64>,
-    /// A right-hand side in the factored order (band layout: after W − 1 zeros).
     work: Vec<f64>,
     ok: bool,
     /// For [`Envelope::factor_lu`]: the upper triangle, column i stored as rows
@@ -442,14 +424,8 @@ pub struct Envelope {
 }
 
 impl Envelope {
-    /// Builds the envelope of J W Jᵀ for `rows`, in the band layout where it fits one.
+    /// Builds the envelope of J W Jᵀ for `rows`.
     pub fn new(rows: &[Row]) -> Self {
-        Self::with_band_limit(rows, MAX_BAND)
-    }
-
-    /// [`Envelope::new`] with the band layout only for rows at most `max_band` wide (0:
-    /// always the envelope layout).
-    fn with_band_limit(rows: &[Row], max_band: usize) -> Self {
         let m = rows.len();
         let pos = body_places(rows);
         let nb = rows.iter().flat_map(|r| [r.a.0, r.b.0]).max().unwrap_or(0) + 1;
@@ -479,38 +455,32 @@ impl Envelope {
             len += i - f + 1;
         }
         start.push(len);
-        let widest = first.iter().enumerate().map(|(i, f)| i - f + 1).max().unwrap_or(0);
-        let band = if cfg!(feature = "band") { [2, 4, 8].into_iter().find(|w| m > 0 && widest <= *w && *w <= max_band).unwrap_or(0) } else { 0 };
-        // Index of entry (i, j), j <= i, of the ordered rows in `vals`.
-        let index = |i: usize, j: usize| if band > 0 { (i + band - 1) * band + band - 1 + j - i } else { start[i] + j - first[i] };
         let mut terms = Vec::new();
         for t in &touching {
             for (r, sr) in t {
                 for (s, ss) in t {
                     let (pr, ps) = (pos[*r], pos[*s]);
                     if ps <= pr {
-                        terms.push((index(pr, ps) as u32, (2 * r + *sr as usize) as u32, (2 * s + *ss as usize) as u32));
+                        terms.push(((start[pr] + ps - first[pr]) as u32, (2 * r + *sr as usize) as u32, (2 * s + *ss as usize) as u32));
                     }
                 }
             }
         }
         terms.sort_unstable_by_key(|t| t.0);
         let block_body = rows.iter().flat_map(|r| [r.a.0 as u32, r.b.0 as u32]).collect();
-        let (len, padded) = if band > 0 { ((m + band - 1) * band, m + band - 1) } else { (len, m) };
         Envelope {
             m,
             key: rows.iter().map(|r| (r.a.0, r.b.0)).collect(),
             in_order: pos.iter().enumerate().all(|(r, p)| r == *p),
             pos,
-            band,
             first,
             start,
             vals: vec![0.0; len],
             terms,
             block_body,
             gw: vec![[0.0; 6]; 2 * m],
-            dinv: vec![0.0; padded],
-            work: vec![0.0; padded],
+            dinv: vec![0.0; m],
+            work: vec![0.0; m],
             ok: false,
             up: Vec::new(),
         }
@@ -534,23 +504,6 @@ impl Envelope {
             let (a, b) = (&self.gw[x as usize], &self.gw[y as usize]);
             self.vals[k as usize] += a[0] * b[3] + a[1] * b[4] + a[2] * b[5];
         }
-        let pivots = match self.band {
-            #[cfg(feature = "band")]
-            2 => self.cholesky_band::<2>(),
-            #[cfg(feature = "band")]
-            4 => self.cholesky_band::<4>(),
-            #[cfg(feature = "band")]
-            8 => self.cholesky_band::<8>(),
-            _ => self.cholesky_envelope(),
-        };
-        // Reject a numerically singular S: its pivots are squares of J's scale.
-        self.ok = pivots.is_some_and(|(dmin, dmax)| self.m == 0 || (dmin.is_finite() && dmin > RANK_TOL.sqrt() * dmax));
-        self.ok
-    }
-
-    /// Cholesky factorization of the filled `vals` in the envelope layout: the smallest
-    /// and largest pivot, None if S is not positive definite.
-    fn cholesky_envelope(&mut self) -> Option<(f64, f64)> {
         let (mut dmin, mut dmax) = (f64::INFINITY, 0.0f64);
         let vals = &mut self.vals;
         for i in 0..self.m {
@@ -574,7 +527,8 @@ impl Envelope {
             }
             let d = vals[si + i - fi] - dsum;
             if !(d > 0.0) {
-                return None;
+                self.ok = false;
+                return false;
             }
             let d = d.sqrt();
             vals[si + i - fi] = d;
@@ -582,47 +536,9 @@ impl Envelope {
             dmin = dmin.min(d);
             dmax = dmax.max(d);
         }
-        Some((dmin, dmax))
-    }
-
-    /// [`Envelope::cholesky_envelope`] in the band layout of width W: row p (padded) keeps
-    /// L_pj for j = p + 1 − W ..= p at offset j − p + W − 1.
-    #[cfg(feature = "band")]
-    fn cholesky_band<const W: usize>(&mut self) -> Option<(f64, f64)> {
-        let (rows, _) = self.vals.as_chunks_mut::<W>();
-        let dinv = &mut self.dinv;
-        for p in 0..W - 1 {
-            rows[p][W - 1] = 1.0;
-            dinv[p] = 1.0;
-        }
-        let (mut dmin, mut dmax) = (f64::INFINITY, 0.0f64);
-        for p in W - 1..rows.len() {
-            let mut r = rows[p];
-            let mut dsum = 0.0;
-            for c in 0..W - 1 {
-                // Column j = p + 1 − W + c; L_jk for k = p + 1 − W + e sits at e + W − 1 − c.
-                let j = p + 1 + c - W;
-                let rj = &rows[j];
-                let mut acc = r[c];
-                for e in 0..c {
-                    acc -= r[e] * rj[e + W - 1 - c];
-                }
-                let l = acc * dinv[j];
-                r[c] = l;
-                dsum += l * l;
-            }
-            let d = r[W - 1] - dsum;
-            if !(d > 0.0) {
-                return None;
-            }
-            let d = d.sqrt();
-            r[W - 1] = d;
-            rows[p] = r;
-            dinv[p] = 1.0 / d;
-            dmin = dmin.min(d);
-            dmax = dmax.max(d);
-        }
-        Some((dmin, dmax))
+        // Reject a numerically singular S: its pivots are squares of J's scale.
+        self.ok = self.m == 0 || (dmin.is_finite() && dmin > RANK_TOL.sqrt() * dmax);
+        self.ok
     }
 
     /// Per block of row r on its first (slot 0) or second body: `gw[..3]` = the block of
@@ -667,22 +583,6 @@ impl Envelope {
             self.vals[k as usize] += px[0] * py[3] + px[1] * py[4] + px[2] * py[5];
             self.up[k as usize] += py[0] * px[3] + py[1] * px[4] + py[2] * px[5];
         }
-        let pivots = match self.band {
-            #[cfg(feature = "band")]
-            2 => self.lu_band::<2>(),
-            #[cfg(feature = "band")]
-            4 => self.lu_band::<4>(),
-            #[cfg(feature = "band")]
-            8 => self.lu_band::<8>(),
-            _ => self.lu_envelope(),
-        };
-        self.ok = pivots.is_some_and(|(umin, umax)| self.m == 0 || umin > RANK_TOL * umax);
-        self.ok
-    }
-
-    /// LU factorization of the filled `vals` (lower) and `up` (upper) in the envelope
-    /// layout: the smallest and largest |U_ii|, None if a pivot is zero or not finite.
-    fn lu_envelope(&mut self) -> Option<(f64, f64)> {
         let (mut umin, mut umax) = (f64::INFINITY, 0.0f64);
         let (lo, up) = (&mut self.vals, &mut self.up);
         for i in 0..self.m {
@@ -703,56 +603,16 @@ impl Envelope {
                 d -= lo[si + k - fi] * up[si + k - fi];
             }
             if !(d.is_finite() && d != 0.0) {
-                return None;
+                self.ok = false;
+                return false;
             }
             up[si + i - fi] = d;
             self.dinv[i] = 1.0 / d;
             umin = umin.min(d.abs());
             umax = umax.max(d.abs());
         }
-        Some((umin, umax))
-    }
-
-    /// [`Envelope::lu_envelope`] in the band layout of width W (L in `vals` by rows, U in
-    /// `up` by columns, both at the offsets of [`Envelope::cholesky_band`]).
-    #[cfg(feature = "band")]
-    fn lu_band<const W: usize>(&mut self) -> Option<(f64, f64)> {
-        let (lo, _) = self.vals.as_chunks_mut::<W>();
-        let (up, _) = self.up.as_chunks_mut::<W>();
-        let dinv = &mut self.dinv;
-        for p in 0..W - 1 {
-            up[p][W - 1] = 1.0;
-            dinv[p] = 1.0;
-        }
-        let (mut umin, mut umax) = (f64::INFINITY, 0.0f64);
-        for p in W - 1..lo.len() {
-            let (mut l, mut u) = (lo[p], up[p]);
-            for c in 0..W - 1 {
-                let j = p + 1 + c - W;
-                let (lj, uj) = (&lo[j], &up[j]);
-                let (mut a, mut b) = (l[c], u[c]);
-                for e in 0..c {
-                    a -= l[e] * uj[e + W - 1 - c];
-                    b -= lj[e + W - 1 - c] * u[e];
-                }
-                l[c] = a * dinv[j];
-                u[c] = b;
-            }
-            let mut d = u[W - 1];
-            for c in 0..W - 1 {
-                d -= l[c] * u[c];
-            }
-            if !(d.is_finite() && d != 0.0) {
-                return None;
-            }
-            u[W - 1] = d;
-            lo[p] = l;
-            up[p] = u;
-            dinv[p] = 1.0 / d;
-            umin = umin.min(d.abs());
-            umax = umax.max(d.abs());
-        }
-        Some((umin, umax))
+        self.ok = self.m == 0 || umin > RANK_TOL * umax;
+        self.ok
     }
 
     /// Solves S y = b in place with the last [`Envelope::factor_lu`].
@@ -811,64 +671,21 @@ impl Envelope {
     /// `LU` is a constant so that each solve compiles to its own loops.
     fn substitute<const LU: bool>(&mut self, b: &mut [f64]) {
         let m = self.m;
-        if self.band == 0 && self.in_order {
+        if self.in_order {
             // Rows already in the factored order (a chain's joints listed from the ground
             // out) are solved in place.
             self.substitute_in::<LU>(&mut b[..m]);
             return;
         }
         let mut x = std::mem::take(&mut self.work);
-        let pad = self.band.saturating_sub(1);
-        x[..pad].iter_mut().for_each(|v| *v = 0.0);
-        if self.in_order {
-            x[pad..].copy_from_slice(&b[..m]);
-        } else {
-            for r in 0..m {
-                x[pad + self.pos[r]] = b[r];
-            }
+        for r in 0..m {
+            x[self.pos[r]] = b[r];
         }
-        match self.band {
-            #[cfg(feature = "band")]
-            2 => self.substitute_band::<2, LU>(&mut x),
-            #[cfg(feature = "band")]
-            4 => self.substitute_band::<4, LU>(&mut x),
-            #[cfg(feature = "band")]
-            8 => self.substitute_band::<8, LU>(&mut x),
-            _ => self.substitute_in::<LU>(&mut x),
-        }
-        if self.in_order {
-            b[..m].copy_from_slice(&x[pad..]);
-        } else {
-            for r in 0..m {
-                b[r] = x[pad + self.pos[r]];
-            }
+        self.substitute_in::<LU>(&mut x);
+        for r in 0..m {
+            b[r] = x[self.pos[r]];
         }
         self.work = x;
-    }
-
-    /// [`Envelope::substitute_in`] in the band layout of width W, on a right-hand side
-    /// after W − 1 zeros.
-    #[cfg(feature = "band")]
-    fn substitute_band<const W: usize, const LU: bool>(&self, x: &mut [f64]) {
-        let (lo, _) = self.vals.as_chunks::<W>();
-        let up = if LU { self.up.as_chunks::<W>().0 } else { lo };
-        let dinv = &self.dinv;
-        for p in W - 1..x.len() {
-            let (row, before) = (&lo[p], &x[p + 1 - W..p]);
-            let mut acc = x[p];
-            for c in 0..W - 1 {
-                acc -= row[c] * before[c];
-            }
-            x[p] = if LU { acc } else { acc * dinv[p] };
-        }
-        for p in (W - 1..x.len()).rev() {
-            let yi = x[p] * dinv[p];
-            x[p] = yi;
-            let (col, before) = (&up[p], &mut x[p + 1 - W..p]);
-            for c in 0..W - 1 {
-                before[c] -= col[c] * yi;
-            }
-        }
     }
 
     /// [`Envelope::substitute`] on a right-hand side in the factored ordering.
@@ -923,10 +740,9 @@ mod tests {
             .collect()
     }
 
-    /// (bodies, the body pair of each row) of a 12-link chain (band layout of width 4), a
-    /// closed loop with a driver listed last and rows listed out of body order (both width
-    /// 8), a hub body pinned to six others, whose rows all couple (envelope layout), and a
-    /// pendulum (width 2).
+    /// (bodies, the body pair of each row) of a 12-link chain, a closed loop with a driver
+    /// listed last, rows listed out of body order, a hub body pinned to six others (whose
+    /// rows all couple) and a pendulum.
     fn patterns() -> Vec<(usize, Vec<(usize, usize)>)> {
         vec![
             (12, (1..=12).flat_map(|k| [(k, k - 1), (k, k - 1)]).collect()),
@@ -935,44 +751,6 @@ mod tests {
             (7, vec![(1, 0), (1, 0), (2, 1), (2, 1), (3, 1), (3, 1), (4, 1), (4, 1), (5, 1), (5, 1), (6, 1), (6, 1), (7, 1)]),
             (1, vec![(1, 0), (1, 0)]),
         ]
-    }
-
-    /// The band layout gives the same bits as the envelope layout (the padding's products
-    /// are exact zeros and the others are summed in the same order), for Cholesky and LU
-    /// and their solves; and the patterns exercise both band widths and the envelope.
-    #[test]
-    fn band_and_envelope_layouts_agree_to_the_bit() {
-        let mut seed = 5;
-        let mut bands = Vec::new();
-        for (nb, pairs) in patterns() {
-            let a = rows_between(&pairs, &mut seed);
-            let mut b = a.clone();
-            for r in &mut b {
-                r.ja[2] += 0.3 * lcg(&mut seed);
-                if r.b.0 != 0 {
-                    r.jb[0] -= 0.2 * lcg(&mut seed);
-                }
-            }
-            let w: Vec<[f64; 3]> = (0..nb).map(|_| [1.0 + lcg(&mut seed).abs(), 1.5, 0.5 + lcg(&mut seed).abs()]).collect();
-            let rhs: Vec<f64> = (0..a.len()).map(|_| lcg(&mut seed)).collect();
-            let mut layouts = [Envelope::new(&a), Envelope::with_band_limit(&a, 0)];
-            bands.push(layouts[0].band);
-            assert_eq!(layouts[1].band, 0);
-            let solves: Vec<[Vec<u64>; 2]> = layouts
-                .iter_mut()
-                .map(|env| {
-                    assert!(env.factor(&a, &w));
-                    let mut y = rhs.clone();
-                    env.solve_mut(&mut y);
-                    assert!(env.factor_lu(&a, &b, &w));
-                    let mut z = rhs.clone();
-                    env.solve_lu_mut(&mut z);
-                    [y.iter().map(|v| v.to_bits()).collect(), z.iter().map(|v| v.to_bits()).collect()]
-                })
-                .collect();
-            assert_eq!(solves[0], solves[1], "pattern of {nb} bodies, band {}", bands.last().copied().unwrap_or(0));
-        }
-        assert_eq!(bands, if cfg!(feature = "band") { [4, 8, 8, 0, 2] } else { [0; 5] });
     }
 
     /// The envelope solve against a dense solve of J W Jᵀ y = b, on the
