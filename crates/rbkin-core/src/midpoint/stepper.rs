@@ -99,8 +99,9 @@ pub(crate) struct Midpoint {
     rows0_ok: bool,
     /// Frames at the perturbed angles (geometric stiffness).
     framesp: Vec<Frame>,
-    /// Σ λᵣ ∂²Φᵣ/∂φ² per body, and ∂²Φᵣ/∂φ² of each row's two bodies with the number of
-    /// steps since they were found (rows without a closed-form discrete gradient).
+    /// The geometric stiffness per body (see `factor`), and ∂²Φᵣ/∂φ² of each row's two
+    /// bodies with the number of steps since they were found (rows without a closed-form
+    /// discrete gradient).
     stiff: Vec<f64>,
     curv: Vec<[f64; 2]>,
     curv_age: usize,
@@ -709,7 +710,8 @@ impl Midpoint {
     fn factor(&mut self, model: &Model, t1: f64, h: f64, first_of_step: bool) -> Result<bool, SolveError> {
         self.counts.factorizations += 1;
         let mut rows = std::mem::take(&mut self.rowsp);
-        // Geometric stiffness Σ λᵣ ∂²Φᵣ/∂φ² per body. The curvatures ∂²Φᵣ/∂φ² change with
+        // Geometric stiffness per body: Σ λᵣ times each row's 2 ∂Φ̄_φ/∂Δφ (`slopes`, exact,
+        // for pins) or ∂²Φᵣ/∂φ² (`curv`, for the other kinds). The curvatures change with
         // the pose only, slowly from step to step, so those found at one step serve the
         // first matrix of up to CURVATURE_REUSE further steps; a step that needs a second
         // matrix, or the next one after that, finds them afresh.
