@@ -27,10 +27,10 @@ pub fn rot(phi: f64) -> Matrix2<f64> {
     Matrix2::new(c, -s, s, c)
 }
 
-/// (sin x, cos x) of a small angle: their Taylor series to x⁹ and x¹⁰ where |x| ≤ 0.1
-/// (to x⁵ and x⁶ below 1e-3; truncation under 3e-19, so the same to rounding as libm), and libm's `sin_cos`
-/// beyond: for a body's turn over a simulation step, which is mostly that small, at a
-/// fraction of the cost.
+/// (sin x, cos x) of a small angle: their Taylor series to x⁹ and x¹⁰ where |x| ≤ 0.1, to
+/// x⁵ and x⁶ where |x| ≤ 1e-3 (truncation under 3e-19, so the same to rounding as libm),
+/// and libm's `sin_cos` beyond: for a body's turn over a step or between Newton iterates,
+/// which is mostly that small, at a fraction of the cost.
 #[inline]
 pub fn sin_cos_small(x: f64) -> (f64, f64) {
     // Nested Horner forms with the factorials' reciprocals as constants (no divisions).

@@ -56,8 +56,9 @@ impl Turn {
         let (c1, s1) = end.cs;
         // A(φ̄) = A(φ₁) A(−Δφ/2).
         let cs = (c1 * ch + s1 * sh, s1 * ch - c1 * sh);
-        // σ = sin(x)/x and σ′ = (cos x − σ)/Δφ; their series below 1e-4 (truncation
-        // under 1e-18), where the quotients would cancel.
+        // σ = sin(x)/x and σ′ = (cos x − σ)/Δφ; below |Δφ| = 1e-4, where the quotients
+        // would cancel, their series (σ's truncation under 1e-19; σ′, which only enters the
+        // Newton matrix, to relative 1e-9).
         let (sigma, dsigma) = if dphi.abs() < 1e-4 {
             (1.0 - dphi * dphi * (1.0 / 24.0), dphi * (-1.0 / 12.0))
         } else {
@@ -181,7 +182,7 @@ mod tests {
                     let (za, zb) = (dz(ia), dz(ib));
                     let lin: f64 = (0..3).map(|c| ja[c] * za[c] + if ib == 0 { 0.0 } else { jb[c] * zb[c] }).sum();
                     let delta = r1[k].phi - r0[k].phi;
-                    assert!((delta - lin).abs() <= 2e-16 * 8.0, "Δφ {dphi:?} pin {ia}-{ib} row {k}: ΔΦ {delta} against Φ̄Δz {lin}");
+                    assert!((delta - lin).abs() <= 1.6e-15, "Δφ {dphi:?} pin {ia}-{ib} row {k}: ΔΦ {delta} against Φ̄Δz {lin}");
                 }
                 // Slopes by central differences of the angle columns.
                 let eps = 1e-6;

@@ -311,8 +311,8 @@ fn fill_frames(out: &mut Vec<Frame>, nbodies: usize, q: &[f64], qd: &[f64]) {
 
 /// Moves frames made by [`fill_frames`] (without velocities) to the coordinates q of a
 /// nearby Newton iterate: each body's orientation is turned by δφ = φ − φ_frame, with cos δφ
-/// and sin δφ from their Taylor series where |δφ| ≤ 1e-3 (truncation below 2e-21), and
-/// made afresh from φ where the turn is larger. A step's Newton updates are far smaller
+/// and sin δφ from their Taylor series where |δφ| ≤ 1e-3 ([`crate::math::sin_cos_small`]),
+/// and made afresh from φ where the turn is larger. A step's Newton updates are far smaller
 /// than that, so a step's iterations need one sine and cosine per body, not one per
 /// iteration; each turn adds at most a rounding of (cos φ, sin φ), and every step starts
 /// from fresh frames, so the error never builds up.
@@ -322,8 +322,7 @@ fn turn_frames(frames: &mut [Frame], q: &[f64]) {
         let (phi, d) = (q[c + 2], q[c + 2] - f.phi);
         f.r = crate::math::Vec2::new(q[c], q[c + 1]);
         f.cs = if d.abs() <= 1e-3 {
-            let d2 = d * d;
-            let (cd, sd) = (1.0 - d2 * (0.5 - d2 / 24.0), d * (1.0 - d2 * (1.0 / 6.0 - d2 / 120.0)));
+            let (sd, cd) = crate::math::sin_cos_small(d);
             let (co, si) = f.cs;
             (co * cd - si * sd, si * cd + co * sd)
         } else {
