@@ -27,6 +27,13 @@ pub fn rot(phi: f64) -> Matrix2<f64> {
     Matrix2::new(c, -s, s, c)
 }
 
+/// `s` turned by the angle whose (cos, sin) is `cs`.
+#[inline]
+pub fn rotate_cs(cs: (f64, f64), s: Vec2) -> Vec2 {
+    let (c, sn) = cs;
+    Vec2::new(c * s.x - sn * s.y, sn * s.x + c * s.y)
+}
+
 /// (sin x, cos x) of a small angle: their Taylor series to x⁹ and x¹⁰ where |x| ≤ 0.1, to
 /// x⁵ and x⁶ where |x| ≤ 1e-3 (truncation under 3e-19, so the same to rounding as libm),
 /// and libm's `sin_cos` beyond: for a body's turn over a step or between Newton iterates,

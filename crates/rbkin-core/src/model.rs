@@ -239,8 +239,7 @@ impl Frame {
     /// A body vector turned into world axes: A(φ) s.
     #[inline]
     pub fn rotate(&self, s: Vec2) -> Vec2 {
-        let (c, sn) = self.cs;
-        Vec2::new(c * s.x - sn * s.y, sn * s.x + c * s.y)
+        crate::math::rotate_cs(self.cs, s)
     }
 
     /// World position of a body point.

@@ -29,7 +29,7 @@
 //! in each body's angle and is exact for pins.
 
 use super::Row;
-use crate::math::Vec2;
+use crate::math::rotate_cs;
 use crate::model::{Frame, PointRef};
 
 /// A body's turn over a step, for [`Pin::discrete_gradient`]: the rotation (cos, sin) at
@@ -69,11 +69,6 @@ impl Turn {
         Turn { cs, sigma, dsigma }
     }
 
-    #[inline]
-    fn rotate(&self, s: Vec2) -> Vec2 {
-        let (c, si) = self.cs;
-        Vec2::new(c * s.x - si * s.y, si * s.x + c * s.y)
-    }
 }
 
 /// Revolute joint.
@@ -108,7 +103,7 @@ impl Pin {
     #[inline]
     pub fn discrete_gradient(&self, turns: &[Turn]) -> [([f64; 3], [f64; 3], [f64; 2]); 2] {
         let (ti, tj) = (&turns[self.a.body.0], &turns[self.b.body.0]);
-        let (rp, rq) = (ti.rotate(self.a.local), tj.rotate(self.b.local));
+        let (rp, rq) = (rotate_cs(ti.cs, self.a.local), rotate_cs(tj.cs, self.b.local));
         let (sp, sq) = (ti.sigma, tj.sigma);
         let (dp, dq) = (ti.dsigma, tj.dsigma);
         [
