@@ -87,8 +87,10 @@
 //! falls at least a hundredfold per iteration and rebuilt at the current iterate when it
 //! does not; a step that still does not converge is split in two halves.
 //!
-//! The predictor extrapolates the last two steps (linearly), from accelerations or from
-//! positions, whichever predicted the last step better.
+//! The predictor starts from the instantaneous dynamics at the step's start (q̈ and λ of
+//! M q̈ + Φqᵀ λ = Q, Φq q̈ = γ, solved with the matrix the last step's end velocities were
+//! projected with) and follows half of their trend since the last step's means
+//! (`stepper::Midpoint::predict`).
 
 #[cfg(feature = "midpoint")]
 mod stepper;
@@ -159,7 +161,7 @@ mod absent {
         pub fn new(_: &Model, _: &[[f64; 3]], _: MidpointOptions) -> Result<Self, SolveError> {
             Err(SolveError::Unsupported { what: "no `midpoint` feature in this build".into(), method: "the midpoint method".into() })
         }
-        pub fn seed(&mut self, _: &[f64], _: &[f64], _: &[f64]) {
+        pub fn seed(&mut self, _: &[f64], _: &[f64]) {
             match *self {}
         }
         pub fn reset(&mut self) {

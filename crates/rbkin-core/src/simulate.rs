@@ -325,7 +325,7 @@ impl<'m> Simulator<'m> {
         let sol = s.kin.solve_settled(&s.q, &s.qd, 0.0)?;
         if let Method::Midpoint(mo) = s.opts.method {
             let mut mid = Midpoint::new(model, &s.kin.mass, mo)?;
-            mid.seed(&s.qd, &sol.qdd, &sol.lambda);
+            mid.seed(&sol.qdd, &sol.lambda);
             s.mid = Some(Box::new(mid));
         }
         s.e0 = s.mechanical_energy();

@@ -68,11 +68,13 @@ const MAX_RESCALE: f64 = 0.25;
 /// all but 0.)
 const REBUILD_BELOW: f64 = 0.01;
 
-/// Steps the predictor extrapolates from (2: linearly). With the end velocities on the
-/// velocity constraints, a quadratic extrapolation cost 9 % more instructions on the 8-
-/// and 128-link chains (it overshoots the whipping tip, which the step does not resolve)
-/// and saved 3 % on the four-bar.
-const HISTORY: usize = 2;
+/// How far the predictor follows the trend from the last step's mean acceleration to the
+/// acceleration at the step's start (see [`Midpoint::predict`]): 1 extrapolates linearly,
+/// 0 holds the start's value. Newton iterations per step on the four-bar and the 8-, 32-
+/// and 128-link chains: 0 gives 2.88, 4.03, 4.72, 4.87; 1 gives 2.72, 3.91, 4.72, 5.08;
+/// 0.5 gives 2.57, 3.87, 4.62, 4.86 (a whipping chain is not resolved by its steps, and
+/// the full trend overshoots it).
+const TREND: f64 = 0.5;
 
 /// Workspace of the midpoint method for one model.
 pub(crate) struct Midpoint {
@@ -139,18 +141,18 @@ pub(crate) struct Midpoint {
     lam: Vec<f64>,
     /// Potential of each load at q₀.
     v0: Vec<f64>,
-    /// The last `HISTORY` steps' mean accelerations (v₁ − v₀)/h, mean velocities Δq/h and
-    /// multipliers, newest first, with their step lengths (0 for the values at an instant
-    /// that seed the first step), for the predictor; `known` of them are set.
-    hist_h: [f64; HISTORY],
-    hist_acc: [Vec<f64>; HISTORY],
-    hist_vbar: [Vec<f64>; HISTORY],
-    hist_lam: [Vec<f64>; HISTORY],
-    known: usize,
-    /// This step's two predictions of Δq, and which one was better last step.
-    pred_acc: Vec<f64>,
-    pred_pos: Vec<f64>,
-    positions_better: bool,
+    /// For the predictor: the accelerations q̈ and multipliers λ of the instantaneous
+    /// dynamics at the current state, when `instant_known`, and the last step's mean
+    /// acceleration (v₁ − v₀)/h and multipliers with its length (0: none since a reset).
+    instant_acc: Vec<f64>,
+    instant_lam: Vec<f64>,
+    instant_known: bool,
+    last_h: f64,
+    last_acc: Vec<f64>,
+    last_lam: Vec<f64>,
+    /// Frames with velocities and rows with γ at the current state (for the instant).
+    frames_v: Vec<Frame>,
+    rows_v: Vec<Row>,
     ledger: StepLedger,
     total: StepLedger,
 }
@@ -397,26 +399,26 @@ impl Midpoint {
             scratch: vec![0.0; n],
             lam: vec![0.0; m],
             v0: vec![0.0; model.loads.len()],
-            hist_h: [0.0; HISTORY],
-            hist_acc: std::array::from_fn(|_| vec![0.0; n]),
-            hist_vbar: std::array::from_fn(|_| vec![0.0; n]),
-            hist_lam: std::array::from_fn(|_| vec![0.0; m]),
-            known: 0,
-            pred_acc: vec![0.0; n],
-            pred_pos: vec![0.0; n],
-            positions_better: false,
+            instant_acc: vec![0.0; n],
+            instant_lam: vec![0.0; m],
+            instant_known: false,
+            last_h: 0.0,
+            last_acc: vec![0.0; n],
+            last_lam: vec![0.0; m],
+            frames_v: Vec::new(),
+            rows_v: Vec::with_capacity(m),
             ledger: StepLedger::new(model),
             total: StepLedger::new(model),
         }
     }
 
-    /// Seeds the predictor with the accelerations and multipliers at the current state.
-    pub fn seed(&mut self, qd: &[f64], qdd: &[f64], lambda: &[f64]) {
-        self.hist_h[0] = 0.0;
-        self.hist_acc[0].copy_from_slice(qdd);
-        self.hist_vbar[0].copy_from_slice(qd);
-        self.hist_lam[0].copy_from_slice(lambda);
-        self.known = 1;
+    /// Seeds the predictor with the accelerations and multipliers of the instantaneous
+    /// dynamics at the current state (which the first step would otherwise solve for).
+    pub fn seed(&mut self, qdd: &[f64], lambda: &[f64]) {
+        self.instant_acc.copy_from_slice(qdd);
+        self.instant_lam.copy_from_slice(lambda);
+        self.instant_known = true;
+        self.last_h = 0.0;
     }
 
     /// A workspace for new masses, with the same options and counts.
@@ -443,7 +445,8 @@ impl Midpoint {
 
     /// Forgets everything tied to the current state (after an outside change of it).
     pub fn reset(&mut self) {
-        self.known = 0;
+        self.instant_known = false;
+        self.last_h = 0.0;
         self.curv_age = CURVATURE_REUSE;
         self.rows0_ok = false;
     }
@@ -470,53 +473,72 @@ impl Midpoint {
     }
 
     /// The predicted Δq (into `dq`) and multipliers (into `lam`) for a step of length h
-    /// from velocities `qd`.
+    /// from velocities `qd`: Δq = h q̇ + (h²/2) ā, the scheme's own form, with the step's
+    /// mean acceleration ā and its λ predicted from their values q̈₀, λ₀ at the start (the
+    /// instantaneous dynamics, [`Midpoint::instant`]) and their trend since the last
+    /// step's means (which belong to its midpoint, h_last/2 earlier):
     ///
-    /// Two predictions of Δq are made, and the one that was closer to the converged Δq
-    /// of the last step is used:
-    /// - from the velocity and the mean acceleration: Δq = h q̇ + (h²/2) ā, with ā
-    ///   extrapolated from the last steps;
-    /// - from positions only: Δq/h extrapolated from the last steps' mean velocities
-    ///   Δq/h, which wins now and then (where the step does not resolve the motion, or
-    ///   near the turning points of the four-bar's rocker).
+    /// ```text
+    /// ā = q̈₀ + c (h / h_last) (q̈₀ − ā_last),   λ = λ₀ + c (h / h_last) (λ₀ − λ_last),
+    /// ```
     ///
-    /// Extrapolation is polynomial (Lagrange) through the last `HISTORY` steps, linear
-    /// once two are known; λ is extrapolated the same way.
+    /// c = `TREND` (1 would be the linear extrapolation to this step's midpoint). Before
+    /// the first step since a reset, ā = q̈₀ and λ = λ₀. The start's values are exact
+    /// where an extrapolation of step means alone lags: on a chain whipping at 1/240 s
+    /// steps it cut the Newton iterations by 5–8 % and the matrices by 12–15 %.
     fn predict(&mut self, h: f64, qd: &[f64]) {
         let hh = 0.5 * h * h;
-        // Lagrange extrapolation to this step's midpoint from the known values: a step's
-        // mean values belong to its midpoint, the seed's to its instant.
-        let p = self.known.min(HISTORY);
-        let mut at = [0.0; HISTORY];
-        let mut back = 0.0;
-        for (a, hi) in at.iter_mut().zip(&self.hist_h).take(p) {
-            *a = -back - 0.5 * hi;
-            back += hi;
+        let f = if self.last_h > 0.0 { TREND * h / self.last_h } else { 0.0 };
+        for (((d, v), a0), al) in self.dq.iter_mut().zip(qd).zip(&self.instant_acc).zip(&self.last_acc) {
+            *d = h * v + hh * (a0 + f * (a0 - al));
         }
-        let mut w = [0.0; HISTORY];
-        for i in 0..p {
-            w[i] = (0..p).filter(|j| *j != i).map(|j| (0.5 * h - at[j]) / (at[i] - at[j])).product();
-        }
-        let ex = |hist: &[Vec<f64>; HISTORY], k: usize| (0..p).map(|i| w[i] * hist[i][k]).sum::<f64>();
-        for (k, d) in self.pred_acc.iter_mut().enumerate() {
-            *d = h * qd[k] + hh * ex(&self.hist_acc, k);
-        }
-        let positions = self.positions_predicted();
-        if positions {
-            for (k, d) in self.pred_pos.iter_mut().enumerate() {
-                *d = h * ex(&self.hist_vbar, k);
-            }
-        }
-        self.dq.copy_from_slice(if positions && self.positions_better { &self.pred_pos } else { &self.pred_acc });
-        for k in 0..self.lam.len() {
-            self.lam[k] = ex(&self.hist_lam, k);
+        for ((l, l0), ll) in self.lam.iter_mut().zip(&self.instant_lam).zip(&self.last_lam) {
+            *l = l0 + f * (l0 - ll);
         }
     }
 
-    /// True when the history holds two steps, so that `predict` also predicted from
-    /// positions (`known` changes only when a step is accepted).
-    fn positions_predicted(&self) -> bool {
-        self.known >= 2
+    /// The instantaneous dynamics at (q, q̇) at time t, for the predictor: q̈₀ and λ₀ of
+    ///
+    /// ```text
+    /// M q̈ + Φqᵀ λ = Q,   Φq q̈ = γ    ⇒   (Φq M⁻¹ Φqᵀ) λ = Φq M⁻¹ Q − γ,   q̈ = M⁻¹ (Q − Φqᵀ λ),
+    /// ```
+    ///
+    /// with `env_v` holding Φq M⁻¹ Φqᵀ factored at q already when `factored` (the last
+    /// step's end-velocity matrix), else factored here. `frames`: the frames at q, without
+    /// velocities (their sines and cosines are reused). False, leaving the instant
+    /// unknown, if the rows cannot be evaluated or the matrix is singular; the predictor
+    /// then starts from rest.
+    fn instant(&mut self, model: &Model, t: f64, frames: &[Frame], qd: &[f64], factored: bool) -> bool {
+        self.instant_known = false;
+        self.frames_v.clear();
+        self.frames_v.extend(frames.iter().enumerate().map(|(k, f)| match BodyId(k).col() {
+            Some(c) => Frame { v: crate::math::Vec2::new(qd[c], qd[c + 1]), omega: qd[c + 2], ..*f },
+            None => *f,
+        }));
+        if eval_rows(model, &self.frames_v, t, &mut self.rows_v).is_err() {
+            return false;
+        }
+        // M⁻¹ Q.
+        self.scratch.copy_from_slice(&self.gravity);
+        for l in &model.loads {
+            l.apply_full(&self.frames_v, t, &mut self.scratch);
+        }
+        for ((a, q), w) in self.instant_acc.iter_mut().zip(&self.scratch).zip(self.wmass.as_flattened()) {
+            *a = q * w;
+        }
+        if !self.rows_v.is_empty() {
+            let env = self.env_v.get_or_insert_with(|| Envelope::new(&self.rows_v));
+            if !factored && !env.factor(&self.rows_v, &self.wmass) {
+                return false;
+            }
+            for (l, r) in self.instant_lam.iter_mut().zip(&self.rows_v) {
+                *l = crate::linalg::row_dot(r, &self.instant_acc) - r.gamma;
+            }
+            env.solve_mut(&mut self.instant_lam);
+            crate::linalg::add_weighted_rows_t(&self.rows_v, &self.instant_lam, &self.wmass, -1.0, &mut self.instant_acc);
+        }
+        self.instant_known = self.instant_acc.iter().chain(&self.instant_lam).all(|x| x.is_finite());
+        self.instant_known
     }
 
     /// One step of length h without splitting: Ok(true) and the state moved when Newton
@@ -533,6 +555,15 @@ impl Midpoint {
         }
         for (v, l) in self.v0.iter_mut().zip(&model.loads) {
             *v = l.potential(&self.frames0);
+        }
+        if !self.instant_known {
+            // After a reset or a singular instant: solve the start's dynamics afresh.
+            fill_frames(&mut self.frames0, nbodies, q, qd);
+            let frames = std::mem::take(&mut self.frames0);
+            if !self.instant(model, t0, &frames, qd, false) {
+                self.instant_acc.iter_mut().chain(&mut self.instant_lam).for_each(|x| *x = 0.0);
+            }
+            self.frames0 = frames;
         }
         self.predict(h, qd);
         let max_iter = 4 * self.opts.iterations_per_matrix.max(1);
@@ -888,24 +919,14 @@ impl Midpoint {
 
     /// Moves the state to the converged iterate and records the step.
     fn accept(&mut self, model: &Model, t0: f64, h: f64, q: &mut [f64], qd: &mut [f64], violation: f64) {
-        if self.positions_predicted() {
-            let miss = |p: &[f64]| p.iter().zip(&self.dq).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-            self.positions_better = miss(&self.pred_pos) < miss(&self.pred_acc);
-        }
-        self.hist_acc.rotate_right(1);
-        self.hist_vbar.rotate_right(1);
-        self.hist_lam.rotate_right(1);
-        self.hist_h.rotate_right(1);
         for k in 0..q.len() {
             let v1 = self.v1[k];
-            self.hist_acc[0][k] = (v1 - qd[k]) / h;
-            self.hist_vbar[0][k] = self.dq[k] / h;
+            self.last_acc[k] = (v1 - qd[k]) / h;
             q[k] = self.q1[k];
             qd[k] = v1;
         }
-        self.hist_lam[0].copy_from_slice(&self.lam);
-        self.hist_h[0] = h;
-        self.known = (self.known + 1).min(HISTORY);
+        self.last_lam.copy_from_slice(&self.lam);
+        self.last_h = h;
         let mut r = 0;
         for (ci, c) in model.constraints.iter().enumerate() {
             self.ledger.constraint_work[ci] = 0.0;
@@ -921,5 +942,10 @@ impl Midpoint {
         self.rows0_t = t0 + h;
         self.rows0_q.copy_from_slice(q);
         self.rows0_ok = true;
+        // The next step's predictor starts from the dynamics here; the end-velocity step
+        // has just factored Φq M⁻¹ Φqᵀ at these coordinates.
+        let frames = std::mem::take(&mut self.frames1);
+        self.instant(model, t0 + h, &frames, qd, true);
+        self.frames1 = frames;
     }
 }
