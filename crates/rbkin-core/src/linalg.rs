@@ -382,54 +382,117 @@ impl SparseNormal {
 }
 
 
-/// S = J W Jᵀ (W = diag of 3 weights per body) in envelope (skyline) storage, with its
-/// Cholesky factor computed in place: the allocation-free solver of the simulation's hot
-/// path, for systems of any size.
+/// A 2 × 2 block, row-major: [a b; c d].
+type Block = [f64; 4];
+
+/// One body's share of a block of S = A W Bᵀ, from the gradient blocks `g` (into `gw`) of
+/// rows 0 and 1 of the block row and of the block column on it: entry (i, j) is
+/// a_i · W b_j (see [`Envelope`]'s `shared1`).
+#[inline(always)]
+fn share(gw: &[[f64; 6]], g: &[u32; 4]) -> Block {
+    let (x0, x1, y0, y1) = (&gw[g[0] as usize], &gw[g[1] as usize], &gw[g[2] as usize], &gw[g[3] as usize]);
+    let dot = |a: &[f64; 6], b: &[f64; 6]| a[0] * b[3] + a[1] * b[4] + a[2] * b[5];
+    [dot(x0, y0), dot(x0, y1), dot(x1, y0), dot(x1, y1)]
+}
+
+#[inline(always)]
+fn block_mul(a: &Block, b: &Block) -> Block {
+    [a[0] * b[0] + a[1] * b[2], a[0] * b[1] + a[1] * b[3], a[2] * b[0] + a[3] * b[2], a[2] * b[1] + a[3] * b[3]]
+}
+
+#[inline(always)]
+fn block_sub_mul(s: &Block, a: &Block, b: &Block) -> Block {
+    let p = block_mul(a, b);
+    [s[0] - p[0], s[1] - p[1], s[2] - p[2], s[3] - p[3]]
+}
+
+#[inline(always)]
+fn block_apply(a: &Block, x: [f64; 2]) -> [f64; 2] {
+    [a[0] * x[0] + a[1] * x[1], a[2] * x[0] + a[3] * x[1]]
+}
+
+/// S = A W Bᵀ (W = diag of 3 weights per body; B = A for the symmetric J W Jᵀ) in block
+/// envelope (skyline) storage, with its LU factors computed in place: the allocation-free
+/// solver of the simulation's hot path, for systems of any size.
 ///
 /// Rows are ordered as in [`SparseNormal`] (by the lowest, then the highest moving body
-/// they touch), so a chain's S is banded (each pin's rows couple with its neighbours' only)
-/// and the factorization costs O(m b²) with a band b of a few rows; a closed loop adds a
-/// short profile. Row i of the factor stores columns `first[i] ..= i`; Cholesky fills only
-/// inside that envelope, so the storage, the pattern and the list of products that fill S
-/// are computed once, and every [`Envelope::factor`] only refills values and refactors.
+/// they touch) and grouped in pairs, so a chain's S is block tridiagonal (each pin's two
+/// rows are one block, coupled with its neighbours' only) and the factorization costs O(m)
+/// with a band of a few blocks; a closed loop adds a short profile. Block row I of the
+/// factors stores blocks `first[I] ..= I`; LU fills only inside that envelope, so the
+/// storage, the pattern and the list of products that fill S are computed once, and every
+/// factorization only refills values and refactors. An odd row count is padded with a
+/// row of its own (S = 1 on its diagonal, 0 elsewhere), which changes nothing else.
+///
+/// Why 2 × 2 blocks rather than single entries: a factorization or substitution is a chain
+/// of dependent operations, one pivot after the other, and its length sets the time. With
+/// blocks the chain takes one step per pair of rows, each a few products held in
+/// registers, instead of one per row through memory, and the loops run over blocks whose
+/// count per row is the same for every row of a chain, so no branch is mispredicted.
+/// (128-link chain, 256 rows: the LU took 8.5 µs by single entries and about 2.5 µs by
+/// blocks, a solve 2.7 µs and 1.3 µs.)
+///
+/// The block LU's pivots are exactly those of the scalar LU (S_II's own LU has pivots
+/// p₀ = U_II[0,0] and p₁ = det U_II / p₀), so the singularity tests are the scalar ones: for
+/// the symmetric J W Jᵀ (see [`Envelope::factor`]) every pivot must be positive (a
+/// symmetric matrix is positive definite exactly when its LU pivots are), and √p_min ≥
+/// √RANK_TOL √p_max, as for a Cholesky factor's diagonal.
 #[derive(Clone, Debug)]
 pub struct Envelope {
     m: usize,
+    /// Blocks (rows padded to an even count, in pairs).
+    nb: usize,
     /// Bodies (a, b) of each row the pattern was built for.
     key: Vec<(usize, usize)>,
-    /// Position of each row in the factored ordering.
+    /// Position of each row in the factored ordering (row 2 I + i is row i of block I).
     pos: Vec<usize>,
-    /// True when that ordering is the rows' own.
-    in_order: bool,
-    /// First stored column of each (ordered) row.
+    /// True when that ordering is the rows' own and the count is even, so a right-hand
+    /// side is solved in place.
+    in_place: bool,
+    /// First stored block column of each block row.
     first: Vec<usize>,
-    /// Index of element (i, first[i]) in `vals`.
+    /// Index of block (I, first[I]) in `lo` and `up`.
     start: Vec<usize>,
-    vals: Vec<f64>,
-    /// (value index, block of row r, block of row s) for every product g_r W g_s of two
-    /// rows sharing a body, lower triangle only; block 2 r + slot is row r's gradient on
-    /// its first (slot 0) or second body.
-    terms: Vec<(u32, u32, u32)>,
+    /// The factors, `len` blocks each and a spare one: L below the diagonal (L_IJ at the
+    /// index of (I, J); its unit diagonal is not stored), then U above and on the diagonal
+    /// (U_JI, J ≤ I, at `len` + the index of (I, J)).
+    vals: Vec<Block>,
+    len: usize,
+    /// U_II⁻¹ of each block row.
+    dinv: Vec<Block>,
+    /// How S is filled: every block S_IJ (I ≠ J: both S_IJ and S_JI) of two block rows
+    /// whose rows share a body is a sum over the shared bodies of products of the rows'
+    /// gradients on them, entry (i, j) = a_i · W b_j for rows i of I and j of J. Each
+    /// entry here is (index of the block in `vals`, and per shared body the gradient
+    /// blocks of rows 0 and 1 of I, then of J), for S_IJ; S_JI's is the same with I and J
+    /// swapped. `shared1` holds the blocks with one shared body (a chain's neighbouring
+    /// pins), `shared2` those with two (a pin's own rows): each block is set by one
+    /// entry, so the fill has no chain of additions through memory. Blocks sharing more
+    /// than two bodies (rare: two pairs of rows on four bodies) add the rest from
+    /// `shared_more`. Gradient block 2 r + slot is row r's on its first (slot 0) or second
+    /// body; block 2 m is zero, and stands in for a row that does not touch the body (or
+    /// the padding row).
+    shared1: Vec<(u32, [u32; 4])>,
+    shared2: Vec<(u32, [[u32; 4]; 2])>,
+    shared_more: Vec<(u32, [u32; 4])>,
+    /// Blocks of `vals` inside the envelope that no quad fills (zero in S).
+    zeros: Vec<u32>,
     /// Body of each block (0 for the ground, which has no block entries).
     block_body: Vec<u32>,
-    /// Per block: g in 0..3 and W g in 3..6 (one lookup gives both).
+    /// Per block: g of A's row in 0..3 and W g of B's row in 3..6 (one lookup gives both).
     gw: Vec<[f64; 6]>,
-    /// 1 / L_ii.
-    dinv: Vec<f64>,
     work: Vec<f64>,
     ok: bool,
-    /// For [`Envelope::factor_lu`]: the upper triangle, column i stored as rows
-    /// `first[i] ..= i` at the same indices as row i of the lower one (`vals`).
-    up: Vec<f64>,
 }
 
 impl Envelope {
     /// Builds the envelope of J W Jᵀ for `rows`.
     pub fn new(rows: &[Row]) -> Self {
         let m = rows.len();
+        let nb = m.div_ceil(2);
         let pos = body_places(rows);
-        let nb = rows.iter().flat_map(|r| [r.a.0, r.b.0]).max().unwrap_or(0) + 1;
-        let mut touching: Vec<Vec<(usize, u8)>> = vec![Vec::new(); nb];
+        let nbody = rows.iter().flat_map(|r| [r.a.0, r.b.0]).max().unwrap_or(0) + 1;
+        let mut touching: Vec<Vec<(usize, u8)>> = vec![Vec::new(); nbody];
         for (r, row) in rows.iter().enumerate() {
             for (slot, body) in [(0u8, row.a), (1u8, row.b)] {
                 if body.col().is_some() {
@@ -437,52 +500,100 @@ impl Envelope {
                 }
             }
         }
-        let mut first: Vec<usize> = (0..m).collect();
+        let mut first: Vec<usize> = (0..nb).collect();
         for t in &touching {
             for (r, _) in t {
                 for (s, _) in t {
-                    let (pr, ps) = (pos[*r], pos[*s]);
-                    if ps < pr {
-                        first[pr] = first[pr].min(ps);
+                    let (br, bs) = (pos[*r] / 2, pos[*s] / 2);
+                    if bs < br {
+                        first[br] = first[br].min(bs);
                     }
                 }
             }
         }
-        let mut start = Vec::with_capacity(m + 1);
+        let mut start = Vec::with_capacity(nb + 1);
         let mut len = 0;
         for (i, f) in first.iter().enumerate() {
             start.push(len);
             len += i - f + 1;
         }
         start.push(len);
-        let mut terms = Vec::new();
-        for t in &touching {
-            for (r, sr) in t {
-                for (s, ss) in t {
-                    let (pr, ps) = (pos[*r], pos[*s]);
-                    if ps <= pr {
-                        terms.push(((start[pr] + ps - first[pr]) as u32, (2 * r + *sr as usize) as u32, (2 * s + *ss as usize) as u32));
+        let spare = 2 * len;
+        // The row at each position (none for the padding).
+        let mut at_pos = vec![usize::MAX; 2 * nb];
+        for (r, p) in pos.iter().enumerate() {
+            at_pos[*p] = r;
+        }
+        let zero = (2 * m) as u32;
+        // Row r's gradient block on body b.
+        let grad = |r: usize, b: usize| -> u32 {
+            if r == usize::MAX {
+                return zero;
+            }
+            match (rows[r].a.0 == b, rows[r].b.0 == b) {
+                (true, _) => (2 * r) as u32,
+                (_, true) => (2 * r + 1) as u32,
+                _ => zero,
+            }
+        };
+        // The bodies each pair of block rows shares.
+        let mut shared: std::collections::BTreeMap<(usize, usize), Vec<usize>> = Default::default();
+        for (b, t) in touching.iter().enumerate() {
+            for (r, _) in t {
+                for (s, _) in t {
+                    let (bi, bj) = (pos[*r] / 2, pos[*s] / 2);
+                    if bj <= bi {
+                        let bodies = shared.entry((bi, bj)).or_default();
+                        if !bodies.contains(&b) {
+                            bodies.push(b);
+                        }
                     }
                 }
             }
         }
-        terms.sort_unstable_by_key(|t| t.0);
+        let mut filled = vec![false; spare];
+        let (mut shared1, mut shared2, mut shared_more) = (Vec::new(), Vec::new(), Vec::new());
+        for ((bi, bj), bodies) in shared {
+            let at = start[bi] + bj - first[bi];
+            filled[at] = true;
+            filled[len + at] = true;
+            // S_IJ (the diagonal block U_II's start when I = J), then S_JI for I ≠ J.
+            let mut blocks = vec![(if bi > bj { at } else { len + at }, bi, bj)];
+            if bi > bj {
+                blocks.push((len + at, bj, bi));
+            }
+            for (dest, x, y) in blocks {
+                let g: Vec<[u32; 4]> = bodies.iter().map(|b| [grad(at_pos[2 * x], *b), grad(at_pos[2 * x + 1], *b), grad(at_pos[2 * y], *b), grad(at_pos[2 * y + 1], *b)]).collect();
+                let dest = dest as u32;
+                if g.len() == 1 {
+                    shared1.push((dest, g[0]));
+                } else {
+                    shared2.push((dest, [g[0], g[1]]));
+                    shared_more.extend(g[2..].iter().map(|g| (dest, *g)));
+                }
+            }
+        }
+        let zeros = (0..spare).filter(|k| !filled[*k]).map(|k| k as u32).collect();
         let block_body = rows.iter().flat_map(|r| [r.a.0 as u32, r.b.0 as u32]).collect();
         Envelope {
             m,
+            nb,
             key: rows.iter().map(|r| (r.a.0, r.b.0)).collect(),
-            in_order: pos.iter().enumerate().all(|(r, p)| r == *p),
+            in_place: m % 2 == 0 && pos.iter().enumerate().all(|(r, p)| r == *p),
             pos,
             first,
             start,
-            vals: vec![0.0; len],
-            terms,
+            vals: vec![[0.0; 4]; 2 * len + 1],
+            len,
+            dinv: vec![[0.0; 4]; nb],
+            shared1,
+            shared2,
+            shared_more,
+            zeros,
             block_body,
-            gw: vec![[0.0; 6]; 2 * m],
-            dinv: vec![0.0; m],
-            work: vec![0.0; m],
+            gw: vec![[0.0; 6]; 2 * m + 1],
+            work: vec![0.0; 2 * nb],
             ok: false,
-            up: Vec::new(),
         }
     }
 
@@ -493,51 +604,13 @@ impl Envelope {
 
     /// Fills S = J W Jᵀ (`w[k]`: the weights of body k + 1, the first moving body) and
     /// factors it; false if it is not (numerically) positive definite, with the same test
-    /// as [`SparseNormal::factor`].
+    /// as [`SparseNormal::factor`]. Solve with [`Envelope::solve_mut`].
     pub fn factor(&mut self, rows: &[Row], w: &[[f64; 3]]) -> bool {
         if !self.fits(rows) {
             *self = Envelope::new(rows);
         }
         self.fill_blocks(rows, rows, w);
-        self.vals.iter_mut().for_each(|v| *v = 0.0);
-        for &(k, x, y) in &self.terms {
-            let (a, b) = (&self.gw[x as usize], &self.gw[y as usize]);
-            self.vals[k as usize] += a[0] * b[3] + a[1] * b[4] + a[2] * b[5];
-        }
-        let (mut dmin, mut dmax) = (f64::INFINITY, 0.0f64);
-        let vals = &mut self.vals;
-        for i in 0..self.m {
-            let (fi, si) = (self.first[i], self.start[i]);
-            // Row i of L: L_ij = (S_ij − Σ_k L_ik L_jk) / L_jj over the common envelope.
-            let mut dsum = 0.0;
-            for j in fi..i {
-                let (fj, sj) = (self.first[j], self.start[j]);
-                let k0 = fi.max(fj);
-                let end = si + j - fi;
-                let mut acc = vals[end];
-                let (mut x, mut y) = (si + k0 - fi, sj + k0 - fj);
-                while x < end {
-                    acc -= vals[x] * vals[y];
-                    x += 1;
-                    y += 1;
-                }
-                let l = acc * self.dinv[j];
-                vals[end] = l;
-                dsum += l * l;
-            }
-            let d = vals[si + i - fi] - dsum;
-            if !(d > 0.0) {
-                self.ok = false;
-                return false;
-            }
-            let d = d.sqrt();
-            vals[si + i - fi] = d;
-            self.dinv[i] = 1.0 / d;
-            dmin = dmin.min(d);
-            dmax = dmax.max(d);
-        }
-        // Reject a numerically singular S: its pivots are squares of J's scale.
-        self.ok = self.m == 0 || (dmin.is_finite() && dmin > RANK_TOL.sqrt() * dmax);
+        self.ok = self.factor_filled(true);
         self.ok
     }
 
@@ -571,53 +644,78 @@ impl Envelope {
                 return false;
             }
         }
-        self.up.resize(self.vals.len(), 0.0);
-        // S(r, s) = a_r · W b_s summed over shared bodies: the lower entry (r, s) takes
-        // g[x] · (W g)[y], the upper one (s, r) g[y] · (W g)[x].
         self.fill_blocks(left, right, w);
-        self.vals.iter_mut().for_each(|v| *v = 0.0);
-        self.up.iter_mut().for_each(|v| *v = 0.0);
-        for &(k, x, y) in &self.terms {
-            let (x, y) = (x as usize, y as usize);
-            let (px, py) = (&self.gw[x], &self.gw[y]);
-            self.vals[k as usize] += px[0] * py[3] + px[1] * py[4] + px[2] * py[5];
-            self.up[k as usize] += py[0] * px[3] + py[1] * px[4] + py[2] * px[5];
+        self.ok = self.factor_filled(false);
+        self.ok
+    }
+
+    /// S from the blocks `gw` (S(r, s) = a_r · W b_s summed over shared bodies), then its
+    /// block LU; the pivot test of a positive definite S when `definite`.
+    fn factor_filled(&mut self, definite: bool) -> bool {
+        let len = self.len;
+        let gw = &self.gw;
+        let vals = &mut self.vals;
+        for (dest, g) in &self.shared1 {
+            vals[*dest as usize] = share(gw, g);
         }
-        let (mut umin, mut umax) = (f64::INFINITY, 0.0f64);
-        let (lo, up) = (&mut self.vals, &mut self.up);
-        for i in 0..self.m {
+        for (dest, [g1, g2]) in &self.shared2 {
+            let (a, b) = (share(gw, g1), share(gw, g2));
+            vals[*dest as usize] = [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]];
+        }
+        for (dest, g) in &self.shared_more {
+            let a = share(gw, g);
+            for (v, a) in vals[*dest as usize].iter_mut().zip(a) {
+                *v += a;
+            }
+        }
+        for &k in &self.zeros {
+            self.vals[k as usize] = [0.0; 4];
+        }
+        if self.m % 2 == 1 {
+            // The padding row: 1 on the diagonal of the last block.
+            self.vals[len + self.start[self.nb] - 1][3] = 1.0;
+        }
+        let (lo, up) = self.vals.split_at_mut(len);
+        let (mut pmin, mut pmax) = (f64::INFINITY, 0.0f64);
+        for i in 0..self.nb {
             let (fi, si) = (self.first[i], self.start[i]);
             for j in fi..i {
                 let (fj, sj) = (self.first[j], self.start[j]);
-                let k0 = fi.max(fj);
                 let (mut l, mut u) = (lo[si + j - fi], up[si + j - fi]);
-                for k in k0..j {
-                    l -= lo[si + k - fi] * up[sj + k - fj];
-                    u -= lo[sj + k - fj] * up[si + k - fi];
+                for k in fi.max(fj)..j {
+                    l = block_sub_mul(&l, &lo[si + k - fi], &up[sj + k - fj]);
+                    u = block_sub_mul(&u, &lo[sj + k - fj], &up[si + k - fi]);
                 }
-                lo[si + j - fi] = l * self.dinv[j];
+                lo[si + j - fi] = block_mul(&l, &self.dinv[j]);
                 up[si + j - fi] = u;
             }
             let mut d = up[si + i - fi];
             for k in fi..i {
-                d -= lo[si + k - fi] * up[si + k - fi];
-            }
-            if !(d.is_finite() && d != 0.0) {
-                self.ok = false;
-                return false;
+                d = block_sub_mul(&d, &lo[si + k - fi], &up[si + k - fi]);
             }
             up[si + i - fi] = d;
-            self.dinv[i] = 1.0 / d;
-            umin = umin.min(d.abs());
-            umax = umax.max(d.abs());
+            // The scalar pivots (the padding row's is 1 and takes no part in the test).
+            let det = d[0] * d[3] - d[1] * d[2];
+            let (p0, p1) = (d[0], det / d[0]);
+            let padded = i + 1 == self.nb && self.m % 2 == 1;
+            for p in if padded { [p0, p0] } else { [p0, p1] } {
+                if !(p.is_finite() && if definite { p > 0.0 } else { p != 0.0 }) {
+                    return false;
+                }
+                pmin = pmin.min(p.abs());
+                pmax = pmax.max(p.abs());
+            }
+            let inv = 1.0 / det;
+            self.dinv[i] = [d[3] * inv, -d[1] * inv, -d[2] * inv, d[0] * inv];
         }
-        self.ok = self.m == 0 || umin > RANK_TOL * umax;
-        self.ok
+        // Reject a numerically singular S: its pivots are squares of J's scale (for the
+        // definite S, the scalar test on a Cholesky factor's diagonal √p).
+        self.m == 0 || if definite { pmin.sqrt() > RANK_TOL.sqrt() * pmax.sqrt() } else { pmin > RANK_TOL * pmax }
     }
 
     /// Solves S y = b in place with the last [`Envelope::factor_lu`].
     pub fn solve_lu_mut(&mut self, b: &mut [f64]) {
-        self.substitute::<true>(b);
+        self.substitute(b);
     }
 
     /// For each row r of the last [`Envelope::factor_lu`]: y_r −= a_r · x, with a_r the
@@ -662,53 +760,56 @@ impl Envelope {
 
     /// Solves S y = b in place with the last factorization.
     pub fn solve_mut(&mut self, b: &mut [f64]) {
-        self.substitute::<false>(b);
+        self.substitute(b);
     }
 
-    /// Forward and back substitution in the factored ordering: with L Lᵀ (Cholesky: L's
-    /// diagonal is stored, and Lᵀ is read from the rows of L) or with L U (`LU`: L has a
-    /// unit diagonal, and U is stored by columns in `up`, its diagonal inverted in `dinv`).
-    /// `LU` is a constant so that each solve compiles to its own loops.
-    fn substitute<const LU: bool>(&mut self, b: &mut [f64]) {
+    /// Forward and back substitution in the factored ordering.
+    fn substitute(&mut self, b: &mut [f64]) {
         let m = self.m;
-        if self.in_order {
+        if self.in_place {
             // Rows already in the factored order (a chain's joints listed from the ground
             // out) are solved in place.
-            self.substitute_in::<LU>(&mut b[..m]);
+            self.substitute_in(&mut b[..m]);
             return;
         }
         let mut x = std::mem::take(&mut self.work);
+        x.iter_mut().for_each(|v| *v = 0.0);
         for r in 0..m {
             x[self.pos[r]] = b[r];
         }
-        self.substitute_in::<LU>(&mut x);
+        self.substitute_in(&mut x);
         for r in 0..m {
             b[r] = x[self.pos[r]];
         }
         self.work = x;
     }
 
-    /// [`Envelope::substitute`] on a right-hand side in the factored ordering.
-    fn substitute_in<const LU: bool>(&self, x: &mut [f64]) {
-        let m = self.m;
-        let lo = &self.vals;
-        let up = if LU { &self.up } else { &self.vals };
-        // L z = x, by rows.
-        for i in 0..m {
+    /// [`Envelope::substitute`] on a right-hand side in the factored ordering, padded to
+    /// whole blocks.
+    fn substitute_in(&self, x: &mut [f64]) {
+        let (lo, up) = self.vals.split_at(self.len);
+        let get = |x: &[f64], k: usize| [x[2 * k], x[2 * k + 1]];
+        // L z = x, by block rows.
+        for i in 0..self.nb {
             let (fi, si) = (self.first[i], self.start[i]);
-            let mut acc = x[i];
+            let mut acc = get(x, i);
             for k in fi..i {
-                acc -= lo[si + k - fi] * x[k];
+                let p = block_apply(&lo[si + k - fi], get(x, k));
+                acc = [acc[0] - p[0], acc[1] - p[1]];
             }
-            x[i] = if LU { acc } else { acc * self.dinv[i] };
+            x[2 * i] = acc[0];
+            x[2 * i + 1] = acc[1];
         }
-        // U y = z (U = Lᵀ for Cholesky), by columns.
-        for i in (0..m).rev() {
+        // U y = z, by block columns.
+        for i in (0..self.nb).rev() {
             let (fi, si) = (self.first[i], self.start[i]);
-            let yi = x[i] * self.dinv[i];
-            x[i] = yi;
+            let y = block_apply(&self.dinv[i], get(x, i));
+            x[2 * i] = y[0];
+            x[2 * i + 1] = y[1];
             for k in fi..i {
-                x[k] -= up[si + k - fi] * yi;
+                let p = block_apply(&up[si + k - fi], y);
+                x[2 * k] -= p[0];
+                x[2 * k + 1] -= p[1];
             }
         }
     }
@@ -742,7 +843,7 @@ mod tests {
 
     /// (bodies, the body pair of each row) of a 12-link chain, a closed loop with a driver
     /// listed last, rows listed out of body order, a hub body pinned to six others (whose
-    /// rows all couple) and a pendulum.
+    /// rows all couple), a pendulum, and four rows whose two blocks share three bodies.
     fn patterns() -> Vec<(usize, Vec<(usize, usize)>)> {
         vec![
             (12, (1..=12).flat_map(|k| [(k, k - 1), (k, k - 1)]).collect()),
@@ -750,7 +851,21 @@ mod tests {
             (4, vec![(4, 3), (2, 0), (4, 0), (1, 2), (3, 1), (4, 2), (2, 0), (1, 0), (3, 4), (1, 0), (3, 2)]),
             (7, vec![(1, 0), (1, 0), (2, 1), (2, 1), (3, 1), (3, 1), (4, 1), (4, 1), (5, 1), (5, 1), (6, 1), (6, 1), (7, 1)]),
             (1, vec![(1, 0), (1, 0)]),
+            (4, vec![(1, 2), (3, 4), (1, 3), (2, 4)]),
         ]
+    }
+
+    /// The patterns exercise every way a block of S is filled: from one shared body, from
+    /// two, and from more (which adds), with odd row counts padded.
+    #[test]
+    fn patterns_cover_every_fill() {
+        let mut seed = 5;
+        let envs: Vec<Envelope> = patterns().into_iter().map(|(_, pairs)| Envelope::new(&rows_between(&pairs, &mut seed))).collect();
+        assert!(envs.iter().any(|e| !e.shared1.is_empty()));
+        assert!(envs.iter().any(|e| !e.shared2.is_empty()));
+        assert!(envs.iter().any(|e| !e.shared_more.is_empty()));
+        assert!(envs.iter().any(|e| e.m % 2 == 1));
+        assert!(envs.iter().any(|e| !e.zeros.is_empty()));
     }
 
     /// The envelope solve against a dense solve of J W Jᵀ y = b, on the
