@@ -17,7 +17,7 @@
 //!
 //! `step/…` runs each workload with both methods, as the `workloads` binary does:
 //! Dormand–Prince with `rbkin_bench::bench_options()` (rtol 1e-8) and the midpoint method
-//! with `rbkin_bench::midpoint_options()` (one step per 1/240 s); `parts/…` are the
+//! with `rbkin_bench::midpoint_options()` (one step per 1/240 s, Newton tolerance 1e-10); `parts/…` are the
 //! Dormand–Prince pieces.
 
 use criterion::{criterion_group, criterion_main, Criterion};

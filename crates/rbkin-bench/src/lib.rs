@@ -351,10 +351,18 @@ pub fn bench_options() -> SimOptions {
     SimOptions { rtol: 1e-8, atol: 1e-10, ..SimOptions::default() }
 }
 
-/// The midpoint method as the benchmarks run it: one step per 1/240 s (no substeps), the
-/// default Newton and energy tolerances.
+/// The midpoint method's Newton tolerance in the benchmarks (m or rad), chosen from the
+/// workloads' joint target (violation ≤ 1e-9 m) as [`bench_options`] is from the drift
+/// target: a pin opens by the length of its two rows' residuals, at most √2 times the
+/// tolerance, and the workloads measure ≤ 1.3e-10 m. The energy balance is exact at any
+/// tolerance. `MidpointOptions::default()` (1e-12) is what scenes, the CLI and the lecture
+/// harness get.
+pub const BENCH_NEWTON_TOL: f64 = 1e-10;
+
+/// The midpoint method as the benchmarks run it: one step per 1/240 s (no substeps), Newton
+/// tolerance [`BENCH_NEWTON_TOL`], the default energy tolerance.
 pub fn midpoint_options() -> SimOptions {
-    midpoint_options_with(Default::default())
+    midpoint_options_with(rbkin_core::midpoint::MidpointOptions { tol: BENCH_NEWTON_TOL, ..Default::default() })
 }
 
 /// [`midpoint_options`] with other tolerances (its `max_step` is set to [`DT`]).

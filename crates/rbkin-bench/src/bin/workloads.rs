@@ -4,7 +4,7 @@
 //!
 //! Every workload runs with each method (`--method both`, the default): Dormand–Prince 5(4)
 //! at the benchmark tolerances and the energy-conserving midpoint method at one step per
-//! 1/240 s. Per workload and method: one pass reading the metrics after every step (not timed), then `--runs`
+//! 1/240 s and Newton tolerance 1e-10 (`rbkin_bench::BENCH_NEWTON_TOL`). Per workload and method: one pass reading the metrics after every step (not timed), then `--runs`
 //! timed passes of the bare stepping loop (`sim.advance(k * dt)` for k = 1..=steps, the
 //! simulator built before the clock starts); `step_time_us_median` is the median over
 //! those passes of loop time / steps.
@@ -45,8 +45,9 @@ struct Args {
     /// `midpoint` (the energy-conserving implicit midpoint method, one step per 1/240 s).
     #[arg(long, value_enum, default_value_t = Which::Both)]
     method: Which,
-    /// Newton tolerance of the midpoint method (m or rad).
-    #[arg(long, default_value_t = MidpointOptions::default().tol)]
+    /// Newton tolerance of the midpoint method (m or rad; default
+    /// `rbkin_bench::BENCH_NEWTON_TOL`, 1e-10; scenes get 1e-12).
+    #[arg(long, default_value_t = rbkin_bench::BENCH_NEWTON_TOL)]
     newton_tol: f64,
     /// Energy a midpoint step may leave unbalanced per simulated second, relative to the
     /// energy scale, where it has no free motion or driver to take its defect.
