@@ -449,6 +449,8 @@ pub struct Envelope {
     /// True when that ordering is the rows' own and the count is even, so a right-hand
     /// side is solved in place.
     in_place: bool,
+    /// True when every block row couples at most with the one before it.
+    tridiagonal: bool,
     /// First stored block column of each block row.
     first: Vec<usize>,
     /// Index of block (I, first[I]) in `lo` and `up`.
@@ -580,6 +582,7 @@ impl Envelope {
             nb,
             key: rows.iter().map(|r| (r.a.0, r.b.0)).collect(),
             in_place: m % 2 == 0 && pos.iter().enumerate().all(|(r, p)| r == *p),
+            tridiagonal: first.iter().enumerate().all(|(i, f)| *f + 1 >= i),
             pos,
             first,
             start,
@@ -677,6 +680,44 @@ impl Envelope {
         }
         let (lo, up) = self.vals.split_at_mut(len);
         let (mut pmin, mut pmax) = (f64::INFINITY, 0.0f64);
+        // The scalar pivots of U_II (the padding row's is 1 and takes no part in the test)
+        // against the test, and U_II⁻¹.
+        let padded = self.m % 2 == 1;
+        let nb = self.nb;
+        let mut pivot = |i: usize, d: &Block| -> Option<Block> {
+            let det = d[0] * d[3] - d[1] * d[2];
+            let (p0, p1) = (d[0], det / d[0]);
+            let p1 = if padded && i + 1 == nb { p0 } else { p1 };
+            let ok = if definite { p0 > 0.0 && p1 > 0.0 } else { p0 != 0.0 && p1 != 0.0 };
+            if !(ok && p0.is_finite() && p1.is_finite()) {
+                return None;
+            }
+            pmin = pmin.min(p0.abs()).min(p1.abs());
+            pmax = pmax.max(p0.abs()).max(p1.abs());
+            let inv = 1.0 / det;
+            Some([d[3] * inv, -d[1] * inv, -d[2] * inv, d[0] * inv])
+        };
+        if self.tridiagonal {
+            // Each block row couples at most with the one before: L_{i,i−1} = S_{i,i−1}
+            // U⁻¹_{i−1,i−1}, U_{i−1,i} = S_{i−1,i}, U_ii = S_ii − L_{i,i−1} U_{i−1,i}, with
+            // the last inverse kept in registers.
+            let mut dinv_prev = [0.0; 4];
+            for (i, (&fi, &si)) in self.first.iter().zip(&self.start).enumerate() {
+                let d = if fi < i {
+                    let l = block_mul(&lo[si], &dinv_prev);
+                    lo[si] = l;
+                    let d = block_sub_mul(&up[si + 1], &l, &up[si]);
+                    up[si + 1] = d;
+                    d
+                } else {
+                    up[si]
+                };
+                let Some(inv) = pivot(i, &d) else { return false };
+                self.dinv[i] = inv;
+                dinv_prev = inv;
+            }
+            return self.m == 0 || if definite { pmin.sqrt() > RANK_TOL.sqrt() * pmax.sqrt() } else { pmin > RANK_TOL * pmax };
+        }
         for i in 0..self.nb {
             let (fi, si) = (self.first[i], self.start[i]);
             for j in fi..i {
@@ -694,19 +735,8 @@ impl Envelope {
                 d = block_sub_mul(&d, &lo[si + k - fi], &up[si + k - fi]);
             }
             up[si + i - fi] = d;
-            // The scalar pivots (the padding row's is 1 and takes no part in the test).
-            let det = d[0] * d[3] - d[1] * d[2];
-            let (p0, p1) = (d[0], det / d[0]);
-            let padded = i + 1 == self.nb && self.m % 2 == 1;
-            for p in if padded { [p0, p0] } else { [p0, p1] } {
-                if !(p.is_finite() && if definite { p > 0.0 } else { p != 0.0 }) {
-                    return false;
-                }
-                pmin = pmin.min(p.abs());
-                pmax = pmax.max(p.abs());
-            }
-            let inv = 1.0 / det;
-            self.dinv[i] = [d[3] * inv, -d[1] * inv, -d[2] * inv, d[0] * inv];
+            let Some(inv) = pivot(i, &d) else { return false };
+            self.dinv[i] = inv;
         }
         // Reject a numerically singular S: its pivots are squares of J's scale (for the
         // definite S, the scalar test on a Cholesky factor's diagonal √p).
@@ -787,6 +817,10 @@ impl Envelope {
     /// [`Envelope::substitute`] on a right-hand side in the factored ordering, padded to
     /// whole blocks.
     fn substitute_in(&self, x: &mut [f64]) {
+        if self.tridiagonal {
+            self.substitute_tridiagonal(x);
+            return;
+        }
         let (lo, up) = self.vals.split_at(self.len);
         let get = |x: &[f64], k: usize| [x[2 * k], x[2 * k + 1]];
         // L z = x, by block rows.
@@ -811,6 +845,38 @@ impl Envelope {
                 x[2 * k] -= p[0];
                 x[2 * k + 1] -= p[1];
             }
+        }
+    }
+
+    /// [`Envelope::substitute_in`] where every block row couples at most with the one
+    /// before it (a chain, any serial mechanism): the same operations in the same order,
+    /// with the back substitution by rows, so that each step's result stays in registers
+    /// for the next instead of going through memory.
+    fn substitute_tridiagonal(&self, x: &mut [f64]) {
+        let (lo, up) = self.vals.split_at(self.len);
+        let mut prev = [0.0; 2];
+        for (i, (xi, (&fi, &si))) in x.chunks_exact_mut(2).zip(self.first.iter().zip(&self.start)).enumerate() {
+            let mut acc = [xi[0], xi[1]];
+            if fi < i {
+                let p = block_apply(&lo[si], prev);
+                acc = [acc[0] - p[0], acc[1] - p[1]];
+            }
+            xi.copy_from_slice(&acc);
+            prev = acc;
+        }
+        let mut next = [0.0; 2];
+        let mut coupled = false;
+        for i in (0..self.nb).rev() {
+            let mut z = [x[2 * i], x[2 * i + 1]];
+            if coupled {
+                // U_{i,i+1}, stored with block column i + 1.
+                let p = block_apply(&up[self.start[i + 1]], next);
+                z = [z[0] - p[0], z[1] - p[1]];
+            }
+            next = block_apply(&self.dinv[i], z);
+            x[2 * i] = next[0];
+            x[2 * i + 1] = next[1];
+            coupled = self.first[i] < i;
         }
     }
 }
@@ -866,6 +932,7 @@ mod tests {
         assert!(envs.iter().any(|e| !e.shared_more.is_empty()));
         assert!(envs.iter().any(|e| e.m % 2 == 1));
         assert!(envs.iter().any(|e| !e.zeros.is_empty()));
+        assert!(envs.iter().any(|e| e.tridiagonal) && envs.iter().any(|e| !e.tridiagonal));
     }
 
     /// The envelope solve against a dense solve of J W Jᵀ y = b, on the
