@@ -748,9 +748,10 @@ impl Envelope {
         self.substitute(b);
     }
 
-    /// For each row r of the last [`Envelope::factor_lu`]: y_r −= a_r · x, with a_r the
-    /// row of A (`left`) it was filled from (x indexed by coordinate).
-    pub fn sub_left_dot(&self, x: &[f64], y: &mut [f64]) {
+    /// For each row r of the last factorization: y_r += scale a_r · x, with a_r the row of A
+    /// (`left`, or the rows of [`Envelope::factor`]) it was filled from (x indexed by
+    /// coordinate).
+    pub fn add_left_dot(&self, x: &[f64], scale: f64, y: &mut [f64]) {
         let blocks = self.gw.chunks_exact(2).zip(self.block_body.chunks_exact(2));
         for (yr, (g, body)) in y.iter_mut().zip(blocks) {
             let mut s = 0.0;
@@ -761,12 +762,12 @@ impl Envelope {
                     s += g[0] * x[0] + g[1] * x[1] + g[2] * x[2];
                 }
             }
-            *yr -= s;
+            *yr += scale * s;
         }
     }
 
-    /// x += s W Bᵀ μ with W and the rows of B (`right`) of the last
-    /// [`Envelope::factor_lu`] (x indexed by coordinate).
+    /// x += s W Bᵀ μ with W and the rows of B (`right`, or the rows of
+    /// [`Envelope::factor`]) of the last factorization (x indexed by coordinate).
     pub fn add_right_weighted_t(&self, mu: &[f64], s: f64, x: &mut [f64]) {
         let blocks = self.gw.chunks_exact(2).zip(self.block_body.chunks_exact(2));
         for (m, (g, body)) in mu.iter().zip(blocks) {
@@ -1002,7 +1003,7 @@ mod tests {
             // The products with the blocks it was filled from: A x and W Bᵀ μ.
             let x = DVector::from_iterator(3 * nb, (0..3 * nb).map(|_| lcg(&mut seed)));
             let mut ax = rhs.clone();
-            env.sub_left_dot(x.as_slice(), &mut ax);
+            env.add_left_dot(x.as_slice(), -1.0, &mut ax);
             let expect_ax = DVector::from_column_slice(&rhs) - dense(&a, 3 * nb) * &x;
             let mut wbt = x.as_slice().to_vec();
             env.add_right_weighted_t(&rhs, -0.5, &mut wbt);

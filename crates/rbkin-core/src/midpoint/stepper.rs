@@ -531,11 +531,13 @@ impl Midpoint {
             if !factored && !env.factor(&self.rows_v, &self.wmass) {
                 return false;
             }
+            // The envelope holds Φq and M⁻¹ Φqᵀ at q (the rows' Jacobian) as it factored them.
             for (l, r) in self.instant_lam.iter_mut().zip(&self.rows_v) {
-                *l = crate::linalg::row_dot(r, &self.instant_acc) - r.gamma;
+                *l = -r.gamma;
             }
+            env.add_left_dot(&self.instant_acc, 1.0, &mut self.instant_lam);
             env.solve_mut(&mut self.instant_lam);
-            crate::linalg::add_weighted_rows_t(&self.rows_v, &self.instant_lam, &self.wmass, -1.0, &mut self.instant_acc);
+            env.add_right_weighted_t(&self.instant_lam, -1.0, &mut self.instant_acc);
         }
         self.instant_known = self.instant_acc.iter().chain(&self.instant_lam).all(|x| x.is_finite());
         self.instant_known
@@ -820,7 +822,7 @@ impl Midpoint {
         for (b, row) in self.b.iter_mut().zip(&self.rows1) {
             *b = row.phi;
         }
-        env.sub_left_dot(&self.scratch, &mut self.b);
+        env.add_left_dot(&self.scratch, -1.0, &mut self.b);
         env.solve_lu_mut(&mut self.b);
         // δq = −(W r₁ + W J̄ᵀ μ).
         env.add_right_weighted_t(&self.b, 1.0, &mut self.scratch);
@@ -875,11 +877,12 @@ impl Midpoint {
                 return false;
             }
             for (b, r) in self.mu_v.iter_mut().zip(&self.rows1) {
-                *b = crate::linalg::row_dot(r, &self.v1) + r.phi_t;
+                *b = r.phi_t;
             }
+            env.add_left_dot(&self.v1, 1.0, &mut self.mu_v);
             self.eps_v.copy_from_slice(&self.mu_v);
             env.solve_mut(&mut self.mu_v);
-            crate::linalg::add_weighted_rows_t(&self.rows1, &self.mu_v, &self.wmass, -1.0, &mut self.v1);
+            env.add_right_weighted_t(&self.mu_v, -1.0, &mut self.v1);
             give += 0.5 * self.mu_v.iter().zip(&self.eps_v).map(|(m, e)| m * e).sum::<f64>();
             rates = self.rows1.iter().map(|r| r.phi_t.abs()).sum();
         }
@@ -893,7 +896,7 @@ impl Midpoint {
                 *b = r.phi_t;
             }
             env.solve_mut(&mut self.mu_t);
-            crate::linalg::add_weighted_rows_t(&self.rows1, &self.mu_t, &self.wmass, 1.0, &mut self.vfree);
+            env.add_right_weighted_t(&self.mu_t, 1.0, &mut self.vfree);
         }
         remove_rigid_part(&self.rows1, &self.mass, &self.q1, self.unloaded, &mut self.vfree);
         let t_d = kinetic(&self.mass, &self.vfree);
