@@ -28,7 +28,7 @@
 //! The simulator's right-hand side, [`Kinetics::accel_into`], uses the Schur complement
 //! at every size wherever every body is massive and every row is on: M is block-diagonal,
 //! so S = Φq M⁻¹ Φqᵀ is assembled from a precomputed list of products and factored by
-//! the envelope Cholesky of [`crate::linalg::Envelope`] into preallocated storage, with no
+//! the block LU of [`crate::linalg::Envelope`] into preallocated storage, with no
 //! allocation per call. In body order a chain's S is banded, so a chain costs time linear
 //! in its length. Massless links and sliding or open contacts take the dense path.
 
@@ -404,7 +404,7 @@ impl<'m> Kinetics<'m> {
     }
 
     /// q̈ at (q, q̇, t) without allocating, by the Schur complement
-    /// (Φq M⁻¹ Φqᵀ) λ = Φq M⁻¹ Q − γ, q̈ = M⁻¹ (Q − Φqᵀ λ), with the envelope Cholesky
+    /// (Φq M⁻¹ Φqᵀ) λ = Φq M⁻¹ Q − γ, q̈ = M⁻¹ (Q − Φqᵀ λ), with the block LU
     /// factorization of [`Envelope`] (reused when (q, t) has not changed, as for the first
     /// stage after a projection). Also writes each load's power and impulse rates and
     /// each constraint's power (drivers). Returns `Ok(false)`, writing nothing, where the
