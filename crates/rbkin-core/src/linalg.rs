@@ -581,7 +581,7 @@ impl Envelope {
             m,
             nb,
             key: rows.iter().map(|r| (r.a.0, r.b.0)).collect(),
-            in_place: m % 2 == 0 && pos.iter().enumerate().all(|(r, p)| r == *p),
+            in_place: m % 2 != 1 && pos.iter().enumerate().all(|(r, p)| r == *p),
             tridiagonal: first.iter().enumerate().all(|(i, f)| *f + 1 >= i),
             pos,
             first,
