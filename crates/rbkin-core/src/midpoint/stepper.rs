@@ -65,7 +65,9 @@ const MAX_RESCALE: f64 = 0.25;
 /// with the energy defect taken out exactly: 0.01 gives 84.0k, 424k and 1687k; 0.05 gives
 /// 87.5k, 433k and 1688k; 0.2 gives 89.1k, 480k and 1723k; 0.003 and 0.02 fall between;
 /// 0, a new matrix every iteration, 92.8k, 456k and 1777k. The four-bar is the same for
-/// all but 0.)
+/// all but 0. With the block envelope, at Newton tolerance 1e-10: 0 gives 47.5k, 207k and
+/// 858k against 45.1k, 204k and 837k for 0.01, with fewer iterations for more matrices,
+/// and the same time within the noise.)
 const REBUILD_BELOW: f64 = 0.01;
 
 /// How far the predictor follows the trend from the last step's mean acceleration to the
