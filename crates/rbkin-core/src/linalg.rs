@@ -539,39 +539,38 @@ impl Envelope {
             }
         };
         // The bodies each pair of block rows shares.
-        let mut shared: std::collections::BTreeMap<(usize, usize), Vec<usize>> = Default::default();
+        // (I, J, body) for every pair of block rows I ≥ J with a body in common, sorted, so
+        // that each pair's bodies follow one another.
+        let mut shared: Vec<(usize, usize, usize)> = Vec::new();
         for (b, t) in touching.iter().enumerate() {
             for (r, _) in t {
                 for (s, _) in t {
                     let (bi, bj) = (pos[*r] / 2, pos[*s] / 2);
                     if bj <= bi {
-                        let bodies = shared.entry((bi, bj)).or_default();
-                        if !bodies.contains(&b) {
-                            bodies.push(b);
-                        }
+                        shared.push((bi, bj, b));
                     }
                 }
             }
         }
+        shared.sort_unstable();
+        shared.dedup();
         let mut filled = vec![false; spare];
         let (mut shared1, mut shared2, mut shared_more) = (Vec::new(), Vec::new(), Vec::new());
-        for ((bi, bj), bodies) in shared {
+        for pair in shared.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
+            let (bi, bj) = (pair[0].0, pair[0].1);
             let at = start[bi] + bj - first[bi];
             filled[at] = true;
             filled[len + at] = true;
             // S_IJ (the diagonal block U_II's start when I = J), then S_JI for I ≠ J.
-            let mut blocks = vec![(if bi > bj { at } else { len + at }, bi, bj)];
-            if bi > bj {
-                blocks.push((len + at, bj, bi));
-            }
-            for (dest, x, y) in blocks {
-                let g: Vec<[u32; 4]> = bodies.iter().map(|b| [grad(at_pos[2 * x], *b), grad(at_pos[2 * x + 1], *b), grad(at_pos[2 * y], *b), grad(at_pos[2 * y + 1], *b)]).collect();
+            let blocks = [(if bi > bj { at } else { len + at }, bi, bj), (len + at, bj, bi)];
+            for &(dest, x, y) in &blocks[..if bi > bj { 2 } else { 1 }] {
+                let g = |b: usize| [grad(at_pos[2 * x], b), grad(at_pos[2 * x + 1], b), grad(at_pos[2 * y], b), grad(at_pos[2 * y + 1], b)];
                 let dest = dest as u32;
-                if g.len() == 1 {
-                    shared1.push((dest, g[0]));
+                if let [one] = pair {
+                    shared1.push((dest, g(one.2)));
                 } else {
-                    shared2.push((dest, [g[0], g[1]]));
-                    shared_more.extend(g[2..].iter().map(|g| (dest, *g)));
+                    shared2.push((dest, [g(pair[0].2), g(pair[1].2)]));
+                    shared_more.extend(pair[2..].iter().map(|p| (dest, g(p.2))));
                 }
             }
         }
