@@ -428,9 +428,12 @@ fn block_apply(a: &Block, x: [f64; 2]) -> [f64; 2] {
 /// of dependent operations, one pivot after the other, and its length sets the time. With
 /// blocks the chain takes one step per pair of rows, each a few products held in
 /// registers, instead of one per row through memory, and the loops run over blocks whose
-/// count per row is the same for every row of a chain, so no branch is mispredicted.
-/// (128-link chain, 256 rows: the LU took 8.5 µs by single entries and about 2.5 µs by
-/// blocks, a solve 2.7 µs and 1.3 µs.)
+/// count per row is the same for every row of a chain, so their branches are predictable.
+/// Where every block row couples at most with the one before (`tridiagonal`: a chain, any
+/// serial mechanism), the LU and the substitutions take a path that carries the last
+/// pivot's inverse, or the last result, in registers to the next row. (`cargo bench -p
+/// rbkin-core --bench envelope`, 128-link chain, 256 rows: the LU of a Newton matrix took
+/// 6.6 µs by single entries and 3.6 µs by blocks, a solve 2.5 µs and 1.0 µs.)
 ///
 /// The block LU's pivots are exactly those of the scalar LU (S_II's own LU has pivots
 /// p₀ = U_II[0,0] and p₁ = det U_II / p₀), so the singularity tests are the scalar ones: for
@@ -453,7 +456,7 @@ pub struct Envelope {
     tridiagonal: bool,
     /// First stored block column of each block row.
     first: Vec<usize>,
-    /// Index of block (I, first[I]) in `lo` and `up`.
+    /// Index of block (I, first[I]) in each half of `vals`.
     start: Vec<usize>,
     /// The factors, `len` blocks each and a spare one: L below the diagonal (L_IJ at the
     /// index of (I, J); its unit diagonal is not stored), then U above and on the diagonal
@@ -477,7 +480,7 @@ pub struct Envelope {
     shared1: Vec<(u32, [u32; 4])>,
     shared2: Vec<(u32, [[u32; 4]; 2])>,
     shared_more: Vec<(u32, [u32; 4])>,
-    /// Blocks of `vals` inside the envelope that no quad fills (zero in S).
+    /// Blocks of `vals` inside the envelope that no entry fills (zero in S).
     zeros: Vec<u32>,
     /// Body of each block (0 for the ground, which has no block entries).
     block_body: Vec<u32>,
