@@ -541,7 +541,6 @@ impl Envelope {
                 _ => zero,
             }
         };
-        // The bodies each pair of block rows shares.
         // (I, J, body) for every pair of block rows I ≥ J with a body in common, sorted, so
         // that each pair's bodies follow one another.
         let mut shared: Vec<(usize, usize, usize)> = Vec::new();
@@ -674,11 +673,11 @@ impl Envelope {
             }
         }
         for &k in &self.zeros {
-            self.vals[k as usize] = [0.0; 4];
+            vals[k as usize] = [0.0; 4];
         }
         if self.m % 2 == 1 {
             // The padding row: 1 on the diagonal of the last block.
-            self.vals[len + self.start[self.nb] - 1][3] = 1.0;
+            vals[len + self.start[self.nb] - 1][3] = 1.0;
         }
         let (lo, up) = self.vals.split_at_mut(len);
         let (mut pmin, mut pmax) = (f64::INFINITY, 0.0f64);
@@ -718,27 +717,27 @@ impl Envelope {
                 self.dinv[i] = inv;
                 dinv_prev = inv;
             }
-            return self.m == 0 || if definite { pmin.sqrt() > RANK_TOL.sqrt() * pmax.sqrt() } else { pmin > RANK_TOL * pmax };
-        }
-        for i in 0..self.nb {
-            let (fi, si) = (self.first[i], self.start[i]);
-            for j in fi..i {
-                let (fj, sj) = (self.first[j], self.start[j]);
-                let (mut l, mut u) = (lo[si + j - fi], up[si + j - fi]);
-                for k in fi.max(fj)..j {
-                    l = block_sub_mul(&l, &lo[si + k - fi], &up[sj + k - fj]);
-                    u = block_sub_mul(&u, &lo[sj + k - fj], &up[si + k - fi]);
+        } else {
+            for i in 0..self.nb {
+                let (fi, si) = (self.first[i], self.start[i]);
+                for j in fi..i {
+                    let (fj, sj) = (self.first[j], self.start[j]);
+                    let (mut l, mut u) = (lo[si + j - fi], up[si + j - fi]);
+                    for k in fi.max(fj)..j {
+                        l = block_sub_mul(&l, &lo[si + k - fi], &up[sj + k - fj]);
+                        u = block_sub_mul(&u, &lo[sj + k - fj], &up[si + k - fi]);
+                    }
+                    lo[si + j - fi] = block_mul(&l, &self.dinv[j]);
+                    up[si + j - fi] = u;
                 }
-                lo[si + j - fi] = block_mul(&l, &self.dinv[j]);
-                up[si + j - fi] = u;
+                let mut d = up[si + i - fi];
+                for k in fi..i {
+                    d = block_sub_mul(&d, &lo[si + k - fi], &up[si + k - fi]);
+                }
+                up[si + i - fi] = d;
+                let Some(inv) = pivot(i, &d) else { return false };
+                self.dinv[i] = inv;
             }
-            let mut d = up[si + i - fi];
-            for k in fi..i {
-                d = block_sub_mul(&d, &lo[si + k - fi], &up[si + k - fi]);
-            }
-            up[si + i - fi] = d;
-            let Some(inv) = pivot(i, &d) else { return false };
-            self.dinv[i] = inv;
         }
         // Reject a numerically singular S: its pivots are squares of J's scale (for the
         // definite S, the scalar test on a Cholesky factor's diagonal √p).
@@ -806,7 +805,8 @@ impl Envelope {
             return;
         }
         let mut x = std::mem::take(&mut self.work);
-        x.iter_mut().for_each(|v| *v = 0.0);
+        // Every position below m takes a row; the padding's is zero.
+        x[m..].iter_mut().for_each(|v| *v = 0.0);
         for r in 0..m {
             x[self.pos[r]] = b[r];
         }

@@ -68,7 +68,6 @@ impl Turn {
         };
         Turn { cs, sigma, dsigma }
     }
-
 }
 
 /// Revolute joint.
