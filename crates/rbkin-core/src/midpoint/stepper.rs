@@ -78,6 +78,14 @@ const REBUILD_BELOW: f64 = 0.01;
 /// the full trend overshoots it).
 const TREND: f64 = 0.5;
 
+/// Steps over which the frames are carried from one step's end to the next step's
+/// iterates by turning them ([`turn_frames`]) before they are made afresh from the angles.
+/// A turn adds at most a few roundings to (cos φ, sin φ), so after this many steps of a
+/// few Newton iterations each they are still within 1e-13 of their fresh values, while a
+/// fresh frame costs a sine and cosine of a large angle: 7 % of the time of a step of the
+/// 128-link chain.
+const RENEW_FRAMES: u32 = 32;
+
 /// Workspace of the midpoint method for one model.
 pub(crate) struct Midpoint {
     opts: MidpointOptions,
@@ -90,6 +98,10 @@ pub(crate) struct Midpoint {
     frames1: Vec<Frame>,
     /// Frames at the midpoint (for the loads).
     framesm: Vec<Frame>,
+    /// Steps since `frames1` were made afresh, when they hold the current state (the end
+    /// of the last accepted step); `frames_born`: that count for the step being solved.
+    frames_age: Option<u32>,
+    frames_born: u32,
     /// Rows at q₀ (kept from the end of the last step while the state is unchanged).
     rows0: Vec<Row>,
     rows1: Vec<Row>,
@@ -313,19 +325,19 @@ fn fill_frames(out: &mut Vec<Frame>, nbodies: usize, q: &[f64], qd: &[f64]) {
     out.extend((0..nbodies).map(|k| Frame::of(BodyId(k), q, qd, &[])));
 }
 
-/// Moves frames made by [`fill_frames`] (without velocities) to the coordinates q of a
-/// nearby Newton iterate: each body's orientation is turned by δφ = φ − φ_frame, with cos δφ
-/// and sin δφ from their Taylor series where |δφ| ≤ 1e-3 ([`crate::math::sin_cos_small`]),
-/// and made afresh from φ where the turn is larger. A step's Newton updates are far smaller
-/// than that, so a step's iterations need one sine and cosine per body, not one per
-/// iteration; each turn adds at most a rounding of (cos φ, sin φ), and every step starts
-/// from fresh frames, so the error never builds up.
+/// Moves frames made by [`fill_frames`] (without velocities) to nearby coordinates q (the
+/// next Newton iterate, or the next step's prediction): each body's orientation is turned
+/// by δφ = φ − φ_frame, with cos δφ and sin δφ from their Taylor series where |δφ| ≤ 0.1
+/// ([`crate::math::sin_cos_small`]), and made afresh from φ where the turn is larger. Most
+/// turns are far smaller than that, so the iterations of many steps need no sine and
+/// cosine of a large angle; each turn adds at most a few roundings to (cos φ, sin φ), and
+/// the frames are made afresh every `RENEW_FRAMES` steps, so the error stays bounded.
 fn turn_frames(frames: &mut [Frame], q: &[f64]) {
     for (k, f) in frames.iter_mut().enumerate() {
         let Some(c) = BodyId(k).col() else { continue };
         let (phi, d) = (q[c + 2], q[c + 2] - f.phi);
         f.r = crate::math::Vec2::new(q[c], q[c + 1]);
-        f.cs = if d.abs() <= 1e-3 {
+        f.cs = if d.abs() <= 0.1 {
             let (sd, cd) = crate::math::sin_cos_small(d);
             let (co, si) = f.cs;
             (co * cd - si * sd, si * cd + co * sd)
@@ -364,6 +376,8 @@ impl Midpoint {
             frames0: Vec::new(),
             frames1: Vec::new(),
             framesm: Vec::new(),
+            frames_age: None,
+            frames_born: 0,
             rows0: Vec::with_capacity(m),
             rows1: Vec::with_capacity(m),
             rowsbar: Vec::with_capacity(m),
@@ -451,6 +465,7 @@ impl Midpoint {
         self.last_h = 0.0;
         self.curv_age = CURVATURE_REUSE;
         self.rows0_ok = false;
+        self.frames_age = None;
     }
 
     /// Advances (q, q̇) from t₀ by one step of length h, splitting it when Newton's
@@ -551,6 +566,9 @@ impl Midpoint {
         let nbodies = model.bodies.len();
         // The state at the start: rows and potentials.
         let fresh = self.rows0_ok && self.rows0_t == t0 && self.rows0_q.as_slice() == &*q;
+        if !fresh || self.frames1.len() != nbodies {
+            self.frames_age = None;
+        }
         if !fresh || !model.loads.is_empty() {
             fill_frames(&mut self.frames0, nbodies, q, qd);
         }
@@ -631,15 +649,25 @@ impl Midpoint {
         2.0 / (h * h) * work - gap
     }
 
-    /// q₁ = q₀ + Δq and the rows there (r₂ = Φ(q₁, t₁) in `rows1`). The frames are made
-    /// afresh on a step's first iteration (`first`), and after that turned from the last
-    /// iterate's (see [`turn_frames`]).
+    /// q₁ = q₀ + Δq and the rows there (r₂ = Φ(q₁, t₁) in `rows1`). The frames are turned
+    /// from the last iterate's (see [`turn_frames`]), and on a step's first iteration
+    /// (`first`) from the last step's end, except every `RENEW_FRAMES` steps or after any
+    /// other change of the state, when they are made afresh.
     fn end_rows(&mut self, model: &Model, t0: f64, h: f64, q0: &[f64], first: bool) -> Result<(), SolveError> {
         for ((x, a), d) in self.q1.iter_mut().zip(q0).zip(&self.dq) {
             *x = a + d;
         }
-        if first || self.frames1.len() != model.bodies.len() {
-            fill_frames(&mut self.frames1, model.bodies.len(), &self.q1, &[]);
+        if first {
+            match self.frames_age.take() {
+                Some(age) if age < RENEW_FRAMES => {
+                    turn_frames(&mut self.frames1, &self.q1);
+                    self.frames_born = age + 1;
+                }
+                _ => {
+                    fill_frames(&mut self.frames1, model.bodies.len(), &self.q1, &[]);
+                    self.frames_born = 0;
+                }
+            }
         } else {
             turn_frames(&mut self.frames1, &self.q1);
         }
@@ -952,5 +980,6 @@ impl Midpoint {
         let frames = std::mem::take(&mut self.frames1);
         self.instant(model, t0 + h, &frames, qd, true);
         self.frames1 = frames;
+        self.frames_age = Some(self.frames_born);
     }
 }
