@@ -680,22 +680,30 @@ impl Envelope {
             vals[len + self.start[self.nb] - 1][3] = 1.0;
         }
         let (lo, up) = self.vals.split_at_mut(len);
-        let (mut pmin, mut pmax) = (f64::INFINITY, 0.0f64);
-        // The scalar pivots of U_II (the padding row's is 1 and takes no part in the test)
-        // against the test, and U_II⁻¹.
+        // The scalar pivots of U_II against the test, and U_II⁻¹. The second pivot
+        // p₁ = det / p₀ is kept as its reciprocal p₀ / det = p₀ · (1 / det), from the inverse
+        // the factorization needs anyway, so that a block costs one division, not two (the
+        // divisions are the longest links of the factorization's chain of dependent
+        // operations). The padding row's pivot is 1 and takes no part in the test.
+        let (mut p0min, mut p0max) = (f64::INFINITY, 0.0f64);
+        let (mut r1min, mut r1max) = (f64::INFINITY, 0.0f64);
         let padded = self.m % 2 == 1;
         let nb = self.nb;
         let mut pivot = |i: usize, d: &Block| -> Option<Block> {
-            let det = d[0] * d[3] - d[1] * d[2];
-            let (p0, p1) = (d[0], det / d[0]);
-            let p1 = if padded && i + 1 == nb { p0 } else { p1 };
-            let ok = if definite { p0 > 0.0 && p1 > 0.0 } else { p0 != 0.0 && p1 != 0.0 };
-            if !(ok && p0.is_finite() && p1.is_finite()) {
+            let (p0, det) = (d[0], d[0] * d[3] - d[1] * d[2]);
+            let inv = 1.0 / det;
+            // With p₀ > 0, p₁ > 0 exactly when det > 0.
+            let ok = if definite { p0 > 0.0 && det > 0.0 } else { p0 != 0.0 && det != 0.0 };
+            if !(ok && p0.is_finite() && det.is_finite() && inv.is_finite()) {
                 return None;
             }
-            pmin = pmin.min(p0.abs()).min(p1.abs());
-            pmax = pmax.max(p0.abs()).max(p1.abs());
-            let inv = 1.0 / det;
+            p0min = p0min.min(p0.abs());
+            p0max = p0max.max(p0.abs());
+            if !(padded && i + 1 == nb) {
+                let r1 = (p0 * inv).abs();
+                r1min = r1min.min(r1);
+                r1max = r1max.max(r1);
+            }
             Some([d[3] * inv, -d[1] * inv, -d[2] * inv, d[0] * inv])
         };
         if self.tridiagonal {
@@ -741,6 +749,8 @@ impl Envelope {
         }
         // Reject a numerically singular S: its pivots are squares of J's scale (for the
         // definite S, the scalar test on a Cholesky factor's diagonal √p).
+        let pmin = p0min.min(1.0 / r1max);
+        let pmax = p0max.max(1.0 / r1min);
         self.m == 0 || if definite { pmin.sqrt() > RANK_TOL.sqrt() * pmax.sqrt() } else { pmin > RANK_TOL * pmax }
     }
 

@@ -832,7 +832,7 @@ impl Midpoint {
             let m = &self.mass[3 * k..3 * k + 3];
             // M̃ is kept at least half of M so that the Schur complement stays positive.
             let mt = (m[2] + quarter * self.stiff[k]).max(0.5 * m[2]);
-            *w = [1.0 / m[0], 1.0 / m[1], 1.0 / mt];
+            *w = [self.wmass[k][0], self.wmass[k][1], 1.0 / mt];
         }
         // The envelope keeps the blocks of J₁ and W J̄ᵀ it is filled from, which the
         // updates with this matrix use.
