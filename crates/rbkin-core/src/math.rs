@@ -40,19 +40,29 @@ pub fn rotate_cs(cs: (f64, f64), s: Vec2) -> Vec2 {
 /// which is mostly that small, at a fraction of the cost.
 #[inline]
 pub fn sin_cos_small(x: f64) -> (f64, f64) {
+    let (s, c, _) = sin_cos_sinc_small(x);
+    (s, c)
+}
+
+/// [`sin_cos_small`] and sin x / x (1 at 0), which the series give without a division
+/// (sin x = x times it).
+#[inline]
+pub fn sin_cos_sinc_small(x: f64) -> (f64, f64, f64) {
     // Nested Horner forms with the factorials' reciprocals as constants (no divisions).
     const S: [f64; 4] = [1.0 / 6.0, 1.0 / 20.0, 1.0 / 42.0, 1.0 / 72.0];
     const C: [f64; 5] = [1.0 / 2.0, 1.0 / 12.0, 1.0 / 30.0, 1.0 / 56.0, 1.0 / 90.0];
     let x2 = x * x;
     if x2 <= 1e-6 {
         // |x| ≤ 1e-3, two terms fewer suffice.
-        (x * (1.0 - x2 * S[0] * (1.0 - x2 * S[1])), 1.0 - x2 * C[0] * (1.0 - x2 * C[1] * (1.0 - x2 * C[2])))
+        let sinc = 1.0 - x2 * S[0] * (1.0 - x2 * S[1]);
+        (x * sinc, 1.0 - x2 * C[0] * (1.0 - x2 * C[1] * (1.0 - x2 * C[2])), sinc)
     } else if x2 <= 0.01 {
-        let s = x * (1.0 - x2 * S[0] * (1.0 - x2 * S[1] * (1.0 - x2 * S[2] * (1.0 - x2 * S[3]))));
+        let sinc = 1.0 - x2 * S[0] * (1.0 - x2 * S[1] * (1.0 - x2 * S[2] * (1.0 - x2 * S[3])));
         let c = 1.0 - x2 * C[0] * (1.0 - x2 * C[1] * (1.0 - x2 * C[2] * (1.0 - x2 * C[3] * (1.0 - x2 * C[4]))));
-        (s, c)
+        (x * sinc, c, sinc)
     } else {
-        x.sin_cos()
+        let (s, c) = x.sin_cos();
+        (s, c, s / x)
     }
 }
 
@@ -94,6 +104,9 @@ mod tests {
             let (s, c) = super::sin_cos_small(x);
             let (s0, c0) = x.sin_cos();
             assert!((s - s0).abs() <= 1.2e-17 + 2.3e-16 * s0.abs() && (c - c0).abs() <= 2.3e-16, "x {x}: ({s}, {c}) against ({s0}, {c0})");
+            let sinc = super::sin_cos_sinc_small(x).2;
+            let sinc0 = if x == 0.0 { 1.0 } else { s0 / x };
+            assert!((sinc - sinc0).abs() <= 3.4e-16, "x {x}: sin x / x {sinc} against {sinc0}");
         }
     }
 }

@@ -52,19 +52,19 @@ impl Turn {
     #[inline]
     pub fn new(end: &Frame, dphi: f64) -> Turn {
         let x = 0.5 * dphi;
-        let (sh, ch) = crate::math::sin_cos_small(x);
+        // σ = sin(x)/x, and σ′ = (cos x − σ)/Δφ.
+        let (sh, ch, sigma) = crate::math::sin_cos_sinc_small(x);
         let (c1, s1) = end.cs;
         // A(φ̄) = A(φ₁) A(−Δφ/2).
         let cs = (c1 * ch + s1 * sh, s1 * ch - c1 * sh);
-        // σ = sin(x)/x and σ′ = (cos x − σ)/Δφ; below |Δφ| = 1e-4, where the quotients
-        // would cancel, their series (σ's truncation under 1e-19; σ′, which only enters the
-        // Newton matrix, to relative 1e-9).
-        let (sigma, dsigma) = if dphi.abs() < 1e-4 {
-            (1.0 - dphi * dphi * (1.0 / 24.0), dphi * (-1.0 / 12.0))
+        // Up to |x| = 0.1, where the quotient would cancel, σ′'s series
+        // −(x/6) (1 − x²/10 + x⁴/280 − x⁶/15120) (truncation under 1e-14 relative; σ′
+        // only enters the Newton matrix).
+        let x2 = x * x;
+        let dsigma = if x2 <= 0.01 {
+            -x * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 10.0) * (1.0 - x2 * (1.0 / 28.0) * (1.0 - x2 * (1.0 / 54.0))))
         } else {
-            let inv = 1.0 / x;
-            let sigma = sh * inv;
-            (sigma, (ch - sigma) * (0.5 * inv))
+            (ch - sigma) * (0.5 / x)
         };
         Turn { cs, sigma, dsigma }
     }
