@@ -465,6 +465,9 @@ pub struct Envelope {
     len: usize,
     /// U_II⁻¹ of each block row.
     dinv: Vec<Block>,
+    /// Where `tridiagonal`: U_II⁻¹ U_{I,I+1} of each block row I coupled with the next, for
+    /// the back substitution.
+    ediv: Vec<Block>,
     /// How S is filled: every block S_IJ (I ≠ J: both S_IJ and S_JI) of two block rows
     /// whose rows share a body is a sum over the shared bodies of products of the rows'
     /// gradients on them, entry (i, j) = a_i · W b_j for rows i of I and j of J. Each
@@ -590,6 +593,7 @@ impl Envelope {
             vals: vec![[0.0; 4]; 2 * len + 1],
             len,
             dinv: vec![[0.0; 4]; nb],
+            ediv: vec![[0.0; 4]; nb],
             shared1,
             shared2,
             shared_more,
@@ -710,9 +714,12 @@ impl Envelope {
             // Each block row couples at most with the one before: L_{i,i−1} = S_{i,i−1}
             // U⁻¹_{i−1,i−1}, U_{i−1,i} = S_{i−1,i}, U_ii = S_ii − L_{i,i−1} U_{i−1,i}, with
             // the last inverse kept in registers.
+            // The back substitution's U⁻¹_{i−1,i−1} U_{i−1,i} is formed here, beside the
+            // chain of pivots rather than on the substitution's.
             let mut dinv_prev = [0.0; 4];
             for (i, (&fi, &si)) in self.first.iter().zip(&self.start).enumerate() {
                 let d = if fi < i {
+                    self.ediv[i - 1] = block_mul(&dinv_prev, &up[si]);
                     let l = block_mul(&lo[si], &dinv_prev);
                     lo[si] = l;
                     let d = block_sub_mul(&up[si + 1], &l, &up[si]);
@@ -862,33 +869,35 @@ impl Envelope {
     }
 
     /// [`Envelope::substitute_in`] where every block row couples at most with the one
-    /// before it (a chain, any serial mechanism): the same operations in the same order,
-    /// with the back substitution by rows, so that each step's result stays in registers
-    /// for the next instead of going through memory.
+    /// before it (a chain, any serial mechanism). The forward pass solves L z = x and
+    /// stores U_ii⁻¹ z_i; the backward pass then needs one block product a row,
+    /// y_i = U_ii⁻¹ z_i − (U_ii⁻¹ U_{i,i+1}) y_{i+1}, with that product formed by the
+    /// factorization. Each pass carries its last result in registers to the next row, so
+    /// the chain of dependent operations is one block product and a subtraction a row in
+    /// each direction.
     fn substitute_tridiagonal(&self, x: &mut [f64]) {
-        let (lo, up) = self.vals.split_at(self.len);
+        let lo = &self.vals[..self.len];
         let mut prev = [0.0; 2];
-        for (i, (xi, (&fi, &si))) in x.chunks_exact_mut(2).zip(self.first.iter().zip(&self.start)).enumerate() {
+        for (i, ((xi, (&fi, &si)), dinv)) in x.chunks_exact_mut(2).zip(self.first.iter().zip(&self.start)).zip(&self.dinv).enumerate() {
             let mut acc = [xi[0], xi[1]];
             if fi < i {
                 let p = block_apply(&lo[si], prev);
                 acc = [acc[0] - p[0], acc[1] - p[1]];
             }
-            xi.copy_from_slice(&acc);
             prev = acc;
+            xi.copy_from_slice(&block_apply(dinv, acc));
         }
         let mut next = [0.0; 2];
         let mut coupled = false;
         for i in (0..self.nb).rev() {
-            let mut z = [x[2 * i], x[2 * i + 1]];
+            let mut y = [x[2 * i], x[2 * i + 1]];
             if coupled {
-                // U_{i,i+1}, stored with block column i + 1.
-                let p = block_apply(&up[self.start[i + 1]], next);
-                z = [z[0] - p[0], z[1] - p[1]];
+                let p = block_apply(&self.ediv[i], next);
+                y = [y[0] - p[0], y[1] - p[1]];
             }
-            next = block_apply(&self.dinv[i], z);
-            x[2 * i] = next[0];
-            x[2 * i + 1] = next[1];
+            x[2 * i] = y[0];
+            x[2 * i + 1] = y[1];
+            next = y;
             coupled = self.first[i] < i;
         }
     }
