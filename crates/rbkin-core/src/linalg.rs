@@ -197,14 +197,19 @@ pub fn row_dot(r: &Row, x: &[f64]) -> f64 {
 #[inline]
 pub fn add_rows_t(rows: &[Row], mu: &[f64], s: f64, x: &mut [f64]) {
     for (r, m) in rows.iter().zip(mu) {
-        let f = s * m;
-        for (b, g) in [(r.a, &r.ja), (r.b, &r.jb)] {
-            if let Some(c) = b.col() {
-                let x = &mut x[c..c + 3];
-                x[0] += g[0] * f;
-                x[1] += g[1] * f;
-                x[2] += g[2] * f;
-            }
+        add_row_t(r, s * m, x);
+    }
+}
+
+/// x += f rᵀ for one row r.
+#[inline(always)]
+pub fn add_row_t(r: &Row, f: f64, x: &mut [f64]) {
+    for (b, g) in [(r.a, &r.ja), (r.b, &r.jb)] {
+        if let Some(c) = b.col() {
+            let x = &mut x[c..c + 3];
+            x[0] += g[0] * f;
+            x[1] += g[1] * f;
+            x[2] += g[2] * f;
         }
     }
 }

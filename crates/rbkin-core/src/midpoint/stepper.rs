@@ -696,33 +696,38 @@ impl Midpoint {
             Some(c) => Turn::new(f, self.dq[c + 2]),
             None => Turn::NONE,
         }));
+        // r₁ without the joints' part, which the loop below adds row by row as it finds Φ̄.
+        self.loads(model, tm, h);
+        for ((((r, m), d), v), f) in self.r1.iter_mut().zip(&self.mass).zip(&self.dq).zip(v0).zip(&self.qbar) {
+            *r = m * (d - h * v) - hh * f;
+        }
         // Φ̄ is written over the last iterate's rows (the same bodies, row for row).
         if self.rowsbar.len() != self.rows1.len() {
             self.rowsbar.clone_from(&self.rows1);
         }
-        let (dq, mass, q1) = (&self.dq, &self.mass, &self.q1);
+        let (dq, mass, q1, r1) = (&self.dq, &self.mass, &self.q1, &mut self.r1);
         // A joint's rows share their two bodies, so their correction direction is found once.
         let mut last: Option<((BodyId, BodyId), Direction)> = None;
         let mut r = 0;
         for c in &model.constraints {
             let k = c.kind.rows();
             if let ConstraintKind::Pin(pin) = &c.kind {
+                // (A pin's Φ̄ has Φₜ = 0, like the rows it is written over.)
                 for (i, (ja, jb, slope)) in pin.discrete_gradient(&self.turns).into_iter().enumerate() {
-                    self.rowsbar[r + i] = Row { ja, jb, phi_t: 0.0, ..self.rows1[r + i] };
+                    let bar = &mut self.rowsbar[r + i];
+                    bar.ja = ja;
+                    bar.jb = jb;
                     self.slopes[r + i] = [2.0 * slope[0], 2.0 * slope[1]];
+                    crate::linalg::add_row_t(bar, hh * self.lam[r + i], r1);
                 }
             } else {
                 for i in r..r + k {
                     self.rowsbar[i] = corrected_mean(&self.rows0[i], &self.rows1[i], dq, q1, mass, h, &mut last);
+                    crate::linalg::add_row_t(&self.rowsbar[i], hh * self.lam[i], r1);
                 }
             }
             r += k;
         }
-        self.loads(model, tm, h);
-        for ((((r, m), d), v), f) in self.r1.iter_mut().zip(&self.mass).zip(&self.dq).zip(v0).zip(&self.qbar) {
-            *r = m * (d - h * v) - hh * f;
-        }
-        crate::linalg::add_rows_t(&self.rowsbar, &self.lam, hh, &mut self.r1);
         Ok(())
     }
 
@@ -859,8 +864,9 @@ impl Midpoint {
         for (d, s) in self.dq.iter_mut().zip(&self.scratch) {
             *d -= s;
         }
+        let inv_hh = 1.0 / hh;
         for (l, mu) in self.lam.iter_mut().zip(&self.b) {
-            *l += mu / hh;
+            *l += mu * inv_hh;
         }
     }
 
