@@ -771,6 +771,68 @@ impl Envelope {
         self.substitute(b);
     }
 
+    /// Three steps with the last factorization at once, s = ±1: b ← S⁻¹ (b + s A x), then
+    /// x ← x − s W Bᵀ b (the same as [`Envelope::add_left_dot`] with scale s,
+    /// [`Envelope::solve_lu_mut`] or [`Envelope::solve_mut`], and
+    /// [`Envelope::add_right_weighted_t`] with −s): a Newton update (s = −1), or a
+    /// projection on the rows (s = 1). Where the rows are solved in place and S is block
+    /// tridiagonal (a chain), the products with A and B are done inside the two
+    /// substitution passes, row by row, so that the processor does them while each pass's
+    /// chain of dependent operations is under way (on the 128-link chain, 2 % of a
+    /// simulation step's time).
+    pub fn solve_between(&mut self, x: &mut [f64], s: f64, b: &mut [f64]) {
+        if !(self.in_place && self.tridiagonal) {
+            self.add_left_dot(x, s, b);
+            self.substitute(b);
+            self.add_right_weighted_t(b, -s, x);
+            return;
+        }
+        let lo = &self.vals[..self.len];
+        let dot = |g: &[f64; 6], body: u32, x: &[f64]| -> f64 {
+            if body == 0 {
+                return 0.0;
+            }
+            let c = 3 * (body as usize - 1);
+            g[0] * x[c] + g[1] * x[c + 1] + g[2] * x[c + 2]
+        };
+        let mut prev = [0.0; 2];
+        let blocks = self.gw.chunks_exact(4).zip(self.block_body.chunks_exact(4));
+        for (i, ((bi, (g, body)), (&fi, &si))) in b.chunks_exact_mut(2).zip(blocks).zip(self.first.iter().zip(&self.start)).enumerate() {
+            let r0 = bi[0] + s * (dot(&g[0], body[0], x) + dot(&g[1], body[1], x));
+            let r1 = bi[1] + s * (dot(&g[2], body[2], x) + dot(&g[3], body[3], x));
+            let mut acc = [r0, r1];
+            if fi < i {
+                let p = block_apply(&lo[si], prev);
+                acc = [acc[0] - p[0], acc[1] - p[1]];
+            }
+            prev = acc;
+            bi.copy_from_slice(&block_apply(&self.dinv[i], acc));
+        }
+        let mut next = [0.0; 2];
+        let mut coupled = false;
+        for i in (0..self.nb).rev() {
+            let mut y = [b[2 * i], b[2 * i + 1]];
+            if coupled {
+                let p = block_apply(&self.ediv[i], next);
+                y = [y[0] - p[0], y[1] - p[1]];
+            }
+            b[2 * i] = y[0];
+            b[2 * i + 1] = y[1];
+            next = y;
+            coupled = self.first[i] < i;
+            let (f0, f1) = (-s * y[0], -s * y[1]);
+            for (k, f) in [(4 * i, f0), (4 * i + 1, f0), (4 * i + 2, f1), (4 * i + 3, f1)] {
+                let body = self.block_body[k];
+                if body != 0 {
+                    let (c, g) = (3 * (body as usize - 1), &self.gw[k]);
+                    x[c] += g[3] * f;
+                    x[c + 1] += g[4] * f;
+                    x[c + 2] += g[5] * f;
+                }
+            }
+        }
+    }
+
     /// For each row r of the last factorization: y_r += scale a_r · x, with a_r the row of A
     /// (`left`, or the rows of [`Envelope::factor`]) it was filled from (x indexed by
     /// coordinate).
@@ -1036,6 +1098,18 @@ mod tests {
             let expect_wbt = &x - &wd * dense(&b, 3 * nb).transpose() * DVector::from_column_slice(&rhs) * 0.5;
             for (got, e) in ax.iter().zip(expect_ax.iter()).chain(wbt.iter().zip(expect_wbt.iter())) {
                 assert!((got - e).abs() <= 1e-12 * (1.0 + e.abs()), "{got} vs {e}");
+            }
+            // The fused update: b ← S⁻¹ (b + s A x), x ← x − s W Bᵀ b, for both signs
+            // (the chain, pattern 0, takes the fused path; the others the separate steps).
+            for sign in [-1.0, 1.0] {
+                let (mut xs, mut bs) = (x.as_slice().to_vec(), rhs.clone());
+                env.solve_between(&mut xs, sign, &mut bs);
+                let mu = s.clone().lu().solve(&(DVector::from_column_slice(&rhs) + dense(&a, 3 * nb) * &x * sign)).expect("regular");
+                let expect_x = &x - &wd * dense(&b, 3 * nb).transpose() * &mu * sign;
+                let scale = mu.amax().max(1.0);
+                for (got, e) in bs.iter().zip(mu.iter()).chain(xs.iter().zip(expect_x.iter())) {
+                    assert!((got - e).abs() <= 1e-9 * scale, "s {sign}: {got} vs {e}");
+                }
             }
             // The symmetric factorization still works on the same envelope afterwards.
             assert!(env.factor(&a, &w));

@@ -552,9 +552,7 @@ impl Midpoint {
             for (l, r) in self.instant_lam.iter_mut().zip(&self.rows_v) {
                 *l = -r.gamma;
             }
-            env.add_left_dot(&self.instant_acc, 1.0, &mut self.instant_lam);
-            env.solve_mut(&mut self.instant_lam);
-            env.add_right_weighted_t(&self.instant_lam, -1.0, &mut self.instant_acc);
+            env.solve_between(&mut self.instant_acc, 1.0, &mut self.instant_lam);
         }
         self.instant_known = self.instant_acc.iter().chain(&self.instant_lam).all(|x| x.is_finite());
         self.instant_known
@@ -857,10 +855,9 @@ impl Midpoint {
         for (b, row) in self.b.iter_mut().zip(&self.rows1) {
             *b = row.phi;
         }
-        env.add_left_dot(&self.scratch, -1.0, &mut self.b);
-        env.solve_lu_mut(&mut self.b);
+        // μ into b, and W r₁ + W J̄ᵀ μ into scratch.
+        env.solve_between(&mut self.scratch, -1.0, &mut self.b);
         // δq = −(W r₁ + W J̄ᵀ μ).
-        env.add_right_weighted_t(&self.b, 1.0, &mut self.scratch);
         for (d, s) in self.dq.iter_mut().zip(&self.scratch) {
             *d -= s;
         }
