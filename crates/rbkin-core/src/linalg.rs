@@ -484,8 +484,12 @@ pub struct Envelope {
     /// than two bodies (rare: two pairs of rows on four bodies) add the rest from
     /// `shared_more`. Gradient block 2 r + slot is row r's on its first (slot 0) or second
     /// body; block 2 m is zero, and stands in for a row that does not touch the body (or
-    /// the padding row).
+    /// the padding row). `shared1_upper` holds the S_JI of `shared1`'s blocks S_IJ below
+    /// the diagonal, and `mirror` the places of each such pair (S_IJ, S_JI): for the
+    /// symmetric J W Jᵀ, S_JI = S_IJᵀ is copied instead of computed.
     shared1: Vec<(u32, [u32; 4])>,
+    shared1_upper: Vec<(u32, [u32; 4])>,
+    mirror: Vec<(u32, u32)>,
     shared2: Vec<(u32, [[u32; 4]; 2])>,
     shared_more: Vec<(u32, [u32; 4])>,
     /// Blocks of `vals` inside the envelope that no entry fills (zero in S).
@@ -566,6 +570,7 @@ impl Envelope {
         shared.dedup();
         let mut filled = vec![false; spare];
         let (mut shared1, mut shared2, mut shared_more) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut shared1_upper, mut mirror) = (Vec::new(), Vec::new());
         for pair in shared.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
             let (bi, bj) = (pair[0].0, pair[0].1);
             let at = start[bi] + bj - first[bi];
@@ -577,7 +582,12 @@ impl Envelope {
                 let g = |b: usize| [grad(at_pos[2 * x], b), grad(at_pos[2 * x + 1], b), grad(at_pos[2 * y], b), grad(at_pos[2 * y + 1], b)];
                 let dest = dest as u32;
                 if let [one] = pair {
-                    shared1.push((dest, g(one.2)));
+                    if x < y {
+                        shared1_upper.push((dest, g(one.2)));
+                        mirror.push(((dest - len as u32), dest));
+                    } else {
+                        shared1.push((dest, g(one.2)));
+                    }
                 } else {
                     shared2.push((dest, [g(pair[0].2), g(pair[1].2)]));
                     shared_more.extend(pair[2..].iter().map(|p| (dest, g(p.2))));
@@ -600,6 +610,8 @@ impl Envelope {
             dinv: vec![[0.0; 4]; nb],
             ediv: vec![[0.0; 4]; nb],
             shared1,
+            shared1_upper,
+            mirror,
             shared2,
             shared_more,
             zeros,
@@ -670,6 +682,17 @@ impl Envelope {
         let vals = &mut self.vals;
         for (dest, g) in &self.shared1 {
             vals[*dest as usize] = share(gw, g);
+        }
+        if definite {
+            // S is symmetric: its blocks above the diagonal are those below, transposed.
+            for &(l, u) in &self.mirror {
+                let b = vals[l as usize];
+                vals[u as usize] = [b[0], b[2], b[1], b[3]];
+            }
+        } else {
+            for (dest, g) in &self.shared1_upper {
+                vals[*dest as usize] = share(gw, g);
+            }
         }
         for (dest, [g1, g2]) in &self.shared2 {
             let (a, b) = (share(gw, g1), share(gw, g2));
@@ -1016,7 +1039,7 @@ mod tests {
     fn patterns_cover_every_fill() {
         let mut seed = 5;
         let envs: Vec<Envelope> = patterns().into_iter().map(|(_, pairs)| Envelope::new(&rows_between(&pairs, &mut seed))).collect();
-        assert!(envs.iter().any(|e| !e.shared1.is_empty()));
+        assert!(envs.iter().any(|e| !e.shared1.is_empty() && !e.mirror.is_empty()));
         assert!(envs.iter().any(|e| !e.shared2.is_empty()));
         assert!(envs.iter().any(|e| !e.shared_more.is_empty()));
         assert!(envs.iter().any(|e| e.m % 2 == 1));
