@@ -416,6 +416,39 @@ fn block_apply(a: &Block, x: [f64; 2]) -> [f64; 2] {
     [a[0] * x[0] + a[1] * x[1], a[2] * x[0] + a[3] * x[1]]
 }
 
+/// a − m v.
+#[inline(always)]
+fn sub(a: [f64; 2], m: &Block, v: [f64; 2]) -> [f64; 2] {
+    let p = block_apply(m, v);
+    [a[0] - p[0], a[1] - p[1]]
+}
+
+/// Row r's product with A, from [`Envelope`]'s gradient blocks `gw` and their bodies.
+#[inline(always)]
+fn gw_dot(gw: &[[f64; 6]], body: &[u32], r: usize, x: &[f64]) -> f64 {
+    let mut d = 0.0;
+    for (g, &b) in gw[2 * r..2 * r + 2].iter().zip(&body[2 * r..2 * r + 2]) {
+        if b != 0 {
+            let x = &x[3 * (b as usize - 1)..3 * b as usize];
+            d += g[0] * x[0] + g[1] * x[1] + g[2] * x[2];
+        }
+    }
+    d
+}
+
+/// x += f W bᵣ for row r of B (the companion of [`gw_dot`]).
+#[inline(always)]
+fn gw_scatter(gw: &[[f64; 6]], body: &[u32], r: usize, f: f64, x: &mut [f64]) {
+    for (g, &b) in gw[2 * r..2 * r + 2].iter().zip(&body[2 * r..2 * r + 2]) {
+        if b != 0 {
+            let x = &mut x[3 * (b as usize - 1)..3 * b as usize];
+            x[0] += g[3] * f;
+            x[1] += g[4] * f;
+            x[2] += g[5] * f;
+        }
+    }
+}
+
 /// S = A W Bᵀ (W = diag of 3 weights per body; B = A for the symmetric J W Jᵀ) in block
 /// envelope (skyline) storage, with its LU factors computed in place: the allocation-free
 /// solver of the simulation's hot path, for systems of any size.
@@ -435,16 +468,22 @@ fn block_apply(a: &Block, x: [f64; 2]) -> [f64; 2] {
 /// registers, instead of one per row through memory, and the loops run over blocks whose
 /// count per row is the same for every row of a chain, so their branches are predictable.
 /// Where every block row couples at most with the one before (`tridiagonal`: a chain, any
-/// serial mechanism), the LU and the substitutions take a path that carries the last
-/// pivot's inverse, or the last result, in registers to the next row. (`cargo bench -p
+/// serial mechanism), the factorization is *twisted*: it eliminates from both ends at once
+/// and meets in the middle block row, so that its chain of dependent operations, and each
+/// substitution's, is two independent chains of half the length, which the processor runs
+/// side by side; each carries its last pivot's inverse, or its last result, in registers
+/// to the next row ([`Envelope::factor_filled`] has the formulas). (`cargo bench -p
 /// rbkin-core --bench envelope`, 128-link chain, 256 rows: the LU of a Newton matrix took
-/// 6.6 µs by single entries and 3.6 µs by blocks, a solve 2.5 µs and 1.0 µs.)
+/// 6.6 µs by single entries, 3.6 µs by blocks and 2.9 µs twisted, a solve 2.5 µs, 1.0 µs
+/// and 0.47 µs.)
 ///
 /// The block LU's pivots are exactly those of the scalar LU (S_II's own LU has pivots
 /// p₀ = U_II[0,0] and p₁ = det U_II / p₀), so the singularity tests are the scalar ones: for
 /// the symmetric J W Jᵀ (see [`Envelope::factor`]) every pivot must be positive (a
 /// symmetric matrix is positive definite exactly when its LU pivots are), and √p_min ≥
-/// √RANK_TOL √p_max, as for a Cholesky factor's diagonal.
+/// √RANK_TOL √p_max, as for a Cholesky factor's diagonal. The twisted factorization's
+/// pivot blocks are Schur complements of S too (of its leading rows, of its trailing
+/// rows, and at the twist of both), so the same tests hold for them.
 #[derive(Clone, Debug)]
 pub struct Envelope {
     m: usize,
@@ -465,13 +504,15 @@ pub struct Envelope {
     start: Vec<usize>,
     /// The factors, `len` blocks each and a spare one: L below the diagonal (L_IJ at the
     /// index of (I, J); its unit diagonal is not stored), then U above and on the diagonal
-    /// (U_JI, J ≤ I, at `len` + the index of (I, J)).
+    /// (U_JI, J ≤ I, at `len` + the index of (I, J)); where `tridiagonal`, the twisted
+    /// factors in the same places (see [`Envelope::factor_filled`]).
     vals: Vec<Block>,
     len: usize,
-    /// U_II⁻¹ of each block row.
+    /// U_II⁻¹ of each block row (where `tridiagonal`: the inverse of its pivot block P, Q
+    /// or T, see [`Envelope::factor_filled`]).
     dinv: Vec<Block>,
-    /// Where `tridiagonal`: U_II⁻¹ U_{I,I+1} of each block row I coupled with the next, for
-    /// the back substitution.
+    /// Where `tridiagonal`: P_I⁻¹ B_I (see [`Envelope::factor_filled`]) of each block row I
+    /// above the twist that is coupled with the next, for the outward substitution.
     ediv: Vec<Block>,
     /// How S is filled: every block S_IJ (I ≠ J: both S_IJ and S_JI) of two block rows
     /// whose rows share a body is a sum over the shared bodies of products of the rows'
@@ -739,26 +780,78 @@ impl Envelope {
             Some([d[3] * inv, -d[1] * inv, -d[2] * inv, d[0] * inv])
         };
         if self.tridiagonal {
-            // Each block row couples at most with the one before: L_{i,i−1} = S_{i,i−1}
-            // U⁻¹_{i−1,i−1}, U_{i−1,i} = S_{i−1,i}, U_ii = S_ii − L_{i,i−1} U_{i−1,i}, with
-            // the last inverse kept in registers.
-            // The back substitution's U⁻¹_{i−1,i−1} U_{i−1,i} is formed here, beside the
-            // chain of pivots rather than on the substitution's.
-            let mut dinv_prev = [0.0; 4];
-            for (i, (&fi, &si)) in self.first.iter().zip(&self.start).enumerate() {
-                let d = if fi < i {
-                    self.ediv[i - 1] = block_mul(&dinv_prev, &up[si]);
-                    let l = block_mul(&lo[si], &dinv_prev);
-                    lo[si] = l;
-                    let d = block_sub_mul(&up[si + 1], &l, &up[si]);
-                    up[si + 1] = d;
-                    d
-                } else {
-                    up[si]
-                };
-                let Some(inv) = pivot(i, &d) else { return false };
-                self.dinv[i] = inv;
-                dinv_prev = inv;
+            // A twisted factorization: block rows 0..k are eliminated downwards (the block LU),
+            // rows nb−1 down to k+1 upwards, and the two meet at row k = nb/2. Each chain of
+            // pivots (a block product, a determinant and its division a row) is half as
+            // long, and the two are independent, so the processor runs them side by side.
+            // With C_i = S_{i,i−1} and B_i = S_{i,i+1} (zero where a row does not couple
+            // with its neighbour):
+            //
+            //   downwards  P_i = S_ii − C_i P_{i−1}⁻¹ B_{i−1},   L_i = C_i P_{i−1}⁻¹,
+            //              E_{i−1} = P_{i−1}⁻¹ B_{i−1}                       (i < k)
+            //   upwards    Q_i = S_ii − B_i Q_{i+1}⁻¹ C_{i+1},   M_i = B_i Q_{i+1}⁻¹,
+            //              F_{i+1} = Q_{i+1}⁻¹ C_{i+1}                       (i > k)
+            //   twist      T_k = S_kk − C_k P_{k−1}⁻¹ B_{k−1} − B_k Q_{k+1}⁻¹ C_{k+1}.
+            //
+            // L_i is stored over C_i and F_i over C_i, M_i over B_i; E in `ediv`; the
+            // inverses of P, Q and T in `dinv`. S is regular (for the symmetric S:
+            // positive definite) exactly when every P, Q and T is, and their scalar
+            // pivots take the singularity test.
+            let (first, start) = (&self.first, &self.start);
+            let coupled = |i: usize| first[i] < i;
+            let diag = |i: usize| start[i] + coupled(i) as usize;
+            let k = nb / 2;
+            let (mut pinv, mut qinv) = ([0.0; 4], [0.0; 4]);
+            for t in 0..k.max(nb.saturating_sub(k + 1)) {
+                if t < k {
+                    let (i, si) = (t, start[t]);
+                    let mut d = up[diag(i)];
+                    if coupled(i) {
+                        self.ediv[i - 1] = block_mul(&pinv, &up[si]);
+                        let l = block_mul(&lo[si], &pinv);
+                        lo[si] = l;
+                        d = block_sub_mul(&d, &l, &up[si]);
+                        up[si + 1] = d;
+                    }
+                    let Some(inv) = pivot(i, &d) else { return false };
+                    self.dinv[i] = inv;
+                    pinv = inv;
+                }
+                if t + k + 1 < nb {
+                    let i = nb - 1 - t;
+                    let mut d = up[diag(i)];
+                    if i + 1 < nb && coupled(i + 1) {
+                        let s1 = start[i + 1];
+                        let f = block_mul(&qinv, &lo[s1]);
+                        lo[s1] = f;
+                        d = block_sub_mul(&d, &up[s1], &f);
+                        up[s1] = block_mul(&up[s1], &qinv);
+                        up[diag(i)] = d;
+                    }
+                    let Some(inv) = pivot(i, &d) else { return false };
+                    self.dinv[i] = inv;
+                    qinv = inv;
+                }
+            }
+            if nb > 0 {
+                let sk = start[k];
+                let mut d = up[diag(k)];
+                if coupled(k) {
+                    self.ediv[k - 1] = block_mul(&pinv, &up[sk]);
+                    let l = block_mul(&lo[sk], &pinv);
+                    lo[sk] = l;
+                    d = block_sub_mul(&d, &l, &up[sk]);
+                }
+                if k + 1 < nb && coupled(k + 1) {
+                    let s1 = start[k + 1];
+                    let f = block_mul(&qinv, &lo[s1]);
+                    lo[s1] = f;
+                    d = block_sub_mul(&d, &up[s1], &f);
+                    up[s1] = block_mul(&up[s1], &qinv);
+                }
+                up[diag(k)] = d;
+                let Some(inv) = pivot(k, &d) else { return false };
+                self.dinv[k] = inv;
             }
         } else {
             for i in 0..self.nb {
@@ -810,48 +903,80 @@ impl Envelope {
             self.add_right_weighted_t(b, -s, x);
             return;
         }
-        let lo = &self.vals[..self.len];
-        let dot = |g: &[f64; 6], body: u32, x: &[f64]| -> f64 {
-            if body == 0 {
-                return 0.0;
-            }
-            let c = 3 * (body as usize - 1);
-            g[0] * x[c] + g[1] * x[c + 1] + g[2] * x[c + 2]
-        };
-        let mut prev = [0.0; 2];
-        let blocks = self.gw.chunks_exact(4).zip(self.block_body.chunks_exact(4));
-        for (i, ((bi, (g, body)), (&fi, &si))) in b.chunks_exact_mut(2).zip(blocks).zip(self.first.iter().zip(&self.start)).enumerate() {
-            let r0 = bi[0] + s * (dot(&g[0], body[0], x) + dot(&g[1], body[1], x));
-            let r1 = bi[1] + s * (dot(&g[2], body[2], x) + dot(&g[3], body[3], x));
-            let mut acc = [r0, r1];
-            if fi < i {
-                let p = block_apply(&lo[si], prev);
-                acc = [acc[0] - p[0], acc[1] - p[1]];
-            }
-            prev = acc;
-            bi.copy_from_slice(&block_apply(&self.dinv[i], acc));
+        let nb = self.nb;
+        let (lo, up) = self.vals.split_at(self.len);
+        let (first, start) = (&self.first, &self.start);
+        let coupled = |i: usize| first[i] < i;
+        let (gw, body) = (&self.gw, &self.block_body);
+        #[inline(always)]
+        fn rhs(gw: &[[f64; 6]], body: &[u32], s: f64, i: usize, b: &[f64], x: &[f64]) -> [f64; 2] {
+            [b[2 * i] + s * gw_dot(gw, body, 2 * i, x), b[2 * i + 1] + s * gw_dot(gw, body, 2 * i + 1, x)]
         }
-        let mut next = [0.0; 2];
-        let mut coupled = false;
-        for i in (0..self.nb).rev() {
-            let mut y = [b[2 * i], b[2 * i + 1]];
-            if coupled {
-                let p = block_apply(&self.ediv[i], next);
-                y = [y[0] - p[0], y[1] - p[1]];
-            }
-            b[2 * i] = y[0];
-            b[2 * i + 1] = y[1];
-            next = y;
-            coupled = self.first[i] < i;
-            let (f0, f1) = (-s * y[0], -s * y[1]);
-            for (k, f) in [(4 * i, f0), (4 * i + 1, f0), (4 * i + 2, f1), (4 * i + 3, f1)] {
-                let body = self.block_body[k];
-                if body != 0 {
-                    let (c, g) = (3 * (body as usize - 1), &self.gw[k]);
-                    x[c] += g[3] * f;
-                    x[c + 1] += g[4] * f;
-                    x[c + 2] += g[5] * f;
+        // Inwards from both ends (see `factor_filled`): z_i = x_i − L_i z_{i−1} down to the
+        // twist and w_i = x_i − M_i w_{i+1} up to it, each stored as P⁻¹ z or Q⁻¹ w.
+        let k = nb / 2;
+        let (mut z, mut w) = ([0.0; 2], [0.0; 2]);
+        for t in 0..k.max(nb.saturating_sub(k + 1)) {
+            if t < k {
+                let i = t;
+                let mut a = rhs(gw, body, s, i, b, x);
+                if coupled(i) {
+                    a = sub(a, &lo[start[i]], z);
                 }
+                z = a;
+                let y = block_apply(&self.dinv[i], a);
+                b[2 * i..2 * i + 2].copy_from_slice(&y);
+            }
+            if t + k + 1 < nb {
+                let i = nb - 1 - t;
+                let mut a = rhs(gw, body, s, i, b, x);
+                if i + 1 < nb && coupled(i + 1) {
+                    a = sub(a, &up[start[i + 1]], w);
+                }
+                w = a;
+                let y = block_apply(&self.dinv[i], a);
+                b[2 * i..2 * i + 2].copy_from_slice(&y);
+            }
+        }
+        if nb == 0 {
+            return;
+        }
+        let mut a = rhs(gw, body, s, k, b, x);
+        if coupled(k) {
+            a = sub(a, &lo[start[k]], z);
+        }
+        if k + 1 < nb && coupled(k + 1) {
+            a = sub(a, &up[start[k + 1]], w);
+        }
+        let yk = block_apply(&self.dinv[k], a);
+        b[2 * k..2 * k + 2].copy_from_slice(&yk);
+        gw_scatter(gw, body, 2 * k, -s * yk[0], x);
+        gw_scatter(gw, body, 2 * k + 1, -s * yk[1], x);
+        // Outwards: y_i = P_i⁻¹ z_i − E_i y_{i+1} above the twist, y_i = Q_i⁻¹ w_i − F_i y_{i−1}
+        // below it, each row's product with W Bᵀ added as its y is found.
+        let (mut above, mut below) = (yk, yk);
+        for t in 0..k.max(nb.saturating_sub(k + 1)) {
+            if t < k {
+                let i = k - 1 - t;
+                let mut y = [b[2 * i], b[2 * i + 1]];
+                if coupled(i + 1) {
+                    y = sub(y, &self.ediv[i], above);
+                }
+                above = y;
+                b[2 * i..2 * i + 2].copy_from_slice(&y);
+                gw_scatter(gw, body, 2 * i, -s * y[0], x);
+                gw_scatter(gw, body, 2 * i + 1, -s * y[1], x);
+            }
+            if t + k + 1 < nb {
+                let i = k + 1 + t;
+                let mut y = [b[2 * i], b[2 * i + 1]];
+                if coupled(i) {
+                    y = sub(y, &lo[start[i]], below);
+                }
+                below = y;
+                b[2 * i..2 * i + 2].copy_from_slice(&y);
+                gw_scatter(gw, body, 2 * i, -s * y[0], x);
+                gw_scatter(gw, body, 2 * i + 1, -s * y[1], x);
             }
         }
     }
@@ -959,36 +1084,69 @@ impl Envelope {
     }
 
     /// [`Envelope::substitute_in`] where every block row couples at most with the one
-    /// before it (a chain, any serial mechanism). The forward pass solves L z = x and
-    /// stores U_ii⁻¹ z_i; the backward pass then needs one block product a row,
-    /// y_i = U_ii⁻¹ z_i − (U_ii⁻¹ U_{i,i+1}) y_{i+1}, with that product formed by the
-    /// factorization. Each pass carries its last result in registers to the next row, so
-    /// the chain of dependent operations is one block product and a subtraction a row in
-    /// each direction.
+    /// before it (a chain, any serial mechanism), with the twisted factors of
+    /// [`Envelope::factor_filled`]: inwards from both ends to the twist row, then outwards,
+    /// each pass two independent chains of one block product a row.
     fn substitute_tridiagonal(&self, x: &mut [f64]) {
-        let lo = &self.vals[..self.len];
-        let mut prev = [0.0; 2];
-        for (i, ((xi, (&fi, &si)), dinv)) in x.chunks_exact_mut(2).zip(self.first.iter().zip(&self.start)).zip(&self.dinv).enumerate() {
-            let mut acc = [xi[0], xi[1]];
-            if fi < i {
-                let p = block_apply(&lo[si], prev);
-                acc = [acc[0] - p[0], acc[1] - p[1]];
+        let nb = self.nb;
+        let (lo, up) = self.vals.split_at(self.len);
+        let (first, start) = (&self.first, &self.start);
+        let coupled = |i: usize| first[i] < i;
+        let get = |x: &[f64], i: usize| [x[2 * i], x[2 * i + 1]];
+        let k = nb / 2;
+        let (mut z, mut w) = ([0.0; 2], [0.0; 2]);
+        for t in 0..k.max(nb.saturating_sub(k + 1)) {
+            if t < k {
+                let i = t;
+                let mut a = get(x, i);
+                if coupled(i) {
+                    a = sub(a, &lo[start[i]], z);
+                }
+                z = a;
+                x[2 * i..2 * i + 2].copy_from_slice(&block_apply(&self.dinv[i], a));
             }
-            prev = acc;
-            xi.copy_from_slice(&block_apply(dinv, acc));
+            if t + k + 1 < nb {
+                let i = nb - 1 - t;
+                let mut a = get(x, i);
+                if i + 1 < nb && coupled(i + 1) {
+                    a = sub(a, &up[start[i + 1]], w);
+                }
+                w = a;
+                x[2 * i..2 * i + 2].copy_from_slice(&block_apply(&self.dinv[i], a));
+            }
         }
-        let mut next = [0.0; 2];
-        let mut coupled = false;
-        for i in (0..self.nb).rev() {
-            let mut y = [x[2 * i], x[2 * i + 1]];
-            if coupled {
-                let p = block_apply(&self.ediv[i], next);
-                y = [y[0] - p[0], y[1] - p[1]];
+        if nb == 0 {
+            return;
+        }
+        let mut a = get(x, k);
+        if coupled(k) {
+            a = sub(a, &lo[start[k]], z);
+        }
+        if k + 1 < nb && coupled(k + 1) {
+            a = sub(a, &up[start[k + 1]], w);
+        }
+        let yk = block_apply(&self.dinv[k], a);
+        x[2 * k..2 * k + 2].copy_from_slice(&yk);
+        let (mut above, mut below) = (yk, yk);
+        for t in 0..k.max(nb.saturating_sub(k + 1)) {
+            if t < k {
+                let i = k - 1 - t;
+                let mut y = get(x, i);
+                if coupled(i + 1) {
+                    y = sub(y, &self.ediv[i], above);
+                }
+                above = y;
+                x[2 * i..2 * i + 2].copy_from_slice(&y);
             }
-            x[2 * i] = y[0];
-            x[2 * i + 1] = y[1];
-            next = y;
-            coupled = self.first[i] < i;
+            if t + k + 1 < nb {
+                let i = k + 1 + t;
+                let mut y = get(x, i);
+                if coupled(i) {
+                    y = sub(y, &lo[start[i]], below);
+                }
+                below = y;
+                x[2 * i..2 * i + 2].copy_from_slice(&y);
+            }
         }
     }
 }
@@ -1030,6 +1188,13 @@ mod tests {
             (7, vec![(1, 0), (1, 0), (2, 1), (2, 1), (3, 1), (3, 1), (4, 1), (4, 1), (5, 1), (5, 1), (6, 1), (6, 1), (7, 1)]),
             (1, vec![(1, 0), (1, 0)]),
             (4, vec![(1, 2), (3, 4), (1, 3), (2, 4)]),
+            // Serial mechanisms for the twisted factorization's ends and middle: two block
+            // rows; an odd row count (padded); two chains side by side (a block row not
+            // coupled with the one before); and an odd number of block rows.
+            (2, vec![(1, 0), (1, 0), (2, 1), (2, 1)]),
+            (3, vec![(1, 0), (1, 0), (2, 1), (2, 1), (3, 2)]),
+            (4, vec![(1, 0), (1, 0), (2, 1), (2, 1), (3, 0), (3, 0), (4, 3), (4, 3)]),
+            (5, (1..=5).flat_map(|k| [(k, k - 1), (k, k - 1)]).collect()),
         ]
     }
 
@@ -1045,6 +1210,13 @@ mod tests {
         assert!(envs.iter().any(|e| e.m % 2 == 1));
         assert!(envs.iter().any(|e| !e.zeros.is_empty()));
         assert!(envs.iter().any(|e| e.tridiagonal) && envs.iter().any(|e| !e.tridiagonal));
+        // Serial ones padded, with an uncoupled block row, and with 1, 2 and odd block rows.
+        let serial: Vec<&Envelope> = envs.iter().filter(|e| e.tridiagonal).collect();
+        assert!(serial.iter().any(|e| e.m % 2 == 1));
+        assert!(serial.iter().any(|e| (1..e.nb).any(|i| e.first[i] == i)));
+        for nb in [1, 2, 5, 12] {
+            assert!(serial.iter().any(|e| e.nb == nb), "{nb} block rows");
+        }
     }
 
     /// The envelope solve against a dense solve of J W Jᵀ y = b, on the
