@@ -770,12 +770,22 @@ impl Envelope {
             if !(ok && p0.is_finite() && det.is_finite() && inv.is_finite()) {
                 return None;
             }
-            p0min = p0min.min(p0.abs());
-            p0max = p0max.max(p0.abs());
+            // (Plain comparisons: every value here is finite.)
+            let a0 = p0.abs();
+            if a0 < p0min {
+                p0min = a0;
+            }
+            if a0 > p0max {
+                p0max = a0;
+            }
             if !(padded && i + 1 == nb) {
                 let r1 = (p0 * inv).abs();
-                r1min = r1min.min(r1);
-                r1max = r1max.max(r1);
+                if r1 < r1min {
+                    r1min = r1;
+                }
+                if r1 > r1max {
+                    r1max = r1;
+                }
             }
             Some([d[3] * inv, -d[1] * inv, -d[2] * inv, d[0] * inv])
         };

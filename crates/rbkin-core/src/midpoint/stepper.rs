@@ -822,11 +822,12 @@ impl Midpoint {
         stiff.iter_mut().for_each(|x| *x = 0.0);
         for (((row, c), slope), lam) in self.rows1.iter().zip(&self.curv).zip(&self.slopes).zip(&self.lam) {
             let c = if slope[0].is_nan() { c } else { slope };
-            if let Some(k) = row.a.col() {
-                stiff[k / 3] += lam * c[0];
+            // (Body k is entry k − 1; the ground has none.)
+            if row.a.0 != 0 {
+                stiff[row.a.0 - 1] += lam * c[0];
             }
-            if let Some(k) = row.b.col() {
-                stiff[k / 3] += lam * c[1];
+            if row.b.0 != 0 {
+                stiff[row.b.0 - 1] += lam * c[1];
             }
         }
         self.rowsp = rows;
