@@ -96,6 +96,18 @@ impl Pin {
         ]);
     }
 
+    /// γ of the two rows from the rows themselves (as [`Pin::eval`] wrote them, at any
+    /// velocities) and the two bodies' angular velocities: the arms ρ_P and ρ_Q are read
+    /// back from the rows' angle columns (−ρ_P,y and ρ_P,x on the first body, ρ_Q,y and
+    /// −ρ_Q,x on the second), so a pin's γ needs no second evaluation.
+    #[inline]
+    pub fn gamma_from_rows(rows: &[Row], omega_a: f64, omega_b: f64) -> [f64; 2] {
+        let (x, y) = (&rows[0], &rows[1]);
+        let (rp, rq) = ((y.ja[2], -x.ja[2]), (-y.jb[2], x.jb[2]));
+        let (wa, wb) = (omega_a * omega_a, omega_b * omega_b);
+        [rp.0 * wa - rq.0 * wb, rp.1 * wa - rq.1 * wb]
+    }
+
     /// The discrete gradient Φ̄ of the two rows over a step (module docs), from the turns of
     /// the bodies (indexed by body): the blocks (ja, jb) of each row, and
     /// [∂Φ̄_φi/∂Δφ_i, ∂Φ̄_φj/∂Δφ_j] of each.
@@ -219,6 +231,11 @@ mod tests {
             pin.eval(&frames, &mut fast);
             eval_by_projection(&pin, &frames, &mut slow);
             assert_eq!(fast.len(), 2);
+            // γ read back from the rows and the angular velocities.
+            let g = Pin::gamma_from_rows(&slow, frames[ia].omega, frames[ib].omega);
+            for (k, row) in slow.iter().enumerate() {
+                assert!((g[k] - row.gamma).abs() <= 1e-14 * (1.0 + row.gamma.abs()), "γ {} against {}", g[k], row.gamma);
+            }
             for (x, y) in fast.iter().zip(&slow) {
                 let close = |p: f64, q: f64| (p - q).abs() <= 1e-15 * (1.0 + q.abs());
                 assert!(x.a == y.a && x.b == y.b, "{x:?} {y:?}");

@@ -527,13 +527,35 @@ impl Midpoint {
     /// then starts from rest.
     fn instant(&mut self, model: &Model, t: f64, frames: &[Frame], qd: &[f64], factored: bool) -> bool {
         self.instant_known = false;
-        self.frames_v.clear();
-        self.frames_v.extend(frames.iter().enumerate().map(|(k, f)| match BodyId(k).col() {
-            Some(c) => Frame { v: crate::math::Vec2::new(qd[c], qd[c + 1]), omega: qd[c + 2], ..*f },
-            None => *f,
-        }));
-        if eval_rows(model, &self.frames_v, t, &mut self.rows_v).is_err() {
-            return false;
+        // Frames with velocities, for the loads and for γ of the rows other than pins'.
+        let all_pins = model.constraints.iter().all(|c| matches!(c.kind, ConstraintKind::Pin(_)));
+        if !(all_pins && model.loads.is_empty()) {
+            self.frames_v.clear();
+            self.frames_v.extend(frames.iter().enumerate().map(|(k, f)| match BodyId(k).col() {
+                Some(c) => Frame { v: crate::math::Vec2::new(qd[c], qd[c + 1]), omega: qd[c + 2], ..*f },
+                None => *f,
+            }));
+        }
+        // −γ into λ: a pin's from its rows at q (`rows0`, current here) and the angular
+        // velocities, the other kinds' from their rows evaluated with the velocities.
+        let omega = |b: BodyId| b.col().map_or(0.0, |c| qd[c + 2]);
+        let mut r = 0;
+        for c in &model.constraints {
+            let k = c.kind.rows();
+            if let ConstraintKind::Pin(pin) = &c.kind {
+                let g = crate::constraint::Pin::gamma_from_rows(&self.rows0[r..r + 2], omega(pin.a.body), omega(pin.b.body));
+                self.instant_lam[r] = -g[0];
+                self.instant_lam[r + 1] = -g[1];
+            } else {
+                self.rows_v.clear();
+                if c.kind.eval(&self.frames_v, t, &mut self.rows_v).is_err() || self.rows_v.len() != k {
+                    return false;
+                }
+                for (l, row) in self.instant_lam[r..r + k].iter_mut().zip(&self.rows_v) {
+                    *l = -row.gamma;
+                }
+            }
+            r += k;
         }
         // M⁻¹ Q.
         self.scratch.copy_from_slice(&self.gravity);
@@ -543,15 +565,12 @@ impl Midpoint {
         for ((a, q), w) in self.instant_acc.iter_mut().zip(&self.scratch).zip(self.wmass.as_flattened()) {
             *a = q * w;
         }
-        if !self.rows_v.is_empty() {
-            let env = self.env_v.get_or_insert_with(|| Envelope::new(&self.rows_v));
-            if !factored && !env.factor(&self.rows_v, &self.wmass) {
+        if !self.rows0.is_empty() {
+            let env = self.env_v.get_or_insert_with(|| Envelope::new(&self.rows0));
+            if !factored && !env.factor(&self.rows0, &self.wmass) {
                 return false;
             }
             // The envelope holds Φq and M⁻¹ Φqᵀ at q (the rows' Jacobian) as it factored them.
-            for (l, r) in self.instant_lam.iter_mut().zip(&self.rows_v) {
-                *l = -r.gamma;
-            }
             env.solve_between(&mut self.instant_acc, 1.0, &mut self.instant_lam);
         }
         self.instant_known = self.instant_acc.iter().chain(&self.instant_lam).all(|x| x.is_finite());
