@@ -730,12 +730,23 @@ impl Midpoint {
             let k = c.kind.rows();
             if let ConstraintKind::Pin(pin) = &c.kind {
                 // (A pin's Φ̄ has Φₜ = 0, like the rows it is written over.)
-                for (i, (ja, jb, slope)) in pin.discrete_gradient(&self.turns).into_iter().enumerate() {
+                let g = pin.discrete_gradient(&self.turns);
+                for (i, (ja, jb, slope)) in g.iter().enumerate() {
                     let bar = &mut self.rowsbar[r + i];
-                    bar.ja = ja;
-                    bar.jb = jb;
+                    bar.ja = *ja;
+                    bar.jb = *jb;
                     self.slopes[r + i] = [2.0 * slope[0], 2.0 * slope[1]];
-                    crate::linalg::add_row_t(bar, hh * self.lam[r + i], r1);
+                }
+                // Φ̄ᵀλ of both rows at once: (λx, λy) on the first body's translation and its
+                // negative on the second's, the angle columns' sum on the angles.
+                let (lx, ly) = (hh * self.lam[r], hh * self.lam[r + 1]);
+                for (body, sign, k) in [(pin.a.body, 1.0, 0), (pin.b.body, -1.0, 1)] {
+                    if let Some(c) = body.col() {
+                        let angle = if k == 0 { g[0].0[2] * lx + g[1].0[2] * ly } else { g[0].1[2] * lx + g[1].1[2] * ly };
+                        r1[c] += sign * lx;
+                        r1[c + 1] += sign * ly;
+                        r1[c + 2] += angle;
+                    }
                 }
             } else {
                 for i in r..r + k {
