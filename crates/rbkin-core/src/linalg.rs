@@ -906,13 +906,19 @@ impl Envelope {
     /// substitution passes, row by row, so that the processor does them while each pass's
     /// chain of dependent operations is under way (on the 128-link chain, 2 % of a
     /// simulation step's time).
+    #[inline]
     pub fn solve_between(&mut self, x: &mut [f64], s: f64, b: &mut [f64]) {
-        if !(self.in_place && self.tridiagonal) {
+        if self.in_place && self.tridiagonal {
+            self.solve_between_chain(x, s, b);
+        } else {
             self.add_left_dot(x, s, b);
             self.substitute(b);
             self.add_right_weighted_t(b, -s, x);
-            return;
         }
+    }
+
+    /// [`Envelope::solve_between`] on a chain (rows in place, S block tridiagonal).
+    fn solve_between_chain(&mut self, x: &mut [f64], s: f64, b: &mut [f64]) {
         let nb = self.nb;
         let (lo, up) = self.vals.split_at(self.len);
         let (first, start) = (&self.first, &self.start);
