@@ -423,6 +423,11 @@ fn sub(a: [f64; 2], m: &Block, v: [f64; 2]) -> [f64; 2] {
     [a[0] - p[0], a[1] - p[1]]
 }
 
+/// Block rows from which [`Envelope::solve_between`] does its products inside the
+/// substitution passes; below, the three steps one after the other are faster (the
+/// four-bar, 4 block rows, by 4 % of its step, and the 8-link chain by 2–10 %).
+const FUSED_BLOCKS: usize = 16;
+
 /// Row r's product with A, from [`Envelope`]'s gradient blocks `gw` and their bodies.
 #[inline(always)]
 fn gw_dot(gw: &[[f64; 6]], body: &[u32], r: usize, x: &[f64]) -> f64 {
@@ -908,7 +913,7 @@ impl Envelope {
     /// simulation step's time).
     #[inline]
     pub fn solve_between(&mut self, x: &mut [f64], s: f64, b: &mut [f64]) {
-        if self.in_place && self.tridiagonal {
+        if self.in_place && self.tridiagonal && self.nb >= FUSED_BLOCKS {
             self.solve_between_chain(x, s, b);
         } else {
             self.add_left_dot(x, s, b);
