@@ -1216,6 +1216,8 @@ mod tests {
             (3, vec![(1, 0), (1, 0), (2, 1), (2, 1), (3, 2)]),
             (4, vec![(1, 0), (1, 0), (2, 1), (2, 1), (3, 0), (3, 0), (4, 3), (4, 3)]),
             (5, (1..=5).flat_map(|k| [(k, k - 1), (k, k - 1)]).collect()),
+            // Long enough for `solve_between`'s fused passes.
+            (20, (1..=20).flat_map(|k| [(k, k - 1), (k, k - 1)]).collect()),
         ]
     }
 
@@ -1238,6 +1240,7 @@ mod tests {
         for nb in [1, 2, 5, 12] {
             assert!(serial.iter().any(|e| e.nb == nb), "{nb} block rows");
         }
+        assert!(serial.iter().any(|e| e.in_place && e.nb >= FUSED_BLOCKS));
     }
 
     /// The envelope solve against a dense solve of J W Jᵀ y = b, on the
