@@ -416,6 +416,29 @@ fn block_apply(a: &Block, x: [f64; 2]) -> [f64; 2] {
     [a[0] * x[0] + a[1] * x[1], a[2] * x[0] + a[3] * x[1]]
 }
 
+/// The twisted factorization's downward step on block row i (at `si` in the envelope),
+/// coupled with the row above whose pivot inverse is `pinv`: stores L_i = C_i P⁻¹ over C_i
+/// and E_{i−1} = P⁻¹ B_{i−1}, and returns d − L_i B_{i−1} (see [`Envelope::factor_filled`]).
+#[inline(always)]
+fn eliminate_above(lo: &mut [Block], up: &[Block], ediv: &mut [Block], i: usize, si: usize, pinv: &Block, d: Block) -> Block {
+    ediv[i - 1] = block_mul(pinv, &up[si]);
+    let l = block_mul(&lo[si], pinv);
+    lo[si] = l;
+    block_sub_mul(&d, &l, &up[si])
+}
+
+/// Its upward step on a block row coupled with the row below (whose blocks C and B sit at
+/// `s1`, with pivot inverse `qinv`): stores F = Q⁻¹ C over C and M = B Q⁻¹ over B, and
+/// returns d − B F.
+#[inline(always)]
+fn eliminate_below(lo: &mut [Block], up: &mut [Block], s1: usize, qinv: &Block, d: Block) -> Block {
+    let f = block_mul(qinv, &lo[s1]);
+    lo[s1] = f;
+    let d = block_sub_mul(&d, &up[s1], &f);
+    up[s1] = block_mul(&up[s1], qinv);
+    d
+}
+
 /// a − m v.
 #[inline(always)]
 fn sub(a: [f64; 2], m: &Block, v: [f64; 2]) -> [f64; 2] {
@@ -822,10 +845,7 @@ impl Envelope {
                     let (i, si) = (t, start[t]);
                     let mut d = up[diag(i)];
                     if coupled(i) {
-                        self.ediv[i - 1] = block_mul(&pinv, &up[si]);
-                        let l = block_mul(&lo[si], &pinv);
-                        lo[si] = l;
-                        d = block_sub_mul(&d, &l, &up[si]);
+                        d = eliminate_above(lo, up, &mut self.ediv, i, si, &pinv, d);
                         up[si + 1] = d;
                     }
                     let Some(inv) = pivot(i, &d) else { return false };
@@ -836,11 +856,7 @@ impl Envelope {
                     let i = nb - 1 - t;
                     let mut d = up[diag(i)];
                     if i + 1 < nb && coupled(i + 1) {
-                        let s1 = start[i + 1];
-                        let f = block_mul(&qinv, &lo[s1]);
-                        lo[s1] = f;
-                        d = block_sub_mul(&d, &up[s1], &f);
-                        up[s1] = block_mul(&up[s1], &qinv);
+                        d = eliminate_below(lo, up, start[i + 1], &qinv, d);
                         up[diag(i)] = d;
                     }
                     let Some(inv) = pivot(i, &d) else { return false };
@@ -849,20 +865,12 @@ impl Envelope {
                 }
             }
             if nb > 0 {
-                let sk = start[k];
                 let mut d = up[diag(k)];
                 if coupled(k) {
-                    self.ediv[k - 1] = block_mul(&pinv, &up[sk]);
-                    let l = block_mul(&lo[sk], &pinv);
-                    lo[sk] = l;
-                    d = block_sub_mul(&d, &l, &up[sk]);
+                    d = eliminate_above(lo, up, &mut self.ediv, k, start[k], &pinv, d);
                 }
                 if k + 1 < nb && coupled(k + 1) {
-                    let s1 = start[k + 1];
-                    let f = block_mul(&qinv, &lo[s1]);
-                    lo[s1] = f;
-                    d = block_sub_mul(&d, &up[s1], &f);
-                    up[s1] = block_mul(&up[s1], &qinv);
+                    d = eliminate_below(lo, up, start[k + 1], &qinv, d);
                 }
                 up[diag(k)] = d;
                 let Some(inv) = pivot(k, &d) else { return false };
@@ -922,6 +930,22 @@ impl Envelope {
         }
     }
 
+    /// The twisted solve at the twist row k = nb/2 (nb > 0), from its right-hand side `a`
+    /// and the inward passes' last results above (z_{k−1}) and below (w_{k+1}):
+    /// y_k = T_k⁻¹ (a − L_k z_{k−1} − M_k w_{k+1}).
+    #[inline(always)]
+    fn twist_solve(&self, mut a: [f64; 2], z: [f64; 2], w: [f64; 2]) -> [f64; 2] {
+        let (nb, k) = (self.nb, self.nb / 2);
+        let (lo, up) = self.vals.split_at(self.len);
+        if self.first[k] < k {
+            a = sub(a, &lo[self.start[k]], z);
+        }
+        if k + 1 < nb && self.first[k + 1] < k + 1 {
+            a = sub(a, &up[self.start[k + 1]], w);
+        }
+        block_apply(&self.dinv[k], a)
+    }
+
     /// [`Envelope::solve_between`] on a chain (rows in place, S block tridiagonal).
     fn solve_between_chain(&mut self, x: &mut [f64], s: f64, b: &mut [f64]) {
         let nb = self.nb;
@@ -962,14 +986,7 @@ impl Envelope {
         if nb == 0 {
             return;
         }
-        let mut a = rhs(gw, body, s, k, b, x);
-        if coupled(k) {
-            a = sub(a, &lo[start[k]], z);
-        }
-        if k + 1 < nb && coupled(k + 1) {
-            a = sub(a, &up[start[k + 1]], w);
-        }
-        let yk = block_apply(&self.dinv[k], a);
+        let yk = self.twist_solve(rhs(gw, body, s, k, b, x), z, w);
         b[2 * k..2 * k + 2].copy_from_slice(&yk);
         gw_scatter(gw, body, 2 * k, -s * yk[0], x);
         gw_scatter(gw, body, 2 * k + 1, -s * yk[1], x);
@@ -1139,14 +1156,7 @@ impl Envelope {
         if nb == 0 {
             return;
         }
-        let mut a = get(x, k);
-        if coupled(k) {
-            a = sub(a, &lo[start[k]], z);
-        }
-        if k + 1 < nb && coupled(k + 1) {
-            a = sub(a, &up[start[k + 1]], w);
-        }
-        let yk = block_apply(&self.dinv[k], a);
+        let yk = self.twist_solve(get(x, k), z, w);
         x[2 * k..2 * k + 2].copy_from_slice(&yk);
         let (mut above, mut below) = (yk, yk);
         for t in 0..k.max(nb.saturating_sub(k + 1)) {
