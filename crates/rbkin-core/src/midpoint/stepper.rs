@@ -81,7 +81,8 @@ const TREND: f64 = 0.5;
 /// Steps over which the frames are carried from one step's end to the next step's
 /// iterates by turning them ([`turn_frames`]) before they are made afresh from the angles.
 /// A turn adds at most a few roundings to (cos φ, sin φ), so after this many steps of a
-/// few Newton iterations each they are still within 1e-13 of their fresh values, while a
+/// few Newton iterations each they are still within 1e-13 of their fresh values (the
+/// workloads measure at most 2.7e-15 when they are renewed), while a
 /// fresh frame costs a sine and cosine of a large angle: 7 % of the time of a step of the
 /// 128-link chain.
 const RENEW_FRAMES: u32 = 32;
