@@ -446,6 +446,14 @@ fn sub(a: [f64; 2], m: &Block, v: [f64; 2]) -> [f64; 2] {
     [a[0] - p[0], a[1] - p[1]]
 }
 
+/// What the twisted substitution passes do at each block row besides solving
+/// (`Envelope::twisted_passes`): form its right-hand side from the vector being solved as
+/// the inward passes reach it, and take its solution as the outward passes find it.
+trait Rows {
+    fn rhs(&self, i: usize, v: &[f64]) -> [f64; 2];
+    fn done(&mut self, i: usize, y: [f64; 2]);
+}
+
 /// Block rows from which [`Envelope::solve_between`] does its products inside the
 /// substitution passes; below, the three steps one after the other are faster (the
 /// four-bar, 4 block rows, by 4 % of its step, and the 8-link chain by 2–10 %).
@@ -554,11 +562,10 @@ pub struct Envelope {
     /// `shared_more`. Gradient block 2 r + slot is row r's on its first (slot 0) or second
     /// body; block 2 m is zero, and stands in for a row that does not touch the body (or
     /// the padding row). `shared1_upper` holds the S_JI of `shared1`'s blocks S_IJ below
-    /// the diagonal, and `mirror` the places of each such pair (S_IJ, S_JI): for the
-    /// symmetric J W Jᵀ, S_JI = S_IJᵀ is copied instead of computed.
+    /// the diagonal (S_JI at `len` + the index of S_IJ): for the symmetric J W Jᵀ,
+    /// S_JI = S_IJᵀ is copied instead of computed.
     shared1: Vec<(u32, [u32; 4])>,
     shared1_upper: Vec<(u32, [u32; 4])>,
-    mirror: Vec<(u32, u32)>,
     shared2: Vec<(u32, [[u32; 4]; 2])>,
     shared_more: Vec<(u32, [u32; 4])>,
     /// Blocks of `vals` inside the envelope that no entry fills (zero in S).
@@ -639,7 +646,7 @@ impl Envelope {
         shared.dedup();
         let mut filled = vec![false; spare];
         let (mut shared1, mut shared2, mut shared_more) = (Vec::new(), Vec::new(), Vec::new());
-        let (mut shared1_upper, mut mirror) = (Vec::new(), Vec::new());
+        let mut shared1_upper = Vec::new();
         for pair in shared.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
             let (bi, bj) = (pair[0].0, pair[0].1);
             let at = start[bi] + bj - first[bi];
@@ -653,7 +660,6 @@ impl Envelope {
                 if let [one] = pair {
                     if x < y {
                         shared1_upper.push((dest, g(one.2)));
-                        mirror.push(((dest - len as u32), dest));
                     } else {
                         shared1.push((dest, g(one.2)));
                     }
@@ -680,7 +686,6 @@ impl Envelope {
             ediv: vec![[0.0; 4]; nb],
             shared1,
             shared1_upper,
-            mirror,
             shared2,
             shared_more,
             zeros,
@@ -754,8 +759,8 @@ impl Envelope {
         }
         if definite {
             // S is symmetric: its blocks above the diagonal are those below, transposed.
-            for &(l, u) in &self.mirror {
-                let b = vals[l as usize];
+            for &(u, _) in &self.shared1_upper {
+                let b = vals[u as usize - len];
                 vals[u as usize] = [b[0], b[2], b[1], b[3]];
             }
         } else {
@@ -930,91 +935,101 @@ impl Envelope {
         }
     }
 
-    /// The twisted solve at the twist row k = nb/2 (nb > 0), from its right-hand side `a`
-    /// and the inward passes' last results above (z_{k−1}) and below (w_{k+1}):
-    /// y_k = T_k⁻¹ (a − L_k z_{k−1} − M_k w_{k+1}).
-    #[inline(always)]
-    fn twist_solve(&self, mut a: [f64; 2], z: [f64; 2], w: [f64; 2]) -> [f64; 2] {
-        let (nb, k) = (self.nb, self.nb / 2);
-        let (lo, up) = self.vals.split_at(self.len);
-        if self.first[k] < k {
-            a = sub(a, &lo[self.start[k]], z);
+    /// [`Envelope::solve_between`] on a chain (rows in place, S block tridiagonal): each
+    /// block row's right-hand side b + s A x is formed as the inward passes reach it, and
+    /// its −s W Bᵀ y added to x as the outward passes find y.
+    fn solve_between_chain(&self, x: &mut [f64], s: f64, b: &mut [f64]) {
+        struct Between<'a> {
+            x: &'a mut [f64],
+            gw: &'a [[f64; 6]],
+            body: &'a [u32],
+            s: f64,
         }
-        if k + 1 < nb && self.first[k + 1] < k + 1 {
-            a = sub(a, &up[self.start[k + 1]], w);
+        impl Rows for Between<'_> {
+            #[inline(always)]
+            fn rhs(&self, i: usize, b: &[f64]) -> [f64; 2] {
+                [b[2 * i] + self.s * gw_dot(self.gw, self.body, 2 * i, self.x), b[2 * i + 1] + self.s * gw_dot(self.gw, self.body, 2 * i + 1, self.x)]
+            }
+            #[inline(always)]
+            fn done(&mut self, i: usize, y: [f64; 2]) {
+                gw_scatter(self.gw, self.body, 2 * i, -self.s * y[0], self.x);
+                gw_scatter(self.gw, self.body, 2 * i + 1, -self.s * y[1], self.x);
+            }
         }
-        block_apply(&self.dinv[k], a)
+        self.twisted_passes(b, &mut Between { x, gw: &self.gw, body: &self.block_body, s });
     }
 
-    /// [`Envelope::solve_between`] on a chain (rows in place, S block tridiagonal).
-    fn solve_between_chain(&mut self, x: &mut [f64], s: f64, b: &mut [f64]) {
+    /// The twisted substitution on v (in the factored ordering, padded to whole blocks)
+    /// with the factors of [`Envelope::factor_filled`]: inwards from both ends to the twist
+    /// row k = nb/2, z_i = v_i − L_i z_{i−1} above it and w_i = v_i − M_i w_{i+1} below it
+    /// (each stored as P⁻¹ z or Q⁻¹ w), then outwards, y_i = P_i⁻¹ z_i − E_i y_{i+1} above
+    /// and y_i = Q_i⁻¹ w_i − F_i y_{i−1} below: each pass two independent chains of one
+    /// block product a row. `rows.rhs` gives each block row's right-hand side when the
+    /// inward passes reach it (before any `done`), and `rows.done` receives its solution
+    /// when the outward passes find it.
+    #[inline(always)]
+    fn twisted_passes(&self, v: &mut [f64], rows: &mut impl Rows) {
         let nb = self.nb;
+        if nb == 0 {
+            return;
+        }
         let (lo, up) = self.vals.split_at(self.len);
         let (first, start) = (&self.first, &self.start);
         let coupled = |i: usize| first[i] < i;
-        let (gw, body) = (&self.gw, &self.block_body);
-        #[inline(always)]
-        fn rhs(gw: &[[f64; 6]], body: &[u32], s: f64, i: usize, b: &[f64], x: &[f64]) -> [f64; 2] {
-            [b[2 * i] + s * gw_dot(gw, body, 2 * i, x), b[2 * i + 1] + s * gw_dot(gw, body, 2 * i + 1, x)]
-        }
-        // Inwards from both ends (see `factor_filled`): z_i = x_i − L_i z_{i−1} down to the
-        // twist and w_i = x_i − M_i w_{i+1} up to it, each stored as P⁻¹ z or Q⁻¹ w.
         let k = nb / 2;
         let (mut z, mut w) = ([0.0; 2], [0.0; 2]);
-        for t in 0..k.max(nb.saturating_sub(k + 1)) {
+        for t in 0..k.max(nb - k - 1) {
             if t < k {
                 let i = t;
-                let mut a = rhs(gw, body, s, i, b, x);
+                let mut a = rows.rhs(i, v);
                 if coupled(i) {
                     a = sub(a, &lo[start[i]], z);
                 }
                 z = a;
-                let y = block_apply(&self.dinv[i], a);
-                b[2 * i..2 * i + 2].copy_from_slice(&y);
+                v[2 * i..2 * i + 2].copy_from_slice(&block_apply(&self.dinv[i], a));
             }
             if t + k + 1 < nb {
                 let i = nb - 1 - t;
-                let mut a = rhs(gw, body, s, i, b, x);
+                let mut a = rows.rhs(i, v);
                 if i + 1 < nb && coupled(i + 1) {
                     a = sub(a, &up[start[i + 1]], w);
                 }
                 w = a;
-                let y = block_apply(&self.dinv[i], a);
-                b[2 * i..2 * i + 2].copy_from_slice(&y);
+                v[2 * i..2 * i + 2].copy_from_slice(&block_apply(&self.dinv[i], a));
             }
         }
-        if nb == 0 {
-            return;
+        // The twist row: y_k = T_k⁻¹ (v_k − L_k z_{k−1} − M_k w_{k+1}).
+        let mut a = rows.rhs(k, v);
+        if coupled(k) {
+            a = sub(a, &lo[start[k]], z);
         }
-        let yk = self.twist_solve(rhs(gw, body, s, k, b, x), z, w);
-        b[2 * k..2 * k + 2].copy_from_slice(&yk);
-        gw_scatter(gw, body, 2 * k, -s * yk[0], x);
-        gw_scatter(gw, body, 2 * k + 1, -s * yk[1], x);
-        // Outwards: y_i = P_i⁻¹ z_i − E_i y_{i+1} above the twist, y_i = Q_i⁻¹ w_i − F_i y_{i−1}
-        // below it, each row's product with W Bᵀ added as its y is found.
+        if k + 1 < nb && coupled(k + 1) {
+            a = sub(a, &up[start[k + 1]], w);
+        }
+        let yk = block_apply(&self.dinv[k], a);
+        v[2 * k..2 * k + 2].copy_from_slice(&yk);
+        rows.done(k, yk);
         let (mut above, mut below) = (yk, yk);
-        for t in 0..k.max(nb.saturating_sub(k + 1)) {
+        for t in 0..k.max(nb - k - 1) {
             if t < k {
                 let i = k - 1 - t;
-                let mut y = [b[2 * i], b[2 * i + 1]];
+                let mut y = [v[2 * i], v[2 * i + 1]];
                 if coupled(i + 1) {
                     y = sub(y, &self.ediv[i], above);
                 }
                 above = y;
-                b[2 * i..2 * i + 2].copy_from_slice(&y);
-                gw_scatter(gw, body, 2 * i, -s * y[0], x);
-                gw_scatter(gw, body, 2 * i + 1, -s * y[1], x);
+                v[2 * i..2 * i + 2].copy_from_slice(&y);
+                rows.done(i, y);
             }
             if t + k + 1 < nb {
                 let i = k + 1 + t;
-                let mut y = [b[2 * i], b[2 * i + 1]];
+                let mut y = [v[2 * i], v[2 * i + 1]];
                 if coupled(i) {
                     y = sub(y, &lo[start[i]], below);
                 }
                 below = y;
-                b[2 * i..2 * i + 2].copy_from_slice(&y);
-                gw_scatter(gw, body, 2 * i, -s * y[0], x);
-                gw_scatter(gw, body, 2 * i + 1, -s * y[1], x);
+                v[2 * i..2 * i + 2].copy_from_slice(&y);
+                rows.done(i, y);
             }
         }
     }
@@ -1122,63 +1137,18 @@ impl Envelope {
     }
 
     /// [`Envelope::substitute_in`] where every block row couples at most with the one
-    /// before it (a chain, any serial mechanism), with the twisted factors of
-    /// [`Envelope::factor_filled`]: inwards from both ends to the twist row, then outwards,
-    /// each pass two independent chains of one block product a row.
+    /// before it (a chain, any serial mechanism): the twisted passes on x alone.
     fn substitute_tridiagonal(&self, x: &mut [f64]) {
-        let nb = self.nb;
-        let (lo, up) = self.vals.split_at(self.len);
-        let (first, start) = (&self.first, &self.start);
-        let coupled = |i: usize| first[i] < i;
-        let get = |x: &[f64], i: usize| [x[2 * i], x[2 * i + 1]];
-        let k = nb / 2;
-        let (mut z, mut w) = ([0.0; 2], [0.0; 2]);
-        for t in 0..k.max(nb.saturating_sub(k + 1)) {
-            if t < k {
-                let i = t;
-                let mut a = get(x, i);
-                if coupled(i) {
-                    a = sub(a, &lo[start[i]], z);
-                }
-                z = a;
-                x[2 * i..2 * i + 2].copy_from_slice(&block_apply(&self.dinv[i], a));
+        struct Alone;
+        impl Rows for Alone {
+            #[inline(always)]
+            fn rhs(&self, i: usize, v: &[f64]) -> [f64; 2] {
+                [v[2 * i], v[2 * i + 1]]
             }
-            if t + k + 1 < nb {
-                let i = nb - 1 - t;
-                let mut a = get(x, i);
-                if i + 1 < nb && coupled(i + 1) {
-                    a = sub(a, &up[start[i + 1]], w);
-                }
-                w = a;
-                x[2 * i..2 * i + 2].copy_from_slice(&block_apply(&self.dinv[i], a));
-            }
+            #[inline(always)]
+            fn done(&mut self, _: usize, _: [f64; 2]) {}
         }
-        if nb == 0 {
-            return;
-        }
-        let yk = self.twist_solve(get(x, k), z, w);
-        x[2 * k..2 * k + 2].copy_from_slice(&yk);
-        let (mut above, mut below) = (yk, yk);
-        for t in 0..k.max(nb.saturating_sub(k + 1)) {
-            if t < k {
-                let i = k - 1 - t;
-                let mut y = get(x, i);
-                if coupled(i + 1) {
-                    y = sub(y, &self.ediv[i], above);
-                }
-                above = y;
-                x[2 * i..2 * i + 2].copy_from_slice(&y);
-            }
-            if t + k + 1 < nb {
-                let i = k + 1 + t;
-                let mut y = get(x, i);
-                if coupled(i) {
-                    y = sub(y, &lo[start[i]], below);
-                }
-                below = y;
-                x[2 * i..2 * i + 2].copy_from_slice(&y);
-            }
-        }
+        self.twisted_passes(x, &mut Alone);
     }
 }
 
@@ -1237,7 +1207,7 @@ mod tests {
     fn patterns_cover_every_fill() {
         let mut seed = 5;
         let envs: Vec<Envelope> = patterns().into_iter().map(|(_, pairs)| Envelope::new(&rows_between(&pairs, &mut seed))).collect();
-        assert!(envs.iter().any(|e| !e.shared1.is_empty() && !e.mirror.is_empty()));
+        assert!(envs.iter().any(|e| !e.shared1.is_empty() && !e.shared1_upper.is_empty()));
         assert!(envs.iter().any(|e| !e.shared2.is_empty()));
         assert!(envs.iter().any(|e| !e.shared_more.is_empty()));
         assert!(envs.iter().any(|e| e.m % 2 == 1));
@@ -1328,8 +1298,8 @@ mod tests {
             for (got, e) in ax.iter().zip(expect_ax.iter()).chain(wbt.iter().zip(expect_wbt.iter())) {
                 assert!((got - e).abs() <= 1e-12 * (1.0 + e.abs()), "{got} vs {e}");
             }
-            // The fused update: b ← S⁻¹ (b + s A x), x ← x − s W Bᵀ b, for both signs
-            // (the chain, pattern 0, takes the fused path; the others the separate steps).
+            // The fused update: b ← S⁻¹ (b + s A x), x ← x − s W Bᵀ b, for both signs (the
+            // 20-link chain takes the fused passes; the others the separate steps).
             for sign in [-1.0, 1.0] {
                 let (mut xs, mut bs) = (x.as_slice().to_vec(), rhs.clone());
                 env.solve_between(&mut xs, sign, &mut bs);

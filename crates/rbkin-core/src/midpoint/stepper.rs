@@ -165,7 +165,8 @@ pub(crate) struct Midpoint {
     last_h: f64,
     last_acc: Vec<f64>,
     last_lam: Vec<f64>,
-    /// Frames with velocities and rows with γ at the current state (for the instant).
+    /// Frames with velocities at the current state, and one constraint's rows with γ there
+    /// (for the instant; pins take γ from their rows instead).
     frames_v: Vec<Frame>,
     rows_v: Vec<Row>,
     ledger: StepLedger,
@@ -741,12 +742,11 @@ impl Midpoint {
                 // Φ̄ᵀλ of both rows at once: (λx, λy) on the first body's translation and its
                 // negative on the second's, the angle columns' sum on the angles.
                 let (lx, ly) = (hh * self.lam[r], hh * self.lam[r + 1]);
-                for (body, sign, k) in [(pin.a.body, 1.0, 0), (pin.b.body, -1.0, 1)] {
+                for (body, sign, angle) in [(pin.a.body, 1.0, [g[0].0[2], g[1].0[2]]), (pin.b.body, -1.0, [g[0].1[2], g[1].1[2]])] {
                     if let Some(c) = body.col() {
-                        let angle = if k == 0 { g[0].0[2] * lx + g[1].0[2] * ly } else { g[0].1[2] * lx + g[1].1[2] * ly };
                         r1[c] += sign * lx;
                         r1[c + 1] += sign * ly;
-                        r1[c + 2] += angle;
+                        r1[c + 2] += angle[0] * lx + angle[1] * ly;
                     }
                 }
             } else {
