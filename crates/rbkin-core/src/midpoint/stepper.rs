@@ -169,6 +169,8 @@ pub(crate) struct Midpoint {
     /// (for the instant; pins take γ from their rows instead).
     frames_v: Vec<Frame>,
     rows_v: Vec<Row>,
+    /// True when the model has loads or constraints other than pins (which need `frames_v`).
+    needs_frames_v: bool,
     ledger: StepLedger,
     total: StepLedger,
 }
@@ -425,6 +427,7 @@ impl Midpoint {
             last_lam: vec![0.0; m],
             frames_v: Vec::new(),
             rows_v: Vec::with_capacity(m),
+            needs_frames_v: !model.loads.is_empty() || model.constraints.iter().any(|c| !matches!(c.kind, ConstraintKind::Pin(_))),
             ledger: StepLedger::new(model),
             total: StepLedger::new(model),
         }
@@ -530,8 +533,7 @@ impl Midpoint {
     fn instant(&mut self, model: &Model, t: f64, frames: &[Frame], qd: &[f64], factored: bool) -> bool {
         self.instant_known = false;
         // Frames with velocities, for the loads and for γ of the rows other than pins'.
-        let all_pins = model.constraints.iter().all(|c| matches!(c.kind, ConstraintKind::Pin(_)));
-        if !(all_pins && model.loads.is_empty()) {
+        if self.needs_frames_v {
             self.frames_v.clear();
             self.frames_v.extend(frames.iter().enumerate().map(|(k, f)| match BodyId(k).col() {
                 Some(c) => Frame { v: crate::math::Vec2::new(qd[c], qd[c + 1]), omega: qd[c + 2], ..*f },
