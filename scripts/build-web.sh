@@ -4,7 +4,7 @@
 # tools of scripts/setup-web.sh on PATH.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-export PATH="$PWD/tests/browser/node_modules/.bin:$HOME/.cargo/bin:$PATH"
+export PATH="$PWD/tests/browser/node_modules/.bin:${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 ./scripts/vendor-web.sh
 (cd www && trunk build --release)
 echo "[build-web] www/dist: $(du -sh www/dist | cut -f1)"

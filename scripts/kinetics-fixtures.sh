@@ -19,5 +19,4 @@ done
 "$R" analyze "$O/driven-bar.scene.json" --t 0.7 --json > "$O/driven-bar.analyze.json"
 "$R" simulate "$S/ex10-1.json" --json --every 0.02 > "$O/ex10-1.simulate.json"
 "$R" simulate "$S/ex10-6.json" --json --every 0.02 > "$O/ex10-6.simulate.json"
-"$R" analyze "$S/ex10-6.json" --event "K strikes the wall" --json > "$O/ex10-6.impact.analyze.json"
 echo "[kinetics-fixtures] $(ls "$O" | wc -l) files in $O"

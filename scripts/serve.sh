@@ -5,8 +5,8 @@
 #   ./scripts/serve.sh [PORT]        (default 8080)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ -x "$HOME/.cargo/bin/cargo" ] && export PATH="$HOME/.cargo/bin:$PATH"
+command -v cargo >/dev/null 2>&1 || { [ -x "$HOME/.cargo/bin/cargo" ] && export PATH="$HOME/.cargo/bin:$PATH"; }
 ./scripts/setup-web.sh
-export PATH="$PWD/tests/browser/node_modules/.bin:$HOME/.cargo/bin:$PATH"
+export PATH="$PWD/tests/browser/node_modules/.bin:${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 ./scripts/build-web.sh
 exec node scripts/serve-site.mjs --dir www/dist --port "${1:-${PORT:-8080}}"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what the web build (trunk) and the browser tests (playwright-core + Chromium) need.
 # Idempotent: every tool already installed at the pinned version is skipped.
-# Sources and versions: ../shared/toolchain/NOTES.md (nothing here downloads prebuilt binaries).
+# Nothing here downloads prebuilt binaries: tools are built from source (cargo install), or come
+# from npm and apt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -29,6 +30,9 @@ else
   log "installing $WASM_TOOLCHAIN with rust-src and wasm32-unknown-unknown (for the wasm bundles)"
   rustup toolchain install "$WASM_TOOLCHAIN" --profile minimal -c rust-src -t wasm32-unknown-unknown
 fi
+
+# trunk builds offline (Trunk.toml): fetch every crate its cargo will need first.
+./scripts/fetch-web.sh
 
 if [ "$(wasm-bindgen --version 2>/dev/null || true)" = "wasm-bindgen $WASM_BINDGEN_VERSION" ]; then
   log "wasm-bindgen-cli $WASM_BINDGEN_VERSION: present"
@@ -64,4 +68,4 @@ else
 fi
 
 log "done. Put tests/browser/node_modules/.bin on PATH for trunk's wasm-opt:"
-log "  export PATH=\"\$PWD/tests/browser/node_modules/.bin:\$HOME/.cargo/bin:\$PATH\""
+log "  export PATH=\"\$PWD/tests/browser/node_modules/.bin:\${CARGO_HOME:-\$HOME/.cargo}/bin:\$PATH\""

@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Runs every test: native (the core's unit, property and fuzz tests, the CLI tests, the
-# lecture harness for Chapters 8–10, the web crate's tessellation tests), wasm (the bindings
-# in headless Chromium with wasm-bindgen-test) and browser (Playwright over the built site:
-# the widget, the chapter pages, the 17 worked examples, the kinetics visuals, a foreign page
-# embedding widgets). Installs what a fresh machine lacks first (scripts/setup-web.sh).
+# Runs every test and check: the house rules (cargo fmt --check, clippy with -D warnings on
+# the native and both wasm builds, the JS type check), native tests (the core's unit,
+# property and fuzz tests, also with the browser's feature set --no-default-features; the CLI
+# tests; the lecture harness for Chapters 8–10; the widget crate's live mechanism, options
+# and tessellation), wasm (the bindings in headless Chromium with wasm-bindgen-test) and
+# browser (Playwright over the built site on node:test: the widget, the chapter pages, the
+# 17 worked examples, the kinetics visuals, a foreign page embedding widgets). Installs what
+# a fresh machine lacks first (rustfmt and clippy here, the rest in scripts/setup-web.sh).
 #   ./scripts/test.sh            everything
-#   RBKIN_NATIVE_ONLY=1 ./scripts/test.sh   the cargo tests only
+#   RBKIN_NATIVE_ONLY=1 ./scripts/test.sh   the native checks and cargo tests only
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -17,19 +20,33 @@ if ! command -v cargo >/dev/null 2>&1; then
     exit 1
   fi
 fi
-if [ ! -f ../shared/lecture/examples.json ]; then
-  echo "scripts/test.sh: ../shared/lecture/examples.json is missing (the lecture harness reads it)" >&2
-  exit 1
-fi
-step() { printf '\n==== %s\n' "$*"; }
+step() { printf '\n==== [%s] %s\n' "$(date +%T)" "$*"; }
+
+step "house: cargo fmt --check, clippy -D warnings (rustfmt.toml; the workspace lints)"
+for c in rustfmt clippy; do
+  rustup component list --installed 2>/dev/null | grep -q "^$c" || rustup component add "$c"
+done
+cargo fmt --all --check
+cargo clippy --workspace --all-targets --locked -- -D warnings
 
 step "native: cargo test --workspace"
 cargo test --workspace --locked
+
+step "native: the core with the browser's feature set (--no-default-features)"
+cargo test --locked -p rbkin-core --no-default-features
 [ "${RBKIN_NATIVE_ONLY:-}" = 1 ] && exit 0
 
 step "set-up: wasm32 target, trunk, wasm-bindgen-cli, wasm-opt, Chromium, npm packages"
 ./scripts/setup-web.sh
-export PATH="$PWD/tests/browser/node_modules/.bin:$HOME/.cargo/bin:$PATH"
+export PATH="$PWD/tests/browser/node_modules/.bin:${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
+
+step "house: clippy -D warnings on the widget's wasm builds; the JS type check (tsc --checkJs)"
+cargo clippy --locked -p rbkin-web --target wasm32-unknown-unknown --features webgl --all-targets -- -D warnings
+cargo clippy --locked -p rbkin-web --target wasm32-unknown-unknown --features webgpu --lib -- -D warnings
+./scripts/check-js.sh
+
+step "guard: the offline web build resolves from a fresh, empty registry cache (scripts/check-offline-web.sh)"
+./scripts/check-offline-web.sh
 
 step "build: the site (trunk build --release) and the CLI the browser tests compare with"
 ./scripts/build-web.sh
@@ -39,16 +56,7 @@ step "wasm: the bindings in headless Chromium (wasm-bindgen-test)"
 CHROMEDRIVER=/usr/bin/chromedriver WASM_BINDGEN_TEST_TIMEOUT=120 \
   cargo test --locked -p rbkin-web --target wasm32-unknown-unknown --features webgl
 
-step "browser: Playwright (playwright-core + /usr/bin/chromium) over www/dist"
-failed=()
-for t in widget answers examples pages kinetics; do
-  f="tests/browser/$t.mjs"
-  [ -f "$f" ] || { echo "missing $f" >&2; failed+=("$f"); continue; }
-  step "browser: $f"
-  node "$f" || failed+=("$f")
-done
-if [ ${#failed[@]} -gt 0 ]; then
-  echo "browser tests failed: ${failed[*]}" >&2
-  exit 1
-fi
+step "browser: node:test + Playwright (playwright-core + /usr/bin/chromium) over www/dist (scripts/browser-tests.sh)"
+./scripts/browser-tests.sh
+
 step "all tests passed"

@@ -1,8 +1,8 @@
 //! Helpers of the lecture harness: load a lecture scene, load the reference answers and
 //! check a computed quantity against them.
 //!
-//! The expected numbers come only from `../shared/lecture/examples.json` (beside the
-//! workspace root), never from our own output. Each entry there gives the exact `value`
+//! The expected numbers come only from `tests/lecture/examples.json` (the course's
+//! reference answers, copied into the repository), never from our own output. Each entry there gives the exact `value`
 //! and, where the lecture prints one, the printed `lecture_value` / `lecture_str` and an
 //! `agree` verdict. [`check`] asserts
 //!
@@ -44,6 +44,14 @@ pub const INTEGRATED: f64 = 1e-6;
 /// Tolerance of invariants that hold exactly in the model (m, m/s, m/s², rad/s): a few
 /// hundred ulps of the problem's magnitudes.
 pub const TIGHT: f64 = 1e-12;
+
+/// `tests/lecture/examples.json`: a note on its provenance and the examples.
+#[derive(Deserialize)]
+struct ExamplesFile {
+    #[allow(dead_code)]
+    about: String,
+    examples: Vec<Example>,
+}
 
 /// One worked example of `examples.json`.
 #[derive(Clone, Debug, Deserialize)]
@@ -151,9 +159,10 @@ pub fn event_report(id: &str, name: &str) -> Report {
 pub fn examples() -> &'static [Example] {
     static EXAMPLES: OnceLock<Vec<Example>> = OnceLock::new();
     EXAMPLES.get_or_init(|| {
-        let path = workspace_root().join("../shared/lecture/examples.json");
-        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {} (shared/ is expected beside the repository): {e}", path.display()));
-        serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        let path = workspace_root().join("tests/lecture/examples.json");
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+        let file: ExamplesFile = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        file.examples
     })
 }
 
@@ -369,7 +378,8 @@ pub fn sim_report(s: &Scene, sim: &mut Simulator<'_>) -> Report {
     let state = sim.state().unwrap_or_else(|e| panic!("{}: state at t = {}: {e}", s.model.title, sim.t));
     let mut r = rbkin_core::report::build(&s.model, &s.structure, &state);
     r.dof = s.structure.dof;
-    r.kinetics = Some(rbkin_core::report::kinetics(&s.model, &state, sim.kinetics()).unwrap_or_else(|e| panic!("{}: kinetics at t = {}: {e}", s.model.title, sim.t)));
+    r.kinetics =
+        Some(rbkin_core::report::kinetics(&s.model, &state, sim.kinetics()).unwrap_or_else(|e| panic!("{}: kinetics at t = {}: {e}", s.model.title, sim.t)));
     r
 }
 

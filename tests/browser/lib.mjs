@@ -1,6 +1,8 @@
 // Shared pieces of the browser tests: a static file server over a folder (the built site,
-// www/dist) and a headless Chromium launched with the flags of ../shared/toolchain/NOTES.md.
-//   import { serve, launch, watchErrors } from "./lib.mjs";
+// www/dist) and a headless Chromium launched with the flags that WebGPU needs headless,
+// and checks() for the tests, which run on node:test (node --test widget.mjs …).
+//   import { serve, launch, watchErrors, checks } from "./lib.mjs";
+import assert from "node:assert/strict";
 import { chromium } from "playwright-core";
 import { join, resolve, dirname } from "node:path";
 import { fileURLToPath } from "node:url";
@@ -38,13 +40,18 @@ export function watchErrors(page) {
   return errors;
 }
 
-/** A tiny check/report helper: `const t = tally(); t.check(ok, what); t.done()` exits non-zero on failure. */
-export function tally(name) {
-  const failures = [];
-  return {
-    check(ok, what) { console.log(`${ok ? "ok  " : "FAIL"} ${what}`); if (!ok) failures.push(what); return ok; },
-    near(a, b, tol, what) { const ok = Number.isFinite(a) && Math.abs(a - b) <= tol * Math.max(1, Math.abs(b)); return this.check(ok, `${what}: ${a} vs ${b}`); },
-    failures,
-    done() { if (failures.length) { console.log(`${name}: ${failures.length} failed`); process.exitCode = 1; } else console.log(`${name}: all passed`); },
+/**
+ * The checks of one node:test test, each run as a subtest with one assertion, so that a
+ * failed check is reported with its message and the checks after it still run:
+ *   test("…", async (tc) => { const t = checks(tc); await t.check(ok, what); await t.near(a, b, tol, what); });
+ * `check` resolves to `ok`; `near` passes when a is finite and |a − b| ≤ tol · max(1, |b|).
+ * @param {import("node:test").TestContext} tc
+ */
+export function checks(tc) {
+  const check = async (ok, what) => {
+    await tc.test(what, () => assert.ok(ok, what));
+    return ok;
   };
+  const near = (a, b, tol, what) => check(Number.isFinite(a) && Math.abs(a - b) <= tol * Math.max(1, Math.abs(b)), `${what}: ${a} vs ${b}`);
+  return { check, near };
 }

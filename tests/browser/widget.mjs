@@ -1,46 +1,48 @@
 // End-to-end checks of the widget (issue 4) in headless Chromium, on the built site (www/dist)
 // served under the strict CSP:
-//  - the bundle budgets (gzip: WebGPU ≤ 250 KB, not met yet, so a no-growth guard; WebGL2 ≤ 900 KB; JS glue included);
+//  - the bundle budgets (gzip: WebGPU ≤ 320 KB, WebGL2 ≤ 900 KB; the JS glue and the loader's modules included);
 //  - a page with two widgets renders both: pixel probes where the scenes put bars;
 //  - the Ex. 8.3 crank dragged with the mouse: the readout equals `rbkin analyze` at the
 //    crank angle reached (the CLI is the native build of the same core);
 //  - every overlay toggles and changes the picture; highlight() draws only what it names;
 //  - a broken scene shows its JSON path in its widget while the other widget keeps working;
 //  - the WebGL2 path (forced, and in a browser without WebGPU) and the WebGPU path (with the
-//    flags of ../shared/toolchain/NOTES.md) both draw;
+//    flags that WebGPU needs headless (see lib.mjs)) both draw;
 //  - keyboard: the arrow keys move the driver, focus is visible.
-//   node tests/browser/widget.mjs        (needs www/dist and target/release/rbkin)
+//   node --test tests/browser/widget.mjs   (needs www/dist and target/release/rbkin)
+import { test, describe, before, after } from "node:test";
 import { execFileSync } from "node:child_process";
 import { readFileSync, writeFileSync, mkdirSync } from "node:fs";
 import { gzipSync } from "node:zlib";
 import { join } from "node:path";
-import { serve, launch, watchErrors, tally, dist, root } from "./lib.mjs";
+import { serve, launch, watchErrors, checks, dist, root } from "./lib.mjs";
 import { decodePng } from "./png.mjs";
 
-const t = tally("widget");
 const shots = "/tmp/rbkin-shots";
 mkdirSync(shots, { recursive: true });
 const rbkin = process.env.RBKIN_CLI ?? join(root, "target/release/rbkin");
 
 // ---- bundle budgets ---------------------------------------------------------------------
-const gz = (f) => gzipSync(readFileSync(join(dist, f)), { level: 9 }).length;
-const sizes = {};
-for (const b of ["webgpu", "webgl"]) {
-  const js = gz(`pkg/rbkin-web-${b}.js`), wasm = gz(`pkg/rbkin-web-${b}_bg.wasm`), loader = gz("js/rbkin.js");
-  sizes[b] = { js, wasm, loader, total: js + wasm + loader };
-}
-console.log("bundle sizes, gzip -9 bytes:", JSON.stringify(sizes));
-// Issue 4's budgets are 250 KB (WebGPU) and 900 KB (WebGL2). The WebGL2 one is met (751.9 KB
-// in session 8) and is enforced here; the WebGPU one is NOT met yet (see BENCHMARKS.md,
-// "Bundle sizes"), and until it is, its guard keeps the bundle from growing much past what
-// was measured in session 8 (294.1 KB).
-const BUDGET = { webgpu: 250, webgl: 900 }, GUARD = { webgpu: 300, webgl: 900 };
-for (const b of ["webgpu", "webgl"]) {
-  const kb = sizes[b].total / 1024;
-  console.log(`${b}: ${kb.toFixed(1)} KB gzip; issue budget ${BUDGET[b]} KB ${kb <= BUDGET[b] ? "met" : `NOT met (${(kb - BUDGET[b]).toFixed(1)} KB over)`}`);
-  t.check(kb <= GUARD[b], `${b} bundle ${kb.toFixed(1)} KB ≤ ${GUARD[b]} KB (${GUARD[b] === BUDGET[b] ? "the budget" : "no growth"})`);
-}
-t.check(sizes.webgpu.total < sizes.webgl.total / 2, "the WebGPU bundle is less than half the WebGL2 one (the split pays)");
+test("bundle budgets", async (tc) => {
+  const t = checks(tc);
+  const gz = (f) => gzipSync(readFileSync(join(dist, f)), { level: 9 }).length;
+  const sizes = {};
+  for (const b of ["webgpu", "webgl"]) {
+    const js = gz(`pkg/rbkin-web-${b}.js`), wasm = gz(`pkg/rbkin-web-${b}_bg.wasm`), loader = gz("js/rbkin.js") + gz("js/overlays.js");
+    sizes[b] = { js, wasm, loader, total: js + wasm + loader };
+  }
+  console.log("bundle sizes, gzip -9 bytes:", JSON.stringify(sizes));
+  // The budgets every capability must stay inside (issue 20): 320 KB (WebGPU) and 900 KB
+  // (WebGL2), wasm + JS glue + the loader's modules, gzip -9.
+  const BUDGET = { webgpu: 320, webgl: 900 }, GUARD = BUDGET;
+  for (const b of ["webgpu", "webgl"]) {
+    const kb = sizes[b].total / 1024;
+    console.log(`${b}: ${kb.toFixed(1)} KB gzip; issue budget ${BUDGET[b]} KB ${kb <= BUDGET[b] ? "met" : `NOT met (${(kb - BUDGET[b]).toFixed(1)} KB over)`}`);
+    await t.check(kb <= GUARD[b], `${b} bundle ${kb.toFixed(1)} KB ≤ ${GUARD[b]} KB (${GUARD[b] === BUDGET[b] ? "the budget" : "no growth"})`);
+  }
+  await t.check(sizes.webgpu.total < sizes.webgl.total / 2, "the WebGPU bundle is less than half the WebGL2 one (the split pays)");
+  writeFileSync(join(shots, "bundle-sizes.json"), JSON.stringify(sizes, null, 1));
+});
 
 const TWO = `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>two widgets</title>
 <script type="module" src="js/rbkin.js"></script>
@@ -52,7 +54,9 @@ const TWO = `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>t
 // A phone-width page: one figure across the whole width.
 const PHONE = `<!doctype html><html lang="en"><head><meta charset="utf-8"><meta name="viewport" content="width=device-width, initial-scale=1">
 <title>phone</title><script type="module" src="js/rbkin.js"></script></head><body style="margin:0"></body></html>`;
-const server = await serve(dist, { extra: { "/two.html": { body: TWO }, "/phone.html": { body: PHONE } } });
+let server;
+before(async () => { server = await serve(dist, { extra: { "/two.html": { body: TWO }, "/phone.html": { body: PHONE } } }); });
+after(async () => { await server?.close(); });
 
 const BODY = [0x1f, 0x4e, 0x79], BG = [0xfb, 0xfa, 0xf6];
 const near = (rgb, want, tol) => rgb.every((v, k) => Math.abs(v - want[k]) <= tol);
@@ -92,32 +96,36 @@ async function canvasPixels(page, id) {
 }
 const differs = (a, b) => a.filter((v, i) => v !== b[i]).length;
 
-async function probeBars(page, label, backendWant) {
+async function probeBars(t, page, label, backendWant) {
   const info = await page.evaluate(() => ["w83", "w81"].map((id) => { const e = document.getElementById(id); return { backend: e.dataset.backend, wgpu: e.widget.backend() }; }));
-  t.check(info.every((i) => i.backend === backendWant.js && i.wgpu === backendWant.wgpu), `${label}: both widgets on ${backendWant.js} (${JSON.stringify(info)})`);
+  await t.check(info.every((i) => i.backend === backendWant.js && i.wgpu === backendWant.wgpu), `${label}: both widgets on ${backendWant.js} (${JSON.stringify(info)})`);
   await page.waitForTimeout(100);
   const img = await shot(page, `widget-${label}.png`);
   const bars = { AB: [-0.05, 0.0], BD: [0.0, -0.075], DE: [0.04, -0.12] };
   const p = await where(page, "w83", Object.values(bars));
-  Object.keys(bars).forEach((k, i) => t.check(probe(img, p[i], BODY), `${label}: Ex. 8.3 bar ${k} drawn at its midpoint ${p[i].map(Math.round)} (${img.pixel(...p[i].map(Math.round))})`));
+  for (const [i, k] of Object.keys(bars).entries()) await t.check(probe(img, p[i], BODY), `${label}: Ex. 8.3 bar ${k} drawn at its midpoint ${p[i].map(Math.round)} (${img.pixel(...p[i].map(Math.round))})`);
   const [empty] = await where(page, "w83", [[0.05, -0.03]]);
-  t.check(probe(img, empty, BG, 8, 0), `${label}: Ex. 8.3 background between the bars (${img.pixel(...empty.map(Math.round))})`);
+  await t.check(probe(img, empty, BG, 8, 0), `${label}: Ex. 8.3 background between the bars (${img.pixel(...empty.map(Math.round))})`);
   const w81 = { "rim top": [0, 0.6], "bar OA": [-0.0866, 0.35] };
   const p81 = await where(page, "w81", Object.values(w81));
-  Object.keys(w81).forEach((k, i) => t.check(probe(img, p81[i], BODY, 80), `${label}: Ex. 8.1 ${k} drawn (${img.pixel(...p81[i].map(Math.round))})`));
+  for (const [i, k] of Object.keys(w81).entries()) await t.check(probe(img, p81[i], BODY, 80), `${label}: Ex. 8.1 ${k} drawn (${img.pixel(...p81[i].map(Math.round))})`);
 }
 
 // ---- WebGL2 (a browser without WebGPU: --disable-gpu) -------------------------------------
-{
-  const browser = await launch();
-  try {
+describe("WebGL2 (a browser without WebGPU: --disable-gpu)", () => {
+  let browser;
+  before(async () => { browser = await launch(); });
+  after(async () => { await browser?.close(); });
+
+  test("two widgets: drawing, a broken scene, dragging, overlays, highlight, keyboard, a panic", async (tc) => {
+    const t = checks(tc);
     const { page, errors, firstFrame } = await open(browser);
     console.log(`first frame of both widgets ${firstFrame} ms after navigation (WebGL2, headless, software GL)`);
-    await probeBars(page, "webgl2", { js: "webgl2", wgpu: "Gl" });
+    await probeBars(t, page, "webgl2", { js: "webgl2", wgpu: "Gl" });
 
     // The broken scene: its problem with its JSON path, in its own widget.
     const broken = await page.evaluate(() => { const e = document.getElementById("broken"); return e.widget?.message() ?? e.shadowRoot.textContent; });
-    t.check(/\$\.bodies\[0\]\.points/.test(broken ?? ""), `broken scene shows its JSON path: ${JSON.stringify(broken)}`);
+    await t.check(/\$\.bodies\[0\]\.points/.test(broken ?? ""), `broken scene shows its JSON path: ${JSON.stringify(broken)}`);
 
     // Drag B of Ex. 8.3 with the mouse to about 60° on the crank circle (AB = 0.1 m about A).
     const target = [-0.1 + 0.1 * Math.cos(Math.PI / 3), 0.1 * Math.sin(Math.PI / 3)];
@@ -132,25 +140,25 @@ async function probeBars(page, label, backendWant) {
     await page.mouse.up();
     const r = await page.evaluate(() => document.getElementById("w83").report());
     const phi = r.bodies.AB.angle;
-    t.check(Math.abs(phi - Math.PI / 3) < 0.03, `drag: crank AB at ${((phi * 180) / Math.PI).toFixed(2)}° (target 60°)`);
+    await t.check(Math.abs(phi - Math.PI / 3) < 0.03, `drag: crank AB at ${((phi * 180) / Math.PI).toFixed(2)}° (target 60°)`);
     // The crank turns at 3 rad/s from 0: the CLI's state at t = φ/3 is the same pose.
     const cli = JSON.parse(execFileSync(rbkin, ["analyze", join(root, "www/scenes/lecture/ex8-3.json"), "--t", String(phi / 3), "--json"], { encoding: "utf8" }));
     for (const b of ["AB", "BD", "DE"]) {
-      for (const k of ["omega", "alpha", "angle"]) t.near(r.bodies[b][k], cli.bodies[b][k], 1e-7, `drag vs rbkin analyze: ${b}.${k}`);
+      for (const k of ["omega", "alpha", "angle"]) await t.near(r.bodies[b][k], cli.bodies[b][k], 1e-7, `drag vs rbkin analyze: ${b}.${k}`);
     }
-    for (const p of ["BD.D", "DE.D", "AB.B"]) t.near(r.points[p].speed, cli.points[p].speed, 1e-7, `drag vs rbkin analyze: |v_${p}|`);
+    for (const p of ["BD.D", "DE.D", "AB.B"]) await t.near(r.points[p].speed, cli.points[p].speed, 1e-7, `drag vs rbkin analyze: |v_${p}|`);
     // The readout shows the selected point (B, grabbed by the drag) live.
     const readout = await page.evaluate(() => document.getElementById("w83").shadowRoot.querySelector(".readout").textContent);
-    t.check(/Point AB · B|Point BD · B/.test(readout) && readout.includes(r.points["AB.B"].speed.toPrecision(4).replace(/0+$/, "").replace(/\.$/, "")), `readout shows the dragged point: ${readout.slice(0, 120)}`);
+    await t.check(/Point AB · B|Point BD · B/.test(readout) && readout.includes(r.points["AB.B"].speed.toPrecision(4).replace(/0+$/, "").replace(/\.$/, "")), `readout shows the dragged point: ${readout.slice(0, 120)}`);
     // The other widget is untouched and still works.
     const d81 = await page.evaluate(() => document.getElementById("w81").widget.drag_point("A", -0.2, 0.4));
-    t.check(Number.isFinite(d81), `Ex. 8.1 still drags after the other widgets' drag and error (distance left ${d81})`);
+    await t.check(Number.isFinite(d81), `Ex. 8.1 still drags after the other widgets' drag and error (distance left ${d81})`);
 
     // An unreachable drag: the nearest pose, never NaN.
     const far = await page.evaluate(() => { const w = document.getElementById("w83"); const d = w.widget.drag_point("AB.B", 5, 5); return { d, r: w.report() }; });
     const finite = Object.values(far.r.bodies).every((b) => [b.angle, b.omega, b.alpha, ...b.position].every(Number.isFinite));
     const ab = Math.hypot(far.r.points["AB.B"].position[0] + 0.1, far.r.points["AB.B"].position[1]);
-    t.check(far.d > 1 && finite && Math.abs(ab - 0.1) < 1e-9, `unreachable drag keeps a valid pose: finite, |AB| = ${ab} (distance left ${far.d.toFixed(3)} m)`);
+    await t.check(far.d > 1 && finite && Math.abs(ab - 0.1) < 1e-9, `unreachable drag keeps a valid pose: finite, |AB| = ${ab} (distance left ${far.d.toFixed(3)} m)`);
     await page.evaluate(() => document.getElementById("w83").reset());
 
     // Every overlay toggles and changes the picture.
@@ -172,16 +180,16 @@ async function probeBars(page, label, backendWant) {
       // Point names are DOM labels, not canvas pixels: switching them off hides every one of
       // them, switching them on shows more.
       const labelsOk = () => (wasOn ? labelsBefore > 0 && labelsChanged === 0 : labelsChanged > labelsBefore);
-      t.check(isOn === !wasOn && (name === "labels" ? labelsOk() : changed > 20), `overlay ${name}: ${wasOn} → ${isOn}, ${changed} sampled pixels changed${labelsChanged !== null ? `, labels shown ${labelsBefore} → ${labelsChanged}` : ""}`);
+      await t.check(isOn === !wasOn && (name === "labels" ? labelsOk() : changed > 20), `overlay ${name}: ${wasOn} → ${isOn}, ${changed} sampled pixels changed${labelsChanged !== null ? `, labels shown ${labelsBefore} → ${labelsChanged}` : ""}`);
       await shot(page, `widget-overlay-${name}.png`);
       await page.locator(box).click();
     }
     // highlight(): only the named vectors, with their values.
     const unknown = await page.evaluate(() => document.getElementById("w83").highlight(["v:B", "vrel:D/B", "omega:BD", "v:Nope"]));
-    t.check(JSON.stringify(unknown) === JSON.stringify(["v:Nope"]), `highlight reports names it cannot draw: ${JSON.stringify(unknown)}`);
+    await t.check(JSON.stringify(unknown) === JSON.stringify(["v:Nope"]), `highlight reports names it cannot draw: ${JSON.stringify(unknown)}`);
     await page.waitForTimeout(120);
     const hl = await page.evaluate(() => [...document.getElementById("w83").shadowRoot.querySelectorAll(".rbkin-label")].filter((e) => e.style.display !== "none").map((e) => e.textContent));
-    t.check(hl.some((s) => s.startsWith("v_B =")) && hl.some((s) => s.startsWith("v_D/B =")) && hl.some((s) => s.startsWith("ω_BD =")), `highlight labels: ${hl.join(" | ")}`);
+    await t.check(hl.some((s) => s.startsWith("v_B =")) && hl.some((s) => s.startsWith("v_D/B =")) && hl.some((s) => s.startsWith("ω_BD =")), `highlight labels: ${hl.join(" | ")}`);
     await shot(page, "widget-highlight.png");
     await page.evaluate(() => document.getElementById("w83").highlight([]));
 
@@ -193,33 +201,36 @@ async function probeBars(page, label, backendWant) {
     await page.keyboard.press("ArrowRight");
     await page.waitForTimeout(60);
     const a1 = await page.evaluate(() => document.getElementById("w83").report().bodies.AB.angle);
-    t.near(a1 - a0, 2 * 3 / 30, 1e-6, "two → presses turn the crank by 2 × ω/30 s");
+    await t.near(a1 - a0, 2 * 3 / 30, 1e-6, "two → presses turn the crank by 2 × ω/30 s");
     const outline = await page.evaluate(() => getComputedStyle(document.getElementById("w83").shadowRoot.querySelector("canvas")).outlineStyle);
-    t.check(outline !== "none", `focused canvas shows an outline (${outline})`);
+    await t.check(outline !== "none", `focused canvas shows an outline (${outline})`);
     const live = await page.evaluate(() => document.getElementById("w83").shadowRoot.querySelector("[aria-live]").textContent);
-    t.check(/ω_BD = [\d.]+ rad\/s (clockwise|counter-clockwise)/.test(live), `live description: ${live}`);
+    await t.check(/ω_BD = [\d.]+ rad\/s (clockwise|counter-clockwise)/.test(live), `live description: ${live}`);
     await shot(page, "widget-keyboard.png");
-    t.check(errors.length === 0, `no page errors, WebGL2 (${errors.join(" | ")})`);
+    await t.check(errors.length === 0, `no page errors, WebGL2 (${errors.join(" | ")})`);
 
     // A panic (a bug) in one widget: its message shows in that widget, the call fails
     // without taking the page down, and the other widget goes on drawing and dragging.
     const thrown = await page.evaluate(() => { try { document.getElementById("w81").widget.__panicForTest(); return "returned"; } catch (e) { return String(e); } });
     const shown = await page.evaluate(() => { const e = document.getElementById("w81"); return { text: e.widget.message(), fatal: e.shadowRoot.querySelector("[data-fatal]")?.getAttribute("data-fatal") }; });
-    t.check(thrown !== "returned" && /^rbkin: internal error: a panic requested by the test hook/.test(shown.text ?? "") && shown.fatal === "1",
+    await t.check(thrown !== "returned" && /^rbkin: internal error: a panic requested by the test hook/.test(shown.text ?? "") && shown.fatal === "1",
       `a panic shows in its own widget: ${JSON.stringify(shown)} (the call threw ${thrown.slice(0, 60)})`);
     const later = await page.evaluate(() => { try { return String(document.getElementById("w81").widget.drag_point("A", 0, 0.3)); } catch (e) { return String(e); } });
-    t.check(/busy or broken/.test(later), `the panicked widget refuses further calls with a message: ${later}`);
+    await t.check(/busy or broken/.test(later), `the panicked widget refuses further calls with a message: ${later}`);
     const f0 = await page.evaluate(() => document.getElementById("w83").widget.frames());
     const dAfter = await page.evaluate(() => document.getElementById("w83").widget.drag_point("AB.B", -0.05, 0.1 * Math.sin(Math.PI / 3)));
     await page.waitForTimeout(250);
     const f1 = await page.evaluate(() => document.getElementById("w83").widget.frames());
-    t.check(Number.isFinite(dAfter) && dAfter < 1e-6 && f1 > f0, `after the panic the other widget still drags (distance left ${dAfter}) and draws (frames ${f0} → ${f1})`);
+    await t.check(Number.isFinite(dAfter) && dAfter < 1e-6 && f1 > f0, `after the panic the other widget still drags (distance left ${dAfter}) and draws (frames ${f0} → ${f1})`);
     await shot(page, "widget-panic.png");
     await page.close();
+  });
 
-    // A simulated scene (Ex. 9.4: a bar on a pin with a torsion spring). Paused, a drag
-    // poses it: t back to 0, the bar at the dragged angle, at rest. Playing, the dragged
-    // point is pulled toward the target by a spring while the simulation runs.
+  // A simulated scene (Ex. 9.4: a bar on a pin with a torsion spring). Paused, a drag
+  // poses it: t back to 0, the bar at the dragged angle, at rest. Playing, the dragged
+  // point is pulled toward the target by a spring while the simulation runs.
+  test("a simulated scene: a paused drag poses it, a running drag pulls it", async (tc) => {
+    const t = checks(tc);
     {
       const dyn = await browser.newPage({ viewport: { width: 700, height: 600 } });
       const derr = watchErrors(dyn);
@@ -228,28 +239,31 @@ async function probeBars(page, label, backendWant) {
       await dyn.waitForFunction(() => document.getElementById("d")?.widget?.frames() > 1, null, { timeout: 60000 });
       const th = Math.PI / 6; // 30° from hanging down, toward +x
       const posed = await dyn.evaluate((th) => { const e = document.getElementById("d"); e.widget.drag_point("bar.E", 1.2 * Math.sin(th), -1.2 * Math.cos(th)); return e.report(); }, th);
-      t.check(posed.t === 0 && Math.abs(posed.bodies.bar.angle - th) < 1e-6 && Math.abs(posed.bodies.bar.omega) < 1e-12, `simulated scene, paused drag: poses at t = ${posed.t}, angle ${posed.bodies.bar.angle.toFixed(6)} (want ${th.toFixed(6)}), ω = ${posed.bodies.bar.omega}`);
+      await t.check(posed.t === 0 && Math.abs(posed.bodies.bar.angle - th) < 1e-6 && Math.abs(posed.bodies.bar.omega) < 1e-12, `simulated scene, paused drag: poses at t = ${posed.t}, angle ${posed.bodies.bar.angle.toFixed(6)} (want ${th.toFixed(6)}), ω = ${posed.bodies.bar.omega}`);
       await dyn.evaluate(() => document.getElementById("d").play());
       await dyn.waitForTimeout(300);
       const free = await dyn.evaluate(() => document.getElementById("d").report());
-      t.check(free.t > 0.05 && Math.abs(free.bodies.bar.omega) > 1e-3, `simulated scene plays from the posed start (t = ${free.t.toFixed(3)} s, ω = ${free.bodies.bar.omega.toFixed(3)})`);
+      await t.check(free.t > 0.05 && Math.abs(free.bodies.bar.omega) > 1e-3, `simulated scene plays from the posed start (t = ${free.t.toFixed(3)} s, ω = ${free.bodies.bar.omega.toFixed(3)})`);
       const goal = [1.2 * Math.sin(Math.PI / 3), -1.2 * Math.cos(Math.PI / 3)];
       const d0 = Math.hypot(free.points["bar.E"].position[0] - goal[0], free.points["bar.E"].position[1] - goal[1]);
       for (let k = 0; k < 60; k++) await dyn.evaluate((g) => new Promise((res) => { document.getElementById("d").widget.drag_point("bar.E", g[0], g[1]); requestAnimationFrame(res); }), goal);
       const pulled = await dyn.evaluate(() => document.getElementById("d").report());
       const d1 = Math.hypot(pulled.points["bar.E"].position[0] - goal[0], pulled.points["bar.E"].position[1] - goal[1]);
-      t.check(pulled.t > free.t && d1 < 0.5 * d0, `running drag pulls E toward the target: ${d0.toFixed(3)} m → ${d1.toFixed(3)} m while t goes ${free.t.toFixed(2)} → ${pulled.t.toFixed(2)} s`);
+      await t.check(pulled.t > free.t && d1 < 0.5 * d0, `running drag pulls E toward the target: ${d0.toFixed(3)} m → ${d1.toFixed(3)} m while t goes ${free.t.toFixed(2)} → ${pulled.t.toFixed(2)} s`);
       const len = Math.hypot(...pulled.points["bar.E"].position);
-      t.near(len, 1.2, 1e-7, "the pin holds while pulled (|OE|)");
+      await t.near(len, 1.2, 1e-7, "the pin holds while pulled (|OE|)");
       await dyn.evaluate(() => { const e = document.getElementById("d"); e.widget.end_drag(); e.pause(); });
       const back = await dyn.evaluate(() => { const e = document.getElementById("d"); e.setTime(0.1); return e.report(); });
-      t.check(Math.abs(back.t - 0.1) < 1e-9, `scrubbing back in a simulated scene re-simulates from the start pose (t = ${back.t})`);
-      t.check(derr.length === 0, `no page errors, simulated scene (${derr.join(" | ")})`);
+      await t.check(Math.abs(back.t - 0.1) < 1e-9, `scrubbing back in a simulated scene re-simulates from the start pose (t = ${back.t})`);
+      await t.check(derr.length === 0, `no page errors, simulated scene (${derr.join(" | ")})`);
       await dyn.close();
     }
+  });
 
-    // At phone width the centre of BD in Ex. 8.3 lies far outside the canvas: its label is
-    // pinned inside the right edge with an arrow towards it, and every label stays inside.
+  // At phone width the centre of BD in Ex. 8.3 lies far outside the canvas: its label is
+  // pinned inside the right edge with an arrow towards it, and every label stays inside.
+  test("phone width: the labels of Ex. 8.3 stay inside the canvas", async (tc) => {
+    const t = checks(tc);
     {
       const phone = await browser.newPage({ viewport: { width: 375, height: 700 }, deviceScaleFactor: 2 });
       await phone.goto(`${server.url}/phone.html`);
@@ -264,9 +278,9 @@ async function probeBars(page, label, backendWant) {
         });
       });
       const bd = ls.find((l) => l.text.endsWith("IC BD"));
-      t.check(bd?.text === "→ IC BD" && bd.inside, `phone width: the far centre of BD is labelled inside the right edge (${JSON.stringify(bd)})`);
+      await t.check(bd?.text === "→ IC BD" && bd.inside, `phone width: the far centre of BD is labelled inside the right edge (${JSON.stringify(bd)})`);
       const out = ls.filter((l) => !l.inside).map((l) => l.text);
-      t.check(ls.length >= 8 && out.length === 0, `phone width: all ${ls.length} labels inside the canvas (outside: ${out.join(", ")})`);
+      await t.check(ls.length >= 8 && out.length === 0, `phone width: all ${ls.length} labels inside the canvas (outside: ${out.join(", ")})`);
       // No two labels on top of each other (the Kennedy pole numbers at B and D sit beside the
       // pins' names, not on them).
       const clash = [];
@@ -274,37 +288,36 @@ async function probeBars(page, label, backendWant) {
         const [a, b] = [ls[i].box, ls[j].box];
         if (Math.min(a[2], b[2]) - Math.max(a[0], b[0]) > 1 && Math.min(a[3], b[3]) - Math.max(a[1], b[1]) > 1) clash.push(`${ls[i].text}/${ls[j].text}`);
       }
-      t.check(clash.length === 0, `phone width: no labels overlap (${clash.join(", ")})`);
+      await t.check(clash.length === 0, `phone width: no labels overlap (${clash.join(", ")})`);
       await phone.screenshot({ path: join(shots, "phone-ic-8-3.png") });
       await phone.close();
     }
+  });
 
-    // Forced WebGL2 in the same browser.
+  // Forced WebGL2 in the same browser.
+  test("forced WebGL2 (?backend=webgl2)", async (tc) => {
+    const t = checks(tc);
     const forced = await open(browser, "?backend=webgl2");
-    await probeBars(forced.page, "webgl2-forced", { js: "webgl2", wgpu: "Gl" });
+    await probeBars(t, forced.page, "webgl2-forced", { js: "webgl2", wgpu: "Gl" });
     await forced.page.close();
-  } finally {
-    await browser.close();
-  }
-}
+  });
+});
 
 // ---- WebGPU (SwiftShader Vulkan) ---------------------------------------------------------
-{
-  const browser = await launch({ webgpu: true });
-  try {
+describe("WebGPU (SwiftShader Vulkan)", () => {
+  let browser;
+  before(async () => { browser = await launch({ webgpu: true }); });
+  after(async () => { await browser?.close(); });
+
+  test("both widgets draw and drag on WebGPU; forced WebGL2 under the WebGPU flags", async (tc) => {
+    const t = checks(tc);
     const { page, errors, firstFrame } = await open(browser);
     console.log(`first frame of both widgets ${firstFrame} ms after navigation (WebGPU, SwiftShader)`);
-    await probeBars(page, "webgpu", { js: "webgpu", wgpu: "BrowserWebGpu" });
+    await probeBars(t, page, "webgpu", { js: "webgpu", wgpu: "BrowserWebGpu" });
     const d = await page.evaluate(() => document.getElementById("w83").widget.drag_point("AB.B", -0.05, 0.1 * Math.sin(Math.PI / 3)));
-    t.check(d < 1e-6, `WebGPU: drag reaches the target (distance left ${d})`);
-    t.check(errors.length === 0, `no page errors, WebGPU (${errors.join(" | ")})`);
+    await t.check(d < 1e-6, `WebGPU: drag reaches the target (distance left ${d})`);
+    await t.check(errors.length === 0, `no page errors, WebGPU (${errors.join(" | ")})`);
     const forced = await open(browser, "?backend=webgl2");
-    await probeBars(forced.page, "webgl2-under-webgpu-flags", { js: "webgl2", wgpu: "Gl" });
-  } finally {
-    await browser.close();
-  }
-}
-
-writeFileSync(join(shots, "bundle-sizes.json"), JSON.stringify(sizes, null, 1));
-await server.close();
-t.done();
+    await probeBars(t, forced.page, "webgl2-under-webgpu-flags", { js: "webgl2", wgpu: "Gl" });
+  });
+});

@@ -35,8 +35,69 @@
 //                                                scalar and a scalar or a vector)
 //   eq                                            1 if the two arguments are equal, else 0
 //   vec                                           [a, b]
+// @ts-check
 
-/** Reads `pointer` (RFC 6901, plus `key=value` segments selecting array elements) in `doc`. */
+/** @typedef {import("./types/report").Report} Report */
+/** A value of the language: a number, a vector [x, y], a string, or whatever a pointer reads. @typedef {any} Value */
+/**
+ * An expression of the answer spec language (above); written by hand in the example files.
+ * (An array holds expressions: a JSDoc type alias cannot refer to itself.)
+ * @typedef {number | string | ExprNode | Array<any>} Expr
+ */
+/**
+ * @typedef {object} ExprNode
+ * @property {string} [path] @property {string} [path2] @property {string} [q]
+ * @property {string} [scene] @property {Value} [default]
+ * @property {string} [fn] @property {Expr[]} [args]
+ */
+/**
+ * `{ "fn": "solve", … }`: the value at `param` that brings `target` to `goal`.
+ * @typedef {object} SolveNode
+ * @property {"solve"} fn @property {string} param @property {Expr} target @property {number} goal
+ * @property {[number, number]} [guess] @property {number} [tol] @property {number} [iterations] @property {number} [accept]
+ */
+/**
+ * A state to solve: at a time or at an event, optionally on an edited scene.
+ * @typedef {{ t?: number, event?: string, edit?: Record<string, unknown> }} Query
+ */
+/**
+ * A given a student may change.
+ * @typedef {object} Param
+ * @property {string} [id] @property {string} label @property {string} [unit]
+ * @property {string} pointer @property {number} [scale] @property {[string, number][]} [also]
+ * @property {number} [min] @property {number} [max] @property {number} [step]
+ */
+/**
+ * @typedef {object} AnswerSpec
+ * @property {string} name @property {string} label @property {string} [unit]
+ * @property {Expr} value @property {number} [scale]
+ * @property {string | null} [lecture] @property {string} [agree] @property {string} [note]
+ */
+/**
+ * An example file (www/examples/ex*.json), as far as this module and the page read it.
+ * @typedef {object} Example
+ * @property {string} id @property {string} title @property {number} chapter @property {string} scene
+ * @property {string[]} given @property {string[]} find
+ * @property {Query} query @property {Record<string, Query>} [queries]
+ * @property {Param[]} [params] @property {AnswerSpec[]} answers
+ * @property {{ text: string, overlays: string[], highlight: string[] }[]} steps
+ * @property {{ q: string, label: string }[]} [kinetics] @property {string[]} [overlays]
+ */
+/** The caller's solver: a report, null when an event never happens; may throw. @typedef {(sceneText: string, query: { t?: number, event?: string }) => Report | null | Promise<Report | null>} Analyze */
+/**
+ * @typedef {object} Context
+ * @property {Example} example @property {any} scene @property {Analyze} analyze
+ * @property {Record<string, Query>} states
+ * @property {(q?: string) => Promise<Report>} report
+ */
+/** @typedef {{ name: string, label: string, unit: string | undefined, value: Value, error: string | null }} AnswerResult */
+
+/**
+ * Reads `pointer` (RFC 6901, plus `key=value` segments selecting array elements) in `doc`.
+ * @param {any} doc
+ * @param {string} pointer
+ * @returns {any}
+ */
 export function getPointer(doc, pointer) {
   if (pointer === "" || pointer === "/") return doc;
   if (!pointer.startsWith("/")) throw new Error(`pointer ${JSON.stringify(pointer)} must start with /`);
@@ -62,7 +123,12 @@ export function getPointer(doc, pointer) {
   return cur;
 }
 
-/** Sets `pointer` (plain RFC 6901) in `doc` to `value`, in place. */
+/**
+ * Sets `pointer` (plain RFC 6901) in `doc` to `value`, in place.
+ * @param {any} doc
+ * @param {string} pointer
+ * @param {unknown} value
+ */
 export function setPointer(doc, pointer, value) {
   const segs = pointer.slice(1).split("/").map((s) => s.replace(/~1/g, "/").replace(/~0/g, "~"));
   let cur = doc;
@@ -75,7 +141,13 @@ export function setPointer(doc, pointer, value) {
   cur[last] = value;
 }
 
-/** A deep copy of a scene object with `edit` ({pointer: value}) applied. */
+/**
+ * A deep copy of a scene object with `edit` ({pointer: value}) applied.
+ * @template T
+ * @param {T} scene
+ * @param {Record<string, unknown>} [edit]
+ * @returns {T}
+ */
 export function edited(scene, edit = {}) {
   const copy = structuredClone(scene);
   for (const [p, v] of Object.entries(edit)) setPointer(copy, p, structuredClone(v));
@@ -86,6 +158,11 @@ export function edited(scene, edit = {}) {
  * The scene with the example's parameters set: `values` maps a param's index (or its `id`)
  * to the value a student typed, in the param's display unit. A param writes
  * `value × scale` at `pointer` and `value × s` at each `[pointer, s]` of `also`.
+ * @template T
+ * @param {Example} example
+ * @param {T} scene
+ * @param {Record<string, unknown>} values
+ * @returns {T}
  */
 export function withParams(example, scene, values) {
   const s = structuredClone(scene);
@@ -100,20 +177,28 @@ export function withParams(example, scene, values) {
   return s;
 }
 
-/** The value a param has in `scene`, in its display unit. */
+/**
+ * The value a param has in `scene`, in its display unit.
+ * @param {Param} param
+ * @param {any} scene
+ * @returns {number}
+ */
 export function paramValue(param, scene) {
   return getPointer(scene, param.pointer) / (param.scale ?? 1);
 }
 
+/** @param {unknown} v @param {string} what @returns {number} */
 const num = (v, what) => {
   if (typeof v !== "number" || !Number.isFinite(v)) throw new Error(`${what}: ${JSON.stringify(v)} is not a finite number`);
   return v;
 };
+/** @param {unknown} v @param {string} what @returns {number[]} */
 const vec = (v, what) => {
   if (!Array.isArray(v) || v.length !== 2) throw new Error(`${what}: ${JSON.stringify(v)} is not a vector`);
   return v;
 };
 
+/** @type {Record<string, (...args: any[]) => Value>} */
 const FNS = {
   neg: (a) => (Array.isArray(a) ? [-a[0], -a[1]] : -num(a, "neg")),
   abs: (a) => Math.abs(num(a, "abs")),
@@ -147,9 +232,15 @@ export const FUNCTIONS = Object.keys(FNS).concat(["solve"]);
  * A context of evaluation: the example, the scene (object) it is evaluated on and the
  * caller's `analyze(sceneText, query)` (returns a report, null if an event never happens,
  * or throws). Reports are asked for once per state.
+ * @param {Example} example
+ * @param {any} scene
+ * @param {Analyze} analyze
+ * @returns {Context}
  */
 export function context(example, scene, analyze) {
+  /** @type {Map<string, Promise<Report>>} */
   const cache = new Map();
+  /** @type {Record<string, Query>} */
   const states = { main: example.query, ...(example.queries ?? {}) };
   return {
     example, scene, analyze, states,
@@ -164,12 +255,17 @@ export function context(example, scene, analyze) {
           return r;
         }));
       }
-      return cache.get(q);
+      return /** @type {Promise<Report>} */ (cache.get(q));
     },
   };
 }
 
-/** Evaluates expression `e` in context `ctx` (async: reports are solved on demand). */
+/**
+ * Evaluates expression `e` in context `ctx` (async: reports are solved on demand).
+ * @param {Expr} e
+ * @param {Context} ctx
+ * @returns {Promise<Value>}
+ */
 export async function evaluate(e, ctx) {
   if (typeof e === "number" || typeof e === "string") return e;
   if (Array.isArray(e)) return Promise.all(e.map((x) => evaluate(x, ctx)));
@@ -181,7 +277,7 @@ export async function evaluate(e, ctx) {
     if (e.path === undefined) throw new Error(`expression ${JSON.stringify(e)} has neither fn, path nor scene`);
     return getPointer(await ctx.report(e.q), e.path);
   }
-  if (e.fn === "solve") return solve(e, ctx);
+  if (e.fn === "solve") return solve(/** @type {SolveNode} */ (e), ctx);
   const f = FNS[e.fn];
   if (!f) throw new Error(`unknown function ${JSON.stringify(e.fn)}`);
   const args = e.args ?? [e.path, e.path2].filter((p) => p !== undefined).map((path) => ({ path, q: e.q }));
@@ -189,7 +285,13 @@ export async function evaluate(e, ctx) {
   return f(...(await Promise.all(args.map((a) => evaluate(a, ctx)))));
 }
 
+/**
+ * @param {SolveNode} e
+ * @param {Context} ctx
+ * @returns {Promise<number>}
+ */
 async function solve(e, ctx) {
+  /** @param {number} x */
   const at = async (x) => {
     const sub = context(ctx.example, edited(ctx.scene, { [e.param]: x }), ctx.analyze);
     return num(await evaluate(e.target, sub), "solve target") - e.goal;
@@ -212,12 +314,20 @@ async function solve(e, ctx) {
 /**
  * Every answer of `example` on `scene`: [{ name, label, unit, value, error }]. One failing
  * answer reports its error and leaves the others standing.
+ * @param {Example} example
+ * @param {any} scene
+ * @param {Analyze} analyze
+ * @returns {Promise<AnswerResult[]>}
  */
 export async function computeAnswers(example, scene, analyze) {
   return answersIn(context(example, scene, analyze));
 }
 
-/** computeAnswers in an existing context (its solved states are reused). */
+/**
+ * computeAnswers in an existing context (its solved states are reused).
+ * @param {Context} ctx
+ * @returns {Promise<AnswerResult[]>}
+ */
 export async function answersIn(ctx) {
   const example = ctx.example;
   return Promise.all((example.answers ?? []).map(async (a) => {
@@ -231,7 +341,11 @@ export async function answersIn(ctx) {
   }));
 }
 
-/** Formats `v` with `digits` significant digits, a true minus sign and no "-0". */
+/**
+ * Formats `v` with `digits` significant digits, a true minus sign and no "-0".
+ * @param {unknown} v
+ * @param {number} [digits]
+ */
 export function formatNumber(v, digits = 4) {
   if (typeof v !== "number") return String(v);
   if (!Number.isFinite(v)) return "—";
@@ -240,7 +354,13 @@ export function formatNumber(v, digits = 4) {
   return s.replace(/^-/, "−");
 }
 
-/** Does `value` round to the printed string `printed` (half a unit of its last digit)? */
+/**
+ * Does `value` round to the printed string `printed` (half a unit of its last digit)?
+ * Null when nothing is printed.
+ * @param {number} value
+ * @param {string | number | null | undefined} printed
+ * @returns {boolean | null}
+ */
 export function roundsTo(value, printed) {
   if (printed === null || printed === undefined) return null;
   const s = String(printed).trim();

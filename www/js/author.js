@@ -3,15 +3,18 @@
 // preview widget updated with setScene() whenever the text is valid, open / save a file,
 // and embed snippets with the scene packed into the link. The draft is kept in
 // localStorage. Scene text goes only to the widget, to textarea.value and to textContent.
+// @ts-check
 import { check } from "./rbkin.js";
 import { pack, attr, SITE, copyText, iframeSnippet } from "./share.js";
 
-const $ = (id) => document.getElementById(id);
-const source = $("source"), gutter = $("gutter"), status = $("status"), problemsEl = $("problems");
-const template = $("template"), file = $("file");
+/** An element of author.html (the page has every id used here). @param {string} id */
+const $ = (id) => /** @type {HTMLElement} */ (document.getElementById(id));
+const source = /** @type {HTMLTextAreaElement} */ ($("source")), gutter = $("gutter"), status = $("status"), problemsEl = $("problems");
+const template = /** @type {HTMLSelectElement} */ ($("template")), file = /** @type {HTMLInputElement} */ ($("file"));
 const DRAFT = "rbkin-author-draft";
 const DEFAULT = "scenes/concepts/c8-slider-crank.json";
 
+/** @type {[group: string, items: [path: string, label: string][]][]} */
 const TEMPLATES = [
   ["Kinematics: concepts", [
     ["scenes/concepts/c8-translation.json", "Plate on parallel links (translation)"],
@@ -40,15 +43,24 @@ const TEMPLATES = [
     .map((n) => [`scenes/lecture/ex${n}.json`, `Example ${n.replace("-", ".")}`])],
 ];
 
+/** @type {import("./rbkin.js").RbkinWidget | null} */
 let preview = null;
+/** @type {string | null} */
 let shown = null;     // text last given to the preview
 let seq = 0;
+/** @type {HTMLSpanElement[]} */
 let lines = [];       // gutter spans
+/** @type {Set<number>} */
 let errorLines = new Set();
 
 // ---------- JSON path → position ----------
-/** Start offset of every value (and key) by JSON path, `$.a.b[2]`, as far as the text parses. */
+/**
+ * Start offset of every value (and key) by JSON path, `$.a.b[2]`, as far as the text parses.
+ * @param {string} text
+ * @returns {Map<string, number>}
+ */
 export function indexPaths(text) {
+  /** @type {Map<string, number>} */
   const map = new Map();
   let i = 0;
   const ws = () => { while (i < text.length && " \t\n\r".includes(text[i])) i++; };
@@ -59,6 +71,7 @@ export function indexPaths(text) {
     i = j + 1;
     try { return JSON.parse(raw); } catch { return raw.slice(1, -1); }
   };
+  /** @param {string} path @param {number} depth @returns {void} */
   const value = (path, depth) => {
     if (depth > 200) throw new Error("deep");
     ws();
@@ -95,7 +108,13 @@ export function indexPaths(text) {
   return map;
 }
 
-/** Line (1-based) of a problem: its JSON path, or the "line L column C" of a parse error. */
+/**
+ * Line (1-based) of a problem: its JSON path, or the "line L column C" of a parse error.
+ * @param {string} text
+ * @param {string | null | undefined} path
+ * @param {string | null | undefined} message
+ * @returns {number}
+ */
 export function lineOf(text, path, message) {
   const m = /line (\d+)(?: column (\d+))?/.exec(message ?? "");
   if ((!path || path === "$") && m) return Number(m[1]);
@@ -128,6 +147,7 @@ function renderGutter() {
   gutter.scrollTop = source.scrollTop;
 }
 
+/** @param {number} line */
 function goToLine(line) {
   const text = source.value;
   let start = 0;
@@ -140,11 +160,13 @@ function goToLine(line) {
   renderGutter();
 }
 
+/** @param {string} text @param {string} [kind] */
 function setStatus(text, kind) {
   status.textContent = text;
   status.className = `status ${kind ?? ""}`;
 }
 
+/** @param {string} text @param {import("./types/rbkin-web").Problem[]} problems */
 function showProblems(text, problems) {
   problemsEl.replaceChildren();
   errorLines = new Set();
@@ -171,6 +193,7 @@ async function validate() {
   const text = source.value;
   const mine = ++seq;
   try { localStorage.setItem(DRAFT, text); } catch { /* storage off */ }
+  /** @type {{ ok: boolean, dof?: number | null, problems?: import("./types/rbkin-web").Problem[] }} */
   let res;
   try { res = await check(text); } catch (e) { res = { ok: false, problems: [{ path: "$", message: e.message }] }; }
   if (mine !== seq) return;
@@ -180,7 +203,7 @@ async function validate() {
     setStatus(`Valid scene${res.dof !== undefined ? `, ${res.dof} degree${res.dof === 1 ? "" : "s"} of freedom after drivers` : ""}.`, "ok");
     if (text !== shown) {
       shown = text;
-      try { preview.setScene(text); } catch (e) { setStatus(`The preview refused the scene: ${e.message}`, "bad"); }
+      try { /** @type {import("./rbkin.js").RbkinWidget} */ (preview).setScene(text); } catch (e) { setStatus(`The preview refused the scene: ${e.message}`, "bad"); }
     }
   } else {
     setStatus(`${problems.length} problem${problems.length === 1 ? "" : "s"} — the preview shows the last valid version.`, "bad");
@@ -194,6 +217,7 @@ function scheduleValidate() {
   timer = setTimeout(validate, 300);
 }
 
+/** @param {string} text */
 function setText(text) {
   source.value = text;
   source.scrollTop = 0;
@@ -217,6 +241,7 @@ function fillTemplates() {
   }
 }
 
+/** @param {string} path @returns {Promise<string>} */
 async function fetchText(path) {
   const r = await fetch(new URL(path, location.href));
   if (!r.ok) throw new Error(`${path}: HTTP ${r.status}`);
@@ -262,6 +287,7 @@ $("format").addEventListener("click", () => {
   catch (e) { setStatus(`Not valid JSON yet, so it cannot be tidied: ${e.message}`, "bad"); }
 });
 
+/** @param {string} title @param {string} text */
 function snippet(title, text) {
   const wrap = document.createElement("div");
   const h = document.createElement("h3");

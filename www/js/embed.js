@@ -3,24 +3,32 @@
 // the reader sees — overlays, time, the followed point — so the address bar (or the
 // "Copy link" button) always holds a link to this exact view. Scene text only ever goes to
 // the widget and to textContent.
+// @ts-check
 import { parseHash, buildHash, unpack, pack, activeOverlays, copyText, selectionName } from "./share.js";
 
-const $ = (id) => document.getElementById(id);
-const stage = $("embed-stage"), bar = document.querySelector(".embed-bar");
+/** An element of embed.html (the page has every id used here). @param {string} id */
+const $ = (id) => /** @type {HTMLElement} */ (document.getElementById(id));
+const stage = $("embed-stage"), bar = /** @type {HTMLElement} */ (document.querySelector(".embed-bar"));
 const titleEl = $("embed-title"), errorEl = $("embed-error"), statusEl = $("embed-status");
-const select = $("embed-select"), copyButton = $("embed-copy");
+const select = /** @type {HTMLSelectElement} */ ($("embed-select")), copyButton = $("embed-copy");
 
+/** @type {import("./rbkin.js").RbkinWidget | null} */
 let widget = null;
-let state = null;
+/** @type {ReturnType<typeof parseHash>} set first thing in start() */
+let state = /** @type {any} */ (null);
+/** @type {string | null} */
 let packed = null;       // the scene= value, kept as given (no re-compression on every change)
+/** @type {string | null} */
 let selected = null;
 
+/** @param {string} message */
 function fail(message) {
   errorEl.textContent = `This figure could not be shown: ${message}`;
   errorEl.hidden = false;
   titleEl.textContent = "rbkin figure";
 }
 
+/** @param {ReturnType<typeof parseHash>} s @returns {Promise<string>} */
 async function loadScene(s) {
   if (s.scene) { packed = s.scene; return unpack(s.scene); }
   if (s.src) {
@@ -59,6 +67,7 @@ function syncHash() {
   }, 250);
 }
 
+/** @param {import("./types/report").Report | null} report */
 function fillSelect(report) {
   if (!report) return;
   const names = [...Object.keys(report.points ?? {}), ...Object.keys(report.bodies ?? {})];
@@ -83,7 +92,7 @@ function widgetHeight() {
  *  height attribute is read once by the element, so the canvas is resized directly. */
 function fitHeight() {
   if (state.height) return;
-  const canvas = widget.shadowRoot?.querySelector("canvas");
+  const canvas = /** @type {import("./rbkin.js").RbkinWidget} */ (widget).shadowRoot?.querySelector("canvas");
   if (!canvas) return;
   const spare = innerHeight - document.documentElement.scrollHeight;
   if (Math.abs(spare) < 4) return;
@@ -142,12 +151,12 @@ copyButton.addEventListener("click", async () => {
   const url = location.href.split("#")[0] + "#" + currentHash();
   history.replaceState(null, "", "#" + currentHash());
   const ok = await copyText(url);
-  const label = copyButton.firstChild;
+  const label = /** @type {ChildNode} */ (copyButton.firstChild);
   label.nodeValue = ok ? "Link copied" : "Copy it below";
   statusEl.textContent = ok ? "Link to this view copied." : "The browser refused the clipboard; the link is selected in the box for copying by hand.";
   if (!ok) {
     // Inside a frame there is no address bar to copy from: offer the link in a box.
-    let box = document.getElementById("embed-link");
+    let box = /** @type {HTMLInputElement | null} */ (document.getElementById("embed-link"));
     if (!box) {
       box = document.createElement("input");
       box.id = "embed-link";
@@ -164,7 +173,7 @@ copyButton.addEventListener("click", async () => {
   setTimeout(() => { label.nodeValue = "Copy link"; }, 1800);
 });
 
-$("embed-open").href = new URL("index.html", location.href).href;
+/** @type {HTMLAnchorElement} */ ($("embed-open")).href = new URL("index.html", location.href).href;
 addEventListener("hashchange", () => {
   // A new scene or a hand-edited link: start again from the new hash.
   const next = parseHash(location.hash);

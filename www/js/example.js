@@ -3,11 +3,34 @@
 //
 // Scene text and data strings only ever reach the page through textContent (and KaTeX,
 // which builds its own DOM from the $…$ segments); nothing is parsed as HTML.
+// @ts-check
 import { context, answersIn, withParams, paramValue, formatNumber, roundsTo } from "./answers.js";
 // The theme and type-size buttons, the Embed dialog, and KaTeX for all text on the page.
 import { mathText, typeset } from "./textbook.js";
+import { OVERLAYS } from "./overlays.js";
 
-const $ = (id) => document.getElementById(id);
+/** @typedef {import("./answers.js").Example} Example */
+/** @typedef {import("./types/report").Report} Report */
+/** @typedef {typeof import("./rbkin.js")} RbkinModule */
+/** @typedef {import("./rbkin.js").RbkinWidget} RbkinWidget */
+
+/** An element of example.html (the page has every id used here). @param {string} id */
+const $ = (id) => /** @type {HTMLElement} */ (document.getElementById(id));
+/** The table of answers. */
+const answersTable = () => /** @type {HTMLTableElement} */ ($("answers"));
+/**
+ * The number box (or the slider) of param `i`.
+ * @param {number} i @param {"number" | "range"} [type]
+ */
+const paramInput = (i, type = "number") => /** @type {HTMLInputElement | null} */ ($("params").querySelector(`input[type=${type}][data-param="${i}"]`));
+/**
+ * An element: attributes (null, undefined and false left out; `class`; `dataset`) and children.
+ * @template {keyof HTMLElementTagNameMap} K
+ * @param {K} tag
+ * @param {Record<string, any>} [attrs]
+ * @param {(Node | string | null | undefined)[]} kids
+ * @returns {HTMLElementTagNameMap[K]}
+ */
 const h = (tag, attrs = {}, ...kids) => {
   const e = document.createElement(tag);
   for (const [k, v] of Object.entries(attrs)) {
@@ -23,28 +46,40 @@ const h = (tag, attrs = {}, ...kids) => {
 // ---------- page state ----------
 const params = new URLSearchParams(location.search);
 const wantedId = params.get("id");
-let example = null;        // the example file
+// (Typed as set: every function that reads `example` runs once start() has loaded it.)
+/** @type {Example} */
+let example = /** @type {any} */ (null);        // the example file
+/** @type {any} */
 let baseScene = null;      // the scene object as in the file
+/** @type {any} */
 let scene = null;          // the scene with the student's givens
+/** @type {RbkinWidget | null} */
 let widget = null;         // <rbkin-widget>
+/** @type {RbkinModule | null} */
 let rb = null;             // js/rbkin.js, once loaded
+/** @type {typeof import("./kinetics.js") | null} */
 let kin = null;            // js/kinetics.js, if present
+/** @type {(import("./answers.js").Context & { text: string }) | null} */
 let ctx = null;            // the answers' evaluation context for `scene`
 let solveSeq = 0;          // drops stale solves
 let selected = -1;         // the selected step
 
+/** @param {string} where @param {string} message */
 function showError(where, message) {
   const box = $(where);
   box.textContent = message;
   box.hidden = !message;
 }
 
+/** @param {string} url */
 async function fetchJSON(url) {
   const r = await fetch(url);
   if (!r.ok) throw new Error(`${url}: ${r.status} ${r.statusText}`);
   return r.json();
 }
 
+/** @typedef {{ id: string, title: string, chapter: number, file: string }} IndexEntry */
+/** @param {IndexEntry[]} index @param {string} id */
 function pager(index, id) {
   const i = index.findIndex((e) => e.id === id);
   for (const nav of [$("pager-top"), $("pager-bottom")]) {
@@ -61,11 +96,13 @@ function pager(index, id) {
   }
 }
 
+/** @param {IndexEntry[]} index */
 function renderIndex(index) {
   document.title = "Worked examples — rbkin";
   $("kicker").textContent = "Chapters 8–10";
   $("index").hidden = false;
   const list = $("index-list");
+  /** @type {Record<number, string>} */
   const names = { 8: "Chapter 8 — plane kinematics", 9: "Chapter 9 — Newton's second law", 10: "Chapter 10 — energy and momentum" };
   for (const ch of [8, 9, 10]) {
     const items = index.filter((e) => e.chapter === ch);
@@ -84,7 +121,7 @@ function renderStatic() {
   document.title = `Example ${example.id}: ${example.title} — rbkin`;
   $("kicker").textContent = `Chapter ${example.chapter} · Example ${example.id}`;
   $("title").textContent = example.title;
-  for (const [id, items] of [["given", example.given], ["find", example.find]]) {
+  for (const [id, items] of /** @type {[string, string[]][]} */ ([["given", example.given], ["find", example.find]])) {
     const ul = $(id);
     ul.textContent = "";
     for (const g of items) ul.append(mathText(h("li"), g));
@@ -102,7 +139,7 @@ function renderStatic() {
     if (vecs) b.append(vecs);
     b.addEventListener("click", () => selectStep(i === selected ? -1 : i));
     b.addEventListener("keydown", (ev) => {
-      const all = [...ol.querySelectorAll(".ex-step")];
+      const all = [.../** @type {NodeListOf<HTMLElement>} */ (ol.querySelectorAll(".ex-step"))];
       let j = null;
       if (ev.key === "ArrowDown" || ev.key === "ArrowRight") j = Math.min(all.length - 1, i + 1);
       else if (ev.key === "ArrowUp" || ev.key === "ArrowLeft") j = Math.max(0, i - 1);
@@ -134,15 +171,18 @@ function renderStatic() {
   $("reset-params").addEventListener("click", () => {
     (example.params ?? []).forEach((p, i) => {
       const v = paramValue(p, baseScene);
-      form.querySelector(`input[type=number][data-param="${i}"]`).value = trim(v);
-      form.querySelector(`input[type=range][data-param="${i}"]`).value = String(v);
+      /** @type {HTMLInputElement} */ (paramInput(i)).value = trim(v);
+      /** @type {HTMLInputElement} */ (paramInput(i, "range")).value = String(v);
     });
     solveNow();
   });
   renderAnswerRows();
 }
 
-/** A highlight entry (API.md) as a short readable name: v:B → v_B, an:D/B → (a_D/B)n. */
+/**
+ * A highlight entry (API.md) as a short readable name: v:B → v_B, an:D/B → (a_D/B)n.
+ * @param {string} entry
+ */
 function vectorName(entry) {
   const [kind, rest = ""] = entry.split(":");
   const dot = rest.indexOf(".");
@@ -161,22 +201,25 @@ function vectorName(entry) {
   }
 }
 
+/** @param {unknown} v */
 const trim = (v) => String(Number(Number(v).toPrecision(10)));
 
 function paramInputs() {
+  /** @type {Record<string, string>} */
   const values = {};
-  for (const input of $("params").querySelectorAll("input[type=number]")) values[input.dataset.param] = input.value;
+  for (const input of /** @type {NodeListOf<HTMLInputElement>} */ ($("params").querySelectorAll("input[type=number]"))) values[/** @type {string} */ (input.dataset.param)] = input.value;
   return values;
 }
 
 function changedGivens() {
   return (example.params ?? []).some((p, i) => {
-    const typed = Number($("params").querySelector(`input[type=number][data-param="${i}"]`)?.value);
+    const typed = Number(paramInput(i)?.value);
     return !(Math.abs(typed - paramValue(p, baseScene)) <= 1e-9 * Math.max(1, Math.abs(typed)));
   });
 }
 
 // ---------- answers table ----------
+/** @param {string | undefined} agree */
 function verdict(agree) {
   const a = String(agree ?? "").trim();
   if (a === "yes") return { cls: "ok", text: "✓ agrees" };
@@ -186,7 +229,7 @@ function verdict(agree) {
 }
 
 function renderAnswerRows() {
-  const tbody = $("answers").tBodies[0];
+  const tbody = answersTable().tBodies[0];
   tbody.textContent = "";
   for (const a of example.answers) {
     const unit = a.unit ? ` ${a.unit}` : "";
@@ -200,8 +243,9 @@ function renderAnswerRows() {
   }
 }
 
+/** @param {import("./answers.js").AnswerResult[]} results @param {boolean} changed */
 function fillAnswers(results, changed) {
-  const rows = $("answers").tBodies[0].rows;
+  const rows = answersTable().tBodies[0].rows;
   results.forEach((r, i) => {
     const a = example.answers[i];
     const cell = rows[i].cells[1], flag = rows[i].cells[3];
@@ -223,7 +267,7 @@ function fillAnswers(results, changed) {
     flag.textContent = v.text;
     rows[i].classList.toggle("stale", changed);
   });
-  $("answers").dataset.state = changed ? "changed" : "lecture";
+  answersTable().dataset.state = changed ? "changed" : "lecture";
 }
 
 // ---------- solving ----------
@@ -256,7 +300,7 @@ async function solveNow() {
       const msg = verdictCheck.problems.map((p) => `${p.path}: ${p.message}`).join("\n");
       throw new Error(msg || "the scene is not valid");
     }
-    const nctx = ctx && ctx.text === text ? ctx : Object.assign(context(example, next, (t, q) => rb.analyze(t, q)), { text });
+    const nctx = ctx && ctx.text === text ? ctx : Object.assign(context(example, next, (t, q) => /** @type {RbkinModule} */ (rb).analyze(t, q)), { text });
     const main = await nctx.report("main");
     if (seq !== solveSeq) return;
     const results = await answersIn(nctx);
@@ -279,7 +323,7 @@ async function solveNow() {
     if (seq !== solveSeq) return;
     showError("param-error", `These givens cannot be solved: ${e.message ?? e}`);
     $("solve-state").textContent = "";
-    const rows = $("answers").tBodies[0].rows;
+    const rows = answersTable().tBodies[0].rows;
     for (const row of rows) { row.cells[1].textContent = "—"; row.cells[1].dataset.value = ""; row.cells[3].textContent = "no value"; row.cells[3].className = "agree bad"; }
   } finally {
     if (seq === solveSeq) delete document.body.dataset.solving;
@@ -292,30 +336,30 @@ function saveState() {
   if (!example) return;
   const q = new URLSearchParams({ id: example.id });
   (example.params ?? []).forEach((p, i) => {
-    const typed = $("params").querySelector(`input[type=number][data-param="${i}"]`)?.value;
+    const typed = paramInput(i)?.value;
     if (typed !== undefined && typed !== "" && !(Math.abs(Number(typed) - paramValue(p, baseScene)) <= 1e-9 * Math.max(1, Math.abs(Number(typed))))) q.set(`p${i}`, typed);
   });
   if (selected >= 0) q.set("step", String(selected + 1));
   try { history.replaceState(null, "", `?${q}`); } catch { /* file: URLs */ }
 }
 
+/** @param {number} i the step (0-based), -1 for none */
 function selectStep(i) {
   selected = i;
   saveState();
-  for (const b of $("steps").querySelectorAll(".ex-step")) {
+  for (const b of /** @type {NodeListOf<HTMLElement>} */ ($("steps").querySelectorAll(".ex-step"))) {
     const on = Number(b.dataset.step) === i;
     b.setAttribute("aria-pressed", String(on));
-    b.parentElement.classList.toggle("selected", on);
+    /** @type {HTMLElement} */ (b.parentElement).classList.toggle("selected", on);
   }
   if (!widget) return;
   const want = i >= 0 ? overlaysFor(example.steps[i]) : defaultOverlays();
   try {
-    const known = rb?.OVERLAYS ? rb.OVERLAYS.map((o) => (Array.isArray(o) ? o[0] : o)) : OVERLAYS;
-    for (const name of known) {
+    for (const { name } of OVERLAYS) {
       try { widget.setOverlay?.(name, want.includes(name)); } catch (e) { console.warn(`example: overlay ${name}:`, e.message ?? e); }
     }
     const unknown = widget.highlight?.(i >= 0 ? example.steps[i].highlight : []);
-    const b = $("steps").querySelector(`.ex-step[data-step="${i}"]`);
+    const b = /** @type {HTMLElement | null} */ ($("steps").querySelector(`.ex-step[data-step="${i}"]`));
     if (b) b.dataset.unknown = Array.isArray(unknown) ? unknown.join(",") : "";
     if (Array.isArray(unknown) && unknown.length) console.warn(`example ${example.id}, step ${i + 1}: the figure does not know ${unknown.join(", ")}`);
   } catch (e) {
@@ -323,22 +367,19 @@ function selectStep(i) {
   }
 }
 
-/** A step's overlays plus those its highlighted vectors need to be seen at all. */
+/**
+ * A step's overlays plus those its highlighted vectors need to be seen at all.
+ * @param {Example["steps"][number]} step
+ */
 function overlaysFor(step) {
   const need = new Set([...step.overlays, "labels"]);
   for (const entry of step.highlight) {
     const kind = entry.split(":")[0];
-    if (kind === "v") need.add("velocity");
-    if (kind === "vrel") { need.add("velocity"); need.add("relative"); }
-    if (kind === "a" || kind === "arel") need.add("acceleration");
-    if (kind === "an" || kind === "at") { need.add("acceleration"); need.add("components"); }
-    if (kind === "ic") need.add("centres");
-    if (kind === "omega" || kind === "alpha") need.add("arcs");
+    for (const o of OVERLAYS) if (o.highlights.includes(kind)) need.add(o.name);
   }
   return [...need];
 }
 
-const OVERLAYS = ["velocity", "acceleration", "components", "relative", "centres", "kennedy", "arcs", "labels", "traces", "forces"];
 function defaultOverlays() {
   if (example.overlays) return example.overlays;
   const used = new Set(example.steps.flatMap((s) => s.overlays));
@@ -350,8 +391,12 @@ function defaultOverlays() {
 }
 
 // ---------- kinetics numbers ----------
+/** @param {number} v @param {string} [unit] */
 const f3 = (v, unit = "") => (Number.isFinite(v) ? `${formatNumber(v, 4)}${unit ? ` ${unit}` : ""}` : "—");
 
+/**
+ * @param {string} caption @param {string[] | null} head @param {string[][]} rows @param {string} [cls]
+ */
 function table(caption, head, rows, cls = "") {
   const t = h("table", { class: "ex-kin-table" }, h("caption", {}, caption));
   if (head) t.append(h("thead", {}, h("tr", {}, ...head.map((x, i) => h("th", { scope: "col", class: i ? "num" : null }, x)))));
@@ -361,8 +406,9 @@ function table(caption, head, rows, cls = "") {
   return h("div", { class: `table-wrap ${cls}` }, t);
 }
 
+/** @param {string} joint */
 function frictionOf(joint) {
-  const j = (scene.joints ?? []).find((x) => x.name === joint);
+  const j = (scene.joints ?? []).find((/** @type {{ name?: string }} */ x) => x.name === joint);
   return j?.friction ?? null;
 }
 
@@ -373,6 +419,7 @@ async function renderKinetics() {
   section.hidden = false;
   const out = $("kinetics");
   const frag = document.createDocumentFragment();
+  /** @type {[{ q: string, label: string }, Report][]} */
   const reports = [];
   for (const st of states) {
     let r;
@@ -382,10 +429,11 @@ async function renderKinetics() {
     const box = h("section", { class: "ex-kin-state", dataset: { state: st.q } }, h("h3", {}, `${st.label[0].toUpperCase()}${st.label.slice(1)} (t = ${formatNumber(r.t, 4)} s)`));
     const tables = h("div", { class: "ex-kin-tables" });
     if (!k) { box.append(h("p", { class: "muted" }, "This scene has no masses, so there is no kinetics.")); frag.append(box); continue; }
-    const reactions = k.reactions.filter((x) => Math.hypot(...x.force) > 1e-9 || Math.abs(x.couple) > 1e-9);
+    /** @typedef {{ joint: string, bodies: string[], force: number[], couple: number }} Reaction */
+    const reactions = k.reactions.filter((/** @type {Reaction} */ x) => Math.hypot(...x.force) > 1e-9 || Math.abs(x.couple) > 1e-9);
     if (reactions.length) {
       tables.append(table("Joint reactions (force on the first body named)", ["joint", "on", "Fx (N)", "Fy (N)", "|F| (N)"],
-        reactions.map((x) => [x.joint, x.bodies[0], f3(x.force[0]), f3(x.force[1]), f3(Math.hypot(...x.force))]), "ex-kin-wide"));
+        reactions.map((/** @type {Reaction} */ x) => [x.joint, x.bodies[0], f3(x.force[0]), f3(x.force[1]), f3(Math.hypot(...x.force))]), "ex-kin-wide"));
     }
     for (const c of k.contacts ?? []) {
       const fr = frictionOf(c.joint);
@@ -418,12 +466,14 @@ async function renderKinetics() {
   await renderVisuals(reports);
 }
 
+/** @param {[{ q: string, label: string }, Report][]} reports */
 async function renderVisuals(reports) {
   const box = $("kinetics-visuals");
   if (!kin || !reports.length) { box.hidden = true; return; }
   box.hidden = false;
   box.textContent = "";
   const [st, r] = reports[reports.length - 1];
+  /** @param {string} cls @param {string} title */
   const part = (cls, title) => {
     const sec = h("section", { class: `ex-visual ${cls}` }, h("h3", {}, title));
     const inner = h("div");
@@ -431,22 +481,23 @@ async function renderVisuals(reports) {
     box.append(sec);
     return inner;
   };
+  // Called by renderKinetics, after solveNow found the solver and set a context.
+  const api = /** @type {RbkinModule} */ (rb);
+  /** @typedef {NonNullable<typeof ctx>} Ctx */
   try {
-    if (kin.fbd && r.kinetics) kin.fbd(part("ex-fbd", `Free-body and kinetic diagrams, ${st.label}`), r, scene, { title: st.label });
-    for (const c of r.kinetics?.contacts ?? []) kin.rollingIndicator?.(part("ex-roll", `Roll or slide? Contact ${c.joint}`), c, { scene });
-    if (example.chapter === 10 && rb.simulate) {
+    if (kin.fbd && r.kinetics) kin.fbd(part("ex-fbd", `Free-body and kinetic diagrams, ${st.label}`), r, { title: st.label });
+    for (const c of r.kinetics?.contacts ?? []) kin.rollingIndicator?.(part("ex-roll", `Roll or slide? Contact ${c.joint}`), c);
+    if (example.chapter === 10 && api.simulate) {
       // The run up to the answer's instant: the energy ledger (work of each load included),
       // the impacts' momentum account and time plots.
-      const tEnd = (await ctx.report("main")).t;
-      const series = await rb.simulate(JSON.stringify(scene), { until: Math.max(tEnd, 1e-3) + 1e-6 });
+      const tEnd = (await /** @type {Ctx} */ (ctx).report("main")).t;
+      const series = await api.simulate(JSON.stringify(scene), { until: Math.max(tEnd, 1e-3) + 1e-6 });
       if (kin.energyBars && series?.energy) kin.energyBars(part("ex-energy", `Energy ledger of the run, up to t = ${formatNumber(series.final?.t ?? tEnd, 4)} s`), series.energy, { t: series.final?.t ?? tEnd, initial: series.samples?.[0]?.energy });
       for (const ev of series?.events ?? []) {
-        if (!ev.impulses?.length || !kin.impactAccount) continue;
-        let after = null;
-        try { after = await ctx.report("impact"); } catch { /* no such state */ }
-        kin.impactAccount(part("ex-impact", `Impact: ${ev.name}`), ev, { scene, report: after });
+        if (!ev.impact || !kin.impactAccount) continue;
+        kin.impactAccount(part("ex-impact", `Impact: ${ev.name}`), ev);
       }
-      if (kin.timePlot && series?.samples?.length > 2) kin.timePlot(part("ex-plot", "Time history"), series, { scene, quantities: ["omega", "energy"] });
+      if (kin.timePlot && series?.samples?.length > 2) kin.timePlot(part("ex-plot", "Time history"), series, { quantities: ["omega", "energy"] });
     } else if (kin.energyBars && r.kinetics) {
       kin.energyBars(part("ex-energy", "Energy at this instant"), r.kinetics.energy, { t: r.t });
     }
@@ -456,6 +507,7 @@ async function renderVisuals(reports) {
 }
 
 // ---------- start ----------
+/** @param {string} sceneText @param {number} t */
 function mountWidget(sceneText, t) {
   widget = document.createElement("rbkin-widget");
   widget.setAttribute("scene", sceneText);
@@ -471,7 +523,8 @@ function mountWidget(sceneText, t) {
 }
 
 async function start() {
-  await typeset(document.querySelector(".ex-conv"));
+  await typeset(/** @type {HTMLElement} */ (document.querySelector(".ex-conv")));
+  /** @type {IndexEntry[]} */
   const index = await fetchJSON("examples/index.json");
   if (!wantedId) { renderIndex(index); return; }
   const entry = index.find((e) => e.id === wantedId);
@@ -495,15 +548,16 @@ async function start() {
   const text = JSON.stringify(baseScene, null, 2);
   let t0 = example.query.t ?? 0;
   try {
-    ctx = Object.assign(context(example, baseScene, (s, q) => rb.analyze(s, q)), { text });
+    ctx = Object.assign(context(example, baseScene, (s, q) => /** @type {RbkinModule} */ (rb).analyze(s, q)), { text });
     t0 = (await ctx.report("main")).t;
   } catch (e) {
     showError("page-error", `Example ${example.id} could not be solved: ${e.message ?? e}`);
   }
   mountWidget(text, t0);
+  const shown = /** @type {RbkinWidget} */ (widget);
   try {
-    await widget.ready;
-    if (t0) widget.setTime?.(t0);
+    await shown.ready;
+    if (t0) shown.setTime?.(t0);
   } catch (e) {
     showError("page-error", `The figure could not start: ${e.message ?? e}`);
   }

@@ -1,69 +1,72 @@
-// kinetics.js — the kinetics visuals of the rbkin textbook (issue 5, deliverable 3).
+// @ts-check
+// kinetics.js — the kinetics visuals of the rbkin textbook.
 //
 // An ES module with no dependencies but the vendored uPlot (../vendor/uplot/uPlot.esm.js,
 // styles ../vendor/uplot/uPlot.min.css + ../css/kinetics.css; a page that does not link them
-// gets them added to its <head> on the first draw). Every function is pure with
-// respect to its data: it takes the JSON objects that `analyze()` / `simulate()` of js/rbkin.js
-// (or `rbkin analyze|simulate --json`) return, plus optionally the scene object (parsed scene
-// JSON; needed for masses, applied loads and friction coefficients), and (re)draws into
+// gets them added to its <head> on the first draw). Every function is pure with respect to
+// its data: it takes the JSON objects that `analyze()` / `simulate()` of js/rbkin.js, a
+// widget's `report()` (or `rbkin analyze|simulate --json`) return, and (re)draws into
 // `container`, replacing what it drew there before. Call again with a new report to update
-// (e.g. on `rbkin-change`). All SVG is built with createElementNS and text nodes — no data is
-// ever parsed as HTML. Colours come from CSS variables (css/kinetics.css), light and dark.
-// Every diagram has role="img" and an aria-label summarising it; the drawn numbers are also
-// exposed as data-* attributes (full precision) for tests.
+// (e.g. on `rbkin-change`). Nothing is computed from the scene: masses, centres, I_G, every
+// load's force and couple, friction coefficients, accelerations, momenta and the impact
+// account are the solver's (the report's `kinetics`, the samples' `qdd` and `momentum`,
+// the events' `impact`; types in ./types/report.d.ts, generated from the report's JSON
+// Schema); this module only draws them and sums them for the balance check. All SVG is built
+// with createElementNS and text nodes — no data is ever parsed as HTML. Colours come from CSS
+// variables (css/kinetics.css), light and dark. Every diagram has role="img" and an
+// aria-label summarising it; the drawn numbers are also exposed as data-* attributes (full
+// precision) for tests.
 //
 //   import { fbd, rollingIndicator, energyBars, timePlot, impactAccount,
-//            massProperties, contactFriction, seriesColumns } from "./kinetics.js";
+//            seriesColumns, fmt, fexp } from "./kinetics.js";
 //
-// fbd(container, report, scene?, opts?) → { body, forces, couples, ma, Ialpha, residual }
+// fbd(container, report, opts?) → { body, forces, couples, ma, Ialpha, residual, m, I }
 //   Free-body diagram and kinetic (effective-force) diagram of one body, side by side.
-//   report: an analyze() report with `kinetics`. scene: the scene object (m, I_G, gravity,
-//   loads, drivers, shapes); without it pass opts.mass / opts.inertia / opts.gravity.
-//   opts.body: body name (default: the first body with a reaction). opts.components:
-//   "auto" (contacts and sliders as N and F along n, t; pins as one resultant R) | "nt"
-//   (pins too, as O_n and O_t along the joint's n, t) | "xy" (world components) |
-//   "resultant". opts.title: a heading above the pair. opts.selector: a <select> of the
-//   report's bodies that redraws the pair for the chosen one (default: when it has several). Draws weight m g at G, every joint reaction (force
-//   arrows at the joint point, couples as arcs), applied forces/couples/springs/dampers and
-//   driver torques; on the kinetic diagram m a_G at G and the I_G α couple; below, the
-//   check ΣF − m a_G and ΣM_G − I_G α. Data attributes on each arrow/arc: data-kind,
-//   data-name, data-value (magnitude or signed moment), data-fx, data-fy.
+//   report: an analyze() report with `kinetics`. opts.body: body name (default: the first
+//   body with a reaction). opts.components: "auto" (contacts and sliders as N and F along
+//   n, t; pins as one resultant R) | "nt" (pins too, as O_n and O_t along the joint's n, t) |
+//   "xy" (world components) | "resultant". opts.title: a heading above the pair.
+//   opts.selector: a <select> of the report's bodies that redraws the pair for the chosen
+//   one (default: when it has several). Draws the body's shapes (report.bodies[b].shapes),
+//   every joint reaction (kinetics.reactions: force arrows at the joint point, couples as
+//   arcs) and every entry of kinetics.loads on the body (the weight at G, applied forces,
+//   couples, springs, dampers, driver torques and forces); on the kinetic diagram m a_G at G
+//   and the I_G α couple (kinetics.bodies[b].mass, .inertia); below, the check ΣF − m a_G and
+//   ΣM_G − I_G α. Data attributes on each arrow/arc: data-kind, data-name, data-value
+//   (magnitude or signed moment), data-fx, data-fy.
 //
 // rollingIndicator(container, contact, opts?) → { verdict, needed, available, minMu }
-//   contact: one entry of report.kinetics.contacts. opts.mu_s / opts.mu_k (or opts.scene to
-//   read them from the joint's `friction`): friction available = μs N. Shows rolling vs
-//   sliding, a bar of friction needed against friction available and the least μs.
+//   contact: one entry of report.kinetics.contacts (with its μs, μk). Shows rolling vs
+//   sliding, a bar of friction needed against friction available μs N and the least μs.
+//   opts.mu_s (and opts.mu_k): a μs to try instead of the contact's; the verdict is then
+//   whether the friction rolling needs stays within opts.mu_s N.
 //
 // energyBars(container, ledger, opts?) → rows
 //   ledger: simulate().energy, a sample's `energy`, or { kinetic, gravity, elastic } of a
 //   report. Horizontal bars: T, V_g, V_e per spring, work of each load, T + V − ΣU and the
 //   residual. opts.initial: the ledger at t = 0 (samples[0].energy) to show E₀.
 //
-// timePlot(container, series, opts?) → { plots: [uPlot], columns }
+// timePlot(container, series, opts?) → { plots: [uPlot], columns, t }
 //   series: simulate() output. opts.quantities: any of "omega", "alpha", "energy",
-//   "momentum" (default all that can be computed; momentum needs opts.scene). opts.bodies:
-//   names to plot (default all moving bodies). One uPlot per quantity with legend, axis
-//   labels with units, and "CSV" / "PNG" buttons (Blob downloads). α is the central
-//   difference of ω (samples hold positions and velocities), not drawn across impacts.
+//   "momentum" (default all). opts.bodies: names to plot (default all moving bodies). One
+//   uPlot per quantity with legend, axis labels with units, and "CSV" / "PNG" buttons (Blob
+//   downloads). α is the samples' q̈, momenta their `momentum`.
 //
-// impactAccount(container, event, opts?) → rows
-//   event: one of simulate().events (with impulses). opts.scene (masses, e, the striking
-//   point), opts.report: analyze(scene, { event: name }) (the state just after the impact)
-//   to add linear momentum and angular momentum about the pivot (single-freedom systems).
-//   Shows before / impulse / after for momenta, energies, ω of each body, e and impulses.
+// impactAccount(container, event) → rows
+//   event: one of simulate().events with an `impact` account. Shows before / impulse /
+//   after for ω of each body, linear momentum, angular momentum about the pivot, the striking
+//   point's normal velocity (−v′n / vn = e), T and T + V.
 //
-// Helpers: massProperties(scene, body) → { m, I } (SI); contactFriction(scene, joint) →
-// { static, kinetic } | null; seriesColumns(series, opts) → { t, columns: [{ key, label,
-// unit, group, values }] }; fmt(x) → the label text of a number (4 significant figures,
-// true minus); fexp(x) → a residual in exponent form.
+// Helpers: seriesColumns(series, opts) → { t, columns: [{ key, label, unit, group, values }] };
+// fmt(x) → the label text of a number (4 significant figures, true minus); fexp(x) → a
+// residual in exponent form.
 //
 // Following a widget (the diagrams update with the motion):
-//   const scene = JSON.parse(sceneText), box = document.querySelector("#fbd");
-//   widget.addEventListener("rbkin-change", () => fbd(box, widget.report(), scene));
+//   const box = document.querySelector("#fbd");
+//   widget.addEventListener("rbkin-change", () => fbd(box, widget.report()));
 //   // the body picked in the diagram's own selector is kept from call to call
 // A series for the plots and the ledger: `await simulate(sceneText, { until, every: 0.02 })`;
-// an impact: `ev = series.events.find((e) => e.impulses.length)` and
-// `impactAccount(box, ev, { scene, report: await analyze(sceneText, { event: ev.name }) })`.
+// an impact: `impactAccount(box, series.events.find((e) => e.impact))`.
 //
 // Sign conventions are the report's: a reaction acts on its joint's first body (the second
 // feels the opposite); couples and α are counter-clockwise positive; arrows are drawn with a
@@ -71,12 +74,45 @@
 // that pushes into the body is drawn with its head at the point, others with their tail.
 // Labels write subscripts as N_C / R_{axle1} (rendered as subscripts; aria-labels keep "_").
 
+/** @typedef {import("./types/report").Report} Report */
+/** @typedef {import("./types/report").ReactionReport} ReactionReport */
+/** @typedef {import("./types/report").ContactReport} ContactReport */
+/** @typedef {import("./types/report").ShapeReport} ShapeReport */
+/** @typedef {import("./types/report").Simulation} Simulation */
+/** @typedef {import("./types/report").EventRecord} EventRecord */
+/** @typedef {import("./types/report").Energy} Energy */
+/** @typedef {import("./types/report").EnergyReport} EnergyReport */
+/** @typedef {[number, number]} V2 */
+/**
+ * A force drawn on a diagram.
+ * @typedef {{ kind: string, name: string, label: string, at: V2, F: V2, joint?: string, other?: string, slide?: boolean }} Force
+ */
+/**
+ * A couple drawn on a diagram.
+ * @typedef {{ kind: string, name: string, label: string, at: V2, M: number }} Couple
+ */
+/**
+ * What a diagram draws of a body: circles, bars and polygons, the named points, and G.
+ * @typedef {{ type: "circle", c: V2, r: number, spokes: number, phi: number, small: boolean } | { type: "bar" | "poly", ps: V2[] }} OutlineItem
+ * @typedef {{ items: OutlineItem[], pts: { name: string, pos: V2 }[], G: V2 }} Outline
+ */
+/**
+ * A container these functions draw into: they keep their state on it.
+ * @typedef {HTMLElement & { _kinBody?: string, _kinPlots?: any[], _kinObserver?: ResizeObserver, _kinTheme?: () => void }} KinBox
+ */
+
 import uPlot from "../vendor/uplot/uPlot.esm.js";
 
 const NS = "http://www.w3.org/2000/svg";
 
 // ---------- small helpers ----------
 
+/**
+ * @param {string} tag
+ * @param {Record<string, unknown>} [attrs]
+ * @param {Element | null} [parent]
+ * @param {string | null} [text]
+ */
 function el(tag, attrs = {}, parent = null, text = null) {
   const e = document.createElement(tag);
   for (const [k, v] of Object.entries(attrs)) if (v != null) e.setAttribute(k, String(v));
@@ -84,6 +120,12 @@ function el(tag, attrs = {}, parent = null, text = null) {
   if (parent) parent.appendChild(e);
   return e;
 }
+/**
+ * @param {string} tag
+ * @param {Record<string, unknown>} [attrs]
+ * @param {Element | null} [parent]
+ * @param {string | null} [text]
+ */
 function sv(tag, attrs = {}, parent = null, text = null) {
   const e = document.createElementNS(NS, tag);
   for (const [k, v] of Object.entries(attrs)) if (v != null) e.setAttribute(k, String(v));
@@ -96,20 +138,25 @@ function ensureStyles(uplot = false) {
   if (typeof document === "undefined") return;
   const want = [["kinetics.css", "../css/kinetics.css"], ...(uplot ? [["uPlot.min.css", "../vendor/uplot/uPlot.min.css"]] : [])];
   for (const [name, rel] of want) {
-    if ([...document.querySelectorAll('link[rel="stylesheet"]')].some((l) => l.href.endsWith(name))) continue;
+    if ([.../** @type {NodeListOf<HTMLLinkElement>} */ (document.querySelectorAll('link[rel="stylesheet"]'))].some((l) => l.href.endsWith(name))) continue;
     const l = document.createElement("link");
     l.rel = "stylesheet";
     l.href = new URL(rel, import.meta.url).href;
     document.head.appendChild(l);
   }
 }
+/** @param {HTMLElement} container @param {string} cls */
 function clear(container, cls) {
   ensureStyles(cls === "kin-plots");
   while (container.firstChild) container.removeChild(container.firstChild);
   container.classList.add("kin", cls);
 }
 
-/** A number as a label: 4 significant figures, true minus sign, tiny values as 0. */
+/**
+ * A number as a label: 4 significant figures, true minus sign, tiny values as 0.
+ * @param {number | null | undefined} x
+ * @param {number} [digits]
+ */
 export function fmt(x, digits = 4) {
   if (x == null || !Number.isFinite(x)) return "—";
   if (Math.abs(x) < 1e-9) return "0";
@@ -119,246 +166,112 @@ export function fmt(x, digits = 4) {
   else s = String(Number(x.toPrecision(digits)));
   return s.replace("-", "−");
 }
-/** Small numbers (residuals) in exponent form: 8.7e−12. */
+/**
+ * Small numbers (residuals) in exponent form: 8.7e−12.
+ * @param {number | null | undefined} x
+ */
 export function fexp(x) {
   if (x == null || !Number.isFinite(x)) return "—";
   return x === 0 ? "0" : x.toExponential(1).replace(/-/g, "−").replace("e+", "e");
 }
+/** @param {number} x @param {string} unit @param {number} [d] */
 const u = (x, unit, d) => `${fmt(x, d)} ${unit}`;
+/** @type {(a: V2, b: V2) => V2} */
 const add = (a, b) => [a[0] + b[0], a[1] + b[1]];
+/** @type {(a: V2, b: V2) => V2} */
 const sub = (a, b) => [a[0] - b[0], a[1] - b[1]];
+/** @type {(a: V2, k: number) => V2} */
 const mul = (a, k) => [a[0] * k, a[1] * k];
+/** @type {(a: V2, b: V2) => number} */
 const dot = (a, b) => a[0] * b[0] + a[1] * b[1];
+/** @type {(a: V2, b: V2) => number} */
 const cross = (a, b) => a[0] * b[1] - a[1] * b[0];
+/** @type {(a: V2) => number} */
 const norm = (a) => Math.hypot(a[0], a[1]);
-const rot = (a, th) => [a[0] * Math.cos(th) - a[1] * Math.sin(th), a[0] * Math.sin(th) + a[1] * Math.cos(th)];
-
-function lengthScale(scene) {
-  return { m: 1, cm: 0.01, mm: 0.001 }[scene?.units?.length ?? "m"] ?? 1;
-}
-function angleScale(scene) {
-  return (scene?.units?.angle ?? "rad") === "deg" ? Math.PI / 180 : 1;
-}
-function sceneBody(scene, name) {
-  return (scene?.bodies ?? []).find((b) => b.name === name) ?? null;
-}
-
-// ---------- mass properties (SI) ----------
-
-function partMass(p, L) {
-  const m = p.mass ?? 0;
-  const r = (p.radius ?? 0) * L;
-  const len = (p.length ?? 0) * L;
-  const a = (p.width ?? 0) * L, b = (p.height ?? 0) * L;
-  const at = p.at ? mul(p.at, L) : null;
-  switch (p.type) {
-    case "rod": return { m, I: (m * len * len) / 12, G: at };
-    case "plate": case "prism": return { m, I: (m * (a * a + b * b)) / 12, G: at };
-    case "disk": case "cylinder": return { m, I: (m * r * r) / 2, G: at };
-    case "ring": return { m, I: m * r * r, G: at };
-    case "cylinder_transverse": return { m, I: (m * (3 * r * r + len * len)) / 12, G: at };
-    case "cone": return { m, I: (3 * m * r * r) / 10, G: at };
-    case "sphere": return { m, I: (2 * m * r * r) / 5, G: at };
-    case "spherical_shell": return { m, I: (2 * m * r * r) / 3, G: at };
-    case "point": return { m, I: 0, G: at };
-    case "gyration": return { m, I: m * (p.k * L) ** 2, G: at };
-    case "inertia": return { m, I: p.inertia * L * L, G: at };
-    case "half_pipe": {
-      const beta = (p.angle ?? Math.PI) * 1; // arc angle at the axis
-      const d = (r * Math.sin(beta / 2)) / (beta / 2);
-      return { m, I: m * r * r - m * d * d, G: null };
-    }
-    case "composite": {
-      const parts = (p.parts ?? []).map((q) => partMass(q, L));
-      const M = parts.reduce((s, q) => s + q.m, 0);
-      if (!(M > 0)) return { m: 0, I: 0, G: null };
-      if (parts.some((q) => !q.G)) return { m: M, I: parts.reduce((s, q) => s + q.I, 0), G: null };
-      const G = mul(parts.reduce((s, q) => add(s, mul(q.G, q.m)), [0, 0]), 1 / M);
-      const I = parts.reduce((s, q) => s + q.I + q.m * norm(sub(q.G, G)) ** 2, 0);
-      return { m: M, I, G };
-    }
-    default: return { m, I: NaN, G: at };
-  }
-}
-
-/** Mass m (kg) and centroidal moment of inertia I (kg·m²) of a scene body, SI; null if massless. */
-export function massProperties(scene, body) {
-  const b = sceneBody(scene, body);
-  if (!b) return null;
-  const L = lengthScale(scene);
-  if (b.mass != null) {
-    const I = b.inertia != null ? b.inertia * L * L : b.gyration != null ? b.mass * (b.gyration * L) ** 2 : 0;
-    return { m: b.mass, I };
-  }
-  if (b.mass_properties) {
-    const { m, I } = partMass(b.mass_properties, L);
-    return { m, I };
-  }
-  return null;
-}
-
-/** The friction coefficients of a rolling joint, { static, kinetic }, or null. */
-export function contactFriction(scene, joint) {
-  const j = (scene?.joints ?? []).find((x) => x.name === joint);
-  return j?.friction ?? null;
-}
-
-function gravityOf(scene) {
-  return scene?.gravity ? mul(scene.gravity, lengthScale(scene)) : [0, -9.81];
-}
-
-function evalLaw(law, t) {
-  if (!law) return 1;
-  switch (law.type) {
-    case "constant": return law.value ?? 1;
-    case "rate": return (law.initial ?? 1) + law.rate * t;
-    case "acceleration": return (law.initial ?? 1) + (law.rate ?? 0) * t + 0.5 * law.accel * t * t;
-    case "polynomial": return (law.coefficients ?? []).reduce((s, c, k) => s + c * t ** k, 0);
-    case "harmonic": {
-      const off = law.offset ?? 1 - law.amplitude * Math.sin(law.phase ?? 0);
-      return off + law.amplitude * Math.sin(law.omega * t + (law.phase ?? 0));
-    }
-    default: return 1;
-  }
-}
 
 // ---------- the loads acting on one body ----------
 
-function pointOf(report, scene, ref) {
-  // "body.point" → { body, pos, vel } (SI, current pose); ground points from the scene.
-  const [bn, pn] = String(ref).split(".");
-  if (bn === "ground") {
-    const p = scene?.ground?.points?.[pn];
-    return p ? { body: "ground", pos: mul(p, lengthScale(scene)), vel: [0, 0] } : null;
-  }
-  const rp = report.points?.[ref];
-  return rp ? { body: bn, pos: rp.position, vel: rp.velocity ?? [0, 0] } : null;
-}
-function drawnPoint(scene, ref) {
-  const [bn, pn] = String(ref).split(".");
-  const pts = bn === "ground" ? scene?.ground?.points : sceneBody(scene, bn)?.points;
-  return pts?.[pn] ? mul(pts[pn], lengthScale(scene)) : null;
-}
-function bodyAngle(report, name) { return name === "ground" ? 0 : report.bodies?.[name]?.angle ?? 0; }
-function bodyOmega(report, name) { return name === "ground" ? 0 : report.bodies?.[name]?.omega ?? 0; }
-function drawnAngle(scene, name) { return name === "ground" ? 0 : (sceneBody(scene, name)?.angle ?? 0) * angleScale(scene); }
-
 /**
- * Everything acting on `body`: { forces: [{ kind, name, label, at, F, n?, t? }], couples:
- * [{ kind, name, label, at, M }], notes: [] }. Reactions from the report (on bodies[0];
- * the opposite on bodies[1]); gravity, loads and drivers from the scene.
+ * Everything acting on `body`, as the report gives it: { forces, couples }. Reactions act
+ * on their joint's bodies[0] (the opposite on bodies[1]); weight, loads and drivers are the
+ * report's kinetics.loads entries of this body.
+ * @param {Report} report
+ * @param {string} body
+ * @param {{ components?: string }} opts
+ * @returns {{ forces: Force[], couples: Couple[] }}
  */
-function loadsOn(report, scene, body, opts) {
-  const kin = report.kinetics ?? {};
-  const forces = [], couples = [], notes = [];
+function loadsOn(report, body, opts) {
+  const kin = /** @type {NonNullable<Report["kinetics"]>} */ (report.kinetics);
+  /** @type {Force[]} */
+  const forces = [];
+  /** @type {Couple[]} */
+  const couples = [];
   const G = report.bodies[body].position;
-  const contacts = new Set((kin.contacts ?? []).map((c) => c.joint));
-  const jointType = (name) => (scene?.joints ?? []).find((j) => j.name === name)?.type;
-  for (const r of kin.reactions ?? []) {
+  const contacts = new Set(kin.contacts.map((c) => c.joint));
+  for (const r of kin.reactions) {
     const sign = r.bodies[0] === body ? 1 : r.bodies[1] === body ? -1 : 0;
     if (!sign) continue;
     const other = sign > 0 ? r.bodies[1] : r.bodies[0];
     const F = mul(r.force, sign);
-    const type = jointType(r.joint);
     let rn = r.n, rt = r.t;
-    if (!rn && (opts.components === "nt") && norm(sub(r.point, G)) > 1e-12) {
+    if (!rn && opts.components === "nt" && norm(sub(r.point, G)) > 1e-12) {
       // a fixed pin: n from G toward the pin, t along G's motion (the lecture's O_n, O_t)
       rn = mul(sub(r.point, G), 1 / norm(sub(r.point, G)));
       rt = mul([-rn[1], rn[0]], -(Math.sign(report.bodies[body].omega) || 1));
     }
-    const lineJoint = contacts.has(r.joint) || ["rolling", "slider", "pin_in_slot"].includes(type);
+    const lineJoint = contacts.has(r.joint) || ["rolling", "slider", "pin_in_slot"].includes(r.kind);
     const mode = opts.components ?? "auto";
     const split = rn && rt && (mode === "nt" || (mode === "auto" && lineJoint));
     if (mode === "xy") {
-      for (const [k, e] of [["x", [1, 0]], ["y", [0, 1]]]) {
+      for (const [k, e] of /** @type {[string, V2][]} */ ([["x", [1, 0]], ["y", [0, 1]]])) {
         const c = dot(F, e);
         if (Math.abs(c) > 1e-9 * Math.max(1, norm(F))) forces.push({ kind: "reaction", name: `${r.joint}.${k}`, label: `${r.joint}_${k}`, at: r.point, F: mul(e, c), joint: r.joint, other });
       }
-    } else if (split && !lineJoint) {
+    } else if (split && rn && rt && !lineJoint) {
       // a pin in the n, t frame of its path (O_n toward the centre of curvature, O_t along the motion)
       const N = dot(F, rn), T = dot(F, rt);
       if (Math.abs(N) > 1e-9 * Math.max(1, norm(F))) forces.push({ kind: "reaction", name: `${r.joint}.n`, label: `${r.joint}_n`, at: r.point, F: mul(rn, N), joint: r.joint, other });
       if (Math.abs(T) > 1e-9 * Math.max(1, norm(F))) forces.push({ kind: "reaction", name: `${r.joint}.t`, label: `${r.joint}_t`, at: r.point, F: mul(rt, T), joint: r.joint, other });
-    } else if (split) {
-      const N = dot(F, r.n), T = dot(F, r.t);
-      forces.push({ kind: "reaction", name: `${r.joint}.N`, label: `N${sub_(r.joint)}`, at: r.point, F: mul(r.n, N), joint: r.joint, other });
+    } else if (split && rn && rt) {
+      const N = dot(F, rn), T = dot(F, rt);
+      forces.push({ kind: "reaction", name: `${r.joint}.N`, label: `N${sub_(r.joint)}`, at: r.point, F: mul(rn, N), joint: r.joint, other });
       if (Math.abs(T) > 1e-9 * Math.max(1, Math.abs(N)))
-        forces.push({ kind: "reaction", name: `${r.joint}.F`, label: `F${sub_(r.joint)}`, at: r.point, F: mul(r.t, T), joint: r.joint, other });
+        forces.push({ kind: "reaction", name: `${r.joint}.F`, label: `F${sub_(r.joint)}`, at: r.point, F: mul(rt, T), joint: r.joint, other });
     } else if (norm(F) > 1e-12) {
-      const label = type === "cord" ? `T${sub_(r.joint)}` : `R${sub_(r.joint)}`;
-      forces.push({ kind: "reaction", name: r.joint, label, at: r.point, F, joint: r.joint, other, slide: type === "cord" });
+      const label = r.kind === "cord" ? `T${sub_(r.joint)}` : `R${sub_(r.joint)}`;
+      forces.push({ kind: "reaction", name: r.joint, label, at: r.point, F, joint: r.joint, other, slide: r.kind === "cord" });
     }
     if (Math.abs(r.couple) > 1e-9) couples.push({ kind: "reaction", name: `${r.joint}.M`, label: `M${sub_(r.joint)}`, at: r.point, M: r.couple * sign });
   }
-  // a body without mass in the scene is massless (a two-force member, a link); no scene: unknown
-  const mp = opts.mass != null ? { m: opts.mass, I: opts.inertia ?? NaN } : massProperties(scene, body) ?? (scene ? { m: 0, I: 0, massless: true } : null);
-  const g = opts.gravity ?? gravityOf(scene);
-  if (mp && mp.m > 0) forces.push({ kind: "weight", name: "W", label: "W", at: G, F: mul(g, mp.m) });
-  const t = report.t ?? 0;
-  for (const [i, l] of (scene?.loads ?? []).entries()) {
-    const name = l.name ?? `${l.type} ${i + 1}`;
-    if (l.type === "force") {
-      const bn = l.at ? l.at.split(".")[0] : l.body;
-      if (bn !== body) continue;
-      const at = l.at ? pointOf(report, scene, l.at)?.pos : add(G, mul(l.offset ?? [0, 0], lengthScale(scene)));
-      if (!at) { notes.push(`${name}: point not in the report`); continue; }
-      let F = mul(l.vector, evalLaw(l.scale, t));
-      if (l.body_fixed) F = rot(F, bodyAngle(report, body) - drawnAngle(scene, body));
-      forces.push({ kind: "applied", name, label: name, at, F });
-    } else if (l.type === "couple") {
-      if (l.body !== body) continue;
-      couples.push({ kind: "applied", name, label: name, at: G, M: l.moment * evalLaw(l.scale, t) });
-    } else if (l.type === "spring" || l.type === "damper") {
-      const ends = [l.a, l.b];
-      const idx = ends.findIndex((e) => e.split(".")[0] === body);
-      if (idx < 0) continue;
-      const pa = pointOf(report, scene, l.a), pb = pointOf(report, scene, l.b);
-      if (!pa || !pb) { notes.push(`${name}: end not in the report`); continue; }
-      const d = sub(pb.pos, pa.pos), len = norm(d);
-      if (!(len > 0)) continue;
-      const e = mul(d, 1 / len);
-      const L = lengthScale(scene);
-      let tension;
-      if (l.type === "spring") {
-        const da = drawnPoint(scene, l.a), db = drawnPoint(scene, l.b);
-        const L0 = l.free_length != null ? l.free_length * L : da && db ? norm(sub(db, da)) : len;
-        tension = (l.stiffness / L) * (len - L0);
-      } else tension = (l.coefficient / L) * dot(sub(pb.vel, pa.vel), e);
-      for (const [k, p] of [[0, pa], [1, pb]]) {
-        if (ends[k].split(".")[0] !== body) continue;
-        const F = mul(e, k === 0 ? tension : -tension);
-        if (norm(F) > 1e-12) forces.push({ kind: "applied", name: ends[0] === ends[1] ? name : `${name}`, label: name, at: p.pos, F });
-      }
-    } else if (l.type === "torsion_spring" || l.type === "rotary_damper") {
-      const a = l.a, b = l.b ?? "ground";
-      if (a !== body && b !== body) continue;
-      const A = angleScale(scene);
-      let M;
-      if (l.type === "torsion_spring") {
-        const th0 = l.free_angle != null ? l.free_angle * A : drawnAngle(scene, a) - drawnAngle(scene, b);
-        M = -(l.stiffness / A) * (bodyAngle(report, a) - bodyAngle(report, b) - th0);
-      } else M = -(l.coefficient / A) * (bodyOmega(report, a) - bodyOmega(report, b));
-      couples.push({ kind: "applied", name, label: name, at: G, M: a === body ? M : -M });
+  for (const l of kin.loads) {
+    if (l.body !== body) continue;
+    if (l.kind === "gravity") {
+      if (norm(l.force) > 0) forces.push({ kind: "weight", name: "W", label: "W", at: l.point, F: l.force });
+      continue;
     }
+    const driver = l.kind === "driver";
+    const kind = driver ? "driver" : "applied";
+    const pure = driver ? norm(l.force) === 0 : ["couple", "torsion_spring", "rotary_damper"].includes(l.kind);
+    if (norm(l.force) > 1e-12) forces.push({ kind, name: l.name, label: driver ? `F ${l.name}` : l.name, at: l.point, F: l.force });
+    if (pure || Math.abs(l.couple) > 1e-12) couples.push({ kind, name: l.name, label: driver ? `M ${l.name}` : l.name, at: l.point, M: l.couple });
   }
-  for (const d of kin.drivers ?? []) {
-    const spec = (scene?.drivers ?? []).find((x, i) => (x.name ?? `driver${i}`) === d.driver || x.name === d.driver);
-    const tg = spec?.target;
-    if (tg?.type === "angle" && tg.body === body) couples.push({ kind: "driver", name: d.driver, label: `M ${d.driver}`, at: G, M: d.effort });
-    else if (tg?.type === "relative_angle") {
-      const j = (scene?.joints ?? []).find((x) => x.name === tg.joint);
-      const ba = j?.a?.split(".")[0], bb = j?.b?.split(".")[0];
-      if (ba === body || bb === body) couples.push({ kind: "driver", name: d.driver, label: `M ${d.driver}`, at: report.kinetics.reactions.find((r) => r.joint === tg.joint)?.point ?? G, M: ba === body ? d.effort : -d.effort });
-    } else if (tg && (tg.point?.split(".")[0] === body || tg.body === body)) notes.push(`driver ${d.driver}: ${fmt(d.effort)} (not drawn)`);
-  }
-  return { forces, couples, notes, mp };
+  return { forces, couples };
 }
-const sub_ = (s) => (/^\w+$/.test(s) ? `_{${s}}` : ` ${s}`);
+/** @param {string} s */
+const sub_ = (/** @type {string} */ s) => (/^\w+$/.test(s) ? `_{${s}}` : ` ${s}`);
 
-/** Writes "N_C = 3 N" / "I_G α" / "R_{axle1}" into an SVG <text> or an HTML element with subscripts. */
+/**
+ * Writes "N_C = 3 N" / "I_G α" / "R_{axle1}" into an SVG <text> or an HTML element with subscripts.
+ * @template {Element} E
+ * @param {E} node
+ * @param {string} str
+ * @param {boolean} svg
+ * @returns {E}
+ */
 function rich(node, str, svg) {
   const re = /_(\{[^}]*\}|[A-Za-z0-9]+)/g;
   let last = 0, m;
+  /** @param {string} t @param {boolean} sub */
   const put = (t, sub) => {
     if (!t) return;
     if (svg) {
@@ -375,77 +288,80 @@ function rich(node, str, svg) {
   put(str.slice(last), false);
   return node;
 }
-const plain = (str) => str.replace(/_(\{[^}]*\}|[A-Za-z0-9]+)/g, (_, x) => `_${x.replace(/^\{|\}$/g, "")}`);
+/** @param {string} str */
+const plain = (str) => str.replace(/_(\{[^}]*\}|[A-Za-z0-9]+)/g, (_, /** @type {string} */ x) => `_${x.replace(/^\{|\}$/g, "")}`);
 
 // ---------- drawing primitives (SVG, y up in the world, y down on screen) ----------
 
+/** @param {Element} defs @param {string} id @param {string} cls */
 function arrowHead(defs, id, cls) {
   const m = sv("marker", { id, viewBox: "0 0 10 10", refX: 9, refY: 5, markerWidth: 7, markerHeight: 7, orient: "auto-start-reverse", markerUnits: "userSpaceOnUse" }, defs);
-  m.setAttribute("markerWidth", 11); m.setAttribute("markerHeight", 11);
+  m.setAttribute("markerWidth", "11"); m.setAttribute("markerHeight", "11");
   sv("path", { d: "M0,0 L10,5 L0,10 z", class: `kin-head ${cls}` }, m);
   return `url(#${id})`;
 }
 
 let uid = 0;
 
-function bodyOutline(report, scene, body) {
-  // Shapes of the scene moved to the current pose, else the convex hull of the points.
-  const L = lengthScale(scene);
-  const sb = sceneBody(scene, body);
-  const phi = bodyAngle(report, body) - drawnAngle(scene, body);
-  const G = report.bodies[body].position;
+/**
+ * The body's shapes at its current pose, as the report draws them (world coordinates),
+ * else the convex hull of its points and G.
+ * @param {Report} report
+ * @param {string} body
+ * @returns {Outline}
+ */
+function bodyOutline(report, body) {
+  const rb = report.bodies[body];
+  const G = rb.position;
   const names = Object.keys(report.points ?? {}).filter((k) => k.startsWith(`${body}.`));
-  // world-from-drawn map: rotate about a drawn reference and translate onto its current place
-  let ref = null;
-  for (const k of names) { const d = drawnPoint(scene, k); if (d) { ref = { d, c: report.points[k].position }; break; } }
-  if (!ref && sb?.position) ref = { d: mul(sb.position, L), c: G };
-  const map = (p) => (ref ? add(ref.c, rot(sub(mul(p, L), ref.d), phi)) : null);
-  // a place is a point name of the body or drawn coordinates
-  const ptByName = (n) => (Array.isArray(n) ? map(n) : report.points?.[`${body}.${n}`]?.position ?? (sb?.points?.[n] ? map(sb.points[n]) : null));
+  /** @type {OutlineItem[]} */
   const items = [];
-  for (const s of sb?.shapes ?? []) {
-    if ((s.type === "wheel" || s.type === "disk") && ptByName(s.center)) items.push({ type: "circle", c: ptByName(s.center), r: s.radius * L, spokes: s.spokes ?? 0, phi: bodyAngle(report, body), small: s.radius * L < 0.05 });
-    else if (s.type === "bar") { const ps = (s.points ?? []).map(ptByName).filter(Boolean); if (ps.length > 1) items.push({ type: "bar", ps }); }
-    else if (s.type === "plate" && ref) { const ps = s.vertices.map(ptByName); if (ps.every(Boolean)) items.push({ type: "poly", ps }); }
-    else if (s.type === "block" && ptByName(s.center)) {
-      const c = ptByName(s.center), w = s.width * L / 2, h = s.height * L / 2, a = (s.angle ?? 0) * angleScale(scene) + phi;
-      items.push({ type: "poly", ps: [[-w, -h], [w, -h], [w, h], [-w, h]].map((p) => add(c, rot(p, a))) });
-    }
+  for (const s of rb.shapes ?? []) {
+    if (s.type === "wheel" || s.type === "disk") items.push({ type: "circle", c: s.center, r: s.radius, spokes: s.type === "wheel" ? s.spokes : 0, phi: s.angle, small: s.radius < 0.05 });
+    else if (s.type === "bar") { if (s.points.length > 1) items.push({ type: "bar", ps: s.points }); }
+    else items.push({ type: "poly", ps: s.vertices });
   }
   const pts = names.map((k) => ({ name: k.slice(body.length + 1), pos: report.points[k].position }));
-  if (!items.length && sb && !sb.shapes && pts.length >= 2) {
-    // the scene's default: a bar through all the points, in their order
-    items.push({ type: "bar", ps: Object.keys(sb.points ?? {}).map(ptByName).filter(Boolean) });
-  }
   if (!items.length) {
     const all = [...pts.map((p) => p.pos), G];
     const hull = convexHull(all);
     if (hull.length >= 3) items.push({ type: "poly", ps: hull });
     else if (hull.length === 2) items.push({ type: "bar", ps: hull });
-    else items.push({ type: "circle", c: G, r: 0.1, spokes: 0 });
+    else items.push({ type: "circle", c: G, r: 0.1, spokes: 0, phi: 0, small: false });
   }
   return { items, pts, G };
 }
+/** @param {V2[]} P @returns {V2[]} */
 function convexHull(P) {
   const p = [...P].sort((a, b) => a[0] - b[0] || a[1] - b[1]);
   if (p.length < 3) return p.filter((q, i) => i === 0 || norm(sub(q, p[i - 1])) > 1e-12);
+  /** @type {V2[]} */
   const lower = [], upper = [];
-  for (const q of p) { while (lower.length >= 2 && cross(sub(lower.at(-1), lower.at(-2)), sub(q, lower.at(-2))) <= 0) lower.pop(); lower.push(q); }
-  for (const q of p.reverse()) { while (upper.length >= 2 && cross(sub(upper.at(-1), upper.at(-2)), sub(q, upper.at(-2))) <= 0) upper.pop(); upper.push(q); }
+  /** @param {V2[]} h @param {V2} q */
+  const turns = (h, q) => h.length >= 2 && cross(sub(h[h.length - 1], h[h.length - 2]), sub(q, h[h.length - 2])) <= 0;
+  for (const q of p) { while (turns(lower, q)) lower.pop(); lower.push(q); }
+  for (const q of p.reverse()) { while (turns(upper, q)) upper.pop(); upper.push(q); }
   return lower.slice(0, -1).concat(upper.slice(0, -1));
 }
 
-/** One diagram (FBD or kinetic) in its own <svg>. */
+/**
+ * One diagram (FBD or kinetic) in its own <svg>.
+ * @param {Element} parent
+ * @param {{ title: string, outline: Outline, forces: Force[], couples: Couple[], scale: number, fmax: number, mmax: number, bodySize: number, ground: { p: V2, n: V2, t: V2 }[] | null, aria: string, kind: string, minWidth?: number }} d
+ */
 function diagram(parent, { title, outline, forces, couples, scale, fmax, mmax, bodySize, ground, aria, kind, minWidth = 0 }) {
   const fig = el("figure", { class: `kin-diagram kin-${kind}` }, parent);
   const s = sv("svg", { role: "img", "aria-label": aria, class: "kin-svg" }, fig);
   sv("title", {}, s, aria);
   const defs = sv("defs", {}, s);
   const id = `kin${++uid}`;
+  /** @type {Record<string, string>} */
   const heads = {};
   for (const c of ["reaction", "weight", "applied", "inertial", "driver"]) heads[c] = arrowHead(defs, `${id}-${c}`, `kin-${c}`);
+  /** @param {V2} p @returns {V2} */
   const X = (p) => [(p[0] - outline.G[0]) * scale, -(p[1] - outline.G[1]) * scale];
   const box = { x0: Infinity, y0: Infinity, x1: -Infinity, y1: -Infinity };
+  /** @param {number} x @param {number} y @param {number} [pad] */
   const grow = (x, y, pad = 0) => { box.x0 = Math.min(box.x0, x - pad); box.x1 = Math.max(box.x1, x + pad); box.y0 = Math.min(box.y0, y - pad); box.y1 = Math.max(box.y1, y + pad); };
   const gBody = sv("g", { class: "kin-body" }, s);
   for (const it of outline.items) {
@@ -483,10 +399,10 @@ function diagram(parent, { title, outline, forces, couples, scale, fmax, mmax, b
   const gG = sv("g", { class: "kin-g" }, gBody);
   sv("circle", { cx: gx, cy: gy, r: 5, class: "kin-gmark" }, gG);
   sv("path", { d: `M${gx},${gy - 5} A5,5 0 0 1 ${gx + 5},${gy} L${gx},${gy} Z M${gx},${gy + 5} A5,5 0 0 1 ${gx - 5},${gy} L${gx},${gy} Z`, class: "kin-gfill" }, gG);
-  const busy = [...outline.pts.map((p) => X(p.pos)).filter(([x, y]) => Math.hypot(x - gx, y - gy) < 40).map(([x, y]) => [x - gx, y - gy]),
-    ...forces.filter((f) => norm(sub(f.at, outline.G)) < 1e-9 * (1 + norm(outline.G))).map((f) => [f.F[0], -f.F[1]])]
+  const busy = [...outline.pts.map((p) => X(p.pos)).filter(([x, y]) => Math.hypot(x - gx, y - gy) < 40).map(([x, y]) => /** @type {V2} */ ([x - gx, y - gy])),
+    ...forces.filter((f) => norm(sub(f.at, outline.G)) < 1e-9 * (1 + norm(outline.G))).map((f) => /** @type {V2} */ ([f.F[0], -f.F[1]]))]
     .map((v) => mul(v, 1 / (Math.hypot(...v) || 1)));
-  const diag = [[1, -1], [-1, -1], [1, 1], [-1, 1]].map((d) => mul(d, Math.SQRT1_2));
+  const diag = /** @type {V2[]} */ ([[1, -1], [-1, -1], [1, 1], [-1, 1]]).map((d) => mul(d, Math.SQRT1_2));
   const best = diag.map((d) => ({ d, score: Math.min(2, ...busy.map((b) => 1 - dot(b, d))) })).sort((a, b) => b.score - a.score)[0].d;
   sv("text", { x: gx + best[0] * 10, y: gy + best[1] * 10 + (best[1] > 0 ? 8 : 0), class: "kin-ptname", "text-anchor": best[0] > 0 ? "start" : "end" }, gG, "G");
   grow(gx, gy, 10);
@@ -528,6 +444,7 @@ function diagram(parent, { title, outline, forces, couples, scale, fmax, mmax, b
     // arc of 270° from -135° (world ccw positive); on screen y flips, so sweep flag flips
     const ccw = c.M > 0;
     const a0 = (-3 * Math.PI) / 4 + (c.kind === "applied" ? Math.PI / 2 : 0), a1 = a0 + (3 * Math.PI) / 2;
+    /** @param {number} a @returns {V2} */
     const P = (a) => [cx + r * Math.cos(a), cy - r * Math.sin(a)];
     const [sx, sy] = ccw ? P(a0) : P(a1), [ex, ey] = ccw ? P(a1) : P(a0);
     const path = sv("path", { d: `M${sx.toFixed(2)},${sy.toFixed(2)} A${r},${r} 0 1 ${ccw ? 0 : 1} ${ex.toFixed(2)},${ey.toFixed(2)}`, class: `kin-arc kin-${c.kind}`, "marker-end": heads[c.kind] }, gF);
@@ -575,13 +492,20 @@ function diagram(parent, { title, outline, forces, couples, scale, fmax, mmax, b
   return fig;
 }
 
+/** @param {V2} v */
 function dirWord(v) {
   const a = (Math.atan2(v[1], v[0]) * 180) / Math.PI;
   return `${fmt(a, 3)}°`;
 }
 
 /** Free-body and kinetic diagrams of one body side by side (see the header). */
-export function fbd(container, report, scene = null, opts = {}) {
+/**
+ * Free-body and kinetic diagrams of one body side by side (see the header).
+ * @param {KinBox} container
+ * @param {Report} report
+ * @param {{ body?: string, components?: "auto" | "nt" | "xy" | "resultant", title?: string, selector?: boolean }} [opts]
+ */
+export function fbd(container, report, opts = {}) {
   clear(container, "kin-fbd");
   const kin = report?.kinetics;
   if (!kin) { el("p", { class: "kin-note" }, container, "No kinetics in this report (the scene has no masses)."); return null; }
@@ -597,27 +521,31 @@ export function fbd(container, report, scene = null, opts = {}) {
     if (opts.title) el("span", { class: "kin-fbd-title" }, top, opts.title);
     if (opts.selector ?? moving.length > 1) {
       const lab = el("label", { class: "kin-pick" }, top, "body ");
-      const sel = el("select", { class: "kin-body-select", "aria-label": "Body of the free-body diagram" }, lab);
-      for (const b of moving) { const o = el("option", { value: b }, sel, b); if (b === body) o.selected = true; }
+      const sel = /** @type {HTMLSelectElement} */ (el("select", { class: "kin-body-select", "aria-label": "Body of the free-body diagram" }, lab));
+      for (const b of moving) { const o = /** @type {HTMLOptionElement} */ (el("option", { value: b }, sel, b)); if (b === body) o.selected = true; }
       sel.addEventListener("change", () => {
         container._kinBody = sel.value;
-        fbd(container, report, scene, { ...opts, body: undefined });
-        container.querySelector(".kin-body-select")?.focus();
+        fbd(container, report, { ...opts, body: undefined });
+        /** @type {HTMLElement | null} */ (container.querySelector(".kin-body-select"))?.focus();
       });
     }
   }
-  const { forces, couples, notes, mp } = loadsOn(report, scene, body, opts);
-  const m = mp?.m ?? NaN, I = mp?.I ?? NaN;
+  const { forces, couples } = loadsOn(report, body, opts);
+  const mp = kin.bodies[body];
+  const m = mp?.mass ?? NaN, I = mp?.inertia ?? NaN;
+  const massless = m === 0;
   const ma = mul(rb.acceleration, m), Ia = I * rb.alpha;
   const G = rb.position;
   // balance: ΣF − m a_G, ΣM_G − I α
-  let SF = [0, 0], SM = 0;
+  /** @type {V2} */
+  let SF = [0, 0];
+  let SM = 0;
   for (const f of forces) { SF = add(SF, f.F); SM += cross(sub(f.at, G), f.F); }
   for (const c of couples) SM += c.M;
   const resF = sub(SF, ma), resM = SM - Ia;
-  const outline = bodyOutline(report, scene, body);
+  const outline = bodyOutline(report, body);
   let size = 0;
-  for (const p of [...outline.pts.map((q) => q.pos), ...outline.items.flatMap((it) => it.ps ?? [add(it.c, [it.r, it.r]), sub(it.c, [it.r, it.r])])]) size = Math.max(size, norm(sub(p, G)));
+  for (const p of [...outline.pts.map((q) => q.pos), ...outline.items.flatMap((it) => (it.type === "circle" ? [add(it.c, [it.r, it.r]), sub(it.c, [it.r, it.r])] : it.ps))]) size = Math.max(size, norm(sub(p, G)));
   size = Math.max(size, 1e-6);
   // a force that acts on the body through a point off it (a cord's end on the other body) is
   // drawn where its line of action comes nearest G (a cord: where it leaves the drum); the
@@ -632,6 +560,7 @@ export function fbd(container, report, scene = null, opts = {}) {
   let scale = bodySize / 2 / size;
   const fmax = Math.max(1e-12, ...forces.map((f) => norm(f.F)), norm(ma));
   const mmax = Math.max(1e-12, ...couples.map((c) => Math.abs(c.M)), Math.abs(Ia));
+  /** @type {{ p: V2, n: V2, t: V2 }[]} */
   const ground = [];
   for (const r of kin.reactions) if (r.n && r.t && (r.bodies.includes("ground")) && (r.bodies[0] === body || r.bodies[1] === body) && (kin.contacts ?? []).some((c) => c.joint === r.joint)) ground.push({ p: r.point, n: r.n, t: r.t });
   const wrap = el("div", { class: "kin-pair" }, container);
@@ -644,19 +573,21 @@ export function fbd(container, report, scene = null, opts = {}) {
   let freeWidth = 0;
   for (let k = 0; ; k++) {
     const f = diagram(wrap, { kind: "free", title: `Free-body diagram — ${body}`, outline, forces, couples, scale, fmax, mmax, bodySize, ground, aria: aria1 });
-    const w = freeWidth = Number(f.querySelector("svg").dataset.width);
+    const w = freeWidth = Number(/** @type {SVGSVGElement} */ (f.querySelector("svg")).dataset.width);
     if (w <= MAXW || k >= 5 || bodySize < 60) break;
     f.remove();
     const shrink = Math.max(0.55, Math.min(0.9, MAXW / w));
     bodySize *= shrink; scale *= shrink;
   }
+  /** @type {Force[]} */
   const kforces = Number.isFinite(m) && norm(ma) > 1e-12 ? [{ kind: "inertial", name: "ma", label: "m a_G", at: G, F: ma }] : [];
+  /** @type {Couple[]} */
   const kcouples = Number.isFinite(Ia) && Math.abs(Ia) > 1e-12 ? [{ kind: "inertial", name: "Ialpha", label: "I_G α", at: G, M: Ia }] : [];
   const aria2 = `Kinetic diagram of ${body}: m a_G = ${u(norm(ma), "N")}${norm(ma) > 1e-12 ? ` at ${dirWord(ma)}` : ""}, I_G α = ${u(Math.abs(Ia), "N·m")}${Math.abs(Ia) > 1e-12 ? (Ia > 0 ? " counter-clockwise" : " clockwise") : ""}.`;
   const k = diagram(wrap, { kind: "kinetic", title: `Kinetic diagram — m a_G and I_G α`, outline: { ...outline, pts: [] }, forces: kforces, couples: kcouples, scale, fmax, mmax, bodySize, ground: null, aria: aria2, minWidth: freeWidth });
   if (!kforces.length && !kcouples.length) el("p", { class: "kin-note kin-zero" }, k, "m a_G = 0 and I_G α = 0: the forces balance.");
   const eq = el("p", { class: "kin-balance" }, container);
-  if (mp?.massless) eq.dataset.massless = "1";
+  if (massless) eq.dataset.massless = "1";
   eq.dataset.residualForce = String(norm(resF));
   eq.dataset.residualMoment = String(Math.abs(resM));
   eq.dataset.mass = String(m); eq.dataset.inertia = String(I);
@@ -664,23 +595,28 @@ export function fbd(container, report, scene = null, opts = {}) {
   const ok = Number.isFinite(resF[0]) && norm(resF) <= 1e-6 * Math.max(1, fmax) && Math.abs(resM) <= 1e-6 * Math.max(1, mmax, fmax * size);
   eq.classList.add(ok ? "kin-ok" : "kin-warn");
   eq.textContent = Number.isFinite(m)
-    ? `${mp?.massless ? "Massless body (m = 0, I_G = 0)" : `m = ${u(m, "kg")}, I_G = ${u(I, "kg·m²")}`}; a_G = ${u(norm(rb.acceleration), "m/s²")}, α = ${u(rb.alpha, "rad/s²")}. `
+    ? `${massless ? "Massless body (m = 0, I_G = 0)" : `m = ${u(m, "kg")}, I_G = ${u(I, "kg·m²")}`}; a_G = ${u(norm(rb.acceleration), "m/s²")}, α = ${u(rb.alpha, "rad/s²")}. `
       + `ΣF = m a_G and ΣM_G = I_G α ${ok ? "hold" : "do not hold"} (residuals ${fexp(norm(resF))} N, ${fexp(Math.abs(resM))} N·m).`
-    : "No mass for this body: the kinetic diagram needs the scene (mass, inertia).";
-  for (const n of notes) el("p", { class: "kin-note" }, container, n);
+    : "No mass properties for this body in the report.";
   return { body, forces, couples, ma, Ialpha: Ia, residual: { force: norm(resF), moment: resM }, m, I };
 }
 
 // ---------- rolling / sliding indicator ----------
 
+/**
+ * Roll or slide: the friction a rolling contact needs against μs N (see the header).
+ * @param {HTMLElement} container
+ * @param {ContactReport | null | undefined} contact
+ * @param {{ mu_s?: number, mu_k?: number }} [opts]
+ */
 export function rollingIndicator(container, contact, opts = {}) {
   clear(container, "kin-rolling");
   if (!contact) { el("p", { class: "kin-note" }, container, "No rolling contact."); return null; }
-  const fr = opts.scene ? contactFriction(opts.scene, contact.joint) : null;
-  const mus = opts.mu_s ?? fr?.static ?? null, muk = opts.mu_k ?? fr?.kinetic ?? null;
+  const mus = opts.mu_s ?? contact.mu_static ?? null, muk = opts.mu_k ?? contact.mu_kinetic ?? null;
   const N = contact.normal, needed = Math.abs(contact.friction_needed), available = mus != null ? mus * Math.max(0, N) : null;
+  /** @type {string} */
   let verdict = contact.regime;
-  if (opts.mu_s != null && !fr) verdict = needed <= available + 1e-12 ? "rolling" : "sliding (would slide)";
+  if (opts.mu_s != null && available != null) verdict = needed <= available + 1e-12 ? "rolling" : "sliding (would slide)";
   if (N <= 0) verdict = "contact lost";
   const sliding = verdict.startsWith("sliding");
   const box = el("div", { class: `kin-roll ${sliding ? "kin-sliding" : "kin-rolling-ok"}`, role: "img" }, container);
@@ -701,6 +637,7 @@ export function rollingIndicator(container, contact, opts = {}) {
   const s = available == null ? null : sv("svg", { viewBox: `0 0 ${W} ${H}`, class: "kin-roll-svg", "aria-hidden": "true" }, box);
   if (s) {
     const top = Math.max(needed, available ?? 0, Math.abs(contact.friction)) * 1.15 || 1;
+    /** @param {number} v */
     const x = (v) => 8 + ((W - 16) * v) / top;
     sv("rect", { x: 8, y: 14, width: W - 16, height: 18, rx: 3, class: "kin-track" }, s);
     const bar = sv("rect", { x: 8, y: 14, width: Math.max(1, x(needed) - 8), height: 18, rx: 3, class: "kin-need" }, s);
@@ -714,6 +651,7 @@ export function rollingIndicator(container, contact, opts = {}) {
     sv("text", inside ? { x: 14, y: 27.5, class: "kin-small kin-on-bar" } : { x: x(needed) + 5, y: 27.5, class: "kin-small" }, s, needText);
   }
   const dl = el("dl", { class: "kin-facts" }, box);
+  /** @param {string} k @param {string} v */
   const fact = (k, v) => { el("dt", {}, dl, k); el("dd", {}, dl, v); };
   fact("friction needed to roll", u(needed, "N"));
   if (available != null) fact("friction available μs N", `${u(available, "N")} (μs = ${fmt(mus)})`);
@@ -726,22 +664,37 @@ export function rollingIndicator(container, contact, opts = {}) {
 
 // ---------- energy ledger ----------
 
+/**
+ * An energy account: simulate().energy, a sample's energy, or a report's kinetics.energy
+ * (elastic energy as one sum), optionally with the work done so far.
+ * @typedef {{ kinetic: number, gravity: number, elastic: number | [string, number][], work?: [string, number][], residual?: number }} Ledger
+ */
+/**
+ * The energy ledger as horizontal bars (see the header).
+ * @param {HTMLElement} container
+ * @param {Ledger | null | undefined} ledger
+ * @param {{ initial?: Ledger, t?: number }} [opts]
+ */
 export function energyBars(container, ledger, opts = {}) {
   clear(container, "kin-energy");
   if (!ledger) return null;
+  /** @param {[string, number][]} e */
+  const total = (e) => e.reduce((s, [, v]) => s + v, 0);
+  /** @type {{ key: string, label: string, value: number, cls: string, exact?: boolean }[]} */
   const rows = [];
   rows.push({ key: "T", label: "T (kinetic)", value: ledger.kinetic, cls: "kin-e-t" });
   rows.push({ key: "Vg", label: "V_g (gravity)", value: ledger.gravity, cls: "kin-e-vg" });
+  /** @type {[string, number][]} */
   const el_ = Array.isArray(ledger.elastic) ? ledger.elastic : ledger.elastic ? [["springs", ledger.elastic]] : [];
   for (const [name, v] of el_) rows.push({ key: `Ve:${name}`, label: `V_e ${name}`, value: v, cls: "kin-e-ve" });
   for (const [name, v] of ledger.work ?? []) rows.push({ key: `U:${name}`, label: /^event /.test(name) ? `impact ${name.slice(6)}` : `work of ${name}`, value: v, cls: "kin-e-u" });
-  const V = ledger.gravity + el_.reduce((s, [, v]) => s + v, 0);
-  const U = (ledger.work ?? []).reduce((s, [, v]) => s + v, 0);
+  const V = ledger.gravity + total(el_);
+  const U = total(ledger.work ?? []);
   if (ledger.work) rows.push({ key: "E", label: "T + V − ΣU", value: ledger.kinetic + V - U, cls: "kin-e-sum" });
   else rows.push({ key: "E", label: "T + V", value: ledger.kinetic + V, cls: "kin-e-sum" });
   if (opts.initial) {
-    const i = opts.initial, Vi = i.gravity + (Array.isArray(i.elastic) ? i.elastic.reduce((s, [, v]) => s + v, 0) : i.elastic ?? 0);
-    rows.push({ key: "E0", label: "E₀ = T₀ + V₀", value: i.kinetic + Vi - (i.work ?? []).reduce((s, [, v]) => s + v, 0), cls: "kin-e-sum" });
+    const i = opts.initial, Vi = i.gravity + (Array.isArray(i.elastic) ? total(i.elastic) : i.elastic ?? 0);
+    rows.push({ key: "E0", label: "E₀ = T₀ + V₀", value: i.kinetic + Vi - total(i.work ?? []), cls: "kin-e-sum" });
   }
   if (ledger.residual != null) rows.push({ key: "residual", label: "residual", value: ledger.residual, cls: "kin-e-res", exact: true });
   const lo = Math.min(0, ...rows.map((r) => r.value)), hi = Math.max(0, ...rows.map((r) => r.value));
@@ -751,6 +704,7 @@ export function energyBars(container, ledger, opts = {}) {
   const s = sv("svg", { viewBox: `0 0 ${W} ${H}`, role: "img", "aria-label": aria, class: "kin-energy-svg" }, container);
   sv("title", {}, s, aria);
   const bw = W - LW - VW - 8;
+  /** @param {number} v */
   const x = (v) => LW + (bw * (v - lo)) / span;
   sv("line", { x1: x(0), x2: x(0), y1: 2, y2: H - 4, class: "kin-axis" }, s);
   rows.forEach((r, i) => {
@@ -768,76 +722,63 @@ export function energyBars(container, ledger, opts = {}) {
 
 // ---------- time plots (uPlot) ----------
 
+/** @param {Element} node @param {string} name @param {string} fallback */
 function cssVar(node, name, fallback) {
   const v = getComputedStyle(node).getPropertyValue(name).trim();
   return v || fallback;
 }
 
-/** The columns a time plot can draw from a simulate() series (see the header). */
+/**
+ * The columns a time plot can draw from a simulate() series (see the header).
+ * @param {Simulation} series
+ * @param {{ bodies?: string[] }} [opts]
+ * @returns {{ t: number[], columns: { key: string, label: string, unit: string, group: string, values: (number | null)[] }[] }}
+ */
 export function seriesColumns(series, opts = {}) {
   const samples = series?.samples ?? [];
   const t = samples.map((s) => s.t);
-  // the bodies in the order of q (3 coordinates each: x_G, y_G, φ); older series lack the list
-  const names = series?.bodies ?? Object.keys(series?.final?.bodies ?? {});
+  // the bodies in the order of q (3 coordinates each: x_G, y_G, φ)
+  const names = series?.bodies ?? [];
   const bodies = opts.bodies ?? names;
-  const scene = opts.scene ?? null;
   const cols = [];
-  const impactTimes = (series?.events ?? []).filter((e) => (e.impulses ?? []).length).map((e) => e.t);
   for (const b of bodies) {
     const i = names.indexOf(b);
     if (i < 0) continue;
-    const w = samples.map((s) => s.qd[3 * i + 2]);
-    cols.push({ key: `omega:${b}`, label: `ω ${b}`, unit: "rad/s", group: "omega", values: w });
-    const a = w.map((_, k) => {
-      const k0 = Math.max(0, k - 1), k1 = Math.min(w.length - 1, k + 1);
-      if (k1 === k0) return null;
-      if (impactTimes.some((te) => te > t[k0] - 1e-12 && te <= t[k1] + 1e-12)) return null;
-      return (w[k1] - w[k0]) / (t[k1] - t[k0]);
-    });
-    cols.push({ key: `alpha:${b}`, label: `α ${b}`, unit: "rad/s²", group: "alpha", values: a });
+    cols.push({ key: `omega:${b}`, label: `ω ${b}`, unit: "rad/s", group: "omega", values: samples.map((s) => s.qd[3 * i + 2]) });
+    cols.push({ key: `alpha:${b}`, label: `α ${b}`, unit: "rad/s²", group: "alpha", values: samples.map((s) => s.qdd[3 * i + 2]) });
   }
-  const sumE = (e) => (Array.isArray(e) ? e.reduce((s, [, v]) => s + v, 0) : e ?? 0);
-  const E = samples.map((s) => s.energy ?? {});
+  /** @param {[string, number][]} e */
+  const sumE = (e) => e.reduce((s, [, v]) => s + v, 0);
+  const E = samples.map((s) => s.energy);
   cols.push({ key: "T", label: "T", unit: "J", group: "energy", values: E.map((e) => e.kinetic) });
   cols.push({ key: "Vg", label: "V_g", unit: "J", group: "energy", values: E.map((e) => e.gravity) });
   if (E.some((e) => sumE(e.elastic) !== 0)) cols.push({ key: "Ve", label: "V_e", unit: "J", group: "energy", values: E.map((e) => sumE(e.elastic)) });
-  if (E.some((e) => (e.work ?? []).length)) cols.push({ key: "U", label: "ΣU", unit: "J", group: "energy", values: E.map((e) => sumE(e.work)) });
+  if (E.some((e) => e.work.length)) cols.push({ key: "U", label: "ΣU", unit: "J", group: "energy", values: E.map((e) => sumE(e.work)) });
   cols.push({ key: "E", label: "T + V", unit: "J", group: "energy", values: E.map((e) => e.kinetic + e.gravity + sumE(e.elastic)) });
-  if (scene) {
-    const mp = names.map((b) => massProperties(scene, b));
-    if (mp.some((p) => p && p.m > 0)) {
-      const px = [], py = [], H = [];
-      for (const s of samples) {
-        let x = 0, y = 0, h = 0;
-        names.forEach((b, i) => {
-          const p = mp[i]; if (!p) return;
-          const vx = s.qd[3 * i], vy = s.qd[3 * i + 1], w = s.qd[3 * i + 2];
-          const rx = s.q[3 * i], ry = s.q[3 * i + 1];
-          x += p.m * vx; y += p.m * vy; h += (p.I || 0) * w + p.m * (rx * vy - ry * vx);
-        });
-        px.push(x); py.push(y); H.push(h);
-      }
-      cols.push({ key: "px", label: "p_x", unit: "kg·m/s", group: "momentum", values: px });
-      cols.push({ key: "py", label: "p_y", unit: "kg·m/s", group: "momentum", values: py });
-      cols.push({ key: "HO", label: "H_O", unit: "kg·m²/s", group: "momentum", values: H });
-    }
-  }
+  cols.push({ key: "px", label: "p_x", unit: "kg·m/s", group: "momentum", values: samples.map((s) => s.momentum.linear[0]) });
+  cols.push({ key: "py", label: "p_y", unit: "kg·m/s", group: "momentum", values: samples.map((s) => s.momentum.linear[1]) });
+  cols.push({ key: "HO", label: "H_O", unit: "kg·m²/s", group: "momentum", values: samples.map((s) => s.momentum.angular_origin) });
   return { t, columns: cols };
 }
 
+/** @type {Record<string, { title: string, axis: string }>} */
 const GROUPS = {
   omega: { title: "Angular velocity ω", axis: "ω (rad/s)" },
-  alpha: { title: "Angular acceleration α (numerical, from ω)", axis: "α (rad/s²)" },
+  alpha: { title: "Angular acceleration α", axis: "α (rad/s²)" },
   energy: { title: "Energies", axis: "energy (J)" },
   momentum: { title: "Momentum (p about the axes, H about the origin)", axis: "p (kg·m/s), H (kg·m²/s)" },
 };
 
+/** @typedef {ReturnType<typeof seriesColumns>["columns"]} Columns */
+/** @param {number[]} t @param {Columns} cols */
 function csvOf(t, cols) {
+  /** @param {string} s */
   const q = (s) => (/[",\n]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s);
   const lines = [["t (s)", ...cols.map((c) => `${c.label} (${c.unit})`)].map(q).join(",")];
   for (let k = 0; k < t.length; k++) lines.push([t[k], ...cols.map((c) => c.values[k] ?? "")].join(","));
   return lines.join("\n") + "\n";
 }
+/** @param {Blob} blob @param {string} name */
 function download(blob, name) {
   const a = document.createElement("a");
   a.href = URL.createObjectURL(blob);
@@ -848,17 +789,26 @@ function download(blob, name) {
   setTimeout(() => URL.revokeObjectURL(a.href), 5000);
 }
 
+/**
+ * Time plots of a simulate() series (see the header).
+ * @param {KinBox} container
+ * @param {Simulation} series
+ * @param {{ quantities?: ("omega" | "alpha" | "energy" | "momentum")[], bodies?: string[], height?: number, filename?: string }} [opts]
+ */
 export function timePlot(container, series, opts = {}) {
   for (const p of container._kinPlots ?? []) p.destroy();
   container._kinObserver?.disconnect();
   clear(container, "kin-plots");
   const { t, columns } = seriesColumns(series, opts);
   const want = opts.quantities ?? ["omega", "alpha", "energy", "momentum"];
+  /** @type {any[]} uPlot instances */
   const plots = [];
   const base = (opts.filename ?? series?.final?.title ?? "rbkin").replace(/[^\w.-]+/g, "-").slice(0, 40);
+  /** @param {Element} node */
   const palette = (node) => [1, 2, 3, 4, 5, 6].map((k) => cssVar(node, `--kin-series-${k}`, ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf"][k - 1]));
   for (const g of want) {
     const cols = columns.filter((c) => c.group === g);
+    if (!GROUPS[g]) continue;
     if (!cols.length || !t.length) continue;
     const fig = el("figure", { class: "kin-plot" }, container);
     const head = el("div", { class: "kin-plot-head" }, fig);
@@ -871,13 +821,14 @@ export function timePlot(container, series, opts = {}) {
     const holder = el("div", { class: "kin-plot-canvas", role: "img" }, fig);
     const last = t.length - 1;
     holder.setAttribute("aria-label", `${GROUPS[g].title} against time t from ${fmt(t[0])} to ${fmt(t[last])} s: ${cols.map((c) => {
-      const v = c.values.filter((x) => x != null && Number.isFinite(x));
+      const v = /** @type {number[]} */ (c.values.filter((x) => x != null && Number.isFinite(x)));
       return `${c.label} from ${fmt(Math.min(...v))} to ${fmt(Math.max(...v))} ${c.unit}, ${fmt(c.values[last])} at the end`;
     }).join("; ")}.`);
     holder.dataset.group = g;
     holder.dataset.columns = JSON.stringify(cols.map((c) => c.key));
     const colors = palette(container);
     const text = cssVar(container, "--kin-text", "#222"), grid = cssVar(container, "--kin-grid", "#ddd");
+    /** @param {string} label */
     const axis = (label) => ({ label, stroke: text, grid: { stroke: grid, width: 1 }, ticks: { stroke: grid, width: 1 }, labelFont: "12px system-ui, sans-serif", font: "11px system-ui, sans-serif", labelSize: 18, size: 46 });
     const width = Math.max(280, holder.clientWidth || container.clientWidth || 600);
     const height = opts.height ?? (width < 500 ? 200 : 240);
@@ -887,9 +838,9 @@ export function timePlot(container, series, opts = {}) {
       legend: { show: true, live: true },
       cursor: { drag: { x: true, y: false } },
       axes: [axis("t (s)"), axis(GROUPS[g].axis)],
-      series: [{ label: "t (s)", value: (u_, v) => (v == null ? "—" : fmt(v)) }, ...cols.map((c, i) => ({
+      series: [{ label: "t (s)", value: (/** @type {unknown} */ u_, /** @type {number | null} */ v) => (v == null ? "—" : fmt(v)) }, ...cols.map((c, i) => ({
         label: `${c.label} (${c.unit})`, stroke: colors[i % colors.length], width: 2, spanGaps: false, points: { show: false },
-        value: (u_, v) => (v == null ? "—" : fmt(v)),
+        value: (/** @type {unknown} */ u_, /** @type {number | null} */ v) => (v == null ? "—" : fmt(v)),
       }))],
     };
     const plot = new uPlot(uopts, [t, ...cols.map((c) => c.values)], holder);
@@ -902,6 +853,7 @@ export function timePlot(container, series, opts = {}) {
       const lh = 20 * dpr, top = 24 * dpr;
       c.width = src.width; c.height = src.height + top + lh * Math.ceil(cols.length / 2) + 6 * dpr;
       const x = c.getContext("2d");
+      if (!x) return;
       x.fillStyle = cssVar(container, "--kin-bg", "#fff"); x.fillRect(0, 0, c.width, c.height);
       x.fillStyle = text; x.font = `${13 * dpr}px system-ui, sans-serif`;
       x.fillText(GROUPS[g].title, 8 * dpr, 17 * dpr);
@@ -928,77 +880,53 @@ export function timePlot(container, series, opts = {}) {
   }
   if (!container._kinTheme) {
     // redraw with the new colours when the theme changes
-    container._kinTheme = () => timePlot(container, series, opts);
+    container._kinTheme = () => { timePlot(container, series, opts); };
     const mq = window.matchMedia?.("(prefers-color-scheme: dark)");
-    mq?.addEventListener?.("change", () => container._kinTheme());
-    new MutationObserver(() => container._kinTheme()).observe(document.documentElement, { attributes: true, attributeFilter: ["data-theme"] });
-  } else container._kinTheme = () => timePlot(container, series, opts);
+    mq?.addEventListener?.("change", () => container._kinTheme?.());
+    new MutationObserver(() => container._kinTheme?.()).observe(document.documentElement, { attributes: true, attributeFilter: ["data-theme"] });
+  } else container._kinTheme = () => { timePlot(container, series, opts); };
   return { plots, columns, t };
 }
 
 // ---------- impact account ----------
 
-export function impactAccount(container, event, opts = {}) {
+/**
+ * The momentum account of an impact (see the header).
+ * @param {HTMLElement} container
+ * @param {EventRecord | null | undefined} event
+ */
+export function impactAccount(container, event) {
   clear(container, "kin-impact");
   if (!event) { el("p", { class: "kin-note" }, container, "No impact."); return null; }
-  const scene = opts.scene ?? null, report = opts.report ?? null;
-  const spec = (scene?.events ?? []).find((e) => e.name === event.name);
-  const act = spec?.actions?.find((a) => a.type === "impact");
-  const eText = (event.actions ?? []).join(" ").match(/e\s*=\s*([-+0-9.eE]+)/);
-  const e = act?.restitution ?? (eText ? Number(eText[1]) : null);
+  const acc = event.impact;
+  const e = acc?.restitution ?? null;
+  /** @type {{ key: string, before: Cell | null, imp: Cell | null, after: Cell | null }[]} */
   const rows = [];
   const wb = Object.fromEntries(event.omega_before ?? []), wa = Object.fromEntries(event.omega_after ?? []);
-  // linear and angular momentum (report = state just after the impact; single freedom: before ∝ after)
-  let mom = null;
-  if (scene && report?.kinetics && report.dof === 1) {
-    const names = Object.keys(wa);
-    const ref = names.find((b) => Math.abs(wa[b]) > 1e-12);
-    if (ref && Math.abs(wb[ref]) > 1e-12) {
-      const k = wb[ref] / wa[ref];
-      // the pivot: a pin of a body to the ground, else the origin
-      const pin = report.kinetics.reactions.find((r) => r.bodies.includes("ground") && (scene.joints ?? []).find((j) => j.name === r.joint)?.type === "pin");
-      const O = pin ? pin.point : [0, 0];
-      let p = [0, 0], H = 0;
-      for (const b of names) {
-        const mp = massProperties(scene, b), rb = report.bodies[b];
-        if (!mp || !rb) continue;
-        p = add(p, mul(rb.velocity, mp.m));
-        H += mp.I * rb.omega + mp.m * cross(sub(rb.position, O), rb.velocity);
-      }
-      // impulses with their points of application
-      let J = [0, 0], JH = 0;
-      for (const [name, v] of event.impulses ?? []) {
-        const r = report.kinetics.reactions.find((x) => x.joint === name);
-        const at = r ? r.point : act && name === "impact" ? report.points?.[act.point]?.position : null;
-        const sgn = r && r.bodies[1] === "ground" ? 1 : r ? (r.bodies[0] === "ground" ? -1 : 0) : 1;
-        if (!at || !sgn) continue;
-        J = add(J, mul(v, sgn)); JH += cross(sub(at, O), mul(v, sgn));
-      }
-      mom = { O, pinName: pin?.joint ?? "O", pb: mul(p, k), pa: p, H0: H * k, H1: H, J, JH };
-      // the striking point's normal velocity: e = −v′_n / v_n
-      const vK = act && report.points?.[act.point]?.velocity;
-      if (vK && norm(act.normal) > 0) {
-        const nn = mul(act.normal, 1 / norm(act.normal));
-        mom.vn = { point: act.point.split(".").pop(), before: dot(vK, nn) * k, after: dot(vK, nn) };
-      }
-    }
-  }
+  // the solver's account: momenta before and after, the external impulse and its moment about O
+  const mom = acc
+    ? { pinName: acc.about_joint ?? "O", pb: acc.linear_momentum_before, pa: acc.linear_momentum_after, H0: acc.angular_momentum_before, H1: acc.angular_momentum_after, J: acc.external_impulse, JH: acc.external_angular_impulse,
+      vn: Math.abs(acc.normal_velocity_before) > 0 ? { point: acc.point?.split(".").pop() ?? "", before: acc.normal_velocity_before, after: acc.normal_velocity_after } : null }
+    : null;
   const wrap = el("div", { class: "kin-impact-box" }, container);
   const tbl = el("table", { class: "kin-table" }, wrap);
   el("caption", {}, tbl, `Impact “${event.name}” at t = ${u(event.t, "s")}${e != null ? `, e = ${fmt(e)}` : ""}`);
   const thead = el("tr", {}, el("thead", {}, tbl));
   for (const h of ["", "before", "impulse / loss", "after"]) el("th", { scope: "col" }, thead, h);
   const tb = el("tbody", {}, tbl);
+  /** @typedef {{ text: string, value?: number }} Cell */
+  /** @param {string} key @param {string} label @param {Cell | null} before @param {Cell | null} imp @param {Cell | null} after */
   const row = (key, label, before, imp, after) => {
     const tr = el("tr", {}, tb);
     tr.dataset.key = key;
     rich(el("th", { scope: "row" }, tr), label, false);
-    for (const [k, v] of [["before", before], ["impulse", imp], ["after", after]]) {
+    for (const [k, v] of /** @type {[string, Cell | null][]} */ ([["before", before], ["impulse", imp], ["after", after]])) {
       const td = el("td", {}, tr, v?.text ?? "");
-      if (v?.value != null) td.dataset[k] = String(v.value);
+      if (v?.value != null) /** @type {HTMLElement} */ (td).dataset[k] = String(v.value);
     }
     rows.push({ key, before, imp, after });
   };
+  /** @param {number} x @returns {Cell} */
   const V = (x) => ({ text: fmt(x), value: x });
   for (const b of Object.keys(wb)) row(`omega:${b}`, `ω ${b}, rad/s`, V(wb[b]), null, V(wa[b]));
   if (mom) {
@@ -1007,9 +935,8 @@ export function impactAccount(container, event, opts = {}) {
     row("H", `H_${mom.pinName}, kg·m²/s`, V(mom.H0), V(mom.JH), V(mom.H1));
     if (mom.vn) row("vn", `v_${mom.vn.point} along n, m/s`, V(mom.vn.before), { text: `e = ${fmt(-mom.vn.after / mom.vn.before)}`, value: -mom.vn.after / mom.vn.before }, V(mom.vn.after));
   }
-  const Ta = report?.kinetics?.energy?.kinetic;
   const loss = event.energy_before - event.energy_after;
-  if (Ta != null) row("T", "T, J", V(Ta + loss), null, V(Ta));
+  if (acc) row("T", "T, J", V(acc.kinetic_energy_before), V(acc.kinetic_energy_after - acc.kinetic_energy_before), V(acc.kinetic_energy_after));
   row("E", "T + V, J", V(event.energy_before), V(-loss), V(event.energy_after));
   const imps = el("ul", { class: "kin-impulses" }, wrap);
   for (const [name, v] of event.impulses ?? []) {
@@ -1023,7 +950,7 @@ export function impactAccount(container, event, opts = {}) {
     + (mom ? `; H about ${mom.pinName} ${u(mom.H0, "kg·m²/s")} + angular impulse ${u(mom.JH, "N·m·s")} = ${u(mom.H1, "kg·m²/s")}` : "") + ".";
   tbl.setAttribute("aria-label", summary);
   const p = el("p", { class: "kin-balance" }, wrap, mom
-    ? `H before + angular impulse − H after = ${fexp(balance)} kg·m²/s; ${u(loss, "J")} of energy lost${Ta != null && Ta + loss > 0 ? ` (${fmt((100 * loss) / (Ta + loss), 3)} % of T)` : ""}.`
+    ? `H before + angular impulse − H after = ${fexp(balance)} kg·m²/s; ${u(loss, "J")} of energy lost${acc && acc.kinetic_energy_before > 0 ? ` (${fmt((100 * loss) / acc.kinetic_energy_before, 3)} % of T)` : ""}.`
     : `${u(loss, "J")} of energy lost in the impact.`);
   p.dataset.loss = String(loss);
   if (balance != null) p.dataset.residualMoment = String(balance);

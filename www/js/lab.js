@@ -1,12 +1,13 @@
 // The mechanism lab (lab.html): one <rbkin-widget> per Chapter 8 lecture scene, every
 // overlay switch and the readout shown. `?scene=ex8-3` shows one; `?all` (the default) all.
+// @ts-check
 const SCENES = [
   ["ex8-1", "Example 8.1"], ["ex8-2", "Example 8.2"], ["ex8-3", "Example 8.3 — four-bar ABDE"],
   ["ex8-4", "Example 8.4"], ["ex8-5", "Example 8.5 — accelerations of ABDE"], ["ex8-6", "Example 8.6"],
 ];
 const params = new URLSearchParams(location.search);
 const only = params.get("scene");
-const pick = document.getElementById("lab-scene");
+const pick = /** @type {HTMLSelectElement} */ (document.getElementById("lab-scene"));
 const all = new Option("All six", "");
 pick.append(all);
 for (const [id, title] of SCENES) pick.append(new Option(title, id));
@@ -16,7 +17,7 @@ pick.addEventListener("change", () => {
   if (pick.value) u.searchParams.set("scene", pick.value); else u.searchParams.delete("scene");
   location.href = u.toString();
 });
-const host = document.getElementById("lab-figures");
+const host = /** @type {HTMLElement} */ (document.getElementById("lab-figures"));
 for (const [id, title] of SCENES) {
   if (only && only !== id) continue;
   const fig = document.createElement("figure");

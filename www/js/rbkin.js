@@ -4,6 +4,18 @@
 //
 // No inline script, no eval: works under `script-src 'self' 'wasm-unsafe-eval'`. Scene text
 // and every string from a report are written with textContent, never parsed as HTML.
+// @ts-check
+/** @typedef {import("./types/rbkin-web").Backend} Backend */
+/** @typedef {import("./types/rbkin-web").Bindings} Bindings */
+/** @typedef {import("./types/rbkin-web").Glue} Glue */
+/** @typedef {import("./types/rbkin-web").Widget} Widget */
+/** @typedef {import("./types/rbkin-web").WidgetOptions} WidgetOptions */
+/** @typedef {import("./types/rbkin-web").Selection} Selection */
+/** @typedef {import("./types/rbkin-web").CheckResult} CheckResult */
+/** @typedef {import("./types/report").Report} Report */
+/** @typedef {import("./types/report").Simulation} Simulation */
+
+import { OVERLAYS, overlayName } from "./overlays.js";
 
 const SITE = new URL("../", import.meta.url);
 const BUNDLES = {
@@ -11,6 +23,10 @@ const BUNDLES = {
   webgl2: { js: "pkg/rbkin-web-webgl.js", wasm: "pkg/rbkin-web-webgl_bg.wasm" },
 };
 
+/**
+ * @param {Element | null} el
+ * @returns {Backend | null}
+ */
 function forcedBackend(el) {
   const attr = el?.getAttribute?.("backend");
   const q = new URLSearchParams(location.search).get("backend");
@@ -18,13 +34,14 @@ function forcedBackend(el) {
   return v === "webgl2" || v === "webgl" ? "webgl2" : v === "webgpu" ? "webgpu" : null;
 }
 
+/** @type {Promise<Backend> | undefined} */
 let detected;
 /** "webgpu" when navigator.gpu gives an adapter, else "webgl2" (cached). */
 export function detectBackend() {
   detected ??= (async () => {
     if (!("gpu" in navigator)) return "webgl2";
     try {
-      const a = await navigator.gpu.requestAdapter();
+      const a = await navigator.gpu?.requestAdapter();
       return a ? "webgpu" : "webgl2";
     } catch {
       return "webgl2";
@@ -33,74 +50,92 @@ export function detectBackend() {
   return detected;
 }
 
+/** @type {Partial<Record<Backend, Promise<Bindings>>>} */
 const modules = {};
 // The first fetch of each bundle (JS glue and wasm), started as early as the backend is
 // guessed so that downloading and compiling overlap the adapter request.
+/** @type {Partial<Record<Backend, { js: Promise<Glue>, wasm: Promise<Response> }>>} */
 const fetched = {};
+/** @param {Backend} b */
 function prefetch(b) {
-  if (!fetched[b]) {
-    fetched[b] = { js: import(new URL(BUNDLES[b].js, SITE).href), wasm: fetch(new URL(BUNDLES[b].wasm, SITE)) };
+  let f = fetched[b];
+  if (!f) {
+    f = fetched[b] = { js: import(new URL(BUNDLES[b].js, SITE).href), wasm: fetch(new URL(BUNDLES[b].wasm, SITE)) };
     // A guess that is never used must not report a failed download; a used one still
     // rejects where it is awaited.
-    fetched[b].js.catch(() => {});
-    fetched[b].wasm.catch(() => {});
+    f.js.catch(() => {});
+    f.wasm.catch(() => {});
   }
-  return fetched[b];
+  return f;
 }
 
-/** The wasm bindings for `backend` (default: the detected one), initialised once. */
+/**
+ * The wasm bindings for `backend` (default: the detected one), initialised once.
+ * @param {Backend} [backend]
+ * @returns {Promise<Bindings>}
+ */
 export async function bindings(backend) {
   const t0 = performance.now();
   let b = backend ?? forcedBackend(null);
   // A browser that has navigator.gpu almost always gives an adapter: fetch the WebGPU
   // bundle while asking (a wrong guess costs one unused download, never a wrong bundle).
   if (!b && "gpu" in navigator) prefetch("webgpu");
-  b ??= await detectBackend();
-  modules[b] ??= (async () => {
-    const f = prefetch(b);
+  const chosen = b ?? await detectBackend();
+  return modules[chosen] ??= (async () => {
+    const f = prefetch(chosen);
     const m = await f.js;
     await m.default({ module_or_path: f.wasm });
     // A module namespace is read-only: hand out a plain object with the exports.
-    return Object.freeze(Object.assign(Object.create(null), m, { __backend: b, __loadMs: performance.now() - t0 }));
+    return Object.freeze(Object.assign(Object.create(null), m, { __backend: chosen, __loadMs: performance.now() - t0 }));
   })();
-  return modules[b];
 }
 
+/**
+ * @template {"analyze" | "check" | "simulate"} K
+ * @param {K} name
+ * @param {Parameters<Bindings[K]>} args
+ * @returns {Promise<ReturnType<Bindings[K]>>}
+ */
 async function call(name, ...args) {
   const m = await bindings();
   try {
-    return m[name](...args);
+    return /** @type {(...a: Parameters<Bindings[K]>) => ReturnType<Bindings[K]>} */ (m[name])(...args);
   } catch (e) {
     throw e instanceof Error ? e : new Error(String(e));
   }
 }
 
-/** The report of `sceneText` at `{ t }` or at `{ event }` (null if it does not happen). */
+/**
+ * The report of `sceneText` at `{ t }` or at `{ event }` (null if it does not happen).
+ * @param {unknown} sceneText
+ * @param {import("./types/rbkin-web").AnalyzeOptions} [opts]
+ * @returns {Promise<Report | null>}
+ */
 export const analyze = (sceneText, opts = {}) => call("analyze", String(sceneText), opts);
-/** `{ ok, dof, title, problems: [{ path, message }] }`. */
+/**
+ * `{ ok, dof, title, problems: [{ path, message }] }`.
+ * @param {unknown} sceneText
+ * @returns {Promise<CheckResult>}
+ */
 export const check = (sceneText) => call("check", String(sceneText));
-/** The time series of `rbkin simulate --json`. */
+/**
+ * The time series of `rbkin simulate --json`.
+ * @param {unknown} sceneText
+ * @param {import("./types/rbkin-web").SimulateOptions} [opts]
+ * @returns {Promise<Simulation>}
+ */
 export const simulate = (sceneText, opts = {}) => call("simulate", String(sceneText), opts);
-/** The JSON Schema of scene files (the site's scene.schema.json). */
+/**
+ * The JSON Schema of scene files (the site's scene.schema.json).
+ * @returns {Promise<Record<string, any>>}
+ */
 export const schema = async () => (await fetch(new URL("scene.schema.json", SITE))).json();
 
 // ---------------------------------------------------------------------------------------
 // <rbkin-widget>
 
-export const OVERLAYS = [
-  ["velocity", "v", "Velocity vectors"],
-  ["acceleration", "a", "Acceleration vectors"],
-  ["components", "aₙ aₜ", "Normal and tangential parts of a_B/A"],
-  ["relative", "v_B/A", "Relative-velocity chains v_B = v_A + v_B/A"],
-  ["centres", "IC", "Each body's instantaneous centre with rays to its points"],
-  ["kennedy", "Kennedy", "All instantaneous centres with Kennedy lines"],
-  ["arcs", "ω α", "ω and α arcs"],
-  ["labels", "Names", "Point names"],
-  ["traces", "Trace", "Paths of selected points"],
-];
-
-/** The widget's name of an overlay (`ic` is the short name of `centres`). */
-const overlayName = (s) => (s === "ic" ? "centres" : s);
+/** The widget's overlays (name, aliases, chip text, description), from the core's table. */
+export { OVERLAYS };
 
 const CSS = `
 :host { display: block; --ink: #1d1d1d; --muted: #555; --line: #d0d0d0; --panel: #f6f5f0; --accent: #1f4e79;
@@ -133,6 +168,7 @@ button:focus-visible, .chip:focus-within { outline: 3px solid var(--accent); out
 @media (max-width: 480px) { button, .chip { padding: .3rem .55rem; } }
 `;
 
+/** @type {CSSStyleSheet | undefined} */
 let sheet;
 function styles() {
   if (!sheet) {
@@ -149,6 +185,7 @@ function isDark() {
   return matchMedia("(prefers-color-scheme: dark)").matches;
 }
 
+/** @param {number} x @param {string} [unit] */
 const fmt = (x, unit = "") => {
   if (!Number.isFinite(x)) return "—";
   if (Math.abs(x) < 1e-12) x = 0; // rounding noise of a zero (SI values of textbook mechanisms)
@@ -156,16 +193,31 @@ const fmt = (x, unit = "") => {
   const s = a !== 0 && (a < 1e-3 || a >= 1e5) ? x.toExponential(3) : x.toPrecision(4).replace(/(\.\d*?)0+$/, "$1").replace(/\.$/, "");
   return unit ? `${s} ${unit}` : s;
 };
+/** @param {ArrayLike<number>} v */
 const norm = (v) => Math.hypot(v[0], v[1]);
 const ARROWS = ["→", "↗", "↑", "↖", "←", "↙", "↓", "↘"];
+/**
+ * @param {ArrayLike<number>} v
+ * @returns {{ glyph: string, deg: number | null }}
+ */
 function direction(v) {
   if (norm(v) < 1e-12) return { glyph: "·", deg: null };
   const deg = (Math.atan2(v[1], v[0]) * 180) / Math.PI;
   return { glyph: ARROWS[((Math.round(deg / 45) % 8) + 8) % 8], deg };
 }
+/** @param {number} w */
 const sense = (w) => (Math.abs(w) < 1e-12 ? "" : w > 0 ? "counter-clockwise" : "clockwise");
+/** @param {number} w */
 const senseShort = (w) => (Math.abs(w) < 1e-12 ? "" : w > 0 ? "CCW ↺" : "CW ↻");
 
+/**
+ * An element with attributes (`text`: its text; `on…`: a listener) and children.
+ * @template {keyof HTMLElementTagNameMap} K
+ * @param {K} tag
+ * @param {Record<string, any>} [attrs]
+ * @param {(Node | string)[]} kids
+ * @returns {HTMLElementTagNameMap[K]}
+ */
 function el(tag, attrs = {}, ...kids) {
   const e = document.createElement(tag);
   for (const [k, v] of Object.entries(attrs)) {
@@ -184,10 +236,32 @@ export class RbkinWidget extends HTMLElement {
     super();
     this._root = this.attachShadow({ mode: "open" });
     this._root.adoptedStyleSheets = [styles()];
+    // Declarations for the type checker (no assignment, so nothing changes at run time):
+    /** @type {(el: RbkinWidget) => void} */ this._resolve;
+    /** @type {(e: Error) => void} */ this._reject;
+    /** @type {Promise<RbkinWidget>} */
     this.ready = new Promise((res, rej) => { this._resolve = res; this._reject = rej; });
     this.ready.catch(() => {}); // an unhandled rejection would be noise; the element shows it
+    /** @type {Widget | null} */
     this.widget = null;
+    /** @type {string | null} */
     this._sceneText = null;
+    /** @type {Backend | undefined} */ this.backend;
+    /** @type {Record<string, any> | undefined} where the first frame's time went (API.md) */ this.timings;
+    /** @type {boolean | undefined} */ this._built;
+    /** @type {boolean | undefined} */ this._pending;
+    // Made by connectedCallback (the canvas and what is around it) and _buildControls:
+    /** @type {HTMLCanvasElement} */ this._canvas;
+    /** @type {HTMLDivElement} */ this._status;
+    /** @type {HTMLParagraphElement} */ this._fatal;
+    /** @type {HTMLDivElement} */ this._stage;
+    /** @type {MutationObserver | undefined} */ this._themeObserver;
+    /** @type {MediaQueryList | undefined} */ this._mq;
+    /** @type {() => void} */ this._mqListener;
+    /** @type {HTMLDivElement | undefined} */ this._bar;
+    /** @type {HTMLElement | undefined} */ this._readout;
+    /** @type {{ play: HTMLButtonElement, slider: HTMLInputElement, out: HTMLOutputElement, chips: HTMLLabelElement[] } | undefined} */
+    this._controls;
   }
 
   connectedCallback() {
@@ -222,6 +296,7 @@ export class RbkinWidget extends HTMLElement {
     });
   }
 
+  /** @param {string} name @param {string | null} old @param {string | null} value */
   attributeChangedCallback(name, old, value) {
     if (!this.widget || old === value) return;
     if (name === "height") this._canvas.style.height = `${Math.max(160, Number(value) || 360)}px`;
@@ -230,6 +305,7 @@ export class RbkinWidget extends HTMLElement {
     else if (name === "src" && value) this._fetch(value).then((t) => this.setScene(t)).catch((e) => this._fail(e));
   }
 
+  /** @param {string} src @returns {Promise<string>} */
   async _fetch(src) {
     const url = new URL(src, document.baseURI);
     const r = await fetch(url);
@@ -239,29 +315,33 @@ export class RbkinWidget extends HTMLElement {
 
   async _start() {
     const t0 = performance.now();
-    // The scene file downloads while the module compiles.
-    const scene = this.hasAttribute("scene") ? Promise.resolve(this.getAttribute("scene")) : this._fetch(this.getAttribute("src") ?? "");
+    // The module's download and streaming compilation start first; the scene file
+    // downloads while it compiles.
+    const module = bindings(forcedBackend(this) ?? undefined);
+    const scene = this.hasAttribute("scene") ? Promise.resolve(/** @type {string} */ (this.getAttribute("scene"))) : this._fetch(this.getAttribute("src") ?? "");
     scene.catch(() => {}); // reported below, after the module
-    const m = await bindings(forcedBackend(this) ?? undefined);
+    const m = await module;
     const t1 = performance.now();
     const text = await scene;
     const t2 = performance.now();
     this._sceneText = text;
+    /** @type {WidgetOptions} */
     const opts = { dark: isDark(), time: Number(this.getAttribute("time")) || 0, autoplay: this.hasAttribute("autoplay") && !matchMedia("(prefers-reduced-motion: reduce)").matches };
-    for (const name of (this.getAttribute("overlays") ?? "").split(",").map((s) => s.trim()).filter(Boolean)) {
-      opts[overlayName(name)] = true;
+    for (const name of (this.getAttribute("overlays") ?? "").split(",").map(overlayName)) {
+      if (name) opts[name] = true;
     }
     this.widget = new m.Widget(this._canvas, text, opts);
     const t3 = performance.now();
     this.backend = m.__backend;
     this.dataset.backend = m.__backend;
-    this._canvas.addEventListener("rbkin-change", (e) => this._changed(e));
+    this._canvas.addEventListener("rbkin-change", () => this._changed());
     // Events from the canvas may fire while the widget is inside a call (focus from a
     // pointerdown): read it only after the call returned.
     this._canvas.addEventListener("focus", () => queueMicrotask(() => this._describe(true)));
     this._buildControls();
     this._label();
     const msg = this.widget.message();
+    /** @param {number} n @returns {Promise<void>} */
     const frames = (n) => new Promise((res) => {
       const t0 = performance.now();
       const tick = () => {
@@ -285,7 +365,7 @@ export class RbkinWidget extends HTMLElement {
     const [adapter, device, pipeline] = this.widget.gpu_setup_times?.() ?? [];
     this.timings = {
       module: t1 - t0, scene: t2 - t1, widget: t3 - t2, gpuAndFirstDraw: t4 - t3, total: t4 - t0, sincePageStart: t4,
-      gpu: { adapter, device, pipeline }, firstDraw: this.widget.frame_times()[0],
+      gpu: { adapter, device, pipeline }, firstDraw: this.widget.frame_times()[0], firstDrawBrowser: this.widget.frame_browser_times?.()[0],
     };
     if (msg && !this.widget.report()) {
       const e = new Error(msg);
@@ -301,6 +381,7 @@ export class RbkinWidget extends HTMLElement {
     this._resolve(this);
   }
 
+  /** @param {any} e */
   _fail(e) {
     const message = e?.message ?? String(e);
     this._fatal.textContent = `This figure could not start: ${message}`;
@@ -309,6 +390,7 @@ export class RbkinWidget extends HTMLElement {
     this._reject(e instanceof Error ? e : new Error(message));
   }
 
+  /** @param {string} type @param {object} detail */
   _emit(type, detail) {
     this.dispatchEvent(new CustomEvent(type, { detail, bubbles: true, composed: true }));
   }
@@ -319,15 +401,16 @@ export class RbkinWidget extends HTMLElement {
     try { this.widget?.set_dark(dark); } catch { /* destroyed */ }
   }
 
+  /** @param {string | null} list */
   _applyOverlays(list) {
-    const on = new Set((list ?? "").split(",").map((s) => s.trim()).filter(Boolean).map(overlayName));
-    for (const [name] of OVERLAYS) this.setOverlay(name, on.has(name));
+    const on = new Set((list ?? "").split(",").map(overlayName));
+    for (const { name } of OVERLAYS) this.setOverlay(name, on.has(name));
   }
 
   _label() {
     let title = this.getAttribute("label");
     if (!title) {
-      try { title = JSON.parse(this._sceneText)?.title; } catch { /* shown by the widget */ }
+      try { title = JSON.parse(/** @type {string} */ (this._sceneText))?.title; } catch { /* shown by the widget */ }
     }
     const name = `${title || "Mechanism"}: interactive figure. Drag points; arrow keys move the driver.`;
     this._canvas.setAttribute("aria-label", name);
@@ -339,19 +422,19 @@ export class RbkinWidget extends HTMLElement {
     this._readout?.remove();
     if (mode !== null && mode !== "none") {
       const play = el("button", { type: "button", "aria-pressed": "false", text: "▶ Play" });
-      play.addEventListener("click", () => (this.widget.playing() ? this.pause() : this.play()));
+      play.addEventListener("click", () => (this._w.playing() ? this.pause() : this.play()));
       const step = el("button", { type: "button", text: "Step", title: "Advance one step" });
       step.addEventListener("click", () => this.step());
       const reset = el("button", { type: "button", text: "Reset", title: "Back to the drawn pose, view fitted" });
       reset.addEventListener("click", () => this.reset());
-      const dur = this.widget.duration() || 10;
+      const dur = this._w.duration() || 10;
       const slider = el("input", { type: "range", min: "0", max: String(dur), step: String(dur / 1000), value: "0", "aria-label": "Time, seconds" });
       slider.addEventListener("input", () => { this.pause(); this.setTime(Number(slider.value)); });
       const out = el("output", { text: "t = 0 s" });
       const time = el("label", { class: "time" }, slider, out);
-      const chips = OVERLAYS.map(([name, short, long]) => {
+      const chips = OVERLAYS.map(({ name, short, label: long }) => {
         const box = el("input", { type: "checkbox", "data-overlay": name });
-        box.checked = !!this.widget.overlays()[name];
+        box.checked = !!this._w.overlays()[name];
         box.addEventListener("change", () => this.setOverlay(name, box.checked));
         return el("label", { class: "chip", title: long }, box, el("span", { text: short }));
       });
@@ -389,8 +472,8 @@ export class RbkinWidget extends HTMLElement {
       c.out.textContent = `t = ${fmt(t)} s`;
       const ov = this.widget.overlays();
       for (const chip of c.chips) {
-        const box = chip.querySelector("input");
-        box.checked = !!ov[box.dataset.overlay];
+        const box = /** @type {HTMLInputElement} */ (chip.querySelector("input"));
+        box.checked = !!ov[/** @type {string} */ (box.dataset.overlay)];
       }
     }
     // One report per update: it is computed (and for a simulated scene its kinetics solved)
@@ -400,6 +483,7 @@ export class RbkinWidget extends HTMLElement {
     this._describe(false, r);
   }
 
+  /** @param {boolean} force @param {Report | null} [r] */
   _describe(force, r = this.widget?.report()) {
     if (!r) return;
     const parts = Object.entries(r.bodies).map(([name, b]) => {
@@ -408,21 +492,24 @@ export class RbkinWidget extends HTMLElement {
     });
     const text = `t = ${fmt(r.t)} s. ${parts.join("; ")}.`;
     // Announce on focus and when paused; not on every animation frame.
-    if (force || !this.widget.playing()) {
+    if (force || !this._w.playing()) {
       if (this._status.textContent !== text) this._status.textContent = text;
     }
     this.dataset.description = text;
   }
 
+  /** @param {Report | null} r */
   _renderReadout(r) {
     if (!this._readout) return;
-    const sel = this.widget.selected();
+    const sel = this._w.selected();
     const box = this._readout;
     box.replaceChildren();
     if (!r) return;
     // A value and its direction are unbreakable pieces; a narrow panel wraps between them.
+    /** @param {string} label @param {string} value @param {string} [extra] */
     const row = (label, value, extra = "") => el("tr", {}, el("th", { scope: "row", text: label }),
       el("td", {}, el("span", { class: "v", text: value }), " ", el("span", { class: "d", text: extra })));
+    /** @param {string} sym @param {number[]} v @param {string} unit */
     const vecRows = (sym, v, unit) => {
       const d = direction(v);
       return row(sym, `${fmt(norm(v))} ${unit}`, `${d.glyph} ${d.deg === null ? "" : fmt(d.deg) + "°"} (${fmt(v[0])}, ${fmt(v[1])})`);
@@ -467,12 +554,18 @@ export class RbkinWidget extends HTMLElement {
     box.append(t);
   }
 
+  /** The wasm widget, for the code that runs once there is one (as before, a call made
+   *  earlier fails on the null). The cast is for the type checker only. */
+  get _w() { return /** @type {Widget} */ (this.widget); }
+
   // ---- the API of js/API.md ----------------------------------------------------------
+  /** @returns {Report | null} */
   report() { return this.widget?.report() ?? null; }
+  /** @param {string} text */
   setScene(text) {
     this._sceneText = String(text);
     try {
-      this.widget.set_scene(this._sceneText);
+      this._w.set_scene(this._sceneText);
       this._fatal.hidden = true;
     } catch (e) {
       const message = e?.message ?? String(e);
@@ -484,17 +577,22 @@ export class RbkinWidget extends HTMLElement {
     this._update();
     this._emit("rbkin-change", { t: this.time() });
   }
-  setOverlay(name, on) { this.widget.set_overlay(overlayName(name), !!on); this._update(); }
-  overlays() { return this.widget.overlays(); }
-  highlight(list) { return this.widget.set_highlight(Array.from(list ?? [], String)); }
-  play() { this.widget.play(); this._update(); }
-  pause() { this.widget.pause(); this._update(); }
-  step() { this.widget.step(); this._update(); }
-  reset() { this.widget.reset(); this._update(); }
-  setTime(t) { this.widget.set_time(Number(t)); this._update(); }
+  /** @param {string} name @param {boolean} on */
+  setOverlay(name, on) { this._w.set_overlay(overlayName(name) ?? String(name), !!on); this._update(); }
+  overlays() { return this._w.overlays(); }
+  /** @param {Iterable<string> | ArrayLike<string> | null} [list] @returns {string[]} the entries that name nothing */
+  highlight(list) { return this._w.set_highlight(Array.from(list ?? [], String)); }
+  play() { this._w.play(); this._update(); }
+  pause() { this._w.pause(); this._update(); }
+  step() { this._w.step(); this._update(); }
+  reset() { this._w.reset(); this._update(); }
+  /** @param {number} t */
+  setTime(t) { this._w.set_time(Number(t)); this._update(); }
   time() { return this.widget?.time() ?? 0; }
-  select(name) { this.widget.select(String(name ?? "")); this._update(); }
+  /** @param {string | null} name */
+  select(name) { this._w.select(String(name ?? "")); this._update(); }
   /** `{ kind: "point", name: "BODY.P", body }`, `{ kind: "body", body }` or null. */
+  /** @returns {Selection | null} */
   selected() { return this.widget?.selected() ?? null; }
 }
 

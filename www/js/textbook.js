@@ -2,17 +2,20 @@
 // $…$ and $$…$$ in the text, and an "Embed" button under every live figure that shows the
 // snippets a course author copies. No inline script anywhere; the page content is ours, and
 // scene text only ever reaches the widget (never innerHTML).
+// @ts-check
 import { SITE, attr, buildHash, activeOverlays, pack, copyText, selectionName, iframeSnippet } from "./share.js";
 
 const root = document.documentElement;
+/** @typedef {import("./rbkin.js").RbkinWidget} RbkinWidget */
 
 // ---------- preferences ----------
+/** @param {string} key @param {string | null} value */
 function store(key, value) {
   try { value === null ? localStorage.removeItem(key) : localStorage.setItem(key, value); } catch { /* storage off */ }
 }
 
 function setupPrefs() {
-  for (const button of document.querySelectorAll("[data-pref]")) {
+  for (const button of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll("[data-pref]"))) {
     const pref = button.dataset.pref;
     const sync = () => {
       const on = pref === "theme" ? root.dataset.theme === "dark" : root.dataset.size === "large";
@@ -54,29 +57,35 @@ function katexReady() {
   });
 }
 
-/** Typesets every $…$ / $$…$$ in the text nodes under `scope`. Returns the number rendered. */
+/**
+ * Typesets every $…$ / $$…$$ in the text nodes under `scope`. Returns the number rendered.
+ * @param {HTMLElement} [scope]
+ * @returns {Promise<number>}
+ */
 export async function typeset(scope = document.body) {
-  if (!scope.textContent.includes("$")) { root.classList.add("math-done"); return 0; }
+  if (!/** @type {string} */ (scope.textContent).includes("$")) { root.classList.add("math-done"); return 0; }
   const katex = await katexReady();
   if (!katex) { console.warn("textbook: KaTeX is missing (run scripts/vendor-web.sh)"); return 0; }
+  /** @type {Text[]} */
   const nodes = [];
   const walker = document.createTreeWalker(scope, NodeFilter.SHOW_TEXT, {
     acceptNode(node) {
-      if (!node.nodeValue.includes("$")) return NodeFilter.FILTER_REJECT;
+      if (!/** @type {string} */ (node.nodeValue).includes("$")) return NodeFilter.FILTER_REJECT;
       for (let p = node.parentElement; p && p !== scope.parentElement; p = p.parentElement) {
         if (SKIP.has(p.tagName) || p.classList.contains("katex") || p.classList.contains("no-math")) return NodeFilter.FILTER_REJECT;
       }
       return NodeFilter.FILTER_ACCEPT;
     },
   });
-  while (walker.nextNode()) nodes.push(walker.currentNode);
+  while (walker.nextNode()) nodes.push(/** @type {Text} */ (walker.currentNode));
   let count = 0;
   for (const node of nodes) {
-    const text = node.nodeValue;
+    const text = node.data;
     const frag = document.createDocumentFragment();
     let last = 0;
     for (const m of text.matchAll(MATH)) {
-      if (m.index > last) frag.append(text.slice(last, m.index));
+      const at = /** @type {number} */ (m.index);
+      if (at > last) frag.append(text.slice(last, at));
       const display = m[1] !== undefined;
       const span = document.createElement(display ? "div" : "span");
       span.className = display ? "eq" : "math";
@@ -88,7 +97,7 @@ export async function typeset(scope = document.body) {
         console.warn("textbook: KaTeX:", e.message);
       }
       frag.append(span);
-      last = m.index + m[0].length;
+      last = at + m[0].length;
     }
     if (last === 0) continue;
     if (last < text.length) frag.append(text.slice(last));
@@ -100,7 +109,13 @@ export async function typeset(scope = document.body) {
   return count;
 }
 
-/** Fills `el` with `text` and typesets its $…$ / $$…$$ (for text a page builds itself). */
+/**
+ * Fills `el` with `text` and typesets its $…$ / $$…$$ (for text a page builds itself).
+ * @template {HTMLElement} E
+ * @param {E} el
+ * @param {unknown} text
+ * @returns {E}
+ */
 export function mathText(el, text) {
   el.textContent = String(text);
   typeset(el).catch((e) => console.warn("textbook: KaTeX:", e?.message ?? e));
@@ -108,8 +123,10 @@ export function mathText(el, text) {
 }
 
 // ---------- Embed dialog ----------
+/** @type {HTMLDialogElement | undefined} */
 let dialog;
 
+/** @param {string} title @param {string} text @param {string} [help] */
 function snippetBlock(title, text, help) {
   const wrap = document.createElement("section");
   const h = document.createElement("h3");
@@ -131,8 +148,8 @@ function snippetBlock(title, text, help) {
     if (!ok) {
       const range = document.createRange();
       range.selectNodeContents(pre);
-      getSelection().removeAllRanges();
-      getSelection().addRange(range);
+      /** @type {Selection} */ (getSelection()).removeAllRanges();
+      /** @type {Selection} */ (getSelection()).addRange(range);
     }
     button.textContent = ok ? "Copied" : "Selected";
     setTimeout(() => { button.textContent = "Copy"; }, 1600);
@@ -142,24 +159,32 @@ function snippetBlock(title, text, help) {
   return wrap;
 }
 
-/** What a widget shows now, as embed-page state. */
+/**
+ * What a widget shows now, as embed-page state.
+ * @param {RbkinWidget} el
+ */
 export async function widgetState(el) {
+  /** @type {{ overlays: string[], t: number, src: string | null, scene: string | null, select?: string | null }} */
   const state = { overlays: [], t: 0, src: null, scene: null };
   const src = el.getAttribute("src");
   if (src) state.src = new URL(src, location.href).href;
-  else if (el.getAttribute("scene")) state.scene = await pack(el.getAttribute("scene"));
+  else if (el.getAttribute("scene")) state.scene = await pack(/** @type {string} */ (el.getAttribute("scene")));
   try { state.overlays = activeOverlays(el); } catch { /* not ready */ }
-  if (!state.overlays.length && el.getAttribute("overlays")) state.overlays = el.getAttribute("overlays").split(",").map((s) => s.trim()).filter(Boolean);
+  if (!state.overlays.length && el.getAttribute("overlays")) state.overlays = /** @type {string} */ (el.getAttribute("overlays")).split(",").map((s) => s.trim()).filter(Boolean);
   try { state.t = Number(el.time()) || 0; } catch { state.t = 0; }
   state.select = selectionName(el) ?? null;
   return state;
 }
 
-/** A path relative to the site root where possible (shorter links that survive a move). */
+/**
+ * A path relative to the site root where possible (shorter links that survive a move).
+ * @param {string} href
+ */
 function siteRelative(href) {
   return href.startsWith(SITE) ? href.slice(SITE.length) : href;
 }
 
+/** @param {RbkinWidget} el */
 export async function showEmbed(el) {
   const state = await widgetState(el);
   const label = el.getAttribute("label") || el.closest("figure")?.querySelector("figcaption b, figcaption strong")?.textContent || "rbkin figure";
@@ -174,13 +199,14 @@ export async function showEmbed(el) {
   const view = `${SITE}embed.html#${buildHash({ ...start, t: state.t, select: state.select })}`;
 
   if (!dialog) {
-    dialog = document.createElement("dialog");
+    const d = dialog = document.createElement("dialog");
     dialog.className = "embed-dialog";
     dialog.setAttribute("aria-labelledby", "embed-dialog-title");
     document.body.append(dialog);
-    dialog.addEventListener("click", (e) => { if (e.target === dialog) dialog.close(); });
+    dialog.addEventListener("click", (e) => { if (e.target === d) d.close(); });
   }
-  dialog.replaceChildren();
+  const shown = dialog;
+  shown.replaceChildren();
   const h = document.createElement("h2");
   h.id = "embed-dialog-title";
   h.textContent = "Embed this figure";
@@ -188,23 +214,23 @@ export async function showEmbed(el) {
   close.type = "button";
   close.className = "button close";
   close.textContent = "Close";
-  close.addEventListener("click", () => dialog.close());
+  close.addEventListener("click", () => shown.close());
   const intro = document.createElement("p");
   const guide = document.createElement("a");
   guide.href = `${SITE}docs.html`;
   guide.textContent = "author guide";
   intro.append(`“${label}” — with the overlays switched on now. The `, guide, " explains every attribute.");
-  dialog.append(h, close, intro,
+  shown.append(h, close, intro,
     snippetBlock("Custom element", element, "For pages that may load a script: one module tag, then the element."),
     snippetBlock("Iframe", iframe, "For course sites that strip scripts (most LMS editors accept an iframe)."),
     snippetBlock("Link to exactly this view", view, "Overlays, time and the selected point as you see them now: paste it in a forum post or an e-mail."));
-  dialog.showModal();
+  shown.showModal();
   close.focus();
 }
 
 function setupFigures() {
-  for (const el of document.querySelectorAll(".figure rbkin-widget")) {
-    const figure = el.closest(".figure");
+  for (const el of /** @type {NodeListOf<RbkinWidget>} */ (document.querySelectorAll(".figure rbkin-widget"))) {
+    const figure = /** @type {Element} */ (el.closest(".figure"));
     if (figure.querySelector(".figure-tools")) continue;
     const tools = document.createElement("div");
     tools.className = "figure-tools";
@@ -225,35 +251,37 @@ function setupFigures() {
 // A figure's widget may carry data-fbd="body", data-rolling="joint,joint" and data-energy;
 // the panels are drawn by js/kinetics.js under the widget and follow it on every change.
 async function setupKinetics() {
-  const els = [...document.querySelectorAll(".figure rbkin-widget")].filter((el) =>
+  const els = [.../** @type {NodeListOf<RbkinWidget>} */ (document.querySelectorAll(".figure rbkin-widget"))].filter((el) =>
     el.dataset.fbd !== undefined || el.dataset.rolling !== undefined || el.dataset.energy !== undefined);
   if (!els.length) return;
   const kin = await import("./kinetics.js");
   for (const el of els) {
     const panel = document.createElement("div");
     panel.className = "kin-panel";
-    const boxes = {};
+    /** @type {{ fbd?: HTMLDivElement, rolling: HTMLDivElement[], energy?: HTMLDivElement }} */
+    const boxes = { rolling: [] };
     if (el.dataset.fbd !== undefined) { boxes.fbd = document.createElement("div"); boxes.fbd.className = "kin-box kin-box-fbd"; panel.append(boxes.fbd); }
     const joints = (el.dataset.rolling ?? "").split(",").map((s) => s.trim()).filter(Boolean);
     boxes.rolling = joints.map(() => { const d = document.createElement("div"); d.className = "kin-box kin-box-rolling"; panel.append(d); return d; });
     if (el.dataset.energy !== undefined) { boxes.energy = document.createElement("div"); boxes.energy.className = "kin-box kin-box-energy"; panel.append(boxes.energy); }
     (el.closest(".figure")?.querySelector(".figure-tools") ?? el).after(panel);
-    let scene = null;
-    try { scene = JSON.parse(await (await fetch(new URL(el.getAttribute("src"), location.href))).text()); } catch { scene = null; }
     let pending = false;
+    /** @type {import("./kinetics.js").Ledger | null} */
     let initial = null;
     const draw = () => {
       pending = false;
       const report = el.report();
-      if (!report || !report.kinetics) return;
+      const kinetics = report?.kinetics;
+      if (!report || !kinetics) return;
       try {
-        if (boxes.fbd) kin.fbd(boxes.fbd, report, scene, { body: el.dataset.fbd || undefined });
+        if (boxes.fbd) kin.fbd(boxes.fbd, report, { body: el.dataset.fbd || undefined });
         joints.forEach((j, i) => {
-          const contact = (report.kinetics.contacts ?? []).find((c) => c.joint === j);
-          kin.rollingIndicator(boxes.rolling[i], contact, { scene });
+          const contact = (kinetics.contacts ?? []).find((c) => c.joint === j);
+          kin.rollingIndicator(boxes.rolling[i], contact);
         });
         if (boxes.energy) {
-          const ledger = { ...report.kinetics.energy, work: [] };
+          /** @type {import("./kinetics.js").Ledger} */
+          const ledger = { ...kinetics.energy, work: [] };
           if (!initial || report.t === 0) initial = ledger;
           kin.energyBars(boxes.energy, ledger, { t: report.t, initial });
         }

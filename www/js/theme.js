@@ -1,8 +1,10 @@
 // Sets <html data-theme="light|dark"> (and data-size="large" for projector type) before the
 // page paints: the stored choice if there is one, otherwise the system preference. Loaded as
 // a plain script in <head> of every page; the widget reads data-theme too.
+// @ts-check
 (function () {
   var root = document.documentElement;
+  /** @type {string | null} */
   var stored = null, size = null;
   try { stored = localStorage.getItem("rbkin-theme"); size = localStorage.getItem("rbkin-size"); } catch (e) { /* storage off */ }
   var media = window.matchMedia ? window.matchMedia("(prefers-color-scheme: dark)") : null;

@@ -1,4 +1,4 @@
-//! Baseline benchmark: the simulation workloads of `shared/bench/WORKLOADS.md`
+//! Baseline benchmark: the simulation workloads of the course team's WORKLOADS.md (defined in this repository by `crates/rbkin-bench/src/lib.rs`)
 //! (four-bar linkage and N-link pendulum chains) run with the rapier2d physics
 //! engine at its default settings (`IntegrationParameters::default()`, default
 //! solver iterations); only `dt` is set to the workload's 1/240 s.

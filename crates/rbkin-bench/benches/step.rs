@@ -50,12 +50,7 @@ fn step_bench(c: &mut Criterion, w: &Workload, method: &str, opts: SimOptions) {
         })
     });
     g.finish();
-    eprintln!(
-        "step/{} {method}: {total} steps benched ({} full 10 s runs, then up to t = {:.2} s)",
-        w.name,
-        total / STEPS,
-        (total % STEPS) as f64 * DT
-    );
+    eprintln!("step/{} {method}: {total} steps benched ({} full 10 s runs, then up to t = {:.2} s)", w.name, total / STEPS, (total % STEPS) as f64 * DT);
 }
 
 fn parts_bench(c: &mut Criterion, w: &Workload) {
@@ -65,7 +60,8 @@ fn parts_bench(c: &mut Criterion, w: &Workload) {
     let (q, qd, t) = (sim.q.clone(), sim.qd.clone(), sim.t);
     let mut kin = Kinetics::new(&model);
     let n = q.len();
-    let (mut qdd, mut lp, mut rates, mut cp) = (vec![0.0; n], vec![0.0; model.loads.len()], vec![[0.0; 3]; model.loads.len()], vec![0.0; model.constraints.len()]);
+    let (mut qdd, mut lp, mut rates, mut cp) =
+        (vec![0.0; n], vec![0.0; model.loads.len()], vec![[0.0; 3]; model.loads.len()], vec![0.0; model.constraints.len()]);
     c.bench_function(&format!("parts/{} right-hand side", w.name), |b| {
         // A new time each call, so the factorization is not reused from the previous call.
         let mut k = 0u64;

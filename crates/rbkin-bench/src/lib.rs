@@ -1,4 +1,4 @@
-//! The simulation workloads of `shared/bench/WORKLOADS.md` as rbkin scenes, and the
+//! The simulation workloads of the course team's WORKLOADS.md, defined here, as rbkin scenes, and the
 //! metrics every benchmark reports, computed here from q and q̇ alone (never from the
 //! solver's own residuals or energy ledger):
 //!
@@ -94,21 +94,11 @@ pub struct Workload {
     pub pins: Vec<(String, String)>,
 }
 
-/// The four-bar's A (crank at 60°) and B (circle(A, 0.3) ∩ circle(O4, 0.25), larger y).
+/// The four-bar's A (crank at 60°) and B (circle(A, 0.3) ∩ circle(O4, 0.25), larger y), as
+/// in the shared fixture ([`rbkin_fixtures::workload_four_bar_points`]).
 pub fn four_bar_points() -> (Vec2, Vec2) {
-    let th = PI / 3.0;
-    let a = Vec2::new(0.1 * th.cos(), 0.1 * th.sin());
-    let o4 = Vec2::new(0.3, 0.0);
-    let (r1, r2) = (0.3, 0.25);
-    let d = o4 - a;
-    let dist = d.norm();
-    let along = (r1 * r1 - r2 * r2 + dist * dist) / (2.0 * dist);
-    let h = (r1 * r1 - along * along).sqrt();
-    let u = d / dist;
-    let base = a + u * along;
-    let n = Vec2::new(-u.y, u.x);
-    let (b1, b2) = (base + n * h, base - n * h);
-    (a, if b1.y >= b2.y { b1 } else { b2 })
+    let (a, b) = rbkin_fixtures::workload_four_bar_points();
+    (Vec2::new(a[0], a[1]), Vec2::new(b[0], b[1]))
 }
 
 impl Workload {
@@ -174,8 +164,7 @@ impl Workload {
                 })
             })
             .collect();
-        let joints: Vec<Value> =
-            self.pins.iter().enumerate().map(|(k, (a, b))| json!({ "type": "pin", "name": format!("J{k}"), "a": a, "b": b })).collect();
+        let joints: Vec<Value> = self.pins.iter().enumerate().map(|(k, (a, b))| json!({ "type": "pin", "name": format!("J{k}"), "a": a, "b": b })).collect();
         json!({
             "format": "rbkin-scene",
             "version": 1,
@@ -267,18 +256,12 @@ impl<'m> Meter<'m> {
 
     /// Largest pin gap |r_a − r_b| in world coordinates, m.
     pub fn joint_violation(&self, q: &[f64]) -> f64 {
-        self.pins
-            .iter()
-            .map(|(ba, la, bb, lb)| (Frame::of(*ba, q, &[], &[]).pos(*la) - Frame::of(*bb, q, &[], &[]).pos(*lb)).norm())
-            .fold(0.0, f64::max)
+        self.pins.iter().map(|(ba, la, bb, lb)| (Frame::of(*ba, q, &[], &[]).pos(*la) - Frame::of(*bb, q, &[], &[]).pos(*lb)).norm()).fold(0.0, f64::max)
     }
 
     /// Largest relative speed |v_a − v_b| of a pin's two anchor points, m/s.
     pub fn joint_velocity_gap(&self, q: &[f64], qd: &[f64]) -> f64 {
-        self.pins
-            .iter()
-            .map(|(ba, la, bb, lb)| (Frame::of(*ba, q, qd, &[]).vel(*la) - Frame::of(*bb, q, qd, &[]).vel(*lb)).norm())
-            .fold(0.0, f64::max)
+        self.pins.iter().map(|(ba, la, bb, lb)| (Frame::of(*ba, q, qd, &[]).vel(*la) - Frame::of(*bb, q, qd, &[]).vel(*lb)).norm()).fold(0.0, f64::max)
     }
 
     /// E = Σ ½ m |v_G|² + ½ I ω² + m g y_G, with G the midpoint of each rod's ends, J.

@@ -4,10 +4,12 @@
 //! 3 a configuration that cannot be solved.
 
 use clap::{Parser, Subcommand};
-use rbkin_core::{Report, Scene};
 use rbkin_core::midpoint::MidpointOptions;
 use rbkin_core::simulate::{Method, SimOptions};
+use rbkin_core::{Report, Scene};
 use std::process::ExitCode;
+
+mod ts;
 
 /// `println!` that ignores a closed pipe (`rbkin analyze … | head`) instead of panicking.
 macro_rules! out {
@@ -79,8 +81,19 @@ enum Cmd {
         /// Scene file (JSON).
         scene: String,
     },
-    /// Print the JSON Schema of scene files.
-    Schema,
+    /// Print the JSON Schema of scene files (or, with a flag, of the JSON rbkin writes).
+    Schema {
+        /// The schema of the report (`analyze --json`; schema/report.schema.json).
+        #[arg(long, conflicts_with_all = ["simulation", "typescript"])]
+        report: bool,
+        /// The schema of a run (`simulate --json`; schema/simulation.schema.json).
+        #[arg(long, conflicts_with = "typescript")]
+        simulation: bool,
+        /// TypeScript declarations of the report and the run, for the pages' type checking
+        /// (www/js/types/report.d.ts).
+        #[arg(long)]
+        typescript: bool,
+    },
 }
 
 fn read_scene(path: &str) -> Result<Scene, ExitCode> {
@@ -107,8 +120,19 @@ fn main() -> ExitCode {
         }
     };
     match cli.cmd {
-        Cmd::Schema => {
-            out!("{}", serde_json::to_string_pretty(&rbkin_core::scene_schema()).unwrap_or_default());
+        Cmd::Schema { report, simulation, typescript } => {
+            if typescript {
+                out!("{}", ts::declarations(&[&rbkin_core::report_schema(), &rbkin_core::simulation_schema()]).trim_end());
+                return ExitCode::SUCCESS;
+            }
+            let schema = if report {
+                rbkin_core::report_schema()
+            } else if simulation {
+                rbkin_core::simulation_schema()
+            } else {
+                rbkin_core::scene_schema()
+            };
+            out!("{}", serde_json::to_string_pretty(&schema).unwrap_or_default());
             ExitCode::SUCCESS
         }
         Cmd::Check { scene } => match read_scene(&scene) {
@@ -190,7 +214,13 @@ fn v2(v: [f64; 2]) -> String {
 }
 
 fn sense(w: f64) -> &'static str {
-    if w > 0.0 { "CCW" } else if w < 0.0 { "CW" } else { "" }
+    if w > 0.0 {
+        "CCW"
+    } else if w < 0.0 {
+        "CW"
+    } else {
+        ""
+    }
 }
 
 fn print_table(r: &Report) {
@@ -206,17 +236,7 @@ fn print_table(r: &Report) {
             (None, Some(d)) => format!("at infinity, normal to {}", v2(d)),
             _ => "none (at rest)".into(),
         };
-        out!(
-            "{:<10} {:>26} {:>11.6} {:>11.6} {:<3} {:>12.6} {:<3} {}",
-            name,
-            v2(b.position),
-            b.angle,
-            b.omega,
-            sense(b.omega),
-            b.alpha,
-            sense(b.alpha),
-            ic
-        );
+        out!("{:<10} {:>26} {:>11.6} {:>11.6} {:<3} {:>12.6} {:<3} {}", name, v2(b.position), b.angle, b.omega, sense(b.omega), b.alpha, sense(b.alpha), ic);
     }
     out!();
     out!("{:<14} {:>26} {:>26} {:>10} {:>26}", "point", "position [m]", "velocity [m/s]", "|v|", "acceleration [m/s^2]");
@@ -258,7 +278,14 @@ fn print_table(r: &Report) {
                 c.min_mu_static.map(|m| format!("{m:.6}")).unwrap_or_else(|| "-".into())
             );
         }
-        out!("energy: T {:.6} J, Vg {:.6} J, Ve {:.6} J; momentum ({:.6}, {:.6}) kg m/s", k.energy.kinetic, k.energy.gravity, k.energy.elastic, k.linear_momentum[0], k.linear_momentum[1]);
+        out!(
+            "energy: T {:.6} J, Vg {:.6} J, Ve {:.6} J; momentum ({:.6}, {:.6}) kg m/s",
+            k.energy.kinetic,
+            k.energy.gravity,
+            k.energy.elastic,
+            k.linear_momentum[0],
+            k.linear_momentum[1]
+        );
     }
     for w in &r.warnings {
         out!("note: {w}");

@@ -40,33 +40,11 @@ fn path_str(p: &Path) -> &str {
     p.to_str().expect("UTF-8 path")
 }
 
-/// A crank-rocker four-bar: crank AB = 1 m at 2 rad/s, coupler BC = √20, rocker CD = 3.
+/// The shared crank–rocker (`rbkin_fixtures::crank_rocker`) with an event that never happens.
 fn four_bar() -> Value {
-    json!({
-        "format": "rbkin-scene",
-        "version": 1,
-        "title": "Four-bar",
-        "ground": { "points": { "A": [0, 0], "D": [4, 0] } },
-        "bodies": [
-            { "name": "crank", "points": { "A": [0, 0], "B": [0, 1] } },
-            { "name": "coupler", "points": { "B": [0, 1], "C": [4, 3] } },
-            { "name": "rocker", "points": { "C": [4, 3], "D": [4, 0] } }
-        ],
-        "joints": [
-            { "type": "pin", "name": "A", "a": "ground.A", "b": "crank.A" },
-            { "type": "pin", "name": "B", "a": "crank.B", "b": "coupler.B" },
-            { "type": "pin", "name": "C", "a": "coupler.C", "b": "rocker.C" },
-            { "type": "pin", "name": "D", "a": "rocker.D", "b": "ground.D" }
-        ],
-        "drivers": [
-            { "name": "motor", "target": { "type": "angle", "body": "crank" }, "law": { "type": "rate", "rate": 2 } }
-        ],
-        "events": [
-            { "name": "rocker_at", "quantity": { "type": "position", "point": "rocker.C", "axis": "x" }, "equals": 3.5 },
-            { "name": "never", "quantity": { "type": "time" }, "equals": 99 }
-        ],
-        "duration": 5
-    })
+    let mut v = rbkin_fixtures::crank_rocker();
+    v["events"].as_array_mut().expect("events").push(json!({ "name": "never", "quantity": { "type": "time" }, "equals": 99 }));
+    v
 }
 
 /// A 1 m bar pinned at O whose end P (drawn at (0, 1)) is pulled right at 1 m/s: P can
@@ -295,11 +273,7 @@ fn check_a_bad_scene_lists_every_problem_with_its_path() {
     no_panic(&o);
     assert_eq!(code(&o), 2);
     let err = stderr(&o);
-    for p in [
-        "$.joints[0].a: body `ground` has no point `Z`",
-        "$.joints[2].b: unknown body `rockr`",
-        "$.bodies[0].shapes[0].radius: radius must be positive",
-    ] {
+    for p in ["$.joints[0].a: body `ground` has no point `Z`", "$.joints[2].b: unknown body `rockr`", "$.bodies[0].shapes[0].radius: radius must be positive"] {
         assert!(err.contains(p), "`{p}` is missing from:\n{err}");
     }
 }
@@ -378,6 +352,41 @@ fn schema_prints_the_json_schema() {
     if let Ok(text) = std::fs::read_to_string(file) {
         assert_eq!(stdout(&o), text, "schema/scene.schema.json is out of date");
     }
+}
+
+#[test]
+fn schema_flags_print_the_output_schemas_and_their_typescript() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    for (args, file, want) in [
+        (&["schema", "--report"][..], "schema/report.schema.json", rbkin_core::report_schema()),
+        (&["schema", "--simulation"][..], "schema/simulation.schema.json", rbkin_core::simulation_schema()),
+    ] {
+        let o = rbkin(args);
+        no_panic(&o);
+        assert_eq!(code(&o), 0);
+        let s: Value = serde_json::from_str(&stdout(&o)).expect("the schema is JSON");
+        assert_eq!(s, want);
+        let text = std::fs::read_to_string(root.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert_eq!(stdout(&o), text, "{file} is out of date (regenerate it with `cargo run -p rbkin-cli -- {}`)", args.join(" "));
+    }
+    let o = rbkin(&["schema", "--typescript"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0);
+    let ts = stdout(&o);
+    for decl in [
+        "export interface Report {",
+        "export interface Simulation {",
+        "export interface KineticsReport {",
+        "export interface LoadReport {",
+        "export type ShapeReport =",
+    ] {
+        assert!(ts.contains(decl), "{decl} not declared");
+    }
+    assert!(!ts.contains("unknown"), "a schema construct the generator does not read:\n{ts}");
+    let file = "www/js/types/report.d.ts";
+    let text = std::fs::read_to_string(root.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
+    assert_eq!(ts, text, "{file} is out of date (regenerate it with `cargo run -p rbkin-cli -- schema --typescript > {file}`)");
+    assert_eq!(code(&rbkin(&["schema", "--report", "--simulation"])), 2, "one schema at a time");
 }
 
 // ------------------------------------------------------------------ output to a closed pipe

@@ -39,28 +39,8 @@ fn slider_crank() -> Scene {
 /// amplitude 1/n rad, so the tip turns at most about 2 rad/s whatever n (one continuation
 /// step per 1/60 s frame, and the cost per frame is the cost of one solve).
 pub fn chain(n: usize) -> Scene {
-    let mut bodies = Vec::new();
-    let mut joints = Vec::new();
-    let mut drivers = Vec::new();
-    for i in 0..n {
-        let (x0, x1) = (0.1 * i as f64, 0.1 * (i + 1) as f64);
-        bodies.push(format!(r#"{{ "name": "L{i}", "points": {{ "P": [{x0}, 0], "Q": [{x1}, 0] }} }}"#));
-        let prev = if i == 0 { "ground.O".to_string() } else { format!("L{}.Q", i - 1) };
-        joints.push(format!(r#"{{ "type": "pin", "name": "J{i}", "a": "L{i}.P", "b": "{prev}" }}"#));
-        drivers.push(format!(
-            r#"{{ "target": {{ "type": "relative_angle", "joint": "J{i}" }}, "law": {{ "type": "harmonic", "amplitude": {a}, "omega": {w}, "phase": 0 }} }}"#,
-            a = 1.0 / n as f64,
-            w = 1.0 + i as f64 / n as f64
-        ));
-    }
-    let text = format!(
-        r#"{{ "format": "rbkin-scene", "version": 1, "ground": {{ "points": {{ "O": [0, 0] }} }},
-             "bodies": [{}], "joints": [{}], "drivers": [{}] }}"#,
-        bodies.join(","),
-        joints.join(","),
-        drivers.join(",")
-    );
-    rbkin_core::load(&text).expect("valid chain")
+    let c = rbkin_fixtures::Chain { harmonic: true, ..rbkin_fixtures::Chain::straight(n) };
+    rbkin_core::load(&rbkin_fixtures::chain(&c).to_string()).expect("valid chain")
 }
 
 /// Advances frames of 1/60 s, starting over at `t_max` (before any limit position).
@@ -91,9 +71,7 @@ fn all(c: &mut Criterion) {
     let st = kin.solve_at(s83.model.q0.clone(), &s83.model.qd0, 0.0).expect("solves");
     let frames = kin.frames_of(&st);
     c.bench_function("parts/ex8-3 instantaneous centres", |b| b.iter(|| black_box(ic::all(&s83.model, black_box(&frames)))));
-    c.bench_function("parts/ex8-3 solve_at (converged guess)", |b| {
-        b.iter(|| black_box(kin.solve_at(black_box(st.q.clone()), &st.qd, 0.0).expect("solves")))
-    });
+    c.bench_function("parts/ex8-3 solve_at (converged guess)", |b| b.iter(|| black_box(kin.solve_at(black_box(st.q.clone()), &st.qd, 0.0).expect("solves"))));
     frame_bench(c, "analysis/slider-crank", &slider_crank(), 10.0);
     frame_bench(c, "analysis/chain-20", &chain(20), 10.0);
     frame_bench(c, "analysis/chain-100", &chain(100), 10.0);

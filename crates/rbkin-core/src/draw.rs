@@ -9,10 +9,10 @@
 //! v_B = v_A + v_B/A), instantaneous centres with lines to the body's points, Kennedy lines
 //! and ω/α arcs.
 
-use crate::constraint::ConstraintKind;
+use crate::constraint::Glyph;
 use crate::ic;
-use crate::kinematics::State;
 use crate::math::{perp, Vec2};
+use crate::model::State;
 use crate::model::{BodyId, Frame, Model};
 use crate::shape::Shape;
 use serde::Serialize;
@@ -215,49 +215,20 @@ fn a(v: Vec2) -> [f64; 2] {
     [v.x, v.y]
 }
 
-/// A length scale of the mechanism: the diagonal of its drawn extent.
-pub fn extent(model: &Model, frames: &[Frame]) -> (Vec2, Vec2) {
-    let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
-    let mut hi = -lo;
-    let mut grow = |p: Vec2, r: f64| {
-        lo = lo.inf(&(p - Vec2::new(r, r)));
-        hi = hi.sup(&(p + Vec2::new(r, r)));
-    };
-    for (k, b) in model.bodies.iter().enumerate() {
-        let f = &frames[k];
-        for p in &b.points {
-            grow(f.pos(p.local), 0.0);
-        }
-        for s in &b.shapes {
-            match s {
-                Shape::Disk { center, radius } | Shape::Wheel { center, radius, .. } => grow(f.pos(*center), *radius),
-                Shape::Bar { points } => points.iter().for_each(|p| grow(f.pos(*p), 0.0)),
-                Shape::Plate { vertices } => vertices.iter().for_each(|p| grow(f.pos(*p), 0.0)),
-                Shape::Block { center, width, height, .. } => grow(f.pos(*center), 0.5 * width.hypot(*height)),
-            }
-        }
-        if k > 0 {
-            grow(f.r, 0.0);
-        }
-    }
-    if !lo.x.is_finite() {
-        return (Vec2::new(-1.0, -1.0), Vec2::new(1.0, 1.0));
-    }
-    (lo, hi)
-}
-
 /// Builds the draw list of state `s`.
 pub fn build(model: &Model, s: &State, opt: &DrawOptions) -> DrawList {
     let frames = s.frames(model.bodies.len());
-    let (lo, hi) = extent(model, &frames);
+    let (lo, hi) = model.extent(&frames);
     let size = (hi - lo).norm().max(1e-6);
     let mut out = Vec::new();
     for t in opt.traces.iter().filter(|t| t.len() > 1) {
         out.push(Prim::Line { points: t.clone(), closed: false, width: 1.5, dash: None, style: Style::Trace });
     }
-    ground(model, &frames, (lo + hi) * 0.5, size, &mut out);
+    // What each joint shows, found once for the three passes that draw it.
+    let glyphs: Vec<Glyph> = model.constraints.iter().map(|c| c.kind.glyph(&frames)).collect();
+    ground(model, &glyphs, (lo + hi) * 0.5, size, &mut out);
     springs(model, &frames, size, &mut out);
-    cords(model, &frames, &mut out);
+    cords(&glyphs, &mut out);
     for (id, b) in model.moving_bodies() {
         let f = &frames[id.0];
         let style = if opt.selected == Some(id) { Style::Selected } else { Style::Body };
@@ -265,7 +236,7 @@ pub fn build(model: &Model, s: &State, opt: &DrawOptions) -> DrawList {
             shape(f, sh, style, &mut out);
         }
     }
-    joints(model, &frames, &mut out);
+    joints(&glyphs, &mut out);
     // Automatic arrow scales: the largest arrow a quarter of the mechanism's size.
     let fr = &frames;
     let vmax = model.moving_bodies().flat_map(|(id, b)| b.points.iter().map(move |p| fr[id.0].vel(p.local).norm())).fold(0.0, f64::max);
@@ -273,8 +244,17 @@ pub fn build(model: &Model, s: &State, opt: &DrawOptions) -> DrawList {
     // Below these a mechanism is at rest (or not accelerating): rounding noise is not drawn
     // as full-size arrows.
     const REST: f64 = 1e-9;
-    let vs = if opt.velocity_scale > 0.0 { opt.velocity_scale } else if vmax > REST { 0.25 * size / vmax } else { 0.0 };
-    let asc = if opt.acceleration_scale > 0.0 { opt.acceleration_scale } else if amax > REST { 0.25 * size / amax } else { 0.0 };
+    // A given scale, or one that draws the largest vector a quarter of the mechanism long.
+    let scale = |given: f64, max: f64| {
+        if given > 0.0 {
+            given
+        } else if max > REST {
+            0.25 * size / max
+        } else {
+            0.0
+        }
+    };
+    let (vs, asc) = (scale(opt.velocity_scale, vmax), scale(opt.acceleration_scale, amax));
     if !opt.highlight.is_empty() {
         highlights(model, &frames, opt, vs, asc, &mut out);
         if opt.labels {
@@ -318,7 +298,8 @@ pub fn build(model: &Model, s: &State, opt: &DrawOptions) -> DrawList {
                 }
             }
             // One label per place: the pins' two points share a name and a position.
-            let labelled = out.iter().any(|q| matches!(q, Prim::Label { at, text, .. } if *text == p.name && (at[0] - x.x).abs() < 1e-9 && (at[1] - x.y).abs() < 1e-9));
+            let labelled =
+                out.iter().any(|q| matches!(q, Prim::Label { at, text, .. } if *text == p.name && (at[0] - x.x).abs() < 1e-9 && (at[1] - x.y).abs() < 1e-9));
             if opt.labels && !labelled {
                 out.push(Prim::Label { at: a(x), offset: [8.0, 8.0], text: p.name.clone(), style: Style::Body });
             }
@@ -331,7 +312,8 @@ fn point_labels(model: &Model, frames: &[Frame], out: &mut Vec<Prim>) {
     for (id, b) in model.moving_bodies() {
         for p in &b.points {
             let x = frames[id.0].pos(p.local);
-            let labelled = out.iter().any(|q| matches!(q, Prim::Label { at, text, .. } if *text == p.name && (at[0] - x.x).abs() < 1e-9 && (at[1] - x.y).abs() < 1e-9));
+            let labelled =
+                out.iter().any(|q| matches!(q, Prim::Label { at, text, .. } if *text == p.name && (at[0] - x.x).abs() < 1e-9 && (at[1] - x.y).abs() < 1e-9));
             if !labelled {
                 out.push(Prim::Label { at: a(x), offset: [8.0, 8.0], text: p.name.clone(), style: Style::Body });
             }
@@ -388,7 +370,11 @@ fn short(x: f64) -> String {
     }
     let digits = (3 - x.abs().log10().floor() as i32).clamp(0, 9) as usize;
     let s = format!("{x:.digits$}");
-    if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
 }
 
 fn highlights(model: &Model, frames: &[Frame], opt: &DrawOptions, vs: f64, asc: f64, out: &mut Vec<Prim>) {
@@ -451,9 +437,16 @@ fn highlights(model: &Model, frames: &[Frame], opt: &DrawOptions, vs: f64, asc: 
             "omega" | "alpha" => {
                 let Some(id) = model.body_id(what).filter(|id| !id.is_ground()) else { continue };
                 let f = &frames[id.0];
-                let (w, style, r, sym, unit) = if kind == "omega" { (f.omega, Style::Omega, 22.0f32, "ω", "rad/s") } else { (f.alpha, Style::Alpha, 30.0, "α", "rad/s²") };
+                let (w, style, r, sym, unit) =
+                    if kind == "omega" { (f.omega, Style::Omega, 22.0f32, "ω", "rad/s") } else { (f.alpha, Style::Alpha, 30.0, "α", "rad/s²") };
                 rate_arc(f, w, style, r, out);
-                let sense = if w > 0.0 { " CCW" } else if w < 0.0 { " CW" } else { "" };
+                let sense = if w > 0.0 {
+                    " CCW"
+                } else if w < 0.0 {
+                    " CW"
+                } else {
+                    ""
+                };
                 out.push(Prim::Label { at: a(f.r), offset: [r + 6.0, r], text: format!("{sym}_{what} = {} {unit}{sense}", short(w.abs())), style });
             }
             _ => {}
@@ -475,16 +468,10 @@ fn arrow(from: Vec2, d: Vec2, style: Style, out: &mut Vec<Prim>) {
     }
 }
 
-fn ground(model: &Model, frames: &[Frame], centre: Vec2, size: f64, out: &mut Vec<Prim>) {
+fn ground(model: &Model, glyphs: &[Glyph], centre: Vec2, size: f64, out: &mut Vec<Prim>) {
     // Hatched segments under ground lines used by joints, and under ground pivots.
-    for c in &model.constraints {
-        let (line, wheel_side) = match &c.kind {
-            ConstraintKind::Slider(j) if j.line.body.is_ground() => (Some(j.line), frames[j.point.body.0].pos(j.point.local)),
-            ConstraintKind::PinInSlot(j) if j.line.body.is_ground() => (Some(j.line), frames[j.point.body.0].r),
-            ConstraintKind::RollingLine(j) if j.line.body.is_ground() => (Some(j.line), frames[j.wheel.body.0].pos(j.wheel.center)),
-            _ => (None, Vec2::zeros()),
-        };
-        if let Some(l) = line {
+    for g in glyphs {
+        if let Some((l, wheel_side)) = g.guide.filter(|(l, _)| l.body.is_ground()) {
             let p = l.local;
             let u = l.dir;
             let mut n = perp(u);
@@ -498,25 +485,15 @@ fn ground(model: &Model, frames: &[Frame], centre: Vec2, size: f64, out: &mut Ve
             out.push(Prim::Line { points: vec![a(x0), a(x1)], closed: false, width: 2.0, dash: None, style: Style::Ground });
             out.push(Prim::Hatch { from: a(x0), to: a(x1), normal: a(n), style: Style::Hatch });
         }
-        if let ConstraintKind::Pin(j) = &c.kind {
-            for pr in [j.a, j.b] {
-                if pr.body.is_ground() {
-                    pivot(frames[0].pos(pr.local), size, out);
-                }
-            }
+        for x in g.pivots.iter().flatten() {
+            pivot(*x, size, out);
         }
     }
     // Ground lines no joint uses (a floor a body may land on, a wall): drawn over the
     // mechanism's extent, hatched on the side away from the mechanism's centre.
-    let same = |r: &crate::model::LineRef, l: &crate::model::NamedLine| r.body.is_ground() && (r.local - l.local).norm() < 1e-12 && (r.dir - l.dir).norm() < 1e-12;
-    let used = |l: &crate::model::NamedLine| {
-        model.constraints.iter().any(|c| match &c.kind {
-            ConstraintKind::Slider(j) => same(&j.line, l),
-            ConstraintKind::PinInSlot(j) => same(&j.line, l),
-            ConstraintKind::RollingLine(j) => same(&j.line, l),
-            _ => false,
-        })
-    };
+    let same =
+        |r: &crate::model::LineRef, l: &crate::model::NamedLine| r.body.is_ground() && (r.local - l.local).norm() < 1e-12 && (r.dir - l.dir).norm() < 1e-12;
+    let used = |l: &crate::model::NamedLine| glyphs.iter().any(|g| g.guide.is_some_and(|(r, _)| same(&r, l)));
     for l in model.bodies[0].lines.iter().filter(|l| !used(l)) {
         let mut n = perp(l.dir);
         if n.dot(&(centre - l.local)) > 0.0 {
@@ -563,8 +540,19 @@ fn springs(model: &Model, frames: &[Frame], size: f64, out: &mut Vec<Prim>) {
                     // A rod into an open cylinder.
                     let mid = x0 + u * (0.5 * len);
                     out.push(Prim::Line { points: vec![a(x0), a(mid - u * (0.1 * len))], closed: false, width: 1.8, dash: None, style: Style::Load });
-                    out.push(Prim::Line { points: vec![a(mid - u * (0.1 * len) + n * w * 0.7), a(mid - u * (0.1 * len) - n * w * 0.7)], closed: false, width: 2.5, dash: None, style: Style::Load });
-                    let cup = vec![a(mid - u * (0.2 * len) + n * w), a(mid + u * (0.1 * len) + n * w), a(mid + u * (0.1 * len) - n * w), a(mid - u * (0.2 * len) - n * w)];
+                    out.push(Prim::Line {
+                        points: vec![a(mid - u * (0.1 * len) + n * w * 0.7), a(mid - u * (0.1 * len) - n * w * 0.7)],
+                        closed: false,
+                        width: 2.5,
+                        dash: None,
+                        style: Style::Load,
+                    });
+                    let cup = vec![
+                        a(mid - u * (0.2 * len) + n * w),
+                        a(mid + u * (0.1 * len) + n * w),
+                        a(mid + u * (0.1 * len) - n * w),
+                        a(mid - u * (0.2 * len) - n * w),
+                    ];
                     out.push(Prim::Line { points: cup, closed: false, width: 1.8, dash: None, style: Style::Load });
                     out.push(Prim::Line { points: vec![a(mid + u * (0.1 * len)), a(x1)], closed: false, width: 1.8, dash: None, style: Style::Load });
                 }
@@ -588,17 +576,10 @@ fn springs(model: &Model, frames: &[Frame], size: f64, out: &mut Vec<Prim>) {
 
 /// A cord: the straight run from where it leaves its drum (the tangent point on the side
 /// of the tied point) to the tied point.
-fn cords(model: &Model, frames: &[Frame], out: &mut Vec<Prim>) {
-    for c in &model.constraints {
-        if let ConstraintKind::Cord(j) = &c.kind {
-            let centre = frames[j.drum.body.0].pos(j.drum.center);
-            let end = frames[j.end.body.0].pos(j.end.local);
-            let n = perp(j.dir);
-            let side = if n.dot(&(end - centre)) >= 0.0 { 1.0 } else { -1.0 };
-            let leave = centre + n * (side * j.drum.radius);
-            if (end - leave).norm().is_finite() {
-                out.push(Prim::Line { points: vec![a(leave), a(end)], closed: false, width: 1.8, dash: None, style: Style::Ground });
-            }
+fn cords(glyphs: &[Glyph], out: &mut Vec<Prim>) {
+    for g in glyphs {
+        if let Some((leave, end)) = g.strand {
+            out.push(Prim::Line { points: vec![a(leave), a(end)], closed: false, width: 1.8, dash: None, style: Style::Ground });
         }
     }
 }
@@ -617,7 +598,13 @@ fn shape(f: &Frame, s: &Shape, style: Style, out: &mut Vec<Prim>) {
         Shape::Disk { center, radius } => {
             out.push(Prim::Circle { center: a(f.pos(*center)), radius: *radius, screen_radius: false, fill: true, width: 0.0, style });
             // A radius line shows the rotation.
-            out.push(Prim::Line { points: vec![a(f.pos(*center)), a(f.pos(*center + Vec2::new(*radius, 0.0)))], closed: false, width: 1.5, dash: None, style: Style::Joint });
+            out.push(Prim::Line {
+                points: vec![a(f.pos(*center)), a(f.pos(*center + Vec2::new(*radius, 0.0)))],
+                closed: false,
+                width: 1.5,
+                dash: None,
+                style: Style::Joint,
+            });
         }
         Shape::Wheel { center, radius, spokes } => {
             let c = f.pos(*center);
@@ -644,18 +631,10 @@ fn shape(f: &Frame, s: &Shape, style: Style, out: &mut Vec<Prim>) {
     }
 }
 
-fn joints(model: &Model, frames: &[Frame], out: &mut Vec<Prim>) {
-    for c in &model.constraints {
-        let at = match &c.kind {
-            ConstraintKind::Pin(j) => Some(frames[j.a.body.0].pos(j.a.local)),
-            ConstraintKind::PinInSlot(j) => Some(frames[j.point.body.0].pos(j.point.local)),
-            ConstraintKind::Slider(j) => Some(frames[j.point.body.0].pos(j.point.local)),
-            _ => None,
-        };
-        if let Some(x) = at {
-            out.push(Prim::Circle { center: a(x), radius: 5.0, screen_radius: true, fill: true, width: 0.0, style: Style::Joint });
-            out.push(Prim::Circle { center: a(x), radius: 5.0, screen_radius: true, fill: false, width: 2.0, style: Style::Body });
-        }
+fn joints(glyphs: &[Glyph], out: &mut Vec<Prim>) {
+    for x in glyphs.iter().filter_map(|g| g.ring) {
+        out.push(Prim::Circle { center: a(x), radius: 5.0, screen_radius: true, fill: true, width: 0.0, style: Style::Joint });
+        out.push(Prim::Circle { center: a(x), radius: 5.0, screen_radius: true, fill: false, width: 2.0, style: Style::Body });
     }
 }
 
@@ -807,8 +786,7 @@ mod tests {
     fn everything_is_finite_and_inside_a_sensible_box() {
         let sc = ex8_3();
         let s = sc.initial_state().expect("solves");
-        let opt = DrawOptions { velocity: true, acceleration: true, components: true, relative: true, centres: true, kennedy: true, arcs: true, ..Default::default() };
-        let list = build(&sc.model, &s, &opt);
+        let list = build(&sc.model, &s, &DrawOptions::every_overlay());
         let pts = |p: &Prim| -> Vec<[f64; 2]> {
             match p {
                 Prim::Line { points, .. } | Prim::Fill { points, .. } => points.clone(),
@@ -834,7 +812,7 @@ mod tests {
         let list = build(&sc.model, &s, &DrawOptions::default());
         let mut cords = 0;
         for c in &sc.model.constraints {
-            let ConstraintKind::Cord(j) = &c.kind else { continue };
+            let crate::constraint::ConstraintKind::Cord(j) = &c.kind else { continue };
             cords += 1;
             let centre = frames[j.drum.body.0].pos(j.drum.center);
             let end = frames[j.end.body.0].pos(j.end.local);

@@ -120,10 +120,7 @@ pub fn row_offsets(model: &Model) -> Vec<usize> {
 impl<'m> Kinetics<'m> {
     /// Kinetics with the masses of the scene.
     pub fn new(model: &'m Model) -> Self {
-        let mass = model
-            .moving_bodies()
-            .map(|(_, b)| b.mass.map(|m| [m.mass, m.mass, m.inertia]).unwrap_or([0.0; 3]))
-            .collect();
+        let mass = model.moving_bodies().map(|(_, b)| b.mass.map(|m| [m.mass, m.mass, m.inertia]).unwrap_or([0.0; 3])).collect();
         Kinetics {
             model,
             kin: Kinematics::new(model, SolveOptions::default()),
@@ -240,11 +237,8 @@ impl<'m> Kinetics<'m> {
         let (applied, load_power, load_impulse_rate) = self.applied(&f, t);
         let sliding = (0..rows.len()).any(|r| self.kin.is_row_off(r));
         let all_massive = self.mass.iter().all(|m| m[0] > 0.0 && m[2] > 0.0);
-        let (qdd, lambda) = if n > DENSE_LIMIT && all_massive && !sliding {
-            self.solve_sparse(&rows, &applied, t)?
-        } else {
-            self.solve_dense(&rows, &applied, &f, t)?
-        };
+        let (qdd, lambda) =
+            if n > DENSE_LIMIT && all_massive && !sliding { self.solve_sparse(&rows, &applied, t)? } else { self.solve_dense(&rows, &applied, &f, t)? };
         if !qdd.iter().chain(&lambda).chain(&applied).all(|x| x.is_finite()) {
             return Err(SolveError::NotFinite { t, what: "kinetics".into() });
         }
@@ -333,7 +327,12 @@ impl<'m> Kinetics<'m> {
         let dmin = (0..size).map(|k| u[(k, k)].abs()).fold(f64::INFINITY, f64::min);
         let sol = if size > 0 && dmin > RANK_TOL * scale { lu.solve(&b) } else { None };
         let Some(x) = sol else {
-            return Err(SolveError::Singular { t, rank: (0..size).filter(|k| u[(*k, *k)].abs() > RANK_TOL * scale).count(), needed: size, what: "kinetics (augmented system)".into() });
+            return Err(SolveError::Singular {
+                t,
+                rank: (0..size).filter(|k| u[(*k, *k)].abs() > RANK_TOL * scale).count(),
+                needed: size,
+                what: "kinetics (augmented system)".into(),
+            });
         };
         let mut lambda = vec![0.0; m];
         for (xk, r) in act.iter().enumerate() {
@@ -592,7 +591,6 @@ pub fn slip_velocity(r: &crate::constraint::RollingLine, f: &[Frame]) -> (Vec2, 
     (u, u.dot(&(vi - vj)))
 }
 
-
 /// Kinetic energy Σ ½ m |v_G|² + ½ I ω².
 pub fn kinetic_energy(mass: &[[f64; 3]], qd: &[f64]) -> f64 {
     mass.iter().enumerate().map(|(k, m)| 0.5 * (m[0] * (qd[3 * k].powi(2) + qd[3 * k + 1].powi(2)) + m[2] * qd[3 * k + 2].powi(2))).sum()
@@ -610,8 +608,5 @@ pub fn linear_momentum(mass: &[[f64; 3]], qd: &[f64]) -> Vec2 {
 
 /// Angular momentum about a fixed point O: Σ I ω + (r_G − O) × m v_G.
 pub fn angular_momentum(mass: &[[f64; 3]], q: &[f64], qd: &[f64], o: Vec2) -> f64 {
-    mass.iter()
-        .enumerate()
-        .map(|(k, m)| m[2] * qd[3 * k + 2] + cross(Vec2::new(q[3 * k], q[3 * k + 1]) - o, Vec2::new(qd[3 * k], qd[3 * k + 1]) * m[0]))
-        .sum()
+    mass.iter().enumerate().map(|(k, m)| m[2] * qd[3 * k + 2] + cross(Vec2::new(q[3 * k], q[3 * k + 1]) - o, Vec2::new(qd[3 * k], qd[3 * k + 1]) * m[0])).sum()
 }

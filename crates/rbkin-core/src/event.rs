@@ -97,13 +97,7 @@ pub enum Action {
 
 /// The first root of `g` in (t0, t1], scanning with `steps` equal intervals and refining a
 /// sign change to `tol` seconds. `g` may fail (an unsolvable instant); the error is passed on.
-pub fn find<E>(
-    mut g: impl FnMut(f64) -> Result<f64, E>,
-    t0: f64,
-    t1: f64,
-    steps: usize,
-    tol: f64,
-) -> Result<Option<f64>, E> {
+pub fn find<E>(mut g: impl FnMut(f64) -> Result<f64, E>, t0: f64, t1: f64, steps: usize, tol: f64) -> Result<Option<f64>, E> {
     let steps = steps.max(1);
     let h = (t1 - t0) / steps as f64;
     let mut a = t0;

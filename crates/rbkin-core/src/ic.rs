@@ -19,12 +19,12 @@
 //! [`all`] reports the geometric centre where the construction reaches it and the
 //! velocity one elsewhere, and cross-checks the two.
 
-use crate::constraint::{gear::Mesh, ConstraintKind};
+use crate::constraint::Primary;
 use crate::math::{join, normalize_h, perp, Homogeneous, Vec2};
 use crate::model::{BodyId, Frame, Model};
 
 /// How a centre was found.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Source {
     /// From a joint (primary centre).
@@ -60,7 +60,11 @@ pub const FAR: f64 = 1e10;
 /// The finite point, if it is one.
 pub fn finite(p: &Homogeneous) -> Option<Vec2> {
     let xy = Vec2::new(p.x, p.y);
-    if p.z.abs() * FAR > xy.norm() && p.z != 0.0 { Some(xy / p.z) } else { None }
+    if p.z.abs() * FAR > xy.norm() && p.z != 0.0 {
+        Some(xy / p.z)
+    } else {
+        None
+    }
 }
 
 /// The unit direction of a point at infinity (`None` for a finite point).
@@ -70,7 +74,11 @@ pub fn direction(p: &Homogeneous) -> Option<Vec2> {
     }
     let xy = Vec2::new(p.x, p.y);
     let n = xy.norm();
-    if n > 0.0 { Some(xy / n) } else { None }
+    if n > 0.0 {
+        Some(xy / n)
+    } else {
+        None
+    }
 }
 
 /// The relative centre of body a with respect to body b from their velocity fields.
@@ -97,7 +105,11 @@ impl<T: Clone> PairTable<T> {
         PairTable { n, cells: vec![None; n * n] }
     }
     fn idx(&self, a: usize, b: usize) -> usize {
-        if a < b { a * self.n + b } else { b * self.n + a }
+        if a < b {
+            a * self.n + b
+        } else {
+            b * self.n + a
+        }
     }
     /// The entry of the pair (a, b), in either order.
     pub fn get(&self, a: usize, b: usize) -> Option<&T> {
@@ -116,10 +128,6 @@ impl<T: Clone> PairTable<T> {
     }
 }
 
-fn point_h(p: Vec2) -> Homogeneous {
-    Homogeneous::new(p.x, p.y, 1.0)
-}
-
 /// Primary and Kennedy centres from the geometry of the pose.
 pub fn geometric(model: &Model, frames: &[Frame]) -> PairTable<(Homogeneous, Source)> {
     let nb = model.bodies.len();
@@ -127,41 +135,13 @@ pub fn geometric(model: &Model, frames: &[Frame]) -> PairTable<(Homogeneous, Sou
     let mut lines: PairTable<Vec<Homogeneous>> = PairTable::new(nb);
     for c in &model.constraints {
         let (a, b) = c.kind.bodies();
-        let p = match &c.kind {
-            ConstraintKind::Pin(j) => Some(point_h(frames[a.0].pos(j.a.local))),
-            ConstraintKind::Slider(j) => {
-                let n = perp(frames[j.line.body.0].rotate(j.line.dir));
-                Some(Homogeneous::new(n.x, n.y, 0.0))
-            }
-            ConstraintKind::RollingLine(j) => {
-                let fj = &frames[j.line.body.0];
-                let n = perp(fj.rotate(j.line.dir));
-                Some(point_h(frames[a.0].pos(j.wheel.center) - n * (j.side * j.wheel.radius)))
-            }
-            ConstraintKind::RollingCircle(j) => {
-                let (ci, cj) = (frames[a.0].pos(j.wheel.center), frames[b.0].pos(j.on.center));
-                let d = ci - cj;
-                let l = d.norm();
-                (l > 0.0).then(|| point_h(cj + d * (j.on.radius / l)))
-            }
-            ConstraintKind::Gear(j) => {
-                let (ca, cb) = (frames[a.0].pos(j.a.center), frames[b.0].pos(j.b.center));
-                let d = ca - cb;
-                let denom = match j.mesh {
-                    Mesh::External => j.a.radius + j.b.radius,
-                    Mesh::Internal => j.b.radius - j.a.radius,
-                };
-                (denom.abs() > 0.0).then(|| point_h(cb + d * (j.b.radius / denom)))
-            }
-            ConstraintKind::PinInSlot(j) => {
-                let fj = &frames[j.line.body.0];
-                let p = frames[a.0].pos(j.point.local);
-                let u = fj.rotate(j.line.dir);
-                // The slot normal through P: points X with u·(X − P) = 0, i.e. the line [u, −u·P].
-                lines.entry(a.0, b.0).get_or_insert_with(Vec::new).push(Homogeneous::new(u.x, u.y, -u.dot(&p)));
+        let p = match c.kind.primary_centre(frames) {
+            Primary::Centre(p) => Some(p),
+            Primary::Line(l) => {
+                lines.entry(a.0, b.0).get_or_insert_with(Vec::new).push(l);
                 None
             }
-            ConstraintKind::Weld(_) | ConstraintKind::Driver(_) | ConstraintKind::Cord(_) => None,
+            Primary::None => None,
         };
         if let Some(p) = p {
             known.entry(a.0, b.0).get_or_insert((normalize_h(p), Source::Joint));
@@ -235,7 +215,11 @@ fn meet_any(lines: &[Homogeneous]) -> Option<Homogeneous> {
 
 fn normalize_line(l: &Homogeneous) -> Homogeneous {
     let n = (l.x * l.x + l.y * l.y).sqrt();
-    if n > 0.0 { l / n } else { normalize_h(*l) }
+    if n > 0.0 {
+        l / n
+    } else {
+        normalize_h(*l)
+    }
 }
 
 /// Distance between two projective points (m), or the angle between two directions.

@@ -15,7 +15,7 @@
 use crate::constraint::Row;
 use crate::error::SolveError;
 use crate::linalg::{row_dot, Factored, SparseNormal, DENSE_LIMIT};
-use crate::model::{BodyId, Frame, Model};
+use crate::model::{BodyId, Frame, Model, State};
 
 /// Solver settings.
 #[derive(Clone, Debug)]
@@ -31,33 +31,6 @@ pub struct SolveOptions {
 impl Default for SolveOptions {
     fn default() -> Self {
         SolveOptions { tolerance: 1e-12, max_iterations: 50, max_turn_per_step: 0.05 }
-    }
-}
-
-/// A solved instant: time, coordinates and their first two derivatives.
-#[derive(Clone, Debug, PartialEq)]
-pub struct State {
-    /// Time, s.
-    pub t: f64,
-    /// Coordinates.
-    pub q: Vec<f64>,
-    /// Velocities.
-    pub qd: Vec<f64>,
-    /// Accelerations.
-    pub qdd: Vec<f64>,
-    /// Degrees of freedom left after the drivers (n − rank Φq).
-    pub dof: usize,
-}
-
-impl State {
-    /// The frame of body `id` (position, velocity, acceleration).
-    pub fn frame(&self, id: BodyId) -> Frame {
-        Frame::of(id, &self.q, &self.qd, &self.qdd)
-    }
-
-    /// Frames of all bodies, ground first.
-    pub fn frames(&self, nbodies: usize) -> Vec<Frame> {
-        (0..nbodies).map(|k| self.frame(BodyId(k))).collect()
     }
 }
 
@@ -165,7 +138,7 @@ impl<'m> Kinematics<'m> {
         if n > DENSE_LIMIT && !self.rows.is_empty() {
             let sp = self.sparse.get_or_insert_with(|| SparseNormal::new(&self.rows, n));
             if sp.factor(&self.rows, &vec![[1.0; 3]; n / 3]) {
-                return Factored::Sparse { normal: sp.clone(), rows: self.rows.clone() };
+                return Factored::Sparse { normal: Box::new(sp.clone()), rows: self.rows.clone() };
             }
             return Factored::dense_or_pinv(&self.rows, n);
         }
@@ -262,12 +235,7 @@ impl<'m> Kinematics<'m> {
             return Ok(self.opts.max_iterations);
         }
         let (_, worst) = self.residual();
-        Err(SolveError::NoConvergence {
-            t,
-            iterations: self.opts.max_iterations,
-            residual: res,
-            worst: self.row_owner(worst),
-        })
+        Err(SolveError::NoConvergence { t, iterations: self.opts.max_iterations, residual: res, worst: self.row_owner(worst) })
     }
 
     /// Velocities at an assembled pose: Φq q̇ = −Φt, starting from the guess `qd`
@@ -375,7 +343,6 @@ impl<'m> Kinematics<'m> {
     }
 }
 
-
 /// Result of a drag.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Drag {
@@ -405,7 +372,7 @@ impl<'m> Kinematics<'m> {
         // Continuation: move the target in steps of at most 5 % of the mechanism's size.
         let size = {
             let frames: Vec<Frame> = (0..model.bodies.len()).map(|k| Frame::of(BodyId(k), &x, &[], &[])).collect();
-            let (lo, hi) = crate::draw::extent(model, &frames);
+            let (lo, hi) = model.extent(&frames);
             (hi - lo).norm().max(1e-6)
         };
         let steps = (((target - start).norm() / (0.05 * size)).ceil() as usize).clamp(1, 400);
@@ -422,7 +389,11 @@ impl<'m> Kinematics<'m> {
                 let e = {
                     let e = goal - f.pos(point.local);
                     let cap = 0.1 * size;
-                    if e.norm() > cap { e * (cap / e.norm()) } else { e }
+                    if e.norm() > cap {
+                        e * (cap / e.norm())
+                    } else {
+                        e
+                    }
                 };
                 let m = rows.len();
                 let size_kkt = n + m;
@@ -514,7 +485,7 @@ impl<'m> Kinematics<'m> {
 }
 
 /// Structural facts about a model, from Φq at its drawn pose.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
 pub struct Structure {
     /// 3 × moving bodies.
     pub coordinates: usize,

@@ -18,7 +18,6 @@
 //! mass centre when it has a mass. Points in scene files are world coordinates of the
 //! drawn pose.
 
-
 #[macro_use]
 mod tagged;
 
@@ -31,11 +30,12 @@ pub mod ic;
 mod json;
 pub mod kinematics;
 pub mod linalg;
-pub mod massprops;
 pub mod load;
+pub mod massprops;
 pub mod math;
 pub mod midpoint;
 pub mod model;
+pub mod overlay;
 pub mod report;
 pub mod scene;
 pub mod shape;
@@ -43,7 +43,8 @@ pub mod simulate;
 pub mod spec;
 
 pub use error::{Problem, SceneError, SolveError};
-pub use kinematics::{Kinematics, SolveOptions, State, Structure};
+pub use kinematics::{Kinematics, SolveOptions, Structure};
+pub use model::State;
 pub use model::{BodyId, Model};
 pub use report::Report;
 pub use scene::{load, Scene};
@@ -74,7 +75,11 @@ impl Scene {
         }
         let mut k = Kinematics::new(&self.model, SolveOptions::default());
         let s0 = self.initial_state()?;
-        if t == 0.0 { Ok(s0) } else { k.advance(&s0, t) }
+        if t == 0.0 {
+            Ok(s0)
+        } else {
+            k.advance(&s0, t)
+        }
     }
 
     /// Simulates a dynamic scene from t = 0 to `t` or to the first occurrence of event
@@ -187,7 +192,7 @@ impl Scene {
 
 /// A finished run: what `rbkin simulate` prints (as text, JSON or CSV) and what the
 /// browser's `simulate()` returns. Serialized, it is the JSON of `rbkin simulate --json`.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug, serde::Serialize, schemars::JsonSchema)]
 pub struct Simulation {
     /// Moving bodies in q order (three coordinates each).
     pub bodies: Vec<String>,
@@ -204,6 +209,7 @@ pub struct Simulation {
     pub max_violation: f64,
     /// Time reached, s.
     #[serde(skip)]
+    #[schemars(skip)]
     pub t: f64,
 }
 
@@ -243,5 +249,21 @@ impl Scene {
 /// The JSON Schema of scene files, generated from [`spec::SceneSpec`].
 pub fn scene_schema() -> serde_json::Value {
     let schema = schemars::schema_for!(spec::SceneSpec);
+    serde_json::to_value(&schema).unwrap_or(serde_json::Value::Null)
+}
+
+/// The JSON Schema of the report (`rbkin analyze --json`, the widget's `report()`, the
+/// browser's `analyze()`), generated from [`report::Report`] as it is serialized.
+pub fn report_schema() -> serde_json::Value {
+    output_schema(schemars::generate::SchemaSettings::default().for_serialize().into_generator().into_root_schema_for::<Report>())
+}
+
+/// The JSON Schema of a run (`rbkin simulate --json`, the browser's `simulate()`),
+/// generated from [`Simulation`] as it is serialized.
+pub fn simulation_schema() -> serde_json::Value {
+    output_schema(schemars::generate::SchemaSettings::default().for_serialize().into_generator().into_root_schema_for::<Simulation>())
+}
+
+fn output_schema(schema: schemars::Schema) -> serde_json::Value {
     serde_json::to_value(&schema).unwrap_or(serde_json::Value::Null)
 }

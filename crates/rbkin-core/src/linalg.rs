@@ -34,7 +34,7 @@ pub enum Factored {
     /// Pseudo-inverse from the SVD (any shape, any rank).
     Pinv { pinv: DMatrix<f64>, rank: usize },
     /// Sparse normal equations J Jᵀ of a full-row-rank J.
-    Sparse { normal: SparseNormal, rows: Vec<Row> },
+    Sparse { normal: Box<SparseNormal>, rows: Vec<Row> },
 }
 
 /// Dense J from rows.
@@ -85,7 +85,7 @@ impl Factored {
         if n > DENSE_LIMIT && m > 0 {
             let mut normal = SparseNormal::new(rows, n);
             if normal.factor(rows, &vec![[1.0; 3]; n / 3]) {
-                return Factored::Sparse { normal, rows: rows.to_vec() };
+                return Factored::Sparse { normal: Box::new(normal), rows: rows.to_vec() };
             }
             return pinv(dense(rows, n));
         }
@@ -386,7 +386,6 @@ impl SparseNormal {
     }
 }
 
-
 /// A 2 × 2 block, row-major: [a b; c d].
 type Block = [f64; 4];
 
@@ -455,8 +454,8 @@ trait Rows {
 }
 
 /// Block rows from which [`Envelope::solve_between`] does its products inside the
-/// substitution passes; below, the three steps one after the other are faster (the
-/// four-bar, 4 block rows, by 4 % of its step, and the 8-link chain by 2–10 %).
+/// substitution passes; below, the three steps one after the other are faster (measured
+/// on the four-bar and the 8-link chain: BENCHMARKS.md).
 const FUSED_BLOCKS: usize = 16;
 
 /// Row r's product with A, from [`Envelope`]'s gradient blocks `gw` and their bodies.
@@ -508,10 +507,8 @@ fn gw_scatter(gw: &[[f64; 6]], body: &[u32], r: usize, f: f64, x: &mut [f64]) {
 /// and meets in the middle block row, so that its chain of dependent operations, and each
 /// substitution's, is two independent chains of half the length, which the processor runs
 /// side by side; each carries its last pivot's inverse, or its last result, in registers
-/// to the next row ([`Envelope::factor_filled`] has the formulas). (`cargo bench -p
-/// rbkin-core --bench envelope`, 128-link chain, 256 rows: the LU of a Newton matrix took
-/// 6.6 µs by single entries, 3.6 µs by blocks and 2.9 µs twisted, a solve 2.5 µs, 1.0 µs
-/// and 0.47 µs.)
+/// to the next row ([`Envelope::factor_filled`] has the formulas; the costs of each
+/// way are in BENCHMARKS.md, `cargo bench -p rbkin-core --bench envelope`).
 ///
 /// The block LU's pivots are exactly those of the scalar LU (S_II's own LU has pivots
 /// p₀ = U_II[0,0] and p₁ = det U_II / p₀), so the singularity tests are the scalar ones: for
@@ -922,8 +919,7 @@ impl Envelope {
     /// projection on the rows (s = 1). Where the rows are solved in place and S is block
     /// tridiagonal (a chain), the products with A and B are done inside the two
     /// substitution passes, row by row, so that the processor does them while each pass's
-    /// chain of dependent operations is under way (on the 128-link chain, 2 % of a
-    /// simulation step's time).
+    /// chain of dependent operations is under way.
     #[inline]
     pub fn solve_between(&mut self, x: &mut [f64], s: f64, b: &mut [f64]) {
         if self.in_place && self.tridiagonal && self.nb >= FUSED_BLOCKS {

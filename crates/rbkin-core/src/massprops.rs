@@ -310,7 +310,11 @@ pub fn evaluate_with(spec: &MassSpec, options: &EvalOptions) -> Result<MassSumma
         return Err(ev.errors);
     }
     let s = ev.node(spec, "", 0);
-    if ev.errors.is_empty() { Ok(s) } else { Err(ev.errors) }
+    if ev.errors.is_empty() {
+        Ok(s)
+    } else {
+        Err(ev.errors)
+    }
 }
 
 /// The moment of inertia about the axis through `point` (world, SI) perpendicular to the
@@ -325,7 +329,11 @@ pub fn inertia_about(summary: &MassSummary, point: Vec2) -> f64 {
 
 /// The relative JSON path of member `key` of the value at `path`.
 fn join(path: &str, key: &str) -> String {
-    if path.is_empty() { key.to_string() } else { format!("{path}.{key}") }
+    if path.is_empty() {
+        key.to_string()
+    } else {
+        format!("{path}.{key}")
+    }
 }
 
 struct Eval {
@@ -831,7 +839,10 @@ mod tests {
         assert!(e[1].1.contains("negative"), "{e:?}");
         assert!(e[5].1.contains("no mass"), "{e:?}");
         // A leaf at the top reports its own field.
-        assert_eq!(errs(&MassSpec::Sphere { mass: -1.0, radius: 1.0, at: None }), [("mass".to_string(), "the mass must not be negative (found -1)".to_string())]);
+        assert_eq!(
+            errs(&MassSpec::Sphere { mass: -1.0, radius: 1.0, at: None }),
+            [("mass".to_string(), "the mass must not be negative (found -1)".to_string())]
+        );
         // A bad unit factor.
         assert_eq!(evaluate(&point(1.0, 0.0, 0.0), 0.0).map_err(|e| e[0].0.clone()), Err(String::new()));
     }
@@ -900,7 +911,23 @@ mod tests {
         assert!(serde_json::from_str::<MassSpec>(r#"{"type": "half_pipe", "mass": 1, "radius": 1, "axis": [0, 0], "toward": [0, 1], "at": [0, 0]}"#).is_err());
         // The schema lists every variant.
         let schema = serde_json::to_string(&schemars::schema_for!(MassSpec)).unwrap_or_default();
-        for t in ["rod", "plate", "prism", "disk", "ring", "cylinder", "cylinder_transverse", "cone", "sphere", "spherical_shell", "half_pipe", "point", "gyration", "inertia", "composite"] {
+        for t in [
+            "rod",
+            "plate",
+            "prism",
+            "disk",
+            "ring",
+            "cylinder",
+            "cylinder_transverse",
+            "cone",
+            "sphere",
+            "spherical_shell",
+            "half_pipe",
+            "point",
+            "gyration",
+            "inertia",
+            "composite",
+        ] {
             assert!(schema.contains(&format!("\"{t}\"")), "{t}");
         }
     }

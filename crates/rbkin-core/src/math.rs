@@ -92,7 +92,11 @@ pub fn join(a: &Homogeneous, b: &Homogeneous) -> Homogeneous {
 /// arithmetic of repeated joins in range).
 pub fn normalize_h(p: Homogeneous) -> Homogeneous {
     let m = p.amax();
-    if m > 0.0 && m.is_finite() { p / m } else { p }
+    if m > 0.0 && m.is_finite() {
+        p / m
+    } else {
+        p
+    }
 }
 
 #[cfg(test)]

@@ -27,7 +27,7 @@
 //!
 //! (The gradient at q₀ is the last step's at its end, so a Newton iteration evaluates the
 //! rows once, at q₁; the gradient at the midpoint q̄ would serve as well and cost a second
-//! evaluation: 18 % more instructions on the four-bar.)
+//! evaluation.)
 //!
 //! c is the mass metric applied to Δz, taken on the bodies' relative translation (with
 //! their reduced mass) and on each one's rotation: c = [μ Δd, I_a Δφ_a | −μ Δd, I_b Δφ_b]
@@ -94,10 +94,10 @@
 
 #[cfg(feature = "midpoint")]
 mod stepper;
-#[cfg(feature = "midpoint")]
-pub(crate) use stepper::Midpoint;
 #[cfg(not(feature = "midpoint"))]
 pub(crate) use absent::Midpoint;
+#[cfg(feature = "midpoint")]
+pub(crate) use stepper::Midpoint;
 
 /// Settings of the midpoint method.
 #[derive(Clone, Copy, Debug, PartialEq)]

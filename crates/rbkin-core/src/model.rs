@@ -22,7 +22,11 @@ impl BodyId {
     /// Column of this body's x coordinate in q, or `None` for the ground.
     #[inline]
     pub fn col(self) -> Option<usize> {
-        if self.0 == 0 { None } else { Some(3 * (self.0 - 1)) }
+        if self.0 == 0 {
+            None
+        } else {
+            Some(3 * (self.0 - 1))
+        }
     }
 }
 
@@ -182,9 +186,68 @@ impl Model {
         })
     }
 
+    /// The corners of the box around every body's points and shapes in the pose `frames`
+    /// (body k's frame at index k); the unit box where there is nothing to bound.
+    pub fn extent(&self, frames: &[Frame]) -> (Vec2, Vec2) {
+        let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
+        let mut hi = -lo;
+        let mut grow = |p: Vec2, r: f64| {
+            lo = lo.inf(&(p - Vec2::new(r, r)));
+            hi = hi.sup(&(p + Vec2::new(r, r)));
+        };
+        for (k, b) in self.bodies.iter().enumerate() {
+            let f = &frames[k];
+            for p in &b.points {
+                grow(f.pos(p.local), 0.0);
+            }
+            for s in &b.shapes {
+                match s {
+                    Shape::Disk { center, radius } | Shape::Wheel { center, radius, .. } => grow(f.pos(*center), *radius),
+                    Shape::Bar { points } => points.iter().for_each(|p| grow(f.pos(*p), 0.0)),
+                    Shape::Plate { vertices } => vertices.iter().for_each(|p| grow(f.pos(*p), 0.0)),
+                    Shape::Block { center, width, height, .. } => grow(f.pos(*center), 0.5 * width.hypot(*height)),
+                }
+            }
+            if k > 0 {
+                grow(f.r, 0.0);
+            }
+        }
+        if !lo.x.is_finite() {
+            return (Vec2::new(-1.0, -1.0), Vec2::new(1.0, 1.0));
+        }
+        (lo, hi)
+    }
+
     /// Iterates moving bodies with their ids.
     pub fn moving_bodies(&self) -> impl Iterator<Item = (BodyId, &Body)> {
         self.bodies.iter().enumerate().skip(1).map(|(i, b)| (BodyId(i), b))
+    }
+}
+
+/// A solved instant: time, coordinates and their first two derivatives.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    /// Time, s.
+    pub t: f64,
+    /// Coordinates.
+    pub q: Vec<f64>,
+    /// Velocities.
+    pub qd: Vec<f64>,
+    /// Accelerations.
+    pub qdd: Vec<f64>,
+    /// Degrees of freedom left after the drivers (n − rank Φq).
+    pub dof: usize,
+}
+
+impl State {
+    /// The frame of body `id` (position, velocity, acceleration).
+    pub fn frame(&self, id: BodyId) -> Frame {
+        Frame::of(id, &self.q, &self.qd, &self.qdd)
+    }
+
+    /// Frames of all bodies, ground first.
+    pub fn frames(&self, nbodies: usize) -> Vec<Frame> {
+        (0..nbodies).map(|k| self.frame(BodyId(k))).collect()
     }
 }
 
@@ -209,15 +272,8 @@ pub struct Frame {
 
 impl Frame {
     /// The fixed frame.
-    pub const GROUND: Frame = Frame {
-        r: Vec2::new(0.0, 0.0),
-        phi: 0.0,
-        cs: (1.0, 0.0),
-        v: Vec2::new(0.0, 0.0),
-        omega: 0.0,
-        a: Vec2::new(0.0, 0.0),
-        alpha: 0.0,
-    };
+    pub const GROUND: Frame =
+        Frame { r: Vec2::new(0.0, 0.0), phi: 0.0, cs: (1.0, 0.0), v: Vec2::new(0.0, 0.0), omega: 0.0, a: Vec2::new(0.0, 0.0), alpha: 0.0 };
 
     /// Reads body `id`'s frame; `qd`/`qdd` may be empty (then zero).
     #[inline]

@@ -3,14 +3,17 @@
 //! counter-clockwise positive. Field names are a contract: add fields, never rename.
 
 use crate::ic::{self, Source};
-use crate::kinematics::{State, Structure};
+use crate::kinematics::Structure;
 use crate::math::{perp, Vec2};
+use crate::model::State;
 use crate::model::{BodyId, Frame, Model};
+use crate::shape::Shape;
 use indexmap::IndexMap;
+use schemars::JsonSchema;
 use serde::Serialize;
 
 /// The whole report at one instant.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct Report {
     /// Time, s.
     pub t: f64,
@@ -37,7 +40,7 @@ pub struct Report {
 }
 
 /// The forces of the instant (SI: N, N·m, J, kg·m/s).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct KineticsReport {
     /// Reaction of every joint.
     pub reactions: Vec<ReactionReport>,
@@ -53,13 +56,63 @@ pub struct KineticsReport {
     pub angular_momentum_origin: f64,
     /// Angular momentum of each body about its own mass centre, I ω.
     pub angular_momentum_g: IndexMap<String, f64>,
+    /// Gravity, m/s² (world axes).
+    pub gravity: [f64; 2],
+    /// Mass properties of every moving body, in scene order (the masses of this instant:
+    /// a mass-change event of a simulation changes them).
+    pub bodies: IndexMap<String, MassReport>,
+    /// Every force and couple applied to a moving body other than the joint reactions:
+    /// the weight of each body with a mass, each load on each body it acts on (a spring
+    /// or damper once per end, a torsion spring once per body) and each driver's effort on
+    /// each of its bodies. With the reactions (each on its first body, the opposite on the
+    /// second) they are all the forces of a body's free-body diagram: ΣF = m a_G and
+    /// ΣM_G = I_G α per body.
+    pub loads: Vec<LoadReport>,
+}
+
+/// Mass properties of one body.
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct MassReport {
+    /// Mass, kg (0 for a massless link).
+    pub mass: f64,
+    /// Moment of inertia about the mass centre, I_G, kg·m² (0 for a massless link).
+    pub inertia: f64,
+    /// World position of the mass centre G (the body's frame origin), m.
+    pub centre: [f64; 2],
+}
+
+/// A force with a couple that gravity, a load or a driver applies to one moving body.
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct LoadReport {
+    /// The load's name; `gravity` for the weight; the driver's name for a driver.
+    pub name: String,
+    /// `gravity`, a load type of the scene (`force`, `couple`, `spring`, `torsion_spring`,
+    /// `damper`, `rotary_damper`) or `driver`.
+    #[schemars(extend("enum" = ["gravity", "force", "couple", "spring", "torsion_spring", "damper", "rotary_damper", "driver"]))]
+    pub kind: &'static str,
+    /// The body it acts on.
+    pub body: String,
+    /// Point of application, world, m: the mass centre for the weight, couples and
+    /// torsion springs and rotary dampers; the attachment point for forces, springs and
+    /// dampers; for drivers the driven point, the pin of a relative-angle driver's two
+    /// bodies, or the mass centre.
+    pub point: [f64; 2],
+    /// Force on the body, N (world axes).
+    pub force: [f64; 2],
+    /// Couple on the body, N·m (counter-clockwise positive), besides the moment of `force`
+    /// about `point`.
+    pub couple: f64,
 }
 
 /// The reaction of one joint.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct ReactionReport {
     /// Joint name.
     pub joint: String,
+    /// The joint's type in the scene: `pin`, `slider`, `pin_in_slot`, `rolling`, `gear`,
+    /// `weld` or `cord`.
+    #[schemars(extend("enum" = ["pin", "slider", "pin_in_slot", "rolling", "gear", "weld", "cord"]))]
+    pub kind: &'static str,
     /// Its two bodies: the forces below act on the first; the second feels the opposite.
     pub bodies: [String; 2],
     /// Where the reaction acts on the first body, m.
@@ -80,7 +133,7 @@ pub struct ReactionReport {
 }
 
 /// A driver's effort.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct DriverReport {
     /// Driver name.
     pub driver: String,
@@ -92,11 +145,12 @@ pub struct DriverReport {
 }
 
 /// A rolling contact.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct ContactReport {
     /// Joint name.
     pub joint: String,
     /// `rolling` or `sliding`.
+    #[schemars(extend("enum" = ["rolling", "sliding"]))]
     pub regime: &'static str,
     /// Normal force on the wheel, N (positive pushes the wheel off the line).
     pub normal: f64,
@@ -108,10 +162,15 @@ pub struct ContactReport {
     pub min_mu_static: Option<f64>,
     /// Slip velocity of the contact point along the line, m/s.
     pub slip_velocity: f64,
+    /// The contact's coefficient of static friction μs, or `null` (no friction law: the
+    /// contact never slips).
+    pub mu_static: Option<f64>,
+    /// Its coefficient of kinetic friction μk, or `null`.
+    pub mu_kinetic: Option<f64>,
 }
 
 /// Energies, J.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct EnergyReport {
     /// Σ ½ m v_G² + ½ I ω².
     pub kinetic: f64,
@@ -122,7 +181,7 @@ pub struct EnergyReport {
 }
 
 /// One body.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct BodyReport {
     /// Frame origin (the mass centre when the body has a mass), m.
     pub position: [f64; 2],
@@ -142,10 +201,73 @@ pub struct BodyReport {
     pub ic_direction: Option<[f64; 2]>,
     /// Acceleration of the body's material point at its centre, m/s² (not zero in general).
     pub ic_acceleration: Option<[f64; 2]>,
+    /// What the body looks like, in world coordinates at this pose (the scene's shapes;
+    /// without any, a bar through its points where it has two or more).
+    pub shapes: Vec<ShapeReport>,
+}
+
+/// A drawable shape of a body, world coordinates, m.
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum ShapeReport {
+    /// A bar (or bent bar) through the points, in order.
+    Bar {
+        /// Points.
+        points: Vec<[f64; 2]>,
+    },
+    /// A disk (filled circle).
+    Disk {
+        /// Centre.
+        center: [f64; 2],
+        /// Radius.
+        radius: f64,
+        /// Direction of the body's x axis (its radius line), rad.
+        angle: f64,
+    },
+    /// A wheel: a rim with spokes.
+    Wheel {
+        /// Centre.
+        center: [f64; 2],
+        /// Radius.
+        radius: f64,
+        /// Number of spokes.
+        spokes: u32,
+        /// Direction of the first spoke (the body's x axis), rad.
+        angle: f64,
+    },
+    /// A plate: a filled polygon.
+    Plate {
+        /// Vertices, in order.
+        vertices: Vec<[f64; 2]>,
+    },
+    /// A slider block: a rectangle.
+    Block {
+        /// Centre.
+        center: [f64; 2],
+        /// The four corners, in order.
+        vertices: Vec<[f64; 2]>,
+    },
+}
+
+/// The shape `s` of the body of frame `f`, in world coordinates.
+fn shape_report(f: &Frame, s: &Shape) -> ShapeReport {
+    let angle = f.phi;
+    match s {
+        Shape::Bar { points } => ShapeReport::Bar { points: points.iter().map(|p| arr(f.pos(*p))).collect() },
+        Shape::Disk { center, radius } => ShapeReport::Disk { center: arr(f.pos(*center)), radius: *radius, angle },
+        Shape::Wheel { center, radius, spokes } => ShapeReport::Wheel { center: arr(f.pos(*center)), radius: *radius, spokes: *spokes, angle },
+        Shape::Plate { vertices } => ShapeReport::Plate { vertices: vertices.iter().map(|p| arr(f.pos(*p))).collect() },
+        Shape::Block { center, width, height, angle: a } => {
+            let (c, s) = (a.cos(), a.sin());
+            let (w, h) = (0.5 * width, 0.5 * height);
+            let corner = |dx: f64, dy: f64| arr(f.pos(*center + Vec2::new(c * dx - s * dy, s * dx + c * dy)));
+            ShapeReport::Block { center: arr(f.pos(*center)), vertices: vec![corner(-w, -h), corner(w, -h), corner(w, h), corner(-w, h)] }
+        }
+    }
 }
 
 /// One point.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct PointReport {
     /// m.
     pub position: [f64; 2],
@@ -158,7 +280,7 @@ pub struct PointReport {
 }
 
 /// One relative centre.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct IcReport {
     /// The two bodies.
     pub bodies: [String; 2],
@@ -174,7 +296,7 @@ pub struct IcReport {
 }
 
 /// Motion of point B relative to point A of the same body.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct RelativeReport {
     /// The body.
     pub body: String,
@@ -242,6 +364,7 @@ pub fn build(model: &Model, structure: &Structure, s: &State) -> Report {
                 ic: icp.map(arr),
                 ic_direction: c.as_ref().and_then(ic::direction).map(arr),
                 ic_acceleration: icp.map(|p| arr(f.acc(f.to_local(p)))),
+                shapes: b.shapes.iter().map(|sh| shape_report(f, sh)).collect(),
             },
         );
         for p in &b.points {
@@ -283,7 +406,18 @@ pub fn build(model: &Model, structure: &Structure, s: &State) -> Report {
             s.dof
         ));
     }
-    Report { t: s.t, dof: s.dof, title: model.title.clone(), structure: structure.clone(), bodies, points, ics, relative: relative_reports, kinetics: None, warnings }
+    Report {
+        t: s.t,
+        dof: s.dof,
+        title: model.title.clone(),
+        structure: structure.clone(),
+        bodies,
+        points,
+        ics,
+        relative: relative_reports,
+        kinetics: None,
+        warnings,
+    }
 }
 
 /// True when any body has a mass (the scene is meant for kinetics).
@@ -293,7 +427,7 @@ pub fn has_masses(model: &Model) -> bool {
 
 /// The kinetics section at a state, with the given kinetics (masses and regimes).
 pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -> Result<KineticsReport, crate::SolveError> {
-    use crate::constraint::{gear::Mesh, ConstraintKind};
+    use crate::constraint::{ConstraintKind, ReactionFrame};
     use crate::dynamics::{slip_velocity, Regime};
     let sol = kin.solve_settled(&s.q, &s.qd, s.t)?;
     let frames = s.frames(model.bodies.len());
@@ -301,12 +435,49 @@ pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -
     let mut reactions = Vec::new();
     let mut drivers = Vec::new();
     let mut contacts = Vec::new();
+    let mut loads = Vec::new();
+    for (id, _) in model.moving_bodies() {
+        let m = kin.mass[id.0 - 1][0];
+        if m > 0.0 {
+            let f = &frames[id.0];
+            loads.push(LoadReport {
+                name: "gravity".into(),
+                kind: "gravity",
+                body: model.body(id).name.clone(),
+                point: arr(f.r),
+                force: arr(model.gravity * m),
+                couple: 0.0,
+            });
+        }
+    }
+    for l in &model.loads {
+        l.each_force(&frames, s.t, |body, rho, force, couple| {
+            if body.col().is_some() {
+                loads.push(LoadReport {
+                    name: l.name.clone(),
+                    kind: l.type_name(),
+                    body: model.body(body).name.clone(),
+                    point: arr(frames[body.0].r + rho),
+                    force: arr(force),
+                    couple,
+                });
+            }
+        });
+    }
     for (ci, c) in model.constraints.iter().enumerate() {
         let o = offsets[ci];
         let nr = c.kind.rows();
         let (a, b) = c.kind.bodies();
-        if let ConstraintKind::Driver(_) = &c.kind {
+        if let ConstraintKind::Driver(d) = &c.kind {
             drivers.push(DriverReport { driver: c.name.clone(), effort: -sol.lambda[o], power: sol.constraint_power[ci] });
+            let point = driver_point(model, &frames, &d.target);
+            let row = &sol.rows[o];
+            for (body, g) in [(row.a, row.ja), (row.b, row.jb)] {
+                if body.col().is_some() {
+                    let q = [-g[0] * sol.lambda[o], -g[1] * sol.lambda[o], -g[2] * sol.lambda[o]];
+                    loads.push(wrench(model, &frames[body.0], body, &c.name, "driver", point, q));
+                }
+            }
             continue;
         }
         // Generalized reaction on body a: −Σ ja λ.
@@ -316,51 +487,8 @@ pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -
                 *qd -= ja * sol.lambda[r];
             }
         }
-        let fa = &frames[a.0];
-        let fb = &frames[b.0];
-        let (point, n, t) = match &c.kind {
-            ConstraintKind::Pin(j) => {
-                let p = fa.pos(j.a.local);
-                let v = fa.vel(j.a.local);
-                let acc = fa.acc(j.a.local);
-                let dir = if v.norm() > 1e-12 { Some(v.normalize()) } else if acc.norm() > 1e-12 { Some(acc.normalize()) } else { None };
-                let nt = dir.map(|t| {
-                    let mut n = perp(t);
-                    if n.dot(&acc) < 0.0 {
-                        n = -n;
-                    }
-                    (n, t)
-                });
-                (p, nt.map(|x| x.0), nt.map(|x| x.1))
-            }
-            ConstraintKind::Weld(j) => (fa.pos(j.a.local), None, None),
-            ConstraintKind::Slider(j) => {
-                let u = fb.rotate(j.line.dir);
-                (fa.pos(j.point.local), Some(perp(u)), Some(u))
-            }
-            ConstraintKind::PinInSlot(j) => {
-                let u = fb.rotate(j.line.dir);
-                (fa.pos(j.point.local), Some(perp(u)), Some(u))
-            }
-            ConstraintKind::RollingLine(j) => {
-                let u = fb.rotate(j.line.dir);
-                let n = perp(u) * j.side;
-                (fa.pos(j.wheel.center) - n * j.wheel.radius, Some(n), Some(u))
-            }
-            ConstraintKind::RollingCircle(j) => {
-                let (ci_, cj) = (fa.pos(j.wheel.center), fb.pos(j.on.center));
-                let e = (ci_ - cj).try_normalize(0.0).unwrap_or_else(Vec2::x);
-                let n = if j.mesh == Mesh::External { e } else { -e };
-                (cj + e * j.on.radius, Some(n), Some(perp(n)))
-            }
-            ConstraintKind::Gear(j) => {
-                let (ca, cb) = (fa.pos(j.a.center), fb.pos(j.b.center));
-                let e = (ca - cb).try_normalize(0.0).unwrap_or_else(Vec2::x);
-                (cb + e * j.b.radius, Some(e), Some(perp(e)))
-            }
-            ConstraintKind::Cord(j) => (fa.pos(j.end.local), None, Some(j.dir)),
-            ConstraintKind::Driver(_) => continue,
-        };
+        let (fa, fb) = (&frames[a.0], &frames[b.0]);
+        let Some(ReactionFrame { point, n, t }) = c.kind.reaction_frame(&frames) else { continue };
         let mut force = Vec2::new(q[0], q[1]);
         let mut moment = q[2];
         if let (ConstraintKind::RollingLine(j), Regime::Sliding { sigma }) = (&c.kind, kin.regimes[ci]) {
@@ -395,10 +523,13 @@ pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -
                 friction_needed: needed,
                 min_mu_static: (normal > 0.0).then(|| needed.abs() / normal),
                 slip_velocity: slip,
+                mu_static: j.friction.map(|f| f.mu_static),
+                mu_kinetic: j.friction.map(|f| f.mu_kinetic),
             });
         }
         reactions.push(ReactionReport {
             joint: c.name.clone(),
+            kind: c.kind.type_name(),
             bodies: [model.body(a).name.clone(), model.body(b).name.clone()],
             point: arr(point),
             force: arr(force),
@@ -417,8 +548,11 @@ pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -
     };
     let p = crate::dynamics::linear_momentum(m, &s.qd);
     let mut hg = IndexMap::new();
+    let mut mass = IndexMap::new();
     for (id, b) in model.moving_bodies() {
-        hg.insert(b.name.clone(), m[id.0 - 1][2] * s.qd[3 * (id.0 - 1) + 2]);
+        let mk = m[id.0 - 1];
+        hg.insert(b.name.clone(), mk[2] * s.qd[3 * (id.0 - 1) + 2]);
+        mass.insert(b.name.clone(), MassReport { mass: mk[0], inertia: mk[2], centre: arr(frames[id.0].r) });
     }
     Ok(KineticsReport {
         reactions,
@@ -428,5 +562,41 @@ pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -
         linear_momentum: arr(p),
         angular_momentum_origin: crate::dynamics::angular_momentum(m, &s.q, &s.qd, Vec2::zeros()),
         angular_momentum_g: hg,
+        gravity: arr(model.gravity),
+        bodies: mass,
+        loads,
     })
+}
+
+/// Where a driver's effort is drawn: the driven point (point and slider drivers), the pin
+/// joining a relative-angle driver's two bodies (else the first body's mass centre), or
+/// the driven body's mass centre.
+fn driver_point(model: &Model, frames: &[Frame], target: &crate::constraint::driver::DriverTarget) -> Vec2 {
+    use crate::constraint::{driver::DriverTarget, ConstraintKind};
+    match target {
+        DriverTarget::BodyAngle(b) => frames[b.0].r,
+        DriverTarget::RelativeAngle(a, b) => model
+            .constraints
+            .iter()
+            .find_map(|c| match &c.kind {
+                ConstraintKind::Pin(p) if (p.a.body, p.b.body) == (*a, *b) || (p.a.body, p.b.body) == (*b, *a) => Some(frames[p.a.body.0].pos(p.a.local)),
+                _ => None,
+            })
+            .unwrap_or(frames[a.0].r),
+        DriverTarget::SliderDistance { point, .. } | DriverTarget::PointCoordinate { point, .. } => frames[point.body.0].pos(point.local),
+    }
+}
+
+/// The generalized force `q` = [F_x, F_y, M about the origin of `frame`] on `body` as a
+/// force at `point` with a couple.
+fn wrench(model: &Model, frame: &Frame, body: BodyId, name: &str, kind: &'static str, point: Vec2, q: [f64; 3]) -> LoadReport {
+    let force = Vec2::new(q[0], q[1]);
+    LoadReport {
+        name: name.into(),
+        kind,
+        body: model.body(body).name.clone(),
+        point: arr(point),
+        force: arr(force),
+        couple: q[2] - crate::math::cross(point - frame.r, force),
+    }
 }

@@ -8,14 +8,13 @@
 use crate::constraint::{
     gear::{no_slip_value, Mesh},
     rolling::Friction,
-    Constraint, ConstraintKind, Cord, Driver, DriverTarget, Gear, MotionLaw, Pin, PinInSlot, RollingCircle, RollingLine,
-    Slider, Weld,
+    Constraint, ConstraintKind, Cord, Driver, DriverTarget, Gear, MotionLaw, Pin, PinInSlot, RollingCircle, RollingLine, Slider, Weld,
 };
-use crate::load::{Application, Load, LoadKind};
 use crate::error::{Problem, SceneError};
 use crate::event::{Action, Event, Quantity};
 use crate::kinematics::{structure, Kinematics, SolveOptions, Structure};
-use crate::math::{perp, rot, Vec2};
+use crate::load::{Application, Load, LoadKind};
+use crate::math::{rot, Vec2};
 use crate::model::{Body, BodyId, CircleRef, Frame, LineRef, MassProps, Model, NamedLine, NamedPoint, PointRef};
 use crate::shape::Shape;
 use crate::spec::*;
@@ -57,7 +56,11 @@ pub struct Scene {
 
 /// A number for messages: as written where that is short, in scientific notation otherwise.
 fn show(v: f64) -> String {
-    if v == 0.0 || (1e-6..1e9).contains(&v.abs()) { format!("{v}") } else { format!("{v:e}") }
+    if v == 0.0 || (1e-6..1e9).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
 }
 
 /// The JSON path of a member of the object at `path`.
@@ -112,7 +115,10 @@ pub fn from_spec(spec: SceneSpec) -> Result<Scene, SceneError> {
     if structure.overdriven > 0 {
         return Err(SceneError::one(
             "$.drivers",
-            format!("{} driver equation(s) contradict the joints or each other: the drivers prescribe a coordinate the joints already fix", structure.overdriven),
+            format!(
+                "{} driver equation(s) contradict the joints or each other: the drivers prescribe a coordinate the joints already fix",
+                structure.overdriven
+            ),
         ));
     }
     Ok(Scene { spec, model, structure })
@@ -152,10 +158,8 @@ fn parse_spec(v: &Value, problems: &mut Vec<Problem>) -> Option<SceneSpec> {
         problems.push(Problem { path: "$".into(), message: "a scene is a JSON object".into() });
         return None;
     };
-    const KNOWN: [&str; 14] = [
-        "format", "version", "title", "description", "units", "gravity", "ground", "bodies", "joints", "drivers", "loads", "events",
-        "simulation", "duration",
-    ];
+    const KNOWN: [&str; 14] =
+        ["format", "version", "title", "description", "units", "gravity", "ground", "bodies", "joints", "drivers", "loads", "events", "simulation", "duration"];
     for k in obj.keys() {
         if !KNOWN.contains(&k.as_str()) {
             problems.push(Problem { path: child("$", k), message: format!("unknown field `{k}`; expected one of {}", KNOWN.join(", ")) });
@@ -452,14 +456,23 @@ impl Builder {
                         } else if (sum.centre - origin).norm() > 1e-9 * (1.0 + origin.norm()) {
                             self.err(
                                 format!("{path}.position"),
-                                format!("the mass centre from `mass_properties` is at ({:.6}, {:.6}) m, not at `position`; leave `position` out or move it there", sum.centre.x, sum.centre.y),
+                                format!(
+                                    "the mass centre from `mass_properties` is at ({:.6}, {:.6}) m, not at `position`; leave `position` out or move it there",
+                                    sum.centre.x, sum.centre.y
+                                ),
                             );
                         }
                         computed_mass = Some(sum.props());
                     }
                     Err(errs) => {
                         for (rel, msg) in errs {
-                            let p = if rel.is_empty() { format!("{path}.mass_properties") } else if rel.starts_with('[') { format!("{path}.mass_properties{rel}") } else { format!("{path}.mass_properties.{rel}") };
+                            let p = if rel.is_empty() {
+                                format!("{path}.mass_properties")
+                            } else if rel.starts_with('[') {
+                                format!("{path}.mass_properties{rel}")
+                            } else {
+                                format!("{path}.mass_properties.{rel}")
+                            };
                             self.err(p, msg);
                         }
                     }
@@ -621,8 +634,7 @@ impl Builder {
                 if self.same_body(path, pa.body, pb.body) {
                     return;
                 }
-                let theta0 = self.frames[pa.body.0].phi - self.frames[pb.body.0].phi;
-                (name.clone().unwrap_or_else(|| default_name(a)), ConstraintKind::Weld(Weld { a: pa, b: pb, theta0 }))
+                (name.clone().unwrap_or_else(|| default_name(a)), ConstraintKind::Weld(Weld::drawn(pa, pb, &self.frames)))
             }
             JointSpec::Slider { name, point, line } | JointSpec::PinInSlot { name, point, line, .. } => {
                 let (p, l) = (self.point(&format!("{path}.point"), point), self.line(&format!("{path}.line"), line));
@@ -632,19 +644,18 @@ impl Builder {
                 }
                 let n = name.clone().unwrap_or_else(|| default_name(point));
                 if matches!(j, JointSpec::Slider { .. }) {
-                    let theta0 = self.frames[p.body.0].phi - self.frames[l.body.0].phi;
-                    (n, ConstraintKind::Slider(Slider { point: p, line: l, theta0 }))
+                    (n, ConstraintKind::Slider(Slider::drawn(p, l, &self.frames)))
                 } else {
                     let unilateral = match j {
                         JointSpec::PinInSlot { unilateral: Some(c), .. } => {
                             let e = self.restitution(&format!("{path}.unilateral.restitution"), c.restitution);
-                            // The side of the body's mass centre (frame origin).
-                            let (fi, fj) = (self.frames[p.body.0], self.frames[l.body.0]);
-                            let side = perp(fj.rotate(l.dir)).dot(&(fi.r - fj.pos(l.local)));
+                            let (side, gap) = PinInSlot::drawn_side(p, l, &self.frames);
                             if side == 0.0 {
-                                self.err(format!("{path}.unilateral"), "the body's mass centre lies on the line: which side the contact pushes toward is not defined");
+                                self.err(
+                                    format!("{path}.unilateral"),
+                                    "the body's mass centre lies on the line: which side the contact pushes toward is not defined",
+                                );
                             }
-                            let gap = side.signum() * perp(fj.rotate(l.dir)).dot(&(fi.pos(p.local) - fj.pos(l.local)));
                             if gap < -1e-9 {
                                 self.err(format!("{path}.point"), "the point is drawn on the wrong side of a one-sided contact");
                             }
@@ -669,18 +680,12 @@ impl Builder {
                         if self.same_body(path, w.body, l.body) {
                             return;
                         }
-                        let f = &self.frames;
-                        let (fi, fj) = (&f[w.body.0], &f[l.body.0]);
-                        let d = fi.pos(w.center) - fj.pos(l.local);
-                        let u = fj.rotate(l.dir);
-                        let side = if perp(u).dot(&d) >= 0.0 { 1.0 } else { -1.0 };
-                        let c0 = u.dot(&d) + side * w.radius * (fi.phi - fj.phi);
-                        let gap = side * perp(u).dot(&d) - w.radius;
-                        let unilateral = unilateral.as_ref().map(|c| (self.restitution(&format!("{path}.unilateral.restitution"), c.restitution), gap > 1e-9));
-                        if unilateral.is_some() && gap < -1e-9 {
+                        let e = unilateral.as_ref().map(|c| self.restitution(&format!("{path}.unilateral.restitution"), c.restitution));
+                        let (rolling, gap) = RollingLine::drawn(w, l, friction, e, &self.frames);
+                        if e.is_some() && gap < -1e-9 {
                             self.err(format!("{path}.wheel"), "the wheel is drawn overlapping the line of a one-sided contact");
                         }
-                        (n, ConstraintKind::RollingLine(RollingLine { wheel: w, line: l, side, c0, friction, unilateral }))
+                        (n, ConstraintKind::RollingLine(rolling))
                     }
                     (None, Some(c)) => {
                         let on = self.circle(&format!("{path}.circle"), c);
@@ -715,16 +720,11 @@ impl Builder {
                 if self.same_body(path, c.body, e.body) {
                     return;
                 }
-                let (fc, fe) = (&self.frames[c.body.0], &self.frames[e.body.0]);
-                let d = fe.pos(e.local) - fc.pos(c.center);
-                let across = d - u * u.dot(&d);
-                if !(across.norm() > 1e-9) {
+                let Some(cord) = Cord::drawn(c, e, u, &self.frames) else {
                     self.err(format!("{path}.end"), "the cord's end lies on the drum's axis line; it must leave the drum from one side");
                     return;
-                }
-                let side = perp(across.normalize()).dot(&u).signum();
-                let c0 = u.dot(&d) - side * c.radius * fc.phi;
-                (name.clone().unwrap_or_else(|| format!("cord{i}")), ConstraintKind::Cord(Cord { drum: c, end: e, dir: u, side, c0 }))
+                };
+                (name.clone().unwrap_or_else(|| format!("cord{i}")), ConstraintKind::Cord(cord))
             }
             JointSpec::Gear { name, a, b, internal } => {
                 let (ca, cb) = (self.circle(&format!("{path}.a"), a), self.circle(&format!("{path}.b"), b));
@@ -838,10 +838,9 @@ impl Builder {
         let n = |me: &mut Self, field: &str, v: f64, k: f64| me.num(&format!("{path}.{field}"), v, k);
         match law {
             MotionLaw::Constant { value } => MotionLaw::Constant { value: Some(value.map(|v| n(self, "value", v, k)).unwrap_or(drawn)) },
-            MotionLaw::Rate { initial, rate } => MotionLaw::Rate {
-                initial: Some(initial.map(|v| n(self, "initial", v, k)).unwrap_or(drawn)),
-                rate: n(self, "rate", *rate, k),
-            },
+            MotionLaw::Rate { initial, rate } => {
+                MotionLaw::Rate { initial: Some(initial.map(|v| n(self, "initial", v, k)).unwrap_or(drawn)), rate: n(self, "rate", *rate, k) }
+            }
             MotionLaw::Acceleration { initial, rate, accel } => MotionLaw::Acceleration {
                 initial: Some(initial.map(|v| n(self, "initial", v, k)).unwrap_or(drawn)),
                 rate: n(self, "rate", *rate, k),
@@ -854,9 +853,7 @@ impl Builder {
                 if coefficients.is_empty() {
                     self.err(format!("{path}.coefficients"), "at least one coefficient is needed");
                 }
-                MotionLaw::Polynomial {
-                    coefficients: coefficients.iter().enumerate().map(|(j, c)| n(self, &format!("coefficients[{j}]"), *c, k)).collect(),
-                }
+                MotionLaw::Polynomial { coefficients: coefficients.iter().enumerate().map(|(j, c)| n(self, &format!("coefficients[{j}]"), *c, k)).collect() }
             }
             MotionLaw::Harmonic { offset, amplitude, omega, phase } => {
                 let amplitude = n(self, "amplitude", *amplitude, k);

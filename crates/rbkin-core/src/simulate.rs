@@ -36,6 +36,7 @@ use crate::midpoint::{Midpoint, MidpointCounts, MidpointOptions};
 use crate::model::{BodyId, Frame, Model};
 use crate::spec::Crossing;
 use nalgebra::{DMatrix, DVector};
+use schemars::JsonSchema;
 use serde::Serialize;
 
 /// How the motion is integrated.
@@ -75,7 +76,7 @@ impl Default for SimOptions {
 }
 
 /// An event that happened.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct EventRecord {
     /// Event name (scene events) or `"<contact> slides"` / `"<contact> rolls"`.
     pub name: String,
@@ -94,10 +95,66 @@ pub struct EventRecord {
     /// For impacts: the impulse each joint applies to its first body, N·s (world), and the
     /// impact impulse itself as `"impact"`.
     pub impulses: Vec<(String, [f64; 2])>,
+    /// For impacts: the momentum account, else `null`.
+    pub impact: Option<ImpactRecord>,
+}
+
+/// The momentum account of an impact (positions do not change during it).
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct ImpactRecord {
+    /// The coefficient of restitution applied (0 for the plastic closure of a contact).
+    pub restitution: f64,
+    /// The striking point `"body.point"` of a scene's impact event, or `null` (a contact).
+    pub point: Option<String>,
+    /// Where the striking point is, m (world).
+    pub position: [f64; 2],
+    /// The impact's unit normal (the event's `normal`; for a contact, out of the line
+    /// toward the body).
+    pub normal: [f64; 2],
+    /// Velocity of the striking point along `normal` relative to the struck body's
+    /// material point there, before the impact, m/s.
+    pub normal_velocity_before: f64,
+    /// After: −e times the value before.
+    pub normal_velocity_after: f64,
+    /// The point O about which angular momenta and impulses are taken: the first pin of a
+    /// moving body to the ground (a pivot), else the origin, m.
+    pub about: [f64; 2],
+    /// The pin at `about`, or `null` (the origin).
+    pub about_joint: Option<String>,
+    /// Σ m v_G before, kg·m/s.
+    pub linear_momentum_before: [f64; 2],
+    /// After.
+    pub linear_momentum_after: [f64; 2],
+    /// Σ (I_G ω + (r_G − O) × m v_G) before, kg·m²/s.
+    pub angular_momentum_before: f64,
+    /// After.
+    pub angular_momentum_after: f64,
+    /// Kinetic energy before, J.
+    pub kinetic_energy_before: f64,
+    /// After.
+    pub kinetic_energy_after: f64,
+    /// The impulse of everything outside the mechanism (the joints to the ground, the
+    /// struck ground) on its moving bodies, N·s: the sum of every joint's and the strike's
+    /// impulse on every moving body (internal ones cancel).
+    pub external_impulse: [f64; 2],
+    /// Its angular impulse about O (couples of the joints included), N·m·s.
+    pub external_angular_impulse: f64,
+}
+
+/// The impulse of each joint on its first body (and of the strike, `"impact"`), N·s.
+type Impulses = Vec<(String, [f64; 2])>;
+
+/// Linear and angular momentum of the mechanism.
+#[derive(Clone, Copy, Debug, Serialize, JsonSchema)]
+pub struct Momentum {
+    /// Σ m v_G, kg·m/s.
+    pub linear: [f64; 2],
+    /// Σ (I_G ω + r_G × m v_G) about the origin, kg·m²/s.
+    pub angular_origin: f64,
 }
 
 /// The energy account at an instant: T + V_g + V_e − ΣU = E(0) up to the residual.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct Energy {
     /// Kinetic energy, J.
     pub kinetic: f64,
@@ -115,7 +172,7 @@ pub struct Energy {
 }
 
 /// One sample of a run.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct Sample {
     /// s.
     pub t: f64,
@@ -123,6 +180,10 @@ pub struct Sample {
     pub q: Vec<f64>,
     /// Velocities.
     pub qd: Vec<f64>,
+    /// Accelerations q̈ of the dynamics at this state (x_G, y_G: m/s²; α: rad/s²).
+    pub qdd: Vec<f64>,
+    /// Linear and angular momentum, with the masses of this instant.
+    pub momentum: Momentum,
     /// Energy ledger.
     pub energy: Energy,
     /// Largest |Φ| of any joint or driver so far (m or rad).
@@ -357,8 +418,7 @@ impl<'m> Simulator<'m> {
     pub fn energy(&self) -> Energy {
         let f = self.kin.frames(&self.q, &self.qd);
         let m = &self.kin.mass;
-        let elastic: Vec<(String, f64)> =
-            self.model().loads.iter().filter(|l| l.is_conservative()).map(|l| (l.name.clone(), l.potential(&f))).collect();
+        let elastic: Vec<(String, f64)> = self.model().loads.iter().filter(|l| l.is_conservative()).map(|l| (l.name.clone(), l.potential(&f))).collect();
         let kinetic = dynamics::kinetic_energy(m, &self.qd);
         let gravity = dynamics::gravity_potential(m, self.model().gravity, &self.q);
         let u: f64 = self.work.iter().sum();
@@ -373,9 +433,22 @@ impl<'m> Simulator<'m> {
         }
     }
 
-    /// A sample of the current state.
-    pub fn sample(&self) -> Sample {
-        Sample { t: self.t, q: self.q.clone(), qd: self.qd.clone(), energy: self.energy(), max_violation: self.max_violation }
+    /// A sample of the current state. Its accelerations are the derivative the next step
+    /// of Dormand–Prince starts from (computed here if it is not current).
+    pub fn sample(&mut self) -> Result<Sample, SolveError> {
+        self.current_k1()?;
+        let n = self.q.len();
+        let m = &self.kin.mass;
+        let p = dynamics::linear_momentum(m, &self.qd);
+        Ok(Sample {
+            t: self.t,
+            q: self.q.clone(),
+            qd: self.qd.clone(),
+            qdd: self.ks[0][n..2 * n].to_vec(),
+            momentum: Momentum { linear: [p.x, p.y], angular_origin: dynamics::angular_momentum(m, &self.q, &self.qd, Vec2::zeros()) },
+            energy: self.energy(),
+            max_violation: self.max_violation,
+        })
     }
 
     /// The current state with its accelerations (a [`crate::State`] for reports).
@@ -770,6 +843,7 @@ impl<'m> Simulator<'m> {
             omega_before: w_before,
             omega_after: Vec::new(),
             impulses: Vec::new(),
+            impact: None,
         };
         if k < model.events.len() {
             let ev = &model.events[k];
@@ -785,8 +859,16 @@ impl<'m> Simulator<'m> {
                         record.actions.push(format!("mass of {} set to {mass} kg", model.body(*body).name));
                     }
                     Action::Impact { point, normal, restitution, surface } => {
-                        let imp = self.impact(Some((point.body, point.local, *normal, *restitution, *surface)))?;
+                        let at = (point.body, point.local, *normal, *surface);
+                        let name = model
+                            .body(point.body)
+                            .points
+                            .iter()
+                            .find(|p| p.local == point.local)
+                            .map(|p| format!("{}.{}", model.body(point.body).name, p.name));
+                        let (imp, acc) = self.impact_accounted(Some(*restitution), at, name)?;
                         record.impulses = imp;
+                        record.impact = Some(acc);
                         record.actions.push(format!("impact of {} with e = {restitution}", model.body(point.body).name));
                     }
                 }
@@ -807,7 +889,9 @@ impl<'m> Simulator<'m> {
                     // again) closes the contact, which ends a sequence of ever smaller bounces.
                     let g = self.model().gravity.norm().max(1e-9);
                     if e * v_in > 0.5e-6 * g {
-                        record.impulses = self.impact(Some((body, local, n, e, other)))?;
+                        let (imp, acc) = self.impact_accounted(Some(e), (body, local, n, other), None)?;
+                        record.impulses = imp;
+                        record.impact = Some(acc);
                         record.name = format!("{name} bounces");
                         self.h_cap = Some(0.5 * e * v_in / g);
                         record.actions.push(format!("impact with e = {e}; rebound {:.6} m/s", e * v_in));
@@ -816,7 +900,9 @@ impl<'m> Simulator<'m> {
                         // stops any slip (rolling resumes where the contact has no friction
                         // law; one with friction starts rolling and is re-tested below).
                         self.kin.set_separated(ci, false, &q, self.t)?;
-                        record.impulses = self.impact(None)?;
+                        let (imp, acc) = self.impact_accounted(None, (body, local, n, other), None)?;
+                        record.impulses = imp;
+                        record.impact = Some(acc);
                         record.name = format!("{name} closes");
                         record.actions.push(format!("plastic impact (e·v = {:.3e} m/s); the contact holds", e * v_in));
                         let (qq, qd) = (self.q.clone(), self.qd.clone());
@@ -892,8 +978,10 @@ impl<'m> Simulator<'m> {
     /// body's material point there, so every joint still holds after the impact and the
     /// point's normal velocity reverses with factor e. Without a striking point it is the
     /// impulsive closure of the joints alone (a plastic contact). Returns the impulses.
+    /// Also returns the sum over the moving bodies of every joint's and the strike's
+    /// impulse, [J_x, J_y, angular impulse about `about`].
     #[allow(clippy::type_complexity)]
-    fn impact(&mut self, strike: Option<(BodyId, Vec2, Vec2, f64, BodyId)>) -> Result<Vec<(String, [f64; 2])>, SolveError> {
+    fn impact(&mut self, strike: Option<(BodyId, Vec2, Vec2, f64, BodyId)>, about: Vec2) -> Result<(Impulses, [f64; 3]), SolveError> {
         let model = self.model();
         let nq = self.q.len();
         let (q, qd, t) = (self.q.clone(), self.qd.clone(), self.t);
@@ -946,12 +1034,17 @@ impl<'m> Simulator<'m> {
             b[nq + m] = -e * vn;
         }
         let scale = a.amax().max(1e-300);
-        let lu = a.lu();
+        let lu = a.clone().lu();
         let u = lu.u();
         let dmin = (0..size).map(|k| u[(k, k)].abs()).fold(f64::INFINITY, f64::min);
         let x = if dmin > RANK_TOL * scale { lu.solve(&b) } else { None };
         let Some(x) = x else {
-            return Err(SolveError::Singular { t, rank: 0, needed: size, what: "impact (the joints leave the striking point no freedom, or a body is massless)".into() });
+            return Err(SolveError::Singular {
+                t,
+                rank: 0,
+                needed: size,
+                what: "impact (the joints leave the striking point no freedom, or a body is massless)".into(),
+            });
         };
         self.qd.copy_from_slice(x.rows(0, nq).as_slice());
         // Impulse on each joint's first body: −(Φq row block)ᵀ Λ, translational part.
@@ -969,20 +1062,88 @@ impl<'m> Simulator<'m> {
             let pi = -n_impact * x[nq + m];
             out.push(("impact".into(), [pi.x, pi.y]));
         }
-        Ok(out)
+        // −(Φq; c)ᵀ Λ per moving body, gathered about `about`.
+        let mut gen = vec![0.0; nq];
+        for k in 0..nq {
+            for r in 0..m + extra {
+                gen[k] -= a[(k, nq + r)] * x[nq + r];
+            }
+        }
+        let mut ext = [0.0; 3];
+        for (id, _) in model.moving_bodies() {
+            let c = 3 * (id.0 - 1);
+            let j = Vec2::new(gen[c], gen[c + 1]);
+            ext[0] += j.x;
+            ext[1] += j.y;
+            ext[2] += gen[c + 2] + crate::math::cross(f[id.0].r - about, j);
+        }
+        Ok((out, ext))
+    }
+
+    /// An impact ([`Simulator::impact`]) with its momentum account: with `restitution` the
+    /// point (`body`, `local`) strikes `surface` along `normal`; without, the joints close
+    /// plastically and the same point only measures the normal velocity.
+    fn impact_accounted(
+        &mut self,
+        restitution: Option<f64>,
+        at: (BodyId, Vec2, Vec2, BodyId),
+        point: Option<String>,
+    ) -> Result<(Impulses, ImpactRecord), SolveError> {
+        let (body, local, n, surface) = at;
+        let model = self.model();
+        let f = self.kin.frames(&self.q, &self.qd);
+        let (about, about_joint) = model
+            .constraints
+            .iter()
+            .find_map(|c| match &c.kind {
+                ConstraintKind::Pin(p) if p.a.body.is_ground() != p.b.body.is_ground() => Some((f[p.a.body.0].pos(p.a.local), Some(c.name.clone()))),
+                _ => None,
+            })
+            .unwrap_or((Vec2::zeros(), None));
+        let x = f[body.0].pos(local);
+        let normal_velocity = |f: &[Frame]| n.dot(&(f[body.0].vel(local) - f[surface.0].vel(f[surface.0].to_local(x))));
+        let momenta = |s: &Self| {
+            let m = &s.kin.mass;
+            let p = dynamics::linear_momentum(m, &s.qd);
+            ([p.x, p.y], dynamics::angular_momentum(m, &s.q, &s.qd, about), dynamics::kinetic_energy(m, &s.qd))
+        };
+        let vn0 = normal_velocity(&f);
+        let (p0, h0, t0) = momenta(self);
+        let (impulses, ext) = self.impact(restitution.map(|e| (body, local, n, e, surface)), about)?;
+        let f1 = self.kin.frames(&self.q, &self.qd);
+        let (p1, h1, t1) = momenta(self);
+        let record = ImpactRecord {
+            restitution: restitution.unwrap_or(0.0),
+            point,
+            position: [x.x, x.y],
+            normal: [n.x, n.y],
+            normal_velocity_before: vn0,
+            normal_velocity_after: normal_velocity(&f1),
+            about: [about.x, about.y],
+            about_joint,
+            linear_momentum_before: p0,
+            linear_momentum_after: p1,
+            angular_momentum_before: h0,
+            angular_momentum_after: h1,
+            kinetic_energy_before: t0,
+            kinetic_energy_after: t1,
+            external_impulse: [ext[0], ext[1]],
+            external_angular_impulse: ext[2],
+        };
+        Ok((impulses, record))
     }
 }
 
 /// A whole run: samples every `every` seconds until `until` or a stop event.
 pub fn run(model: &Model, until: f64, every: f64, opts: SimOptions) -> Result<(Vec<Sample>, Simulator<'_>), SolveError> {
     let mut sim = Simulator::new(model, opts)?;
-    let mut samples = vec![sim.sample()];
+    let mut samples = vec![sim.sample()?];
     let every = if every > 0.0 { every } else { model.sim_dt };
     let mut k = 1u64;
     while !sim.stopped && sim.t < until {
         let target = (k as f64 * every).min(until);
         sim.advance(target)?;
-        samples.push(sim.sample());
+        samples.push(sim.sample()?);
         k += 1;
     }
     Ok((samples, sim))

@@ -51,7 +51,11 @@ pub(crate) fn nested<E: Error>(path: &str, e: impl std::fmt::Display) -> E {
     let text = e.to_string();
     let (inner, message) = split_marked(&text);
     let path = join(path, inner.unwrap_or(""));
-    if path.is_empty() { E::custom(message) } else { E::custom(format_args!("{MARK}{path}{MARK}{message}")) }
+    if path.is_empty() {
+        E::custom(message)
+    } else {
+        E::custom(format_args!("{MARK}{path}{MARK}{message}"))
+    }
 }
 
 /// What serde calls the kind of a JSON value in "invalid type" messages.

@@ -5,24 +5,10 @@ use rbkin_core::math::Vec2;
 use rbkin_core::{Kinematics, SolveOptions};
 use serde_json::json;
 
-/// The four-bar of the benchmark workloads (a Grashof crank–rocker): crank O2A 0.1 m,
-/// coupler AB 0.3 m, rocker O4B 0.25 m, O2O4 0.3 m, B on the upper branch.
+/// The four-bar of the benchmark workloads (a Grashof crank–rocker), massless, its crank
+/// driven at 2 rad/s.
 fn four_bar() -> rbkin_core::Scene {
-    let a = [0.05, 0.08660254037844387];
-    let b = [0.301600765044, 0.249994875050];
-    let v = json!({ "format": "rbkin-scene", "version": 1,
-        "ground": { "points": { "O2": [0, 0], "O4": [0.3, 0] } },
-        "bodies": [
-            { "name": "crank", "points": { "O2": [0, 0], "A": a } },
-            { "name": "coupler", "points": { "A": a, "B": b } },
-            { "name": "rocker", "points": { "O4": [0.3, 0], "B": b } } ],
-        "joints": [
-            { "type": "pin", "a": "ground.O2", "b": "crank.O2" },
-            { "type": "pin", "a": "crank.A", "b": "coupler.A" },
-            { "type": "pin", "a": "coupler.B", "b": "rocker.B" },
-            { "type": "pin", "a": "rocker.O4", "b": "ground.O4" } ],
-        "drivers": [ { "name": "crank", "target": { "type": "angle", "body": "crank" }, "law": { "type": "rate", "rate": 2 } } ] });
-    rbkin_core::load(&v.to_string()).expect("loads")
+    rbkin_core::load(&rbkin_fixtures::workload_four_bar(false, Some(2.0)).to_string()).expect("loads")
 }
 
 fn joint_residual(k: &mut Kinematics, q: &[f64], model: &rbkin_core::Model) -> f64 {

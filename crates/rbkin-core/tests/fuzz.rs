@@ -119,7 +119,11 @@ fn finite_state(s: &State, what: &str) -> Result<(), String> {
         return Ok(());
     }
     let bad = common::non_finite_state(s);
-    if bad.is_empty() { Ok(()) } else { Err(format!("{what}: the state at t = {} has non-finite numbers: {}", s.t, bad.join(", "))) }
+    if bad.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("{what}: the state at t = {} has non-finite numbers: {}", s.t, bad.join(", ")))
+    }
 }
 
 fn finite_report(s: &State, r: &rbkin_core::Report, what: &str) -> Result<(), String> {
@@ -191,7 +195,11 @@ fn shortest_length(scene: &Scene) -> f64 {
             }
         }
     }
-    if l.is_finite() { l } else { 1.0 }
+    if l.is_finite() {
+        l
+    } else {
+        1.0
+    }
 }
 
 /// What the continuation's work depends on, read once per scene.
@@ -237,7 +245,11 @@ impl Work {
             a += d2 * k;
         }
         let s = (w * t.abs() + a.sqrt() * t.abs()) / 0.05;
-        if s.is_nan() { f64::INFINITY } else { s }
+        if s.is_nan() {
+            f64::INFINITY
+        } else {
+            s
+        }
     }
 
     /// `t`, or a shorter time of the same sign that fits the step budget.
@@ -436,15 +448,104 @@ fn json_number(x: f64) -> Value {
 
 /// Words of the scene format: field names, tags, units and references.
 const WORDS: &[&str] = &[
-    "format", "version", "title", "description", "units", "gravity", "ground", "bodies", "joints", "drivers", "events",
-    "duration", "points", "lines", "name", "position", "angle", "shapes", "mass", "inertia", "gyration", "velocity",
-    "omega", "type", "a", "b", "point", "line", "wheel", "circle", "inside", "internal", "center", "radius", "through",
-    "direction", "target", "law", "body", "joint", "axis", "rate", "initial", "accel", "value", "coefficients",
-    "amplitude", "phase", "offset", "quantity", "equals", "relative_to", "spokes", "width", "height", "vertices",
-    "length", "pin", "slider", "pin_in_slot", "rolling", "gear", "weld", "bar", "disk", "plate", "block", "constant",
-    "harmonic", "polynomial", "acceleration", "slider_distance", "relative_angle", "time", "distance", "x", "y", "m",
-    "cm", "mm", "rad", "deg", "rbkin-scene", "A", "B", "C", "crank", "crank.A", "crank.B", "ground.A", "ground.B",
-    "ground.floor", "link.P", "", ".", "ground.", ".A", "a.b.c",
+    "format",
+    "version",
+    "title",
+    "description",
+    "units",
+    "gravity",
+    "ground",
+    "bodies",
+    "joints",
+    "drivers",
+    "events",
+    "duration",
+    "points",
+    "lines",
+    "name",
+    "position",
+    "angle",
+    "shapes",
+    "mass",
+    "inertia",
+    "gyration",
+    "velocity",
+    "omega",
+    "type",
+    "a",
+    "b",
+    "point",
+    "line",
+    "wheel",
+    "circle",
+    "inside",
+    "internal",
+    "center",
+    "radius",
+    "through",
+    "direction",
+    "target",
+    "law",
+    "body",
+    "joint",
+    "axis",
+    "rate",
+    "initial",
+    "accel",
+    "value",
+    "coefficients",
+    "amplitude",
+    "phase",
+    "offset",
+    "quantity",
+    "equals",
+    "relative_to",
+    "spokes",
+    "width",
+    "height",
+    "vertices",
+    "length",
+    "pin",
+    "slider",
+    "pin_in_slot",
+    "rolling",
+    "gear",
+    "weld",
+    "bar",
+    "disk",
+    "plate",
+    "block",
+    "constant",
+    "harmonic",
+    "polynomial",
+    "acceleration",
+    "slider_distance",
+    "relative_angle",
+    "time",
+    "distance",
+    "x",
+    "y",
+    "m",
+    "cm",
+    "mm",
+    "rad",
+    "deg",
+    "rbkin-scene",
+    "A",
+    "B",
+    "C",
+    "crank",
+    "crank.A",
+    "crank.B",
+    "ground.A",
+    "ground.B",
+    "ground.floor",
+    "link.P",
+    "",
+    ".",
+    "ground.",
+    ".A",
+    "a.b.c",
 ];
 
 fn word() -> impl Strategy<Value = String> {
@@ -578,7 +679,11 @@ fn get<'v>(v: &'v Value, path: &[Seg]) -> Option<&'v Value> {
 
 fn pick<'a>(all: &'a [Vec<Seg>], v: &Value, sel: usize, keep: impl Fn(&[Seg], &Value) -> bool) -> Option<&'a Vec<Seg>> {
     let c: Vec<&Vec<Seg>> = all.iter().filter(|p| get(v, p).is_some_and(|x| keep(p, x))).collect();
-    if c.is_empty() { None } else { Some(c[sel % c.len()]) }
+    if c.is_empty() {
+        None
+    } else {
+        Some(c[sel % c.len()])
+    }
 }
 
 fn apply(v: &mut Value, m: &Mutation) {
@@ -705,7 +810,13 @@ fn arbitrary_text_never_panics() {
     let started = Instant::now();
     let mut runner = TestRunner::new(config());
     // Valid scene text cut short or with a few bytes changed, or any string.
-    let strategy = (0..scenes().len(), any::<prop::sample::Index>(), prop::collection::vec((any::<prop::sample::Index>(), any::<u8>()), 0..4), any::<bool>(), "\\PC{0,64}");
+    let strategy = (
+        0..scenes().len(),
+        any::<prop::sample::Index>(),
+        prop::collection::vec((any::<prop::sample::Index>(), any::<u8>()), 0..4),
+        any::<bool>(),
+        "\\PC{0,64}",
+    );
     let result = runner.run(&strategy, |(k, cut, edits, truncate, junk)| {
         let mut bytes = serde_json::to_string_pretty(&scenes()[k].1).expect("text").into_bytes();
         for (at, b) in &edits {

@@ -163,7 +163,7 @@ fn bouncing_disk_settles_and_rolls() {
     let settle = sim.events.iter().find(|x| x.name == "C closes").expect("the bouncing ends");
     let t_end = t1 + 2.0 * v1 * e / (g * (1.0 - e));
     assert!((settle.t - t_end).abs() < 1e-4, "settles at {} s, expected {t_end}", settle.t);
-    let v_roll = m * vx * r * r / (m * r * r + i) ;
+    let v_roll = m * vx * r * r / (m * r * r + i);
     assert!((sim.qd[0] - v_roll).abs() < 1e-9, "rolls at {} m/s, expected {v_roll}", sim.qd[0]);
     assert!(sim.energy().residual.abs() < 1e-9, "ledger residual {}", sim.energy().residual);
 }

@@ -137,29 +137,10 @@ fn the_ledger_balances_with_drivers_and_dampers() {
     assert!(velocity_defect(&mid) <= 1e-10, "velocity constraints (with the driver's) off by {}", velocity_defect(&mid));
 }
 
-/// The four-bar of WORKLOADS.md, its crank driven at `rate` rad/s if given.
+/// The workloads' four-bar with masses (rods of 1 kg/m under gravity), its crank driven at
+/// `rate` rad/s if given.
 fn four_bar(rate: Option<f64>) -> rbkin_core::Scene {
-    let (a, b) = ((0.05, 0.0866025404), (0.301600765044, 0.249994875050));
-    let rod = |name: &str, p: (&str, (f64, f64)), q: (&str, (f64, f64)), m: f64| {
-        let l = ((q.1 .0 - p.1 .0).powi(2) + (q.1 .1 - p.1 .1).powi(2)).sqrt();
-        json!({ "name": name, "position": [(p.1 .0 + q.1 .0) / 2.0, (p.1 .1 + q.1 .1) / 2.0], "mass": m, "inertia": m * l * l / 12.0,
-            "points": { p.0: [p.1 .0, p.1 .1], q.0: [q.1 .0, q.1 .1] } })
-    };
-    let mut sc = json!({
-        "format": "rbkin-scene", "version": 1, "gravity": [0.0, -9.81],
-        "ground": { "points": { "O2": [0, 0], "O4": [0.3, 0] } },
-        "bodies": [rod("crank", ("O2", (0.0, 0.0)), ("A", a), 0.1), rod("coupler", ("A", a), ("B", b), 0.3), rod("rocker", ("O4", (0.3, 0.0)), ("B", b), 0.25)],
-        "joints": [
-            { "type": "pin", "a": "crank.O2", "b": "ground.O2" },
-            { "type": "pin", "a": "crank.A", "b": "coupler.A" },
-            { "type": "pin", "a": "coupler.B", "b": "rocker.B" },
-            { "type": "pin", "a": "rocker.O4", "b": "ground.O4" }
-        ]
-    });
-    if let Some(rate) = rate {
-        sc["drivers"] = json!([{ "name": "motor", "target": { "type": "angle", "body": "crank" }, "law": { "type": "rate", "rate": rate } }]);
-    }
-    load(sc)
+    load(rbkin_fixtures::workload_four_bar(true, rate))
 }
 
 /// The four-bar of WORKLOADS.md at t = 0.5 s against Dormand–Prince at rtol 1e-11: the

@@ -258,11 +258,8 @@ impl SB {
 /// in the drawn pose (rad).
 fn crank_driver(sb: &mut SB, d: &mut Draw, body: &str, pin: &str, drawn_rel: f64, drawn_abs: f64) {
     let e = sb.env.clone();
-    let (target, drawn) = if d.coin() {
-        (json!({ "type": "angle", "body": body }), drawn_abs)
-    } else {
-        (json!({ "type": "relative_angle", "joint": pin }), drawn_rel)
-    };
+    let (target, drawn) =
+        if d.coin() { (json!({ "type": "angle", "body": body }), drawn_abs) } else { (json!({ "type": "relative_angle", "joint": pin }), drawn_rel) };
     let law = match d.pick(4) {
         0 => json!({ "type": "rate", "rate": e.ang(d.sign() * d.range(0.5, 4.0)) }),
         1 => json!({ "type": "acceleration", "rate": e.ang(d.range(-3.0, 3.0)), "accel": e.ang(d.sign() * d.range(0.5, 8.0)) }),
@@ -701,19 +698,9 @@ fn run_mech(m: Option<Mech>, t0: f64) -> Result<(), TestCaseError> {
     let ascale = inf_norm(&s0.qdd).max(inf_norm(&s0.qd)).max(1e-3);
     for i in 0..n {
         let fd_v = rich(|s| &s.q, i);
-        prop_assert!(
-            (fd_v - s0.qd[i]).abs() <= 1e-6 * vscale,
-            "(a) q̇[{i}] = {} but the difference of q gives {fd_v} (scale {vscale})\n{}",
-            s0.qd[i],
-            ctx()
-        );
+        prop_assert!((fd_v - s0.qd[i]).abs() <= 1e-6 * vscale, "(a) q̇[{i}] = {} but the difference of q gives {fd_v} (scale {vscale})\n{}", s0.qd[i], ctx());
         let fd_a = rich(|s| &s.qd, i);
-        prop_assert!(
-            (fd_a - s0.qdd[i]).abs() <= 1e-6 * ascale,
-            "(b) q̈[{i}] = {} but the difference of q̇ gives {fd_a} (scale {ascale})\n{}",
-            s0.qdd[i],
-            ctx()
-        );
+        prop_assert!((fd_a - s0.qdd[i]).abs() <= 1e-6 * ascale, "(b) q̈[{i}] = {} but the difference of q̇ gives {fd_a} (scale {ascale})\n{}", s0.qdd[i], ctx());
     }
 
     // (c): v_P = ω k×(r_P − r_IC).
@@ -743,12 +730,7 @@ fn run_mech(m: Option<Mech>, t0: f64) -> Result<(), TestCaseError> {
                 let v0 = pts.first().map(|p| p.1.velocity).unwrap_or([0.0, 0.0]);
                 for (pn, p) in &pts {
                     let err = norm(sub(p.velocity, v0));
-                    prop_assert!(
-                        err <= tol,
-                        "(c) {name} translates (IC direction {dir:?}) but {pn} has v = {:?} ≠ {v0:?}\n{}",
-                        p.velocity,
-                        ctx()
-                    );
+                    prop_assert!(err <= tol, "(c) {name} translates (IC direction {dir:?}) but {pn} has v = {:?} ≠ {v0:?}\n{}", p.velocity, ctx());
                 }
                 match dir {
                     Some(dir) => {
@@ -1131,7 +1113,12 @@ fn check_rows(kind: Kind, v: &[f64], w: &[f64]) -> Result<(), TestCaseError> {
                     let (rp, rm) = &at_angle[col / 3];
                     let g = |r: &Row| if slot == 0 { r.ja[2] } else { r.jb[2] };
                     let fd = (g(&rp[i]) - g(&rm[i])) / (2.0 * dl);
-                    prop_assert!(close(fd, curv[before + i - first][slot], tol), "∂²Φ/∂φ² (body slot {slot}) = {} in closed form, {fd} by differences\n{}", curv[before + i - first][slot], ctx(i));
+                    prop_assert!(
+                        close(fd, curv[before + i - first][slot], tol),
+                        "∂²Φ/∂φ² (body slot {slot}) = {} in closed form, {fd} by differences\n{}",
+                        curv[before + i - first][slot],
+                        ctx(i)
+                    );
                 }
             }
         }

@@ -116,10 +116,7 @@ fn huge_line_directions_are_normalized_or_rejected() {
                 assert_finite_report(&s, 0.5);
             }
             Err(e) => {
-                assert!(
-                    e.problems.iter().any(|p| p.path.starts_with("$.ground.lines.guide.direction")),
-                    "direction {d}: no problem at the direction: {e}"
-                );
+                assert!(e.problems.iter().any(|p| p.path.starts_with("$.ground.lines.guide.direction")), "direction {d}: no problem at the direction: {e}");
                 for p in &e.problems {
                     assert!(!p.message.contains("must not be zero"), "direction {d}: it is not zero: {p}");
                 }
@@ -169,22 +166,9 @@ fn huge_driver_directions_are_normalized_or_rejected() {
 /// The guard: it answers (either way) within 2 s, and its error says what happened.
 #[test]
 fn a_huge_driver_rate_fails_fast() {
-    let s = scene(json!({
-        "format": "rbkin-scene", "version": 1,
-        "ground": { "points": { "A": [0, 0], "D": [4, 0] } },
-        "bodies": [
-            { "name": "crank", "points": { "A": [0, 0], "B": [0, 1] } },
-            { "name": "coupler", "points": { "B": [0, 1], "C": [4, 3] } },
-            { "name": "rocker", "points": { "C": [4, 3], "D": [4, 0] } }
-        ],
-        "joints": [
-            { "type": "pin", "a": "ground.A", "b": "crank.A" },
-            { "type": "pin", "a": "crank.B", "b": "coupler.B" },
-            { "type": "pin", "a": "coupler.C", "b": "rocker.C" },
-            { "type": "pin", "a": "rocker.D", "b": "ground.D" }
-        ],
-        "drivers": [{ "target": { "type": "angle", "body": "crank" }, "law": { "type": "rate", "rate": 1e5 } }]
-    }));
+    let mut v = rbkin_fixtures::crank_rocker();
+    v["drivers"][0]["law"]["rate"] = json!(1e5);
+    let s = scene(v);
     let (tx, rx) = std::sync::mpsc::channel();
     let started = Instant::now();
     // On a thread, so that a slow answer fails the test instead of stalling the suite.
@@ -281,9 +265,8 @@ fn a_stiff_spring_fails_fast() {
 fn a_scene_at_the_body_limit_loads_in_seconds() {
     let n = 2000;
     let bodies: Vec<Value> = (0..n).map(|i| json!({ "name": format!("b{i}"), "points": { "P": [i, 0], "Q": [i + 1, 0] } })).collect();
-    let joints: Vec<Value> = (0..n)
-        .map(|i| json!({ "type": "pin", "a": if i == 0 { "ground.O".to_string() } else { format!("b{}.Q", i - 1) }, "b": format!("b{i}.P") }))
-        .collect();
+    let joints: Vec<Value> =
+        (0..n).map(|i| json!({ "type": "pin", "a": if i == 0 { "ground.O".to_string() } else { format!("b{}.Q", i - 1) }, "b": format!("b{i}.P") })).collect();
     let drivers: Vec<Value> =
         (0..n).map(|i| json!({ "target": { "type": "angle", "body": format!("b{i}") }, "law": { "type": "rate", "rate": 0.1 } })).collect();
     let text = json!({

@@ -33,10 +33,8 @@ fn matches(p: &Problem, path: &str, part: &str) -> bool {
 #[track_caller]
 fn check(text: &str, expected: &[(&str, &str)]) {
     let got = problems(text);
-    let missing: Vec<String> =
-        expected.iter().filter(|(p, m)| !got.iter().any(|g| matches(g, p, m))).map(|(p, m)| format!("{p}: …{m}…")).collect();
-    let extra: Vec<String> =
-        got.iter().filter(|g| !expected.iter().any(|(p, m)| matches(g, p, m))).map(|g| g.to_string()).collect();
+    let missing: Vec<String> = expected.iter().filter(|(p, m)| !got.iter().any(|g| matches(g, p, m))).map(|(p, m)| format!("{p}: …{m}…")).collect();
+    let extra: Vec<String> = got.iter().filter(|g| !expected.iter().any(|(p, m)| matches(g, p, m))).map(|g| g.to_string()).collect();
     let all: Vec<String> = got.iter().map(|g| g.to_string()).collect();
     assert!(
         missing.is_empty() && extra.is_empty(),
@@ -47,31 +45,11 @@ fn check(text: &str, expected: &[(&str, &str)]) {
     );
 }
 
-/// A driven four-bar (crank AB = 1, coupler BC = √20, rocker CD = 3, ground AD = 4): it loads.
+/// The shared crank–rocker (crank AB = 1, coupler BC = √20, rocker CD = 3, ground AD = 4): it loads.
 fn four_bar() -> Value {
-    json!({
-        "format": "rbkin-scene",
-        "version": 1,
-        "title": "Four-bar",
-        "ground": { "points": { "A": [0, 0], "D": [4, 0] } },
-        "bodies": [
-            { "name": "crank", "points": { "A": [0, 0], "B": [0, 1] } },
-            { "name": "coupler", "points": { "B": [0, 1], "C": [4, 3] } },
-            { "name": "rocker", "points": { "C": [4, 3], "D": [4, 0] } }
-        ],
-        "joints": [
-            { "type": "pin", "name": "A", "a": "ground.A", "b": "crank.A" },
-            { "type": "pin", "name": "B", "a": "crank.B", "b": "coupler.B" },
-            { "type": "pin", "name": "C", "a": "coupler.C", "b": "rocker.C" },
-            { "type": "pin", "name": "D", "a": "rocker.D", "b": "ground.D" }
-        ],
-        "drivers": [
-            { "name": "motor", "target": { "type": "angle", "body": "crank" }, "law": { "type": "rate", "rate": 2 } }
-        ],
-        "events": [
-            { "name": "rocker_at", "quantity": { "type": "position", "point": "rocker.C", "axis": "x" }, "equals": 3.5 }
-        ]
-    })
+    let mut v = rbkin_fixtures::crank_rocker();
+    v.as_object_mut().expect("object").remove("duration");
+    v
 }
 
 /// The four-bar, changed by `f`, as text.
@@ -170,10 +148,7 @@ fn a_dot_in_a_body_name() {
 
 #[test]
 fn a_dot_in_a_point_name_is_quoted_in_the_path() {
-    check(
-        &with(|v| v["bodies"][0]["points"]["B.1"] = json!([0, 2])),
-        &[("$.bodies[0].points[\"B.1\"]", "point name `B.1` contains a dot")],
-    );
+    check(&with(|v| v["bodies"][0]["points"]["B.1"] = json!([0, 2])), &[("$.bodies[0].points[\"B.1\"]", "point name `B.1` contains a dot")]);
 }
 
 #[test]
@@ -215,10 +190,7 @@ fn driver_targets_must_exist_and_fit() {
         &with(|v| v["drivers"][0]["target"] = json!({ "type": "slider_distance", "joint": "A" })),
         &[("$.drivers[0].target.joint", "joint `A` is not a slider or pin-in-slot")],
     );
-    check(
-        &with(|v| v["drivers"][0]["target"] = json!({ "type": "relative_angle", "joint": "Q" })),
-        &[("$.drivers[0].target.joint", "unknown joint `Q`")],
-    );
+    check(&with(|v| v["drivers"][0]["target"] = json!({ "type": "relative_angle", "joint": "Q" })), &[("$.drivers[0].target.joint", "unknown joint `Q`")]);
     check(
         &with(|v| v["drivers"][0]["target"] = json!({ "type": "point", "point": "ground.A", "axis": "x" })),
         &[("$.drivers[0].target.point", "a ground point cannot be driven")],
@@ -259,10 +231,7 @@ fn unknown_field_in_a_body() {
 #[test]
 fn unknown_field_in_the_ground_and_its_lines() {
     check(&with(|v| v["ground"]["pts"] = json!({})), &[("$.ground.pts", "unknown field `pts`")]);
-    check(
-        &with(|v| v["ground"]["lines"] = json!({ "g": { "through": [0, 0], "direction": [1, 0], "x": 1 } })),
-        &[("$.ground.lines.g.x", "unknown field `x`")],
-    );
+    check(&with(|v| v["ground"]["lines"] = json!({ "g": { "through": [0, 0], "direction": [1, 0], "x": 1 } })), &[("$.ground.lines.g.x", "unknown field `x`")]);
 }
 
 /// Inside a tagged object (a joint, a driver's target or law, a shape, an event's
@@ -405,10 +374,7 @@ fn duplicate_keys_in_objects() {
     // Two points named B: the second must not silently win.
     let pretty_b = "\"B\": [\n          0,\n          1\n        ]";
     check(&twice(pretty_b, &format!("{pretty_b}, \"B\": [0, 2]")), &[("$.bodies[0].points.B", "duplicate key `B`")]);
-    check(
-        &twice("\"name\": \"coupler\"", "\"name\": \"coupler\", \"name\": \"rocker\""),
-        &[("$.bodies[1].name", "duplicate key `name`")],
-    );
+    check(&twice("\"name\": \"coupler\"", "\"name\": \"coupler\", \"name\": \"rocker\""), &[("$.bodies[1].name", "duplicate key `name`")]);
 }
 
 #[test]
@@ -530,10 +496,7 @@ fn polynomial_coefficient_counts() {
 
 #[test]
 fn a_scene_needs_a_moving_body() {
-    check(
-        &json!({ "format": "rbkin-scene", "version": 1, "bodies": [] }).to_string(),
-        &[("$.bodies", "at least one moving body")],
-    );
+    check(&json!({ "format": "rbkin-scene", "version": 1, "bodies": [] }).to_string(), &[("$.bodies", "at least one moving body")]);
     check(
         &json!({ "format": "rbkin-scene", "version": 1, "bodies": [{ "name": "lonely" }] }).to_string(),
         &[("$.bodies[0]", "needs a `position` or at least one point")],

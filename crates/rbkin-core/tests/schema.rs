@@ -1,12 +1,14 @@
-//! The JSON Schema of scene files: `schema/scene.schema.json` is what
-//! `rbkin_core::scene_schema()` generates, and the scene files we ship fit it.
+//! The JSON Schemas: `schema/scene.schema.json`, `schema/report.schema.json` and
+//! `schema/simulation.schema.json` are what `rbkin_core::scene_schema()`,
+//! `report_schema()` and `simulation_schema()` generate; the scene files we ship fit the
+//! first, and their reports and runs fit the other two.
 //!
 //! The schema check is a small validator for the keywords schemars writes (`type`,
 //! `properties`, `required`, `additionalProperties`, `items`, `minItems`, `maxItems`,
 //! `const`, `enum`, `oneOf`, `anyOf`, `$ref`, `minimum`, `format: uint*`); the loader is the
 //! full check (names, references, values, assembly), so every file must also load.
 
-use rbkin_core::scene_schema;
+use rbkin_core::{report_schema, scene_schema, simulation_schema};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
@@ -20,19 +22,29 @@ fn generated() -> String {
     serde_json::to_string_pretty(&scene_schema()).expect("the schema serializes") + "\n"
 }
 
-#[test]
-fn the_schema_file_is_up_to_date() {
-    let path = repo().join("schema/scene.schema.json");
-    let file = std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("cannot read {}: {e}\nregenerate it with:\n    {REGENERATE}", path.display()));
-    if file != generated() {
+fn up_to_date(file: &str, generated: &str, regenerate: &str) {
+    let path = repo().join(file);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}\nregenerate it with:\n    {regenerate}", path.display()));
+    if text != generated {
         // Point at the first difference.
-        let line = file.lines().zip(generated().lines()).position(|(a, b)| a != b).map(|i| i + 1);
+        let line = text.lines().zip(generated.lines()).position(|(a, b)| a != b).map(|i| i + 1);
         panic!(
-            "schema/scene.schema.json is out of date (first difference at line {}); regenerate it with:\n    {REGENERATE}",
+            "{file} is out of date (first difference at line {}); regenerate it with:\n    {regenerate}",
             line.map(|l| l.to_string()).unwrap_or_else(|| "the end".into())
         );
     }
+}
+
+#[test]
+fn the_schema_file_is_up_to_date() {
+    up_to_date("schema/scene.schema.json", &generated(), REGENERATE);
+}
+
+#[test]
+fn the_report_and_simulation_schema_files_are_up_to_date() {
+    let pretty = |v: Value| serde_json::to_string_pretty(&v).expect("the schema serializes") + "\n";
+    up_to_date("schema/report.schema.json", &pretty(report_schema()), "cargo run -p rbkin-cli -- schema --report > schema/report.schema.json");
+    up_to_date("schema/simulation.schema.json", &pretty(simulation_schema()), "cargo run -p rbkin-cli -- schema --simulation > schema/simulation.schema.json");
 }
 
 #[test]
@@ -179,10 +191,13 @@ impl Validator<'_> {
 }
 
 fn schema_problems(v: &Value) -> Vec<String> {
-    let root = scene_schema();
-    let val = Validator { root: &root };
+    problems_against(&scene_schema(), v)
+}
+
+fn problems_against(root: &Value, v: &Value) -> Vec<String> {
+    let val = Validator { root };
     let mut out = Vec::new();
-    val.check(&root, v, "$", &mut out);
+    val.check(root, v, "$", &mut out);
     out
 }
 
@@ -257,4 +272,63 @@ fn the_schema_rejects_structural_mistakes() {
     let s = scene_schema();
     assert_eq!(s["properties"]["format"]["const"], rbkin_core::spec::FORMAT);
     assert_eq!(s["properties"]["version"]["const"], rbkin_core::spec::VERSION);
+}
+
+// ------------------------------------------------------------------ the output schemas
+
+/// Every shipped scene's report (at t = 0 and, for scenes with events, at the first one)
+/// fits the report schema; every dynamic scene's run (to its first events) fits the
+/// simulation schema.
+#[test]
+fn reports_and_runs_fit_their_schemas() {
+    let (rs, ss) = (report_schema(), simulation_schema());
+    let mut files = files_in(&repo().join("www/scenes/lecture"));
+    files.extend(files_in(&repo().join("www/scenes/concepts")));
+    let mut runs = 0;
+    for f in files {
+        let text = std::fs::read_to_string(&f).expect("readable");
+        let scene = rbkin_core::load(&text).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        let mut reports = vec![serde_json::to_value(scene.analyze(0.0).expect("solves")).expect("serializes")];
+        if let Some(e) = scene.model.events.first() {
+            if let Ok(Some(r)) = scene.analyze_event(&e.name) {
+                reports.push(serde_json::to_value(r).expect("serializes"));
+            }
+        }
+        for r in &reports {
+            let p = problems_against(&rs, r);
+            assert!(p.is_empty(), "{}: the report does not fit schema/report.schema.json:\n  {}", f.display(), p.join("\n  "));
+        }
+        if scene.is_dynamic() {
+            let run = serde_json::to_value(scene.simulation(Some(scene.model.duration.min(1.5)), Some(0.05)).expect("runs")).expect("serializes");
+            let p = problems_against(&ss, &run);
+            assert!(p.is_empty(), "{}: the run does not fit schema/simulation.schema.json:\n  {}", f.display(), p.join("\n  "));
+            runs += 1;
+        }
+    }
+    assert!(runs >= 10, "only {runs} runs checked");
+}
+
+/// The report schema is not vacuous: a report with a field of the wrong type or a
+/// missing field does not fit it.
+#[test]
+fn the_report_schema_rejects_a_wrong_report() {
+    let rs = report_schema();
+    let text = std::fs::read_to_string(repo().join("www/scenes/lecture/ex9-2.json")).expect("readable");
+    let good = serde_json::to_value(rbkin_core::load(&text).expect("loads").analyze(0.0).expect("solves")).expect("serializes");
+    assert_eq!(problems_against(&rs, &good), Vec::<String>::new());
+    let mut bad = good.clone();
+    bad["kinetics"]["loads"][0]["force"] = json!([1, 2, 3]);
+    // (`kinetics` may be null: a problem inside it shows as its fitting neither alternative)
+    assert!(problems_against(&rs, &bad).iter().any(|p| p.starts_with("$.kinetics")));
+    let mut bad = good.clone();
+    bad["kinetics"]["reactions"][0]["kind"] = json!("hinge");
+    assert!(problems_against(&rs, &bad).iter().any(|p| p.starts_with("$.kinetics")));
+    let mut bad = good.clone();
+    let b0 = good["bodies"].as_object().and_then(|b| b.keys().next().cloned()).expect("a body");
+    assert!(bad["bodies"][&b0]["shapes"][0].is_object(), "{b0} has a shape");
+    bad["bodies"][&b0]["shapes"][0]["type"] = json!("blob");
+    assert!(problems_against(&rs, &bad).iter().any(|p| p.starts_with(&format!("$.bodies.{b0}.shapes[0]"))), "{:?}", problems_against(&rs, &bad));
+    let mut bad = good;
+    drop(bad["kinetics"]["bodies"].as_object_mut().and_then(|b| b.values_mut().next()).and_then(|m| m.as_object_mut()).map(|m| m.remove("inertia")));
+    assert!(problems_against(&rs, &bad).iter().any(|p| p.starts_with("$.kinetics")));
 }

@@ -32,8 +32,10 @@ pub struct Gpu {
     pub backend: String,
     /// Milliseconds from the start of the set-up to the adapter, the device, and the pipeline.
     pub setup_ms: [f64; 3],
+    /// Milliseconds the last `draw` spent in the browser's GPU calls (acquiring the surface
+    /// texture, submitting, presenting): the rasteriser's side, not the widget's work.
+    pub browser_ms: f64,
 }
-
 
 impl Gpu {
     /// Starts setting up the GPU for `canvas`: the surface is made and the adapter requested
@@ -118,7 +120,7 @@ impl Gpu {
         });
         let backend = format!("{:?}", adapter.get_info().backend);
         let setup_ms = [t_adapter, t_device, now_ms() - t0];
-        let mut g = Gpu { surface, device, queue, config, pipeline, samples, msaa: None, vbuf: None, ibuf: None, backend, setup_ms };
+        let mut g = Gpu { surface, device, queue, config, pipeline, samples, msaa: None, vbuf: None, ibuf: None, backend, setup_ms, browser_ms: 0.0 };
         g.make_msaa();
         Ok(g)
     }
@@ -164,7 +166,12 @@ impl Gpu {
         let slot = if index { &mut self.ibuf } else { &mut self.vbuf };
         if slot.as_ref().is_none_or(|(_, cap)| *cap < len) {
             let cap = len.next_power_of_two();
-            let buf = self.device.create_buffer(&wgpu::BufferDescriptor { label: None, size: cap, usage: usage | wgpu::BufferUsages::COPY_DST, mapped_at_creation: false });
+            let buf = self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: None,
+                size: cap,
+                usage: usage | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
             *slot = Some((buf, cap));
         }
         if let Some((buf, _)) = slot.as_ref() {
@@ -175,7 +182,10 @@ impl Gpu {
     }
 
     pub fn draw(&mut self, mesh: &Mesh, background: [f32; 4]) -> Result<(), String> {
-        let frame = match self.surface.get_current_texture() {
+        let t0 = crate::web::now_ms();
+        let acquired = self.surface.get_current_texture();
+        self.browser_ms = crate::web::now_ms() - t0;
+        let frame = match acquired {
             wgpu::CurrentSurfaceTexture::Success(f) | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
                 self.surface.configure(&self.device, &self.config);
@@ -189,7 +199,17 @@ impl Gpu {
         self.upload(&verts, wgpu::BufferUsages::VERTEX, false);
         self.upload(&idx, wgpu::BufferUsages::INDEX, true);
         let bg = background;
-        let lin = |c: f32| if self.linear() { if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) } } else { c };
+        let lin = |c: f32| {
+            if self.linear() {
+                if c <= 0.04045 {
+                    c / 12.92
+                } else {
+                    ((c + 0.055) / 1.055).powf(2.4)
+                }
+            } else {
+                c
+            }
+        };
         let clear = wgpu::Color { r: lin(bg[0]) as f64, g: lin(bg[1]) as f64, b: lin(bg[2]) as f64, a: bg[3] as f64 };
         let mut enc = self.device.create_command_encoder(&Default::default());
         {
@@ -219,8 +239,11 @@ impl Gpu {
                 }
             }
         }
-        self.queue.submit([enc.finish()]);
+        let cmd = enc.finish();
+        let t1 = crate::web::now_ms();
+        self.queue.submit([cmd]);
         self.queue.present(frame);
+        self.browser_ms += crate::web::now_ms() - t1;
         Ok(())
     }
 }

@@ -10,8 +10,8 @@
 use wgpu::naga;
 
 use naga::{
-    Binding, BuiltIn, EntryPoint, Expression, Function, FunctionArgument, FunctionResult, Interpolation, Literal, Module,
-    Sampling, Scalar, ShaderStage, Span, Statement, StructMember, Type, TypeInner, VectorSize,
+    Binding, BuiltIn, EntryPoint, Expression, Function, FunctionArgument, FunctionResult, Interpolation, Literal, Module, Sampling, Scalar, ShaderStage, Span,
+    Statement, StructMember, Type, TypeInner, VectorSize,
 };
 
 /// A `@location(n)` binding with WGSL's defaults for floats (perspective, centre).

@@ -6,8 +6,7 @@
 use lyon_tessellation::math::{point, Point};
 use lyon_tessellation::path::Path;
 use lyon_tessellation::{
-    BuffersBuilder, FillOptions, FillTessellator, FillVertex, LineCap, LineJoin, StrokeOptions, StrokeTessellator, StrokeVertex,
-    VertexBuffers,
+    BuffersBuilder, FillOptions, FillTessellator, FillVertex, LineCap, LineJoin, StrokeOptions, StrokeTessellator, StrokeVertex, VertexBuffers,
 };
 use rbkin_core::draw::{DrawList, Prim, Style};
 
@@ -222,7 +221,11 @@ pub struct Mesh {
 
 /// sRGB component → linear (for sRGB render targets, where the GPU encodes on write).
 fn to_linear(c: f32) -> f32 {
-    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
 }
 
 struct Builder<'a> {
@@ -236,7 +239,11 @@ struct Builder<'a> {
 
 impl Builder<'_> {
     fn color(&self, c: [f32; 4]) -> [f32; 4] {
-        if self.linear { [to_linear(c[0]), to_linear(c[1]), to_linear(c[2]), c[3]] } else { c }
+        if self.linear {
+            [to_linear(c[0]), to_linear(c[1]), to_linear(c[2]), c[3]]
+        } else {
+            c
+        }
     }
 
     fn paint(&mut self, from: usize, color: [f32; 4]) {
@@ -564,8 +571,7 @@ mod tests {
             let path = e.expect("entry").path();
             let Ok(sc) = rbkin_core::load(&std::fs::read_to_string(&path).expect("read")) else { continue };
             let Ok(s) = sc.initial_state() else { continue };
-            let opt = DrawOptions { velocity: true, acceleration: true, components: true, relative: true, centres: true, kennedy: true, arcs: true, ..Default::default() };
-            let list = build(&sc.model, &s, &opt);
+            let list = build(&sc.model, &s, &DrawOptions::every_overlay());
             let view = View::fit(list.min, list.max, [500.0, 300.0], 2.0, 0.15);
             let m = tessellate(&list, &view, &Theme::default(), true);
             assert!(!m.indices.is_empty(), "{path:?}");

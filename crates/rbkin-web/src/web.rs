@@ -1,79 +1,28 @@
-//! The wasm-bindgen `Widget`: one mechanism on one canvas. Everything a widget owns hangs off
-//! its `Rc<RefCell<Inner>>` (no global state but the panic router below); the frame loop and
-//! the pointer listeners hold only a `Weak` to it, so `destroy()` (or dropping the JS object)
-//! ends them.
+//! The wasm-bindgen `Widget`: one mechanism on one canvas, and the page's side of it — the
+//! canvas and its GPU surface, the camera (fit, zoom, pan), the DOM labels and message, and
+//! pointer and keyboard input. The mechanism itself (scene, state, drags, simulation) is
+//! [`crate::live::Live`], the options [`crate::options::WidgetOptions`]. Everything a widget
+//! owns hangs off its `Rc<RefCell<Inner>>` (no global state but the panic router,
+//! `panic.rs`); the frame loop and the pointer listeners hold only a `Weak` to it, so
+//! `destroy()` (or dropping the JS object) ends them.
 
+use crate::camera::{Camera, ZOOM};
 use crate::gpu::Gpu;
+use crate::live::{Live, Moved};
+use crate::options::WidgetOptions;
+use crate::panic::{show, Running};
 use crate::tess::{tessellate, Theme, View};
 use rbkin_core::draw::{build, DrawOptions, Prim, Style};
-use rbkin_core::load::{Load, LoadKind};
 use rbkin_core::math::Vec2;
-use rbkin_core::model::{BodyId, Model, PointRef};
-use rbkin_core::simulate::{SimOptions, Simulator};
-use rbkin_core::{Kinematics, Scene, SolveOptions, State};
+use rbkin_core::model::{BodyId, PointRef};
+use rbkin_core::overlay::{Overlay, OVERLAYS};
+use rbkin_core::State;
 use std::cell::RefCell;
 use std::collections::VecDeque;
 use std::rc::{Rc, Weak};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::{HtmlCanvasElement, HtmlElement, KeyboardEvent, PointerEvent, WheelEvent};
-
-thread_local! {
-    /// The message boxes of the widgets whose code is running now (innermost last): where the
-    /// panic hook writes. The only state shared between widgets.
-    static RUNNING: RefCell<Vec<HtmlElement>> = const { RefCell::new(Vec::new()) };
-}
-
-/// Marks a widget's code as running for the panic hook while it lives.
-struct Running;
-
-impl Running {
-    fn enter(msg: &HtmlElement) -> Running {
-        install_panic_hook();
-        RUNNING.with(|r| r.borrow_mut().push(msg.clone()));
-        Running
-    }
-}
-
-impl Drop for Running {
-    fn drop(&mut self) {
-        RUNNING.with(|r| {
-            r.borrow_mut().pop();
-        });
-    }
-}
-
-fn install_panic_hook() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        std::panic::set_hook(Box::new(|info| {
-            // The message, then where, if the build kept panic locations (the release
-            // bundles do not: www/.cargo/config.toml).
-            let p = info.payload();
-            let what = p.downcast_ref::<&str>().copied().or_else(|| p.downcast_ref::<String>().map(String::as_str)).unwrap_or("a panic");
-            let text = match info.location() {
-                Some(l) if l.line() > 0 => format!("rbkin: internal error: {what} (at {}:{})", l.file(), l.line()),
-                _ => format!("rbkin: internal error: {what}"),
-            };
-            web_sys::console::error_1(&text.clone().into());
-            RUNNING.with(|r| {
-                if let Ok(r) = r.try_borrow() {
-                    if let Some(el) = r.last() {
-                        show(el, &text, true);
-                    }
-                }
-            });
-        }));
-    });
-}
-
-fn show(el: &HtmlElement, text: &str, fatal: bool) {
-    el.set_text_content(Some(text));
-    let st = el.style();
-    let _ = st.set_property("display", if text.is_empty() { "none" } else { "block" });
-    let _ = st.set_property("background", if fatal { "rgba(255,235,235,0.95)" } else { "rgba(255,248,225,0.95)" });
-    let _ = el.set_attribute("data-fatal", if fatal { "1" } else { "0" });
-}
 
 fn js_err(e: impl std::fmt::Display) -> JsValue {
     JsValue::from_str(&e.to_string())
@@ -91,30 +40,6 @@ fn typed<E: JsCast + 'static>(f: fn(&mut Inner, &E)) -> Handler {
             f(i, x)
         }
     })
-}
-
-type SimOf<'m> = Simulator<'m>;
-
-self_cell::self_cell!(
-    /// A running simulation together with the model it borrows (the scene's model, or a copy
-    /// with a new initial pose or with the pulling spring of a drag).
-    struct LiveSim {
-        owner: Model,
-        #[covariant]
-        dependent: SimOf,
-    }
-);
-
-impl LiveSim {
-    fn start(model: Model) -> Result<LiveSim, String> {
-        LiveSim::try_new(model, |m| Simulator::new(m, SimOptions::default())).map_err(|e| e.to_string())
-    }
-
-    fn state(&mut self, dof: usize) -> Result<State, String> {
-        let mut s = self.with_dependent_mut(|_, sim| sim.state()).map_err(|e| e.to_string())?;
-        s.dof = dof;
-        Ok(s)
-    }
 }
 
 /// What the readout shows.
@@ -135,8 +60,6 @@ enum Gesture {
     Pinch { a: i32, b: i32, dist: f64, zoom: f64 },
 }
 
-/// The user zoom's range (× the fitted scale).
-const ZOOM: (f64, f64) = (0.05, 200.0);
 /// Seconds of scene time the arrow keys move the driver.
 const KEY_STEP: f64 = 1.0 / 30.0;
 /// The most points kept per trace.
@@ -155,24 +78,13 @@ struct Inner {
     /// The overlay's last box (left, top, width, height, CSS px) and label halo.
     overlay_box: Option<[i32; 4]>,
     halo: &'static str,
-    scene: Option<Scene>,
-    state: Option<State>,
-    /// The pose and time the drivers were last rebased to (after a drag).
-    rebase: Option<(Vec<f64>, f64)>,
-    /// The simulation of a dynamic scene (None for driven scenes).
-    sim: Option<LiveSim>,
-    /// Scene time at which `sim` started (a drag restarts it from the current state).
-    sim_t0: f64,
-    /// The model a dynamic scene starts from (the scene's, or one posed by a drag).
-    sim_model: Option<Model>,
+    /// The mechanism: scene, state, drags and the running simulation.
+    live: Live,
     opts: DrawOptions,
-    /// The world box the view fits: the mechanism over its motion.
-    world: ([f64; 2], [f64; 2]),
+    /// What the view fits (the mechanism over its motion), zoomed and panned.
+    camera: Camera,
     /// The state the motion is sampled from once the first frame is drawn.
     fit_from: Option<State>,
-    /// User zoom (× the fitted scale) and pan (world offset of the centre).
-    zoom: f64,
-    pan: [f64; 2],
     view: Option<View>,
     theme: Theme,
     playing: bool,
@@ -198,6 +110,8 @@ struct Inner {
     solve_ms: f64,
     frame_ms: VecDeque<f64>,
     frame_solve_ms: VecDeque<f64>,
+    /// The part of each drawn frame spent in the browser's GPU calls (`Gpu::browser_ms`).
+    frame_browser_ms: VecDeque<f64>,
 }
 
 /// Milliseconds on the page's clock (`performance.now()`).
@@ -206,21 +120,13 @@ pub(crate) fn now_ms() -> f64 {
 }
 
 impl Inner {
-    fn kin<'a>(&self, scene: &'a Scene) -> Result<Kinematics<'a>, String> {
-        let mut k = Kinematics::new(&scene.model, SolveOptions::default());
-        if let Some((q, t)) = &self.rebase {
-            k.rebase_drivers(q, *t).map_err(|e| e.to_string())?;
-        }
-        Ok(k)
-    }
-
     fn dynamic(&self) -> bool {
-        self.scene.as_ref().is_some_and(|s| s.is_dynamic())
+        self.live.dynamic()
     }
 
     fn notify(&self) {
         let init = web_sys::CustomEventInit::new();
-        let t = self.state.as_ref().map_or(0.0, |s| s.t);
+        let t = self.live.state.as_ref().map_or(0.0, |s| s.t);
         let detail = js_sys::Object::new();
         let _ = js_sys::Reflect::set(&detail, &"t".into(), &t.into());
         init.set_detail(&detail);
@@ -241,7 +147,7 @@ impl Inner {
                 }
             }
         }
-        self.state = Some(s);
+        self.live.state = Some(s);
         self.dirty = true;
         if self.message.get_attribute("data-fatal").as_deref() != Some("1") {
             show(&self.message, "", false);
@@ -259,229 +165,87 @@ impl Inner {
     fn load(&mut self, text: &str) {
         self.fit_from = None;
         self.playing = false;
-        self.rebase = None;
-        self.sim = None;
-        self.sim_model = None;
-        self.sim_t0 = 0.0;
         self.gesture = None;
         self.hover = None;
         self.selected = None;
         self.traced.clear();
         self.opts.traces.clear();
-        self.zoom = 1.0;
-        self.pan = [0.0, 0.0];
+        self.camera.refit();
         show(&self.message, "", false);
-        self.scene = None;
-        self.state = None;
-        match rbkin_core::load(text) {
-            Ok(scene) => {
-                let r = if scene.is_dynamic() {
-                    LiveSim::start(scene.model.clone()).and_then(|mut sim| {
-                        let s = sim.state(scene.structure.dof)?;
-                        self.sim = Some(sim);
-                        self.sim_model = Some(scene.model.clone());
-                        Ok(s)
-                    })
-                } else {
-                    scene.initial_state().map_err(|e| e.to_string())
-                };
-                match r {
-                    Ok(s) => {
-                        // The first frame fits the drawn pose; the view is widened to the
-                        // whole motion right after it (sampling the motion costs 30–200 ms).
-                        let (lo, hi) = rbkin_core::draw::extent(&scene.model, &s.frames(scene.model.bodies.len()));
-                        self.world = ([lo.x, lo.y], [hi.x, hi.y]);
-                        self.fit_from = Some(s.clone());
-                        self.scene = Some(scene);
-                        self.solved(s);
-                    }
-                    Err(e) => {
-                        show(&self.message, &format!("the scene does not assemble: {e}"), true);
-                        self.scene = Some(scene);
-                    }
+        let (live, first) = Live::load(text);
+        self.live = live;
+        match first {
+            Ok(s) => {
+                // The first frame fits the drawn pose; the view is widened to the whole
+                // motion right after it (sampling the motion costs 30–200 ms).
+                if let Some(scene) = self.live.scene.as_ref() {
+                    let (lo, hi) = scene.model.extent(&s.frames(scene.model.bodies.len()));
+                    self.camera.world = ([lo.x, lo.y], [hi.x, hi.y]);
                 }
+                self.fit_from = Some(s.clone());
+                self.solved(s);
             }
-            Err(e) => show(&self.message, &format!("the scene does not load:\n{e}"), true),
+            Err(e) => show(&self.message, &e.to_string(), true),
         }
         self.dirty = true;
     }
 
-    fn advance_to(&mut self, t: f64) {
-        let t0 = now_ms();
-        let Some(s) = self.state.clone() else { return };
-        if self.dynamic() {
-            self.sim_to(t);
-        } else if let Some(scene) = self.scene.as_ref() {
-            let r = self.kin(scene).and_then(|mut k| k.advance(&s, t).map_err(|e| e.to_string()));
-            match r {
-                Ok(ns) => self.solved(ns),
-                Err(e) => self.warn(&format!("stopped: {e}")),
-            }
-        }
-        self.solve_ms += now_ms() - t0;
-    }
-
-    /// Simulates to scene time `t`: forward from the running simulation, or again from the
-    /// start pose for an earlier time (scrubbing back).
-    fn sim_to(&mut self, t: f64) {
-        let dof = self.scene.as_ref().map_or(0, |s| s.structure.dof);
-        let t = t.max(0.0);
-        let restart = self.sim.as_ref().is_none_or(|s| t + 1e-12 < self.sim_t0 + s.borrow_dependent().t);
-        if restart {
-            let Some(m) = self.sim_model.clone() else { return };
-            match LiveSim::start(m) {
-                Ok(sim) => {
-                    self.sim = Some(sim);
-                    self.sim_t0 = 0.0;
-                }
-                Err(e) => return self.warn(&format!("stopped: {e}")),
-            }
-        }
-        let t0 = self.sim_t0;
-        let Some(sim) = self.sim.as_mut() else { return };
-        let r = sim.with_dependent_mut(|_, s| {
-            if s.stopped {
-                return Ok(true);
-            }
-            s.advance(t - t0).map(|_| s.stopped)
-        });
-        match r.map_err(|e| e.to_string()).and_then(|stopped| sim.state(dof).map(|st| (stopped, st))) {
-            Ok((stopped, mut st)) => {
-                st.t += t0;
-                if stopped {
+    /// Shows where moving in time led, or why it stopped.
+    fn moved(&mut self, r: Result<Option<Moved>, String>) {
+        match r {
+            Ok(Some(m)) => {
+                if m.stopped {
                     self.playing = false;
                 }
-                self.solved(st);
+                self.solved(m.state);
             }
+            Ok(None) => {}
             Err(e) => self.warn(&format!("stopped: {e}")),
         }
     }
 
+    fn advance_to(&mut self, t: f64) {
+        let t0 = now_ms();
+        let r = self.live.advance_to(t);
+        self.moved(r);
+        self.solve_ms += now_ms() - t0;
+    }
+
     fn drag_to(&mut self, p: PointRef, target: [f64; 2]) -> Result<f64, String> {
         let t0 = now_ms();
-        let r = if self.dynamic() { self.drag_dynamic(p, target) } else { self.drag_driven(p, target) };
+        let r = self.live.drag(p, target, self.playing);
         self.solve_ms += now_ms() - t0;
-        r
-    }
-
-    fn drag_driven(&mut self, p: PointRef, target: [f64; 2]) -> Result<f64, String> {
-        let scene = self.scene.as_ref().ok_or("no scene")?;
-        let s = self.state.clone().ok_or("no solved state")?;
-        let mut k = self.kin(scene)?;
-        let d = k.drag(&s.q, s.t, p, Vec2::new(target[0], target[1])).map_err(|e| e.to_string())?;
-        k.rebase_drivers(&d.q, s.t).map_err(|e| e.to_string())?;
-        let ns = k.solve_at(d.q.clone(), &s.qd, s.t).map_err(|e| e.to_string())?;
-        self.rebase = Some((d.q, s.t));
-        self.solved(ns);
-        Ok(d.distance)
-    }
-
-    /// A dynamic scene: paused, the drag poses the mechanism (at rest) and that pose becomes
-    /// the start of the simulation; running, the point is pulled toward the target by a
-    /// stiff, well-damped spring while the simulation goes on.
-    fn drag_dynamic(&mut self, p: PointRef, target: [f64; 2]) -> Result<f64, String> {
-        let scene = self.scene.as_ref().ok_or("no scene")?;
-        let s = self.state.clone().ok_or("no solved state")?;
-        let dof = scene.structure.dof;
-        let mut m = self.sim_model.clone().unwrap_or_else(|| scene.model.clone());
-        if !self.playing {
-            let mut k = Kinematics::new(&scene.model, SolveOptions::default());
-            let d = k.drag(&s.q, s.t, p, Vec2::new(target[0], target[1])).map_err(|e| e.to_string())?;
-            m.q0 = d.q;
-            m.qd0 = vec![0.0; m.qd0.len()];
-            let mut sim = LiveSim::start(m.clone())?;
-            let st = sim.state(dof)?;
-            self.sim = Some(sim);
-            self.sim_model = Some(m);
-            self.sim_t0 = 0.0;
-            self.solved(st);
-            let x = self.state.as_ref().map(|s| s.frame(p.body).pos(p.local)).unwrap_or_default();
-            return Ok((x - Vec2::new(target[0], target[1])).norm());
+        let d = r?;
+        match d.solved {
+            Some(s) => self.solved(s),
+            None => self.dirty = true,
         }
-        // Running: restart from the current state with the pulling spring added.
-        let mass: f64 = m.bodies.iter().filter_map(|b| b.mass.map(|mp| mp.mass)).sum::<f64>().max(1e-6);
-        let k = mass * (2.0 * std::f64::consts::PI * 2.0f64).powi(2);
-        let c = 2.0 * 0.7 * (k * mass).sqrt();
-        let anchor = PointRef { body: BodyId::GROUND, local: Vec2::new(target[0], target[1]) };
-        m.loads.push(Load { name: "drag spring".into(), kind: LoadKind::Spring { a: anchor, b: p, k, l0: 0.0 } });
-        m.loads.push(Load { name: "drag damper".into(), kind: LoadKind::Damper { a: anchor, b: p, c } });
-        self.continue_with(m, &s)?;
-        let x = s.frame(p.body).pos(p.local);
-        Ok((x - Vec2::new(target[0], target[1])).norm())
-    }
-
-    /// Goes on simulating from state `s` with model `m` (its events dropped: they belong to
-    /// the run from t = 0), scene time continuing from `s.t`.
-    fn continue_with(&mut self, mut m: Model, s: &State) -> Result<(), String> {
-        let dof = self.scene.as_ref().map_or(0, |s| s.structure.dof);
-        m.q0 = s.q.clone();
-        m.qd0 = s.qd.clone();
-        m.events.clear();
-        let mut sim = LiveSim::start(m)?;
-        let mut st = sim.state(dof)?;
-        st.t = s.t;
-        self.sim_t0 = s.t;
-        self.sim = Some(sim);
-        self.state = Some(st);
-        self.dirty = true;
-        Ok(())
+        Ok(d.distance)
     }
 
     /// Ends a pull: the simulation goes on from the current state without the spring.
     fn release_dynamic(&mut self) {
-        if !self.dynamic() || !self.playing {
-            return;
-        }
-        let (Some(s), Some(m)) = (self.state.clone(), self.sim_model.clone()) else { return };
-        if let Err(e) = self.continue_with(m, &s) {
-            self.warn(&format!("stopped: {e}"));
+        match self.live.release(self.playing) {
+            Ok(true) => self.dirty = true,
+            Ok(false) => {}
+            Err(e) => self.warn(&format!("stopped: {e}")),
         }
     }
 
-    /// Distance from CSS point `c` to each named point of the moving bodies; the nearest
-    /// within `radius` px.
+    /// The named point nearest to CSS point `c`, within `radius` px.
     fn pick(&self, c: [f64; 2], radius: f64) -> Option<(PointRef, String)> {
-        let (scene, s, view) = (self.scene.as_ref()?, self.state.as_ref()?, self.view.as_ref()?);
-        let mut best: Option<(f64, BodyId, &rbkin_core::model::NamedPoint)> = None;
-        for (id, b) in scene.model.moving_bodies() {
-            let f = s.frame(id);
-            for p in &b.points {
-                let w = f.pos(p.local);
-                let sc = view.to_css([w.x, w.y]);
-                let d = (sc[0] - c[0]).hypot(sc[1] - c[1]);
-                if d <= radius && best.is_none_or(|(bd, _, _)| d < bd) {
-                    best = Some((d, id, p));
-                }
-            }
-        }
-        best.map(|(_, id, p)| (PointRef { body: id, local: p.local }, format!("{}.{}", scene.model.body(id).name, p.name)))
+        let view = self.view?;
+        self.live.pick(|w| view.to_css([w.x, w.y]), c, radius)
     }
 
-    /// The moving body whose outline (segments between its points, or its centre) passes
-    /// within `radius` px of `c`.
+    /// The moving body whose outline passes within `radius` px of `c`.
     fn pick_body(&self, c: [f64; 2], radius: f64) -> Option<BodyId> {
-        let (scene, s, view) = (self.scene.as_ref()?, self.state.as_ref()?, self.view.as_ref()?);
-        let mut best: Option<(f64, BodyId)> = None;
-        for (id, b) in scene.model.moving_bodies() {
-            let f = s.frame(id);
-            let mut pts: Vec<[f64; 2]> = b.points.iter().map(|p| f.pos(p.local)).map(|w| view.to_css([w.x, w.y])).collect();
-            pts.push(view.to_css([f.r.x, f.r.y]));
-            let mut d = f64::INFINITY;
-            for (i, p) in pts.iter().enumerate() {
-                d = d.min((p[0] - c[0]).hypot(p[1] - c[1]));
-                for q in &pts[i + 1..] {
-                    d = d.min(segment_distance(c, *p, *q));
-                }
-            }
-            if d <= radius && best.is_none_or(|(bd, _)| d < bd) {
-                best = Some((d, id));
-            }
-        }
-        best.map(|b| b.1)
+        let view = self.view?;
+        self.live.pick_body(|w| view.to_css([w.x, w.y]), c, radius)
     }
 
     fn find_point(&self, name: &str) -> Option<(PointRef, String)> {
-        self.scene.as_ref()?.model.moving_point(name)
+        self.live.find_point(name)
     }
 
     fn select(&mut self, sel: Option<Selection>) {
@@ -505,28 +269,18 @@ impl Inner {
 
     /// Back to the fitted view (no user zoom or pan).
     fn refit(&mut self) {
-        self.zoom = 1.0;
-        self.pan = [0.0, 0.0];
+        self.camera.refit();
         self.dirty = true;
     }
 
     fn current_view(&self, css: [f64; 2], dpr: f64) -> View {
-        let mut v = View::fit(self.world.0, self.world.1, css, dpr, 0.12);
-        v.scale *= self.zoom;
-        v.center = [v.center[0] + self.pan[0], v.center[1] + self.pan[1]];
-        v
+        self.camera.view(css, dpr)
     }
 
     /// Zooms by `factor` keeping the world point under CSS point `c` in place.
     fn zoom_at(&mut self, c: [f64; 2], factor: f64) {
         let Some(v) = self.view else { return };
-        let before = v.to_world(c);
-        let zoom = (self.zoom * factor).clamp(ZOOM.0, ZOOM.1);
-        let mut nv = v;
-        nv.scale = v.scale / self.zoom * zoom;
-        let after = nv.to_world(c);
-        self.zoom = zoom;
-        self.pan = [self.pan[0] + before[0] - after[0], self.pan[1] + before[1] - after[1]];
+        self.camera.zoom_at(&v, c, factor);
         self.dirty = true;
     }
 
@@ -535,7 +289,7 @@ impl Inner {
             let dragging = matches!(self.gesture, Some(Gesture::Point { .. }));
             if self.playing && (!dragging || self.dynamic()) {
                 let dt = ((ts - last) / 1000.0).clamp(0.0, 0.1) * self.speed;
-                let t = self.state.as_ref().map_or(0.0, |s| s.t) + dt;
+                let t = self.live.state.as_ref().map_or(0.0, |s| s.t) + dt;
                 if dt > 0.0 {
                     self.advance_to(t);
                 }
@@ -565,7 +319,7 @@ impl Inner {
             self.canvas.set_width(w);
             self.canvas.set_height(h);
         }
-        let (Some(scene), Some(state)) = (self.scene.as_ref(), self.state.as_ref()) else { return };
+        let (Some(scene), Some(state)) = (self.live.scene.as_ref(), self.live.state.as_ref()) else { return };
         let Some(gpu) = self.gpu.as_mut() else { return };
         gpu.resize(w, h);
         let mut list = build(&scene.model, state, &self.opts);
@@ -585,17 +339,19 @@ impl Inner {
         self.place_overlay(boxed);
         self.dirty = false;
         self.frames += 1;
-        if let (Some(s0), Some(scene)) = (self.fit_from.take(), self.scene.as_ref()) {
-            self.world = motion_box(scene, &s0);
+        if let Some(world) = self.fit_from.take().and_then(|s0| self.live.motion_box(&s0)) {
+            self.camera.world = world;
             self.dirty = true;
         }
         let ms = self.solve_ms + (now_ms() - t0);
         if self.frame_ms.len() >= 4096 {
             self.frame_ms.pop_front();
             self.frame_solve_ms.pop_front();
+            self.frame_browser_ms.pop_front();
         }
         self.frame_ms.push_back(ms);
         self.frame_solve_ms.push_back(self.solve_ms);
+        self.frame_browser_ms.push_back(self.gpu.as_ref().map_or(0.0, |g| g.browser_ms));
         self.solve_ms = 0.0;
         let _ = self.canvas.set_attribute("data-frames", &self.frames.to_string());
     }
@@ -620,7 +376,13 @@ impl Inner {
             let el: HtmlElement = el.unchecked_into();
             el.set_class_name("rbkin-label");
             let st = el.style();
-            for (k, v) in [("position", "absolute"), ("transform", "translate(0,-100%)"), ("font", "13px/1.1 system-ui, sans-serif"), ("white-space", "nowrap"), ("user-select", "none")] {
+            for (k, v) in [
+                ("position", "absolute"),
+                ("transform", "translate(0,-100%)"),
+                ("font", "13px/1.1 system-ui, sans-serif"),
+                ("white-space", "nowrap"),
+                ("user-select", "none"),
+            ] {
                 let _ = st.set_property(k, v);
             }
             let _ = self.overlay.append_child(&el);
@@ -669,9 +431,7 @@ impl Inner {
         }
         self.overlay.remove();
         self.gpu = None;
-        self.sim = None;
-        self.scene = None;
-        self.state = None;
+        self.live = Live::default();
     }
 
     // ---- input ------------------------------------------------------------------------
@@ -685,7 +445,7 @@ impl Inner {
         e.prevent_default();
         if self.pointers.len() == 2 {
             let (a, b) = (self.pointers[0], self.pointers[1]);
-            self.gesture = Some(Gesture::Pinch { a: a.0, b: b.0, dist: (a.1[0] - b.1[0]).hypot(a.1[1] - b.1[1]).max(1.0), zoom: self.zoom });
+            self.gesture = Some(Gesture::Pinch { a: a.0, b: b.0, dist: (a.1[0] - b.1[0]).hypot(a.1[1] - b.1[1]).max(1.0), zoom: self.camera.zoom });
             return;
         }
         let radius = if e.pointer_type() == "touch" { 28.0 } else { 16.0 };
@@ -714,10 +474,7 @@ impl Inner {
                 let Some(v) = self.view else { return };
                 let (dx, dy) = (c[0] - start[0], c[1] - start[1]);
                 if dx.hypot(dy) > 3.0 {
-                    let fit = self.current_view(v.css, v.dpr);
-                    let base = [fit.center[0] - self.pan[0], fit.center[1] - self.pan[1]];
-                    let want = [center[0] - dx / v.scale, center[1] + dy / v.scale];
-                    self.pan = [want[0] - base[0], want[1] - base[1]];
+                    self.camera.pan_by(&v, center, dx, dy);
                     self.gesture = Some(Gesture::Pan { id, start, center, moved: true });
                     self.dirty = true;
                 }
@@ -729,7 +486,7 @@ impl Inner {
                     let d = (pa[0] - pb[0]).hypot(pa[1] - pb[1]).max(1.0);
                     let mid = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])];
                     let target = (zoom * d / dist).clamp(ZOOM.0, ZOOM.1);
-                    self.zoom_at(mid, target / self.zoom);
+                    self.zoom_at(mid, target / self.camera.zoom);
                 }
             }
             None => {
@@ -775,7 +532,10 @@ impl Inner {
 
     fn wheel(&mut self, we: &WheelEvent) {
         // Zoom only with a modifier or inside a focused figure, so the page still scrolls.
-        let focused = web_sys::window().and_then(|w| w.document()).and_then(|d| d.active_element()).is_some_and(|a| &a == self.canvas.unchecked_ref::<web_sys::Element>());
+        let focused = web_sys::window()
+            .and_then(|w| w.document())
+            .and_then(|d| d.active_element())
+            .is_some_and(|a| &a == self.canvas.unchecked_ref::<web_sys::Element>());
         if we.ctrl_key() || we.meta_key() || focused {
             we.prevent_default();
             let f = (-we.delta_y() * 0.0015).exp().clamp(0.5, 2.0);
@@ -785,7 +545,7 @@ impl Inner {
 
     fn key(&mut self, e: &KeyboardEvent) {
         let key = e.key();
-        let t = self.state.as_ref().map_or(0.0, |s| s.t);
+        let t = self.live.state.as_ref().map_or(0.0, |s| s.t);
         let mut handled = true;
         match key.as_str() {
             "ArrowRight" | "ArrowUp" | "ArrowLeft" | "ArrowDown" if e.shift_key() => {
@@ -794,7 +554,7 @@ impl Inner {
                     Some(Selection::Point { at, .. }) => Some(*at),
                     _ => None,
                 };
-                if let (Some(p), Some(s), Some(v)) = (sel, self.state.as_ref(), self.view) {
+                if let (Some(p), Some(s), Some(v)) = (sel, self.live.state.as_ref(), self.view) {
                     let x = s.frame(p.body).pos(p.local);
                     let d = 0.01 * v.css[0].max(v.css[1]) / v.scale;
                     let (dx, dy) = match key.as_str() {
@@ -836,86 +596,17 @@ impl Inner {
     }
 }
 
-fn segment_distance(c: [f64; 2], p: [f64; 2], q: [f64; 2]) -> f64 {
-    let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
-    let l2 = dx * dx + dy * dy;
-    let t = if l2 > 0.0 { (((c[0] - p[0]) * dx + (c[1] - p[1]) * dy) / l2).clamp(0.0, 1.0) } else { 0.0 };
-    (c[0] - p[0] - t * dx).hypot(c[1] - p[1] - t * dy)
-}
-
-/// The world box of the mechanism over its motion: sampled along the driven motion (or the
-/// simulation) over the scene's duration, so the view does not jump while it plays.
-fn motion_box(scene: &Scene, s0: &State) -> ([f64; 2], [f64; 2]) {
-    let m = &scene.model;
-    let nb = m.bodies.len();
-    let (mut lo, mut hi) = rbkin_core::draw::extent(m, &s0.frames(nb));
-    let (lo0, hi0) = (lo, hi);
-    let mut grow = |s: &State| {
-        let (a, b) = rbkin_core::draw::extent(m, &s.frames(nb));
-        lo = lo.inf(&a);
-        hi = hi.sup(&b);
-    };
-    let samples = 48;
-    let until = m.duration.clamp(0.0, 60.0);
-    if scene.is_dynamic() {
-        if let Ok((runs, _)) = rbkin_core::simulate::run(m, until, until / samples as f64, SimOptions { rtol: 1e-6, atol: 1e-9, ..Default::default() }) {
-            for r in runs {
-                grow(&State { t: r.t, q: r.q, qd: r.qd, qdd: vec![0.0; s0.q.len()], dof: 0 });
-            }
-        }
-    } else if s0.dof == 0 {
-        let mut k = Kinematics::new(m, SolveOptions::default());
-        let mut last = s0.clone();
-        for i in 1..=samples {
-            match k.advance(&last, until * i as f64 / samples as f64) {
-                Ok(s) => {
-                    grow(&s);
-                    last = s;
-                }
-                Err(_) => break,
+fn set_overlay(i: &mut Inner, o: Overlay, on: bool) {
+    match i.opts.overlay_mut(o) {
+        Some(slot) => *slot = on,
+        None => {
+            i.traces_on = on;
+            if !on {
+                i.opts.traces.iter_mut().for_each(Vec::clear);
             }
         }
     }
-    // A body that travels far (a fall, a long roll, a slider driven off) would shrink the
-    // mechanism to a dot: keep the view within 1.5 (simulated scenes) or 4 (driven ones,
-    // whose motion is mostly a bounded cycle) times the drawn pose's size around it.
-    let c0 = (lo0 + hi0) * 0.5;
-    let half = (hi0 - lo0).norm().max(1e-6) * if scene.is_dynamic() { 0.75 } else { 2.0 };
-    let cap = Vec2::new(half, half);
-    let (lo, hi) = (lo.sup(&(c0 - cap)), hi.inf(&(c0 + cap)));
-    ([lo.x, lo.y], [hi.x, hi.y])
 }
-
-fn option_bool(opts: &JsValue, key: &str) -> Option<bool> {
-    js_sys::Reflect::get(opts, &JsValue::from_str(key)).ok().and_then(|v| v.as_bool())
-}
-
-fn option_f64(opts: &JsValue, key: &str) -> Option<f64> {
-    js_sys::Reflect::get(opts, &JsValue::from_str(key)).ok().and_then(|v| v.as_f64()).filter(|x| x.is_finite())
-}
-
-fn set_overlay(i: &mut Inner, name: &str, on: bool) -> bool {
-    let o = &mut i.opts;
-    let slot = match name {
-        "velocity" => &mut o.velocity,
-        "acceleration" => &mut o.acceleration,
-        "components" => &mut o.components,
-        "relative" => &mut o.relative,
-        "centres" | "centers" | "ic" => &mut o.centres,
-        "kennedy" => &mut o.kennedy,
-        "arcs" => &mut o.arcs,
-        "labels" => &mut o.labels,
-        "traces" => &mut i.traces_on,
-        _ => return false,
-    };
-    *slot = on;
-    if name == "traces" && !on {
-        i.opts.traces.iter_mut().for_each(Vec::clear);
-    }
-    true
-}
-
-const OVERLAYS: [&str; 9] = ["velocity", "acceleration", "components", "relative", "centres", "kennedy", "arcs", "labels", "traces"];
 
 /// One interactive mechanism figure on a canvas.
 #[wasm_bindgen]
@@ -935,6 +626,12 @@ impl Widget {
     #[wasm_bindgen(constructor)]
     pub fn new(canvas: HtmlCanvasElement, scene_json: &str, options: JsValue) -> Result<Widget, JsValue> {
         let doc = web_sys::window().and_then(|w| w.document()).ok_or_else(|| js_err("no document"))?;
+        let options = if options.is_undefined() || options.is_null() {
+            WidgetOptions::default()
+        } else {
+            let text = js_sys::JSON::stringify(&options).map(String::from).unwrap_or_default();
+            WidgetOptions::from_json(&text).map_err(js_err)?
+        };
         let overlay: HtmlElement = doc.create_element("div")?.unchecked_into();
         overlay.set_class_name("rbkin-overlay");
         for (k, v) in [("position", "absolute"), ("pointer-events", "none"), ("overflow", "hidden")] {
@@ -944,9 +641,20 @@ impl Widget {
         message.set_class_name("rbkin-message");
         message.set_attribute("role", "alert")?;
         for (k, v) in [
-            ("position", "absolute"), ("left", "8px"), ("right", "8px"), ("bottom", "8px"), ("display", "none"), ("padding", "6px 8px"),
-            ("font", "13px/1.3 system-ui, sans-serif"), ("color", "#5d1010"), ("border", "1px solid #d9a0a0"), ("border-radius", "4px"),
-            ("white-space", "pre-wrap"), ("max-height", "60%"), ("overflow", "auto"), ("text-shadow", "none"),
+            ("position", "absolute"),
+            ("left", "8px"),
+            ("right", "8px"),
+            ("bottom", "8px"),
+            ("display", "none"),
+            ("padding", "6px 8px"),
+            ("font", "13px/1.3 system-ui, sans-serif"),
+            ("color", "#5d1010"),
+            ("border", "1px solid #d9a0a0"),
+            ("border-radius", "4px"),
+            ("white-space", "pre-wrap"),
+            ("max-height", "60%"),
+            ("overflow", "auto"),
+            ("text-shadow", "none"),
         ] {
             message.style().set_property(k, v)?;
         }
@@ -968,22 +676,15 @@ impl Widget {
             labels: Vec::new(),
             overlay_box: None,
             halo: "",
-            scene: None,
-            state: None,
-            rebase: None,
-            sim: None,
-            sim_t0: 0.0,
-            sim_model: None,
+            live: Live::default(),
             opts: DrawOptions::default(),
-            world: ([-1.0, -1.0], [1.0, 1.0]),
+            camera: Camera::default(),
             fit_from: None,
-            zoom: 1.0,
-            pan: [0.0, 0.0],
             view: None,
-            theme: if option_bool(&options, "dark").unwrap_or(false) { Theme::dark() } else { Theme::light() },
+            theme: if options.dark { Theme::dark() } else { Theme::light() },
             playing: false,
-            speed: option_f64(&options, "speed").unwrap_or(1.0),
-            step: option_f64(&options, "step").unwrap_or(1.0 / 30.0),
+            speed: options.speed.unwrap_or(1.0),
+            step: options.step.unwrap_or(1.0 / 30.0),
             last_ts: None,
             gesture: None,
             pointers: Vec::new(),
@@ -1001,13 +702,10 @@ impl Widget {
             solve_ms: 0.0,
             frame_ms: VecDeque::new(),
             frame_solve_ms: VecDeque::new(),
+            frame_browser_ms: VecDeque::new(),
         };
-        if options.is_object() {
-            for name in OVERLAYS {
-                if let Some(b) = option_bool(&options, name) {
-                    set_overlay(&mut inner, name, b);
-                }
-            }
+        for (o, on) in options.overlay_switches().map_err(js_err)? {
+            set_overlay(&mut inner, o, on);
         }
         // The GPU comes asynchronously; frames start drawing once it is there. Its adapter is
         // requested now, so the browser sets it up while the scene loads. Size the canvas
@@ -1017,10 +715,10 @@ impl Widget {
         canvas.set_height((canvas.client_height().max(1) as f64 * dpr).round() as u32);
         let gpu = Gpu::start(canvas.clone());
         inner.load(scene_json);
-        if let Some(t) = option_f64(&options, "time").filter(|t| *t != 0.0) {
-            inner.advance_to(t);
+        if options.time != 0.0 {
+            inner.advance_to(options.time);
         }
-        inner.playing = option_bool(&options, "autoplay").unwrap_or(false) && inner.state.is_some();
+        inner.playing = options.autoplay && inner.live.state.is_some();
         let _ = canvas.set_attribute("data-frames", "0");
         let _ = canvas.set_attribute("tabindex", "0");
         let _ = canvas.style().set_property("touch-action", "none");
@@ -1098,7 +796,7 @@ impl Widget {
         self.with(|i| {
             let _ = i.message.remove_attribute("data-fatal");
             i.load(scene_json);
-            match i.state {
+            match i.live.state {
                 Some(_) => Ok(()),
                 None => Err(js_err(i.message.text_content().unwrap_or_default())),
             }
@@ -1108,7 +806,7 @@ impl Widget {
     /// Plays the scene: driven scenes follow their drivers' motion, dynamic scenes are
     /// simulated (their events act on the way).
     pub fn play(&self) -> Result<(), JsValue> {
-        self.with(|i| i.playing = i.state.is_some())
+        self.with(|i| i.playing = i.live.state.is_some())
     }
 
     /// Pauses.
@@ -1125,7 +823,7 @@ impl Widget {
     pub fn step(&self) -> Result<(), JsValue> {
         self.with(|i| {
             i.playing = false;
-            let t = i.state.as_ref().map_or(0.0, |s| s.t) + i.step;
+            let t = i.live.state.as_ref().map_or(0.0, |s| s.t) + i.step;
             i.advance_to(t);
         })
     }
@@ -1141,12 +839,12 @@ impl Widget {
 
     /// The current time, s.
     pub fn time(&self) -> Result<f64, JsValue> {
-        self.with(|i| i.state.as_ref().map_or(0.0, |s| s.t))
+        self.with(|i| i.live.state.as_ref().map_or(0.0, |s| s.t))
     }
 
     /// The scene's duration (the time slider's range), s.
     pub fn duration(&self) -> Result<f64, JsValue> {
-        self.with(|i| i.scene.as_ref().map_or(0.0, |s| s.model.duration))
+        self.with(|i| i.live.scene.as_ref().map_or(0.0, |s| s.model.duration))
     }
 
     /// True for a scene whose motion comes from forces (simulated).
@@ -1158,45 +856,19 @@ impl Widget {
     pub fn reset(&self) -> Result<(), JsValue> {
         self.with(|i| {
             i.playing = false;
-            i.rebase = None;
             i.refit();
             i.opts.traces.iter_mut().for_each(Vec::clear);
-            if let Some(sc) = i.scene.as_ref() {
-                i.sim_model = Some(sc.model.clone());
-                i.sim = None;
-                i.sim_t0 = 0.0;
-            }
-            if i.dynamic() {
-                i.sim_to(0.0);
-                return;
-            }
-            let s = i.scene.as_ref().map(|sc| sc.initial_state());
-            match s {
-                Some(Ok(s)) => i.solved(s),
-                Some(Err(e)) => i.warn(&e.to_string()),
-                None => {}
-            }
+            let r = i.live.reset();
+            i.moved(r);
         })
     }
 
     /// The report of the current state as a JS object (the JSON of `rbkin analyze --json`),
     /// or `null` when there is none.
     pub fn report(&self) -> Result<JsValue, JsValue> {
-        let text = self.with(|i| {
-            let (Some(sc), Some(s)) = (i.scene.as_ref(), i.state.as_ref()) else { return Ok(None) };
-            let r = match i.sim.as_mut() {
-                // A running simulation knows its contact regimes and changed masses.
-                Some(sim) => sim.with_dependent_mut(|m, k| {
-                    let mut r = rbkin_core::report::build(m, &sc.structure, s);
-                    r.warnings.clear();
-                    if let Ok(kin) = rbkin_core::report::kinetics(m, s, k.kinetics()) {
-                        r.kinetics = Some(kin);
-                    }
-                    r
-                }),
-                None => sc.report(s).map_err(js_err)?,
-            };
-            serde_json::to_string(&r).map(Some).map_err(js_err)
+        let text = self.with(|i| match i.live.report().map_err(js_err)? {
+            Some(r) => serde_json::to_string(&r).map(Some).map_err(js_err),
+            None => Ok(None),
         })??;
         match text {
             Some(t) => js_sys::JSON::parse(&t),
@@ -1207,24 +879,24 @@ impl Widget {
     /// Switches an overlay (`velocity`, `acceleration`, `components`, `relative`, `centres`,
     /// `kennedy`, `arcs`, `labels`, `traces`) on or off.
     pub fn set_overlay(&self, name: &str, on: bool) -> Result<(), JsValue> {
-        self.with(|i| {
-            if set_overlay(i, name, on) {
+        self.with(|i| match Overlay::parse(name) {
+            Some(o) => {
+                set_overlay(i, o, on);
                 i.dirty = true;
                 Ok(())
-            } else {
-                Err(js_err(format!("unknown overlay `{name}` (one of {})", OVERLAYS.join(", "))))
+            }
+            None => {
+                let known: Vec<&str> = OVERLAYS.iter().map(|o| o.name).collect();
+                Err(js_err(format!("unknown overlay `{name}` (one of {})", known.join(", "))))
             }
         })?
     }
 
     /// The overlays and whether each is on, as an object.
     pub fn overlays(&self) -> Result<JsValue, JsValue> {
-        let on = self.with(|i| {
-            let o = &i.opts;
-            [o.velocity, o.acceleration, o.components, o.relative, o.centres, o.kennedy, o.arcs, o.labels, i.traces_on]
-        })?;
+        let on = self.with(|i| OVERLAYS.map(|o| (o.name, i.opts.overlay(o.overlay).unwrap_or(i.traces_on))))?;
         let obj = js_sys::Object::new();
-        for (k, v) in OVERLAYS.into_iter().zip(on) {
+        for (k, v) in on {
             js_sys::Reflect::set(&obj, &k.into(), &v.into())?;
         }
         Ok(obj.into())
@@ -1235,7 +907,7 @@ impl Widget {
     /// back to the overlays. Returns the entries that name nothing in this scene.
     pub fn set_highlight(&self, names: Vec<String>) -> Result<Vec<String>, JsValue> {
         self.with(|i| {
-            let unknown = i.scene.as_ref().map(|s| rbkin_core::draw::unknown_highlights(&s.model, &names)).unwrap_or_default();
+            let unknown = i.live.scene.as_ref().map(|s| rbkin_core::draw::unknown_highlights(&s.model, &names)).unwrap_or_default();
             i.opts.highlight = names;
             i.dirty = true;
             unknown
@@ -1249,7 +921,7 @@ impl Widget {
                 i.select(None);
                 return Ok(());
             }
-            let body = i.scene.as_ref().and_then(|s| s.model.body_id(name)).filter(|b| !b.is_ground());
+            let body = i.live.scene.as_ref().and_then(|s| s.model.body_id(name)).filter(|b| !b.is_ground());
             if let Some(b) = body {
                 i.select(Some(Selection::Body(b)));
                 return Ok(());
@@ -1269,7 +941,7 @@ impl Widget {
     pub fn selected(&self) -> Result<JsValue, JsValue> {
         self.with(|i| {
             let Some(sel) = i.selected.clone() else { return Ok(JsValue::NULL) };
-            let Some(scene) = i.scene.as_ref() else { return Ok(JsValue::NULL) };
+            let Some(scene) = i.live.scene.as_ref() else { return Ok(JsValue::NULL) };
             let obj = js_sys::Object::new();
             match sel {
                 Selection::Point { at, name } => {
@@ -1317,8 +989,7 @@ impl Widget {
     pub fn set_view(&self, zoom: f64, pan_x: f64, pan_y: f64) -> Result<(), JsValue> {
         self.with(|i| {
             if zoom.is_finite() && zoom > 0.0 && pan_x.is_finite() && pan_y.is_finite() {
-                i.zoom = zoom.clamp(ZOOM.0, ZOOM.1);
-                i.pan = [pan_x, pan_y];
+                i.camera.set(zoom, [pan_x, pan_y]);
                 i.dirty = true;
             }
         })
@@ -1326,7 +997,7 @@ impl Widget {
 
     /// `[zoom, pan_x, pan_y]`.
     pub fn view(&self) -> Result<Vec<f64>, JsValue> {
-        self.with(|i| vec![i.zoom, i.pan[0], i.pan[1]])
+        self.with(|i| vec![i.camera.zoom, i.camera.pan[0], i.camera.pan[1]])
     }
 
     /// World metres → CSS pixels relative to the canvas's content box.
@@ -1360,11 +1031,19 @@ impl Widget {
         self.with(|i| i.frame_solve_ms.iter().copied().collect())
     }
 
+    /// The part of each of `frame_times()` spent in the browser's GPU calls (acquiring the
+    /// canvas texture, submit, present): what is left is the widget's own work (solve,
+    /// draw list, tessellation, vertex upload and encoding).
+    pub fn frame_browser_times(&self) -> Result<Vec<f64>, JsValue> {
+        self.with(|i| i.frame_browser_ms.iter().copied().collect())
+    }
+
     /// Forgets the frame times.
     pub fn clear_frame_times(&self) -> Result<(), JsValue> {
         self.with(|i| {
             i.frame_ms.clear();
             i.frame_solve_ms.clear();
+            i.frame_browser_ms.clear();
         })
     }
 

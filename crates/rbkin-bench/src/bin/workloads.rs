@@ -1,4 +1,4 @@
-//! Runs the workloads of `shared/bench/WORKLOADS.md` and prints one JSON document.
+//! Runs the workloads of the course team's WORKLOADS.md (defined in `rbkin_bench`) and prints one JSON document.
 //!
 //! `cargo run --release -p rbkin-bench --bin workloads [-- --runs 5 --steps 2400 --only chain_8 --method midpoint]`
 //!

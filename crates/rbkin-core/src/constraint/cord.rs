@@ -16,8 +16,8 @@
 //! rolling joint on the cord's line instead.
 
 use super::terms::{projection, DirOn, Pair};
-use super::Row;
-use crate::math::Vec2;
+use super::{Glyph, ReactionFrame, Row};
+use crate::math::{perp, Vec2};
 use crate::model::{CircleRef, Frame, PointRef};
 
 /// A cord from a drum to a point.
@@ -45,5 +45,37 @@ impl Cord {
         t.value -= self.side * self.drum.radius * fi.phi;
         t.gb[2] -= self.side * self.drum.radius;
         out.push(Row::joint(j, i, t, self.c0));
+    }
+}
+
+impl Cord {
+    /// A cord as drawn, leaving the drum along the world direction `dir` toward its end;
+    /// `None` where the end lies on the drum's axis line (the side it leaves from is not
+    /// defined).
+    pub fn drawn(drum: CircleRef, end: PointRef, dir: Vec2, f: &[Frame]) -> Option<Cord> {
+        let (fc, fe) = (&f[drum.body.0], &f[end.body.0]);
+        let d = fe.pos(end.local) - fc.pos(drum.center);
+        let across = d - dir * dir.dot(&d);
+        if !(across.norm() > 1e-9) {
+            return None;
+        }
+        let side = perp(across.normalize()).dot(&dir).signum();
+        Some(Cord { drum, end, dir, side, c0: dir.dot(&d) - side * drum.radius * fc.phi })
+    }
+
+    /// The tension acts at the tied point, along the cord.
+    pub fn reaction_frame(&self, f: &[Frame]) -> ReactionFrame {
+        ReactionFrame { point: f[self.end.body.0].pos(self.end.local), n: None, t: Some(self.dir) }
+    }
+
+    /// The straight strand from where the cord leaves the drum to its end.
+    pub fn glyph(&self, f: &[Frame]) -> Glyph {
+        let centre = f[self.drum.body.0].pos(self.drum.center);
+        let end = f[self.end.body.0].pos(self.end.local);
+        let n = perp(self.dir);
+        let side = if n.dot(&(end - centre)) >= 0.0 { 1.0 } else { -1.0 };
+        let leave = centre + n * (side * self.drum.radius);
+        let finite = (end - leave).norm().is_finite();
+        Glyph { strand: finite.then_some((leave, end)), ..Glyph::default() }
     }
 }

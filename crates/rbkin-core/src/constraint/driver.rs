@@ -124,9 +124,7 @@ impl MotionLaw {
         match self {
             MotionLaw::Constant { value } => [value.unwrap_or(0.0), 0.0, 0.0],
             MotionLaw::Rate { initial, rate } => [initial.unwrap_or(0.0) + rate * t, *rate, 0.0],
-            MotionLaw::Acceleration { initial, rate, accel } => {
-                [initial.unwrap_or(0.0) + rate * t + 0.5 * accel * t * t, rate + accel * t, *accel]
-            }
+            MotionLaw::Acceleration { initial, rate, accel } => [initial.unwrap_or(0.0) + rate * t + 0.5 * accel * t * t, rate + accel * t, *accel],
             MotionLaw::Polynomial { coefficients } => {
                 // Horner for f, f', f''.
                 let (mut f, mut d1, mut d2) = (0.0, 0.0, 0.0);

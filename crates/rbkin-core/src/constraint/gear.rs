@@ -20,7 +20,8 @@
 //! is wrapped into (−π|K|, π|K|].
 
 use super::terms::{bearing, Pair, Term};
-use super::{Degenerate, Row};
+use super::{point_h, Degenerate, Primary, ReactionFrame, Row};
+use crate::math::{perp, Vec2};
 use crate::model::{CircleRef, Frame};
 
 /// Which sides of the circles touch.
@@ -63,12 +64,7 @@ pub fn no_slip_value(a: &CircleRef, b: &CircleRef, mesh: Mesh, f: &[Frame]) -> R
         Mesh::External => (1.0, a.radius + b.radius),
         Mesh::Internal => (-1.0, a.radius - b.radius),
     };
-    let spin = Term {
-        value: a.radius * fi.phi + s * b.radius * fj.phi,
-        ga: [0.0, 0.0, a.radius],
-        gb: [0.0, 0.0, s * b.radius],
-        bias: 0.0,
-    };
+    let spin = Term { value: a.radius * fi.phi + s * b.radius * fj.phi, ga: [0.0, 0.0, a.radius], gb: [0.0, 0.0, s * b.radius], bias: 0.0 };
     Ok(spin.plus(-k, theta))
 }
 
@@ -76,12 +72,38 @@ pub fn no_slip_value(a: &CircleRef, b: &CircleRef, mesh: Mesh, f: &[Frame]) -> R
 pub fn no_slip(a: &CircleRef, b: &CircleRef, mesh: Mesh, c0: f64, f: &[Frame]) -> Result<Row, Degenerate> {
     let t = no_slip_value(a, b, mesh, f)?;
     let mut row = Row::joint(a.body, b.body, t, c0);
-    let period = std::f64::consts::TAU * match mesh {
-        Mesh::External => a.radius + b.radius,
-        Mesh::Internal => (a.radius - b.radius).abs(),
-    };
+    let period = std::f64::consts::TAU
+        * match mesh {
+            Mesh::External => a.radius + b.radius,
+            Mesh::Internal => (a.radius - b.radius).abs(),
+        };
     if period > 0.0 {
         row.phi -= period * (row.phi / period).round();
     }
     Ok(row)
+}
+
+impl Gear {
+    /// The tooth force acts at the contact on circle `b`'s pitch circle, n along the line
+    /// of centres (from b toward a), t ⟂ n.
+    pub fn reaction_frame(&self, f: &[Frame]) -> ReactionFrame {
+        let (ca, cb) = (f[self.a.body.0].pos(self.a.center), f[self.b.body.0].pos(self.b.center));
+        let e = (ca - cb).try_normalize(0.0).unwrap_or_else(Vec2::x);
+        ReactionFrame { point: cb + e * self.b.radius, n: Some(e), t: Some(perp(e)) }
+    }
+
+    /// The pitch point, on the line of centres at R_b/(R_a ± R_b) of the way from b's
+    /// centre (none where the centres coincide or an internal pair has equal radii).
+    pub fn primary_centre(&self, f: &[Frame]) -> Primary {
+        let (ca, cb) = (f[self.a.body.0].pos(self.a.center), f[self.b.body.0].pos(self.b.center));
+        let denom = match self.mesh {
+            Mesh::External => self.a.radius + self.b.radius,
+            Mesh::Internal => self.b.radius - self.a.radius,
+        };
+        if denom.abs() > 0.0 {
+            Primary::Centre(point_h(cb + (ca - cb) * (self.b.radius / denom)))
+        } else {
+            Primary::None
+        }
+    }
 }

@@ -1,9 +1,19 @@
 //! Constraints: joints and drivers, each a set of scalar equations Φ(q, t) = 0.
 //!
 //! Every kind lives in its own file with its equations above the code and offers the same
-//! verb, `eval`, which writes one [`Row`] per equation: Φ, the two non-zero 1×3 blocks of
-//! Φq, Φt and γ, where Φq q̈ = γ = −(Φq q̇)_q q̇ − 2 Φqt q̇ − Φtt.
-//! Dispatch is a plain `match` over [`ConstraintKind`].
+//! verbs:
+//! - `eval` writes one [`Row`] per equation: Φ, the two non-zero 1×3 blocks of Φq, Φt and
+//!   γ, where Φq q̈ = γ = −(Φq q̇)_q q̇ − 2 Φqt q̇ − Φtt;
+//! - `reaction_frame`: where the joint's reaction acts and its normal and tangent (the
+//!   report's joint-frame components);
+//! - `primary_centre`: the instantaneous centre of its two bodies that the joint fixes
+//!   (the input of Kennedy's theorem);
+//! - `glyph`: what the draw list shows of it;
+//! - a constructor from the drawn pose where the kind has constants (an angle, a phase)
+//!   that the scene as drawn determines.
+//!
+//! Dispatch is a plain `match` over [`ConstraintKind`]; adding a kind means one file and one
+//! arm in each `match` below (ARCHITECTURE.md, "Adding a joint kind").
 
 pub mod cord;
 pub mod driver;
@@ -15,7 +25,8 @@ pub mod slider;
 pub mod terms;
 pub mod weld;
 
-use crate::model::{BodyId, Frame};
+use crate::math::{Homogeneous, Vec2};
+use crate::model::{BodyId, Frame, LineRef};
 
 pub use cord::Cord;
 pub use driver::{Driver, DriverTarget, MotionLaw};
@@ -51,6 +62,46 @@ impl Row {
     pub fn joint(a: BodyId, b: BodyId, t: terms::Term, c: f64) -> Row {
         Row { a, b, phi: t.value - c, ja: t.ga, jb: t.gb, phi_t: 0.0, gamma: -t.bias }
     }
+}
+
+/// Where a joint's reaction acts, in world coordinates: the point, and the unit normal `n`
+/// and tangent `t` its components are given along (absent where the joint defines none,
+/// as for a pin at rest).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReactionFrame {
+    /// Point of application.
+    pub point: Vec2,
+    /// Unit normal.
+    pub n: Option<Vec2>,
+    /// Unit tangent.
+    pub t: Option<Vec2>,
+}
+
+/// What a joint says about the instantaneous centre of its two bodies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Primary {
+    /// The centre itself (projective: a slider's lies at infinity, normal to its line).
+    Centre(Homogeneous),
+    /// A line the centre lies on (a pin in a slot: the slot's normal through the pin), as
+    /// homogeneous line coordinates; two such lines of the same pair fix the centre.
+    Line(Homogeneous),
+    /// Nothing (a weld, a cord, a driver).
+    None,
+}
+
+/// What the draw list shows of a joint, in world coordinates; `draw` turns it into styled
+/// primitives.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Glyph {
+    /// A joint ring at this point (pins, sliders, pins in slots).
+    pub ring: Option<Vec2>,
+    /// The line the joint runs on, with a world point on the side of the moving body
+    /// (ground lines are drawn hatched on the other side).
+    pub guide: Option<(LineRef, Vec2)>,
+    /// Ends of the joint on the ground drawn as fixed pivots.
+    pub pivots: [Option<Vec2>; 2],
+    /// A straight strand from the first point to the second (a cord leaving its drum).
+    pub strand: Option<(Vec2, Vec2)>,
 }
 
 /// A named constraint of the model.
@@ -139,6 +190,21 @@ impl ConstraintKind {
         }
     }
 
+    /// The scene's name of this joint's type (`pin`, `slider`, `pin_in_slot`, `rolling`,
+    /// `gear`, `weld`, `cord`), or `driver`.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            ConstraintKind::Pin(_) => "pin",
+            ConstraintKind::Slider(_) => "slider",
+            ConstraintKind::PinInSlot(_) => "pin_in_slot",
+            ConstraintKind::RollingLine(_) | ConstraintKind::RollingCircle(_) => "rolling",
+            ConstraintKind::Gear(_) => "gear",
+            ConstraintKind::Weld(_) => "weld",
+            ConstraintKind::Cord(_) => "cord",
+            ConstraintKind::Driver(_) => "driver",
+        }
+    }
+
     /// True for drivers (prescribed motions), false for joints.
     pub fn is_driver(&self) -> bool {
         matches!(self, ConstraintKind::Driver(_))
@@ -161,6 +227,52 @@ impl ConstraintKind {
         }
         Ok(())
     }
+
+    /// Where its reaction acts and along which directions; `None` for drivers, whose
+    /// multiplier is an effort, not a force at a point.
+    pub fn reaction_frame(&self, frames: &[Frame]) -> Option<ReactionFrame> {
+        Some(match self {
+            ConstraintKind::Pin(c) => c.reaction_frame(frames),
+            ConstraintKind::Slider(c) => c.reaction_frame(frames),
+            ConstraintKind::PinInSlot(c) => c.reaction_frame(frames),
+            ConstraintKind::RollingLine(c) => c.reaction_frame(frames),
+            ConstraintKind::RollingCircle(c) => c.reaction_frame(frames),
+            ConstraintKind::Gear(c) => c.reaction_frame(frames),
+            ConstraintKind::Weld(c) => c.reaction_frame(frames),
+            ConstraintKind::Cord(c) => c.reaction_frame(frames),
+            ConstraintKind::Driver(_) => return None,
+        })
+    }
+
+    /// The instantaneous centre of its two bodies that it fixes, or a line through it.
+    pub fn primary_centre(&self, frames: &[Frame]) -> Primary {
+        match self {
+            ConstraintKind::Pin(c) => c.primary_centre(frames),
+            ConstraintKind::Slider(c) => c.primary_centre(frames),
+            ConstraintKind::PinInSlot(c) => c.primary_centre(frames),
+            ConstraintKind::RollingLine(c) => c.primary_centre(frames),
+            ConstraintKind::RollingCircle(c) => c.primary_centre(frames),
+            ConstraintKind::Gear(c) => c.primary_centre(frames),
+            ConstraintKind::Weld(_) | ConstraintKind::Cord(_) | ConstraintKind::Driver(_) => Primary::None,
+        }
+    }
+
+    /// What the draw list shows of it.
+    pub fn glyph(&self, frames: &[Frame]) -> Glyph {
+        match self {
+            ConstraintKind::Pin(c) => c.glyph(frames),
+            ConstraintKind::Slider(c) => c.glyph(frames),
+            ConstraintKind::PinInSlot(c) => c.glyph(frames),
+            ConstraintKind::RollingLine(c) => c.glyph(frames),
+            ConstraintKind::Cord(c) => c.glyph(frames),
+            ConstraintKind::RollingCircle(_) | ConstraintKind::Gear(_) | ConstraintKind::Weld(_) | ConstraintKind::Driver(_) => Glyph::default(),
+        }
+    }
+}
+
+/// A finite point as homogeneous coordinates.
+pub(crate) fn point_h(p: Vec2) -> Homogeneous {
+    Homogeneous::new(p.x, p.y, 1.0)
 }
 
 /// A constraint whose equations are not differentiable at this pose.

@@ -28,8 +28,8 @@
 //! so the Newton matrix of the midpoint method, which needs ∂(Φ̄ᵀλ)/∂Δq, stays diagonal
 //! in each body's angle and is exact for pins.
 
-use super::Row;
-use crate::math::rotate_cs;
+use super::{point_h, Glyph, Primary, ReactionFrame, Row};
+use crate::math::{perp, rotate_cs};
 use crate::model::{Frame, PointRef};
 
 /// A body's turn over a step, for [`Pin::discrete_gradient`]: the rotation (cos, sin) at
@@ -132,6 +132,39 @@ impl Pin {
     }
 }
 
+impl Pin {
+    /// The reaction acts at the pin. Its frame follows the pin's path: t along the pin's
+    /// velocity (at rest, along its acceleration), n normal to it on the side of the
+    /// acceleration (toward the centre of curvature); none where the pin is still.
+    pub fn reaction_frame(&self, f: &[Frame]) -> ReactionFrame {
+        let fi = &f[self.a.body.0];
+        let (p, v, acc) = (fi.pos(self.a.local), fi.vel(self.a.local), fi.acc(self.a.local));
+        let dir = if v.norm() > 1e-12 {
+            Some(v.normalize())
+        } else if acc.norm() > 1e-12 {
+            Some(acc.normalize())
+        } else {
+            None
+        };
+        let nt = dir.map(|t| {
+            let n = perp(t);
+            (if n.dot(&acc) < 0.0 { -n } else { n }, t)
+        });
+        ReactionFrame { point: p, n: nt.map(|x| x.0), t: nt.map(|x| x.1) }
+    }
+
+    /// The pin is the centre of its two bodies.
+    pub fn primary_centre(&self, f: &[Frame]) -> Primary {
+        Primary::Centre(point_h(f[self.a.body.0].pos(self.a.local)))
+    }
+
+    /// A ring at the pin; an end on the ground is a fixed pivot.
+    pub fn glyph(&self, f: &[Frame]) -> Glyph {
+        let on_ground = |p: PointRef| p.body.is_ground().then(|| f[0].pos(p.local));
+        Glyph { ring: Some(f[self.a.body.0].pos(self.a.local)), pivots: [on_ground(self.a), on_ground(self.b)], ..Glyph::default() }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::terms::{projection, DirOn, Pair};
@@ -223,10 +256,7 @@ mod tests {
         };
         let frames = [Frame::GROUND, frame(0.7, 0.3, -1.2, 2.0, -0.5, 3.1), frame(-2.4, 1.1, 0.4, -0.3, 0.8, -7.5)];
         for (ia, ib) in [(1, 2), (2, 1), (1, 0), (0, 2)] {
-            let pin = Pin {
-                a: PointRef { body: BodyId(ia), local: Vec2::new(0.25, -0.4) },
-                b: PointRef { body: BodyId(ib), local: Vec2::new(-0.6, 0.15) },
-            };
+            let pin = Pin { a: PointRef { body: BodyId(ia), local: Vec2::new(0.25, -0.4) }, b: PointRef { body: BodyId(ib), local: Vec2::new(-0.6, 0.15) } };
             let (mut fast, mut slow) = (Vec::new(), Vec::new());
             pin.eval(&frames, &mut fast);
             eval_by_projection(&pin, &frames, &mut slow);

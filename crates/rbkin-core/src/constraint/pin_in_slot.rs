@@ -12,8 +12,8 @@
 //! (the projection of [`super::terms::projection`] with w = n turning with body j).
 
 use super::terms::{projection, DirOn, Pair};
-use super::Row;
-use crate::math::perp;
+use super::{Glyph, Primary, ReactionFrame, Row};
+use crate::math::{perp, Homogeneous};
 use crate::model::{Frame, LineRef, PointRef};
 
 /// A point held on a line.
@@ -35,5 +35,39 @@ impl PinInSlot {
         let p = Pair::new(fi, self.point.local, fj, self.line.local);
         let t = projection(&p, perp(self.line.dir), DirOn::BodyJ, fj);
         out.push(Row::joint(self.point.body, self.line.body, t, 0.0));
+    }
+}
+
+impl PinInSlot {
+    /// For a one-sided contact as drawn: `side`, the normal distance of the point's body's
+    /// mass centre (frame origin) from the line, whose sign says which side the contact
+    /// pushes toward (0: undefined), and `gap`, the point's distance from the line measured
+    /// toward that side (negative: drawn on the wrong side).
+    pub fn drawn_side(point: PointRef, line: LineRef, f: &[Frame]) -> (f64, f64) {
+        let (fi, fj) = (&f[point.body.0], &f[line.body.0]);
+        let n = perp(fj.rotate(line.dir));
+        let side = n.dot(&(fi.r - fj.pos(line.local)));
+        (side, side.signum() * n.dot(&(fi.pos(point.local) - fj.pos(line.local))))
+    }
+
+    /// The reaction acts at the pin, n normal to the slot and t along it.
+    pub fn reaction_frame(&self, f: &[Frame]) -> ReactionFrame {
+        let u = f[self.line.body.0].rotate(self.line.dir);
+        ReactionFrame { point: f[self.point.body.0].pos(self.point.local), n: Some(perp(u)), t: Some(u) }
+    }
+
+    /// The pin's velocity relative to the slot is along the slot, so the centre lies on
+    /// the slot's normal through the pin: the points X with u·(X − P) = 0, the line
+    /// [u, −u·P].
+    pub fn primary_centre(&self, f: &[Frame]) -> Primary {
+        let u = f[self.line.body.0].rotate(self.line.dir);
+        let p = f[self.point.body.0].pos(self.point.local);
+        Primary::Line(Homogeneous::new(u.x, u.y, -u.dot(&p)))
+    }
+
+    /// A ring at the pin, on its slot's line (the hatched side away from the body).
+    pub fn glyph(&self, f: &[Frame]) -> Glyph {
+        let fi = &f[self.point.body.0];
+        Glyph { ring: Some(fi.pos(self.point.local)), guide: Some((self.line, fi.r)), ..Glyph::default() }
     }
 }

@@ -23,8 +23,8 @@
 
 use super::gear::{no_slip, Mesh};
 use super::terms::{angle, distance, projection, DirOn, Pair};
-use super::{Degenerate, Row};
-use crate::math::perp;
+use super::{point_h, Degenerate, Glyph, Primary, ReactionFrame, Row};
+use crate::math::{perp, Vec2};
 use crate::model::{CircleRef, Frame, LineRef};
 
 /// A circle rolling on a line.
@@ -98,5 +98,69 @@ impl RollingCircle {
         out.push(Row::joint(i, j, dist, l0));
         out.push(no_slip(&self.wheel, &self.on, self.mesh, self.c0, f)?);
         Ok(())
+    }
+}
+
+impl RollingLine {
+    /// A wheel rolling on a line as drawn: the side σ the wheel lies on, c₀ from the drawn
+    /// pose, and the contact's gap σ n·d − R (0 for a wheel drawn touching, negative for
+    /// one drawn overlapping the line). `unilateral` is the restitution of a one-sided
+    /// contact, which starts open where the wheel is drawn clear of the line.
+    pub fn drawn(wheel: CircleRef, line: LineRef, friction: Option<Friction>, unilateral: Option<f64>, f: &[Frame]) -> (RollingLine, f64) {
+        let (fi, fj) = (&f[wheel.body.0], &f[line.body.0]);
+        let d = fi.pos(wheel.center) - fj.pos(line.local);
+        let u = fj.rotate(line.dir);
+        let side = if perp(u).dot(&d) >= 0.0 { 1.0 } else { -1.0 };
+        let c0 = u.dot(&d) + side * wheel.radius * (fi.phi - fj.phi);
+        let gap = side * perp(u).dot(&d) - wheel.radius;
+        let unilateral = unilateral.map(|e| (e, gap > 1e-9));
+        (RollingLine { wheel, line, side, c0, friction, unilateral }, gap)
+    }
+
+    /// The contact point of the wheel, n the line's normal toward the wheel, t along the
+    /// line.
+    fn contact(&self, f: &[Frame]) -> (Vec2, Vec2, Vec2) {
+        let u = f[self.line.body.0].rotate(self.line.dir);
+        let n = perp(u) * self.side;
+        (f[self.wheel.body.0].pos(self.wheel.center) - n * self.wheel.radius, n, u)
+    }
+
+    /// The reaction acts at the contact point: the normal force along n, friction along t.
+    pub fn reaction_frame(&self, f: &[Frame]) -> ReactionFrame {
+        let (p, n, u) = self.contact(f);
+        ReactionFrame { point: p, n: Some(n), t: Some(u) }
+    }
+
+    /// Rolling without slip: the contact point is the centre of the wheel and the line's body.
+    pub fn primary_centre(&self, f: &[Frame]) -> Primary {
+        Primary::Centre(point_h(self.contact(f).0))
+    }
+
+    /// The line the wheel rolls on (hatched away from the wheel's centre).
+    pub fn glyph(&self, f: &[Frame]) -> Glyph {
+        Glyph { guide: Some((self.line, f[self.wheel.body.0].pos(self.wheel.center))), ..Glyph::default() }
+    }
+}
+
+impl RollingCircle {
+    /// The reaction acts at the contact point on the circle `on`; n points from the contact
+    /// into the wheel (outward from `on` for external contact, inward for internal), t ⟂ n.
+    pub fn reaction_frame(&self, f: &[Frame]) -> ReactionFrame {
+        let (ci, cj) = (f[self.wheel.body.0].pos(self.wheel.center), f[self.on.body.0].pos(self.on.center));
+        let e = (ci - cj).try_normalize(0.0).unwrap_or_else(Vec2::x);
+        let n = if self.mesh == Mesh::External { e } else { -e };
+        ReactionFrame { point: cj + e * self.on.radius, n: Some(n), t: Some(perp(n)) }
+    }
+
+    /// The contact point is the centre of the two bodies (none where the centres coincide).
+    pub fn primary_centre(&self, f: &[Frame]) -> Primary {
+        let (ci, cj) = (f[self.wheel.body.0].pos(self.wheel.center), f[self.on.body.0].pos(self.on.center));
+        let d = ci - cj;
+        let l = d.norm();
+        if l > 0.0 {
+            Primary::Centre(point_h(cj + d * (self.on.radius / l)))
+        } else {
+            Primary::None
+        }
     }
 }

@@ -5,8 +5,8 @@
 //! Φ₂ = φ_i − φ_j − θ₀ = 0              (Φq = [0 0 1 | 0 0 −1], γ = 0)
 
 use super::terms::{angle, projection, DirOn, Pair};
-use super::Row;
-use crate::math::perp;
+use super::{Glyph, Primary, ReactionFrame, Row};
+use crate::math::{perp, Homogeneous};
 use crate::model::{Frame, LineRef, PointRef};
 
 /// Prismatic joint.
@@ -28,5 +28,31 @@ impl Slider {
         let p = Pair::new(fi, self.point.local, fj, self.line.local);
         out.push(Row::joint(i, j, projection(&p, perp(self.line.dir), DirOn::BodyJ, fj), 0.0));
         out.push(Row::joint(i, j, angle(fi, fj), self.theta0));
+    }
+}
+
+impl Slider {
+    /// A slider as drawn: θ₀ is the drawn angle between the two bodies.
+    pub fn drawn(point: PointRef, line: LineRef, f: &[Frame]) -> Slider {
+        Slider { point, line, theta0: f[point.body.0].phi - f[line.body.0].phi }
+    }
+
+    /// The reaction acts at the sliding point, n normal to the line and t along it.
+    pub fn reaction_frame(&self, f: &[Frame]) -> ReactionFrame {
+        let u = f[self.line.body.0].rotate(self.line.dir);
+        ReactionFrame { point: f[self.point.body.0].pos(self.point.local), n: Some(perp(u)), t: Some(u) }
+    }
+
+    /// The bodies translate relative to each other along the line: their centre lies at
+    /// infinity, normal to it.
+    pub fn primary_centre(&self, f: &[Frame]) -> Primary {
+        let n = perp(f[self.line.body.0].rotate(self.line.dir));
+        Primary::Centre(Homogeneous::new(n.x, n.y, 0.0))
+    }
+
+    /// A ring at the sliding point, on its guide line.
+    pub fn glyph(&self, f: &[Frame]) -> Glyph {
+        let p = f[self.point.body.0].pos(self.point.local);
+        Glyph { ring: Some(p), guide: Some((self.line, p)), ..Glyph::default() }
     }
 }

@@ -73,10 +73,7 @@ impl Pair {
 
     /// Body gradients of a term whose gradient with respect to d is `g`.
     fn grads(&self, g: Vec2) -> ([f64; 3], [f64; 3]) {
-        (
-            [g.x, g.y, g.dot(&perp(self.rho_p))],
-            [-g.x, -g.y, -g.dot(&perp(self.rho_q))],
-        )
+        ([g.x, g.y, g.dot(&perp(self.rho_p))], [-g.x, -g.y, -g.dot(&perp(self.rho_q))])
     }
 }
 
@@ -105,12 +102,7 @@ pub fn projection(p: &Pair, w_local: Vec2, on: DirOn, fj: &Frame) -> Term {
     if on == DirOn::BodyJ {
         gb[2] += perp(w).dot(&p.d);
     }
-    Term {
-        value: w.dot(&p.d),
-        ga,
-        gb,
-        bias: w.dot(&p.ddd0) + 2.0 * wk * perp(w).dot(&p.dd) - wk * wk * w.dot(&p.d),
-    }
+    Term { value: w.dot(&p.d), ga, gb, bias: w.dot(&p.ddd0) + 2.0 * wk * perp(w).dot(&p.dd) - wk * wk * w.dot(&p.d) }
 }
 
 /// f = φ_i − φ_j (no bias: it is linear in q).
@@ -144,10 +136,5 @@ pub fn bearing(p: &Pair) -> Option<Term> {
         return None;
     }
     let (ga, gb) = p.grads(perp(p.d) / l2);
-    Some(Term {
-        value: p.d.y.atan2(p.d.x),
-        ga,
-        gb,
-        bias: cross(p.d, p.ddd0) / l2 - 2.0 * cross(p.d, p.dd) * p.d.dot(&p.dd) / (l2 * l2),
-    })
+    Some(Term { value: p.d.y.atan2(p.d.x), ga, gb, bias: cross(p.d, p.ddd0) / l2 - 2.0 * cross(p.d, p.dd) * p.d.dot(&p.dd) / (l2 * l2) })
 }

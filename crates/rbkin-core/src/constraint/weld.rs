@@ -5,7 +5,7 @@
 //! Φ₃ = φ_i − φ_j − θ₀ = 0
 
 use super::terms::{angle, projection, DirOn, Pair};
-use super::Row;
+use super::{ReactionFrame, Row};
 use crate::math::Vec2;
 use crate::model::{Frame, PointRef};
 
@@ -30,5 +30,17 @@ impl Weld {
             out.push(Row::joint(i, j, projection(&p, axis, DirOn::World, fj), 0.0));
         }
         out.push(Row::joint(i, j, angle(fi, fj), self.theta0));
+    }
+}
+
+impl Weld {
+    /// A weld as drawn: θ₀ is the drawn angle between the two bodies.
+    pub fn drawn(a: PointRef, b: PointRef, f: &[Frame]) -> Weld {
+        Weld { a, b, theta0: f[a.body.0].phi - f[b.body.0].phi }
+    }
+
+    /// The reaction (a force and a couple) acts at the weld point; no preferred frame.
+    pub fn reaction_frame(&self, f: &[Frame]) -> ReactionFrame {
+        ReactionFrame { point: f[self.a.body.0].pos(self.a.local), n: None, t: None }
     }
 }

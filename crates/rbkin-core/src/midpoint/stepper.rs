@@ -54,20 +54,13 @@ const CURVATURE_REUSE: usize = 4;
 
 /// Largest change of the free motion's kinetic energy, as a fraction of it, that the
 /// end-velocity step may make to give back the energy of the velocity-constraint defect;
-/// beyond it the drivers take the energy, or without drivers the step is split. (The
-/// workloads needed at most 3.6 %, on the 8-link chain as it whips; the four-bar at most
-/// 1.7e-5.)
+/// beyond it the drivers take the energy, or without drivers the step is split (what the
+/// workloads need: BENCHMARKS.md).
 const MAX_RESCALE: f64 = 0.25;
 
 /// The Newton matrix is rebuilt at the current iterate when an iteration with it cut the
 /// residual by less than this factor: a fresh matrix converges quadratically, so a smaller
-/// cut means it has gone stale. (Instructions per step on the 8-, 32- and 128-link chains,
-/// with the energy defect taken out exactly: 0.01 gives 84.0k, 424k and 1687k; 0.05 gives
-/// 87.5k, 433k and 1688k; 0.2 gives 89.1k, 480k and 1723k; 0.003 and 0.02 fall between;
-/// 0, a new matrix every iteration, 92.8k, 456k and 1777k. The four-bar is the same for
-/// all but 0. With the block envelope, at Newton tolerance 1e-10: 0 gives 47.5k, 207k and
-/// 858k against 45.1k, 204k and 837k for 0.01, with fewer iterations for more matrices,
-/// and the same time within the noise.)
+/// cut means it has gone stale (the threshold's cost study: BENCHMARKS.md).
 const REBUILD_BELOW: f64 = 0.01;
 
 /// How far the predictor follows the trend from the last step's mean acceleration to the
@@ -83,8 +76,8 @@ const TREND: f64 = 0.5;
 /// A turn adds at most a few roundings to (cos φ, sin φ), so after this many steps of a
 /// few Newton iterations each they are still within 1e-13 of their fresh values (the
 /// workloads measure at most 2.7e-15 when they are renewed), while a
-/// fresh frame costs a sine and cosine of a large angle: 7 % of the time of a step of the
-/// 128-link chain.
+/// fresh frame costs a sine and cosine of a large angle per body (BENCHMARKS.md, "Where the
+/// time goes").
 const RENEW_FRAMES: u32 = 32;
 
 /// Workspace of the midpoint method for one model.
@@ -206,7 +199,11 @@ fn correction_direction(a: BodyId, b: BodyId, dq: &[f64], mass: &[f64]) -> Direc
         (Some(i), None) | (None, Some(i)) => {
             let c = [mass[i] * dq[i], mass[i + 1] * dq[i + 1], mass[i + 2] * dq[i + 2]];
             let den = c[0] * dq[i] + c[1] * dq[i + 1] + c[2] * dq[i + 2];
-            if a.col().is_some() { (c, [0.0; 3], den) } else { ([0.0; 3], c, den) }
+            if a.col().is_some() {
+                (c, [0.0; 3], den)
+            } else {
+                ([0.0; 3], c, den)
+            }
         }
         (None, None) => ([0.0; 3], [0.0; 3], 0.0),
     }
@@ -264,7 +261,11 @@ fn max_abs(xs: impl Iterator<Item = f64>) -> f64 {
             m = a;
         }
     }
-    if nan { f64::NAN } else { m }
+    if nan {
+        f64::NAN
+    } else {
+        m
+    }
 }
 
 /// ½ vᵀ M v with M flattened (m, m, I per moving body).
@@ -506,8 +507,8 @@ impl Midpoint {
     ///
     /// c = `TREND` (1 would be the linear extrapolation to this step's midpoint). Before
     /// the first step since a reset, ā = q̈₀ and λ = λ₀. The start's values are exact
-    /// where an extrapolation of step means alone lags: on a chain whipping at 1/240 s
-    /// steps it cut the Newton iterations by 5–8 % and the matrices by 12–15 %.
+    /// where an extrapolation of step means alone lags (a chain whipping at 1/240 s steps
+    /// needs fewer Newton iterations and matrices with it: BENCHMARKS.md, "History").
     fn predict(&mut self, h: f64, qd: &[f64]) {
         let hh = 0.5 * h * h;
         let f = if self.last_h > 0.0 { TREND * h / self.last_h } else { 0.0 };

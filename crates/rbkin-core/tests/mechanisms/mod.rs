@@ -17,28 +17,11 @@ pub fn load(v: serde_json::Value) -> rbkin_core::Scene {
     }
 }
 
-/// A chain of `lens.len()` rods pinned to the ground at the origin, laid out at the given
-/// angles, with optional springs from each link's end to a ground point.
+/// A chain of `lens.len()` rods (1 kg/m) pinned to the ground at the origin, laid out at
+/// the given angles, with optional springs from each link's end to a ground point
+/// ([`rbkin_fixtures::chain`]).
 pub fn chain(lens: &[f64], angles: &[f64], spring: Option<f64>, gravity: bool) -> serde_json::Value {
-    let mut bodies = Vec::new();
-    let mut joints = Vec::new();
-    let mut loads = Vec::new();
-    let (mut x, mut y) = (0.0, 0.0);
-    for (i, (l, a)) in lens.iter().zip(angles).enumerate() {
-        let (x1, y1) = (x + l * a.cos(), y + l * a.sin());
-        bodies.push(json!({ "name": format!("L{i}"), "position": [(x + x1) / 2.0, (y + y1) / 2.0],
-            "mass": l, "inertia": l * l * l / 12.0, "points": { "P": [x, y], "Q": [x1, y1] } }));
-        let prev = if i == 0 { "ground.O".to_string() } else { format!("L{}.Q", i - 1) };
-        joints.push(json!({ "type": "pin", "name": format!("J{i}"), "a": format!("L{i}.P"), "b": prev }));
-        if let Some(k) = spring {
-            loads.push(json!({ "type": "spring", "name": format!("S{i}"), "a": format!("L{i}.Q"), "b": "ground.A", "stiffness": k, "free_length": 0.2 }));
-        }
-        x = x1;
-        y = y1;
-    }
-    json!({ "format": "rbkin-scene", "version": 1, "gravity": if gravity { [0.0, -9.81] } else { [0.0, 0.0] },
-        "ground": { "points": { "O": [0, 0], "A": [0.3, -0.4] } },
-        "bodies": bodies, "joints": joints, "loads": loads })
+    rbkin_fixtures::chain(&rbkin_fixtures::Chain { lens: lens.to_vec(), angles: angles.to_vec(), density: Some(1.0), gravity, spring, harmonic: false })
 }
 
 /// The energy scale of [`chain`]: m g L of the whole chain (ρ = 1 kg/m) plus ½ k (1 m)² for

@@ -1,0 +1,105 @@
+// The exports of the wasm-bindgen bundles pkg/rbkin-web-webgpu.js and pkg/rbkin-web-webgl.js
+// (crates/rbkin-web/src/web.rs and api.rs; both bundles export the same), as js/rbkin.js
+// uses them. Hand-written: keep in step with the #[wasm_bindgen] items there.
+import type { Report, Simulation } from "./report";
+
+export type Backend = "webgpu" | "webgl2";
+
+/** `new Widget(canvas, scene, options)`: overlay names as booleans, and the rest. */
+export interface WidgetOptions {
+  [overlay: string]: boolean | number | undefined;
+  autoplay?: boolean;
+  /** Scene seconds per second. */
+  speed?: number;
+  /** Seconds per `step()`. */
+  step?: number;
+  /** Start time (s). */
+  time?: number;
+  dark?: boolean;
+}
+
+/** What a widget has selected: a point (`name` is `BODY.P`) or a body. */
+export type Selection = { kind: "point"; name: string; body: string } | { kind: "body"; body: string };
+
+/** One interactive mechanism figure on a canvas. Every method throws once destroyed. */
+export class Widget {
+  constructor(canvas: HTMLCanvasElement, sceneJson: string, options: WidgetOptions);
+  set_scene(sceneJson: string): void;
+  play(): void;
+  pause(): void;
+  playing(): boolean;
+  step(): void;
+  set_time(t: number): void;
+  time(): number;
+  duration(): number;
+  dynamic(): boolean;
+  reset(): void;
+  report(): Report | null;
+  set_overlay(name: string, on: boolean): void;
+  overlays(): Record<string, boolean>;
+  /** Returns the entries that name nothing in the scene. */
+  set_highlight(names: string[]): string[];
+  select(name: string): void;
+  selected(): Selection | null;
+  set_dark(dark: boolean): void;
+  drag_point(name: string, x: number, y: number): number;
+  end_drag(): void;
+  set_view(zoom: number, panX: number, panY: number): void;
+  view(): Float64Array;
+  to_screen(x: number, y: number): Float64Array;
+  to_world(x: number, y: number): Float64Array;
+  frames(): number;
+  frame_times(): Float64Array;
+  gpu_setup_times(): Float64Array;
+  frame_solve_times(): Float64Array;
+  frame_browser_times(): Float64Array;
+  clear_frame_times(): void;
+  __panicForTest(): void;
+  message(): string | undefined;
+  backend(): string | undefined;
+  destroy(): void;
+  free(): void;
+}
+
+export interface AnalyzeOptions {
+  t?: number;
+  event?: string;
+}
+
+export interface SimulateOptions {
+  until?: number;
+  every?: number;
+}
+
+export interface Problem {
+  path: string;
+  message: string;
+}
+
+/** The answer of `check(scene)`. */
+export interface CheckResult {
+  ok: boolean;
+  dof: number | null;
+  title: string | null;
+  problems: Problem[];
+}
+
+/** The functions of the module (the bundle's named exports). */
+export interface Exports {
+  Widget: typeof Widget;
+  /** A report, or null for an event that does not happen; throws Error(message). */
+  analyze(scene: string, opts: AnalyzeOptions): Report | null;
+  check(scene: string): CheckResult;
+  simulate(scene: string, opts: SimulateOptions): Simulation;
+}
+
+/** The glue module as imported: the exports and its default initialiser. */
+export interface Glue extends Exports {
+  default(init: { module_or_path: RequestInfo | URL | Response | BufferSource | WebAssembly.Module | Promise<Response> }): Promise<unknown>;
+}
+
+/** What `bindings()` of js/rbkin.js gives: the exports, which bundle, and its load time. */
+export interface Bindings extends Readonly<Exports> {
+  readonly __backend: Backend;
+  readonly __loadMs: number;
+}
