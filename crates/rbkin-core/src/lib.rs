@@ -36,6 +36,7 @@ pub mod math;
 pub mod midpoint;
 pub mod model;
 pub mod overlay;
+pub mod path;
 pub mod report;
 pub mod scene;
 pub mod shape;
