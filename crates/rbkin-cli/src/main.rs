@@ -36,9 +36,19 @@ enum Cmd {
         /// Time, s.
         #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
         t: f64,
-        /// Solve at the first occurrence of this named event instead of at --t.
-        #[arg(long)]
+        /// Solve at this named event instead of at --t: a scene event (its `occurrence`-th
+        /// crossing in its `direction` after its `after`) or, for a simulated scene, an
+        /// automatic one such as "C slides", "C rolls", "C opens".
+        #[arg(long, conflicts_with = "events")]
         event: Option<String>,
+        /// List every crossing of every event within the scene's duration (time, direction,
+        /// whether it counts), automatic events of a simulation included, instead of a report.
+        #[arg(long)]
+        events: bool,
+        /// List the paths of every number of the report (what events of type `report`,
+        /// `rbkin solve` and `rbkin sweep` can watch), instead of the report.
+        #[arg(long, conflicts_with = "events")]
+        paths: bool,
         /// Also report a point given on the fly: NAME=BODY@X,Y, the point of BODY drawn at
         /// (X, Y) in the scene's length unit (repeatable).
         #[arg(long = "point", value_name = "NAME=BODY@X,Y")]
@@ -161,7 +171,7 @@ fn main() -> ExitCode {
             };
             simulate(&scene, until, dt, every, json, csv, opts)
         }
-        Cmd::Analyze { scene, t, event, points, json } => {
+        Cmd::Analyze { scene, t, event, events, paths, points, json } => {
             let s = match read_scene(&scene) {
                 Ok(s) => s,
                 Err(c) => return c,
@@ -170,11 +180,27 @@ fn main() -> ExitCode {
                 eprintln!("rbkin: --t must be a finite number of seconds");
                 return ExitCode::from(2);
             }
+            let fail = |e: rbkin_core::SolveError| {
+                eprintln!("rbkin: {e}");
+                ExitCode::from(if e.is_bad_input() { 2 } else { 3 })
+            };
+            if events {
+                return match s.event_list() {
+                    Ok(list) => {
+                        print_events(&s, &list, json);
+                        ExitCode::SUCCESS
+                    }
+                    Err(e) => fail(e),
+                };
+            }
             let report = match &event {
                 Some(name) => match s.analyze_event(name) {
                     Ok(Some(r)) => Ok(r),
                     Ok(None) => {
-                        eprintln!("rbkin: event `{name}` does not happen within the scene's duration ({} s)", s.model.duration);
+                        match s.event_miss(name) {
+                            Ok(why) => eprintln!("rbkin: {why}"),
+                            Err(e) => eprintln!("rbkin: event `{name}` does not happen within the scene's duration ({} s); {e}", s.model.duration),
+                        }
                         return ExitCode::from(3);
                     }
                     Err(e) => Err(e),
@@ -183,15 +209,15 @@ fn main() -> ExitCode {
             };
             let report = match report {
                 Ok(r) => r,
-                Err(e @ rbkin_core::SolveError::Unknown { .. }) => {
-                    eprintln!("rbkin: {e}");
-                    return ExitCode::from(2);
-                }
-                Err(e) => {
-                    eprintln!("rbkin: {e}");
-                    return ExitCode::from(3);
-                }
+                Err(e) => return fail(e),
             };
+            if paths {
+                let v = serde_json::to_value(&report).unwrap_or_default();
+                for p in rbkin_core::path::numbers(&v) {
+                    out!("{p}");
+                }
+                return ExitCode::SUCCESS;
+            }
             let mut report = report;
             for p in &points {
                 if let Err(msg) = add_point(&s, &mut report, p) {
@@ -206,6 +232,25 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
+    }
+}
+
+fn print_events(s: &Scene, list: &[rbkin_core::EventCrossing], json: bool) {
+    if json {
+        out!("{}", serde_json::to_string_pretty(list).unwrap_or_default());
+        return;
+    }
+    out!("events in (0, {}] s{}:", s.model.duration, if s.is_dynamic() { " (simulated)" } else { "" });
+    if list.is_empty() {
+        out!("  none");
+    }
+    for e in list {
+        let how = match (e.automatic, e.counts) {
+            (true, _) => "automatic",
+            (false, true) => "counts",
+            (false, false) => "not counted (direction, after or occurrence)",
+        };
+        out!("  t = {:<22} {:<24} {:<8} {how}", format!("{} s", e.t), e.name, e.direction.unwrap_or("-"));
     }
 }
 

@@ -409,3 +409,39 @@ fn output_to_a_closed_pipe_does_not_panic() {
     let o = child.wait_with_output().expect("rbkin ends");
     no_panic(&o);
 }
+
+#[test]
+fn events_lists_every_crossing_and_paths_lists_the_report_numbers() {
+    // The crank turns at 2 rad/s for 5 s: the time event `half` (t = 2.5 s) crosses once,
+    // rising; `never` (t = 99 s) not at all.
+    let mut v = four_bar();
+    v["events"].as_array_mut().expect("events").push(json!({ "name": "half", "quantity": { "type": "time" }, "equals": 2.5 }));
+    let f = scene_file("four-bar-events", &v);
+    let o = rbkin(&["analyze", path_str(&f), "--events", "--json"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let list: Value = serde_json::from_str(&stdout(&o)).expect("JSON list");
+    let half: Vec<&Value> = list.as_array().expect("array").iter().filter(|e| e["name"] == "half").collect();
+    assert_eq!(half.len(), 1, "{list}");
+    assert!((half[0]["t"].as_f64().expect("a value") - 2.5).abs() < 1e-9 && half[0]["direction"] == "rising" && half[0]["counts"] == true, "{list}");
+    assert!(!list.as_array().expect("a value").iter().any(|e| e["name"] == "never"));
+    let text = stdout(&rbkin(&["analyze", path_str(&f), "--events"]));
+    assert!(text.contains("half") && text.contains("rising"), "{text}");
+    let o = rbkin(&["analyze", path_str(&f), "--paths"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let paths = stdout(&o);
+    for p in ["bodies/crank/omega", "points/rocker.C/velocity/x", "joints/C/angle_rate"] {
+        assert!(paths.lines().any(|l| l == p), "{p} not in\n{paths}");
+    }
+}
+
+#[test]
+fn an_event_on_a_bad_report_path_is_bad_input_and_says_where() {
+    let mut v = four_bar();
+    v["events"].as_array_mut().expect("events").push(json!({ "name": "bad", "quantity": { "type": "report", "path": "bodies/nobody/omega" }, "equals": 0 }));
+    let f = scene_file("four-bar-bad-path", &v);
+    let o = rbkin(&["analyze", path_str(&f), "--event", "bad"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("`bodies` has no `nobody`"), "{}", stderr(&o));
+}

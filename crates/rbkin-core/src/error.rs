@@ -140,6 +140,17 @@ pub enum SolveError {
         /// The integrator.
         method: String,
     },
+    /// An event name the scene does not have.
+    #[error("unknown event `{name}` ({known})")]
+    UnknownEvent {
+        /// The name asked for.
+        name: String,
+        /// The names it has, in words.
+        known: String,
+    },
+    /// A report path that does not name a number.
+    #[error(transparent)]
+    Path(#[from] crate::path::PathError),
     /// A query named something the model does not have.
     #[error("unknown {what} `{name}`")]
     Unknown {
@@ -148,4 +159,12 @@ pub enum SolveError {
         /// Its name.
         name: String,
     },
+}
+
+impl SolveError {
+    /// True when the error is the question's fault (a name or path the scene does not have),
+    /// not the mechanism's: the command line's exit code 2 rather than 3.
+    pub fn is_bad_input(&self) -> bool {
+        matches!(self, SolveError::Unknown { .. } | SolveError::UnknownEvent { .. } | SolveError::Path(_))
+    }
 }

@@ -1,11 +1,21 @@
 //! Events: named conditions located in time by root finding.
 //!
-//! An event is the first time after t₀ at which a measured [`Quantity`] crosses a value.
-//! For a driven (kinematic) scene [`find`] scans forward with the kinematic solver and
-//! refines each sign change by bisection-safeguarded secant steps (Illinois) to 1e-12 s.
+//! An event is a time at which a measured [`Quantity`] crosses a value in a given
+//! [`Crossing`] direction: the `occurrence`-th such crossing after time `after` (by default
+//! the first after t = 0). For a driven (kinematic) scene [`scan`] steps forward with the
+//! kinematic solver, its steps sized by the caller from the motion, and refines each sign
+//! change by bisection-safeguarded secant steps (Illinois) to 1e-12 s.
+//!
+//! What counts as a crossing, on every path (the scan here and the simulator's watch):
+//! with g = quantity − value, a rising crossing is g going from below zero to zero or above
+//! it, a falling one from above zero to zero or below it. A quantity that starts exactly at
+//! its value (g(t₀) = 0) has not crossed at t₀, and its departure does not count: its first
+//! crossing is its first return to the value. A touch (g reaching zero and turning back)
+//! counts once, in the direction it came from.
 
 use crate::math::Vec2;
 use crate::model::{BodyId, Frame, PointRef};
+use crate::spec::Crossing;
 
 /// Something measurable at an instant (SI).
 #[derive(Clone, Debug, PartialEq)]
@@ -16,6 +26,13 @@ pub enum Quantity {
     Angle(BodyId),
     /// ω of a body.
     Omega(BodyId),
+    /// α of a body.
+    Alpha(BodyId),
+    /// w · a_P.
+    Acceleration { point: PointRef, axis: Vec2 },
+    /// A number of the report, by path ([`crate::path`]); measured on the report of the
+    /// instant, not on the frames.
+    Report(String),
     /// w · r_P.
     Position { point: PointRef, axis: Vec2 },
     /// w · (v_P − v_Q).
@@ -28,12 +45,31 @@ pub enum Quantity {
 }
 
 impl Quantity {
-    /// Evaluates the quantity from body frames (with velocities) at time t.
+    /// True when the quantity is read from the report of the instant ([`Quantity::Report`]).
+    pub fn needs_report(&self) -> bool {
+        matches!(self, Quantity::Report(_))
+    }
+
+    /// Evaluates the quantity from body frames (with velocities, and accelerations for
+    /// [`Quantity::Alpha`] and [`Quantity::Acceleration`]) at time t; `report` gives the JSON
+    /// report of the instant for [`Quantity::Report`] (called only then).
+    pub fn measure_with<E: From<crate::path::PathError>>(&self, f: &[Frame], t: f64, report: impl FnOnce() -> Result<serde_json::Value, E>) -> Result<f64, E> {
+        match self {
+            Quantity::Report(path) => Ok(crate::path::value(&report()?, path)?),
+            q => Ok(q.measure(f, t)),
+        }
+    }
+
+    /// Evaluates the quantity from body frames (with velocities) at time t. A
+    /// [`Quantity::Report`] reads as NaN here: use [`Quantity::measure_with`].
     pub fn measure(&self, f: &[Frame], t: f64) -> f64 {
         match self {
             Quantity::Time => t,
             Quantity::Angle(b) => f[b.0].phi,
             Quantity::Omega(b) => f[b.0].omega,
+            Quantity::Alpha(b) => f[b.0].alpha,
+            Quantity::Acceleration { point, axis } => axis.dot(&f[point.body.0].acc(point.local)),
+            Quantity::Report(_) => f64::NAN,
             Quantity::Position { point, axis } => axis.dot(&f[point.body.0].pos(point.local)),
             Quantity::Velocity { point, axis, relative_to } => {
                 let v = f[point.body.0].vel(point.local);
@@ -63,7 +99,12 @@ pub struct Event {
     /// The value it crosses (SI).
     pub equals: f64,
     /// Which crossings count.
-    pub direction: crate::spec::Crossing,
+    pub direction: Crossing,
+    /// The counted crossing that is the event (1: the first); in a simulation it acts at
+    /// this one and every later one.
+    pub occurrence: u32,
+    /// Crossings at or before this time do not count, s.
+    pub after: f64,
     /// What it does in a simulation.
     pub actions: Vec<Action>,
 }
@@ -95,26 +136,75 @@ pub enum Action {
     },
 }
 
-/// The first root of `g` in (t0, t1], scanning with `steps` equal intervals and refining a
-/// sign change to `tol` seconds. `g` may fail (an unsolvable instant); the error is passed on.
-pub fn find<E>(mut g: impl FnMut(f64) -> Result<f64, E>, t0: f64, t1: f64, steps: usize, tol: f64) -> Result<Option<f64>, E> {
-    let steps = steps.max(1);
-    let h = (t1 - t0) / steps as f64;
+/// True when g going from `a` to `b` is a crossing in direction `dir` (see the module
+/// documentation).
+pub fn crosses(dir: Crossing, a: f64, b: f64) -> bool {
+    match dir {
+        Crossing::Any => (a < 0.0 && b >= 0.0) || (a > 0.0 && b <= 0.0),
+        Crossing::Rising => a < 0.0 && b >= 0.0,
+        Crossing::Falling => a > 0.0 && b <= 0.0,
+    }
+}
+
+/// What a [`scan`] saw: the crossings it located (time, and `Rising` or `Falling`), and the
+/// range of g over the instants it evaluated.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Scan {
+    /// Located crossings in time order.
+    pub crossings: Vec<(f64, Crossing)>,
+    /// Least g seen.
+    pub min: f64,
+    /// Greatest g seen.
+    pub max: f64,
+    /// Where the scan ended (t1, or the crossing it stopped at).
+    pub end: f64,
+}
+
+/// Scans g over (t0, t1] with steps `step(t)` (the caller sizes them from the motion at t),
+/// locating every crossing in direction `dir` to `tol` seconds; after each one `stop(t, d)`
+/// says whether to end the scan there. `g` may fail (an unsolvable instant); the error is
+/// passed on.
+pub fn scan<E>(
+    mut g: impl FnMut(f64) -> Result<f64, E>,
+    mut step: impl FnMut(f64) -> f64,
+    t0: f64,
+    t1: f64,
+    dir: Crossing,
+    tol: f64,
+    mut stop: impl FnMut(f64, Crossing) -> bool,
+) -> Result<Scan, E> {
     let mut a = t0;
     let mut ga = g(a)?;
-    for k in 1..=steps {
-        let b = t0 + h * k as f64;
+    let mut out = Scan { crossings: Vec::new(), min: ga, max: ga, end: t1 };
+    let span = t1 - t0;
+    while a < t1 {
+        // At least 1e-6 of the window a step, so a scan always ends.
+        let h = step(a).clamp(span * 1e-6, span);
+        let b = if a + h >= t1 - 1e-9 * h { t1 } else { a + h };
         let gb = g(b)?;
-        if gb == 0.0 {
-            return Ok(Some(b));
-        }
-        if ga != 0.0 && ga.signum() != gb.signum() {
-            return refine(&mut g, a, ga, b, gb, tol).map(Some);
+        out.min = out.min.min(gb);
+        out.max = out.max.max(gb);
+        if crosses(dir, ga, gb) {
+            let sense = if ga < 0.0 { Crossing::Rising } else { Crossing::Falling };
+            let tc = if gb == 0.0 { b } else { refine(&mut g, a, ga, b, gb, tol)? };
+            out.crossings.push((tc, sense));
+            if stop(tc, sense) {
+                out.end = tc;
+                return Ok(out);
+            }
         }
         a = b;
         ga = gb;
     }
-    Ok(None)
+    Ok(out)
+}
+
+/// The first root of `g` in (t0, t1] in either direction, scanning with `steps` equal
+/// intervals and refining a sign change to `tol` seconds.
+pub fn find<E>(g: impl FnMut(f64) -> Result<f64, E>, t0: f64, t1: f64, steps: usize, tol: f64) -> Result<Option<f64>, E> {
+    let h = (t1 - t0) / steps.max(1) as f64;
+    let s = scan(g, |_| h, t0, t1, Crossing::Any, tol, |_, _| true)?;
+    Ok(s.crossings.first().map(|c| c.0))
 }
 
 /// Illinois (modified regula falsi) on a bracket [a, b] with g(a)·g(b) < 0.

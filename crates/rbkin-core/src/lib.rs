@@ -84,31 +84,26 @@ impl Scene {
     }
 
     /// Simulates a dynamic scene from t = 0 to `t` or to the first occurrence of event
-    /// `stop_at` (after its own actions), every event acting on the way. Returns the state and
-    /// its report (built with the masses and contact regimes of that moment), or `None` when
-    /// `stop_at` does not happen.
+    /// `stop_at` (a scene event, or an automatic one such as `"C opens"`; after its own
+    /// actions), every event acting on the way. Returns the state and its report (built with
+    /// the masses and contact regimes of that moment), or `None` when `stop_at` does not
+    /// happen.
     fn simulate_to(&self, t: f64, stop_at: Option<&str>) -> Result<(State, Option<Report>), SolveError> {
         if t < 0.0 {
             return Err(SolveError::Unknown { what: "time (a dynamic scene runs forward from t = 0)".into(), name: t.to_string() });
         }
-        let mut m = self.model.clone();
-        if let Some(name) = stop_at {
-            for e in &mut m.events {
-                if e.name == name {
-                    e.actions.push(event::Action::Stop);
-                }
-            }
-        }
-        let mut sim = simulate::Simulator::new(&m, Default::default())?;
+        let m = &self.model;
+        let mut sim = simulate::Simulator::new(m, Default::default())?;
+        sim.stop_after = stop_at.map(str::to_string);
         sim.advance(t)?;
         let mut s = sim.state()?;
         s.dof = self.structure.dof;
         if stop_at.is_some() && !sim.events.iter().any(|e| Some(e.name.as_str()) == stop_at) {
             return Ok((s, None));
         }
-        let mut r = report::build(&m, &self.structure, &s);
+        let mut r = report::build(m, &self.structure, &s);
         r.warnings.clear();
-        r.kinetics = Some(report::kinetics(&m, &s, sim.kinetics())?);
+        r.kinetics = Some(report::kinetics(m, &s, sim.kinetics())?);
         if stop_at.is_none() && sim.stopped && s.t < t {
             let by = sim.events.last().map(|e| e.name.clone()).unwrap_or_default();
             r.warnings.push(format!("the simulation stops at event `{by}` at t = {} s, before the requested t = {t} s; this is the state there", s.t));
@@ -142,8 +137,10 @@ impl Scene {
         Ok(r)
     }
 
-    /// The report at the first occurrence of event `name` within the scene's duration
-    /// (after the event's own actions for a dynamic scene), or `None`.
+    /// The report at event `name` within the scene's duration (its `occurrence`-th crossing
+    /// after its `after`; after the event's own actions for a dynamic scene), or `None`.
+    /// A dynamic scene's automatic events (`"C slides"`, `"C rolls"`, `"C opens"`,
+    /// `"C closes"`, `"C bounces"` for a contact C) can be named too.
     pub fn analyze_event(&self, name: &str) -> Result<Option<Report>, SolveError> {
         if self.is_dynamic() {
             self.check_event(name)?;
@@ -155,40 +152,200 @@ impl Scene {
         }
     }
 
-    fn check_event(&self, name: &str) -> Result<&event::Event, SolveError> {
-        self.model.events.iter().find(|e| e.name == name).ok_or_else(|| SolveError::Unknown { what: "event".into(), name: name.into() })
+    /// The names of the automatic events a simulation of this scene can have: per contact
+    /// with friction, `slides` and `rolls`; per one-sided contact, `opens`, `closes` and
+    /// `bounces`.
+    pub fn automatic_events(&self) -> Vec<String> {
+        use constraint::ConstraintKind as K;
+        let mut out = Vec::new();
+        for c in &self.model.constraints {
+            let (friction, unilateral) = match &c.kind {
+                K::RollingLine(r) => (r.friction.is_some(), r.unilateral.is_some()),
+                K::PinInSlot(p) => (false, p.unilateral.is_some()),
+                _ => (false, false),
+            };
+            if friction {
+                out.extend(["slides", "rolls"].map(|w| format!("{} {w}", c.name)));
+            }
+            if unilateral {
+                out.extend(["opens", "closes", "bounces"].map(|w| format!("{} {w}", c.name)));
+            }
+        }
+        out
     }
 
-    /// The first time in (0, duration] at which event `name` happens, with the state there.
-    /// Driven scenes are scanned kinematically; dynamic ones are simulated with every event
-    /// acting, and the state is the one after the named event's own actions.
+    fn check_event(&self, name: &str) -> Result<Option<&event::Event>, SolveError> {
+        if let Some(e) = self.model.events.iter().find(|e| e.name == name) {
+            return Ok(Some(e));
+        }
+        if self.is_dynamic() && self.automatic_events().iter().any(|a| a == name) {
+            return Ok(None);
+        }
+        let mut known: Vec<String> = self.model.events.iter().map(|e| format!("`{}`", e.name)).collect();
+        if self.is_dynamic() {
+            known.extend(self.automatic_events().iter().map(|a| format!("`{a}`")));
+        }
+        let known = if known.is_empty() { "the scene has none".to_string() } else { format!("known: {}", known.join(", ")) };
+        Err(SolveError::UnknownEvent { name: name.into(), known })
+    }
+
+    /// The step of an event scan of a driven scene from state `s`: at most 1/400 of the
+    /// window, and short enough that no body turns by more than 0.05 rad and no body's frame
+    /// moves by more than 1 % of the mechanism's size in one step, so that a crossing the
+    /// motion makes is not stepped over for want of samples.
+    fn scan_step(&self, s: &State, span: f64, size: f64) -> f64 {
+        let mut h = span / 400.0;
+        for (v, a) in s.qd.chunks(3).zip(s.qdd.chunks(3)) {
+            let (w, al) = (v[2].abs(), a[2].abs());
+            if w > 0.0 {
+                h = h.min(0.05 / w);
+            }
+            if al > 0.0 {
+                h = h.min((0.1 / al).sqrt());
+            }
+            let speed = v[0].hypot(v[1]);
+            if speed > 0.0 && size > 0.0 {
+                h = h.min(0.01 * size / speed);
+            }
+        }
+        h
+    }
+
+    /// Scans a driven scene over (t0, t1] for the crossings of event `ev`, stopping when
+    /// `stop(t, direction)` says so.
+    fn scan_event(&self, ev: &event::Event, t0: f64, t1: f64, stop: impl FnMut(f64, spec::Crossing) -> bool) -> Result<event::Scan, SolveError> {
+        let mut k = Kinematics::new(&self.model, SolveOptions::default());
+        let s0 = self.initial_state()?;
+        let s0 = if t0 == 0.0 { s0 } else { k.advance(&s0, t0)? };
+        let nb = self.model.bodies.len();
+        let (lo, hi) = self.model.extent(&s0.frames(nb));
+        let size = (hi - lo).norm();
+        let size = if size.is_finite() { size } else { 0.0 };
+        let span = t1 - t0;
+        let next = std::cell::Cell::new(self.scan_step(&s0, span, size));
+        let mut last = s0;
+        event::scan(
+            |t| {
+                let s = k.advance(&last, t)?;
+                next.set(self.scan_step(&s, span, size));
+                let g = ev.quantity.measure_with(&s.frames(nb), t, || -> Result<serde_json::Value, SolveError> {
+                    serde_json::to_value(self.report(&s)?).map_err(|e| SolveError::NotFinite { t, what: e.to_string() })
+                })? - ev.equals;
+                last = s;
+                Ok::<f64, SolveError>(g)
+            },
+            |_| next.get(),
+            t0,
+            t1,
+            ev.direction,
+            1e-12,
+            stop,
+        )
+    }
+
+    /// The time of event `name` within the scene's duration (its `occurrence`-th crossing in
+    /// its direction after its `after`), with the state there. Driven scenes are scanned
+    /// kinematically; dynamic ones are simulated with every event acting, and the state is
+    /// the one after the named event's own actions.
     pub fn find_event(&self, name: &str) -> Result<Option<State>, SolveError> {
         let ev = self.check_event(name)?;
         if self.is_dynamic() {
             let (s, r) = self.simulate_to(self.model.duration, Some(name))?;
             return Ok(r.map(|_| s));
         }
-        let mut k = Kinematics::new(&self.model, SolveOptions::default());
-        let s0 = k.solve_at(self.model.q0.clone(), &self.model.qd0, 0.0)?;
-        let nb = self.model.bodies.len();
-        let mut last = s0.clone();
-        let found = event::find(
-            |t| {
-                let s = k.advance(&last, t)?;
-                let g = ev.quantity.measure(&s.frames(nb), t) - ev.equals;
-                last = s;
-                Ok::<f64, SolveError>(g)
-            },
-            0.0,
-            self.model.duration,
-            400,
-            1e-12,
-        )?;
-        match found {
-            Some(t) => Ok(Some(self.solve(t)?)),
+        let Some(ev) = ev else { return Ok(None) };
+        let t0 = ev.after.min(self.model.duration);
+        let mut seen = 0;
+        let scan = self.scan_event(ev, t0, self.model.duration, |_, _| {
+            seen += 1;
+            seen >= ev.occurrence
+        })?;
+        match scan.crossings.get(ev.occurrence as usize - 1) {
+            Some(c) => Ok(Some(self.solve(c.0)?)),
             None => Ok(None),
         }
     }
+
+    /// Why event `name` did not happen: its window, and for a driven scene the range its
+    /// quantity took there and the crossings it made, in words.
+    pub fn event_miss(&self, name: &str) -> Result<String, SolveError> {
+        let ev = self.check_event(name)?;
+        let d = self.model.duration;
+        let Some(ev) = ev.filter(|_| !self.is_dynamic()) else {
+            return Ok(format!("event `{name}` does not happen in the simulation up to the scene's duration ({d} s)"));
+        };
+        let t0 = ev.after.min(d);
+        let all = event::Event { direction: spec::Crossing::Any, ..ev.clone() };
+        let scan = self.scan_event(&all, t0, d, |_, _| false)?;
+        let counted = scan.crossings.iter().filter(|c| ev.direction == spec::Crossing::Any || c.1 == ev.direction).count();
+        let dir = match ev.direction {
+            spec::Crossing::Any => "",
+            spec::Crossing::Rising => " rising",
+            spec::Crossing::Falling => " falling",
+        };
+        let nth = if ev.occurrence > 1 { format!(" (occurrence {} wanted)", ev.occurrence) } else { String::new() };
+        Ok(format!(
+            "event `{name}` does not happen in ({t0}, {d}] s{nth}: its quantity minus its value ranged over [{:.6e}, {:.6e}] there, with {counted}{dir} crossing(s) of {} in all",
+            scan.min,
+            scan.max,
+            scan.crossings.len()
+        ))
+    }
+
+    /// Every crossing of every event in the scene's duration, in time order: for a driven
+    /// scene each scene event's crossings (in either direction, marked as counted or not by
+    /// its direction, `after` and `occurrence`); for a dynamic scene the events that happened
+    /// in a simulation to the duration, automatic ones included.
+    pub fn event_list(&self) -> Result<Vec<EventCrossing>, SolveError> {
+        let d = self.model.duration;
+        let mut out = Vec::new();
+        if self.is_dynamic() {
+            let mut sim = simulate::Simulator::new(&self.model, Default::default())?;
+            sim.advance(d)?;
+            for r in &sim.events {
+                let scene = self.model.events.iter().any(|e| e.name == r.name);
+                out.push(EventCrossing { name: r.name.clone(), t: r.t, direction: r.direction, automatic: !scene, counts: true });
+            }
+            return Ok(out);
+        }
+        for ev in &self.model.events {
+            let all = event::Event { direction: spec::Crossing::Any, ..ev.clone() };
+            let scan = self.scan_event(&all, 0.0, d, |_, _| false)?;
+            let mut n = 0;
+            for (t, dir) in scan.crossings {
+                let counts = t > ev.after && (ev.direction == spec::Crossing::Any || dir == ev.direction) && {
+                    n += 1;
+                    n >= ev.occurrence
+                };
+                out.push(EventCrossing {
+                    name: ev.name.clone(),
+                    t,
+                    direction: Some(if dir == spec::Crossing::Rising { "rising" } else { "falling" }),
+                    automatic: false,
+                    counts,
+                });
+            }
+        }
+        out.sort_by(|a, b| a.t.total_cmp(&b.t));
+        Ok(out)
+    }
+}
+
+/// One crossing of an event (`rbkin analyze --events`).
+#[derive(Clone, Debug, serde::Serialize, schemars::JsonSchema)]
+pub struct EventCrossing {
+    /// Event name.
+    pub name: String,
+    /// Time, s.
+    pub t: f64,
+    /// `rising` (from below the value to it or above) or `falling`; `null` where none was
+    /// located.
+    pub direction: Option<&'static str>,
+    /// An automatic event of a simulation (a contact sliding, rolling, opening, closing).
+    pub automatic: bool,
+    /// The crossing is the event or a later one it acts at (its direction, `after` and
+    /// `occurrence` allow it): a crossing of the wrong direction is listed, not counted.
+    pub counts: bool,
 }
 
 /// A finished run: what `rbkin simulate` prints (as text, JSON or CSV) and what the

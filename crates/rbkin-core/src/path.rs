@@ -17,7 +17,7 @@
 use serde_json::Value;
 
 /// A path that does not name a number of the report.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error, serde::Serialize)]
 #[error("report path `{path}`: {message}")]
 pub struct PathError {
     /// The path as given.
@@ -200,30 +200,30 @@ mod tests {
     #[test]
     fn paths_reach_numbers_by_key_name_and_component() {
         let r = sample();
-        assert_eq!(value(&r, "t").unwrap(), 0.5);
-        assert_eq!(value(&r, "/bodies/AB/omega").unwrap(), 2.0);
-        assert_eq!(value(&r, "bodies/AB/velocity/norm").unwrap(), 5.0);
-        assert_eq!(value(&r, "points/AB.B/velocity/y").unwrap(), -4.0);
-        assert_eq!(value(&r, "points/AB.B/velocity/1").unwrap(), -4.0);
-        assert!((value(&r, "points/AB.B/velocity/angle").unwrap() - (-4f64).atan2(3.0)).abs() < 1e-15);
-        assert_eq!(value(&r, "ics/ground,AB/position/x").unwrap(), 1.0);
-        assert_eq!(value(&r, "kinetics/reactions/A/force/y").unwrap(), 6.0);
-        assert_eq!(value(&r, "kinetics/reactions/1/force/x").unwrap(), 7.0);
-        assert_eq!(value(&r, "kinetics/reactions/B~12/force/x").unwrap(), 7.0);
+        assert_eq!(value(&r, "t").expect("a value"), 0.5);
+        assert_eq!(value(&r, "/bodies/AB/omega").expect("a value"), 2.0);
+        assert_eq!(value(&r, "bodies/AB/velocity/norm").expect("a value"), 5.0);
+        assert_eq!(value(&r, "points/AB.B/velocity/y").expect("a value"), -4.0);
+        assert_eq!(value(&r, "points/AB.B/velocity/1").expect("a value"), -4.0);
+        assert!((value(&r, "points/AB.B/velocity/angle").expect("a value") - (-4f64).atan2(3.0)).abs() < 1e-15);
+        assert_eq!(value(&r, "ics/ground,AB/position/x").expect("a value"), 1.0);
+        assert_eq!(value(&r, "kinetics/reactions/A/force/y").expect("a value"), 6.0);
+        assert_eq!(value(&r, "kinetics/reactions/1/force/x").expect("a value"), 7.0);
+        assert_eq!(value(&r, "kinetics/reactions/B~12/force/x").expect("a value"), 7.0);
     }
 
     #[test]
     fn a_wrong_path_says_where_it_stops_fitting() {
         let r = sample();
-        let e = value(&r, "bodies/CD/omega").unwrap_err();
+        let e = value(&r, "bodies/CD/omega").expect_err("an error");
         assert!(e.message.contains("`bodies` has no `CD`") && e.message.contains("`AB`"), "{e}");
-        let e = value(&r, "bodies/AB/velocity").unwrap_err();
+        let e = value(&r, "bodies/AB/velocity").expect_err("an error");
         assert!(e.message.contains("vector"), "{e}");
-        let e = value(&r, "bodies/AB/ic").unwrap_err();
+        let e = value(&r, "bodies/AB/ic").expect_err("an error");
         assert!(e.message.contains("null"), "{e}");
-        let e = value(&r, "kinetics/reactions/C/force/x").unwrap_err();
+        let e = value(&r, "kinetics/reactions/C/force/x").expect_err("an error");
         assert!(e.message.contains("`A`") && e.message.contains("`B/2`"), "{e}");
-        let e = value(&r, "bodies/AB/omega/x").unwrap_err();
+        let e = value(&r, "bodies/AB/omega/x").expect_err("an error");
         assert!(e.message.contains("nothing can follow"), "{e}");
         assert!(value(&r, "").is_err());
     }

@@ -31,6 +31,8 @@ pub struct Report {
     pub ics: Vec<IcReport>,
     /// Relative motion of each pair of named points of a body (v_B/A, a_B/A split).
     pub relative: Vec<RelativeReport>,
+    /// Joint coordinates: each joint's travel, relative turn and contact, with their rates.
+    pub joints: Vec<JointReport>,
     /// Forces: reactions, driver efforts, contact forces, energy and momentum (scenes with
     /// masses).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -295,6 +297,118 @@ pub struct IcReport {
     pub check: Option<f64>,
 }
 
+/// The relative motion at one joint (weld and cord entries carry only their names).
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct JointReport {
+    /// Joint name.
+    pub joint: String,
+    /// `pin`, `slider`, `pin_in_slot`, `rolling`, `gear`, `weld` or `cord`.
+    #[serde(rename = "type")]
+    pub kind: &'static str,
+    /// The two bodies: the first moves relative to the second (the sliding point's body and
+    /// the guide's; the pin's `a` and `b`; the wheel and what it rolls on).
+    pub bodies: [String; 2],
+    /// Sliders, pins in slots and a wheel's centre rolling on a line: travel along the guide.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub travel: Option<TravelReport>,
+    /// Pins and pins in slots: the first body's angle relative to the second, from the
+    /// drawn pose (counter-clockwise positive), rad.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub angle: Option<f64>,
+    /// Its rate ω₁ − ω₂, rad/s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub angle_rate: Option<f64>,
+    /// Its acceleration α₁ − α₂, rad/s².
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub angle_acceleration: Option<f64>,
+    /// Rolling pairs and gears: the contact (pitch) point.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact: Option<ContactPointReport>,
+}
+
+/// Travel s of a point P (of the first body) along a guide line of the second body, from
+/// its drawn place, positive along the guide's direction as the scene gives it; P′ is the
+/// guide body's material point where P is: a_P = a_P′ + a_rel + 2 ω k × v_rel, with ω the
+/// guide body's angular velocity.
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct TravelReport {
+    /// s, m.
+    pub s: f64,
+    /// ṡ, m/s.
+    pub rate: f64,
+    /// s̈, m/s².
+    pub acceleration: f64,
+    /// P, world, m.
+    pub point: [f64; 2],
+    /// The guide's unit direction, world.
+    pub direction: [f64; 2],
+    /// v_rel = ṡ u, velocity of P relative to the guide body, m/s.
+    pub relative_velocity: [f64; 2],
+    /// a_P, m/s².
+    pub acceleration_point: [f64; 2],
+    /// a_P′, acceleration of the guide body's point at P, m/s².
+    pub acceleration_carried: [f64; 2],
+    /// a_rel = s̈ u, m/s².
+    pub acceleration_relative: [f64; 2],
+    /// 2 ω k × v_rel, the Coriolis term, m/s².
+    pub acceleration_coriolis: [f64; 2],
+}
+
+/// The contact point X of a rolling pair or gear mesh.
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct ContactPointReport {
+    /// X, world, m.
+    pub point: [f64; 2],
+    /// Unit tangent, world (the line's direction for a wheel on a line; k × n for circles,
+    /// n pointing from the second circle's centre toward the first's).
+    pub tangent: [f64; 2],
+    /// Velocity of the first body's material point at X, m/s (the pitch-line velocity of a
+    /// gear on a fixed axle).
+    pub velocity: [f64; 2],
+    /// Slip: t · (V₁(X) − V₂(X)), m/s (zero while it rolls).
+    pub slip_velocity: f64,
+}
+
+/// The joints section of a state: frames now and as drawn.
+fn joint_reports(model: &Model, frames: &[Frame]) -> Vec<JointReport> {
+    let drawn = State { t: 0.0, q: model.q0.clone(), qd: Vec::new(), qdd: Vec::new(), dof: 0 }.frames(model.bodies.len());
+    model
+        .constraints
+        .iter()
+        .filter(|c| !c.kind.is_driver())
+        .map(|c| {
+            let m = c.kind.motion(frames, &drawn);
+            let (a, b) = c.kind.bodies();
+            JointReport {
+                joint: c.name.clone(),
+                kind: c.kind.type_name(),
+                bodies: [model.body(a).name.clone(), model.body(b).name.clone()],
+                travel: m.sliding.map(|s| TravelReport {
+                    s: s.s,
+                    rate: s.rate,
+                    acceleration: s.acceleration,
+                    point: arr(s.point),
+                    direction: arr(s.direction),
+                    relative_velocity: arr(s.v_rel),
+                    acceleration_point: arr(s.a_point),
+                    acceleration_carried: arr(s.a_carried),
+                    acceleration_relative: arr(s.a_rel),
+                    acceleration_coriolis: arr(s.coriolis),
+                }),
+                angle: m.turn.map(|t| t[0]),
+                angle_rate: m.turn.map(|t| t[1]),
+                angle_acceleration: m.turn.map(|t| t[2]),
+                contact: m.contact.map(|c| ContactPointReport {
+                    point: arr(c.point),
+                    tangent: arr(c.tangent),
+                    velocity: arr(c.velocity),
+                    slip_velocity: c.slip,
+                }),
+            }
+        })
+        .collect()
+}
+
 /// Motion of point B relative to point A of the same body.
 #[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct RelativeReport {
@@ -415,6 +529,7 @@ pub fn build(model: &Model, structure: &Structure, s: &State) -> Report {
         points,
         ics,
         relative: relative_reports,
+        joints: joint_reports(model, &frames),
         kinetics: None,
         warnings,
     }

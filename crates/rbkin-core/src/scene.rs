@@ -869,7 +869,12 @@ impl Builder {
     }
 
     fn event(&mut self, path: &str, e: &EventSpec) {
-        self.name_ok(&format!("{path}.name"), &e.name, "event");
+        // Any name: an event is named only as a whole (never as `body.point`).
+        if e.name.is_empty() {
+            self.err(format!("{path}.name"), "event name is empty");
+        } else if e.name.len() > 64 {
+            self.err(format!("{path}.name"), "event name is longer than 64 characters");
+        }
         if self.events.iter().any(|x| x.name == e.name) {
             self.err(format!("{path}.name"), format!("duplicate event name `{}`", e.name));
         }
@@ -886,6 +891,18 @@ impl Builder {
             QuantitySpec::Time => (Some(Quantity::Time), 1.0),
             QuantitySpec::Angle { body: b } => (body(self, b).map(Quantity::Angle), self.ang),
             QuantitySpec::Omega { body: b } => (body(self, b).map(Quantity::Omega), self.ang),
+            QuantitySpec::Alpha { body: b } => (body(self, b).map(Quantity::Alpha), self.ang),
+            QuantitySpec::Acceleration { point, axis: a } => {
+                (self.point(&format!("{qp}.point"), point).map(|p| Quantity::Acceleration { point: p, axis: axis(a) }), self.len)
+            }
+            QuantitySpec::Report { path: rp } => {
+                if rp.trim_matches('/').is_empty() {
+                    self.err(format!("{qp}.path"), "the report path is empty; name a number of the report, e.g. `bodies/AB/omega`");
+                    (None, 1.0)
+                } else {
+                    (Some(Quantity::Report(rp.clone())), 1.0)
+                }
+            }
             QuantitySpec::Position { point, axis: a } => {
                 (self.point(&format!("{qp}.point"), point).map(|p| Quantity::Position { point: p, axis: axis(a) }), self.len)
             }
@@ -961,8 +978,16 @@ impl Builder {
                 }
             }
         }
+        let occurrence = e.occurrence.unwrap_or(1);
+        if occurrence == 0 {
+            self.err(format!("{path}.occurrence"), "occurrence counts from 1 (the first crossing)");
+        }
+        let after = e.after.map(|a| self.num(&format!("{path}.after"), a, 1.0)).unwrap_or(0.0);
+        if after < 0.0 {
+            self.err(format!("{path}.after"), "`after` is a time from the start, s (not negative)");
+        }
         if let Some(quantity) = quantity {
-            self.events.push(Event { name: e.name.clone(), quantity, equals, direction: e.direction, actions });
+            self.events.push(Event { name: e.name.clone(), quantity, equals, direction: e.direction, occurrence: occurrence.max(1), after, actions });
         }
     }
 

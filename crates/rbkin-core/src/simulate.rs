@@ -97,6 +97,11 @@ pub struct EventRecord {
     pub impulses: Vec<(String, [f64; 2])>,
     /// For impacts: the momentum account, else `null`.
     pub impact: Option<ImpactRecord>,
+    /// How the event's function crossed zero: `rising` or `falling` (for a contact's
+    /// automatic event, the function of its regime: the friction margin or the normal force
+    /// falling through zero, the gap closing), or `null` where none was located.
+    #[schemars(extend("enum" = ["rising", "falling", null]))]
+    pub direction: Option<&'static str>,
 }
 
 /// The momentum account of an impact (positions do not change during it).
@@ -262,7 +267,17 @@ pub struct Simulator<'m> {
     pub events: Vec<EventRecord>,
     /// True once a stop action has run.
     pub stopped: bool,
+    /// Stop after the first event (scene or automatic, such as `"C opens"`) of this name
+    /// has happened and acted.
+    pub stop_after: Option<String>,
     skip: Vec<bool>,
+    /// Counted crossings of each scene event so far (those after its `after`).
+    counts: Vec<u32>,
+    /// The scene's events measure accelerations or the report: event values need a solved
+    /// state (and the structure, for the report).
+    event_state: Option<Option<crate::Structure>>,
+    /// Direction of the crossing being fired.
+    firing: Option<Crossing>,
     /// After a bounce, the next substep is kept within the rebound's rise (half its flight),
     /// so a landing cannot hide inside the substep during which the slot is not watched.
     h_cap: Option<f64>,
@@ -359,7 +374,17 @@ impl<'m> Simulator<'m> {
             max_violation: 0.0,
             events: Vec::new(),
             stopped: false,
+            stop_after: None,
             skip: vec![false; nev],
+            counts: vec![0; model.events.len()],
+            event_state: if model.events.iter().any(|e| e.quantity.needs_report()) {
+                Some(crate::kinematics::structure(model, &model.q0).ok())
+            } else if model.events.iter().any(|e| matches!(e.quantity, crate::event::Quantity::Alpha(_) | crate::event::Quantity::Acceleration { .. })) {
+                Some(None)
+            } else {
+                None
+            },
+            firing: None,
             h_cap: None,
             stats: SimStats::default(),
             watch: !model.events.is_empty()
@@ -611,8 +636,37 @@ impl<'m> Simulator<'m> {
     /// normal force while closed (or its gap while open).
     fn event_values(&mut self) -> Result<Vec<f64>, SolveError> {
         let model = self.model();
-        let f = self.kin.frames(&self.q, &self.qd);
-        let mut g: Vec<f64> = model.events.iter().map(|e| e.quantity.measure(&f, self.t) - e.equals).collect();
+        let (f, mut g) = match self.event_state.clone() {
+            None => {
+                let f = self.kin.frames(&self.q, &self.qd);
+                let g: Vec<f64> = model.events.iter().map(|e| e.quantity.measure(&f, self.t) - e.equals).collect();
+                (f, g)
+            }
+            Some(structure) => {
+                let st = self.state()?;
+                let f = st.frames(model.bodies.len());
+                let mut json: Option<serde_json::Value> = None;
+                let mut g = Vec::with_capacity(model.events.len());
+                for e in &model.events {
+                    let v = e.quantity.measure_with(&f, self.t, || -> Result<serde_json::Value, SolveError> {
+                        if json.is_none() {
+                            let mut r = crate::report::build(
+                                model,
+                                structure
+                                    .as_ref()
+                                    .ok_or_else(|| SolveError::Unknown { what: "structure of the drawn pose".into(), name: "(not determined)".into() })?,
+                                &st,
+                            );
+                            r.kinetics = Some(crate::report::kinetics(model, &st, &mut self.kin)?);
+                            json = Some(serde_json::to_value(&r).map_err(|e| SolveError::NotFinite { t: st.t, what: e.to_string() })?);
+                        }
+                        Ok(json.clone().unwrap_or_default())
+                    })?;
+                    g.push(v - e.equals);
+                }
+                (self.kin.frames(&self.q, &self.qd), g)
+            }
+        };
         let need_forces = model.constraints.iter().any(|c| match &c.kind {
             ConstraintKind::RollingLine(r) => r.friction.is_some() || r.unilateral.is_some(),
             ConstraintKind::PinInSlot(p) => p.unilateral.is_some(),
@@ -688,27 +742,49 @@ impl<'m> Simulator<'m> {
             let mut residual = self.project()?;
             if self.watch {
                 let g1 = self.event_values()?;
-                // The first crossing in (t0, t1].
-                let mut first: Option<(usize, f64)> = None;
+                // The first crossing in (t0, t1] that acts; the scene events' crossings that
+                // do not act yet (before their `after`, or before their `occurrence`) and
+                // come before it are counted.
+                let nev = self.model().events.len();
+                let mut first: Option<(usize, f64, Crossing)> = None;
+                let mut passed: Vec<(usize, f64)> = Vec::new();
                 for (k, (a, b)) in g0.iter().zip(&g1).enumerate() {
                     if self.skip[k] {
                         continue;
                     }
-                    let dir = if k < self.model().events.len() { self.model().events[k].direction } else { Crossing::Falling };
-                    let crossed = match dir {
-                        Crossing::Any => (*a < 0.0 && *b >= 0.0) || (*a > 0.0 && *b <= 0.0),
-                        Crossing::Rising => *a < 0.0 && *b >= 0.0,
-                        Crossing::Falling => *a > 0.0 && *b <= 0.0,
-                    };
-                    if crossed {
+                    let dir = if k < nev { self.model().events[k].direction } else { Crossing::Falling };
+                    if crate::event::crosses(dir, *a, *b) {
                         let tk = self.locate(t0, h, k, *a, *b)?;
+                        // Locating ran trial steps over the stages: the substep's last stage
+                        // no longer starts the next one.
+                        residual = None;
+                        let sense = if *a < 0.0 { Crossing::Rising } else { Crossing::Falling };
+                        if k < nev {
+                            let ev = &self.model().events[k];
+                            if tk <= ev.after {
+                                continue;
+                            }
+                            if self.counts[k] + 1 < ev.occurrence {
+                                passed.push((k, tk));
+                                continue;
+                            }
+                        }
                         if first.map(|f| tk < f.1).unwrap_or(true) {
-                            first = Some((k, tk));
+                            first = Some((k, tk, sense));
                         }
                     }
                 }
+                for (k, tk) in passed {
+                    if first.map(|f| tk <= f.1).unwrap_or(true) {
+                        self.counts[k] += 1;
+                    }
+                }
                 self.skip.iter_mut().for_each(|s| *s = false);
-                if let Some((k, tk)) = first {
+                if let Some((k, tk, sense)) = first {
+                    if k < nev {
+                        self.counts[k] += 1;
+                    }
+                    self.firing = Some(sense);
                     // Move to the event.
                     self.dp_step(t0, tk - t0)?;
                     let yk = std::mem::take(&mut self.yi);
@@ -844,6 +920,7 @@ impl<'m> Simulator<'m> {
             omega_after: Vec::new(),
             impulses: Vec::new(),
             impact: None,
+            direction: None,
         };
         if k < model.events.len() {
             let ev = &model.events[k];
@@ -968,6 +1045,10 @@ impl<'m> Simulator<'m> {
                 }
             };
             self.work[idx] += e_after - e_before;
+        }
+        record.direction = self.firing.take().map(|d| if d == Crossing::Rising { "rising" } else { "falling" });
+        if self.stop_after.as_deref() == Some(record.name.as_str()) {
+            self.stopped = true;
         }
         self.events.push(record);
         Ok(())

@@ -450,7 +450,9 @@ pub enum Axis {
     Y,
 }
 
-/// A named condition: the first time after t = 0 at which `quantity` crosses `equals`.
+/// A named condition: a time at which `quantity` crosses `equals` in `direction` (the first
+/// after t = 0, or the `occurrence`-th after `after`). A quantity that starts exactly at its
+/// value has not crossed at t = 0: its first crossing is its first return to the value.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EventSpec {
@@ -464,6 +466,14 @@ pub struct EventSpec {
     /// Which crossings count (default: either way).
     #[serde(default, skip_serializing_if = "is_default")]
     pub direction: Crossing,
+    /// Which of the counted crossings is the event (default 1, the first): `rbkin analyze
+    /// --event` reports the n-th, and in a simulation the event acts at its n-th crossing
+    /// and at every one after it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub occurrence: Option<u32>,
+    /// Crossings at or before this time (s) do not count (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub after: Option<f64>,
     /// What happens when it does (simulation; default: nothing but a record). The
     /// kinematic `rbkin analyze --event` only locates it.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -653,6 +663,26 @@ pub enum QuantitySpec {
     Omega {
         /// Body name.
         body: String,
+    },
+    /// A body's angular acceleration.
+    Alpha {
+        /// Body name.
+        body: String,
+    },
+    /// A component of a point's acceleration (world axes).
+    Acceleration {
+        /// `"body.point"`.
+        point: String,
+        /// Axis.
+        axis: Axis,
+    },
+    /// Any number of the report, by its path (see `rbkin analyze --paths`): joint travel
+    /// and rates, reaction components, contact forces, slip, energies, … `equals` is in SI
+    /// units, as the report gives it.
+    Report {
+        /// Path, e.g. `joints/B/travel`, `kinetics/reactions/A/force/y`,
+        /// `kinetics/energy/kinetic`.
+        path: String,
     },
     /// A point's world coordinate.
     Position {

@@ -329,7 +329,7 @@ fn exercise(scene: &Scene, counts: &Counts) -> Result<(), String> {
             }
         }
     }
-    if !matches!(scene.find_event("no such event"), Err(rbkin_core::SolveError::Unknown { .. })) {
+    if !matches!(scene.find_event("no such event"), Err(rbkin_core::SolveError::UnknownEvent { .. })) {
         return Err("an unknown event name is not reported as unknown".into());
     }
     Ok(())

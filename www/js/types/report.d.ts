@@ -30,6 +30,24 @@ export interface BodyReport {
   velocity: [number, number];
 }
 
+/** The contact point X of a rolling pair or gear mesh. */
+export interface ContactPointReport {
+  /** X, world, m. */
+  point: [number, number];
+  /** Slip: t · (V₁(X) − V₂(X)), m/s (zero while it rolls). */
+  slip_velocity: number;
+  /**
+   * Unit tangent, world (the line's direction for a wheel on a line; k × n for circles,
+   * n pointing from the second circle's centre toward the first's).
+   */
+  tangent: [number, number];
+  /**
+   * Velocity of the first body's material point at X, m/s (the pitch-line velocity of a
+   * gear on a fixed axle).
+   */
+  velocity: [number, number];
+}
+
 /** A rolling contact. */
 export interface ContactReport {
   /** Friction force on the wheel along the line's direction, N. */
@@ -101,6 +119,12 @@ export interface EnergyReport {
 export interface EventRecord {
   /** What was done. */
   actions: string[];
+  /**
+   * How the event's function crossed zero: `rising` or `falling` (for a contact's
+   * automatic event, the function of its regime: the friction margin or the normal force
+   * falling through zero, the gap closing), or `null` where none was located.
+   */
+  direction: "rising" | "falling" | null;
   /** After. */
   energy_after: number;
   /** Total mechanical energy T + V before and after, J. */
@@ -186,6 +210,32 @@ export interface ImpactRecord {
   position: [number, number];
   /** The coefficient of restitution applied (0 for the plastic closure of a contact). */
   restitution: number;
+}
+
+/** The relative motion at one joint (weld and cord entries carry only their names). */
+export interface JointReport {
+  /**
+   * Pins and pins in slots: the first body's angle relative to the second, from the
+   * drawn pose (counter-clockwise positive), rad.
+   */
+  angle?: number | null;
+  /** Its acceleration α₁ − α₂, rad/s². */
+  angle_acceleration?: number | null;
+  /** Its rate ω₁ − ω₂, rad/s. */
+  angle_rate?: number | null;
+  /**
+   * The two bodies: the first moves relative to the second (the sliding point's body and
+   * the guide's; the pin's `a` and `b`; the wheel and what it rolls on).
+   */
+  bodies: [string, string];
+  /** Rolling pairs and gears: the contact (pitch) point. */
+  contact?: ContactPointReport | null;
+  /** Joint name. */
+  joint: string;
+  /** Sliders, pins in slots and a wheel's centre rolling on a line: travel along the guide. */
+  travel?: TravelReport | null;
+  /** `pin`, `slider`, `pin_in_slot`, `rolling`, `gear`, `weld` or `cord`. */
+  type: string;
 }
 
 /** The forces of the instant (SI: N, N·m, J, kg·m/s). */
@@ -335,6 +385,8 @@ export interface Report {
   dof: number;
   /** Relative instantaneous centres of every pair of bodies. */
   ics: IcReport[];
+  /** Joint coordinates: each joint's travel, relative turn and contact, with their rates. */
+  joints: JointReport[];
   /**
    * Forces: reactions, driver efforts, contact forces, energy and momentum (scenes with
    * masses).
@@ -449,4 +501,33 @@ export interface Structure {
   redundant: number;
   /** Names of the constraints found redundant, in scene order. */
   redundant_constraints: string[];
+}
+
+/**
+ * Travel s of a point P (of the first body) along a guide line of the second body, from
+ * its drawn place, positive along the guide's direction as the scene gives it; P′ is the
+ * guide body's material point where P is: a_P = a_P′ + a_rel + 2 ω k × v_rel, with ω the
+ * guide body's angular velocity.
+ */
+export interface TravelReport {
+  /** s̈, m/s². */
+  acceleration: number;
+  /** a_P′, acceleration of the guide body's point at P, m/s². */
+  acceleration_carried: [number, number];
+  /** 2 ω k × v_rel, the Coriolis term, m/s². */
+  acceleration_coriolis: [number, number];
+  /** a_P, m/s². */
+  acceleration_point: [number, number];
+  /** a_rel = s̈ u, m/s². */
+  acceleration_relative: [number, number];
+  /** The guide's unit direction, world. */
+  direction: [number, number];
+  /** P, world, m. */
+  point: [number, number];
+  /** ṡ, m/s. */
+  rate: number;
+  /** v_rel = ṡ u, velocity of P relative to the guide body, m/s. */
+  relative_velocity: [number, number];
+  /** s, m. */
+  s: number;
 }

@@ -84,6 +84,11 @@ pub fn no_slip(a: &CircleRef, b: &CircleRef, mesh: Mesh, c0: f64, f: &[Frame]) -
 }
 
 impl Gear {
+    /// The pitch point, the first gear's pitch-line velocity there and the slip (zero).
+    pub fn motion(&self, f: &[Frame]) -> super::JointMotion {
+        super::JointMotion { contact: super::contact(self.a.body, self.b.body, &self.reaction_frame(f), f), ..Default::default() }
+    }
+
     /// The tooth force acts at the contact on circle `b`'s pitch circle, n along the line
     /// of centres (from b toward a), t ⟂ n.
     pub fn reaction_frame(&self, f: &[Frame]) -> ReactionFrame {

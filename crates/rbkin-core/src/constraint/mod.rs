@@ -25,7 +25,7 @@ pub mod slider;
 pub mod terms;
 pub mod weld;
 
-use crate::math::{Homogeneous, Vec2};
+use crate::math::{perp, Homogeneous, Vec2};
 use crate::model::{BodyId, Frame, LineRef};
 
 pub use cord::Cord;
@@ -266,6 +266,123 @@ impl ConstraintKind {
             ConstraintKind::RollingLine(c) => c.glyph(frames),
             ConstraintKind::Cord(c) => c.glyph(frames),
             ConstraintKind::RollingCircle(_) | ConstraintKind::Gear(_) | ConstraintKind::Weld(_) | ConstraintKind::Driver(_) => Glyph::default(),
+        }
+    }
+}
+
+/// The relative motion a joint allows, measured (the report's `joints` section): what a
+/// student reads off a slider, a pin or a contact.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct JointMotion {
+    /// Travel along a guide (sliders, pins in slots, a rolling wheel's centre on its line).
+    pub sliding: Option<Sliding>,
+    /// Relative angle of the first body to the second from the drawn pose, its rate and
+    /// its acceleration (rad, rad/s, rad/s²): pins and pins in slots.
+    pub turn: Option<[f64; 3]>,
+    /// The contact of a rolling pair or gear mesh.
+    pub contact: Option<Contact>,
+}
+
+/// Point P of body i sliding along a line of body j (through Q, direction u, both turning
+/// with j). With P′ the material point of j where P is:
+///
+/// s = u·(r_P − r_Q) − s₀ (s₀: its drawn value), ṡ = u·(v_P − v_P′), s̈ = u·(a_P − a_P′),
+/// v_rel = ṡ u, and a_P = a_P′ + a_rel + 2 ω_j k × v_rel with a_rel = s̈ u (a straight guide
+/// has no normal relative acceleration).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sliding {
+    /// s, m.
+    pub s: f64,
+    /// ṡ, m/s.
+    pub rate: f64,
+    /// s̈, m/s².
+    pub acceleration: f64,
+    /// P, world, m.
+    pub point: Vec2,
+    /// u, world.
+    pub direction: Vec2,
+    /// v_rel, m/s.
+    pub v_rel: Vec2,
+    /// a_P, m/s².
+    pub a_point: Vec2,
+    /// a_P′, the guide's material point there, m/s².
+    pub a_carried: Vec2,
+    /// a_rel, m/s².
+    pub a_rel: Vec2,
+    /// 2 ω_j k × v_rel, m/s².
+    pub coriolis: Vec2,
+}
+
+/// The contact point X of two bodies (a pitch point of gears), and their material points'
+/// velocities there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    /// X, world, m.
+    pub point: Vec2,
+    /// Unit tangent of the contact, world.
+    pub tangent: Vec2,
+    /// Velocity of the first body's material point at X, m/s (for gears on fixed axles, the
+    /// pitch-line velocity).
+    pub velocity: Vec2,
+    /// t · (V_i(X) − V_j(X)), m/s: zero while the contact rolls.
+    pub slip: f64,
+}
+
+/// Velocity of body frame `f`'s material point at world place `x`.
+pub(crate) fn field_velocity(f: &Frame, x: Vec2) -> Vec2 {
+    f.v + perp(x - f.r) * f.omega
+}
+
+/// Acceleration of body frame `f`'s material point at world place `x`.
+pub(crate) fn field_acceleration(f: &Frame, x: Vec2) -> Vec2 {
+    let rho = x - f.r;
+    f.a + perp(rho) * f.alpha - rho * (f.omega * f.omega)
+}
+
+/// [`Sliding`] of point `p` along line `l`; `drawn` are the frames of the drawn pose.
+pub(crate) fn sliding(p: &crate::model::PointRef, l: &LineRef, f: &[Frame], drawn: &[Frame]) -> Sliding {
+    let travel = |f: &[Frame]| {
+        let fj = &f[l.body.0];
+        fj.rotate(l.dir).dot(&(f[p.body.0].pos(p.local) - fj.pos(l.local)))
+    };
+    let (fi, fj) = (&f[p.body.0], &f[l.body.0]);
+    let u = fj.rotate(l.dir);
+    let x = fi.pos(p.local);
+    let rate = u.dot(&(fi.vel(p.local) - field_velocity(fj, x)));
+    let a_point = fi.acc(p.local);
+    let a_carried = field_acceleration(fj, x);
+    let v_rel = u * rate;
+    let coriolis = perp(v_rel) * (2.0 * fj.omega);
+    let acceleration = u.dot(&(a_point - a_carried));
+    Sliding { s: travel(f) - travel(drawn), rate, acceleration, point: x, direction: u, v_rel, a_point, a_carried, a_rel: u * acceleration, coriolis }
+}
+
+/// The relative turn of body `a` to body `b` from the drawn pose, its rate and acceleration.
+pub(crate) fn turn(a: BodyId, b: BodyId, f: &[Frame], drawn: &[Frame]) -> [f64; 3] {
+    let (fa, fb) = (&f[a.0], &f[b.0]);
+    [(fa.phi - fb.phi) - (drawn[a.0].phi - drawn[b.0].phi), fa.omega - fb.omega, fa.alpha - fb.alpha]
+}
+
+/// [`Contact`] of bodies `a` and `b` at the point and tangent of reaction frame `rf`.
+pub(crate) fn contact(a: BodyId, b: BodyId, rf: &ReactionFrame, f: &[Frame]) -> Option<Contact> {
+    let t = rf.t?;
+    let va = field_velocity(&f[a.0], rf.point);
+    let vb = field_velocity(&f[b.0], rf.point);
+    Some(Contact { point: rf.point, tangent: t, velocity: va, slip: t.dot(&(va - vb)) })
+}
+
+impl ConstraintKind {
+    /// The relative motion the joint allows, measured at frames `f` (with velocities and
+    /// accelerations) from the drawn frames `drawn`.
+    pub fn motion(&self, f: &[Frame], drawn: &[Frame]) -> JointMotion {
+        match self {
+            ConstraintKind::Pin(c) => c.motion(f, drawn),
+            ConstraintKind::Slider(c) => c.motion(f, drawn),
+            ConstraintKind::PinInSlot(c) => c.motion(f, drawn),
+            ConstraintKind::RollingLine(c) => c.motion(f, drawn),
+            ConstraintKind::RollingCircle(c) => c.motion(f),
+            ConstraintKind::Gear(c) => c.motion(f),
+            ConstraintKind::Weld(_) | ConstraintKind::Cord(_) | ConstraintKind::Driver(_) => JointMotion::default(),
         }
     }
 }

@@ -133,6 +133,12 @@ impl Pin {
 }
 
 impl Pin {
+    /// The relative turn of the first body to the second from the drawn pose, its rate and
+    /// acceleration.
+    pub fn motion(&self, f: &[Frame], drawn: &[Frame]) -> super::JointMotion {
+        super::JointMotion { turn: Some(super::turn(self.a.body, self.b.body, f, drawn)), ..Default::default() }
+    }
+
     /// The reaction acts at the pin. Its frame follows the pin's path: t along the pin's
     /// velocity (at rest, along its acceleration), n normal to it on the side of the
     /// acceleration (toward the centre of curvature); none where the pin is still.

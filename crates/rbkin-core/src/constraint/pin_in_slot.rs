@@ -39,6 +39,15 @@ impl PinInSlot {
 }
 
 impl PinInSlot {
+    /// The pin's travel along the slot and the relative turn of its body to the slot's.
+    pub fn motion(&self, f: &[Frame], drawn: &[Frame]) -> super::JointMotion {
+        super::JointMotion {
+            sliding: Some(super::sliding(&self.point, &self.line, f, drawn)),
+            turn: Some(super::turn(self.point.body, self.line.body, f, drawn)),
+            contact: None,
+        }
+    }
+
     /// For a one-sided contact as drawn: `side`, the normal distance of the point's body's
     /// mass centre (frame origin) from the line, whose sign says which side the contact
     /// pushes toward (0: undefined), and `gap`, the point's distance from the line measured

@@ -102,6 +102,16 @@ impl RollingCircle {
 }
 
 impl RollingLine {
+    /// The wheel centre's travel along the line, and the contact with its slip velocity.
+    pub fn motion(&self, f: &[Frame], drawn: &[Frame]) -> super::JointMotion {
+        let centre = crate::model::PointRef { body: self.wheel.body, local: self.wheel.center };
+        super::JointMotion {
+            sliding: Some(super::sliding(&centre, &self.line, f, drawn)),
+            turn: None,
+            contact: super::contact(self.wheel.body, self.line.body, &self.reaction_frame(f), f),
+        }
+    }
+
     /// A wheel rolling on a line as drawn: the side σ the wheel lies on, c₀ from the drawn
     /// pose, and the contact's gap σ n·d − R (0 for a wheel drawn touching, negative for
     /// one drawn overlapping the line). `unilateral` is the restitution of a one-sided
@@ -143,6 +153,11 @@ impl RollingLine {
 }
 
 impl RollingCircle {
+    /// The contact of the two circles with its slip velocity.
+    pub fn motion(&self, f: &[Frame]) -> super::JointMotion {
+        super::JointMotion { contact: super::contact(self.wheel.body, self.on.body, &self.reaction_frame(f), f), ..Default::default() }
+    }
+
     /// The reaction acts at the contact point on the circle `on`; n points from the contact
     /// into the wheel (outward from `on` for external contact, inward for internal), t ⟂ n.
     pub fn reaction_frame(&self, f: &[Frame]) -> ReactionFrame {

@@ -21,6 +21,12 @@ pub struct Slider {
 }
 
 impl Slider {
+    /// Travel of the sliding point along the guide (the bodies do not turn relative to each
+    /// other, so there is no relative angle).
+    pub fn motion(&self, f: &[Frame], drawn: &[Frame]) -> super::JointMotion {
+        super::JointMotion { sliding: Some(super::sliding(&self.point, &self.line, f, drawn)), ..Default::default() }
+    }
+
     /// Writes the two rows.
     pub fn eval(&self, f: &[Frame], out: &mut Vec<Row>) {
         let (i, j) = (self.point.body, self.line.body);
