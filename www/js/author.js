@@ -193,14 +193,23 @@ async function validate() {
   const text = source.value;
   const mine = ++seq;
   try { localStorage.setItem(DRAFT, text); } catch { /* storage off */ }
-  /** @type {{ ok: boolean, dof?: number | null, problems?: import("./types/rbkin-web").Problem[] }} */
+  /** @type {{ ok: boolean, dof?: number | null, problems?: import("./types/rbkin-web").Problem[], warnings?: string[] }} */
   let res;
   try { res = await check(text); } catch (e) { res = { ok: false, problems: [{ path: "$", message: e.message }] }; }
   if (mine !== seq) return;
   const problems = res.problems ?? [];
   showProblems(text, problems);
   if (res.ok) {
-    setStatus(`Valid scene${res.dof !== undefined ? `, ${res.dof} degree${res.dof === 1 ? "" : "s"} of freedom after drivers` : ""}.`, "ok");
+    const warnings = res.warnings ?? [];
+    for (const w of warnings) {
+      const li = document.createElement("li");
+      li.className = "warning";
+      li.textContent = `Warning: ${w}`;
+      problemsEl.append(li);
+    }
+    const dof = res.dof !== undefined ? `, ${res.dof} degree${res.dof === 1 ? "" : "s"} of freedom after drivers` : "";
+    const adjusted = warnings.length ? ` The drawn pose needed adjusting (${warnings.length} note${warnings.length === 1 ? "" : "s"} below; "assembly": "strict" makes this an error).` : "";
+    setStatus(`Valid scene${dof}.${adjusted}`, warnings.length ? "warn" : "ok");
     if (text !== shown) {
       shown = text;
       try { /** @type {import("./rbkin.js").RbkinWidget} */ (preview).setScene(text); } catch (e) { setStatus(`The preview refused the scene: ${e.message}`, "bad"); }

@@ -53,6 +53,10 @@ enum Cmd {
         /// (X, Y) in the scene's length unit (repeatable).
         #[arg(long = "point", value_name = "NAME=BODY@X,Y")]
         points: Vec<String>,
+        /// --point coordinates are where the material point is at the analysed instant,
+        /// not where it was drawn.
+        #[arg(long, requires = "points")]
+        now: bool,
         /// Print the report as JSON.
         #[arg(long)]
         json: bool,
@@ -157,6 +161,20 @@ fn main() -> ExitCode {
                     st.dof,
                     if st.redundant > 0 { format!("; {} redundant ({})", st.redundant, st.redundant_constraints.join(", ")) } else { String::new() }
                 );
+                // What the loader took, in SI, so a unit read otherwise than meant shows.
+                for c in &s.model.constraints {
+                    if let rbkin_core::constraint::ConstraintKind::Driver(d) = &c.kind {
+                        let unit = if d.target.is_angle() { "rad" } else { "m" };
+                        out!("  driver `{}`: {}", c.name, d.law.describe(unit));
+                    }
+                }
+                let g = s.model.gravity;
+                if g.norm() > 0.0 && rbkin_core::report::has_masses(&s.model) {
+                    out!("  gravity: ({}, {}) m/s²", g.x, g.y);
+                }
+                for w in &s.warnings {
+                    out!("  warning: {w}");
+                }
                 ExitCode::SUCCESS
             }
             Err(c) => c,
@@ -171,7 +189,7 @@ fn main() -> ExitCode {
             };
             simulate(&scene, until, dt, every, json, csv, opts)
         }
-        Cmd::Analyze { scene, t, event, events, paths, points, json } => {
+        Cmd::Analyze { scene, t, event, events, paths, points, now, json } => {
             let s = match read_scene(&scene) {
                 Ok(s) => s,
                 Err(c) => return c,
@@ -220,7 +238,7 @@ fn main() -> ExitCode {
             }
             let mut report = report;
             for p in &points {
-                if let Err(msg) = add_point(&s, &mut report, p) {
+                if let Err(msg) = add_point(&s, &mut report, p, now) {
                     eprintln!("rbkin: --point {p}: {msg}");
                     return ExitCode::from(2);
                 }
@@ -432,7 +450,7 @@ fn simulate(path: &str, until: Option<f64>, dt: Option<f64>, every: Option<f64>,
 }
 
 /// Adds `NAME=BODY@X,Y` to the report's points: the point of BODY drawn at (X, Y).
-fn add_point(s: &Scene, report: &mut Report, arg: &str) -> Result<(), String> {
+fn add_point(s: &Scene, report: &mut Report, arg: &str, now: bool) -> Result<(), String> {
     let (name, rest) = arg.split_once('=').ok_or("expected NAME=BODY@X,Y")?;
     let (body, xy) = rest.split_once('@').ok_or("expected NAME=BODY@X,Y")?;
     let (x, y) = xy.split_once(',').ok_or("expected X,Y after @")?;
@@ -441,7 +459,6 @@ fn add_point(s: &Scene, report: &mut Report, arg: &str) -> Result<(), String> {
     let world = rbkin_core::math::Vec2::new(parse(x)? * k, parse(y)? * k);
     let id = s.model.body_id(body).ok_or(format!("unknown body `{body}`"))?;
     let b = report.bodies.get(body).ok_or(format!("no report for body `{body}`"))?;
-    let local = s.model.local_of_drawn(id, world);
     let frame = rbkin_core::model::Frame {
         r: rbkin_core::math::Vec2::new(b.position[0], b.position[1]),
         phi: b.angle,
@@ -451,6 +468,7 @@ fn add_point(s: &Scene, report: &mut Report, arg: &str) -> Result<(), String> {
         a: rbkin_core::math::Vec2::new(b.acceleration[0], b.acceleration[1]),
         alpha: b.alpha,
     };
+    let local = if now { frame.to_local(world) } else { s.model.local_of_drawn(id, world) };
     let m = rbkin_core::report::point_motion(&frame, local);
     report.points.insert(
         format!("{body}.{name}"),

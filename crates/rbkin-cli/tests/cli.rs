@@ -445,3 +445,44 @@ fn an_event_on_a_bad_report_path_is_bad_input_and_says_where() {
     assert_eq!(code(&o), 2, "{}", stderr(&o));
     assert!(stderr(&o).contains("`bodies` has no `nobody`"), "{}", stderr(&o));
 }
+
+#[test]
+fn check_echoes_each_driver_in_si_and_the_assembly_warnings() {
+    let mut v = four_bar();
+    v["drivers"][0]["law"]["rate"] = json!(30);
+    v["drivers"][0]["rate_unit"] = json!("rpm");
+    let f = scene_file("four-bar-rpm", &v);
+    let o = rbkin(&["check", path_str(&f)]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = stdout(&o);
+    // 30 rpm = π rad/s.
+    assert!(text.contains(&format!("driver `motor`: from 0 rad at {} rad/s", std::f64::consts::PI)), "{text}");
+    assert!(!text.contains("warning"), "{text}");
+    // Move the rocker's pivot point on the rocker 1 cm off the ground's.
+    let d = v["bodies"][2]["points"]["D"].clone();
+    v["bodies"][2]["points"]["D"] = json!([d[0].as_f64().expect("x") + 0.01, d[1]]);
+    let f = scene_file("four-bar-off", &v);
+    let text = stdout(&rbkin(&["check", path_str(&f)]));
+    assert!(text.contains("warning: joint `D` (pin) does not hold as drawn"), "{text}");
+}
+
+#[test]
+fn a_point_given_where_it_is_now_is_that_material_point() {
+    // At t = 0.4 s, the coupler's material point where its end C is now is C itself.
+    let f = scene_file("four-bar-now", &four_bar());
+    let o = rbkin(&["analyze", path_str(&f), "--t", "0.4", "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let r: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    let a = &r["points"]["coupler.C"];
+    let arg = format!("X=coupler@{},{}", a["position"][0], a["position"][1]);
+    let o = rbkin(&["analyze", path_str(&f), "--t", "0.4", "--json", "--point", &arg, "--now"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let r2: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    let x = &r2["points"]["coupler.X"];
+    for k in ["velocity", "acceleration"] {
+        for i in 0..2 {
+            let (p, q) = (x[k][i].as_f64().expect("number"), a[k][i].as_f64().expect("number"));
+            assert!((p - q).abs() < 1e-9 * (1.0 + q.abs()), "{k}[{i}]: {p} vs {q}");
+        }
+    }
+}

@@ -108,7 +108,7 @@ impl Scene {
             let by = sim.events.last().map(|e| e.name.clone()).unwrap_or_default();
             r.warnings.push(format!("the simulation stops at event `{by}` at t = {} s, before the requested t = {t} s; this is the state there", s.t));
         }
-        Ok((s, Some(r)))
+        Ok((s, Some(self.noted(r))))
     }
 
     /// The report at time `t`, with the kinetics section for scenes with masses.
@@ -134,7 +134,15 @@ impl Scene {
                 r.warnings.clear();
             }
         }
-        Ok(r)
+        Ok(self.noted(r))
+    }
+
+    /// `r` with the loader's warnings (the assembly's changes to the drawn pose) first.
+    fn noted(&self, mut r: Report) -> Report {
+        if !self.warnings.is_empty() {
+            r.warnings.splice(0..0, self.warnings.iter().cloned());
+        }
+        r
     }
 
     /// The report at event `name` within the scene's duration (its `occurrence`-th crossing
@@ -387,7 +395,7 @@ impl Scene {
         let state = sim.state()?;
         let mut last = report::build(model, &self.structure, &state);
         last.dof = self.structure.dof;
-        last.warnings.clear();
+        last.warnings = self.warnings.clone();
         match report::kinetics(model, &state, sim.kinetics()) {
             Ok(k) => last.kinetics = Some(k),
             Err(e) => last.warnings.push(format!("kinetics at the final state: {e}")),

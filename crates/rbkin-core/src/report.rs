@@ -203,6 +203,9 @@ pub struct BodyReport {
     pub ic_direction: Option<[f64; 2]>,
     /// Acceleration of the body's material point at its centre, m/s² (not zero in general).
     pub ic_acceleration: Option<[f64; 2]>,
+    /// Velocity of the centre itself as it moves (the tangent of the fixed centrode), m/s:
+    /// with P = r + k × v / ω, Ṗ = v + k × a / ω − α k × v / ω²; `null` where ω = 0.
+    pub ic_velocity: Option<[f64; 2]>,
     /// What the body looks like, in world coordinates at this pose (the scene's shapes;
     /// without any, a bar through its points where it has two or more).
     pub shapes: Vec<ShapeReport>,
@@ -420,6 +423,9 @@ pub struct RelativeReport {
     pub to: String,
     /// r_B/A, m.
     pub r: [f64; 2],
+    /// The absolute direction of the line from A to B, rad counter-clockwise from +x, in
+    /// (−π, π] (the link angle a drawing shows, not the body's rotation from the drawn pose).
+    pub direction: f64,
     /// v_B/A = ω k × r_B/A, m/s.
     pub velocity: [f64; 2],
     /// (a_B/A)_n = −ω² r_B/A, m/s².
@@ -478,6 +484,7 @@ pub fn build(model: &Model, structure: &Structure, s: &State) -> Report {
                 ic: icp.map(arr),
                 ic_direction: c.as_ref().and_then(ic::direction).map(arr),
                 ic_acceleration: icp.map(|p| arr(f.acc(f.to_local(p)))),
+                ic_velocity: (f.omega != 0.0 && icp.is_some()).then(|| arr(f.v + perp(f.a) / f.omega - perp(f.v) * (f.alpha / (f.omega * f.omega)))),
                 shapes: b.shapes.iter().map(|sh| shape_report(f, sh)).collect(),
             },
         );
@@ -496,6 +503,7 @@ pub fn build(model: &Model, structure: &Structure, s: &State) -> Report {
                     from: pa.name.clone(),
                     to: pb.name.clone(),
                     r: arr(r),
+                    direction: r.y.atan2(r.x),
                     velocity: arr(v),
                     acceleration_normal: arr(an),
                     acceleration_tangential: arr(at),

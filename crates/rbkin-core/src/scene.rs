@@ -52,6 +52,9 @@ pub struct Scene {
     pub model: Model,
     /// Mobility and redundancy at the drawn pose.
     pub structure: Structure,
+    /// What the loader had to say that is not an error: points the assembly moved, joints
+    /// that did not hold as drawn.
+    pub warnings: Vec<String>,
 }
 
 /// A number for messages: as written where that is short, in scientific notation otherwise.
@@ -104,8 +107,15 @@ pub fn from_spec(spec: SceneSpec) -> Result<Scene, SceneError> {
     // Assemble at t = 0 from the drawn pose.
     let mut q = model.q0.clone();
     let mut kin = Kinematics::new(&model, SolveOptions::default());
+    let drawn_rows: Vec<f64> = kin.eval(&q, &[], 0.0).map(|rows| rows.iter().map(|r| r.phi).collect()).unwrap_or_default();
     if let Err(e) = kin.assemble(&mut q, 0.0) {
         return Err(SceneError::one("$.joints", format!("the mechanism cannot be assembled as drawn: {e}")));
+    }
+    let warnings = assembly_changes(&model, &drawn_rows, &q);
+    if spec.assembly == crate::spec::Assembly::Strict && !warnings.is_empty() {
+        return Err(SceneError {
+            problems: warnings.iter().map(|w| Problem { path: "$.joints".into(), message: format!("`assembly` is strict: {w}") }).collect(),
+        });
     }
     model.q0 = q;
     let structure = match structure(&model, &model.q0) {
@@ -121,7 +131,48 @@ pub fn from_spec(spec: SceneSpec) -> Result<Scene, SceneError> {
             ),
         ));
     }
-    Ok(Scene { spec, model, structure })
+    Ok(Scene { spec, model, structure, warnings })
+}
+
+/// What assembling changed of the drawn pose, in words: each joint whose equations did not
+/// hold as drawn (their largest residual, m or rad) and each named point that moved, beyond
+/// 1e-6 of the mechanism's size (or 1e-9 rad).
+fn assembly_changes(model: &Model, drawn_rows: &[f64], q: &[f64]) -> Vec<String> {
+    let nb = model.bodies.len();
+    let frames = |q: &[f64]| (0..nb).map(|k| Frame::of(BodyId(k), q, &[], &[])).collect::<Vec<_>>();
+    let (before, after) = (frames(&model.q0), frames(q));
+    let (lo, hi) = model.extent(&before);
+    let size = (hi - lo).norm();
+    let tol = if size.is_finite() && size > 0.0 { 1e-6 * size } else { 1e-9 };
+    let mut out = Vec::new();
+    let mut row = 0;
+    for c in &model.constraints {
+        let n = c.kind.rows();
+        let worst = drawn_rows.get(row..row + n).map(|r| r.iter().fold(0.0f64, |m, x| m.max(x.abs()))).unwrap_or(0.0);
+        row += n;
+        if !c.kind.is_driver() && worst > tol {
+            out.push(format!("joint `{}` ({}) does not hold as drawn: its equations are off by {} (m or rad)", c.name, c.kind.type_name(), show(worst)));
+        }
+    }
+    for (id, b) in model.moving_bodies() {
+        for p in &b.points {
+            let (x0, x1) = (before[id.0].pos(p.local), after[id.0].pos(p.local));
+            let d = (x1 - x0).norm();
+            if d > tol {
+                out.push(format!(
+                    "assembling moved {}.{} by {} m, from ({}, {}) to ({}, {})",
+                    b.name,
+                    p.name,
+                    show(d),
+                    show(x0.x),
+                    show(x0.y),
+                    show(x1.x),
+                    show(x1.y)
+                ));
+            }
+        }
+    }
+    out
 }
 
 fn part<T: DeserializeOwned>(v: &Value, path: &str, problems: &mut Vec<Problem>) -> Option<T> {
@@ -158,8 +209,23 @@ fn parse_spec(v: &Value, problems: &mut Vec<Problem>) -> Option<SceneSpec> {
         problems.push(Problem { path: "$".into(), message: "a scene is a JSON object".into() });
         return None;
     };
-    const KNOWN: [&str; 14] =
-        ["format", "version", "title", "description", "units", "gravity", "ground", "bodies", "joints", "drivers", "loads", "events", "simulation", "duration"];
+    const KNOWN: [&str; 15] = [
+        "format",
+        "version",
+        "title",
+        "description",
+        "units",
+        "gravity",
+        "ground",
+        "bodies",
+        "joints",
+        "drivers",
+        "loads",
+        "events",
+        "simulation",
+        "duration",
+        "assembly",
+    ];
     for k in obj.keys() {
         if !KNOWN.contains(&k.as_str()) {
             problems.push(Problem { path: child("$", k), message: format!("unknown field `{k}`; expected one of {}", KNOWN.join(", ")) });
@@ -191,6 +257,7 @@ fn parse_spec(v: &Value, problems: &mut Vec<Problem>) -> Option<SceneSpec> {
     let loads = parse_list::<LoadSpec>(get("loads"), "$.loads", limits::JOINTS, problems);
     let events = parse_list::<EventSpec>(get("events"), "$.events", limits::EVENTS, problems);
     let simulation = get("simulation").map(|v| part::<SimulationSpec>(v, "$.simulation", problems));
+    let assembly = get("assembly").map(|v| part::<crate::spec::Assembly>(v, "$.assembly", problems)).unwrap_or(Some(Default::default()));
     Some(SceneSpec {
         format: FORMAT.into(),
         version: VERSION,
@@ -206,6 +273,7 @@ fn parse_spec(v: &Value, problems: &mut Vec<Problem>) -> Option<SceneSpec> {
         events,
         simulation: simulation.flatten(),
         duration: duration.flatten(),
+        assembly: assembly?,
     })
 }
 
@@ -823,9 +891,21 @@ impl Builder {
             }
         };
         let k = if target.is_angle() { self.ang } else { self.len };
+        let kr = match d.rate_unit.map(|u| u.to_si()) {
+            None => k,
+            Some((f, angular)) if angular == target.is_angle() => f,
+            Some(_) => {
+                let want = if target.is_angle() { "an angular rate (rad/s, deg/s, rev/s, rpm)" } else { "a speed (m/s, cm/s, mm/s)" };
+                self.err(
+                    format!("{path}.rate_unit"),
+                    format!("this driver moves {}, so its rate_unit must be {want}", if target.is_angle() { "an angle" } else { "a length" }),
+                );
+                k
+            }
+        };
         let drawn = target.measure(&self.frames).value;
         let lp = format!("{path}.law");
-        let law = self.law(&lp, &d.law, k, drawn);
+        let law = self.law(&lp, &d.law, k, kr, drawn);
         let name = match &d.name {
             Some(n) => n.clone(),
             None => self.unique_name(format!("driver{i}")),
@@ -834,17 +914,18 @@ impl Builder {
     }
 
     /// Converts a law to SI and fills defaults from the drawn value.
-    fn law(&mut self, path: &str, law: &MotionLaw, k: f64, drawn: f64) -> MotionLaw {
+    /// `k` converts the law's values to SI, `kr` its rates (and accelerations, per second).
+    fn law(&mut self, path: &str, law: &MotionLaw, k: f64, kr: f64, drawn: f64) -> MotionLaw {
         let n = |me: &mut Self, field: &str, v: f64, k: f64| me.num(&format!("{path}.{field}"), v, k);
         match law {
             MotionLaw::Constant { value } => MotionLaw::Constant { value: Some(value.map(|v| n(self, "value", v, k)).unwrap_or(drawn)) },
             MotionLaw::Rate { initial, rate } => {
-                MotionLaw::Rate { initial: Some(initial.map(|v| n(self, "initial", v, k)).unwrap_or(drawn)), rate: n(self, "rate", *rate, k) }
+                MotionLaw::Rate { initial: Some(initial.map(|v| n(self, "initial", v, k)).unwrap_or(drawn)), rate: n(self, "rate", *rate, kr) }
             }
             MotionLaw::Acceleration { initial, rate, accel } => MotionLaw::Acceleration {
                 initial: Some(initial.map(|v| n(self, "initial", v, k)).unwrap_or(drawn)),
-                rate: n(self, "rate", *rate, k),
-                accel: n(self, "accel", *accel, k),
+                rate: n(self, "rate", *rate, kr),
+                accel: n(self, "accel", *accel, kr),
             },
             MotionLaw::Polynomial { coefficients } => {
                 if coefficients.len() > limits::COEFFICIENTS {
@@ -1039,7 +1120,7 @@ impl Builder {
         let (name, kind) = match l {
             LoadSpec::Force { name, at, body, offset, vector, body_fixed, scale } => {
                 let v = Vec2::new(self.num(&format!("{path}.vector[0]"), vector[0], 1.0), self.num(&format!("{path}.vector[1]"), vector[1], 1.0));
-                let scale = scale.as_ref().map(|s| self.law(&format!("{path}.scale"), s, 1.0, 1.0));
+                let scale = scale.as_ref().map(|s| self.law(&format!("{path}.scale"), s, 1.0, 1.0, 1.0));
                 let (b, app) = match (at, body, offset) {
                     (Some(at), None, None) => {
                         let Some(p) = self.point(&format!("{path}.at"), at) else { return };
@@ -1064,7 +1145,7 @@ impl Builder {
             LoadSpec::Couple { name, body, moment, scale } => {
                 let Some(id) = self.moving_body(&format!("{path}.body"), body) else { return };
                 let m = self.num(&format!("{path}.moment"), *moment, 1.0);
-                let scale = scale.as_ref().map(|s| self.law(&format!("{path}.scale"), s, 1.0, 1.0));
+                let scale = scale.as_ref().map(|s| self.law(&format!("{path}.scale"), s, 1.0, 1.0, 1.0));
                 (name.clone(), LoadKind::Couple { body: id, moment: m, scale })
             }
             LoadSpec::Spring { name, a, b, stiffness, free_length } => {

@@ -61,6 +61,22 @@ pub struct SceneSpec {
     /// Time span to study, s (default 10).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub duration: Option<f64>,
+    /// What to do when the drawn pose does not satisfy the joints: `adjust` (the default)
+    /// assembles the nearest pose that does and warns, listing every point it moved and
+    /// every joint that did not hold as drawn; `strict` makes that an error.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub assembly: Assembly,
+}
+
+/// How the loader treats a drawn pose the joints do not satisfy.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum Assembly {
+    /// Assemble the nearest consistent pose and warn.
+    #[default]
+    Adjust,
+    /// Refuse a drawn pose that needs adjusting.
+    Strict,
 }
 
 /// Units of the numbers in the file.
@@ -405,6 +421,53 @@ pub struct DriverSpec {
     pub target: TargetSpec,
     /// How it moves in time (values in the scene's units).
     pub law: MotionLaw,
+    /// The unit of the law's `rate` (and of its `accel`, per second), when it is not the
+    /// scene's unit per second: `rad/s`, `deg/s`, `rev/s`, `rpm` for an angle; `m/s`, `cm/s`,
+    /// `mm/s` for a length. `rbkin check` echoes every driver's law in SI.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rate_unit: Option<RateUnit>,
+}
+
+/// A unit of rate for a driver's law.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+pub enum RateUnit {
+    /// Radians per second.
+    #[serde(rename = "rad/s")]
+    RadPerS,
+    /// Degrees per second.
+    #[serde(rename = "deg/s")]
+    DegPerS,
+    /// Revolutions per second.
+    #[serde(rename = "rev/s")]
+    RevPerS,
+    /// Revolutions per minute.
+    #[serde(rename = "rpm")]
+    Rpm,
+    /// Metres per second.
+    #[serde(rename = "m/s")]
+    MPerS,
+    /// Centimetres per second.
+    #[serde(rename = "cm/s")]
+    CmPerS,
+    /// Millimetres per second.
+    #[serde(rename = "mm/s")]
+    MmPerS,
+}
+
+impl RateUnit {
+    /// SI units (rad/s or m/s) per unit, and whether it is an angular rate.
+    pub fn to_si(self) -> (f64, bool) {
+        use std::f64::consts::PI;
+        match self {
+            RateUnit::RadPerS => (1.0, true),
+            RateUnit::DegPerS => (PI / 180.0, true),
+            RateUnit::RevPerS => (2.0 * PI, true),
+            RateUnit::Rpm => (2.0 * PI / 60.0, true),
+            RateUnit::MPerS => (1.0, false),
+            RateUnit::CmPerS => (0.01, false),
+            RateUnit::MmPerS => (0.001, false),
+        }
+    }
 }
 
 tagged_enum! {

@@ -168,6 +168,10 @@ fn slider_travel_and_pin_angle_follow_the_closed_form() {
         assert!((tr.acceleration - acc).abs() < 1e-3, "s̈ at {t}: {} vs {acc}", tr.acceleration);
         // A fixed guide: nothing carried, no Coriolis term.
         assert!(tr.acceleration_carried.iter().chain(&tr.acceleration_coriolis).all(|x| x.abs() < 1e-12));
+        // The rod's line from A to B points at atan2(−R sin θ, x_B − R cos θ), below +x.
+        let rod = r.relative.iter().find(|x| x.body == "rod" && x.from == "A" && x.to == "B").expect("rod A→B");
+        let want = (-R * th.sin()).atan2(xb(th) - R * th.cos());
+        assert!((rod.direction - want).abs() < 1e-10, "rod direction {} vs {want}", rod.direction);
         // Pin O joins the ground (a) and the crank (b): the ground's angle relative to the
         // crank is −ω t.
         let o = r.joints.iter().find(|j| j.joint == "O").expect("a value");
@@ -325,4 +329,19 @@ fn an_automatic_event_can_be_named() {
     assert!((r.bodies["disk"].velocity[0] - 2.0 * v0 / 3.0).abs() < 1e-5);
     let e = s.analyze_event("C flies").expect_err("an error").to_string();
     assert!(e.contains("`C rolls`") && e.contains("`C slides`"), "{e}");
+}
+
+#[test]
+fn the_instantaneous_centre_moves_with_the_velocity_the_report_gives() {
+    // The rod's centre P(t), differenced in time, against the report's ic_velocity.
+    let s = slider_crank(json!([]));
+    let (t, h) = (0.3, 1e-5);
+    let ic = |t: f64| s.analyze(t).expect("report").bodies["rod"].ic.expect("finite centre");
+    let (a, b) = (ic(t - h), ic(t + h));
+    let fd = [(b[0] - a[0]) / (2.0 * h), (b[1] - a[1]) / (2.0 * h)];
+    let v = s.analyze(t).expect("report").bodies["rod"].ic_velocity.expect("moving centre");
+    assert!((v[0] - fd[0]).abs() < 1e-5 * (1.0 + fd[0].abs()) && (v[1] - fd[1]).abs() < 1e-5 * (1.0 + fd[1].abs()), "{v:?} vs {fd:?}");
+    // The crank turns about its fixed pivot: its centre does not move.
+    let c = s.analyze(t).expect("report").bodies["crank"].ic_velocity.expect("ω ≠ 0");
+    assert!(c[0].hypot(c[1]) < 1e-12, "{c:?}");
 }

@@ -54,13 +54,14 @@ pub fn analyze(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
     to_js(&s.analyze(t).map_err(err)?)
 }
 
-/// Validates `scene`: `{ ok, dof, title, problems: [{ path, message }] }`. A scene that loads
-/// but cannot be assembled is `ok: false` with one problem at `$`.
+/// Validates `scene`: `{ ok, dof, title, problems: [{ path, message }], warnings }`. A scene
+/// that loads but cannot be assembled is `ok: false` with one problem at `$`; `warnings` lists
+/// what assembling changed of the drawn pose (points moved, joints that did not hold).
 #[wasm_bindgen(js_name = check)]
 pub fn check(scene: &str) -> Result<JsValue, JsValue> {
     let v = match rbkin_core::load(scene) {
         Ok(s) => match s.initial_state() {
-            Ok(_) => serde_json::json!({ "ok": true, "dof": s.structure.dof, "title": s.model.title, "problems": [] }),
+            Ok(_) => serde_json::json!({ "ok": true, "dof": s.structure.dof, "title": s.model.title, "problems": [], "warnings": s.warnings }),
             Err(e) => serde_json::json!({ "ok": false, "dof": s.structure.dof, "title": s.model.title,
                 "problems": [{ "path": "$", "message": format!("the mechanism does not assemble: {e}") }] }),
         },

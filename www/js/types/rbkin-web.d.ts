@@ -82,6 +82,8 @@ export interface CheckResult {
   dof: number | null;
   title: string | null;
   problems: Problem[];
+  /** What assembling changed of the drawn pose (present when `ok`). */
+  warnings?: string[];
 }
 
 /** The functions of the module (the bundle's named exports). */

@@ -17,6 +17,11 @@ export interface BodyReport {
   ic_acceleration: [number, number] | null;
   /** Direction of the centre at infinity for a translating body, else `null`. */
   ic_direction: [number, number] | null;
+  /**
+   * Velocity of the centre itself as it moves (the tangent of the fixed centrode), m/s:
+   * with P = r + k × v / ω, Ṗ = v + k × a / ω − α k × v / ω²; `null` where ω = 0.
+   */
+  ic_velocity: [number, number] | null;
   /** ω, rad/s. */
   omega: number;
   /** Frame origin (the mass centre when the body has a mass), m. */
@@ -367,6 +372,11 @@ export interface RelativeReport {
   acceleration_tangential: [number, number];
   /** The body. */
   body: string;
+  /**
+   * The absolute direction of the line from A to B, rad counter-clockwise from +x, in
+   * (−π, π] (the link angle a drawing shows, not the body's rotation from the drawn pose).
+   */
+  direction: number;
   /** Reference point A. */
   from: string;
   /** r_B/A, m. */

@@ -119,6 +119,23 @@ pub enum MotionLaw {
 }
 
 impl MotionLaw {
+    /// The law in words with its SI values, `unit` being the driven coordinate's (`rad` or
+    /// `m`): what `rbkin check` echoes, so a unit taken otherwise than meant shows.
+    pub fn describe(&self, unit: &str) -> String {
+        let v = |x: &Option<f64>| x.map(|x| format!("{x} {unit}")).unwrap_or_else(|| "as drawn".into());
+        match self {
+            MotionLaw::Constant { value } => format!("held at {}", v(value)),
+            MotionLaw::Rate { initial, rate } => format!("from {} at {rate} {unit}/s", v(initial)),
+            MotionLaw::Acceleration { initial, rate, accel } => format!("from {} at {rate} {unit}/s, accelerating at {accel} {unit}/s²", v(initial)),
+            MotionLaw::Polynomial { coefficients } => {
+                format!("Σ c_k t^k with c = [{}] ({unit}, {unit}/s, …)", coefficients.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(", "))
+            }
+            MotionLaw::Harmonic { offset, amplitude, omega, phase } => {
+                format!("{} + {amplitude} {unit} · sin({omega} rad/s · t + {phase} rad)", v(offset))
+            }
+        }
+    }
+
     /// [f(t), f'(t), f''(t)].
     pub fn eval(&self, t: f64) -> [f64; 3] {
         match self {
