@@ -204,7 +204,8 @@ pub struct BodyReport {
     /// Acceleration of the body's material point at its centre, m/s² (not zero in general).
     pub ic_acceleration: Option<[f64; 2]>,
     /// Velocity of the centre itself as it moves (the tangent of the fixed centrode), m/s:
-    /// with P = r + k × v / ω, Ṗ = v + k × a / ω − α k × v / ω²; `null` where ω = 0.
+    /// with P = r + k × v / ω, Ṗ = v + k × a / ω − α k × v / ω²; `null` where ω = 0 (or
+    /// so small that Ṗ is not a finite number).
     pub ic_velocity: Option<[f64; 2]>,
     /// What the body looks like, in world coordinates at this pose (the scene's shapes;
     /// without any, a bar through its points where it has two or more).
@@ -484,7 +485,7 @@ pub fn build(model: &Model, structure: &Structure, s: &State) -> Report {
                 ic: icp.map(arr),
                 ic_direction: c.as_ref().and_then(ic::direction).map(arr),
                 ic_acceleration: icp.map(|p| arr(f.acc(f.to_local(p)))),
-                ic_velocity: (f.omega != 0.0 && icp.is_some()).then(|| arr(f.v + perp(f.a) / f.omega - perp(f.v) * (f.alpha / (f.omega * f.omega)))),
+                ic_velocity: icp.map(|_| f.v + perp(f.a) / f.omega - perp(f.v) * (f.alpha / (f.omega * f.omega))).filter(|v| v.x.is_finite() && v.y.is_finite()).map(arr),
                 shapes: b.shapes.iter().map(|sh| shape_report(f, sh)).collect(),
             },
         );

@@ -643,7 +643,15 @@ impl<'m> Simulator<'m> {
                 (f, g)
             }
             Some(structure) => {
-                let st = self.state()?;
+                // A copy of the kinetics with this instant's masses and regimes: reading a
+                // report settles regimes, which must not touch the run's own (a switch is
+                // an event of its own, fired and recorded where it crosses).
+                let mut kin = Kinetics::new(model);
+                kin.mass = self.kin.mass.clone();
+                kin.regimes = self.kin.regimes.clone();
+                kin.separated = self.kin.separated.clone();
+                let sol = kin.solve(&self.q, &self.qd, self.t)?;
+                let st = crate::State { t: self.t, q: self.q.clone(), qd: self.qd.clone(), qdd: sol.qdd, dof: 0 };
                 let f = st.frames(model.bodies.len());
                 let mut json: Option<serde_json::Value> = None;
                 let mut g = Vec::with_capacity(model.events.len());
@@ -657,7 +665,7 @@ impl<'m> Simulator<'m> {
                                     .ok_or_else(|| SolveError::Unknown { what: "structure of the drawn pose".into(), name: "(not determined)".into() })?,
                                 &st,
                             );
-                            r.kinetics = Some(crate::report::kinetics(model, &st, &mut self.kin)?);
+                            r.kinetics = Some(crate::report::kinetics(model, &st, &mut kin)?);
                             json = Some(serde_json::to_value(&r).map_err(|e| SolveError::NotFinite { t: st.t, what: e.to_string() })?);
                         }
                         Ok(json.clone().unwrap_or_default())
@@ -746,7 +754,7 @@ impl<'m> Simulator<'m> {
                 // do not act yet (before their `after`, or before their `occurrence`) and
                 // come before it are counted.
                 let nev = self.model().events.len();
-                let mut first: Option<(usize, f64, Crossing)> = None;
+                let mut acting: Vec<(usize, f64, Crossing)> = Vec::new();
                 let mut passed: Vec<(usize, f64)> = Vec::new();
                 for (k, (a, b)) in g0.iter().zip(&g1).enumerate() {
                     if self.skip[k] {
@@ -769,22 +777,23 @@ impl<'m> Simulator<'m> {
                                 continue;
                             }
                         }
-                        if first.map(|f| tk < f.1).unwrap_or(true) {
-                            first = Some((k, tk, sense));
-                        }
+                        acting.push((k, tk, sense));
                     }
                 }
+                // The earliest crossing acts, and with it every crossing located at the same
+                // instant (a user event on the very quantity a contact switches on, say):
+                // each is fired in turn there, so none is lost when integration restarts
+                // from a state where its function already sits at zero.
+                acting.sort_by(|x, y| x.1.total_cmp(&y.1));
+                let first_t = acting.first().map(|f| f.1);
+                let same = |tk: f64, t: f64| tk - t <= 1e-10 * (1.0 + t.abs());
                 for (k, tk) in passed {
-                    if first.map(|f| tk <= f.1).unwrap_or(true) {
+                    if first_t.map(|t| tk <= t).unwrap_or(true) {
                         self.counts[k] += 1;
                     }
                 }
                 self.skip.iter_mut().for_each(|s| *s = false);
-                if let Some((k, tk, sense)) = first {
-                    if k < nev {
-                        self.counts[k] += 1;
-                    }
-                    self.firing = Some(sense);
+                if let Some(tk) = first_t {
                     // Move to the event.
                     self.dp_step(t0, tk - t0)?;
                     let yk = std::mem::take(&mut self.yi);
@@ -792,8 +801,14 @@ impl<'m> Simulator<'m> {
                     self.yi = yk;
                     self.t = tk;
                     self.project()?;
-                    self.fire(k)?;
-                    self.skip[k] = true;
+                    for &(k, _, sense) in acting.iter().take_while(|a| same(a.1, tk)) {
+                        if k < nev {
+                            self.counts[k] += 1;
+                        }
+                        self.firing = Some(sense);
+                        self.fire(k)?;
+                        self.skip[k] = true;
+                    }
                     residual = None;
                 }
             }

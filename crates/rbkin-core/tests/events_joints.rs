@@ -345,3 +345,40 @@ fn the_instantaneous_centre_moves_with_the_velocity_the_report_gives() {
     let c = s.analyze(t).expect("report").bodies["crank"].ic_velocity.expect("ω ≠ 0");
     assert!(c[0].hypot(c[1]) < 1e-12, "{c:?}");
 }
+
+/// The disk of `an_automatic_event_can_be_named`, with `events`.
+fn sliding_disk(events: Value) -> Scene {
+    let (v0, mu, rad) = (3.0, 0.2, 0.1);
+    scene(json!({
+        "format": "rbkin-scene", "version": 1,
+        "ground": { "lines": { "floor": { "through": [0, 0], "direction": [1, 0] } } },
+        "bodies": [ { "name": "disk", "position": [0, rad], "points": { "G": [0, rad] }, "velocity": [v0, 0], "omega": 0,
+            "mass_properties": { "type": "disk", "mass": 1, "radius": rad } } ],
+        "joints": [ { "type": "rolling", "name": "C", "wheel": { "center": "disk.G", "radius": rad }, "line": "ground.floor",
+            "friction": { "static": 0.3, "kinetic": mu } } ],
+        "events": events,
+        "duration": 1.5
+    }))
+}
+
+#[test]
+fn a_user_event_at_the_instant_of_a_regime_switch_does_not_cancel_it() {
+    // Once rolling (from t* = v₀/(3 μ g)) the disk keeps v = 2 v₀/3 and T = ½ m v² + ½ I ω²
+    // = ¾ m v² = 3 J/… whether or not a recording-only event fires at t* too.
+    let (v0, mu, g) = (3.0, 0.2, 9.81);
+    let t_star = v0 / (3.0 * mu * g);
+    let v = 2.0 * v0 / 3.0;
+    let rolling_t = 0.75 * v * v;
+    let slip = json!({ "name": "no slip", "quantity": { "type": "report", "path": "kinetics/contacts/C/slip_velocity" }, "equals": 0 });
+    let omega = json!({ "name": "rim speed", "quantity": { "type": "velocity_at", "body": "disk", "at": "disk.G", "axis": "x" }, "equals": 0 });
+    let mark = json!({ "name": "mark", "quantity": { "type": "time" }, "equals": t_star });
+    for events in [json!([]), json!([mark]), json!([slip]), json!([omega])] {
+        let s = sliding_disk(events.clone());
+        let run = s.simulation(None, None).unwrap_or_else(|e| panic!("{events}: {e}"));
+        let names: Vec<&str> = run.events.iter().map(|e| e.name.as_str()).collect();
+        assert!(names.contains(&"C rolls"), "{events}: {names:?}");
+        let t_end = run.last.kinetics.as_ref().expect("kinetics").energy.kinetic;
+        assert!((t_end - rolling_t).abs() < 1e-6, "{events}: T at the end {t_end}, rolling {rolling_t} ({names:?})");
+        assert!((run.last.bodies["disk"].velocity[0] - v).abs() < 1e-6, "{events}");
+    }
+}

@@ -19,7 +19,8 @@ export interface BodyReport {
   ic_direction: [number, number] | null;
   /**
    * Velocity of the centre itself as it moves (the tangent of the fixed centrode), m/s:
-   * with P = r + k × v / ω, Ṗ = v + k × a / ω − α k × v / ω²; `null` where ω = 0.
+   * with P = r + k × v / ω, Ṗ = v + k × a / ω − α k × v / ω²; `null` where ω = 0 (or
+   * so small that Ṗ is not a finite number).
    */
   ic_velocity: [number, number] | null;
   /** ω, rad/s. */
