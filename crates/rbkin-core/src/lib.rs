@@ -42,6 +42,7 @@ pub mod scene;
 pub mod shape;
 pub mod simulate;
 pub mod spec;
+pub mod study;
 
 pub use error::{Problem, SceneError, SolveError};
 pub use kinematics::{Kinematics, SolveOptions, Structure};
@@ -212,6 +213,10 @@ pub struct Simulation {
     #[serde(skip)]
     #[schemars(skip)]
     pub t: f64,
+    /// The caller stopped the run before its end ([`Scene::simulation_with_progress`]).
+    #[serde(skip)]
+    #[schemars(skip)]
+    pub interrupted: bool,
 }
 
 impl Scene {
@@ -223,10 +228,23 @@ impl Scene {
 
     /// [`Scene::simulation`] with given integrator settings.
     pub fn simulation_with(&self, until: Option<f64>, every: Option<f64>, opts: simulate::SimOptions) -> Result<Simulation, SolveError> {
+        self.simulation_with_progress(until, every, opts, &mut |_| true)
+    }
+
+    /// [`Scene::simulation_with`], calling `progress(t)` after every sample: when it returns
+    /// `false` the run ends there and the result holds what was computed so far
+    /// ([`Simulation::interrupted`]).
+    pub fn simulation_with_progress(
+        &self,
+        until: Option<f64>,
+        every: Option<f64>,
+        opts: simulate::SimOptions,
+        progress: &mut dyn FnMut(f64) -> bool,
+    ) -> Result<Simulation, SolveError> {
         let model = &self.model;
         let until = until.unwrap_or(model.duration);
         let every = every.unwrap_or(model.sim_dt);
-        let (samples, mut sim) = simulate::run(model, until, every, opts)?;
+        let (samples, mut sim, interrupted) = simulate::run_with(model, until, every, opts, progress)?;
         let state = sim.state()?;
         let mut last = report::build(model, &self.structure, &state);
         last.dof = self.structure.dof;
@@ -243,6 +261,7 @@ impl Scene {
             events: sim.events,
             samples,
             last,
+            interrupted,
         })
     }
 }

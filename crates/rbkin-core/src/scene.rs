@@ -93,6 +93,19 @@ pub fn load(text: &str) -> Result<Scene, SceneError> {
     from_spec(spec)
 }
 
+/// Loads and validates a scene already read as JSON ([`crate::study`] changes one number of
+/// a parsed file per evaluation). Duplicate keys cannot be seen in a `Value`: read text with
+/// [`load`].
+pub fn load_value(value: &Value) -> Result<Scene, SceneError> {
+    let mut problems = Vec::new();
+    let spec = parse_spec(value, &mut problems);
+    let Some(spec) = spec else { return Err(SceneError { problems }) };
+    if !problems.is_empty() {
+        return Err(SceneError { problems });
+    }
+    from_spec(spec)
+}
+
 /// Validates an already parsed spec.
 pub fn from_spec(spec: SceneSpec) -> Result<Scene, SceneError> {
     let mut b = Builder::new(&spec);

@@ -1136,15 +1136,30 @@ impl<'m> Simulator<'m> {
 
 /// A whole run: samples every `every` seconds until `until` or a stop event.
 pub fn run(model: &Model, until: f64, every: f64, opts: SimOptions) -> Result<(Vec<Sample>, Simulator<'_>), SolveError> {
+    run_with(model, until, every, opts, &mut |_| true).map(|(samples, sim, _)| (samples, sim))
+}
+
+/// [`run`], calling `progress(t)` after every sample; when it returns `false` the run ends
+/// there (a caller's cancellation), with the samples so far and `true` as the third value.
+pub fn run_with<'m>(
+    model: &'m Model,
+    until: f64,
+    every: f64,
+    opts: SimOptions,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<(Vec<Sample>, Simulator<'m>, bool), SolveError> {
     let mut sim = Simulator::new(model, opts)?;
     let mut samples = vec![sim.sample()?];
     let every = if every > 0.0 { every } else { model.sim_dt };
     let mut k = 1u64;
     while !sim.stopped && sim.t < until {
+        if !progress(sim.t) {
+            return Ok((samples, sim, true));
+        }
         let target = (k as f64 * every).min(until);
         sim.advance(target)?;
         samples.push(sim.sample()?);
         k += 1;
     }
-    Ok((samples, sim))
+    Ok((samples, sim, false))
 }
