@@ -1,7 +1,8 @@
 //! `rbkin`: analyze and check planar mechanism scenes from the command line.
 //!
 //! Exit codes: 0 success, 2 bad input (unreadable or invalid scene, bad arguments),
-//! 3 a configuration that cannot be solved.
+//! 3 a configuration that cannot be solved (or, for `solve`, no root found), 130 stopped by
+//! Ctrl-C (after writing what was computed).
 
 use clap::{Parser, Subcommand};
 use rbkin_core::midpoint::MidpointOptions;
@@ -18,6 +19,9 @@ macro_rules! out {
         let _ = writeln!(std::io::stdout(), $($t)*);
     }};
 }
+
+mod progress;
+mod study;
 
 #[derive(Parser)]
 #[command(name = "rbkin", version, about = "Exact planar rigid-body kinematics: analyze and check scene files")]
@@ -76,6 +80,12 @@ enum Cmd {
         #[arg(long, default_value_t = 1.0 / 240.0)]
         step: f64,
     },
+    /// Find the value of one number of the scene (a JSON Pointer) in [A, B] for which a
+    /// report quantity takes a target value (scan, then Brent's method).
+    Solve(study::SolveArgs),
+    /// Tabulate report quantities while one number of the scene (a JSON Pointer) goes
+    /// from A to B in N steps.
+    Sweep(study::SweepArgs),
     /// Validate a scene: report every problem with its JSON path.
     Check {
         /// Scene file (JSON).
@@ -120,6 +130,8 @@ fn main() -> ExitCode {
         }
     };
     match cli.cmd {
+        Cmd::Solve(a) => study::solve(a),
+        Cmd::Sweep(a) => study::sweep(a),
         Cmd::Schema { report, simulation, typescript } => {
             if typescript {
                 out!("{}", ts::declarations(&[&rbkin_core::report_schema(), &rbkin_core::simulation_schema()]).trim_end());
@@ -319,7 +331,15 @@ fn simulate(path: &str, until: Option<f64>, dt: Option<f64>, every: Option<f64>,
         _ => return ExitCode::from(2),
     };
     // `--dt` is the scene's sampling step (`simulation.dt`), the default of `--every`.
-    let run = match s.simulation_with(until, every.or(dt), opts) {
+    progress::catch_ctrl_c();
+    let end = until.unwrap_or(s.model.duration);
+    let bar = progress::Progress::new("simulate", Some(1000), "%");
+    let result = s.simulation_with_progress(until, every.or(dt), opts, &mut |t| {
+        bar.message(format!(" · t = {t:.3} s"));
+        bar.update((t / end * 1000.0).clamp(0.0, 1000.0) as u64)
+    });
+    bar.finish();
+    let run = match result {
         Ok(r) => r,
         Err(e) => {
             eprintln!("rbkin: {e}");
@@ -365,9 +385,15 @@ fn simulate(path: &str, until: Option<f64>, dt: Option<f64>, every: Option<f64>,
             return ExitCode::from(2);
         }
     }
+    let done = if run.interrupted {
+        eprintln!("rbkin: interrupted at t = {} s; the run so far follows", run.t);
+        ExitCode::from(progress::INTERRUPTED)
+    } else {
+        ExitCode::SUCCESS
+    };
     if json {
         out!("{}", serde_json::to_string_pretty(&run).unwrap_or_default());
-        return ExitCode::SUCCESS;
+        return done;
     }
     out!("simulated {path} to t = {} s ({} samples), largest constraint violation {:.2e}", run.t, samples.len(), run.max_violation);
     for e in &run.events {
@@ -383,7 +409,7 @@ fn simulate(path: &str, until: Option<f64>, dt: Option<f64>, every: Option<f64>,
     }
     out!();
     print_table(&run.last);
-    ExitCode::SUCCESS
+    done
 }
 
 /// Adds `NAME=BODY@X,Y` to the report's points: the point of BODY drawn at (X, Y).

@@ -725,7 +725,10 @@ fn brent(
         }
         let tol = 2.0 * f64::EPSILON * b.abs() + 0.5 * XTOL * b.abs().max(1e-6 * width);
         let xm = 0.5 * (c - b);
-        if xm.abs() <= tol || fb == 0.0 {
+        if fb == 0.0 {
+            return Ok((b, fb, [b, b]));
+        }
+        if xm.abs() <= tol {
             return Ok((b, fb, [b.min(c), b.max(c)]));
         }
         if e.abs() >= tol && fa.abs() > fb.abs() {
@@ -872,35 +875,35 @@ mod tests {
     #[test]
     fn pointers_name_numbers_or_say_what_is_there() {
         let v = json!({ "units": { "angle": "deg" }, "bodies": [ { "name": "a", "mass": 2, "points": { "A/B": [3, 4] } } ] });
-        let p = resolve(&v, "/bodies/0/mass").unwrap();
+        let p = resolve(&v, "/bodies/0/mass").expect("must succeed");
         assert_eq!(p.get(&v), Some(2.0));
-        let p = resolve(&v, "/bodies/0/points/A~1B/y").unwrap();
+        let p = resolve(&v, "/bodies/0/points/A~1B/y").expect("must succeed");
         assert_eq!(p.target, "/bodies/0/points/A~1B/1");
         assert_eq!(p.get(&v), Some(4.0));
-        let norm = resolve(&v, "/bodies/0/points/A~1B/norm").unwrap();
+        let norm = resolve(&v, "/bodies/0/points/A~1B/norm").expect("must succeed");
         assert_eq!(norm.get(&v), Some(5.0));
-        let angle = resolve(&v, "/bodies/0/points/A~1B/angle").unwrap();
-        assert!((angle.get(&v).unwrap() - 4f64.atan2(3.0).to_degrees()).abs() < 1e-12);
+        let angle = resolve(&v, "/bodies/0/points/A~1B/angle").expect("must succeed");
+        assert!((angle.get(&v).expect("must succeed") - 4f64.atan2(3.0).to_degrees()).abs() < 1e-12);
         let mut w = v.clone();
-        norm.set(&mut w, 10.0).unwrap();
-        assert_eq!(w.pointer("/bodies/0/points/A~1B").unwrap(), &json!([6.0, 8.0]));
-        angle.set(&mut w, 90.0).unwrap();
-        let [x, y] = pair(w.pointer("/bodies/0/points/A~1B").unwrap()).unwrap();
+        norm.set(&mut w, 10.0).expect("must succeed");
+        assert_eq!(w.pointer("/bodies/0/points/A~1B").expect("must succeed"), &json!([6.0, 8.0]));
+        angle.set(&mut w, 90.0).expect("must succeed");
+        let [x, y] = pair(w.pointer("/bodies/0/points/A~1B").expect("must succeed")).expect("must succeed");
         assert!(x.abs() < 1e-12 && (y - 10.0).abs() < 1e-12, "{x} {y}");
 
-        let e = resolve(&v, "/bodies/0").unwrap_err();
+        let e = resolve(&v, "/bodies/0").expect_err("must fail");
         assert!(e.contains("`/bodies/0` is an object"), "{e}");
-        let e = resolve(&v, "/bodies/9").unwrap_err();
+        let e = resolve(&v, "/bodies/9").expect_err("must fail");
         assert!(e.contains("`/bodies/9` does not exist: `/bodies` has 1 element"), "{e}");
-        let e = resolve(&v, "/bodies/0/inertia").unwrap_err();
+        let e = resolve(&v, "/bodies/0/inertia").expect_err("must fail");
         assert!(e.contains("does not exist") && e.contains("`mass`"), "{e}");
-        let e = resolve(&v, "/bodies/0/name").unwrap_err();
+        let e = resolve(&v, "/bodies/0/name").expect_err("must fail");
         assert!(e.contains("a string (\"a\")"), "{e}");
-        let e = resolve(&v, "/bodies/0/mass/x").unwrap_err();
+        let e = resolve(&v, "/bodies/0/mass/x").expect_err("must fail");
         assert!(e.contains("nothing can follow"), "{e}");
-        let e = resolve(&v, "/bodies/0/points/A~1B").unwrap_err();
+        let e = resolve(&v, "/bodies/0/points/A~1B").expect_err("must fail");
         assert!(e.contains("pair"), "{e}");
-        let e = resolve(&v, "/bodies/01").unwrap_err();
+        let e = resolve(&v, "/bodies/01").expect_err("must fail");
         assert!(e.contains("index"), "{e}");
         assert!(resolve(&v, "").is_err());
     }
@@ -914,17 +917,17 @@ mod tests {
             calls += 1;
             Ok(Ok(x * x * x - 2.0 * x - 5.0))
         };
-        let (x, _, br) = brent(&mut g, (2.0, -1.0), (3.0, 16.0), 1.0).unwrap();
+        let (x, _, br) = brent(&mut g, (2.0, -1.0), (3.0, 16.0), 1.0).expect("must succeed");
         assert!((x - root).abs() < 1e-9, "{x}");
         assert!(br[1] - br[0] < 1e-9);
         assert!(calls < 15, "{calls}");
         // Fails on (2.3, 2.8): the iteration must still find the root left of the gap.
         let mut g = |x: f64| Ok(if (2.3..2.8).contains(&x) { Err("no".to_string()) } else { Ok(x * x * x - 2.0 * x - 5.0) });
-        let (x, _, _) = brent(&mut g, (2.0, -1.0), (3.0, 16.0), 1.0).unwrap();
+        let (x, _, _) = brent(&mut g, (2.0, -1.0), (3.0, 16.0), 1.0).expect("must succeed");
         assert!((x - root).abs() < 1e-9, "{x}");
         // Fails everywhere inside: a clear error, not NaN.
         let mut g = |x: f64| Ok(if x > 2.0 && x < 3.0 { Err("does not assemble".to_string()) } else { Ok(x - 2.5) });
-        let e = brent(&mut g, (2.0, -0.5), (3.0, 0.5), 1.0).unwrap_err();
+        let e = brent(&mut g, (2.0, -0.5), (3.0, 0.5), 1.0).expect_err("must fail");
         assert!(e.to_string().contains("does not assemble"), "{e}");
     }
 }

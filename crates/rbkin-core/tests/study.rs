@@ -293,7 +293,7 @@ fn pointers_that_do_not_name_a_number_are_refused_with_what_is_there() {
 fn a_target_outside_the_values_seen_names_the_ends_and_the_scan() {
     let s = study(&released_bar(), "/bodies/0/points/E/angle", Instant::Time(0.0));
     // |R_x| ≤ (3/8) m g = 11.04 N: 20 N is never reached.
-    let e = s.solve("kinetics/reactions/O/force/x", 20.0, [-80.0, 80.0], &mut |_| true).unwrap_err();
+    let e = s.solve("kinetics/reactions/O/force/x", 20.0, [-80.0, 80.0], &mut |_| true).expect_err("must fail");
     let StudyError::NotBracketed { scan, .. } = &e else { panic!("{e}") };
     assert_eq!(scan.len(), 10);
     let m = e.to_string();
@@ -306,22 +306,22 @@ fn a_target_outside_the_values_seen_names_the_ends_and_the_scan() {
 #[test]
 fn bad_paths_ranges_times_and_events_are_input_errors() {
     let s = study(&released_bar(), "/bodies/0/points/E/angle", Instant::Time(0.0));
-    let e = s.solve("kinetics/reactions/P/force/x", 0.0, [-10.0, 10.0], &mut |_| true).unwrap_err();
+    let e = s.solve("kinetics/reactions/P/force/x", 0.0, [-10.0, 10.0], &mut |_| true).expect_err("must fail");
     assert!(matches!(e, StudyError::Path(_)) && e.is_input(), "{e}");
     assert!(e.to_string().contains("no element `P`") && e.to_string().contains("`O`"), "{e}");
-    let e = s.sweep(&["bodies/bar/omega/x".to_string()], 0.0, 1.0, 4, 1, &|_, _| true).unwrap_err();
+    let e = s.sweep(&["bodies/bar/omega/x".to_string()], 0.0, 1.0, 4, 1, &|_, _| true).expect_err("must fail");
     assert!(matches!(e, StudyError::Path(_)), "{e}");
-    let e = s.solve("bodies/bar/alpha", 0.0, [1.0, 1.0], &mut |_| true).unwrap_err();
+    let e = s.solve("bodies/bar/alpha", 0.0, [1.0, 1.0], &mut |_| true).expect_err("must fail");
     assert!(matches!(e, StudyError::Input(_)), "{e}");
-    let e = s.sweep(&["bodies/bar/alpha".to_string()], 0.0, 1.0, 0, 1, &|_, _| true).unwrap_err();
+    let e = s.sweep(&["bodies/bar/alpha".to_string()], 0.0, 1.0, 0, 1, &|_, _| true).expect_err("must fail");
     assert!(matches!(e, StudyError::Input(_)), "{e}");
     // The instantaneous centre of a body at rest is null at t = 0: a valid path all the same.
     s.check_paths(&["bodies/bar/ic/x".to_string()]).unwrap_or_else(|e| panic!("{e}"));
-    let e = Study::new(&released_bar().to_string(), "/bodies/0/points/E/angle", Instant::Event("none".into())).unwrap_err();
+    let e = Study::new(&released_bar().to_string(), "/bodies/0/points/E/angle", Instant::Event("none".into())).expect_err("must fail");
     assert!(e.to_string().contains("unknown event `none`"), "{e}");
-    let e = Study::new(&released_bar().to_string(), "/bodies/0/points/E/angle", Instant::Time(-1.0)).unwrap_err();
+    let e = Study::new(&released_bar().to_string(), "/bodies/0/points/E/angle", Instant::Time(-1.0)).expect_err("must fail");
     assert!(e.is_input(), "{e}");
-    let e = Study::new("{", "/bodies/0/mass", Instant::Time(0.0)).unwrap_err();
+    let e = Study::new("{", "/bodies/0/mass", Instant::Time(0.0)).expect_err("must fail");
     assert!(matches!(e, StudyError::Scene(_)), "{e}");
 }
 
@@ -335,7 +335,7 @@ fn progress_is_reported_and_a_false_answer_stops_with_what_was_done() {
             seen.push(n);
             n < 3
         })
-        .unwrap_err();
+        .expect_err("must fail");
     let StudyError::Interrupted { history } = e else { panic!("{e}") };
     assert_eq!(history.len(), 3);
     assert_eq!(seen, vec![1, 2, 3]);
