@@ -1,6 +1,6 @@
 // rbkin in a page: loads the widget's wasm bundle (WebGPU where the browser has it, the
 // WebGL2 bundle only where it does not), defines <rbkin-widget>, and exports the canvas-free
-// functions analyze / check / simulate / schema. The contract is in js/API.md.
+// functions analyze / check / simulate / solve / sweep / schema. The contract is in js/API.md.
 //
 // No inline script, no eval: works under `script-src 'self' 'wasm-unsafe-eval'`. Scene text
 // and every string from a report are written with textContent, never parsed as HTML.
@@ -14,6 +14,8 @@
 /** @typedef {import("./types/rbkin-web").CheckResult} CheckResult */
 /** @typedef {import("./types/report").Report} Report */
 /** @typedef {import("./types/report").Simulation} Simulation */
+/** @typedef {import("./types/study").Solution} Solution */
+/** @typedef {import("./types/study").Sweep} Sweep */
 
 import { OVERLAYS, overlayName } from "./overlays.js";
 
@@ -91,7 +93,7 @@ export async function bindings(backend) {
 }
 
 /**
- * @template {"analyze" | "check" | "simulate"} K
+ * @template {"analyze" | "check" | "simulate" | "solve" | "sweep"} K
  * @param {K} name
  * @param {Parameters<Bindings[K]>} args
  * @returns {Promise<ReturnType<Bindings[K]>>}
@@ -125,6 +127,21 @@ export const check = (sceneText) => call("check", String(sceneText));
  * @returns {Promise<Simulation>}
  */
 export const simulate = (sceneText, opts = {}) => call("simulate", String(sceneText), opts);
+/**
+ * The value of one number of the scene (`vary`, a JSON Pointer) in `range` for which a report
+ * quantity takes a value: `rbkin solve --json`. Rejects when there is none.
+ * @param {unknown} sceneText
+ * @param {import("./types/rbkin-web").SolveOptions} opts
+ * @returns {Promise<Solution>}
+ */
+export const solve = (sceneText, opts) => call("solve", String(sceneText), opts);
+/**
+ * Report quantities tabulated over one number of the scene: `rbkin sweep --json`.
+ * @param {unknown} sceneText
+ * @param {import("./types/rbkin-web").SweepOptions} opts
+ * @returns {Promise<Sweep>}
+ */
+export const sweep = (sceneText, opts) => call("sweep", String(sceneText), opts);
 /**
  * The JSON Schema of scene files (the site's scene.schema.json).
  * @returns {Promise<Record<string, any>>}

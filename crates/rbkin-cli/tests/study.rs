@@ -169,6 +169,7 @@ fn sweep_writes_csv_and_json_with_the_rows_that_fail() {
 
 #[test]
 fn sweep_of_a_dynamic_scene_reads_at_a_time() {
+    // The bar's release angle, read at release (t = 0): R_y = m g (1 − (3/4) cos² β).
     let f = scene_file("bar-sweep", &released_bar());
     let o = rbkin(&[
         "sweep",
@@ -192,6 +193,58 @@ fn sweep_of_a_dynamic_scene_reads_at_a_time() {
         let y = row["quantities"][0].as_f64().expect("number");
         assert!((y - reaction_y(beta)).abs() < 1e-9, "{beta}°: {y} vs {}", reaction_y(beta));
     }
+    // A double pulley (2.4 kg blocks on 0.12 m and 0.18 m drums) simulated to t = 0.5 s,
+    // its mass varied: (I + m r_A² + m r_B²) α = m g (r_B − r_A), ω = −α t from rest.
+    let f = scene_file("pulley", &double_pulley());
+    let o = rbkin(&[
+        "sweep",
+        s(&f),
+        "--vary",
+        "/bodies/0/mass",
+        "--from",
+        "3",
+        "--to",
+        "9",
+        "--steps",
+        "2",
+        "--report",
+        "bodies/pulley/omega",
+        "--t",
+        "0.5",
+        "--json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    assert_eq!(v["at"], json!({ "time": 0.5 }));
+    for row in v["rows"].as_array().expect("rows") {
+        let mass = row["value"].as_f64().expect("value");
+        let i = mass * 0.135 * 0.135;
+        let want = -2.4 * G * 0.06 / (i + 2.4 * (0.0144 + 0.0324)) * 0.5;
+        let w = row["quantities"][0].as_f64().expect("number");
+        assert!((w - want).abs() < 1e-8 * want.abs(), "pulley mass {mass}: ω {w} vs {want}");
+    }
+}
+
+fn double_pulley() -> Value {
+    json!({
+        "format": "rbkin-scene", "version": 1,
+        "gravity": [0, -G],
+        "ground": { "points": { "C": [0, 0] }, "lines": {
+            "left": { "through": [-0.12, 0], "direction": [0, 1] },
+            "right": { "through": [0.18, 0], "direction": [0, 1] } } },
+        "bodies": [
+            { "name": "pulley", "position": [0, 0], "points": { "C": [0, 0] }, "mass": 6, "gyration": 0.135 },
+            { "name": "A", "position": [-0.12, -0.5], "points": { "P": [-0.12, -0.5] }, "mass": 2.4 },
+            { "name": "B", "position": [0.18, -0.5], "points": { "P": [0.18, -0.5] }, "mass": 2.4 }
+        ],
+        "joints": [
+            { "type": "pin", "name": "axle", "a": "pulley.C", "b": "ground.C" },
+            { "type": "cord", "name": "cord A", "drum": { "center": "pulley.C", "radius": 0.12 }, "end": "A.P", "direction": [0, -1] },
+            { "type": "cord", "name": "cord B", "drum": { "center": "pulley.C", "radius": 0.18 }, "end": "B.P", "direction": [0, -1] },
+            { "type": "slider", "name": "guide A", "point": "A.P", "line": "ground.left" },
+            { "type": "slider", "name": "guide B", "point": "B.P", "line": "ground.right" }
+        ]
+    })
 }
 
 #[test]

@@ -2,9 +2,14 @@
 //! frame), velocity, acceleration and every instantaneous centre — as a widget does per
 //! frame: the driver advances 1/60 s and the mechanism follows.
 //!
-//! `cargo bench -p rbkin-core --bench analysis`
+//! The `study/` benches time `rbkin_core::study` on lecture kinetics scenes: a solve whose
+//! every evaluation simulates to an event, a solve at release, and a 100-row sweep of 2-s
+//! simulations on every core.
+//!
+//! `cargo bench -p rbkin-core --bench analysis` (`-- study/` for the studies only)
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use rbkin_core::study::{Instant, Study};
 use rbkin_core::{ic, Kinematics, Scene, SolveOptions};
 use std::hint::black_box;
 
@@ -85,5 +90,35 @@ fn all(c: &mut Criterion) {
     });
 }
 
+/// Inverse problems and parameter studies on lecture kinetics scenes (`rbkin_core::study`).
+fn studies(c: &mut Criterion) {
+    let text = |name: &str| std::fs::read_to_string(format!("{}/../../www/scenes/lecture/{name}.json", env!("CARGO_MANIFEST_DIR"))).expect("lecture scene");
+    // Ex. 10.1: the couple M on leg 1 for which the legs turn at 3 rad/s when θ reaches 45°
+    // (each evaluation simulates to the event).
+    let ex101 = Study::new(&text("ex10-1"), "/loads/0/moment", Instant::Event("theta 45".into())).expect("study");
+    c.bench_function("study/solve ex10-1 couple for omega at 45 deg", |b| {
+        b.iter(|| black_box(ex101.solve("bodies/leg1/omega", 3.0, [10.0, 60.0], &mut |_| true).expect("solves")))
+    });
+    // Ex. 9.1 at release: the couple for which pin C pulls the plate 400 N to the left.
+    let ex91 = Study::new(&text("ex9-1"), "/loads/0/moment", Instant::Time(0.0)).expect("study");
+    c.bench_function("study/solve ex9-1 couple for a pin force at release", |b| {
+        b.iter(|| black_box(ex91.solve("kinetics/reactions/C/force/x", -400.0, [0.0, 1000.0], &mut |_| true).expect("solves")))
+    });
+    // Ex. 9.2: the pulley's ω after 2 s of motion, over 100 pulley masses, on every core.
+    let ex92 = Study::new(&text("ex9-2"), "/bodies/0/mass", Instant::Time(2.0)).expect("study");
+    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let paths = ["bodies/pulley/omega".to_string()];
+    for n in [1, threads] {
+        c.bench_function(&format!("study/sweep ex9-2 100 x 2 s simulations ({n} threads)"), |b| {
+            b.iter(|| black_box(ex92.sweep(&paths, 3.0, 9.0, 99, n, &|_, _| true).expect("sweeps")))
+        });
+    }
+}
+
 criterion_group!(benches, all);
-criterion_main!(benches);
+criterion_group! {
+    name = study_benches;
+    config = Criterion::default().sample_size(10);
+    targets = studies
+}
+criterion_main!(benches, study_benches);

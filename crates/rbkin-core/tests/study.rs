@@ -155,6 +155,57 @@ fn sweep_of_the_release_angle_matches_the_closed_form_in_every_row() {
 }
 
 // ---------------------------------------------------------------------------------------
+// A double pulley with two hanging blocks (simulated).
+
+/// A pulley of mass m (radius of gyration 0.135 m) on a fixed axle; 2.4 kg blocks hang from
+/// cords on its 0.12 m drum (left) and 0.18 m drum (right), kept vertical by guides.
+fn double_pulley() -> Value {
+    json!({
+        "format": "rbkin-scene", "version": 1,
+        "gravity": [0, -G],
+        "ground": { "points": { "C": [0, 0] }, "lines": {
+            "left": { "through": [-0.12, 0], "direction": [0, 1] },
+            "right": { "through": [0.18, 0], "direction": [0, 1] } } },
+        "bodies": [
+            { "name": "pulley", "position": [0, 0], "points": { "C": [0, 0] }, "mass": 6, "gyration": 0.135 },
+            { "name": "A", "position": [-0.12, -0.5], "points": { "P": [-0.12, -0.5] }, "mass": 2.4 },
+            { "name": "B", "position": [0.18, -0.5], "points": { "P": [0.18, -0.5] }, "mass": 2.4 }
+        ],
+        "joints": [
+            { "type": "pin", "name": "axle", "a": "pulley.C", "b": "ground.C" },
+            { "type": "cord", "name": "cord A", "drum": { "center": "pulley.C", "radius": 0.12 }, "end": "A.P", "direction": [0, -1] },
+            { "type": "cord", "name": "cord B", "drum": { "center": "pulley.C", "radius": 0.18 }, "end": "B.P", "direction": [0, -1] },
+            { "type": "slider", "name": "guide A", "point": "A.P", "line": "ground.left" },
+            { "type": "slider", "name": "guide B", "point": "B.P", "line": "ground.right" }
+        ]
+    })
+}
+
+/// Moments about the axle, the blocks' inertia carried by the cords (a = α r):
+/// (I + m r_A² + m r_B²) α = m g (r_B − r_A), clockwise, constant; ω(t) = −α t from rest.
+fn double_pulley_omega(mass: f64, t: f64) -> f64 {
+    let (m, ra, rb) = (2.4, 0.12, 0.18);
+    let i = mass * 0.135 * 0.135;
+    -m * G * (rb - ra) / (i + m * (ra * ra + rb * rb)) * t
+}
+
+#[test]
+fn sweep_of_a_simulated_quantity_matches_the_closed_form_in_every_row() {
+    let s = study(&double_pulley(), "/bodies/0/mass", Instant::Time(0.5));
+    let sw = s.sweep(&["bodies/pulley/omega".to_string()], 3.0, 9.0, 3, 2, &|_, _| true).unwrap_or_else(|e| panic!("{e}"));
+    for row in &sw.rows {
+        let w = row.quantities[0].unwrap_or(f64::NAN);
+        let want = double_pulley_omega(row.value, 0.5);
+        assert!((w - want).abs() < 1e-8 * want.abs(), "pulley mass {}: ω {w} vs {want}", row.value);
+    }
+    // The pulley mass for which ω(0.5 s) = −3.5 rad/s: I = m g (r_B − r_A) t / 3.5 − m (r_A² + r_B²).
+    let want = (2.4 * G * 0.06 * 0.5 / 3.5 - 2.4 * (0.0144 + 0.0324)) / (0.135 * 0.135);
+    let sol = s.solve("bodies/pulley/omega", -3.5, [3.0, 9.0], &mut |_| true).unwrap_or_else(|e| panic!("{e}"));
+    assert!(close(sol.value, want, 1e-7), "m = {} (closed form {want})", sol.value);
+    assert!(sol.evaluations <= 30, "{} evaluations", sol.evaluations);
+}
+
+// ---------------------------------------------------------------------------------------
 // Slider-crank (kinematics).
 
 const ROD: f64 = 0.3;
@@ -377,4 +428,48 @@ fn browser_requests_read_as_json() {
     let bad: Result<rbkin_core::study::SweepRequest, _> =
         serde_json::from_value(json!({ "vary": "/x", "from": 0, "to": 1, "steps": 2, "report": [], "every": 3 }));
     assert!(bad.is_err());
+}
+
+/// Every field of the study's output types is declared in the pages' hand-written
+/// `www/js/types/study.d.ts`, in the interface of the same name.
+#[test]
+fn typescript_declarations_name_every_field() {
+    let dts = std::fs::read_to_string(format!("{}/../../www/js/types/study.d.ts", env!("CARGO_MANIFEST_DIR"))).expect("study.d.ts");
+    let schema = |v: schemars::Schema| serde_json::to_value(v).expect("schema");
+    let settings = || schemars::generate::SchemaSettings::default().for_serialize().into_generator();
+    let solution = schema(settings().into_root_schema_for::<rbkin_core::study::Solution>());
+    let sweep = schema(settings().into_root_schema_for::<rbkin_core::study::Sweep>());
+    let types = [("Solution", &solution), ("Evaluation", &solution["$defs"]["Evaluation"]), ("Sweep", &sweep), ("Row", &sweep["$defs"]["Row"])];
+    for (name, s) in types {
+        let start = dts.find(&format!("export interface {name} {{")).unwrap_or_else(|| panic!("no interface {name}"));
+        let body = &dts[start..start + dts[start..].find("\n}").expect("closing brace")];
+        let props = s["properties"].as_object().unwrap_or_else(|| panic!("{name}: no properties in {s}"));
+        assert!(!props.is_empty());
+        for key in props.keys() {
+            assert!(body.contains(&format!("  {key}:")) || body.contains(&format!("  {key}?:")), "{name}.{key} is not declared in study.d.ts");
+        }
+        let declared = body.lines().filter(|l| l.starts_with("  ") && !l.trim_start().starts_with("/*") && l.contains(':')).count();
+        assert_eq!(declared, props.len(), "{name}: study.d.ts declares fields the type does not have");
+    }
+}
+
+#[test]
+fn a_simulation_asked_to_stop_keeps_the_samples_so_far() {
+    let scene = rbkin_core::load(&released_bar().to_string()).unwrap_or_else(|e| panic!("{e}"));
+    let mut times = Vec::new();
+    let run = scene
+        .simulation_with_progress(Some(10.0), Some(0.01), Default::default(), &mut |t| {
+            times.push(t);
+            times.len() < 5
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(run.interrupted);
+    // Asked before each step: samples at t = 0, 0.01, 0.02, 0.03, 0.04, then stopped.
+    assert_eq!(run.samples.len(), 5);
+    assert!(times.windows(2).all(|w| w[1] > w[0]) && times[0] == 0.0, "{times:?}");
+    assert!((run.t - 0.04).abs() < 1e-12, "{}", run.t);
+    let full = scene.simulation(Some(0.04), Some(0.01)).unwrap_or_else(|e| panic!("{e}"));
+    assert!(!full.interrupted);
+    assert_eq!(full.samples.len(), 5);
+    assert_eq!(full.samples.last().map(|s| s.q.clone()), run.samples.last().map(|s| s.q.clone()));
 }

@@ -1,4 +1,5 @@
-//! The canvas-free functions of the module (`analyze`, `check`, `simulate`): the
+//! The canvas-free functions of the module (`analyze`, `check`, `simulate`, `solve`,
+//! `sweep`): the
 //! same JSON as the `rbkin` command line, for pages that compute answers or validate a scene
 //! being written. Errors come back as rejected calls with a message, never a panic. (The
 //! scene JSON Schema is a file of the site, `scene.schema.json`: generating it here would
@@ -84,4 +85,33 @@ pub fn simulate(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
         }
     }
     to_js(&s.simulation(until, every).map_err(err)?)
+}
+
+/// The options object as the core's request type (`rbkin_core::study`), read through JSON.
+fn request<T: serde::de::DeserializeOwned>(opts: &JsValue) -> Result<T, JsValue> {
+    if !opts.is_object() {
+        return Err(err("the options must be an object"));
+    }
+    let text = js_sys::JSON::stringify(opts).map(String::from).map_err(|_| err("the options must be a plain object"))?;
+    serde_json::from_str(&text).map_err(|e| err(format!("options: {e}")))
+}
+
+/// The value of `{ vary }` (a JSON Pointer into the scene) in `{ range: [a, b] }` for which
+/// `{ target: { path, value } }` holds, at `{ t }` or `{ event }`: `rbkin solve --json`.
+/// Rejects with the message of `rbkin solve` when there is no answer.
+#[wasm_bindgen(js_name = solve)]
+pub fn solve(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
+    let req: rbkin_core::study::SolveRequest = request(&opts)?;
+    to_js(&req.run(scene).map_err(err)?)
+}
+
+/// `{ report: [paths] }` at `{ steps } + 1` values of `{ vary }` from `{ from }` to `{ to }`,
+/// at `{ t }` or `{ event }`, on this thread: `rbkin sweep --json`.
+#[wasm_bindgen(js_name = sweep)]
+pub fn sweep(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
+    let req: rbkin_core::study::SweepRequest = request(&opts)?;
+    if req.steps > 10_000 {
+        return Err(err("too many steps (at most 10000)"));
+    }
+    to_js(&req.run(scene).map_err(err)?)
 }

@@ -2,6 +2,7 @@
 // (crates/rbkin-web/src/web.rs and api.rs; both bundles export the same), as js/rbkin.js
 // uses them. Hand-written: keep in step with the #[wasm_bindgen] items there.
 import type { Report, Simulation } from "./report";
+import type { Solution, Sweep } from "./study";
 
 export type Backend = "webgpu" | "webgl2";
 
@@ -71,6 +72,29 @@ export interface SimulateOptions {
   every?: number;
 }
 
+/** `solve(scene, opts)`: the value of `vary` in `range` for which `target.path` equals `target.value`. */
+export interface SolveOptions {
+  /** A JSON Pointer to a number of the scene file (scene units), e.g. "/bodies/0/mass". */
+  vary: string;
+  range: [number, number];
+  /** A report path and the value it must take (SI). */
+  target: { path: string; value: number };
+  t?: number;
+  event?: string;
+}
+
+/** `sweep(scene, opts)`: `report` at `steps + 1` values of `vary` from `from` to `to`. */
+export interface SweepOptions {
+  vary: string;
+  from: number;
+  to: number;
+  steps: number;
+  /** Report paths, one column each. */
+  report: string[];
+  t?: number;
+  event?: string;
+}
+
 export interface Problem {
   path: string;
   message: string;
@@ -91,6 +115,9 @@ export interface Exports {
   analyze(scene: string, opts: AnalyzeOptions): Report | null;
   check(scene: string): CheckResult;
   simulate(scene: string, opts: SimulateOptions): Simulation;
+  /** Throws Error(message) when there is no answer (not bracketed, bad pointer or path). */
+  solve(scene: string, opts: SolveOptions): Solution;
+  sweep(scene: string, opts: SweepOptions): Sweep;
 }
 
 /** The glue module as imported: the exports and its default initialiser. */
