@@ -22,6 +22,7 @@
 mod tagged;
 
 pub mod constraint;
+pub mod cycle;
 pub mod draw;
 pub mod dynamics;
 pub mod error;
