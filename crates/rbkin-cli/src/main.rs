@@ -19,6 +19,8 @@ macro_rules! out {
     }};
 }
 
+mod cycle;
+
 #[derive(Parser)]
 #[command(name = "rbkin", version, about = "Exact planar rigid-body kinematics: analyze and check scene files")]
 struct Cli {
@@ -76,6 +78,29 @@ enum Cmd {
         #[arg(long, default_value_t = 1.0 / 240.0)]
         step: f64,
     },
+    /// Follow one period of a driven scene's input (a crank's revolution, a harmonic law's
+    /// oscillation) and print every body's and point's extremes, located by root finding,
+    /// the outputs' limit positions and time ratios, the transmission angle and the Grashof
+    /// class of a four-bar; the sampled series goes to --json or --csv.
+    Cycle {
+        /// Scene file (JSON).
+        scene: String,
+        /// The driver whose law is the input (needed when the scene has several).
+        #[arg(long)]
+        driver: Option<String>,
+        /// The period, s, for a law that does not repeat by itself.
+        #[arg(long)]
+        period: Option<f64>,
+        /// Samples of the series, both ends included.
+        #[arg(long, default_value_t = 361)]
+        samples: usize,
+        /// Print the whole analysis as JSON (`rbkin schema --cycle`).
+        #[arg(long, conflicts_with = "csv")]
+        json: bool,
+        /// Print the sampled series as CSV.
+        #[arg(long)]
+        csv: bool,
+    },
     /// Validate a scene: report every problem with its JSON path.
     Check {
         /// Scene file (JSON).
@@ -84,12 +109,15 @@ enum Cmd {
     /// Print the JSON Schema of scene files (or, with a flag, of the JSON rbkin writes).
     Schema {
         /// The schema of the report (`analyze --json`; schema/report.schema.json).
-        #[arg(long, conflicts_with_all = ["simulation", "typescript"])]
+        #[arg(long, conflicts_with_all = ["simulation", "typescript", "cycle"])]
         report: bool,
         /// The schema of a run (`simulate --json`; schema/simulation.schema.json).
-        #[arg(long, conflicts_with = "typescript")]
+        #[arg(long, conflicts_with_all = ["typescript", "cycle"])]
         simulation: bool,
-        /// TypeScript declarations of the report and the run, for the pages' type checking
+        /// The schema of a cycle (`cycle --json`; schema/cycle.schema.json).
+        #[arg(long, conflicts_with = "typescript")]
+        cycle: bool,
+        /// TypeScript declarations of the report, the run and the cycle, for the pages' type checking
         /// (www/js/types/report.d.ts).
         #[arg(long)]
         typescript: bool,
@@ -120,21 +148,24 @@ fn main() -> ExitCode {
         }
     };
     match cli.cmd {
-        Cmd::Schema { report, simulation, typescript } => {
+        Cmd::Schema { report, simulation, cycle, typescript } => {
             if typescript {
-                out!("{}", ts::declarations(&[&rbkin_core::report_schema(), &rbkin_core::simulation_schema()]).trim_end());
+                out!("{}", ts::declarations(&[&rbkin_core::report_schema(), &rbkin_core::simulation_schema(), &rbkin_core::cycle::schema()]).trim_end());
                 return ExitCode::SUCCESS;
             }
             let schema = if report {
                 rbkin_core::report_schema()
             } else if simulation {
                 rbkin_core::simulation_schema()
+            } else if cycle {
+                rbkin_core::cycle::schema()
             } else {
                 rbkin_core::scene_schema()
             };
             out!("{}", serde_json::to_string_pretty(&schema).unwrap_or_default());
             ExitCode::SUCCESS
         }
+        Cmd::Cycle { scene, driver, period, samples, json, csv } => cycle::run(cycle::Args { scene, driver, period, samples, json, csv }),
         Cmd::Check { scene } => match read_scene(&scene) {
             Ok(s) => {
                 let st = &s.structure;

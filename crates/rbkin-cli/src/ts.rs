@@ -31,8 +31,9 @@ pub fn declarations(schemas: &[&Value]) -> String {
     }
     let mut out = String::from(
         "// TypeScript declarations of the JSON that rbkin writes: the report (`rbkin analyze --json`,\n\
-         // analyze() and a widget's report()) and the run (`rbkin simulate --json`, simulate()).\n\
-         // Generated from schema/report.schema.json and schema/simulation.schema.json by\n\
+         // analyze() and a widget's report()), the run (`rbkin simulate --json`, simulate()) and the\n\
+         // cycle (`rbkin cycle --json`, cycle()). Generated from schema/report.schema.json,\n\
+         // schema/simulation.schema.json and schema/cycle.schema.json by\n\
          // `rbkin schema --typescript > www/js/types/report.d.ts`; do not edit.\n",
     );
     for (name, schema) in &defs {

@@ -360,6 +360,7 @@ fn schema_flags_print_the_output_schemas_and_their_typescript() {
     for (args, file, want) in [
         (&["schema", "--report"][..], "schema/report.schema.json", rbkin_core::report_schema()),
         (&["schema", "--simulation"][..], "schema/simulation.schema.json", rbkin_core::simulation_schema()),
+        (&["schema", "--cycle"][..], "schema/cycle.schema.json", rbkin_core::cycle::schema()),
     ] {
         let o = rbkin(args);
         no_panic(&o);
@@ -376,6 +377,7 @@ fn schema_flags_print_the_output_schemas_and_their_typescript() {
     for decl in [
         "export interface Report {",
         "export interface Simulation {",
+        "export interface Cycle {",
         "export interface KineticsReport {",
         "export interface LoadReport {",
         "export type ShapeReport =",
@@ -387,6 +389,124 @@ fn schema_flags_print_the_output_schemas_and_their_typescript() {
     let text = std::fs::read_to_string(root.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
     assert_eq!(ts, text, "{file} is out of date (regenerate it with `cargo run -p rbkin-cli -- schema --typescript > {file}`)");
     assert_eq!(code(&rbkin(&["schema", "--report", "--simulation"])), 2, "one schema at a time");
+}
+
+// ------------------------------------------------------------------ cycle
+
+/// The fixture crank-rocker (a = 1, b = √20, c = 3, d = 4): its rocker swings between the
+/// angles ADC of triangles with AC = b + a and b − a (crank and coupler in line), by the
+/// law of cosines, rad.
+fn crank_rocker_swing() -> f64 {
+    let (a, b, c, d) = (1.0, 20f64.sqrt(), 3.0, 4.0);
+    let adc = |ac: f64| ((c * c + d * d - ac * ac) / (2.0 * c * d)).acos();
+    adc(b + a) - adc(b - a)
+}
+
+#[test]
+fn cycle_prints_a_summary() {
+    let f = scene_file("cycle-four-bar", &rbkin_fixtures::crank_rocker());
+    let o = rbkin(&["cycle", path_str(&f)]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = stdout(&o);
+    let swing = crank_rocker_swing();
+    for want in [
+        "cycle of driver `motor` (rate law)".to_string(),
+        format!("output rocker (rotation about D): swings, swing {swing:.6} rad ({:.4}°)", swing.to_degrees()),
+        "limit positions".into(),
+        "time ratio".into(),
+        "transmission angle (four-bar".into(),
+        "crank-rocker (shortest: input); the input can turn fully; open branch".into(),
+        "coupler.C".into(),
+    ] {
+        assert!(text.contains(&want), "`{want}` not in\n{text}");
+    }
+}
+
+#[test]
+fn cycle_json_is_the_cycle_and_csv_its_series() {
+    let f = scene_file("cycle-four-bar-json", &rbkin_fixtures::crank_rocker());
+    let o = rbkin(&["cycle", path_str(&f), "--json", "--samples", "91"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    let out = &v["outputs"][0];
+    assert_eq!(out["body"], "rocker");
+    let swing = out["range"]["range"].as_f64().expect("a swing");
+    assert!((swing - crank_rocker_swing()).abs() < 1e-10, "swing {swing} vs {}", crank_rocker_swing());
+    assert_eq!(v["four_bar"]["class"], "crank-rocker");
+    assert!((v["period"].as_f64().expect("period") - std::f64::consts::PI).abs() < 1e-15, "2π / (2 rad/s)");
+    assert_eq!(v["series"]["t"].as_array().expect("t").len(), 91);
+    let o = rbkin(&["cycle", path_str(&f), "--csv", "--samples", "91"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = stdout(&o);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 92, "a header and 91 rows");
+    assert!(lines[0].starts_with("t,input,crank.angle,crank.omega,crank.alpha,"), "{}", lines[0]);
+    assert!(lines[0].contains(",rocker.C.x,rocker.C.y,rocker.C.vx,rocker.C.vy"), "{}", lines[0]);
+    let cols = lines[0].split(',').count();
+    assert!(lines[1..].iter().all(|l| l.split(',').count() == cols && l.split(',').all(|x| x.parse::<f64>().is_ok_and(f64::is_finite))));
+    let last: Vec<f64> = lines[91].split(',').map(|x| x.parse().expect("number")).collect();
+    assert!((last[0] - std::f64::consts::PI).abs() < 1e-15 && (last[1] - 2.0 * std::f64::consts::PI).abs() < 1e-12, "{last:?}");
+    assert_eq!(code(&rbkin(&["cycle", path_str(&f), "--csv", "--json"])), 2, "one format at a time");
+}
+
+#[test]
+fn cycle_reports_a_toggle_instead_of_failing() {
+    // Ex. 8.3's crank cannot turn fully: the cycle stops at its toggle and says so.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../www/scenes/lecture/ex8-3.json");
+    let o = rbkin(&["cycle", path_str(&path)]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(stdout(&o).contains("toggle: the input cannot be driven past"), "{}", stdout(&o));
+    assert!(stdout(&o).contains("triple-rocker"), "{}", stdout(&o));
+}
+
+#[test]
+fn cycle_of_what_has_no_cycle_is_bad_input() {
+    let mut undriven = rbkin_fixtures::crank_rocker();
+    undriven["drivers"] = json!([]);
+    let mut two = rbkin_fixtures::crank_rocker();
+    // A second crank beside the four-bar, with a driver of its own.
+    two["bodies"].as_array_mut().expect("bodies").push(json!({ "name": "wheel", "points": { "A": [0, 0], "R": [1, 0] } }));
+    two["joints"].as_array_mut().expect("joints").push(json!({ "type": "pin", "name": "W", "a": "ground.A", "b": "wheel.A" }));
+    two["drivers"]
+        .as_array_mut()
+        .expect("drivers")
+        .push(json!({ "name": "other", "target": { "type": "angle", "body": "wheel" }, "law": { "type": "rate", "rate": 1 } }));
+    let mut poly = rbkin_fixtures::crank_rocker();
+    poly["drivers"][0]["law"] = json!({ "type": "polynomial", "coefficients": [0, 2, 0.1] });
+    let pendulum = json!({
+        "format": "rbkin-scene", "version": 1,
+        "ground": { "points": { "O": [0, 0] } },
+        "bodies": [{ "name": "bob", "mass": 1, "position": [1, 0], "inertia": 0.1, "points": { "O": [0, 0] } }],
+        "joints": [{ "type": "pin", "a": "ground.O", "b": "bob.O" }]
+    });
+    for (name, v, extra, want) in [
+        ("cycle-undriven", &undriven, &[][..], "no driver"),
+        ("cycle-two", &two, &[][..], "--driver"),
+        ("cycle-two-unknown", &two, &["--driver", "nope"][..], "unknown driver `nope`"),
+        ("cycle-poly", &poly, &[][..], "not periodic"),
+        ("cycle-dynamic", &pendulum, &[][..], "dynamic"),
+        ("cycle-samples", &rbkin_fixtures::crank_rocker(), &["--samples", "1"][..], "samples"),
+        ("cycle-period", &rbkin_fixtures::crank_rocker(), &["--period", "0"][..], "period"),
+    ] {
+        let f = scene_file(name, v);
+        let mut args = vec!["cycle", path_str(&f)];
+        args.extend_from_slice(extra);
+        let o = rbkin(&args);
+        no_panic(&o);
+        assert_eq!(code(&o), 2, "{name}: {}", stderr(&o));
+        assert!(stderr(&o).contains(want), "{name}: `{want}` not in {}", stderr(&o));
+        assert!(stdout(&o).is_empty(), "{name}");
+    }
+    // A polynomial law with a period is analysed over that period.
+    let f = scene_file("cycle-poly-period", &poly);
+    let o = rbkin(&["cycle", path_str(&f), "--period", "1.5", "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    assert_eq!(v["period"], 1.5);
+    assert_eq!(v["law"], "polynomial");
 }
 
 // ------------------------------------------------------------------ output to a closed pipe

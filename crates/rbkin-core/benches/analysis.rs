@@ -2,6 +2,9 @@
 //! frame), velocity, acceleration and every instantaneous centre — as a widget does per
 //! frame: the driver advances 1/60 s and the mechanism follows.
 //!
+//! The `cycle/…` benches time a whole full-cycle analysis (`Scene::cycle`, 361 samples, every
+//! extreme located by root finding) of a four-bar and a slider-crank.
+//!
 //! `cargo bench -p rbkin-core --bench analysis`
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -63,6 +66,24 @@ fn frame_bench(c: &mut Criterion, name: &str, scene: &Scene, t_max: f64) {
     });
 }
 
+/// One full-cycle analysis at the default 361 samples.
+fn cycle_bench(c: &mut Criterion, name: &str, scene: &Scene) {
+    let opts = rbkin_core::cycle::CycleOptions::default();
+    c.bench_function(name, |b| b.iter(|| black_box(scene.cycle(black_box(&opts)).expect("the cycle is analysed"))));
+}
+
+fn concept(name: &str) -> Scene {
+    let path = format!("{}/../../www/scenes/concepts/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).expect("concept scene");
+    rbkin_core::load(&text).expect("valid scene")
+}
+
+fn cycles(c: &mut Criterion) {
+    cycle_bench(c, "cycle/c8-fourbar crank-rocker", &concept("c8-fourbar"));
+    cycle_bench(c, "cycle/c8-slider-crank", &concept("c8-slider-crank"));
+    cycle_bench(c, "cycle/offset slider-crank", &slider_crank());
+}
+
 fn all(c: &mut Criterion) {
     // The Ex. 8.3 linkage is not a Grashof crank: AB reaches a limit position near t = 0.47 s.
     frame_bench(c, "analysis/ex8-3 four-bar", &lecture("ex8-3"), 0.4);
@@ -85,5 +106,5 @@ fn all(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, all);
+criterion_group!(benches, all, cycles);
 criterion_main!(benches);

@@ -71,14 +71,14 @@ pub struct Cycle {
     pub periodic: bool,
     /// The input over the span analysed, in its unit (rad or m), with where it is least and
     /// greatest; the input at t = 0 is the drawn value.
-    pub input: Range,
+    pub input: Extremes,
     /// Every moving body, in scene order.
     pub bodies: IndexMap<String, BodyCycle>,
     /// Every named point of a moving body, keyed `"body.point"`.
     pub points: IndexMap<String, PointCycle>,
     /// The outputs: every moving body other than the driven one that is pinned to the
     /// ground (a rotation) or slides on a ground line (a translation), in scene order.
-    pub outputs: Vec<Output>,
+    pub outputs: Vec<CycleOutput>,
     /// The transmission angle, for a four-bar or a slider-crank (`null` otherwise).
     pub transmission: Option<Transmission>,
     /// Link lengths, Grashof class and assembly branch, when the scene is a four-bar:
@@ -91,7 +91,7 @@ pub struct Cycle {
     /// the whole period was followed).
     pub toggle: Option<Toggle>,
     /// The sampled motion, for plots.
-    pub series: Series,
+    pub series: CycleSeries,
     /// Caveats (other drivers that move, a motion that does not repeat, …).
     pub warnings: Vec<String>,
 }
@@ -116,7 +116,7 @@ pub struct Extreme {
 
 /// The least and greatest values of a quantity over the cycle.
 #[derive(Clone, Debug, Serialize, JsonSchema)]
-pub struct Range {
+pub struct Extremes {
     /// Least value and where.
     pub min: Extreme,
     /// Greatest value and where.
@@ -130,11 +130,11 @@ pub struct Range {
 pub struct BodyCycle {
     /// φ, rad (from the drawn frame, not reduced to a turn: a crank ends 2π from where it
     /// started).
-    pub angle: Range,
+    pub angle: Extremes,
     /// ω, rad/s.
-    pub omega: Range,
+    pub omega: Extremes,
     /// α, rad/s².
-    pub alpha: Range,
+    pub alpha: Extremes,
     /// φ(t_end) − φ(0), rad: 2π k for a body that makes k whole turns per cycle, 0 for one
     /// that swings.
     pub net_rotation: f64,
@@ -144,14 +144,14 @@ pub struct BodyCycle {
 #[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct PointCycle {
     /// World x, m.
-    pub x: Range,
+    pub x: Extremes,
     /// World y, m.
-    pub y: Range,
+    pub y: Extremes,
 }
 
 /// An output: a body pinned to the ground, or a point sliding on a ground line.
 #[derive(Clone, Debug, Serialize, JsonSchema)]
-pub struct Output {
+pub struct CycleOutput {
     /// The output body.
     pub body: String,
     /// The joint that holds it to the ground.
@@ -162,7 +162,7 @@ pub struct Output {
     #[schemars(extend("enum" = ["rotation", "translation"]))]
     pub motion: &'static str,
     /// The output coordinate's extremes: its swing (rad) or stroke (m) is `range.range`.
-    pub range: Range,
+    pub range: Extremes,
     /// True when the output body keeps turning (a crank or a double-crank's follower): it
     /// has no limit positions.
     pub revolves: bool,
@@ -222,12 +222,12 @@ pub struct Transmission {
     pub mechanism: &'static str,
     /// μ itself, in [0, π], rad: its extremes are roots of its rate (ω_output − ω_coupler,
     /// or ω_rod).
-    pub angle: Range,
+    pub angle: Extremes,
     /// The textbook figure: μ folded into [0, π/2] (μ where μ ≤ 90°, 180° − μ beyond), so
     /// that its least value is the worst transmission of the cycle and 90° − that value the
     /// largest deviation from 90°. Its greatest value is 90° where μ passes through it
     /// (`crossing`).
-    pub folded: Range,
+    pub folded: Extremes,
 }
 
 /// A four-bar's links, Grashof class and branch.
@@ -239,13 +239,13 @@ pub struct Transmission {
 #[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct FourBar {
     /// The driven link (a).
-    pub input: Link,
+    pub input: FourBarLink,
     /// The coupler (b).
-    pub coupler: Link,
+    pub coupler: FourBarLink,
     /// The output link (c).
-    pub output: Link,
+    pub output: FourBarLink,
     /// The ground link (d), between the two ground pivots.
-    pub ground: Link,
+    pub ground: FourBarLink,
     /// s + l: the shortest plus the longest length, m.
     pub s_plus_l: f64,
     /// p + q: the other two, m.
@@ -275,7 +275,7 @@ pub struct FourBar {
 
 /// A link of a four-bar.
 #[derive(Clone, Debug, Serialize, JsonSchema)]
-pub struct Link {
+pub struct FourBarLink {
     /// The body (`ground` for the ground link).
     pub body: String,
     /// Distance between its two pins, m.
@@ -320,7 +320,7 @@ pub struct Toggle {
 /// The sampled motion: equally spaced instants from 0 to the period, both ends included; a
 /// cycle stopped by a toggle ends at the last instant solved.
 #[derive(Clone, Debug, Serialize, JsonSchema)]
-pub struct Series {
+pub struct CycleSeries {
     /// Time, s.
     pub t: Vec<f64>,
     /// The input (rad or m).
@@ -542,10 +542,10 @@ fn topology(model: &Model, driven: &[BodyId]) -> Topology {
                 let cr = cross(pb - pc, pd - pc);
                 let (class, shortest, s_l, p_q, revolves) = grashof(a, b, c, d);
                 let fb = FourBar {
-                    input: Link { body: name(x), length: a },
-                    coupler: Link { body: name(y), length: b },
-                    output: Link { body: name(z), length: c },
-                    ground: Link { body: name(BodyId::GROUND), length: d },
+                    input: FourBarLink { body: name(x), length: a },
+                    coupler: FourBarLink { body: name(y), length: b },
+                    output: FourBarLink { body: name(z), length: c },
+                    ground: FourBarLink { body: name(BodyId::GROUND), length: d },
                     s_plus_l: s_l,
                     p_plus_q: p_q,
                     class,
@@ -667,12 +667,17 @@ impl Ctx<'_> {
         self.law.eval(t)[0]
     }
 
-    /// Value and rate of `c` at `s` (the jerk is not among the rates: NaN for α).
+    /// Value and rate of `c` at a state (the jerk is not among the rates: NaN for α).
     fn measure(&self, c: &Chan, s: &State) -> (f64, f64) {
-        let fr = |b: BodyId| s.frame(b);
+        self.measure_in(c, s.t, &s.frames(self.model.bodies.len()))
+    }
+
+    /// [`Ctx::measure`] from the state's body frames at time `t`.
+    fn measure_in(&self, c: &Chan, t: f64, frames: &[Frame]) -> (f64, f64) {
+        let fr = |b: BodyId| frames[b.0];
         match *c {
             Chan::Input => {
-                let [v, d, _] = self.law.eval(s.t);
+                let [v, d, _] = self.law.eval(t);
                 (v, d)
             }
             Chan::Angle(b) => {
@@ -834,7 +839,7 @@ struct Track {
 /// range.
 struct Found {
     stationary: Vec<(State, bool)>,
-    range: Range,
+    range: Extremes,
 }
 
 fn cycle(scene: &Scene, opts: &CycleOptions) -> Result<Cycle, CycleError> {
@@ -956,8 +961,9 @@ fn cycle(scene: &Scene, opts: &CycleOptions) -> Result<Cycle, CycleError> {
         }
     };
 
+    let frames: Vec<Vec<Frame>> = states.iter().map(|s| s.frames(model.bodies.len())).collect();
     let track = |cx: &Ctx, chan: Chan| -> Track {
-        let (v, r) = states.iter().map(|s| cx.measure(&chan, s)).unzip();
+        let (v, r) = states.iter().zip(&frames).map(|(s, f)| cx.measure_in(&chan, s.t, f)).unzip();
         Track { chan, v, r }
     };
     let mut an = Analysis { cx, states: &states, periodic, scale: &scale };
@@ -975,14 +981,24 @@ fn cycle(scene: &Scene, opts: &CycleOptions) -> Result<Cycle, CycleError> {
         tracks_of_outputs.push((id, angle));
     }
     let mut points = IndexMap::new();
+    // Points joined by a pin run on one path: each path is analysed once.
+    let mut paths: Vec<(Track, Track, PointCycle)> = Vec::new();
+    let same_path = |a: &Track, b: &Track| a.v.iter().zip(&b.v).all(|(p, q)| (p - q).abs() <= 1e-10 * extent);
     for (id, b) in model.moving_bodies() {
         for p in &b.points {
             let pr = PointRef { body: id, local: p.local };
             let key = format!("{}.{}", b.name, p.name);
+            let (tx, ty) = (track(&an.cx, Chan::X(pr)), track(&an.cx, Chan::Y(pr)));
+            if let Some((_, _, pc)) = paths.iter().find(|(x, y, _)| same_path(x, &tx) && same_path(y, &ty)) {
+                points.insert(key, pc.clone());
+                continue;
+            }
             let what = |c: &str| format!("locating the extremes of {c} of point `{key}`");
-            let x = an.analyse(&track(&an.cx, Chan::X(pr))).map_err(stage(what("x")))?;
-            let y = an.analyse(&track(&an.cx, Chan::Y(pr))).map_err(stage(what("y")))?;
-            points.insert(key.clone(), PointCycle { x: x.range, y: y.range });
+            let x = an.analyse(&tx).map_err(stage(what("x")))?;
+            let y = an.analyse(&ty).map_err(stage(what("y")))?;
+            let pc = PointCycle { x: x.range, y: y.range };
+            points.insert(key.clone(), pc.clone());
+            paths.push((tx, ty, pc));
         }
     }
     let mut outputs = Vec::new();
@@ -1034,20 +1050,32 @@ fn cycle(scene: &Scene, opts: &CycleOptions) -> Result<Cycle, CycleError> {
     Ok(cycle)
 }
 
-/// Every number of the cycle is finite (serde writes a NaN as `null`, which a number field
-/// must never be).
+/// Every number of the cycle is finite (serde would write a NaN as `null`, which a number
+/// field must never be).
 fn finite(c: &Cycle) -> bool {
-    fn walk(v: &serde_json::Value, in_number: bool) -> bool {
-        match v {
-            serde_json::Value::Null => !in_number,
-            serde_json::Value::Array(a) => a.iter().all(|x| walk(x, true)),
-            serde_json::Value::Object(o) => {
-                o.iter().all(|(k, x)| walk(x, !matches!(k.as_str(), "transmission" | "four_bar" | "slider_crank" | "toggle" | "time_ratio")))
-            }
-            _ => true,
-        }
-    }
-    serde_json::to_value(c).map(|v| walk(&v, false)).unwrap_or(false)
+    let e = |e: &Extreme| e.value.is_finite() && e.t.is_finite() && e.input.is_finite();
+    let r = |r: &Extremes| e(&r.min) && e(&r.max) && r.range.is_finite();
+    let all = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    let series = &c.series;
+    [c.period, c.t_end].iter().all(|x| x.is_finite())
+        && r(&c.input)
+        && c.bodies.values().all(|b| r(&b.angle) && r(&b.omega) && r(&b.alpha) && b.net_rotation.is_finite())
+        && c.points.values().all(|p| r(&p.x) && r(&p.y))
+        && c.outputs.iter().all(|o| {
+            r(&o.range)
+                && o.limit_positions.iter().all(|l| l.value.is_finite() && l.t.is_finite() && l.input.is_finite())
+                && o.time_ratio.as_ref().is_none_or(|t| t.ratio.is_finite() && t.time_increasing.is_finite() && t.time_decreasing.is_finite())
+        })
+        && c.transmission.as_ref().is_none_or(|t| r(&t.angle) && r(&t.folded))
+        && c.four_bar.as_ref().is_none_or(|f| {
+            [f.input.length, f.coupler.length, f.output.length, f.ground.length, f.s_plus_l, f.p_plus_q, f.coupler_output_cross].iter().all(|x| x.is_finite())
+        })
+        && c.slider_crank.as_ref().is_none_or(|s| [s.crank_length, s.rod_length, s.offset].iter().all(|x| x.is_finite()))
+        && c.toggle.as_ref().is_none_or(|t| [t.t, t.input, t.reached_t, t.reached_input].iter().all(|x| x.is_finite()))
+        && all(&series.t)
+        && all(&series.input)
+        && series.bodies.values().all(|b| all(&b.angle) && all(&b.omega) && all(&b.alpha))
+        && series.points.values().all(|p| all(&p.x) && all(&p.y) && all(&p.vx) && all(&p.vy))
 }
 
 struct Analysis<'a, 'm> {
@@ -1072,7 +1100,7 @@ impl Analysis<'_, '_> {
         let hi = tr.v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
         if hi - lo <= tol || m < 2 {
             let e = self.extreme(&tr.chan, &st[0], "constant");
-            return Ok(Found { stationary: vec![], range: Range { min: e.clone(), max: e, range: 0.0 } });
+            return Ok(Found { stationary: vec![], range: Extremes { min: e.clone(), max: e, range: 0.0 } });
         }
         let closes = self.periodic && (tr.v[m - 1] - tr.v[0]).abs() <= tol.max(1e-9 * (hi - lo));
         // Rates at the samples: given by the solves, or (the jerk) found near the samples
@@ -1183,16 +1211,16 @@ impl Analysis<'_, '_> {
             let kmax = (0..m).max_by(|a, b| tr.v[*a].total_cmp(&tr.v[*b])).unwrap_or(0);
             let (min, max) = (self.extreme(&chan, &st[kmin], "end"), self.extreme(&chan, &st[kmax], "end"));
             let range = max.value - min.value;
-            return Ok(Found { stationary, range: Range { min, max, range } });
+            return Ok(Found { stationary, range: Extremes { min, max, range } });
         };
         let range = max.value - min.value;
-        Ok(Found { stationary, range: Range { min, max, range } })
+        Ok(Found { stationary, range: Extremes { min, max, range } })
     }
 
     /// The transmission angle folded into [0, π/2]: least where μ is farthest from 90°,
     /// greatest where μ passes 90° (located by root finding on μ − π/2) or, where it never
     /// does, at μ's extreme nearest 90°.
-    fn fold(&mut self, tr: &Track, mu: &Range) -> Result<Range, SolveError> {
+    fn fold(&mut self, tr: &Track, mu: &Extremes) -> Result<Extremes, SolveError> {
         let f = |e: &Extreme| Extreme { value: e.value.min(PI - e.value), ..e.clone() };
         let (a, b) = (f(&mu.min), f(&mu.max));
         let min = if a.value <= b.value { a.clone() } else { b.clone() };
@@ -1227,11 +1255,11 @@ impl Analysis<'_, '_> {
             b
         };
         let range = max.value - min.value;
-        Ok(Range { min, max, range })
+        Ok(Extremes { min, max, range })
     }
 }
 
-fn output(an: &Analysis, body: String, o: &OutputDef, found: Found, revolves: bool, cyclic: bool) -> Output {
+fn output(an: &Analysis, body: String, o: &OutputDef, found: Found, revolves: bool, cyclic: bool) -> CycleOutput {
     let limit_positions: Vec<LimitPosition> = found
         .stationary
         .iter()
@@ -1249,7 +1277,7 @@ fn output(an: &Analysis, body: String, o: &OutputDef, found: Found, revolves: bo
             time_ratio = Some(TimeRatio { ratio: slow / fast, time_increasing: up, time_decreasing: down, working });
         }
     }
-    Output {
+    CycleOutput {
         body,
         joint: o.joint.clone(),
         motion: if matches!(o.chan, Chan::Angle(_)) { "rotation" } else { "translation" },
@@ -1296,7 +1324,7 @@ fn locate_toggle(cx: &mut Ctx, from: &State, e: SolveError) -> (Toggle, Option<S
     (toggle, moved.then_some(last))
 }
 
-fn series(cx: &Ctx, states: &[State]) -> Series {
+fn series(cx: &Ctx, states: &[State]) -> CycleSeries {
     let model = cx.model;
     let mut bodies = IndexMap::new();
     let mut points = IndexMap::new();
@@ -1320,5 +1348,5 @@ fn series(cx: &Ctx, states: &[State]) -> Series {
             );
         }
     }
-    Series { t: states.iter().map(|s| s.t).collect(), input: states.iter().map(|s| cx.input(s.t)).collect(), bodies, points }
+    CycleSeries { t: states.iter().map(|s| s.t).collect(), input: states.iter().map(|s| cx.input(s.t)).collect(), bodies, points }
 }

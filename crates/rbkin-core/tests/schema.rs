@@ -1,7 +1,8 @@
 //! The JSON Schemas: `schema/scene.schema.json`, `schema/report.schema.json` and
 //! `schema/simulation.schema.json` are what `rbkin_core::scene_schema()`,
 //! `report_schema()` and `simulation_schema()` generate; the scene files we ship fit the
-//! first, and their reports and runs fit the other two.
+//! first, and their reports and runs fit the other two. `schema/cycle.schema.json` is
+//! `rbkin_core::cycle::schema()`, and the cycles of shipped linkages fit it.
 //!
 //! The schema check is a small validator for the keywords schemars writes (`type`,
 //! `properties`, `required`, `additionalProperties`, `items`, `minItems`, `maxItems`,
@@ -331,4 +332,40 @@ fn the_report_schema_rejects_a_wrong_report() {
     let mut bad = good;
     drop(bad["kinetics"]["bodies"].as_object_mut().and_then(|b| b.values_mut().next()).and_then(|m| m.as_object_mut()).map(|m| m.remove("inertia")));
     assert!(problems_against(&rs, &bad).iter().any(|p| p.starts_with("$.kinetics")));
+}
+
+// ------------------------------------------------------------------ the cycle's schema
+
+#[test]
+fn the_cycle_schema_file_is_up_to_date() {
+    let pretty = serde_json::to_string_pretty(&rbkin_core::cycle::schema()).expect("the schema serializes") + "\n";
+    up_to_date("schema/cycle.schema.json", &pretty, "cargo run -p rbkin-cli -- schema --cycle > schema/cycle.schema.json");
+}
+
+/// The cycles of the shipped linkages (a crank-rocker, a slider-crank, and a linkage whose
+/// input stops at a toggle) fit `schema/cycle.schema.json`, and a cycle with a field of the
+/// wrong type or a missing field does not.
+#[test]
+fn cycles_fit_their_schema() {
+    let cs = rbkin_core::cycle::schema();
+    let opts = rbkin_core::cycle::CycleOptions { samples: 37, ..Default::default() };
+    let mut good = Vec::new();
+    for f in ["concepts/c8-fourbar", "concepts/c8-slider-crank", "lecture/ex8-3"] {
+        let text = std::fs::read_to_string(repo().join(format!("www/scenes/{f}.json"))).expect("readable");
+        let c = rbkin_core::load(&text).expect("loads").cycle(&opts).unwrap_or_else(|e| panic!("{f}: {e}"));
+        let v = serde_json::to_value(&c).expect("serializes");
+        let p = problems_against(&cs, &v);
+        assert!(p.is_empty(), "{f}: the cycle does not fit schema/cycle.schema.json:\n  {}", p.join("\n  "));
+        good.push(v);
+    }
+    assert!(good[2]["toggle"].is_object() && good[0]["four_bar"].is_object() && good[1]["slider_crank"].is_object());
+    let mut bad = good[0].clone();
+    bad["outputs"][0]["range"]["min"]["at"] = json!("somewhere");
+    assert!(problems_against(&cs, &bad).iter().any(|p| p.starts_with("$.outputs[0].range.min.at")), "{:?}", problems_against(&cs, &bad));
+    let mut bad = good[0].clone();
+    bad["four_bar"]["class"] = json!("crank-slider");
+    assert!(problems_against(&cs, &bad).iter().any(|p| p.starts_with("$.four_bar")));
+    let mut bad = good[1].clone();
+    drop(bad["series"].as_object_mut().map(|s| s.remove("t")));
+    assert!(problems_against(&cs, &bad).iter().any(|p| p == "$.series: missing t"));
 }

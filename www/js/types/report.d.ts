@@ -1,7 +1,26 @@
 // TypeScript declarations of the JSON that rbkin writes: the report (`rbkin analyze --json`,
-// analyze() and a widget's report()) and the run (`rbkin simulate --json`, simulate()).
-// Generated from schema/report.schema.json and schema/simulation.schema.json by
+// analyze() and a widget's report()), the run (`rbkin simulate --json`, simulate()) and the
+// cycle (`rbkin cycle --json`, cycle()). Generated from schema/report.schema.json,
+// schema/simulation.schema.json and schema/cycle.schema.json by
 // `rbkin schema --typescript > www/js/types/report.d.ts`; do not edit.
+
+/** One body over the cycle. */
+export interface BodyCycle {
+  /** α, rad/s². */
+  alpha: Extremes;
+  /**
+   * φ, rad (from the drawn frame, not reduced to a turn: a crank ends 2π from where it
+   * started).
+   */
+  angle: Extremes;
+  /**
+   * φ(t_end) − φ(0), rad: 2π k for a body that makes k whole turns per cycle, 0 for one
+   * that swings.
+   */
+  net_rotation: number;
+  /** ω, rad/s. */
+  omega: Extremes;
+}
 
 /** One body. */
 export interface BodyReport {
@@ -30,6 +49,16 @@ export interface BodyReport {
   velocity: [number, number];
 }
 
+/** A body's samples. */
+export interface BodySeries {
+  /** α, rad/s². */
+  alpha: number[];
+  /** φ, rad. */
+  angle: number[];
+  /** ω, rad/s. */
+  omega: number[];
+}
+
 /** A rolling contact. */
 export interface ContactReport {
   /** Friction force on the wheel along the line's direction, N. */
@@ -53,6 +82,121 @@ export interface ContactReport {
   regime: "rolling" | "sliding";
   /** Slip velocity of the contact point along the line, m/s. */
   slip_velocity: number;
+}
+
+/**
+ * The full-cycle analysis of a driven scene: what `rbkin cycle --json` prints and the
+ * browser's `cycle()` returns. SI units; angles in radians, counter-clockwise positive.
+ */
+export interface Cycle {
+  /** Every moving body, in scene order. */
+  bodies: { [key: string]: BodyCycle };
+  /** True when the whole period was followed (no toggle). */
+  complete: boolean;
+  /** Name of the driver whose law is the input. */
+  driver: string;
+  /**
+   * Link lengths, Grashof class and assembly branch, when the scene is a four-bar:
+   * ground and three moving bodies pinned in a loop, and no other joint (`null`
+   * otherwise).
+   */
+  four_bar: FourBar | null;
+  /**
+   * The input over the span analysed, in its unit (rad or m), with where it is least and
+   * greatest; the input at t = 0 is the drawn value.
+   */
+  input: Extremes;
+  /**
+   * What the input is: `angle` (rad: a body angle or a relative angle) or `length` (m: a
+   * slider's travel or a point's coordinate).
+   */
+  input_kind: "angle" | "length";
+  /** The driver's law: `rate`, `harmonic`, `constant`, `acceleration` or `polynomial`. */
+  law: "constant" | "rate" | "acceleration" | "polynomial" | "harmonic";
+  /**
+   * The outputs: every moving body other than the driven one that is pinned to the
+   * ground (a rotation) or slides on a ground line (a translation), in scene order.
+   */
+  outputs: CycleOutput[];
+  /**
+   * The period of the input, s: 2π/|rate| for a crank at a constant rate, 2π/ω for a
+   * harmonic law, or the period the caller gave.
+   */
+  period: number;
+  /**
+   * True when the mechanism is back in its starting pose at the end of the period (body
+   * angles up to whole turns), so the motion repeats and t = 0 and t = period are one
+   * instant.
+   */
+  periodic: boolean;
+  /** Every named point of a moving body, keyed `"body.point"`. */
+  points: { [key: string]: PointCycle };
+  /** The sampled motion, for plots. */
+  series: CycleSeries;
+  /** Crank, rod and offset, when the scene is a slider-crank (`null` otherwise). */
+  slider_crank: SliderCrank | null;
+  /**
+   * End of the span analysed, s: the period, or the instant of the toggle that stopped
+   * the cycle.
+   */
+  t_end: number;
+  /** Scene title. */
+  title: string;
+  /**
+   * The position the input could not be driven past, where the cycle stops (`null` when
+   * the whole period was followed).
+   */
+  toggle: Toggle | null;
+  /** The transmission angle, for a four-bar or a slider-crank (`null` otherwise). */
+  transmission: Transmission | null;
+  /** Caveats (other drivers that move, a motion that does not repeat, …). */
+  warnings: string[];
+}
+
+/** An output: a body pinned to the ground, or a point sliding on a ground line. */
+export interface CycleOutput {
+  /** The output body. */
+  body: string;
+  /** The joint that holds it to the ground. */
+  joint: string;
+  /**
+   * The limit (dead-centre) positions, in time order: the instants where the output's
+   * ω (rotation) or speed along the line (translation) vanishes and changes sign.
+   */
+  limit_positions: LimitPosition[];
+  /**
+   * `rotation` (the body's angle φ, rad, about its ground pin) or `translation` (the
+   * travel s = u · (P − Q), m, of the joint's point P along the ground line through Q
+   * with unit direction u as the scene writes it).
+   */
+  motion: "rotation" | "translation";
+  /** The output coordinate's extremes: its swing (rad) or stroke (m) is `range.range`. */
+  range: Extremes;
+  /**
+   * True when the output body keeps turning (a crank or a double-crank's follower): it
+   * has no limit positions.
+   */
+  revolves: boolean;
+  /**
+   * The quick-return time ratio, for an output with exactly two limit positions in a
+   * complete periodic cycle (`null` otherwise).
+   */
+  time_ratio: TimeRatio | null;
+}
+
+/**
+ * The sampled motion: equally spaced instants from 0 to the period, both ends included; a
+ * cycle stopped by a toggle ends at the last instant solved.
+ */
+export interface CycleSeries {
+  /** Per moving body. */
+  bodies: { [key: string]: BodySeries };
+  /** The input (rad or m). */
+  input: number[];
+  /** Per named point of a moving body, `"body.point"`. */
+  points: { [key: string]: PointSeries };
+  /** Time, s. */
+  t: number[];
 }
 
 /** A driver's effort. */
@@ -120,6 +264,91 @@ export interface EventRecord {
   omega_before: [string, number][];
   /** Time, s. */
   t: number;
+}
+
+/** Where a quantity takes an extreme value over the cycle. */
+export interface Extreme {
+  /**
+   * How it was found: `stationary` (a root of the quantity's rate, located by root
+   * finding), `end` (at an end of the span analysed, where the rate does not vanish:
+   * a body that keeps turning, a motion that does not repeat, a toggle), `crossing`
+   * (where the transmission angle passes 90°) or `constant` (the quantity does not
+   * change; the value at t = 0).
+   */
+  at: "stationary" | "end" | "crossing" | "constant";
+  /** The input there (rad or m, as `input_kind`). */
+  input: number;
+  /** Time, s, in [0, t_end]. */
+  t: number;
+  /** The value, in the quantity's unit (rad, rad/s, rad/s², m, m/s). */
+  value: number;
+}
+
+/** The least and greatest values of a quantity over the cycle. */
+export interface Extremes {
+  /** Greatest value and where. */
+  max: Extreme;
+  /** Least value and where. */
+  min: Extreme;
+  /** max − min (the swing of an angle, the stroke of a travel). */
+  range: number;
+}
+
+/**
+ * A four-bar's links, Grashof class and branch.
+ *
+ * The roles: the `input` is the driven link pinned to the ground at A (the first link
+ * pinned to the ground when the driver moves another body), the `coupler` joins it at B to
+ * the `output`, pinned to it at C and to the ground at D. Lengths: a = AB (input),
+ * b = BC (coupler), c = CD (output), d = AD (ground).
+ */
+export interface FourBar {
+  /**
+   * The assembly branch of the drawn pose: `open` where (C − B) × (C − D) > 0, `crossed`
+   * where it is negative. This is the textbook (Norton's) convention for a four-bar
+   * drawn with A, D on a line, angles counter-clockwise: θ₄ − θ₃ in (0, π) is the open
+   * circuit. A mirror image of the figure is on the other branch.
+   */
+  branch: "open" | "crossed";
+  /**
+   * Grashof's class: `crank-rocker` (s + l < p + q, the shortest link next to the
+   * ground, which is the crank), `double-crank` (the shortest is the ground),
+   * `double-rocker` (the shortest is the coupler), `change-point` (s + l = p + q, to
+   * 1e-9 relative), `triple-rocker` (s + l > p + q: no link turns fully).
+   */
+  class: "crank-rocker" | "double-crank" | "double-rocker" | "change-point" | "triple-rocker";
+  /** The coupler (b). */
+  coupler: FourBarLink;
+  /**
+   * (C − B) × (C − D) in the drawn pose, m²: the coupler–output cross product whose sign
+   * names the branch (it keeps its sign while the coupler and output do not fall in line).
+   */
+  coupler_output_cross: number;
+  /** The ground link (d), between the two ground pivots. */
+  ground: FourBarLink;
+  /** The driven link (a). */
+  input: FourBarLink;
+  /**
+   * Grashof's prediction that the input can turn fully relative to the ground
+   * (s + l < p + q and the shortest link is the input or the ground).
+   */
+  input_revolves: boolean;
+  /** The output link (c). */
+  output: FourBarLink;
+  /** p + q: the other two, m. */
+  p_plus_q: number;
+  /** s + l: the shortest plus the longest length, m. */
+  s_plus_l: number;
+  /** Which role is the shortest link: `input`, `coupler`, `output` or `ground`. */
+  shortest: "input" | "coupler" | "output" | "ground";
+}
+
+/** A link of a four-bar. */
+export interface FourBarLink {
+  /** The body (`ground` for the ground link). */
+  body: string;
+  /** Distance between its two pins, m. */
+  length: number;
 }
 
 /** One relative centre. */
@@ -222,6 +451,18 @@ export interface KineticsReport {
   reactions: ReactionReport[];
 }
 
+/** A limit position of an output. */
+export interface LimitPosition {
+  /** The input there. */
+  input: number;
+  /** `min` or `max`: the output coordinate is least or greatest here. */
+  kind: "min" | "max";
+  /** Time, s. */
+  t: number;
+  /** The output coordinate, rad or m. */
+  value: number;
+}
+
 /** A force with a couple that gravity, a load or a driver applies to one moving body. */
 export interface LoadReport {
   /** The body it acts on. */
@@ -267,6 +508,14 @@ export interface Momentum {
   linear: [number, number];
 }
 
+/** One point over the cycle. */
+export interface PointCycle {
+  /** World x, m. */
+  x: Extremes;
+  /** World y, m. */
+  y: Extremes;
+}
+
 /** One point. */
 export interface PointReport {
   /** m/s². */
@@ -277,6 +526,18 @@ export interface PointReport {
   speed: number;
   /** m/s. */
   velocity: [number, number];
+}
+
+/** A point's samples. */
+export interface PointSeries {
+  /** v_x, m/s. */
+  vx: number[];
+  /** v_y, m/s. */
+  vy: number[];
+  /** x, m. */
+  x: number[];
+  /** y, m. */
+  y: number[];
 }
 
 /** The reaction of one joint. */
@@ -426,6 +687,28 @@ export interface Simulation {
   samples: Sample[];
 }
 
+/**
+ * A slider-crank: a crank pinned to the ground, a rod pinned to it, and the rod's other
+ * pin moving on a ground line (through a slider block, or a pin in a slot).
+ */
+export interface SliderCrank {
+  /** The crank body. */
+  crank: string;
+  /** Crank length r (crank pivot O to crank pin A), m. */
+  crank_length: number;
+  /** The joint that guides the rod's end on the ground line. */
+  guide: string;
+  /**
+   * Offset e: the distance of the crank pivot from B's line of motion, signed along
+   * n = k × u, m (0 for an in-line slider-crank).
+   */
+  offset: number;
+  /** The connecting rod. */
+  rod: string;
+  /** Rod length l (A to the slider pin B), m. */
+  rod_length: number;
+}
+
 /** How a centre was found. */
 export type Source = "joint" | "kennedy" | "velocity";
 
@@ -449,4 +732,71 @@ export interface Structure {
   redundant: number;
   /** Names of the constraints found redundant, in scene order. */
   redundant_constraints: string[];
+}
+
+/**
+ * The quick-return ratio of an output with two limit positions.
+ *
+ * Convention: the slower stroke is taken as the working (forward) stroke and the faster as
+ * the return, so the ratio is at least 1. A stroke is named by what the output coordinate
+ * does during it.
+ */
+export interface TimeRatio {
+  /**
+   * Time of the slower stroke over time of the faster, ≥ 1 (for a crank at a constant
+   * rate, also the ratio of the crank angles they take).
+   */
+  ratio: number;
+  /** Time it takes to come back, s (the two add up to the period). */
+  time_decreasing: number;
+  /** Time the output coordinate takes to go from its least to its greatest value, s. */
+  time_increasing: number;
+  /**
+   * Which stroke is the slower, taken as the working stroke: `increasing` or
+   * `decreasing`.
+   */
+  working: "increasing" | "decreasing";
+}
+
+/** The position where the input could not be driven further. */
+export interface Toggle {
+  /** What failed, in the solver's words. */
+  cause: string;
+  /** The input there. */
+  input: number;
+  /** The input at that instant. */
+  reached_input: number;
+  /** The last instant the solver reached, s. */
+  reached_t: number;
+  /**
+   * The instant of the toggle, s: the last instant solved, moved on by the square-root
+   * law of a fold (t* ≈ t + ω/(2α) of the fastest-turning body) where that applies.
+   */
+  t: number;
+}
+
+/**
+ * The transmission angle μ over the cycle.
+ *
+ * Four-bar: μ is the angle at the coupler–output pin C between the coupler (C → B) and
+ * the output link (C → D), in [0, π]: cos μ = (b² + c² − BD²)/(2bc). Slider-crank: μ is the
+ * angle between the connecting rod (from the slider pin B to the crank pin A) and the
+ * normal n = k × u of the slider's line of motion (u its direction as the scene writes
+ * it), in [0, π]. Either way μ = 90° transmits best and μ = 0° or 180° not at all.
+ */
+export interface Transmission {
+  /**
+   * μ itself, in [0, π], rad: its extremes are roots of its rate (ω_output − ω_coupler,
+   * or ω_rod).
+   */
+  angle: Extremes;
+  /**
+   * The textbook figure: μ folded into [0, π/2] (μ where μ ≤ 90°, 180° − μ beyond), so
+   * that its least value is the worst transmission of the cycle and 90° − that value the
+   * largest deviation from 90°. Its greatest value is 90° where μ passes through it
+   * (`crossing`).
+   */
+  folded: Extremes;
+  /** `four-bar` or `slider-crank`. */
+  mechanism: "four-bar" | "slider-crank";
 }
