@@ -1,6 +1,6 @@
 // rbkin in a page: loads the widget's wasm bundle (WebGPU where the browser has it, the
 // WebGL2 bundle only where it does not), defines <rbkin-widget>, and exports the canvas-free
-// functions analyze / check / simulate / schema. The contract is in js/API.md.
+// functions analyze / check / simulate / cycle / schema. The contract is in js/API.md.
 //
 // No inline script, no eval: works under `script-src 'self' 'wasm-unsafe-eval'`. Scene text
 // and every string from a report are written with textContent, never parsed as HTML.
@@ -14,6 +14,7 @@
 /** @typedef {import("./types/rbkin-web").CheckResult} CheckResult */
 /** @typedef {import("./types/report").Report} Report */
 /** @typedef {import("./types/report").Simulation} Simulation */
+/** @typedef {import("./types/report").Cycle} Cycle */
 
 import { OVERLAYS, overlayName } from "./overlays.js";
 
@@ -91,7 +92,7 @@ export async function bindings(backend) {
 }
 
 /**
- * @template {"analyze" | "check" | "simulate"} K
+ * @template {"analyze" | "check" | "simulate" | "cycle"} K
  * @param {K} name
  * @param {Parameters<Bindings[K]>} args
  * @returns {Promise<ReturnType<Bindings[K]>>}
@@ -125,6 +126,14 @@ export const check = (sceneText) => call("check", String(sceneText));
  * @returns {Promise<Simulation>}
  */
 export const simulate = (sceneText, opts = {}) => call("simulate", String(sceneText), opts);
+/**
+ * The full-cycle analysis of `rbkin cycle --json`: extremes, limit positions, time ratios,
+ * transmission angle, Grashof class, a toggle, and the sampled series.
+ * @param {unknown} sceneText
+ * @param {import("./types/rbkin-web").CycleOptions} [opts]
+ * @returns {Promise<Cycle>}
+ */
+export const cycle = (sceneText, opts = {}) => call("cycle", String(sceneText), opts);
 /**
  * The JSON Schema of scene files (the site's scene.schema.json).
  * @returns {Promise<Record<string, any>>}

@@ -1,4 +1,4 @@
-//! The canvas-free functions of the module (`analyze`, `check`, `simulate`): the
+//! The canvas-free functions of the module (`analyze`, `check`, `simulate`, `cycle`): the
 //! same JSON as the `rbkin` command line, for pages that compute answers or validate a scene
 //! being written. Errors come back as rejected calls with a message, never a panic. (The
 //! scene JSON Schema is a file of the site, `scene.schema.json`: generating it here would
@@ -84,4 +84,25 @@ pub fn simulate(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
         }
     }
     to_js(&s.simulation(until, every).map_err(err)?)
+}
+
+/// The full-cycle analysis of `scene` with `{ driver, samples, period }` (all optional;
+/// `samples` default 361): `rbkin cycle --json`.
+#[wasm_bindgen(js_name = cycle)]
+pub fn cycle(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
+    let s = load(scene)?;
+    let driver = get(&opts, "driver");
+    let driver = match driver.as_string() {
+        Some(name) => Some(name),
+        None if driver.is_undefined() || driver.is_null() => None,
+        None => return Err(err("option `driver` must be a driver's name")),
+    };
+    let samples = match number(&opts, "samples")? {
+        None => rbkin_core::cycle::CycleOptions::default().samples,
+        Some(n) if n.fract() == 0.0 && (2.0..=100_000.0).contains(&n) => n as usize,
+        Some(_) => return Err(err("option `samples` must be a whole number from 2 to 100000")),
+    };
+    let period = number(&opts, "period")?;
+    let c = s.cycle(&rbkin_core::cycle::CycleOptions { driver, samples, period }).map_err(err)?;
+    to_js(&c)
 }

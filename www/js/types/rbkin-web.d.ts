@@ -1,7 +1,7 @@
 // The exports of the wasm-bindgen bundles pkg/rbkin-web-webgpu.js and pkg/rbkin-web-webgl.js
 // (crates/rbkin-web/src/web.rs and api.rs; both bundles export the same), as js/rbkin.js
 // uses them. Hand-written: keep in step with the #[wasm_bindgen] items there.
-import type { Report, Simulation } from "./report";
+import type { Cycle, Report, Simulation } from "./report";
 
 export type Backend = "webgpu" | "webgl2";
 
@@ -71,6 +71,15 @@ export interface SimulateOptions {
   every?: number;
 }
 
+export interface CycleOptions {
+  /** The driver whose law is the input (needed when the scene has several). */
+  driver?: string;
+  /** Samples of the series, both ends included (2 … 100000; default 361). */
+  samples?: number;
+  /** The period (s) for a law that does not repeat by itself. */
+  period?: number;
+}
+
 export interface Problem {
   path: string;
   message: string;
@@ -91,6 +100,8 @@ export interface Exports {
   analyze(scene: string, opts: AnalyzeOptions): Report | null;
   check(scene: string): CheckResult;
   simulate(scene: string, opts: SimulateOptions): Simulation;
+  /** The full-cycle analysis; throws Error(message) for a scene without a periodic input. */
+  cycle(scene: string, opts: CycleOptions): Cycle;
 }
 
 /** The glue module as imported: the exports and its default initialiser. */
