@@ -82,6 +82,7 @@ fn at(c: &Cycle, e: &Extreme) -> String {
     let how = match e.at {
         "end" => ", end of the span",
         "constant" => ", constant",
+        "sample" => ", best sample (too few samples to locate it)",
         _ => "",
     };
     format!("input {input}, t = {:.9} s{how}", e.t)

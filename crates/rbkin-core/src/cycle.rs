@@ -108,9 +108,10 @@ pub struct Extreme {
     /// How it was found: `stationary` (a root of the quantity's rate, located by root
     /// finding), `end` (at an end of the span analysed, where the rate does not vanish:
     /// a body that keeps turning, a motion that does not repeat, a toggle), `crossing`
-    /// (where the transmission angle passes 90°) or `constant` (the quantity does not
-    /// change; the value at t = 0).
-    #[schemars(extend("enum" = ["stationary", "end", "crossing", "constant"]))]
+    /// (where the transmission angle passes 90°), `constant` (the quantity does not
+    /// change; the value at t = 0) or `sample` (the best sample, where the samples were too
+    /// few to bracket a root of the rate; a warning says so).
+    #[schemars(extend("enum" = ["stationary", "end", "crossing", "constant", "sample"]))]
     pub at: &'static str,
 }
 
@@ -163,8 +164,8 @@ pub struct CycleOutput {
     pub motion: &'static str,
     /// The output coordinate's extremes: its swing (rad) or stroke (m) is `range.range`.
     pub range: Extremes,
-    /// True when the output body keeps turning (a crank or a double-crank's follower): it
-    /// has no limit positions.
+    /// True when the output body turns through whole turns over a periodic cycle (a crank,
+    /// or a double-crank's follower): it has no limit positions.
     pub revolves: bool,
     /// The limit (dead-centre) positions, in time order: the instants where the output's
     /// ω (rotation) or speed along the line (translation) vanishes and changes sign.
@@ -203,7 +204,7 @@ pub struct TimeRatio {
     /// Time it takes to come back, s (the two add up to the period).
     pub time_decreasing: f64,
     /// Which stroke is the slower, taken as the working stroke: `increasing` or
-    /// `decreasing`.
+    /// `decreasing` (`increasing` when the two take equal times).
     #[schemars(extend("enum" = ["increasing", "decreasing"]))]
     pub working: &'static str,
 }
@@ -1011,7 +1012,7 @@ fn cycle(scene: &Scene, opts: &CycleOptions) -> Result<Cycle, CycleError> {
             },
             _ => an.analyse(&track(&an.cx, o.chan)).map_err(stage(format!("locating the limit positions of `{name}`")))?,
         };
-        let revolves = matches!(o.chan, Chan::Angle(_)) && (last.frame(o.body).phi - first.frame(o.body).phi).abs() > PI;
+        let revolves = periodic && matches!(o.chan, Chan::Angle(_)) && (last.frame(o.body).phi - first.frame(o.body).phi).abs() > PI;
         outputs.push(output(&an, name, o, found, revolves, periodic && complete));
     }
     let mut transmission = None;
@@ -1024,6 +1025,15 @@ fn cycle(scene: &Scene, opts: &CycleOptions) -> Result<Cycle, CycleError> {
     }
 
     let series = series(&an.cx, &states);
+    let sampled = |r: &Extremes| r.min.at == "sample" || r.max.at == "sample";
+    if bodies.values().any(|b| sampled(&b.angle) || sampled(&b.omega) || sampled(&b.alpha))
+        || points.values().any(|p| sampled(&p.x) || sampled(&p.y))
+        || outputs.iter().any(|o| sampled(&o.range))
+        || transmission.as_ref().is_some_and(|t| sampled(&t.angle))
+    {
+        warnings
+            .push(format!("the {n} samples are too few to bracket every extreme: those marked `sample` are the best samples, not roots; ask for more samples"));
+    }
     let cycle = Cycle {
         title: model.title.clone(),
         driver: dname.to_string(),
@@ -1203,16 +1213,14 @@ impl Analysis<'_, '_> {
                 consider(e, false);
             }
         }
-        let (Some(min), Some(max)) = (best_min, best_max) else {
-            // A periodic quantity without stationary points that varies: the samples missed
-            // them; fall back to the samples' extremes (never the case for smooth motion
-            // sampled densely).
-            let kmin = (0..m).min_by(|a, b| tr.v[*a].total_cmp(&tr.v[*b])).unwrap_or(0);
-            let kmax = (0..m).max_by(|a, b| tr.v[*a].total_cmp(&tr.v[*b])).unwrap_or(0);
-            let (min, max) = (self.extreme(&chan, &st[kmin], "end"), self.extreme(&chan, &st[kmax], "end"));
-            let range = max.value - min.value;
-            return Ok(Found { stationary, range: Extremes { min, max, range } });
-        };
+        // A varying periodic quantity has a least and a greatest stationary value; where the
+        // samples bracketed none of one kind (too few samples for the motion), the best
+        // sample stands in, marked as such.
+        let kmin = (0..m).min_by(|a, b| tr.v[*a].total_cmp(&tr.v[*b])).unwrap_or(0);
+        let kmax = (0..m).max_by(|a, b| tr.v[*a].total_cmp(&tr.v[*b])).unwrap_or(0);
+        // So does a sample beyond every extreme located (two roots in one interval).
+        let min = best_min.filter(|e| e.value <= tr.v[kmin] + tol).unwrap_or_else(|| self.extreme(&chan, &st[kmin], "sample"));
+        let max = best_max.filter(|e| e.value >= tr.v[kmax] - tol).unwrap_or_else(|| self.extreme(&chan, &st[kmax], "sample"));
         let range = max.value - min.value;
         Ok(Found { stationary, range: Extremes { min, max, range } })
     }

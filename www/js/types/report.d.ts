@@ -173,8 +173,8 @@ export interface CycleOutput {
   /** The output coordinate's extremes: its swing (rad) or stroke (m) is `range.range`. */
   range: Extremes;
   /**
-   * True when the output body keeps turning (a crank or a double-crank's follower): it
-   * has no limit positions.
+   * True when the output body turns through whole turns over a periodic cycle (a crank,
+   * or a double-crank's follower): it has no limit positions.
    */
   revolves: boolean;
   /**
@@ -272,10 +272,11 @@ export interface Extreme {
    * How it was found: `stationary` (a root of the quantity's rate, located by root
    * finding), `end` (at an end of the span analysed, where the rate does not vanish:
    * a body that keeps turning, a motion that does not repeat, a toggle), `crossing`
-   * (where the transmission angle passes 90°) or `constant` (the quantity does not
-   * change; the value at t = 0).
+   * (where the transmission angle passes 90°), `constant` (the quantity does not
+   * change; the value at t = 0) or `sample` (the best sample, where the samples were too
+   * few to bracket a root of the rate; a warning says so).
    */
-  at: "stationary" | "end" | "crossing" | "constant";
+  at: "stationary" | "end" | "crossing" | "constant" | "sample";
   /** The input there (rad or m, as `input_kind`). */
   input: number;
   /** Time, s, in [0, t_end]. */
@@ -753,7 +754,7 @@ export interface TimeRatio {
   time_increasing: number;
   /**
    * Which stroke is the slower, taken as the working stroke: `increasing` or
-   * `decreasing`.
+   * `decreasing` (`increasing` when the two take equal times).
    */
   working: "increasing" | "decreasing";
 }
