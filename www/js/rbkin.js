@@ -1,6 +1,7 @@
 // rbkin in a page: loads the widget's wasm bundle (WebGPU where the browser has it, the
 // WebGL2 bundle only where it does not), defines <rbkin-widget>, and exports the canvas-free
-// functions analyze / check / simulate / solve / sweep / schema. The contract is in js/API.md.
+// functions analyze / check / simulate / cycle / solve / sweep / schema. The contract is in
+// js/API.md.
 //
 // No inline script, no eval: works under `script-src 'self' 'wasm-unsafe-eval'`. Scene text
 // and every string from a report are written with textContent, never parsed as HTML.
@@ -16,6 +17,7 @@
 /** @typedef {import("./types/report").Simulation} Simulation */
 /** @typedef {import("./types/study").Solution} Solution */
 /** @typedef {import("./types/study").Sweep} Sweep */
+/** @typedef {import("./types/report").Cycle} Cycle */
 
 import { OVERLAYS, overlayName } from "./overlays.js";
 
@@ -93,7 +95,7 @@ export async function bindings(backend) {
 }
 
 /**
- * @template {"analyze" | "check" | "simulate" | "solve" | "sweep"} K
+ * @template {"analyze" | "check" | "simulate" | "cycle" | "solve" | "sweep"} K
  * @param {K} name
  * @param {Parameters<Bindings[K]>} args
  * @returns {Promise<ReturnType<Bindings[K]>>}
@@ -142,6 +144,14 @@ export const solve = (sceneText, opts) => call("solve", String(sceneText), opts)
  * @returns {Promise<Sweep>}
  */
 export const sweep = (sceneText, opts) => call("sweep", String(sceneText), opts);
+/**
+ * The full-cycle analysis of `rbkin cycle --json`: extremes, limit positions, time ratios,
+ * transmission angle, Grashof class, a toggle, and the sampled series.
+ * @param {unknown} sceneText
+ * @param {import("./types/rbkin-web").CycleOptions} [opts]
+ * @returns {Promise<Cycle>}
+ */
+export const cycle = (sceneText, opts = {}) => call("cycle", String(sceneText), opts);
 /**
  * The JSON Schema of scene files (the site's scene.schema.json).
  * @returns {Promise<Record<string, any>>}

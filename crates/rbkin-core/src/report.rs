@@ -485,7 +485,10 @@ pub fn build(model: &Model, structure: &Structure, s: &State) -> Report {
                 ic: icp.map(arr),
                 ic_direction: c.as_ref().and_then(ic::direction).map(arr),
                 ic_acceleration: icp.map(|p| arr(f.acc(f.to_local(p)))),
-                ic_velocity: icp.map(|_| f.v + perp(f.a) / f.omega - perp(f.v) * (f.alpha / (f.omega * f.omega))).filter(|v| v.x.is_finite() && v.y.is_finite()).map(arr),
+                ic_velocity: icp
+                    .map(|_| f.v + perp(f.a) / f.omega - perp(f.v) * (f.alpha / (f.omega * f.omega)))
+                    .filter(|v| v.x.is_finite() && v.y.is_finite())
+                    .map(arr),
                 shapes: b.shapes.iter().map(|sh| shape_report(f, sh)).collect(),
             },
         );

@@ -1,7 +1,7 @@
 // The exports of the wasm-bindgen bundles pkg/rbkin-web-webgpu.js and pkg/rbkin-web-webgl.js
 // (crates/rbkin-web/src/web.rs and api.rs; both bundles export the same), as js/rbkin.js
 // uses them. Hand-written: keep in step with the #[wasm_bindgen] items there.
-import type { Report, Simulation } from "./report";
+import type { Cycle, Report, Simulation } from "./report";
 import type { Solution, Sweep } from "./study";
 
 export type Backend = "webgpu" | "webgl2";
@@ -95,6 +95,15 @@ export interface SweepOptions {
   event?: string;
 }
 
+export interface CycleOptions {
+  /** The driver whose law is the input (needed when the scene has several). */
+  driver?: string;
+  /** Samples of the series, both ends included (2 … 100000; default 361). */
+  samples?: number;
+  /** The period (s) for a law that does not repeat by itself. */
+  period?: number;
+}
+
 export interface Problem {
   path: string;
   message: string;
@@ -120,6 +129,8 @@ export interface Exports {
   /** Throws Error(message) when there is no answer (not bracketed, bad pointer or path). */
   solve(scene: string, opts: SolveOptions): Solution;
   sweep(scene: string, opts: SweepOptions): Sweep;
+  /** The full-cycle analysis; throws Error(message) for a scene without a periodic input. */
+  cycle(scene: string, opts: CycleOptions): Cycle;
 }
 
 /** The glue module as imported: the exports and its default initialiser. */
