@@ -41,6 +41,7 @@ pub mod scene;
 pub mod shape;
 pub mod simulate;
 pub mod spec;
+pub mod statics;
 
 pub use error::{Problem, SceneError, SolveError};
 pub use kinematics::{Kinematics, SolveOptions, Structure};

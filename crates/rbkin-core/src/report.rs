@@ -79,6 +79,33 @@ pub struct MassReport {
     pub inertia: f64,
     /// World position of the mass centre G (the body's frame origin), m.
     pub centre: [f64; 2],
+    /// Moment of inertia about the axis through each named point P of the body, by the
+    /// parallel-axis theorem I_P = I_G + m |P − G|², kg·m², keyed by point name (empty for a
+    /// massless body).
+    pub inertia_about: IndexMap<String, f64>,
+    /// One entry per pin joining the body to the ground (empty when there is none).
+    pub pivots: Vec<PivotReport>,
+}
+
+/// A body pinned to the ground at O, as a compound pendulum: its moment about the pivot and
+/// its centre of percussion.
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct PivotReport {
+    /// The pin's name.
+    pub joint: String,
+    /// The pivot O, world, m.
+    pub point: [f64; 2],
+    /// d = |G − O|, the distance of the mass centre from the pivot, m.
+    pub distance: f64,
+    /// I_O = I_G + m d², kg·m².
+    pub inertia: f64,
+    /// Distance from O of the centre of percussion, q = I_O / (m d), m (also the length of
+    /// the simple pendulum with the same period); `null` when d = 0 or the body is massless.
+    pub percussion_distance: Option<f64>,
+    /// The centre of percussion, world, m: on the line from O through G, at q from O. A
+    /// blow there, normal to OG, leaves the pin without an impulsive reaction. `null` with
+    /// `percussion_distance`.
+    pub percussion_point: Option<[f64; 2]>,
 }
 
 /// A force with a couple that gravity, a load or a driver applies to one moving body.
@@ -552,7 +579,7 @@ pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -
     for (id, b) in model.moving_bodies() {
         let mk = m[id.0 - 1];
         hg.insert(b.name.clone(), mk[2] * s.qd[3 * (id.0 - 1) + 2]);
-        mass.insert(b.name.clone(), MassReport { mass: mk[0], inertia: mk[2], centre: arr(frames[id.0].r) });
+        mass.insert(b.name.clone(), mass_report(model, &frames, id, mk[0], mk[2]));
     }
     Ok(KineticsReport {
         reactions,
@@ -566,6 +593,37 @@ pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -
         bodies: mass,
         loads,
     })
+}
+
+/// Mass properties of body `id` (mass `m`, I_G `ig`) in the pose `frames`: I about each
+/// named point, and for each pin to the ground the pivot's I_O and centre of percussion.
+fn mass_report(model: &Model, frames: &[Frame], id: BodyId, m: f64, ig: f64) -> MassReport {
+    use crate::constraint::ConstraintKind;
+    let f = &frames[id.0];
+    let about = |p: Vec2| ig + m * (p - f.r).norm_squared();
+    let inertia_about = if m > 0.0 { model.body(id).points.iter().map(|p| (p.name.clone(), about(f.pos(p.local)))).collect() } else { IndexMap::new() };
+    let mut pivots = Vec::new();
+    for c in &model.constraints {
+        let ConstraintKind::Pin(p) = &c.kind else { continue };
+        let end = match (p.a.body, p.b.body) {
+            (a, b) if a == id && b.is_ground() => p.a,
+            (a, b) if b == id && a.is_ground() => p.b,
+            _ => continue,
+        };
+        let o = f.pos(end.local);
+        let d = (f.r - o).norm();
+        let io = about(o);
+        let q = (m > 0.0 && d > 0.0).then(|| io / (m * d));
+        pivots.push(PivotReport {
+            joint: c.name.clone(),
+            point: arr(o),
+            distance: d,
+            inertia: io,
+            percussion_distance: q,
+            percussion_point: q.map(|q| arr(o + (f.r - o) * (q / d))),
+        });
+    }
+    MassReport { mass: m, inertia: ig, centre: arr(f.r), inertia_about, pivots }
 }
 
 /// Where a driver's effort is drawn: the driven point (point and slider drivers), the pin

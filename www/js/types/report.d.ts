@@ -255,8 +255,16 @@ export interface MassReport {
   centre: [number, number];
   /** Moment of inertia about the mass centre, I_G, kg·m² (0 for a massless link). */
   inertia: number;
+  /**
+   * Moment of inertia about the axis through each named point P of the body, by the
+   * parallel-axis theorem I_P = I_G + m |P − G|², kg·m², keyed by point name (empty for a
+   * massless body).
+   */
+  inertia_about: { [key: string]: number };
   /** Mass, kg (0 for a massless link). */
   mass: number;
+  /** One entry per pin joining the body to the ground (empty when there is none). */
+  pivots: PivotReport[];
 }
 
 /** Linear and angular momentum of the mechanism. */
@@ -265,6 +273,32 @@ export interface Momentum {
   angular_origin: number;
   /** Σ m v_G, kg·m/s. */
   linear: [number, number];
+}
+
+/**
+ * A body pinned to the ground at O, as a compound pendulum: its moment about the pivot and
+ * its centre of percussion.
+ */
+export interface PivotReport {
+  /** d = |G − O|, the distance of the mass centre from the pivot, m. */
+  distance: number;
+  /** I_O = I_G + m d², kg·m². */
+  inertia: number;
+  /** The pin's name. */
+  joint: string;
+  /**
+   * Distance from O of the centre of percussion, q = I_O / (m d), m (also the length of
+   * the simple pendulum with the same period); `null` when d = 0 or the body is massless.
+   */
+  percussion_distance: number | null;
+  /**
+   * The centre of percussion, world, m: on the line from O through G, at q from O. A
+   * blow there, normal to OG, leaves the pin without an impulsive reaction. `null` with
+   * `percussion_distance`.
+   */
+  percussion_point: [number, number] | null;
+  /** The pivot O, world, m. */
+  point: [number, number];
 }
 
 /** One point. */
