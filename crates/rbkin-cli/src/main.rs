@@ -19,6 +19,9 @@ macro_rules! out {
     }};
 }
 
+// After `out!`, which it uses.
+mod statics;
+
 #[derive(Parser)]
 #[command(name = "rbkin", version, about = "Exact planar rigid-body kinematics: analyze and check scene files")]
 struct Cli {
@@ -76,6 +79,27 @@ enum Cmd {
         #[arg(long, default_value_t = 1.0 / 240.0)]
         step: f64,
     },
+    /// Find the static equilibria of a scene with masses (drivers held at their t = 0
+    /// values), with their stability, joint reactions and driver efforts.
+    Equilibrium {
+        /// Scene file (JSON).
+        scene: String,
+        /// Print the equilibria as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Natural frequencies and mode shapes of the small oscillations about an equilibrium.
+    Modes {
+        /// Scene file (JSON).
+        scene: String,
+        /// Index of the equilibrium in the list of `rbkin equilibrium` (default: the stable
+        /// one nearest the drawn pose).
+        #[arg(long)]
+        at: Option<usize>,
+        /// Print the modes as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Validate a scene: report every problem with its JSON path.
     Check {
         /// Scene file (JSON).
@@ -89,8 +113,8 @@ enum Cmd {
         /// The schema of a run (`simulate --json`; schema/simulation.schema.json).
         #[arg(long, conflicts_with = "typescript")]
         simulation: bool,
-        /// TypeScript declarations of the report and the run, for the pages' type checking
-        /// (www/js/types/report.d.ts).
+        /// TypeScript declarations of the report, the run, the equilibria and the modes,
+        /// for the pages' type checking (www/js/types/report.d.ts).
         #[arg(long)]
         typescript: bool,
     },
@@ -122,7 +146,8 @@ fn main() -> ExitCode {
     match cli.cmd {
         Cmd::Schema { report, simulation, typescript } => {
             if typescript {
-                out!("{}", ts::declarations(&[&rbkin_core::report_schema(), &rbkin_core::simulation_schema()]).trim_end());
+                let (eq, modes) = (rbkin_core::statics::equilibria_schema(), rbkin_core::statics::modes_schema());
+                out!("{}", ts::declarations(&[&rbkin_core::report_schema(), &rbkin_core::simulation_schema(), &eq, &modes]).trim_end());
                 return ExitCode::SUCCESS;
             }
             let schema = if report {
@@ -135,6 +160,8 @@ fn main() -> ExitCode {
             out!("{}", serde_json::to_string_pretty(&schema).unwrap_or_default());
             ExitCode::SUCCESS
         }
+        Cmd::Equilibrium { scene, json } => statics::equilibrium(&scene, json),
+        Cmd::Modes { scene, at, json } => statics::modes(&scene, at, json),
         Cmd::Check { scene } => match read_scene(&scene) {
             Ok(s) => {
                 let st = &s.structure;

@@ -31,8 +31,10 @@ pub fn declarations(schemas: &[&Value]) -> String {
     }
     let mut out = String::from(
         "// TypeScript declarations of the JSON that rbkin writes: the report (`rbkin analyze --json`,\n\
-         // analyze() and a widget's report()) and the run (`rbkin simulate --json`, simulate()).\n\
-         // Generated from schema/report.schema.json and schema/simulation.schema.json by\n\
+         // analyze() and a widget's report()), the run (`rbkin simulate --json`, simulate()), the\n\
+         // equilibria (`rbkin equilibrium --json`, equilibrium()) and the modes (`rbkin modes\n\
+         // --json`, modes()). Generated from schema/report.schema.json, schema/simulation.schema.json\n\
+         // and the schemas of rbkin_core::statics by\n\
          // `rbkin schema --typescript > www/js/types/report.d.ts`; do not edit.\n",
     );
     for (name, schema) in &defs {

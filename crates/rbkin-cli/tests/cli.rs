@@ -409,3 +409,97 @@ fn output_to_a_closed_pipe_does_not_panic() {
     let o = child.wait_with_output().expect("rbkin ends");
     no_panic(&o);
 }
+
+// ------------------------------------------------------------------ equilibrium, modes
+
+/// A uniform bar (2 kg, 1.2 m) pinned at its end O, drawn level.
+fn pendulum() -> Value {
+    json!({
+        "format": "rbkin-scene", "version": 1, "title": "bar on a pin", "gravity": [0, -9.81],
+        "ground": { "points": { "O": [0, 0] } },
+        "bodies": [{ "name": "bar", "position": [0.6, 0], "points": { "O": [0, 0], "E": [1.2, 0] },
+                     "mass_properties": { "type": "rod", "mass": 2, "length": 1.2 } }],
+        "joints": [{ "type": "pin", "name": "O", "a": "bar.O", "b": "ground.O" }]
+    })
+}
+
+fn json_out(o: &Output) -> Value {
+    serde_json::from_str(&stdout(o)).unwrap_or_else(|e| panic!("stdout is not JSON: {e}\n{}", stdout(o)))
+}
+
+/// Hanging (stable, G 0.6 m below O) and inverted (unstable); the pin carries m g = 19.62 N.
+#[test]
+fn equilibrium_lists_the_hanging_and_the_inverted_bar() {
+    let f = scene_file("statics-pendulum", &pendulum());
+    let o = rbkin(&["equilibrium", path_str(&f), "--json"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v = json_out(&o);
+    let eqs = v["equilibria"].as_array().expect("a list");
+    assert_eq!(eqs.len(), 2, "{v}");
+    assert_eq!(eqs[0]["stability"], "stable");
+    assert_eq!(eqs[1]["stability"], "unstable");
+    let g = pair(&eqs[0]["bodies"]["bar"]["position"]);
+    assert!(close(g, [0.0, -0.6]), "{g:?}");
+    assert!((eqs[0]["bodies"]["bar"]["angle"].as_f64().expect("angle") + std::f64::consts::FRAC_PI_2).abs() < 1e-9);
+    assert!(close(pair(&eqs[0]["reactions"][0]["force"]), [0.0, 2.0 * 9.81]));
+    assert!(!stdout(&o).contains("NaN"));
+    let o = rbkin(&["equilibrium", path_str(&f)]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("2 equilibria") && text.contains("#0 stable") && text.contains("#1 unstable"), "{text}");
+}
+
+/// ω = √(3g/(2L)) about the hanging pose; L_eq = 2L/3; the inverted pose grows at the same rate.
+#[test]
+fn modes_give_the_compound_pendulum_frequency() {
+    let f = scene_file("statics-pendulum-modes", &pendulum());
+    let w = (3.0 * 9.81 / (2.0 * 1.2f64)).sqrt();
+    let o = rbkin(&["modes", path_str(&f), "--json"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v = json_out(&o);
+    assert_eq!(v["at"], 0);
+    let m = &v["modes"][0];
+    assert_eq!(m["kind"], "oscillation");
+    assert!((m["omega"].as_f64().expect("omega") - w).abs() < 1e-9 * w, "{m}");
+    assert!((m["equivalent_length"].as_f64().expect("L_eq") - 0.8).abs() < 1e-9, "{m}");
+    let o = rbkin(&["modes", path_str(&f)]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(stdout(&o).contains(&format!("{w:.6}")), "{}", stdout(&o));
+    let o = rbkin(&["modes", path_str(&f), "--at", "1", "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v = json_out(&o);
+    assert_eq!(v["modes"][0]["kind"], "unstable");
+    assert!((v["modes"][0]["growth_rate"].as_f64().expect("rate") - w).abs() < 1e-9 * w);
+    assert!(v["modes"][0]["omega"].is_null());
+}
+
+#[test]
+fn equilibrium_and_modes_refuse_bad_input_and_report_no_convergence() {
+    let mut massless = pendulum();
+    massless["bodies"][0].as_object_mut().expect("body").remove("mass_properties");
+    let mut driven = pendulum();
+    driven["drivers"] = json!([{ "target": { "type": "angle", "body": "bar" }, "law": { "type": "rate", "rate": 1 } }]);
+    let mut spun = pendulum();
+    spun["loads"] = json!([{ "type": "couple", "name": "M", "body": "bar", "moment": 20 }]);
+    let files = [scene_file("statics-massless", &massless), scene_file("statics-driven", &driven), scene_file("statics-spun", &spun)];
+    for cmd in ["equilibrium", "modes"] {
+        for (f, want, says) in [(&files[0], 2, "mass"), (&files[1], 2, "dof 0"), (&files[2], 3, "no equilibrium")] {
+            let o = rbkin(&[cmd, path_str(f)]);
+            no_panic(&o);
+            assert_eq!(code(&o), want, "{cmd} {}: {}", f.display(), stderr(&o));
+            assert!(stderr(&o).contains(says), "{cmd}: {}", stderr(&o));
+            assert!(stdout(&o).is_empty());
+        }
+        let o = rbkin(&[cmd, "/no/such/scene.json"]);
+        no_panic(&o);
+        assert_eq!(code(&o), 2);
+    }
+    let f = scene_file("statics-pendulum-at", &pendulum());
+    let o = rbkin(&["modes", path_str(&f), "--at", "2"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("no equilibrium 2"), "{}", stderr(&o));
+    assert_eq!(code(&rbkin(&["modes", path_str(&f), "--at", "-1"])), 2);
+}

@@ -246,7 +246,7 @@ pub struct Modes {
     pub bodies: Vec<String>,
     /// Free coordinates.
     pub dof: usize,
-    /// Index of the equilibrium in the list of [`Equilibria`].
+    /// Index of the equilibrium in the list of `rbkin equilibrium` (what `--at` takes).
     pub at: usize,
     /// The equilibrium.
     pub equilibrium: Equilibrium,
@@ -590,6 +590,9 @@ impl Setup<'_> {
                 return Outcome::Converged { q, iterations: it };
             }
             let Ok(h) = self.stiffness(&q, &t) else { break };
+            if !h.iter().all(|x| x.is_finite()) {
+                break;
+            }
             let svd = h.svd(true, true);
             let dz = match svd.solve(&t.r, 1e-9 * self.f_ref) {
                 Ok(dz) => dz,
@@ -769,6 +772,9 @@ impl Setup<'_> {
     fn linearize(&mut self, q: &[f64]) -> Result<Linear, SolveError> {
         let t = self.tangent(q)?;
         let h = self.stiffness(q, &t)?;
+        if !h.iter().all(|x| x.is_finite()) {
+            return Err(SolveError::NotFinite { t: 0.0, what: "statics (stiffness)".into() });
+        }
         let hs = (&h + h.transpose()) * 0.5;
         let asymmetry = (&h - h.transpose()).amax() * 0.5;
         let (h_eig, _) = sorted_sym_eig(hs.clone());

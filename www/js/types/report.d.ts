@@ -1,7 +1,27 @@
 // TypeScript declarations of the JSON that rbkin writes: the report (`rbkin analyze --json`,
-// analyze() and a widget's report()) and the run (`rbkin simulate --json`, simulate()).
-// Generated from schema/report.schema.json and schema/simulation.schema.json by
+// analyze() and a widget's report()), the run (`rbkin simulate --json`, simulate()), the
+// equilibria (`rbkin equilibrium --json`, equilibrium()) and the modes (`rbkin modes
+// --json`, modes()). Generated from schema/report.schema.json, schema/simulation.schema.json
+// and the schemas of rbkin_core::statics by
 // `rbkin schema --typescript > www/js/types/report.d.ts`; do not edit.
+
+/** Motion of one body in a mode. */
+export interface BodyMotion {
+  /** Rotation. */
+  dphi: number;
+  /** Displacement of the frame origin (the mass centre for a body with a mass) along x. */
+  dx: number;
+  /** Along y. */
+  dy: number;
+}
+
+/** Pose of one body at an equilibrium. */
+export interface BodyPose {
+  /** φ, rad (measured from the drawn frame, counter-clockwise positive). */
+  angle: number;
+  /** Frame origin (the mass centre when the body has a mass), m. */
+  position: [number, number];
+}
 
 /** One body. */
 export interface BodyReport {
@@ -95,6 +115,77 @@ export interface EnergyReport {
   gravity: number;
   /** Σ ½ m v_G² + ½ I ω². */
   kinetic: number;
+}
+
+/** The equilibria of a scene: `rbkin equilibrium --json`, the browser's `equilibrium()`. */
+export interface Equilibria {
+  /** Moving bodies, in q order. */
+  bodies: string[];
+  /** Starts run to convergence (a start next to an equilibrium already found is not run). */
+  converged: number;
+  /** Free coordinates after the drivers (held at their t = 0 values). */
+  dof: number;
+  /** The equilibria found, nearest the drawn pose first. */
+  equilibria: Equilibrium[];
+  /** L, the length that scales translations (the size of the drawn mechanism), m. */
+  length_scale: number;
+  /** Caveats (non-conservative loads, contacts that would open or slip, …). */
+  notes: string[];
+  /** Newton starts tried. */
+  starts: number;
+  /** Scene title. */
+  title: string;
+}
+
+/** One equilibrium pose. */
+export interface Equilibrium {
+  /** The same pose per body. */
+  bodies: { [key: string]: BodyPose };
+  /** Normal and friction forces of rolling contacts on a line. */
+  contacts: ContactReport[];
+  /**
+   * Distance from the drawn pose, in scaled coordinates (rad, or lengths over
+   * `length_scale`).
+   */
+  distance: number;
+  /** The force or torque each driver needs to hold its coordinate here. */
+  drivers: DriverReport[];
+  /** Position in the list (what `--at` and `{ at }` take). */
+  index: number;
+  /** Newton iterations of the start that found it. */
+  iterations: number;
+  /** Free directions of zero stiffness (within the tolerance). */
+  neutral_directions: number;
+  /**
+   * ω² of the small oscillations about this pose, rad²/s², ascending (negative:
+   * unstable); `null` where a free motion moves no mass.
+   */
+  omega_squared: number[] | null;
+  /**
+   * Potential energy V = V_gravity + V_springs − Σ F·r − Σ M φ of the loads, J (zero for
+   * every mass centre at the origin, every spring at its free length, and the drawn
+   * frames); `null` where a load turns with its body and has no potential.
+   */
+  potential: number | null;
+  /** q = [x, y, φ] per moving body, SI. */
+  q: number[];
+  /**
+   * The reaction of every joint at rest in this pose (as in the report's kinetics: on
+   * the first body; the second feels the opposite).
+   */
+  reactions: ReactionReport[];
+  /** How closely it holds. */
+  residual: Residuals;
+  /** Stable, unstable or neutral. */
+  stability: Stability;
+  /**
+   * Eigenvalues of the reduced stiffness H (the Hessian of the potential along the
+   * constraints) in orthonormal scaled coordinates (a unit is 1 rad or a travel of
+   * `length_scale`), J, ascending. Their signs give the stability.
+   */
+  stiffness_eigenvalues: number[];
+  /** Free directions of negative stiffness. */
+  unstable_directions: number;
 }
 
 /** An event that happened. */
@@ -267,6 +358,62 @@ export interface MassReport {
   pivots: PivotReport[];
 }
 
+/** One mode of small oscillation. */
+export interface Mode {
+  /** Modal damping ratio ζ = xᵀ C̃ x / (2 ω) (oscillations, with dampers). */
+  damping_ratio: number | null;
+  /**
+   * Length of the simple pendulum with this frequency, g / ω², m (oscillations, with
+   * gravity).
+   */
+  equivalent_length: number | null;
+  /** f = ω / 2π, Hz (oscillations). */
+  frequency: number | null;
+  /** Growth rate s = √(−ω²), 1/s (unstable modes): a disturbance grows as e^(s t). */
+  growth_rate: number | null;
+  /** Oscillation, unstable or neutral. */
+  kind: ModeKind;
+  /**
+   * The mode δq scaled so that δqᵀ M δq = 1 kg·m² (dx, dy in m, dphi in rad), with the
+   * sign of `shape`.
+   */
+  mass_normalised: { [key: string]: BodyMotion };
+  /** Angular frequency ω, rad/s (oscillations). */
+  omega: number | null;
+  /** ω², rad²/s². */
+  omega_squared: number;
+  /** Period 2π / ω, s (oscillations). */
+  period: number | null;
+  /**
+   * The mode scaled so that its largest body rotation is 1 rad, positive (a mode with
+   * no rotation: its largest translation is 1 m). dx, dy in m, dphi in rad.
+   */
+  shape: { [key: string]: BodyMotion };
+}
+
+/** What a mode does. */
+export type ModeKind = "oscillation" | "unstable" | "neutral";
+
+/** Small oscillations about one equilibrium: `rbkin modes --json`, the browser's `modes()`. */
+export interface Modes {
+  /** Index of the equilibrium in the list of `rbkin equilibrium` (what `--at` takes). */
+  at: number;
+  /** Moving bodies, in q order. */
+  bodies: string[];
+  /** Free coordinates. */
+  dof: number;
+  /** The equilibrium. */
+  equilibrium: Equilibrium;
+  /** One mode per free coordinate, ω² ascending. */
+  modes: Mode[];
+  /** Caveats. */
+  notes: string[];
+  /** The linearized equations M̃ z̈ + C̃ ż + K̃ z = 0 in the free coordinates z. */
+  reduced: Reduced;
+  /** Scene title. */
+  title: string;
+}
+
 /** Linear and angular momentum of the mechanism. */
 export interface Momentum {
   /** Σ (I_G ω + r_G × m v_G) about the origin, kg·m²/s. */
@@ -343,6 +490,24 @@ export interface ReactionReport {
   tangential: number | null;
 }
 
+/**
+ * The linearized system in free coordinates z (dimensionless): a unit of z_k moves q by
+ * `basis[k]`.
+ */
+export interface Reduced {
+  /**
+   * Columns of B, one per free coordinate: Δq per unit z_k (m, m, rad per body, q
+   * order); orthonormal in scaled coordinates.
+   */
+  basis: number[][];
+  /** C̃ = −Bᵀ ∂Q/∂q̇ B, the reduced damping, J·s; `null` without dampers. */
+  damping: number[][] | null;
+  /** M̃ = Bᵀ M B, kg·m². */
+  mass: number[][];
+  /** K̃ = H, the reduced stiffness (symmetric part), J. */
+  stiffness: number[][];
+}
+
 /** Motion of point B relative to point A of the same body. */
 export interface RelativeReport {
   /** (a_B/A)_n = −ω² r_B/A, m/s². */
@@ -386,6 +551,19 @@ export interface Report {
   title: string;
   /** Caveats (free coordinates whose motion is not determined, …). */
   warnings: string[];
+}
+
+/** How closely an equilibrium satisfies its equations. */
+export interface Residuals {
+  /**
+   * Largest |q̈| of the kinetics solved at this pose at rest, m/s² or rad/s²: zero at an
+   * equilibrium (a check that the statics and the kinetics agree).
+   */
+  acceleration: number;
+  /** Largest |Φ|, m or rad. */
+  constraint: number;
+  /** Largest component of Q − Φqᵀ λ, N (translations) or N·m (rotations). */
+  force: number;
 }
 
 /** One sample of a run. */
@@ -462,6 +640,9 @@ export interface Simulation {
 
 /** How a centre was found. */
 export type Source = "joint" | "kennedy" | "velocity";
+
+/** Stability of an equilibrium. */
+export type Stability = "stable" | "unstable" | "neutral";
 
 /** Structural facts about a model, from Φq at its drawn pose. */
 export interface Structure {
