@@ -1,6 +1,7 @@
 // rbkin in a page: loads the widget's wasm bundle (WebGPU where the browser has it, the
 // WebGL2 bundle only where it does not), defines <rbkin-widget>, and exports the canvas-free
-// functions analyze / check / simulate / schema. The contract is in js/API.md.
+// functions analyze / check / simulate / equilibrium / modes / schema. The contract is in
+// js/API.md.
 //
 // No inline script, no eval: works under `script-src 'self' 'wasm-unsafe-eval'`. Scene text
 // and every string from a report are written with textContent, never parsed as HTML.
@@ -14,6 +15,8 @@
 /** @typedef {import("./types/rbkin-web").CheckResult} CheckResult */
 /** @typedef {import("./types/report").Report} Report */
 /** @typedef {import("./types/report").Simulation} Simulation */
+/** @typedef {import("./types/report").Equilibria} Equilibria */
+/** @typedef {import("./types/report").Modes} Modes */
 
 import { OVERLAYS, overlayName } from "./overlays.js";
 
@@ -91,7 +94,7 @@ export async function bindings(backend) {
 }
 
 /**
- * @template {"analyze" | "check" | "simulate"} K
+ * @template {"analyze" | "check" | "simulate" | "equilibrium" | "modes"} K
  * @param {K} name
  * @param {Parameters<Bindings[K]>} args
  * @returns {Promise<ReturnType<Bindings[K]>>}
@@ -125,6 +128,21 @@ export const check = (sceneText) => call("check", String(sceneText));
  * @returns {Promise<Simulation>}
  */
 export const simulate = (sceneText, opts = {}) => call("simulate", String(sceneText), opts);
+/**
+ * The static equilibria of a scene with masses, nearest the drawn pose first, with their
+ * stability, reactions and driver efforts: the JSON of `rbkin equilibrium --json`.
+ * @param {unknown} sceneText
+ * @returns {Promise<Equilibria>}
+ */
+export const equilibrium = (sceneText) => call("equilibrium", String(sceneText));
+/**
+ * Natural frequencies and mode shapes about equilibrium `{ at }` (default: the stable one
+ * nearest the drawn pose): the JSON of `rbkin modes --json`.
+ * @param {unknown} sceneText
+ * @param {import("./types/rbkin-web").ModesOptions} [opts]
+ * @returns {Promise<Modes>}
+ */
+export const modes = (sceneText, opts = {}) => call("modes", String(sceneText), opts);
 /**
  * The JSON Schema of scene files (the site's scene.schema.json).
  * @returns {Promise<Record<string, any>>}

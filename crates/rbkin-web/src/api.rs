@@ -1,6 +1,6 @@
-//! The canvas-free functions of the module (`analyze`, `check`, `simulate`): the
-//! same JSON as the `rbkin` command line, for pages that compute answers or validate a scene
-//! being written. Errors come back as rejected calls with a message, never a panic. (The
+//! The canvas-free functions of the module (`analyze`, `check`, `simulate`, `equilibrium`,
+//! `modes`): the same JSON as the `rbkin` command line, for pages that compute answers or
+//! validate a scene being written. Errors come back as rejected calls with a message, never a panic. (The
 //! scene JSON Schema is a file of the site, `scene.schema.json`: generating it here would
 //! carry schemars into every bundle.)
 
@@ -84,4 +84,25 @@ pub fn simulate(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
         }
     }
     to_js(&s.simulation(until, every).map_err(err)?)
+}
+
+/// The static equilibria of `scene`, nearest the drawn pose first, with their stability,
+/// reactions and driver efforts: `rbkin equilibrium --json`.
+#[wasm_bindgen(js_name = equilibrium)]
+pub fn equilibrium(scene: &str) -> Result<JsValue, JsValue> {
+    let s = load(scene)?;
+    to_js(&rbkin_core::statics::equilibria(&s.model).map_err(err)?)
+}
+
+/// The small oscillations of `scene` about equilibrium `{ at }` (an index into the list of
+/// `equilibrium()`; default: the stable one nearest the drawn pose): `rbkin modes --json`.
+#[wasm_bindgen(js_name = modes)]
+pub fn modes(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
+    let s = load(scene)?;
+    let at = match number(&opts, "at")? {
+        None => None,
+        Some(k) if k >= 0.0 && k.fract() == 0.0 && k < 1e6 => Some(k as usize),
+        Some(_) => return Err(err("option `at` must be a whole number ≥ 0")),
+    };
+    to_js(&rbkin_core::statics::modes(&s.model, at).map_err(err)?)
 }

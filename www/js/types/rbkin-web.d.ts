@@ -1,7 +1,7 @@
 // The exports of the wasm-bindgen bundles pkg/rbkin-web-webgpu.js and pkg/rbkin-web-webgl.js
 // (crates/rbkin-web/src/web.rs and api.rs; both bundles export the same), as js/rbkin.js
 // uses them. Hand-written: keep in step with the #[wasm_bindgen] items there.
-import type { Report, Simulation } from "./report";
+import type { Equilibria, Modes, Report, Simulation } from "./report";
 
 export type Backend = "webgpu" | "webgl2";
 
@@ -71,6 +71,11 @@ export interface SimulateOptions {
   every?: number;
 }
 
+export interface ModesOptions {
+  /** Index into the list of `equilibrium()` (default: the stable one nearest the drawn pose). */
+  at?: number;
+}
+
 export interface Problem {
   path: string;
   message: string;
@@ -91,6 +96,8 @@ export interface Exports {
   analyze(scene: string, opts: AnalyzeOptions): Report | null;
   check(scene: string): CheckResult;
   simulate(scene: string, opts: SimulateOptions): Simulation;
+  equilibrium(scene: string): Equilibria;
+  modes(scene: string, opts: ModesOptions): Modes;
 }
 
 /** The glue module as imported: the exports and its default initialiser. */
