@@ -2,7 +2,8 @@
 //! frame), velocity, acceleration and every instantaneous centre — as a widget does per
 //! frame: the driver advances 1/60 s and the mechanism follows.
 //!
-//! `cargo bench -p rbkin-core --bench analysis`
+//! `cargo bench -p rbkin-core --bench analysis` (`-- statics` for the equilibria and modes
+//! alone).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use rbkin_core::{ic, Kinematics, Scene, SolveOptions};
@@ -85,5 +86,26 @@ fn all(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, all);
+/// Statics: every equilibrium of a scene (starts, Newton, stability, reactions) and the
+/// modes about the stable one, for the concept scene's pendulum (one free coordinate) and
+/// a double pendulum of two point masses (two).
+fn statics(c: &mut Criterion) {
+    let text = std::fs::read_to_string(format!("{}/../../www/scenes/concepts/c9-pendulum.json", env!("CARGO_MANIFEST_DIR"))).expect("concept scene");
+    let pendulum = rbkin_core::load(&text).expect("valid scene");
+    let double = rbkin_core::load(
+        r#"{ "format": "rbkin-scene", "version": 1,
+      "ground": { "points": { "O": [0, 0] } },
+      "bodies": [
+        { "name": "upper", "position": [0, -0.5], "points": { "O": [0, 0], "A": [0, -0.5] }, "mass": 1 },
+        { "name": "lower", "position": [0, -1], "points": { "A": [0, -0.5], "B": [0, -1] }, "mass": 1 } ],
+      "joints": [ { "type": "pin", "a": "upper.O", "b": "ground.O" }, { "type": "pin", "a": "lower.A", "b": "upper.A" } ] }"#,
+    )
+    .expect("valid scene");
+    for (name, s) in [("c9-pendulum", &pendulum), ("double pendulum", &double)] {
+        c.bench_function(&format!("statics/{name} equilibria"), |b| b.iter(|| black_box(rbkin_core::statics::equilibria(&s.model).expect("equilibria"))));
+        c.bench_function(&format!("statics/{name} modes"), |b| b.iter(|| black_box(rbkin_core::statics::modes(&s.model, None).expect("modes"))));
+    }
+}
+
+criterion_group!(benches, all, statics);
 criterion_main!(benches);
