@@ -332,3 +332,24 @@ fn the_report_schema_rejects_a_wrong_report() {
     drop(bad["kinetics"]["bodies"].as_object_mut().and_then(|b| b.values_mut().next()).and_then(|m| m.as_object_mut()).map(|m| m.remove("inertia")));
     assert!(problems_against(&rs, &bad).iter().any(|p| p.starts_with("$.kinetics")));
 }
+
+/// The JSON of `rbkin equilibrium --json` and `rbkin modes --json` fits the schemas their
+/// TypeScript declarations are generated from (and a wrong field does not).
+#[test]
+fn equilibria_and_modes_fit_their_schemas() {
+    use rbkin_core::statics::{equilibria, equilibria_schema, modes, modes_schema};
+    let (es, ms) = (equilibria_schema(), modes_schema());
+    for name in ["concepts/c9-pendulum", "concepts/c10-spring-bar", "lecture/ex9-5"] {
+        let text = std::fs::read_to_string(repo().join(format!("www/scenes/{name}.json"))).expect("readable");
+        let scene = rbkin_core::load(&text).expect("loads");
+        let e = serde_json::to_value(equilibria(&scene.model).expect("equilibria")).expect("serializes");
+        let p = problems_against(&es, &e);
+        assert!(p.is_empty(), "{name}: the equilibria do not fit their schema:\n  {}", p.join("\n  "));
+        let m = serde_json::to_value(modes(&scene.model, None).expect("modes")).expect("serializes");
+        let p = problems_against(&ms, &m);
+        assert!(p.is_empty(), "{name}: the modes do not fit their schema:\n  {}", p.join("\n  "));
+        let mut bad = m.clone();
+        bad["modes"][0]["kind"] = json!("wobble");
+        assert!(!problems_against(&ms, &bad).is_empty(), "the modes schema is not vacuous");
+    }
+}
