@@ -83,7 +83,8 @@ fn print_equilibrium(eq: &Equilibrium) {
     for c in &eq.contacts {
         out!("  contact {:<10} N {:.6}  friction {:.6}  min mu_s {}", c.joint, c.normal, c.friction, opt(c.min_mu_static, 6));
     }
-    out!("  residual: force {:.2e}, constraints {:.2e}, acceleration at rest {:.2e}", eq.residual.force, eq.residual.constraint, eq.residual.acceleration);
+    let acc = eq.residual.acceleration.map(|a| format!("{a:.2e}")).unwrap_or_else(|| "-".into());
+    out!("  residual: force {:.2e}, constraints {:.2e}, acceleration at rest {acc}", eq.residual.force, eq.residual.constraint);
 }
 
 /// `rbkin modes SCENE [--at K] [--json]`.

@@ -51,8 +51,9 @@
 //! 48 starts are kept. A start within 0.1 of an equilibrium already found is not run.
 //! Poses that differ only by whole turns of a body that change neither the joints nor the
 //! forces are one pose (shown with the angles within half a turn of the drawn ones);
-//! equal poses are merged; a family of neutral equilibria of equal potential is shown by
-//! its member nearest the drawn pose. The list is in order of distance from the drawn
+//! equal poses are merged; equilibria with neutral directions, equal potential and the
+//! same numbers of neutral and unstable directions are taken for one family, shown by its
+//! member nearest the drawn pose. The list is in order of distance from the drawn
 //! pose (in q̃), stable before unstable at equal distance.
 //!
 //! # Stability and modes
@@ -191,8 +192,10 @@ pub struct Residuals {
     /// Largest |Φ|, m or rad.
     pub constraint: f64,
     /// Largest |q̈| of the kinetics solved at this pose at rest, m/s² or rad/s²: zero at an
-    /// equilibrium (a check that the statics and the kinetics agree).
-    pub acceleration: f64,
+    /// equilibrium (a check that the statics and the kinetics agree); `null` where that
+    /// kinetics cannot be solved (a massless body free to turn), and then there are no
+    /// reactions either (a note says why).
+    pub acceleration: Option<f64>,
 }
 
 /// One equilibrium pose.
@@ -828,20 +831,28 @@ impl Setup<'_> {
         let force = inf_norm(unbalance.iter().zip(&self.s).map(|(x, s)| x / s).collect::<Vec<_>>().iter());
         let constraint = inf_norm(t.rows.iter().map(|r| &r.phi));
         let state = State { t: 0.0, q: q.to_vec(), qd: vec![0.0; self.n], qdd: vec![0.0; self.n], dof: lin.basis.ncols() };
+        // The kinetics at rest in this pose: its reactions, and its q̈ (zero here) as a check.
         let mut kin = Kinetics::new(model);
-        let sol = kin.solve_settled(&state.q, &state.qd, 0.0)?;
-        let acceleration = inf_norm(sol.qdd.iter());
-        for (ci, c) in model.constraints.iter().enumerate() {
-            if let Some(nf) = kin.normal_force(ci, &sol) {
-                if nf < 0.0 {
-                    notes.push(format!("contact {} pulls at an equilibrium (normal force {nf:.6} N): a one-sided contact would open there", c.name));
+        let (acceleration, k) = match kin.solve_settled(&state.q, &state.qd, 0.0) {
+            Ok(sol) => {
+                for (ci, c) in model.constraints.iter().enumerate() {
+                    if let Some(nf) = kin.normal_force(ci, &sol) {
+                        if nf < 0.0 {
+                            notes.push(format!("contact {} pulls at an equilibrium (normal force {nf:.6} N): a one-sided contact would open there", c.name));
+                        }
+                    }
+                    if matches!(kin.regimes[ci], crate::dynamics::Regime::Sliding { .. }) {
+                        notes.push(format!("contact {} needs more friction than μs gives at an equilibrium: it would slip there", c.name));
+                    }
                 }
+                (Some(inf_norm(sol.qdd.iter())), report::kinetics(model, &state, &mut Kinetics::new(model)).ok())
             }
-            if matches!(kin.regimes[ci], crate::dynamics::Regime::Sliding { .. }) {
-                notes.push(format!("contact {} needs more friction than μs gives at an equilibrium: it would slip there", c.name));
+            Err(e) => {
+                notes.push(format!("no reactions at an equilibrium: the kinetics at rest there cannot be solved ({e})"));
+                (None, None)
             }
-        }
-        let k = report::kinetics(model, &state, &mut Kinetics::new(model))?;
+        };
+        let (reactions, drivers, contacts) = k.map(|k| (k.reactions, k.drivers, k.contacts)).unwrap_or_default();
         let bodies = model
             .moving_bodies()
             .map(|(id, b)| {
@@ -862,9 +873,9 @@ impl Setup<'_> {
             distance: self.distance(q, q0),
             iterations,
             residual: Residuals { force, constraint, acceleration },
-            reactions: k.reactions,
-            drivers: k.drivers,
-            contacts: k.contacts,
+            reactions,
+            drivers,
+            contacts,
         };
         Ok((eq, lin))
     }
@@ -963,14 +974,14 @@ fn search(model: &Model) -> Result<Found, StaticsError> {
         list[i..j].sort_by(|a, b| rank(&a.0).cmp(&rank(&b.0)).then(a.0.potential.unwrap_or(0.0).total_cmp(&b.0.potential.unwrap_or(0.0))));
         i = j;
     }
-    // A neutral family (equal potential, the same neutral directions) is shown once.
+    // A family of equilibria along neutral directions (equal potential, the same numbers of
+    // neutral and unstable directions) is shown once.
     let mut kept: Vec<(Equilibrium, Linear)> = Vec::new();
     let mut family = false;
     for (e, l) in list {
-        let same = e.stability == Stability::Neutral
+        let same = e.neutral_directions > 0
             && kept.iter().any(|(k, _)| {
-                k.stability == Stability::Neutral
-                    && k.neutral_directions == e.neutral_directions
+                (k.neutral_directions, k.unstable_directions) == (e.neutral_directions, e.unstable_directions)
                     && matches!((k.potential, e.potential), (Some(a), Some(b)) if (a - b).abs() <= 1e-9 * setup.f_ref)
             });
         if same {
@@ -980,7 +991,7 @@ fn search(model: &Model) -> Result<Found, StaticsError> {
         }
     }
     if family {
-        notes.push("neutral equilibria of equal potential form a family here (any pose along the neutral direction balances); the one nearest the drawn pose is listed".into());
+        notes.push("equilibria with neutral directions and equal potential form families here (any pose along a neutral direction balances): each family is listed by its member nearest the drawn pose".into());
     }
     if !setup.conservative() {
         notes.push("a force turns with its body (a follower load): it has no potential, so the stiffness is not symmetric and its symmetric part is used; stability under such loads is a dynamic question this analysis does not settle".into());

@@ -76,7 +76,7 @@ fn a_pinned_bar_hangs_stable_and_balances_inverted() {
         assert!(r.force[0].abs() < 1e-8, "no horizontal reaction: {:?}", r.force);
         close("pin force carries the weight", r.force[1], m * G, 1e-9);
         assert!(eq.residual.force < 1e-9 && eq.residual.constraint < 1e-9, "{:?}", eq.residual);
-        assert!(eq.residual.acceleration < 1e-8, "the kinetics at rest agrees: {:?}", eq.residual);
+        assert!(eq.residual.acceleration.expect("kinetics at rest") < 1e-8, "the kinetics at rest agrees: {:?}", eq.residual);
     }
     // V = m g y_G.
     close("potential hanging", down.potential.expect("conservative"), -m * G * l / 2.0, 1e-9);
@@ -477,4 +477,28 @@ fn a_block_on_a_frictionless_incline_has_no_equilibrium() {
     });
     let err = statics::equilibria(&scene(&v).model).expect_err("it slides");
     assert!(matches!(err, StaticsError::NoConvergence { .. }), "{err}");
+}
+
+/// A massless flag pinned to the tip of a hanging bar turns freely and carries nothing:
+/// every flag angle balances (a neutral family, listed once per bar pose), the kinetics at
+/// rest is singular (no reactions, a note), and there are no modes: that free motion moves
+/// no mass.
+#[test]
+fn a_massless_link_free_to_turn_is_neutral_and_has_no_modes() {
+    let mut v = bar(2.0, 1.0);
+    v["bodies"].as_array_mut().expect("bodies").push(json!({ "name": "flag", "points": { "E": [1, 0], "F": [1, 0.2] } }));
+    v["joints"].as_array_mut().expect("joints").push(json!({ "type": "pin", "name": "E", "a": "flag.E", "b": "bar.E" }));
+    let sc = scene(&v);
+    let e = statics::equilibria(&sc.model).expect("equilibria");
+    assert_eq!(e.dof, 2);
+    assert_eq!(e.equilibria.len(), 2, "{:?}", e.equilibria.iter().map(|x| &x.q).collect::<Vec<_>>());
+    let down = e.equilibria.iter().find(|x| x.stability == Stability::Neutral).expect("the hanging family");
+    let up = e.equilibria.iter().find(|x| x.stability == Stability::Unstable).expect("the inverted family");
+    assert_eq!(down.neutral_directions, 1);
+    assert_eq!((up.stability, up.unstable_directions, up.neutral_directions), (Stability::Unstable, 1, 1));
+    close("bar hangs", down.bodies["bar"].angle, -PI / 2.0, 1e-9);
+    assert!(down.omega_squared.is_none() && down.residual.acceleration.is_none() && down.reactions.is_empty());
+    assert!(e.notes.iter().any(|n| n.contains("no reactions")) && e.notes.iter().any(|n| n.contains("famil")), "{:?}", e.notes);
+    let err = statics::modes(&sc.model, None).expect_err("no modes");
+    assert!(matches!(&err, StaticsError::BadInput(m) if m.contains("moves no mass")), "{err}");
 }

@@ -557,9 +557,11 @@ export interface Report {
 export interface Residuals {
   /**
    * Largest |q̈| of the kinetics solved at this pose at rest, m/s² or rad/s²: zero at an
-   * equilibrium (a check that the statics and the kinetics agree).
+   * equilibrium (a check that the statics and the kinetics agree); `null` where that
+   * kinetics cannot be solved (a massless body free to turn), and then there are no
+   * reactions either (a note says why).
    */
-  acceleration: number;
+  acceleration: number | null;
   /** Largest |Φ|, m or rad. */
   constraint: number;
   /** Largest component of Q − Φqᵀ λ, N (translations) or N·m (rotations). */
