@@ -667,7 +667,8 @@ impl Setup<'_> {
         let keep_every = (dirs.len() * per_walk).div_ceil(budget.max(1)).max(1);
         let mut out = vec![q0.to_vec()];
         let Ok(t0) = self.tangent(q0) else { return out };
-        let mut count = 0usize;
+        // Starts to pass over before the next one kept (every `keep_every`-th is kept).
+        let mut skip = 0usize;
         for z in &dirs {
             let mut v = &t0.basis * z;
             let mut q = q0.to_vec();
@@ -693,10 +694,14 @@ impl Setup<'_> {
                 }
                 if walked >= next_start - 1e-9 {
                     next_start += WALK_EVERY;
-                    if count.is_multiple_of(keep_every) && out.len() < MAX_STARTS {
-                        out.push(q.clone());
+                    if skip == 0 {
+                        if out.len() < MAX_STARTS {
+                            out.push(q.clone());
+                        }
+                        skip = keep_every - 1;
+                    } else {
+                        skip -= 1;
                     }
-                    count += 1;
                 }
             }
         }
