@@ -23,6 +23,8 @@ macro_rules! out {
 mod cycle;
 mod progress;
 mod study;
+// After `out!`, which it uses.
+mod statics;
 
 #[derive(Parser)]
 #[command(name = "rbkin", version, about = "Exact planar rigid-body kinematics: analyze and check scene files")]
@@ -124,6 +126,27 @@ enum Cmd {
         #[arg(long)]
         csv: bool,
     },
+    /// Find the static equilibria of a scene with masses (drivers held at their t = 0
+    /// values), with their stability, joint reactions and driver efforts.
+    Equilibrium {
+        /// Scene file (JSON).
+        scene: String,
+        /// Print the equilibria as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Natural frequencies and mode shapes of the small oscillations about an equilibrium.
+    Modes {
+        /// Scene file (JSON).
+        scene: String,
+        /// Index of the equilibrium in the list of `rbkin equilibrium` (default: the stable
+        /// one nearest the drawn pose).
+        #[arg(long)]
+        at: Option<usize>,
+        /// Print the modes as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Validate a scene: report every problem with its JSON path.
     Check {
         /// Scene file (JSON).
@@ -140,8 +163,8 @@ enum Cmd {
         /// The schema of a cycle (`cycle --json`; schema/cycle.schema.json).
         #[arg(long, conflicts_with = "typescript")]
         cycle: bool,
-        /// TypeScript declarations of the report, the run and the cycle, for the pages' type checking
-        /// (www/js/types/report.d.ts).
+        /// TypeScript declarations of the report, the run, the cycle, the equilibria and the
+        /// modes, for the pages' type checking (www/js/types/report.d.ts).
         #[arg(long)]
         typescript: bool,
     },
@@ -175,7 +198,11 @@ fn main() -> ExitCode {
         Cmd::Sweep(a) => study::sweep(a),
         Cmd::Schema { report, simulation, cycle, typescript } => {
             if typescript {
-                out!("{}", ts::declarations(&[&rbkin_core::report_schema(), &rbkin_core::simulation_schema(), &rbkin_core::cycle::schema()]).trim_end());
+                let (eq, modes) = (rbkin_core::statics::equilibria_schema(), rbkin_core::statics::modes_schema());
+                out!(
+                    "{}",
+                    ts::declarations(&[&rbkin_core::report_schema(), &rbkin_core::simulation_schema(), &rbkin_core::cycle::schema(), &eq, &modes]).trim_end()
+                );
                 return ExitCode::SUCCESS;
             }
             let schema = if report {
@@ -191,6 +218,8 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Cmd::Cycle { scene, driver, period, samples, json, csv } => cycle::run(cycle::Args { scene, driver, period, samples, json, csv }),
+        Cmd::Equilibrium { scene, json } => statics::equilibrium(&scene, json),
+        Cmd::Modes { scene, at, json } => statics::modes(&scene, at, json),
         Cmd::Check { scene } => match read_scene(&scene) {
             Ok(s) => {
                 let st = &s.structure;

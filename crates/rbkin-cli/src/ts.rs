@@ -31,9 +31,11 @@ pub fn declarations(schemas: &[&Value]) -> String {
     }
     let mut out = String::from(
         "// TypeScript declarations of the JSON that rbkin writes: the report (`rbkin analyze --json`,\n\
-         // analyze() and a widget's report()), the run (`rbkin simulate --json`, simulate()) and the\n\
-         // cycle (`rbkin cycle --json`, cycle()). Generated from schema/report.schema.json,\n\
-         // schema/simulation.schema.json and schema/cycle.schema.json by\n\
+         // analyze() and a widget's report()), the run (`rbkin simulate --json`, simulate()), the\n\
+         // cycle (`rbkin cycle --json`, cycle()), the equilibria (`rbkin equilibrium --json`,\n\
+         // equilibrium()) and the modes (`rbkin modes --json`, modes()). Generated from\n\
+         // schema/report.schema.json, schema/simulation.schema.json, schema/cycle.schema.json and\n\
+         // the schemas of rbkin_core::statics by\n\
          // `rbkin schema --typescript > www/js/types/report.d.ts`; do not edit.\n",
     );
     for (name, schema) in &defs {

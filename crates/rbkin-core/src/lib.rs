@@ -43,6 +43,7 @@ pub mod scene;
 pub mod shape;
 pub mod simulate;
 pub mod spec;
+pub mod statics;
 pub mod study;
 
 pub use error::{Problem, SceneError, SolveError};

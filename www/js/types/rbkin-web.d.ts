@@ -1,7 +1,7 @@
 // The exports of the wasm-bindgen bundles pkg/rbkin-web-webgpu.js and pkg/rbkin-web-webgl.js
 // (crates/rbkin-web/src/web.rs and api.rs; both bundles export the same), as js/rbkin.js
 // uses them. Hand-written: keep in step with the #[wasm_bindgen] items there.
-import type { Cycle, Report, Simulation } from "./report";
+import type { Cycle, Equilibria, Modes, Report, Simulation } from "./report";
 import type { Solution, Sweep } from "./study";
 
 export type Backend = "webgpu" | "webgl2";
@@ -104,6 +104,11 @@ export interface CycleOptions {
   period?: number;
 }
 
+export interface ModesOptions {
+  /** Index into the list of `equilibrium()` (default: the stable one nearest the drawn pose). */
+  at?: number;
+}
+
 export interface Problem {
   path: string;
   message: string;
@@ -131,6 +136,8 @@ export interface Exports {
   sweep(scene: string, opts: SweepOptions): Sweep;
   /** The full-cycle analysis; throws Error(message) for a scene without a periodic input. */
   cycle(scene: string, opts: CycleOptions): Cycle;
+  equilibrium(scene: string): Equilibria;
+  modes(scene: string, opts: ModesOptions): Modes;
 }
 
 /** The glue module as imported: the exports and its default initialiser. */
