@@ -14,7 +14,7 @@ if [ ! -d tests/browser/node_modules/playwright-core ]; then
   exit 1
 fi
 failed=()
-for t in widget answers examples pages kinetics; do
+for t in widget analyses answers examples pages kinetics; do
   f="tests/browser/$t.mjs"
   printf '\n==== browser: %s\n' "$f"
   node --test --test-concurrency=1 --test-reporter=spec "$@" "$f" || failed+=("$f")

@@ -1,7 +1,7 @@
 // rbkin in a page: loads the widget's wasm bundle (WebGPU where the browser has it, the
 // WebGL2 bundle only where it does not), defines <rbkin-widget>, and exports the canvas-free
-// functions analyze / check / simulate / cycle / solve / sweep / equilibrium / modes / schema.
-// The contract is in js/API.md.
+// functions analyze / check / events / simulate / cycle / solve / sweep / equilibrium / modes /
+// schema. The contract is in js/API.md.
 //
 // No inline script, no eval: works under `script-src 'self' 'wasm-unsafe-eval'`. Scene text
 // and every string from a report are written with textContent, never parsed as HTML.
@@ -97,7 +97,7 @@ export async function bindings(backend) {
 }
 
 /**
- * @template {"analyze" | "check" | "simulate" | "cycle" | "solve" | "sweep" | "equilibrium" | "modes"} K
+ * @template {"analyze" | "check" | "events" | "simulate" | "cycle" | "solve" | "sweep" | "equilibrium" | "modes"} K
  * @param {K} name
  * @param {Parameters<Bindings[K]>} args
  * @returns {Promise<ReturnType<Bindings[K]>>}
@@ -124,6 +124,12 @@ export const analyze = (sceneText, opts = {}) => call("analyze", String(sceneTex
  * @returns {Promise<CheckResult>}
  */
 export const check = (sceneText) => call("check", String(sceneText));
+/**
+ * Every crossing of every event in the scene's duration: `rbkin analyze --events --json`.
+ * @param {unknown} sceneText
+ * @returns {Promise<import("./types/rbkin-web").EventCrossing[]>}
+ */
+export const events = (sceneText) => call("events", String(sceneText));
 /**
  * The time series of `rbkin simulate --json`.
  * @param {unknown} sceneText

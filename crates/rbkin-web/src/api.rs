@@ -55,6 +55,13 @@ pub fn analyze(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
     to_js(&s.analyze(t).map_err(err)?)
 }
 
+/// Every crossing of every event of `scene` within its duration, in time order:
+/// `rbkin analyze --events --json`.
+#[wasm_bindgen(js_name = events)]
+pub fn events(scene: &str) -> Result<JsValue, JsValue> {
+    to_js(&load(scene)?.event_list().map_err(err)?)
+}
+
 /// Validates `scene`: `{ ok, dof, title, problems: [{ path, message }], warnings }`. A scene
 /// that loads but cannot be assembled is `ok: false` with one problem at `$`; `warnings` lists
 /// what assembling changed of the drawn pose (points moved, joints that did not hold).

@@ -67,6 +67,19 @@ export interface AnalyzeOptions {
   event?: string;
 }
 
+/** One crossing of an event (`events()`, `rbkin analyze --events --json`). */
+export interface EventCrossing {
+  name: string;
+  /** s. */
+  t: number;
+  /** `rising`, `falling`, or null where none was located. */
+  direction: "rising" | "falling" | null;
+  /** An automatic event of a simulation (a contact sliding, rolling, opening, closing). */
+  automatic: boolean;
+  /** The crossing is the event or a later one it acts at (its direction, `after` and `occurrence` allow it). */
+  counts: boolean;
+}
+
 export interface SimulateOptions {
   until?: number;
   every?: number;
@@ -130,6 +143,7 @@ export interface Exports {
   /** A report, or null for an event that does not happen; throws Error(message). */
   analyze(scene: string, opts: AnalyzeOptions): Report | null;
   check(scene: string): CheckResult;
+  events(scene: string): EventCrossing[];
   simulate(scene: string, opts: SimulateOptions): Simulation;
   /** Throws Error(message) when there is no answer (not bracketed, bad pointer or path). */
   solve(scene: string, opts: SolveOptions): Solution;
