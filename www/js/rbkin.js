@@ -215,6 +215,7 @@ button:focus-visible, .chip:focus-within { outline: 3px solid var(--accent); out
 .arrow { display: inline-block; width: 1.1em; text-align: center; }
 .status { position: absolute; width: 1px; height: 1px; overflow: hidden; clip: rect(0 0 0 0); white-space: nowrap; }
 .fatal { color: var(--err); white-space: pre-wrap; margin: .4rem 0 0; }
+.note { color: var(--muted); font-size: 13px; margin: .35rem 0 0; overflow-wrap: anywhere; }
 @media (max-width: 480px) { button, .chip { padding: .3rem .55rem; } }
 `;
 
@@ -304,6 +305,7 @@ export class RbkinWidget extends HTMLElement {
     /** @type {HTMLCanvasElement} */ this._canvas;
     /** @type {HTMLDivElement} */ this._status;
     /** @type {HTMLParagraphElement} */ this._fatal;
+    /** @type {HTMLParagraphElement} */ this._note;
     /** @type {HTMLDivElement} */ this._stage;
     /** @type {MutationObserver | undefined} */ this._themeObserver;
     /** @type {MediaQueryList | undefined} */ this._mq;
@@ -322,8 +324,9 @@ export class RbkinWidget extends HTMLElement {
     this._canvas.style.height = `${h}px`;
     this._status = el("div", { class: "status", "aria-live": "polite" });
     this._fatal = el("p", { class: "fatal", role: "alert", hidden: "" });
+    this._note = el("p", { class: "note", hidden: "" });
     this._stage = el("div", { class: "stage" }, this._canvas);
-    this._root.append(this._stage, this._status, this._fatal);
+    this._root.append(this._stage, this._status, this._fatal, this._note);
     this._applyTheme();
     this._themeObserver = new MutationObserver(() => this._applyTheme());
     this._themeObserver.observe(document.documentElement, { attributes: true, attributeFilter: ["data-theme"] });
@@ -617,6 +620,10 @@ export class RbkinWidget extends HTMLElement {
     try {
       this._w.set_scene(this._sceneText);
       this._fatal.hidden = true;
+      // The loader's notes on a drawn pose the joints did not fit (the core's wording).
+      const moved = (this.report()?.warnings ?? []).filter((w) => /does not hold as drawn|^assembling moved/.test(w));
+      this._note.hidden = moved.length === 0;
+      this._note.textContent = moved.length ? `The drawn pose was adjusted to fit the joints: ${moved.slice(0, 3).join("; ")}${moved.length > 3 ? `; and ${moved.length - 3} more` : ""}.` : "";
     } catch (e) {
       const message = e?.message ?? String(e);
       this._emit("rbkin-error", { message });

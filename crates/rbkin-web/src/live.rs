@@ -280,7 +280,7 @@ impl Live {
         Ok(Some(match self.sim.as_mut() {
             Some(sim) => sim.with_dependent_mut(|m, k| {
                 let mut r = rbkin_core::report::build(m, &sc.structure, s);
-                r.warnings.clear();
+                r.warnings = sc.warnings.clone();
                 if let Ok(kin) = rbkin_core::report::kinetics(m, s, k.kinetics()) {
                     r.kinetics = Some(kin);
                 }
