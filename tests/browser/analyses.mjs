@@ -87,3 +87,24 @@ test("cycle, solve, sweep, equilibrium, modes and events in the page equal the c
   await t.check(errors.length === 0, `no page errors (${errors.join(" | ")})`);
   await page.close();
 });
+
+test("a figure whose drawn pose the joints do not fit says what assembling moved", async (tc) => {
+  const t = checks(tc);
+  const page = await browser.newPage({ viewport: { width: 700, height: 500 } });
+  const errors = watchErrors(page);
+  await page.goto(`${server.url}/analyses.html`);
+  // A bar whose pin point is drawn 2 cm right of the ground's pivot.
+  const off = JSON.stringify({
+    format: "rbkin-scene", version: 1,
+    ground: { points: { O: [0, 0] } },
+    bodies: [{ name: "bar", points: { O: [0.02, 0], P: [0.02, -1] } }],
+    joints: [{ type: "pin", name: "hinge", a: "bar.O", b: "ground.O" }],
+    drivers: [{ name: "swing", target: { type: "angle", body: "bar" }, law: { type: "rate", rate: 1 } }],
+  });
+  await page.evaluate((text) => { const w = document.createElement("rbkin-widget"); w.id = "w"; w.setAttribute("scene", text); document.body.append(w); }, off);
+  await page.waitForFunction(() => document.getElementById("w")?.widget?.frames() > 1, null, { timeout: 60000 });
+  const note = await page.evaluate(() => { const n = document.getElementById("w").shadowRoot.querySelector(".note"); return { hidden: n.hidden, text: n.textContent }; });
+  await t.check(!note.hidden && /hinge/.test(note.text) && /bar\.O/.test(note.text), `the note names the joint and the moved point: ${JSON.stringify(note)}`);
+  await t.check(errors.length === 0, `no page errors (${errors.join(" | ")})`);
+  await page.close();
+});
