@@ -330,6 +330,12 @@ pub struct CycleSeries {
     pub bodies: IndexMap<String, BodySeries>,
     /// Per named point of a moving body, `"body.point"`.
     pub points: IndexMap<String, PointSeries>,
+    /// Each output's value, in the order of `outputs`: its angle (rad) for a rotating
+    /// output, its travel along the guide (m) for a sliding one, as in `outputs[].range`.
+    pub outputs: Vec<Vec<f64>>,
+    /// The transmission angle μ (rad, in [0, π], as in `transmission.angle`), where the
+    /// mechanism has one.
+    pub transmission: Option<Vec<f64>>,
 }
 
 /// A body's samples.
@@ -1024,7 +1030,9 @@ fn cycle(scene: &Scene, opts: &CycleOptions) -> Result<Cycle, CycleError> {
         transmission = Some(Transmission { mechanism, angle, folded });
     }
 
-    let series = series(&an.cx, &states);
+    let mut series = series(&an.cx, &states);
+    series.outputs = topo.outputs.iter().map(|o| states.iter().map(|s| an.cx.measure(&o.chan, s).0).collect()).collect();
+    series.transmission = mu_chan.map(|(chan, _)| states.iter().map(|s| an.cx.measure(&chan, s).0).collect());
     let sampled = |r: &Extremes| r.min.at == "sample" || r.max.at == "sample";
     if bodies.values().any(|b| sampled(&b.angle) || sampled(&b.omega) || sampled(&b.alpha))
         || points.values().any(|p| sampled(&p.x) || sampled(&p.y))
@@ -1086,6 +1094,8 @@ fn finite(c: &Cycle) -> bool {
         && all(&series.input)
         && series.bodies.values().all(|b| all(&b.angle) && all(&b.omega) && all(&b.alpha))
         && series.points.values().all(|p| all(&p.x) && all(&p.y) && all(&p.vx) && all(&p.vy))
+        && series.outputs.iter().all(|o| all(o))
+        && series.transmission.as_ref().is_none_or(|m| all(m))
 }
 
 struct Analysis<'a, 'm> {
@@ -1356,5 +1366,12 @@ fn series(cx: &Ctx, states: &[State]) -> CycleSeries {
             );
         }
     }
-    CycleSeries { t: states.iter().map(|s| s.t).collect(), input: states.iter().map(|s| cx.input(s.t)).collect(), bodies, points }
+    CycleSeries {
+        t: states.iter().map(|s| s.t).collect(),
+        input: states.iter().map(|s| cx.input(s.t)).collect(),
+        bodies,
+        points,
+        outputs: Vec::new(),
+        transmission: None,
+    }
 }

@@ -502,3 +502,21 @@ fn a_length_at_a_constant_rate_is_not_periodic() {
     let m = input_error(&v, &CycleOptions::default());
     assert!(m.contains("`push` is not periodic") && m.contains("--period"), "{m}");
 }
+
+#[test]
+fn the_series_carries_each_output_and_the_transmission_angle_at_every_sample() {
+    // Offset slider-crank (r, l, e): the block's travel along its guide is
+    // x_B = r cos θ + √(l² − (e − r sin θ)²), and μ, the angle between the rod (B → A) and
+    // the guide's normal n = (0, 1), has cos μ = (y_A − y_B)/l = (r sin θ − e)/l.
+    let (r, l, e, theta0, rate) = (0.1, 0.35, 0.04, 0.6, 3.0);
+    let c = cycle(&slider_crank(r, l, e, theta0, rate));
+    let s = &c.series;
+    assert_eq!(s.outputs.len(), c.outputs.len());
+    let k = c.outputs.iter().position(|o| o.body == "block").expect("the block is an output");
+    let mu = s.transmission.as_ref().expect("a slider-crank has a transmission angle");
+    for (i, th) in s.input.iter().enumerate() {
+        let xb = r * th.cos() + (l * l - (e - r * th.sin()).powi(2)).sqrt();
+        close(&format!("travel at sample {i}"), s.outputs[k][i], xb, 1e-10);
+        close(&format!("μ at sample {i}"), mu[i], ((r * th.sin() - e) / l).acos(), 1e-10);
+    }
+}

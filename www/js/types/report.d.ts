@@ -237,10 +237,20 @@ export interface CycleSeries {
   bodies: { [key: string]: BodySeries };
   /** The input (rad or m). */
   input: number[];
+  /**
+   * Each output's value, in the order of `outputs`: its angle (rad) for a rotating
+   * output, its travel along the guide (m) for a sliding one, as in `outputs[].range`.
+   */
+  outputs: number[][];
   /** Per named point of a moving body, `"body.point"`. */
   points: { [key: string]: PointSeries };
   /** Time, s. */
   t: number[];
+  /**
+   * The transmission angle μ (rad, in [0, π], as in `transmission.angle`), where the
+   * mechanism has one.
+   */
+  transmission: number[] | null;
 }
 
 /** A driver's effort. */
