@@ -779,7 +779,7 @@ function csvOf(t, cols) {
   return lines.join("\n") + "\n";
 }
 /** @param {Blob} blob @param {string} name */
-function download(blob, name) {
+export function download(blob, name) {
   const a = document.createElement("a");
   a.href = URL.createObjectURL(blob);
   a.download = name;

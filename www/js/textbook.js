@@ -296,7 +296,39 @@ async function setupKinetics() {
   }
 }
 
+// ---------- cycle plots ----------
+// A figure's widget may carry data-cycle: a "Over one cycle" panel under it plots the
+// mechanism's quantities against its input (js/cycleplot.js, the core's cycle()), loaded
+// when the panel is first opened, so the figure itself starts as fast as before.
+function setupCycles() {
+  for (const el of /** @type {NodeListOf<RbkinWidget>} */ (document.querySelectorAll(".figure rbkin-widget[data-cycle]"))) {
+    const details = document.createElement("details");
+    details.className = "cycle-panel";
+    const summary = document.createElement("summary");
+    summary.textContent = "Over one cycle: plots, limit positions, time ratio";
+    const box = document.createElement("div");
+    details.append(summary, box);
+    (el.closest(".figure")?.querySelector(".figure-tools") ?? el).after(details);
+    let started = false;
+    details.addEventListener("toggle", async () => {
+      if (!details.open || started) return;
+      started = true;
+      box.textContent = "Following the mechanism through one cycle…";
+      try {
+        const src = el.getAttribute("src");
+        const text = src ? await (await fetch(src)).text() : el.getAttribute("scene") ?? "";
+        const { cyclePlot } = await import("./cycleplot.js");
+        await el.ready;
+        await cyclePlot(box, el, text);
+      } catch (e) {
+        box.textContent = `No cycle plot: ${/** @type {Error} */ (e).message}`;
+      }
+    });
+  }
+}
+
 setupPrefs();
 setupFigures();
+setupCycles();
 setupKinetics().catch((e) => console.error("textbook: kinetics:", e));
 export const typesetDone = typeset().catch((e) => { console.error("textbook:", e); return 0; });
