@@ -108,3 +108,34 @@ test("a figure whose drawn pose the joints do not fit says what assembling moved
   await t.check(errors.length === 0, `no page errors (${errors.join(" | ")})`);
   await page.close();
 });
+
+test("chapter 8: the slider-crank's cycle plot follows and scrubs the figure", async (tc) => {
+  const t = checks(tc);
+  const page = await browser.newPage({ viewport: { width: 1280, height: 1000 } });
+  const errors = watchErrors(page);
+  await page.goto(`${server.url}/ch8.html`);
+  const sel = 'rbkin-widget[src="scenes/concepts/c8-slider-crank.json"]';
+  await page.waitForFunction((sel) => document.querySelector(sel)?.widget?.frames() > 1, sel, { timeout: 60000 });
+  const panel = page.locator(".cycle-panel").first();
+  await panel.scrollIntoViewIfNeeded();
+  await panel.locator("summary").click();
+  await page.waitForSelector(".cycle-panel .cycle-plot canvas", { timeout: 30000 });
+  // The summary gives the stroke the core located: 2r = 0.2 m for this in-line crank.
+  const lines = await page.locator(".cycle-panel .cycle-summary li").allTextContents();
+  await t.check(lines.some((l) => /piston: stroke 0\.2 m/.test(l)), `the summary names the stroke: ${lines.join(" | ")}`);
+  await t.check(lines.some((l) => /Time ratio of piston: 1 /.test(l)), `the in-line crank's time ratio is 1: ${lines.join(" | ")}`);
+  // Clicking the plot at its middle moves the figure to half the cycle (crank turned by π
+  // from the drawn pose: t = π/4 s at 4 rad/s).
+  const box = await page.locator(".cycle-panel .u-over").first().boundingBox();
+  await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
+  const tNow = await page.evaluate((sel) => document.querySelector(sel).time(), sel);
+  await t.near(tNow, Math.PI / 4, 0.01, "the figure's time after a click at mid-cycle");
+  // Moving the figure moves the plot's cursor (its aria value, the input in degrees).
+  await page.evaluate((sel) => document.querySelector(sel).setTime(Math.PI / 8), sel);
+  await page.waitForTimeout(100);
+  const now = Number(await page.locator(".cycle-panel .kin-plot-canvas").first().getAttribute("aria-valuenow"));
+  await t.near(now, 90, 0.5, "the cursor's input after setTime(π/8 s), degrees");
+  await page.screenshot({ path: "/tmp/rbkin-shots/ch8-cycle-1280.png", fullPage: false });
+  await t.check(errors.length === 0, `no page errors (${errors.join(" | ")})`);
+  await page.close();
+});

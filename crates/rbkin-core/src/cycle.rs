@@ -769,66 +769,18 @@ impl Ctx<'_> {
     fn root(&mut self, g: &mut dyn FnMut(&mut Self, &State) -> Result<f64, SolveError>, a: &State, ga: f64, b: &State, gb: f64) -> Result<State, SolveError> {
         let mut near = vec![a.clone(), b.clone()];
         let tol = XTOL * self.period;
-        let (mut ta, mut fa, mut tb, mut fb) = (a.t, ga, b.t, gb);
-        let (mut tc, mut fc) = (tb, fb);
-        let (mut d, mut e) = (tb - ta, tb - ta);
+        let mut br = crate::roots::Brent::new((a.t, ga), (b.t, gb));
         for _ in 0..100 {
-            if (fb > 0.0) == (fc > 0.0) {
-                tc = ta;
-                fc = fa;
-                d = tb - ta;
-                e = d;
+            let Some(t) = br.next(|_| tol) else { break };
+            let s = self.state_at(t, &near)?;
+            let f = g(self, &s)?;
+            if !f.is_finite() {
+                return Err(SolveError::NotFinite { t, what: "root finding".into() });
             }
-            if fc.abs() < fb.abs() {
-                ta = tb;
-                tb = tc;
-                tc = ta;
-                fa = fb;
-                fb = fc;
-                fc = fa;
-            }
-            let tol1 = 2.0 * f64::EPSILON * tb.abs() + 0.5 * tol;
-            let xm = 0.5 * (tc - tb);
-            if xm.abs() <= tol1 || fb == 0.0 {
-                break;
-            }
-            if e.abs() >= tol1 && fa.abs() > fb.abs() {
-                let s = fb / fa;
-                let (mut p, mut q);
-                if ta == tc {
-                    p = 2.0 * xm * s;
-                    q = 1.0 - s;
-                } else {
-                    let qq = fa / fc;
-                    let r = fb / fc;
-                    p = s * (2.0 * xm * qq * (qq - r) - (tb - ta) * (r - 1.0));
-                    q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
-                }
-                if p > 0.0 {
-                    q = -q;
-                }
-                p = p.abs();
-                if 2.0 * p < (3.0 * xm * q - (tol1 * q).abs()).min((e * q).abs()) {
-                    e = d;
-                    d = p / q;
-                } else {
-                    d = xm;
-                    e = d;
-                }
-            } else {
-                d = xm;
-                e = d;
-            }
-            ta = tb;
-            fa = fb;
-            tb += if d.abs() > tol1 { d } else { tol1.copysign(xm) };
-            let s = self.state_at(tb, &near)?;
-            fb = g(self, &s)?;
-            if !fb.is_finite() {
-                return Err(SolveError::NotFinite { t: tb, what: "root finding".into() });
-            }
+            br.accept(f);
             near.push(s);
         }
+        let tb = br.best().0;
         self.state_at(tb, &near)
     }
 }

@@ -39,6 +39,7 @@ pub mod model;
 pub mod overlay;
 pub mod path;
 pub mod report;
+pub mod roots;
 pub mod scene;
 pub mod shape;
 pub mod simulate;

@@ -690,8 +690,7 @@ fn undefined_here(e: &PathError) -> bool {
     e.message.contains("is null at this instant")
 }
 
-/// Brent's method (van Wijngaarden–Dekker–Brent: inverse quadratic interpolation, secant
-/// and bisection, with Brent's safeguards) on g with g(a) and g(b) of opposite signs, to
+/// Brent's method ([`crate::roots::Brent`]) on g with g(a) and g(b) of opposite signs, to
 /// [`XTOL`] relative in x (or of a millionth of `width`, the range's width, near x = 0).
 ///
 /// `g` may fail at a point: the step from the best point b is then halved, towards b, up
@@ -699,96 +698,49 @@ fn undefined_here(e: &PathError) -> bool {
 /// fails. Returns (x, g(x), the final bracket).
 fn brent(
     g: &mut dyn FnMut(f64) -> Result<Result<f64, String>, StudyError>,
-    (mut a, mut fa): (f64, f64),
-    (mut b, mut fb): (f64, f64),
+    (a, fa): (f64, f64),
+    (b, fb): (f64, f64),
     width: f64,
 ) -> Result<(f64, f64, [f64; 2]), StudyError> {
-    let (mut c, mut fc) = (b, fb);
-    let (mut d, mut e) = (b - a, b - a);
+    let mut br = crate::roots::Brent::new((a, fa), (b, fb));
+    let tol = |b: f64| XTOL * b.abs().max(1e-6 * width);
     let mut failures: Vec<String> = Vec::new();
     for _ in 0..MAX_ITERATIONS {
-        if (fb > 0.0) == (fc > 0.0) {
-            // c must lie across the root from b.
-            c = a;
-            fc = fa;
-            d = b - a;
-            e = d;
-        }
-        if fc.abs() < fb.abs() {
-            // b is the best point so far.
-            a = b;
-            b = c;
-            c = a;
-            fa = fb;
-            fb = fc;
-            fc = fa;
-        }
-        let tol = 2.0 * f64::EPSILON * b.abs() + 0.5 * XTOL * b.abs().max(1e-6 * width);
-        let xm = 0.5 * (c - b);
-        if fb == 0.0 {
-            return Ok((b, fb, [b, b]));
-        }
-        if xm.abs() <= tol {
-            return Ok((b, fb, [b.min(c), b.max(c)]));
-        }
-        if e.abs() >= tol && fa.abs() > fb.abs() {
-            let s = fb / fa;
-            let (mut p, mut q) = if a == c {
-                (2.0 * xm * s, 1.0 - s)
-            } else {
-                let (qa, r) = (fa / fc, fb / fc);
-                (s * (2.0 * xm * qa * (qa - r) - (b - a) * (r - 1.0)), (qa - 1.0) * (r - 1.0) * (s - 1.0))
-            };
-            if p > 0.0 {
-                q = -q;
-            }
-            p = p.abs();
-            let min1 = 3.0 * xm * q - (tol * q).abs();
-            let min2 = (e * q).abs();
-            if 2.0 * p < min1.min(min2) {
-                e = d;
-                d = p / q;
-            } else {
-                d = xm;
-                e = d;
-            }
-        } else {
-            d = xm;
-            e = d;
-        }
-        a = b;
-        fa = fb;
-        let mut step = if d.abs() > tol { d } else { tol.copysign(xm) };
+        let Some(mut x) = br.next(tol) else {
+            let (b, fb) = br.best();
+            return Ok((b, fb, if fb == 0.0 { [b, b] } else { br.bracket() }));
+        };
         let mut tries = 0;
         loop {
-            match g(b + step)? {
+            match g(x)? {
                 Ok(v) => {
-                    b += step;
-                    fb = v;
+                    br.accept(v);
                     break;
                 }
                 Err(msg) => {
                     tries += 1;
-                    failures.push(format!("{}: {msg}", num(b + step)));
-                    if tries >= 8 || step.abs() <= tol {
-                        let msg = format!(
-                            "the evaluations between {} and {} fail, so the root cannot be followed there: {}",
-                            num(b),
-                            num(b + step),
-                            failures.last().cloned().unwrap_or_default()
-                        );
-                        return Err(StudyError::NoConvergence { message: msg, bracket: [b.min(c), b.max(c)], history: Vec::new() });
+                    failures.push(format!("{}: {msg}", num(x)));
+                    let b = br.best().0;
+                    match br.retreat(2.0 * f64::EPSILON * b.abs() + 0.5 * tol(b)).filter(|_| tries < 8) {
+                        Some(y) => x = y,
+                        None => {
+                            let msg = format!(
+                                "the evaluations between {} and {} fail, so the root cannot be followed there: {}",
+                                num(b),
+                                num(x),
+                                failures.last().cloned().unwrap_or_default()
+                            );
+                            return Err(StudyError::NoConvergence { message: msg, bracket: br.bracket(), history: Vec::new() });
+                        }
                     }
-                    step *= 0.5;
-                    d = step;
-                    e = step;
                 }
             }
         }
     }
+    let [lo, hi] = br.bracket();
     Err(StudyError::NoConvergence {
         message: format!("Brent's iteration did not close the bracket in {MAX_ITERATIONS} steps"),
-        bracket: [b.min(c), b.max(c)],
+        bracket: [lo, hi],
         history: Vec::new(),
     })
 }
