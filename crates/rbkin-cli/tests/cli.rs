@@ -5,39 +5,12 @@ use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-fn rbkin(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rbkin")).args(args).output().expect("rbkin runs")
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().expect("exited, not killed")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// Never a panic, whatever the input.
-fn no_panic(o: &Output) {
-    assert_ne!(o.status.code(), Some(101), "rbkin panicked:\n{}", stderr(o));
-    assert!(!stderr(o).contains("panicked"), "rbkin panicked:\n{}", stderr(o));
-}
+mod common;
+use common::{code, no_panic, path_str, rbkin, stderr, stdout};
 
 /// Writes `v` as a scene file in this test's own directory.
 fn scene_file(name: &str, v: &Value) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("rbkin-cli-tests");
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let p = dir.join(format!("{name}.json"));
-    std::fs::write(&p, serde_json::to_string_pretty(v).expect("JSON")).expect("write scene");
-    p
-}
-
-fn path_str(p: &Path) -> &str {
-    p.to_str().expect("UTF-8 path")
+    common::scene_file_in("rbkin-cli-tests", name, v)
 }
 
 /// The shared crank–rocker (`rbkin_fixtures::crank_rocker`) with an event that never happens.

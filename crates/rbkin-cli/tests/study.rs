@@ -9,32 +9,15 @@ use std::time::Duration;
 
 const G: f64 = 9.81;
 
-fn rbkin(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rbkin")).args(args).output().expect("rbkin runs")
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().expect("exited, not killed")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{code, rbkin, stderr, stdout};
 
 fn scene_file(name: &str, v: &Value) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("rbkin-cli-study-tests");
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let p = dir.join(format!("{name}.json"));
-    std::fs::write(&p, serde_json::to_string_pretty(v).expect("JSON")).expect("write scene");
-    p
+    common::scene_file_in("rbkin-cli-study-tests", name, v)
 }
 
 fn s(p: &Path) -> &str {
-    p.to_str().expect("UTF-8 path")
+    common::path_str(p)
 }
 
 /// A uniform bar, 3 kg and 1 m, pinned at its end O at the origin and drawn horizontal, in
