@@ -136,6 +136,21 @@ test("chapter 8: the slider-crank's cycle plot follows and scrubs the figure", a
   const now = Number(await page.locator(".cycle-panel .kin-plot-canvas").first().getAttribute("aria-valuenow"));
   await t.near(now, 90, 0.5, "the cursor's input after setTime(π/8 s), degrees");
   await page.screenshot({ path: "/tmp/rbkin-shots/ch8-cycle-1280.png", fullPage: false });
+  // The polygons of the same figure: a pole and one image per place (O, A, B), the relative
+  // vectors of each pair of a body's points, and Step builds them one at a time.
+  const poly = page.locator(".poly-panel").first();
+  await poly.locator("summary").click();
+  await page.waitForSelector(".poly-panel svg line", { timeout: 30000 });
+  const images = await poly.locator("svg").first().locator("circle.poly-image").count();
+  await t.check(images === 3, `velocity polygon: ${images} images (O, A, B)`);
+  const rel = await poly.locator("svg").first().locator("line.poly-rel").count();
+  await t.check(rel >= 2, `velocity polygon: ${rel} relative vectors`);
+  await poly.getByRole("button", { name: "Step" }).click();
+  await poly.getByRole("button", { name: "Step" }).click();
+  const eq = await poly.locator(".poly-eq").textContent();
+  await t.check(/v_\w+ = v_\w+ \+ v_\w+\/\w+/.test(eq ?? ""), `Step shows the relation it draws: ${eq}`);
+  await poly.scrollIntoViewIfNeeded();
+  await page.screenshot({ path: "/tmp/rbkin-shots/ch8-polygons-1280.png", fullPage: false });
   await t.check(errors.length === 0, `no page errors (${errors.join(" | ")})`);
   await page.close();
 });

@@ -327,8 +327,36 @@ function setupCycles() {
   }
 }
 
+// ---------- velocity and acceleration polygons ----------
+// A figure's widget may carry data-polygons: a panel under it draws the polygons of the
+// instant shown (js/polygons.js), live while the figure moves.
+function setupPolygons() {
+  for (const el of /** @type {NodeListOf<RbkinWidget>} */ (document.querySelectorAll(".figure rbkin-widget[data-polygons]"))) {
+    const details = document.createElement("details");
+    details.className = "cycle-panel poly-panel";
+    const summary = document.createElement("summary");
+    summary.textContent = "Velocity and acceleration polygons";
+    const box = document.createElement("div");
+    details.append(summary, box);
+    (el.closest(".figure")?.querySelector(".cycle-panel") ?? el.closest(".figure")?.querySelector(".figure-tools") ?? el).after(details);
+    let started = false;
+    details.addEventListener("toggle", async () => {
+      if (!details.open || started) return;
+      started = true;
+      try {
+        const { polygons } = await import("./polygons.js");
+        await el.ready;
+        polygons(box, el, { body: el.dataset.polygons || undefined });
+      } catch (e) {
+        box.textContent = `No polygons: ${/** @type {Error} */ (e).message}`;
+      }
+    });
+  }
+}
+
 setupPrefs();
 setupFigures();
 setupCycles();
+setupPolygons();
 setupKinetics().catch((e) => console.error("textbook: kinetics:", e));
 export const typesetDone = typeset().catch((e) => { console.error("textbook:", e); return 0; });
