@@ -347,6 +347,12 @@ pub struct BodySeries {
     pub omega: Vec<f64>,
     /// α, rad/s².
     pub alpha: Vec<f64>,
+    /// The instantaneous centre relative to the ground, world, m: the fixed centrode
+    /// (`null` where the body translates or rests).
+    pub centre: Vec<Option<[f64; 2]>>,
+    /// The same centre in the body's own frame (its coordinates as drawn, relative to the
+    /// frame origin): the moving centrode, which rolls on the fixed one.
+    pub centre_local: Vec<Option<[f64; 2]>>,
 }
 
 /// A point's samples.
@@ -1045,6 +1051,7 @@ fn finite(c: &Cycle) -> bool {
         && all(&series.t)
         && all(&series.input)
         && series.bodies.values().all(|b| all(&b.angle) && all(&b.omega) && all(&b.alpha))
+        && series.bodies.values().all(|b| b.centre.iter().chain(&b.centre_local).flatten().all(|c| c[0].is_finite() && c[1].is_finite()))
         && series.points.values().all(|p| all(&p.x) && all(&p.y) && all(&p.vx) && all(&p.vy))
         && series.outputs.iter().all(|o| all(o))
         && series.transmission.as_ref().is_none_or(|m| all(m))
@@ -1300,9 +1307,17 @@ fn series(cx: &Ctx, states: &[State]) -> CycleSeries {
     let mut points = IndexMap::new();
     for (id, b) in model.moving_bodies() {
         let f: Vec<Frame> = states.iter().map(|s| s.frame(id)).collect();
+        // The centre from the velocity field (ic::from_velocity), finite or not at all.
+        let centre: Vec<Option<Vec2>> = f.iter().map(|f| crate::ic::from_velocity(f, &Frame::GROUND, 1e-12).as_ref().and_then(crate::ic::finite)).collect();
         bodies.insert(
             b.name.clone(),
-            BodySeries { angle: f.iter().map(|f| f.phi).collect(), omega: f.iter().map(|f| f.omega).collect(), alpha: f.iter().map(|f| f.alpha).collect() },
+            BodySeries {
+                angle: f.iter().map(|f| f.phi).collect(),
+                omega: f.iter().map(|f| f.omega).collect(),
+                alpha: f.iter().map(|f| f.alpha).collect(),
+                centre: centre.iter().map(|c| c.map(|c| [c.x, c.y])).collect(),
+                centre_local: centre.iter().zip(&f).map(|(c, f)| c.map(|c| f.to_local(c)).map(|l| [l.x, l.y])).collect(),
+            },
         );
         for p in &b.points {
             let pos: Vec<Vec2> = f.iter().map(|f| f.pos(p.local)).collect();

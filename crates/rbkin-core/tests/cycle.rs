@@ -520,3 +520,38 @@ fn the_series_carries_each_output_and_the_transmission_angle_at_every_sample() {
         close(&format!("μ at sample {i}"), mu[i], ((r * th.sin() - e) / l).acos(), 1e-10);
     }
 }
+
+#[test]
+fn a_ladders_centrodes_are_the_classic_circles() {
+    // A bar AB (length L) with A on the floor and B on the wall, rocked by a harmonic law:
+    // its centre is (x_A, y_B), so the fixed centrode is the circle of radius L about the
+    // corner, and in the bar's frame (origin at the midpoint G) the moving centrode is the
+    // circle of radius L/2 about G (the two roll on each other, the 2:1 of a Cardan pair).
+    let (len, th0): (f64, f64) = (2.0, 0.9);
+    let (a, b) = ((len * th0.cos(), 0.0), (0.0, len * th0.sin()));
+    let v = json!({
+        "format": "rbkin-scene", "version": 1,
+        "ground": { "lines": { "floor": { "through": [0, 0], "direction": [1, 0] }, "wall": { "through": [0, 0], "direction": [0, 1] } } },
+        "bodies": [ { "name": "ladder", "points": { "A": pt(a.0, a.1), "B": pt(b.0, b.1) } } ],
+        "joints": [
+            { "type": "pin_in_slot", "name": "foot", "point": "ladder.A", "line": "ground.floor" },
+            { "type": "pin_in_slot", "name": "top", "point": "ladder.B", "line": "ground.wall" }
+        ],
+        "drivers": [ { "name": "rock", "target": { "type": "angle", "body": "ladder" }, "law": { "type": "harmonic", "amplitude": 0.3, "omega": 2.0 } } ]
+    });
+    let c = load(&v).cycle(&CycleOptions { samples: 61, ..Default::default() }).expect("a cycle");
+    let s = &c.series.bodies["ladder"];
+    let (mut fixed, mut moving) = (0, 0);
+    for (k, (p, q)) in s.centre.iter().zip(&s.centre_local).enumerate() {
+        if let Some(p) = p {
+            close(&format!("fixed centrode radius at sample {k}"), p[0].hypot(p[1]), len, 1e-9);
+            fixed += 1;
+        }
+        if let Some(q) = q {
+            close(&format!("moving centrode radius at sample {k}"), q[0].hypot(q[1]), len / 2.0, 1e-9);
+            moving += 1;
+        }
+    }
+    // ω vanishes only at the two turning points of the rocking.
+    assert!(fixed >= 57 && moving == fixed, "{fixed} finite centres, {moving} in the body frame");
+}
