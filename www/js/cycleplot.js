@@ -226,5 +226,93 @@ export async function cyclePlot(container, widget, sceneText) {
   if (typeof ResizeObserver !== "undefined") {
     new ResizeObserver(() => { if (Math.abs(width() - plot.width) > 2) plot.setSize({ width: width(), height: height() }); }).observe(container);
   }
+  centrodes(el("div", { class: "centrodes" }, container), widget, c);
   return { plot, cycle: c };
+}
+
+const SVGNS = "http://www.w3.org/2000/svg";
+/** @param {string} tag @param {Record<string, string | number>} attrs @param {Element} parent @param {string | null} [text] */
+function sv(tag, attrs, parent, text = null) {
+  const e = document.createElementNS(SVGNS, tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, String(v));
+  if (text != null) e.textContent = text;
+  parent.appendChild(e);
+  return e;
+}
+
+/**
+ * The fixed and moving centrodes of a body over the cycle (the cycle's series), with the
+ * mechanism at the figure's instant: the moving centrode is carried with the body (its
+ * body-frame points placed by the report's pose), the instantaneous centre sits where the
+ * two touch, with its own velocity (the centrode's tangent) and the acceleration of the
+ * body's material point there, which is not zero.
+ * @param {HTMLElement} box
+ * @param {RbkinWidget} widget
+ * @param {Cycle} c
+ */
+export function centrodes(box, widget, c) {
+  const names = Object.entries(c.series.bodies).filter(([, b]) => b.centre.some((p) => p)).map(([n]) => n);
+  if (!names.length) return;
+  const head = el("div", { class: "kin-plot-head" }, box);
+  const lab = el("label", { class: "cycle-pick" }, head, "Centrodes of ");
+  const pick = /** @type {HTMLSelectElement} */ (el("select", {}, lab));
+  for (const n of names) el("option", { value: n }, pick, n);
+  // the coupler-like body (not pinned to the ground) first: its centrodes are the telling ones
+  const moving = names.find((n) => !c.outputs.some((o) => o.body === n) && n !== c.driver) ?? names[0];
+  pick.value = moving;
+  const svg = /** @type {SVGSVGElement} */ (/** @type {unknown} */ (document.createElementNS(SVGNS, "svg")));
+  svg.setAttribute("class", "centrode-svg");
+  svg.setAttribute("role", "img");
+  box.append(svg);
+  el("p", { class: "centrode-legend" }, box, "Fixed centrode (solid), moving centrode carried by the body (dashed), the centre now (●) with its velocity (→) and the acceleration of the body's point there (⇢).");
+  const W = 360, H = 260, pad = 16;
+  svg.setAttribute("viewBox", `0 0 ${W} ${H}`);
+  const draw = () => {
+    const r = widget.report();
+    if (!r) return;
+    const name = pick.value, s = c.series.bodies[name], body = r.bodies[name];
+    svg.replaceChildren();
+    // world points to fit: the fixed centrode and the mechanism's points over the cycle
+    const fixed = s.centre;
+    const pts = /** @type {number[][]} */ (fixed.filter((p) => p));
+    for (const p of Object.values(c.series.points)) p.x.forEach((x, i) => pts.push([x, p.y[i]]));
+    const xs = pts.map((p) => p[0]), ys = pts.map((p) => p[1]);
+    const [x0, x1, y0, y1] = [Math.min(...xs), Math.max(...xs), Math.min(...ys), Math.max(...ys)];
+    const k = Math.min((W - 2 * pad) / Math.max(x1 - x0, 1e-9), (H - 2 * pad) / Math.max(y1 - y0, 1e-9));
+    const cx = (W - (x1 - x0) * k) / 2 - x0 * k, cy = (H + (y1 - y0) * k) / 2 + y0 * k;
+    const X = (/** @type {number[]} */ p) => `${(cx + p[0] * k).toFixed(2)},${(cy - p[1] * k).toFixed(2)}`;
+    /** Polylines through the finite runs of a list of points. @param {(number[] | null)[]} list @param {string} cls */
+    const runs = (list, cls) => {
+      let run = [];
+      for (const p of [...list, null]) {
+        if (p && Math.abs(p[0]) < 1e3 && Math.abs(p[1]) < 1e3) run.push(X(p));
+        else { if (run.length > 1) sv("polyline", { points: run.join(" "), class: cls }, svg); run = []; }
+      }
+    };
+    runs(fixed, "centrode-fixed");
+    // the moving centrode at the body's pose now: r + A(φ) s for each body-frame point s
+    const [co, si] = [Math.cos(body.angle), Math.sin(body.angle)];
+    runs(s.centre_local.map((q) => (q ? [body.position[0] + co * q[0] - si * q[1], body.position[1] + si * q[0] + co * q[1]] : null)), "centrode-moving");
+    // the mechanism now (each body's bar through its points)
+    for (const b of Object.values(r.bodies)) for (const sh of b.shapes) if (sh.type === "bar") sv("polyline", { points: sh.points.map(X).join(" "), class: "centrode-body" }, svg);
+    if (body.ic) {
+      sv("circle", { cx: cx + body.ic[0] * k, cy: cy - body.ic[1] * k, r: 4, class: "centrode-ic" }, svg);
+      const span = Math.max(x1 - x0, y1 - y0);
+      /** @param {number[] | null | undefined} v @param {string} cls */
+      const arrow = (v, cls) => {
+        if (!v || !body.ic) return;
+        const n = Math.hypot(v[0], v[1]);
+        if (!(n > 0)) return;
+        const L = 0.18 * span / n, tip = [body.ic[0] + v[0] * L, body.ic[1] + v[1] * L];
+        sv("line", { x1: cx + body.ic[0] * k, y1: cy - body.ic[1] * k, x2: cx + tip[0] * k, y2: cy - tip[1] * k, class: cls }, svg);
+      };
+      arrow(body.ic_velocity, "centrode-icv");
+      arrow(body.ic_acceleration, "centrode-ica");
+    }
+    svg.setAttribute("aria-label", `Centrodes of ${name}: the centre now ${body.ic ? `at (${fmt(body.ic[0])}, ${fmt(body.ic[1])}) m, moving at ${fmt(Math.hypot(...(body.ic_velocity ?? [0, 0])))} m/s; the body's point there accelerates at ${fmt(Math.hypot(...(body.ic_acceleration ?? [0, 0])))} m/s²` : "at infinity (the body translates)"}.`);
+  };
+  pick.addEventListener("change", draw);
+  let pending = false;
+  widget.addEventListener("rbkin-change", () => { if (!pending) { pending = true; requestAnimationFrame(() => { pending = false; draw(); }); } });
+  draw();
 }

@@ -95,6 +95,21 @@ fn object(out: &mut String, props: &Map<String, Value>, schema: &Value, ind: &st
 }
 
 /// The type of `schema`.
+/// True when `t` is a union at its top level (`A | B`, not `[A | B]` or `{ a: A | B }`), so
+/// that an array of it needs parentheses: `(A | B)[]`.
+fn top_level_union(t: &str) -> bool {
+    let mut depth = 0i32;
+    for c in t.chars() {
+        match c {
+            '[' | '{' | '(' | '<' => depth += 1,
+            ']' | '}' | ')' | '>' => depth -= 1,
+            '|' if depth == 0 => return true,
+            _ => {}
+        }
+    }
+    false
+}
+
 fn ty(out: &mut String, schema: &Value, ind: &str) {
     let Some(s) = schema.as_object() else {
         out.push_str(if schema == &Value::Bool(true) { "unknown" } else { "never" });
@@ -191,7 +206,7 @@ fn one(out: &mut String, t: &str, s: &Map<String, Value>, ind: &str) {
                 _ => {
                     let mut t = String::new();
                     ty(&mut t, &item, ind);
-                    if t.contains(' ') && !t.starts_with('{') && !t.starts_with('[') {
+                    if top_level_union(&t) {
                         out.push_str(&format!("({t})[]"));
                     } else {
                         out.push_str(&format!("{t}[]"));

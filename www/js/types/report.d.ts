@@ -85,12 +85,12 @@ export interface BodySeries {
    * The instantaneous centre relative to the ground, world, m: the fixed centrode
    * (`null` where the body translates or rests).
    */
-  centre: [number, number] | null[];
+  centre: ([number, number] | null)[];
   /**
    * The same centre in the body's own frame (its coordinates as drawn, relative to the
    * frame origin): the moving centrode, which rolls on the fixed one.
    */
-  centre_local: [number, number] | null[];
+  centre_local: ([number, number] | null)[];
   /** ω, rad/s. */
   omega: number[];
 }
