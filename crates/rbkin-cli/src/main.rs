@@ -21,6 +21,7 @@ macro_rules! out {
 }
 
 mod cycle;
+mod exercise;
 mod progress;
 mod study;
 // After `out!`, which it uses.
@@ -147,6 +148,9 @@ enum Cmd {
         #[arg(long)]
         json: bool,
     },
+    /// Print a variant of an exercise family for a seed (the given text and the answers),
+    /// or check answers to it (--check NAME=ANSWER).
+    Exercise(exercise::Args),
     /// Validate a scene: report every problem with its JSON path.
     Check {
         /// Scene file (JSON).
@@ -155,14 +159,17 @@ enum Cmd {
     /// Print the JSON Schema of scene files (or, with a flag, of the JSON rbkin writes).
     Schema {
         /// The schema of the report (`analyze --json`; schema/report.schema.json).
-        #[arg(long, conflicts_with_all = ["simulation", "typescript", "cycle"])]
+        #[arg(long, conflicts_with_all = ["simulation", "typescript", "cycle", "exercise"])]
         report: bool,
         /// The schema of a run (`simulate --json`; schema/simulation.schema.json).
-        #[arg(long, conflicts_with_all = ["typescript", "cycle"])]
+        #[arg(long, conflicts_with_all = ["typescript", "cycle", "exercise"])]
         simulation: bool,
         /// The schema of a cycle (`cycle --json`; schema/cycle.schema.json).
-        #[arg(long, conflicts_with = "typescript")]
+        #[arg(long, conflicts_with_all = ["typescript", "exercise"])]
         cycle: bool,
+        /// The schema of exercise files (schema/exercise.schema.json).
+        #[arg(long, conflicts_with = "typescript")]
+        exercise: bool,
         /// TypeScript declarations of the report, the run, the cycle, the equilibria and the
         /// modes, for the pages' type checking (www/js/types/report.d.ts).
         #[arg(long)]
@@ -196,7 +203,8 @@ fn main() -> ExitCode {
     match cli.cmd {
         Cmd::Solve(a) => study::solve(a),
         Cmd::Sweep(a) => study::sweep(a),
-        Cmd::Schema { report, simulation, cycle, typescript } => {
+        Cmd::Exercise(a) => exercise::run(a),
+        Cmd::Schema { report, simulation, cycle, exercise, typescript } => {
             if typescript {
                 let (eq, modes) = (rbkin_core::statics::equilibria_schema(), rbkin_core::statics::modes_schema());
                 out!(
@@ -211,6 +219,8 @@ fn main() -> ExitCode {
                 rbkin_core::simulation_schema()
             } else if cycle {
                 rbkin_core::cycle::schema()
+            } else if exercise {
+                rbkin_core::exercise::schema()
             } else {
                 rbkin_core::scene_schema()
             };

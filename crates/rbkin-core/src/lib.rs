@@ -27,6 +27,7 @@ pub mod draw;
 pub mod dynamics;
 pub mod error;
 pub mod event;
+pub mod exercise;
 pub mod ic;
 mod json;
 pub mod kinematics;

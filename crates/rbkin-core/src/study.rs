@@ -242,7 +242,7 @@ enum Slot {
 
 /// A resolved parameter: the RFC 6901 pointer of the number (or pair) it sets.
 #[derive(Clone, Debug, PartialEq)]
-struct Param {
+pub(crate) struct Param {
     target: String,
     slot: Slot,
 }
@@ -283,7 +283,7 @@ fn shown(pointer: &str) -> String {
 }
 
 /// Resolves `pointer` in the scene JSON `root`.
-fn resolve(root: &Value, pointer: &str) -> Result<Param, String> {
+pub(crate) fn resolve(root: &Value, pointer: &str) -> Result<Param, String> {
     if pointer.is_empty() {
         return Err("the pointer names the whole scene; name a number, e.g. `/bodies/0/mass`".into());
     }
@@ -365,7 +365,7 @@ fn resolve(root: &Value, pointer: &str) -> Result<Param, String> {
 }
 
 impl Param {
-    fn get(&self, root: &Value) -> Option<f64> {
+    pub(crate) fn get(&self, root: &Value) -> Option<f64> {
         let v = root.pointer(&self.target)?;
         match self.slot {
             Slot::Number => v.as_f64(),
@@ -374,7 +374,7 @@ impl Param {
         }
     }
 
-    fn set(&self, root: &mut Value, x: f64) -> Result<(), String> {
+    pub(crate) fn set(&self, root: &mut Value, x: f64) -> Result<(), String> {
         let v = root.pointer_mut(&self.target).ok_or("the parameter's place is gone")?;
         let n = |a: f64| serde_json::Number::from_f64(a).map(Value::Number).ok_or_else(|| format!("{a} is not a finite number"));
         match self.slot {
