@@ -1,0 +1,397 @@
+//! Exercise families (`rbkin_core::exercise`): validation with JSON paths, the seeded
+//! generator, units, and the slips the checker names. The expected values of the shipped
+//! families are read independently from `Scene::analyze` of each variant's scene.
+
+use indexmap::IndexMap;
+use rbkin_core::exercise::{self, check_answer, read_answer, round_sig, unit, Dimension, Exercise, Slip, SplitMix64, Variant};
+use serde_json::{json, Value};
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn scenes(name: &str) -> Result<String, String> {
+    std::fs::read_to_string(repo().join("www/scenes").join(name)).map_err(|e| e.to_string())
+}
+
+/// The four-bar of Example 8.3 inline (lengths in cm; crank AB at `/drivers/0/law/rate`).
+fn fourbar() -> Value {
+    serde_json::from_str(&scenes("lecture/ex8-3.json").expect("ex8-3 reads")).expect("JSON")
+}
+
+fn family() -> Value {
+    json!({
+        "format": "rbkin-exercise", "version": 1, "title": "four-bar",
+        "scene": fourbar(),
+        "parameters": [
+            { "name": "w", "pointer": "/drivers/0/law/rate", "range": [1, 6], "unit": "rad/s" },
+            { "name": "e", "pointer": ["/ground/points/E/0", "/bodies/2/points/E/0"], "range": [5, 12], "step": 0.5, "unit": "cm" }
+        ],
+        "at": { "t": 0 },
+        "given": "AB turns at {w}; E is {e} right of B.",
+        "asked": [
+            { "name": "wBD", "label": "ω_BD", "path": "bodies/BD/omega", "unit": "rad/s", "direction": "sign" },
+            { "name": "wDE", "path": "bodies/DE/omega", "unit": "rad/s" },
+            { "name": "vD", "path": "points/BD.D/velocity/norm", "unit": "m/s" },
+            { "name": "vDvec", "path": "points/BD.D/velocity", "unit": "m/s", "direction": "components" }
+        ]
+    })
+}
+
+fn load(v: &Value) -> Result<Exercise, rbkin_core::SceneError> {
+    Exercise::load(&v.to_string(), &scenes)
+}
+
+/// The variant at the lecture's numbers: ω_AB = 3 rad/s, E 8 cm right of B. The lecture's
+/// answers: ω_BD = 1.5 rad/s CW, ω_DE = 3.75 rad/s CW, v_D = 0.375 m/s, v_D = (−0.225, 0.3).
+fn lecture_variant() -> Variant {
+    let ex = load(&family()).expect("the family loads");
+    let values: IndexMap<String, f64> = [("w".to_string(), 3.0), ("e".to_string(), 8.0)].into_iter().collect();
+    ex.try_values(&values).expect("the lecture's variant qualifies")
+}
+
+fn problems(v: &Value) -> Vec<String> {
+    match load(v) {
+        Ok(_) => panic!("accepted: {v}"),
+        Err(e) => e.problems.iter().map(|p| p.to_string()).collect(),
+    }
+}
+
+fn expect_problem(edit: impl Fn(&mut Value), path: &str, words: &str) {
+    let mut v = family();
+    edit(&mut v);
+    let p = problems(&v);
+    assert!(p.iter().any(|m| m.starts_with(&format!("{path}: ")) && m.contains(words)), "expected `{path}: …{words}…`, got {p:#?}");
+}
+
+#[test]
+fn a_valid_family_loads_and_its_lecture_variant_has_the_lectures_answers() {
+    let v = lecture_variant();
+    let get = |n: &str| v.answer(n).expect("asked").value;
+    assert!((get("wBD") + 1.5).abs() < 1e-9, "{}", get("wBD"));
+    assert!((get("wDE") + 3.75).abs() < 1e-9);
+    assert!((get("vD") - 0.375).abs() < 1e-9);
+    let vec = v.answer("vDvec").and_then(|a| a.vector).expect("a vector");
+    assert!((vec[0] + 0.225).abs() < 1e-9 && (vec[1] - 0.3).abs() < 1e-9, "{vec:?}");
+    assert_eq!(v.given, "AB turns at 3 rad/s; E is 8 cm right of B.");
+    assert_eq!(v.scene.pointer("/bodies/2/points/E/0"), Some(&json!(8.0)));
+}
+
+#[test]
+fn validation_errors_carry_json_paths() {
+    expect_problem(|v| v["parameters"][0]["colour"] = json!(1), "$.parameters[0].colour", "unknown field");
+    expect_problem(|v| v["format"] = json!("rbkin-scene"), "$.format", "rbkin-exercise");
+    expect_problem(|v| v["parameters"][0]["pointer"] = json!("/drivers/0/law/speed"), "$.parameters[0].pointer", "does not exist");
+    expect_problem(|v| v["parameters"][1]["pointer"][1] = json!("/bodies/2/points/E/1"), "$.parameters[1].pointer[1]", "one value");
+    expect_problem(|v| v["parameters"][0]["range"] = json!([6, 1]), "$.parameters[0].range", "not a range");
+    expect_problem(|v| v["parameters"][0]["step"] = json!(-1), "$.parameters[0].step", "not a step");
+    expect_problem(|v| v["parameters"][0]["values"] = json!([1, 2]), "$.parameters[0]", "not both");
+    expect_problem(|v| v["parameters"][1]["name"] = json!("w"), "$.parameters[1].name", "second parameter");
+    expect_problem(|v| v["constraints"] = json!([{ "less": ["w", "q"] }]), "$.constraints[0].less[1]", "no parameter named `q`");
+    expect_problem(|v| v["asked"][0]["path"] = json!("bodies/XY/omega"), "$.asked[0].path", "`XY`");
+    expect_problem(|v| v["asked"][1]["unit"] = json!("m/s"), "$.asked[1].unit", "angular velocity");
+    expect_problem(|v| v["asked"][2]["unit"] = json!("cm/s"), "$.asked[2].unit", "not the SI unit");
+    expect_problem(|v| v["asked"][2]["unit"] = json!("furlong"), "$.asked[2].unit", "unknown unit");
+    expect_problem(|v| v["asked"][2]["direction"] = json!("sign"), "$.asked[2].direction", "rotations");
+    expect_problem(|v| v["asked"][3]["path"] = json!("bodies/BD/omega"), "$.asked[3].path", "vector");
+    expect_problem(|v| v["asked"][0]["tolerance"] = json!({ "relative": -1 }), "$.asked[0].tolerance.relative", "not a tolerance");
+    expect_problem(|v| v["at"] = json!({ "t": 0, "event": "x" }), "$.at", "one of the two");
+    expect_problem(|v| v["at"] = json!({ "event": "nothing" }), "$.at", "nothing");
+    expect_problem(|v| v["scene"]["bodies"][0]["points"]["B"] = json!("here"), "$.scene.bodies[0].points.B", "invalid type");
+    expect_problem(|v| drop(v.as_object_mut().map(|o| o.remove("scene"))), "$", "missing the scene");
+    expect_problem(|v| v["scene_file"] = json!("lecture/ex8-3.json"), "$", "not both");
+    let mut v = family();
+    drop(v.as_object_mut().map(|o| o.remove("scene")));
+    v["scene_file"] = json!("lecture/no-such.json");
+    assert!(problems(&v).iter().any(|p| p.starts_with("$.scene_file: cannot read lecture/no-such.json")));
+    v["scene_file"] = json!("lecture/ex8-3.json");
+    assert!(load(&v).is_ok());
+}
+
+#[test]
+fn splitmix64_is_the_published_generator() {
+    // The reference stream of SplitMix64 seeded with 0 (Vigna's splitmix64.c).
+    let mut r = SplitMix64::new(0);
+    assert_eq!(r.next_u64(), 0xE220_A839_7B1D_CDAF);
+    assert_eq!(r.next_u64(), 0x6E78_9E6A_A1B9_65F4);
+    assert_eq!(r.next_u64(), 0x06C4_5D18_8009_454F);
+    let mut r = SplitMix64::new(42);
+    for _ in 0..1000 {
+        let x = r.next_f64();
+        assert!((0.0..1.0).contains(&x));
+        assert!(r.below(7) < 7);
+    }
+}
+
+#[test]
+fn rounding_to_significant_figures() {
+    assert_eq!(round_sig(3.14159, 3), 3.14);
+    assert_eq!(round_sig(0.0123456, 3), 0.0123);
+    assert_eq!(round_sig(-98765.4, 3), -98800.0);
+    assert_eq!(round_sig(9.996, 3), 10.0);
+    assert_eq!(round_sig(1.0, 3), 1.0);
+    assert_eq!(round_sig(0.1 + 0.2, 12), 0.3);
+}
+
+#[test]
+fn the_same_seed_gives_the_same_variant_and_seeds_differ() {
+    let ex = load(&family()).expect("loads");
+    let a = ex.variant(12345).expect("a variant");
+    let b = ex.variant(12345).expect("a variant");
+    assert_eq!(a, b);
+    assert_eq!(serde_json::to_string(&a).expect("JSON"), serde_json::to_string(&b).expect("JSON"));
+    let distinct: std::collections::HashSet<String> = (0..20).map(|s| format!("{:?}", ex.variant(s).expect("a variant").values)).collect();
+    assert!(distinct.len() >= 15, "{distinct:?}");
+    // Values sit on the step, or at three significant figures, inside their ranges.
+    for s in 0..50 {
+        let v = ex.variant(s).expect("a variant");
+        let (w, e) = (v.values["w"], v.values["e"]);
+        assert!((1.0..=6.0).contains(&w) && round_sig(w, 3) == w, "{w}");
+        assert!((5.0..=12.0).contains(&e) && (e * 2.0).fract() == 0.0, "{e}");
+    }
+}
+
+#[test]
+fn constraints_between_parameters_hold_in_every_variant() {
+    let mut f = family();
+    f["parameters"][0]["range"] = json!([4, 10]);
+    f["constraints"] = json!([{ "less": ["w", "e"] }]);
+    let ex = load(&f).expect("loads");
+    for s in 0..30 {
+        let v = ex.variant(s).expect("a variant");
+        assert!(v.values["w"] < v.values["e"], "{:?}", v.values);
+    }
+}
+
+#[test]
+fn no_variant_qualifies_when_an_answer_is_always_zero() {
+    let mut f = family();
+    f["asked"] = json!([{ "name": "aAB", "path": "bodies/AB/alpha", "unit": "rad/s^2" }]);
+    let e = load(&f).expect("loads").variant(1).expect_err("the crank's α is zero in every variant");
+    assert_eq!(e.tries, exercise::MAX_TRIES);
+    assert!(e.to_string().contains("zero or negligible"), "{e}");
+}
+
+#[test]
+fn variants_near_a_limit_position_are_rejected() {
+    // E straight above D makes BD and DE collinear: a limit position; E just off it is
+    // near one (the answers change fast with t).
+    let ex = load(&family()).expect("loads");
+    let at = |e: f64| {
+        let values: IndexMap<String, f64> = [("w".to_string(), 3.0), ("e".to_string(), e)].into_iter().collect();
+        ex.try_values(&values).expect_err("near collinear links")
+    };
+    for e in [0.0, 0.001, 0.01] {
+        let (why, detail) = at(e);
+        eprintln!("{e}: {why}: {detail}");
+    }
+    let (why, detail) = at(0.01);
+    assert!(why.contains("limit position"), "{why}: {detail}");
+}
+
+#[test]
+fn every_unit_has_its_si_factor() {
+    use Dimension::*;
+    let rpm = 2.0 * PI / 60.0;
+    let table: &[(&str, Dimension, f64)] = &[
+        ("m", Length, 1.0),
+        ("cm", Length, 0.01),
+        ("mm", Length, 0.001),
+        ("rad", Angle, 1.0),
+        ("deg", Angle, PI / 180.0),
+        ("°", Angle, PI / 180.0),
+        ("m/s", Velocity, 1.0),
+        ("cm/s", Velocity, 0.01),
+        ("mm/s", Velocity, 0.001),
+        ("km/h", Velocity, 1.0 / 3.6),
+        ("rad/s", AngularVelocity, 1.0),
+        ("rpm", AngularVelocity, rpm),
+        ("rev/min", AngularVelocity, rpm),
+        ("rev/s", AngularVelocity, 2.0 * PI),
+        ("deg/s", AngularVelocity, PI / 180.0),
+        ("m/s²", Acceleration, 1.0),
+        ("m/s^2", Acceleration, 1.0),
+        ("m/s2", Acceleration, 1.0),
+        ("cm/s²", Acceleration, 0.01),
+        ("rad/s²", AngularAcceleration, 1.0),
+        ("deg/s^2", AngularAcceleration, PI / 180.0),
+        ("N", Force, 1.0),
+        ("kN", Force, 1000.0),
+        ("N·m", Moment, 1.0),
+        ("N*m", Moment, 1.0),
+        ("Nm", Moment, 1.0),
+        ("N m", Moment, 1.0),
+        ("J", Energy, 1.0),
+        ("kJ", Energy, 1000.0),
+        ("kg·m²", Inertia, 1.0),
+        ("kg*m^2", Inertia, 1.0),
+    ];
+    for &(u, d, f) in table {
+        let (dd, ff) = unit(u).unwrap_or_else(|| panic!("`{u}` is not known"));
+        assert_eq!(dd, d, "{u}");
+        assert!((ff - f).abs() <= 1e-15 * f, "{u}: {ff} ≠ {f}");
+    }
+    for u in ["furlong", "m/h/s", "", "rads"] {
+        assert!(unit(u).is_none(), "`{u}` is accepted");
+    }
+}
+
+#[test]
+fn answers_are_read_with_their_units_and_senses() {
+    let r = read_answer("1.5 rad/s CW").expect("reads");
+    assert_eq!((r.numbers, r.unit.as_deref(), r.sense), (vec![1.5], Some("rad/s"), Some(-1.0)));
+    let r = read_answer("counterclockwise 2e-1 rad/s²").expect("reads");
+    assert_eq!((r.numbers, r.unit.as_deref(), r.sense), (vec![0.2], Some("rad/s²"), Some(1.0)));
+    let r = read_answer("(−0.225, 0.3) m/s").expect("reads");
+    assert_eq!((r.numbers, r.unit.as_deref()), (vec![-0.225, 0.3], Some("m/s")));
+    let r = read_answer("-22.5 cm/s, 30 cm/s").expect("reads");
+    assert_eq!((r.numbers, r.unit.as_deref()), (vec![-22.5, 30.0], Some("cm/s")));
+    let r = read_answer("42").expect("reads");
+    assert_eq!((r.numbers, r.unit), (vec![42.0], None));
+    assert!(read_answer("fast").is_err());
+    assert!(read_answer("1 CW CCW").is_err());
+    assert!(read_answer("1 m/s, 2 cm/s").is_err());
+}
+
+#[test]
+fn a_right_answer_in_any_unit_of_its_dimension_is_correct() {
+    let v = lecture_variant();
+    for input in ["1.5 rad/s CW", "1.5 rad/s clockwise", "-1.5 rad/s", "14.32 rpm CW", "85.94 deg/s CW", "1.5005 rad/s cw"] {
+        let f = check_answer(&v, "wBD", input);
+        assert!(f.correct && f.valid, "{input}: {f:?}");
+        assert_eq!(f.expected, Some(-1.5));
+    }
+    for input in ["0.375 m/s", "37.5 cm/s", "375 mm/s", "1.35 km/h"] {
+        let f = check_answer(&v, "vD", input);
+        assert!(f.correct, "{input}: {f:?}");
+    }
+    let f = check_answer(&v, "vD", "0.375");
+    assert!(f.correct && f.notes.iter().any(|n| n.contains("no unit")), "{f:?}");
+    let f = check_answer(&v, "vDvec", "(-22.5, 30) cm/s");
+    assert!(f.correct, "{f:?}");
+    // Outside the tolerance (0.1 %): wrong, and nothing revealed.
+    let f = check_answer(&v, "wBD", "1.51 rad/s CW");
+    assert!(!f.correct && f.valid && f.slip.is_none() && f.expected.is_none(), "{f:?}");
+}
+
+#[test]
+fn a_unit_of_the_wrong_dimension_is_not_an_answer() {
+    let v = lecture_variant();
+    let f = check_answer(&v, "wBD", "1.5 cm CW");
+    assert!(!f.correct && !f.valid && f.slip == Some(Slip::Dimension), "{f:?}");
+    assert_eq!(f.message, "cm is a length; ω_BD is an angular velocity: give rad/s, rpm or deg/s");
+    let f = check_answer(&v, "vD", "0.375 rad/s");
+    assert!(!f.valid && f.slip == Some(Slip::Dimension) && f.message.contains("give m/s"), "{f:?}");
+    // Never "correct" for a wrong dimension, even with the right figures.
+    let f = check_answer(&v, "vD", "0.375 m/s^2");
+    assert!(!f.correct && !f.valid, "{f:?}");
+    let f = check_answer(&v, "vD", "0.375 m/s CW");
+    assert!(!f.valid && f.message.contains("rotations"), "{f:?}");
+    let f = check_answer(&v, "vD", "0.375 parsecs");
+    assert!(!f.valid && f.slip == Some(Slip::Unreadable), "{f:?}");
+    let f = check_answer(&v, "nothing", "1");
+    assert!(!f.valid && f.message.contains("`wBD`"), "{f:?}");
+}
+
+#[test]
+fn each_slip_is_named() {
+    let v = lecture_variant();
+    let slip = |name: &str, input: &str| {
+        let f = check_answer(&v, name, input);
+        assert!(!f.correct && f.valid, "{input}: {f:?}");
+        (f.slip, f.message)
+    };
+    assert_eq!(slip("wBD", "1.5 rad/s CCW").0, Some(Slip::Sense));
+    assert_eq!(slip("wDE", "3.75 rad/s").0, Some(Slip::Sign));
+    // The right figures in cm/s typed as m/s.
+    let (s, m) = slip("vD", "37.5 m/s");
+    assert_eq!(s, Some(Slip::UnitFactor));
+    assert!(m.contains("100"), "{m}");
+    assert_eq!(slip("vD", "375 m/s").0, Some(Slip::UnitFactor));
+    // Degrees per second typed as radians per second; rpm figures as rad/s.
+    assert_eq!(slip("wBD", "85.94 rad/s CW").0, Some(Slip::UnitFactor));
+    assert_eq!(slip("wBD", "14.32 rad/s CW").0, Some(Slip::UnitFactor));
+    // Another body's value: ω of DE given for ω of BD.
+    let (s, m) = slip("wBD", "3.75 rad/s CW");
+    assert_eq!(s, Some(Slip::OtherQuantity));
+    assert!(m.contains("bodies/DE/omega"), "{m}");
+    // Another point's speed: B's (0.3 m/s) for D's.
+    let (s, m) = slip("vD", "0.3 m/s");
+    assert_eq!(s, Some(Slip::OtherQuantity));
+    assert!(m.contains(".B/velocity/norm"), "{m}");
+    // Components.
+    assert_eq!(slip("vDvec", "(0.225, -0.3) m/s").0, Some(Slip::Sign));
+    let (s, m) = slip("vDvec", "(-0.225, -0.3) m/s");
+    assert_eq!(s, Some(Slip::Component));
+    assert!(m.contains("x is right; y has the wrong sign"), "{m}");
+    let (s, m) = slip("vDvec", "(0.3, -0.225) m/s");
+    assert_eq!(s, Some(Slip::Component));
+    assert!(m.contains("swapped"), "{m}");
+    let (s, m) = slip("vDvec", "(0.3, 0.225) m/s");
+    assert_eq!(s, Some(Slip::Component));
+    assert!(m.contains("magnitude is right"), "{m}");
+    // A plain wrong answer names no slip.
+    assert_eq!(slip("vD", "0.5 m/s").0, None);
+    // Revealing gives the value.
+    assert_eq!(exercise::reveal(&v, "vD", "0.5 m/s").expected.map(|x| (x * 1e6).round()), Some(375000.0));
+}
+
+fn families() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(repo().join("www/exercises"))
+        .expect("www/exercises")
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    v.sort();
+    v
+}
+
+/// For every shipped family: 200 seeds give variants whose answers equal `Scene::analyze`
+/// of the variant's own scene at the asked instant, read here by path; a seed gives the
+/// same variant twice.
+#[test]
+fn every_shipped_family_generates_200_variants_that_match_the_analysis() {
+    let files = families();
+    assert!(files.len() >= 3, "{files:?}");
+    for f in files {
+        let text = std::fs::read_to_string(&f).expect("readable");
+        let ex = Exercise::load(&text, &scenes).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        let spec: Value = serde_json::from_str(&text).expect("JSON");
+        let t = spec["at"]["t"].as_f64().expect("the shipped families ask at a time");
+        for seed in 0..200u64 {
+            let v = ex.variant(seed).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+            assert_eq!(v.seed, seed);
+            let scene = rbkin_core::load(&v.scene.to_string()).unwrap_or_else(|e| panic!("{} seed {seed}: {e}", f.display()));
+            assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+            let report = serde_json::to_value(scene.analyze(t).expect("solves")).expect("JSON");
+            for (a, asked) in v.answers.iter().zip(spec["asked"].as_array().expect("asked")) {
+                let path = asked["path"].as_str().expect("a path");
+                let expect = if asked["direction"] == "components" {
+                    let x = rbkin_core::path::value(&report, &format!("{path}/x")).expect("x");
+                    let y = rbkin_core::path::value(&report, &format!("{path}/y")).expect("y");
+                    let got = a.vector.expect("a vector");
+                    assert!((got[0] - x).abs() <= 1e-9 * x.abs().max(1.0) && (got[1] - y).abs() <= 1e-9 * y.abs().max(1.0));
+                    x.hypot(y)
+                } else {
+                    rbkin_core::path::value(&report, path).expect("the path reads")
+                };
+                assert!((a.value - expect).abs() <= 1e-9 * expect.abs().max(1.0), "{} seed {seed} {path}: {} ≠ {expect}", f.display(), a.value);
+                assert!(a.value.is_finite() && a.value.abs() > 1e-6 * a.scale);
+                // The right answer, typed in its SI unit with 6 figures, is accepted.
+                let typed = format!("{} {}", round_sig(a.value, 6), a.unit);
+                if a.vector.is_none() {
+                    assert!(check_answer(&v, &a.name, &typed).correct, "{typed}");
+                }
+            }
+            for (name, x) in &v.values {
+                assert!(v.given.contains(&format!("{x}")), "{}: {name} = {x} is not in the given text", f.display());
+            }
+            if seed % 40 == 0 {
+                assert_eq!(ex.variant(seed).expect("again"), v, "{} seed {seed} differs the second time", f.display());
+            }
+        }
+    }
+}
