@@ -390,3 +390,22 @@ fn equilibria_and_modes_fit_their_schemas() {
         assert!(!problems_against(&ms, &bad).is_empty(), "the modes schema is not vacuous");
     }
 }
+
+// ------------------------------------------------------------------ exercise files
+
+#[test]
+fn the_exercise_schema_file_is_up_to_date_and_the_shipped_families_fit_it() {
+    let schema = rbkin_core::exercise::schema();
+    let pretty = serde_json::to_string_pretty(&schema).expect("the schema serializes") + "\n";
+    up_to_date("schema/exercise.schema.json", &pretty, "cargo run -p rbkin-cli -- schema --exercise > schema/exercise.schema.json");
+    let files = files_in(&repo().join("www/exercises"));
+    assert!(!files.is_empty(), "no exercise families");
+    for f in &files {
+        let v: Value = serde_json::from_str(&std::fs::read_to_string(f).expect("readable")).expect("JSON");
+        let p = problems_against(&schema, &v);
+        assert!(p.is_empty(), "{} does not fit schema/exercise.schema.json:\n  {}", f.display(), p.join("\n  "));
+        let mut bad = v.clone();
+        bad["asked"][0]["direction"] = json!("sideways");
+        assert!(!problems_against(&schema, &bad).is_empty(), "the exercise schema is not vacuous");
+    }
+}
