@@ -576,10 +576,8 @@ impl Exercise {
                         let v = slot.get(&scene);
                         match (first, v) {
                             (None, Some(v)) => first = Some(v),
-                            (Some(a), Some(b)) if (a - b).abs() > 1e-9 * a.abs().max(b.abs()).max(1.0) => problems.push(problem(
-                                at.clone(),
-                                format!("`{ptr}` is {b} but the first pointer is {a}: a parameter sets every pointer to one value"),
-                            )),
+                            (Some(a), Some(b)) if (a - b).abs() > 1e-9 * a.abs().max(b.abs()).max(1.0) => problems
+                                .push(problem(at.clone(), format!("`{ptr}` is {b} but the first pointer is {a}: a parameter sets every pointer to one value"))),
                             _ => {}
                         }
                         slots.push(slot);
@@ -673,10 +671,8 @@ impl Exercise {
                     if let Some(ds) = path_dimensions(&a.path) {
                         if !ds.contains(&d) {
                             let names: Vec<&str> = ds.iter().map(|d| d.words()).collect();
-                            problems.push(problem(
-                                format!("{here}.unit"),
-                                format!("`{}` is {}, but `{}` is {}", a.unit, d.words(), a.path, names.join(" or ")),
-                            ));
+                            problems
+                                .push(problem(format!("{here}.unit"), format!("`{}` is {}, but `{}` is {}", a.unit, d.words(), a.path, names.join(" or "))));
                         }
                     }
                     d
@@ -1186,7 +1182,13 @@ pub fn check_answer(variant: &Variant, asked: &str, input: &str) -> Feedback {
     let mut notes = Vec::new();
     let factor = match &r.unit {
         Some(u) => match unit(u) {
-            None => return invalid(asked, Slip::Unreadable, format!("`{u}` is not a unit I know; {label} is {}: give {}", a.dimension.words(), a.dimension.units())),
+            None => {
+                return invalid(
+                    asked,
+                    Slip::Unreadable,
+                    format!("`{u}` is not a unit I know; {label} is {}: give {}", a.dimension.words(), a.dimension.units()),
+                )
+            }
             Some((d, _)) if d != a.dimension => {
                 return invalid(asked, Slip::Dimension, format!("{u} is {}; {label} is {}: give {}", d.words(), a.dimension.words(), a.dimension.units()))
             }
@@ -1203,14 +1205,13 @@ pub fn check_answer(variant: &Variant, asked: &str, input: &str) -> Feedback {
         let m = if components { format!("give both components of {label}, as (x, y) with a unit") } else { format!("give one number for {label}") };
         return invalid(asked, Slip::Unreadable, m);
     }
-    if let Some(s) = r.sense {
+    if r.sense.is_some() {
         if components || !a.dimension.is_angular() {
             return invalid(asked, Slip::Unreadable, format!("a sense (CW/CCW) is for rotations; {label} is {}", a.dimension.words()));
         }
         if r.numbers[0] < 0.0 {
             return invalid(asked, Slip::Unreadable, "give a magnitude with its sense (e.g. 1.5 rad/s CW), not a negative number and a sense".into());
         }
-        let _ = s;
     } else if a.direction == Some(Direction::Sign) && r.numbers[0] != 0.0 {
         notes.push("no sense given (CW or CCW): the sign was read as counter-clockwise positive".into());
     }

@@ -127,7 +127,7 @@ fn splitmix64_is_the_published_generator() {
 
 #[test]
 fn rounding_to_significant_figures() {
-    assert_eq!(round_sig(3.14159, 3), 3.14);
+    assert_eq!(round_sig(4.56789, 3), 4.57);
     assert_eq!(round_sig(0.0123456, 3), 0.0123);
     assert_eq!(round_sig(-98765.4, 3), -98800.0);
     assert_eq!(round_sig(9.996, 3), 10.0);
