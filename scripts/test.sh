@@ -43,6 +43,7 @@ export PATH="$PWD/tests/browser/node_modules/.bin:${CARGO_HOME:-$HOME/.cargo}/bi
 step "house: clippy -D warnings on the widget's wasm builds; the JS type check (tsc --checkJs)"
 cargo clippy --locked -p rbkin-web --target wasm32-unknown-unknown --features webgl --all-targets -- -D warnings
 cargo clippy --locked -p rbkin-web --target wasm32-unknown-unknown --features webgpu --lib -- -D warnings
+cargo clippy --locked -p rbkin-web-analyses -p rbkin-js --target wasm32-unknown-unknown --lib -- -D warnings
 ./scripts/check-js.sh
 
 step "guard: the offline web build resolves from a fresh, empty registry cache (scripts/check-offline-web.sh)"

@@ -28,6 +28,20 @@ const BUNDLES = {
   webgpu: { js: "pkg/rbkin-web-webgpu.js", wasm: "pkg/rbkin-web-webgpu_bg.wasm" },
   webgl2: { js: "pkg/rbkin-web-webgl.js", wasm: "pkg/rbkin-web-webgl_bg.wasm" },
 };
+// The analyses beyond one instant live in their own bundle (no canvas, no wgpu), fetched
+// the first time a page calls one of them.
+const ANALYSES = { js: "pkg/rbkin-web-analyses.js", wasm: "pkg/rbkin-web-analyses_bg.wasm" };
+const IN_ANALYSES = new Set(["cycle", "solve", "sweep", "equilibrium", "modes", "events"]);
+/** @type {Promise<Bindings> | undefined} */
+let analysesModule;
+/** The analyses bundle, initialised once. @returns {Promise<Bindings>} */
+function analyses() {
+  return analysesModule ??= (async () => {
+    const m = await import(new URL(ANALYSES.js, SITE).href);
+    await m.default({ module_or_path: fetch(new URL(ANALYSES.wasm, SITE)) });
+    return /** @type {Bindings} */ (Object.freeze(Object.assign(Object.create(null), m)));
+  })();
+}
 
 /**
  * @param {Element | null} el
@@ -103,10 +117,17 @@ export async function bindings(backend) {
  * @returns {Promise<ReturnType<Bindings[K]>>}
  */
 async function call(name, ...args) {
-  const m = await bindings();
+  const inAnalyses = IN_ANALYSES.has(name);
+  const m = inAnalyses ? await analyses() : await bindings();
   try {
     return /** @type {(...a: Parameters<Bindings[K]>) => ReturnType<Bindings[K]>} */ (m[name])(...args);
   } catch (e) {
+    // A trap of the analyses bundle (a bug: it aborts on panic) carries the panic's message.
+    const panic = inAnalyses && e instanceof WebAssembly.RuntimeError ? /** @type {any} */ (m).lastPanic?.() : null;
+    if (panic) {
+      analysesModule = undefined; // an aborted instance is not reused
+      throw new Error(`rbkin: internal error in ${name}: ${panic}`);
+    }
     throw e instanceof Error ? e : new Error(String(e));
   }
 }

@@ -1,43 +1,13 @@
-//! The canvas-free functions of the module (`analyze`, `check`, `simulate`, `cycle`,
-//! `solve`, `sweep`, `equilibrium`, `modes`): the same JSON as the `rbkin` command line, for
-//! pages that compute answers or validate a scene being written. Errors come back as
-//! rejected calls with a message, never a panic. (The
-//! scene JSON Schema is a file of the site, `scene.schema.json`: generating it here would
-//! carry schemars into every bundle.)
+//! The canvas-free functions of the widget bundles (`analyze`, `check`, `simulate`): the same
+//! JSON as the `rbkin` command line, for pages that compute answers or validate a scene
+//! being written. Errors come back as rejected calls with a message, never a panic. The
+//! analyses beyond one instant (`cycle`, `solve`, `sweep`, `equilibrium`, `modes`, `events`)
+//! are the separate analyses bundle (`crates/rbkin-web-analyses`). (The scene JSON Schema is
+//! a file of the site, `scene.schema.json`: generating it here would carry schemars into
+//! every bundle.)
 
+use rbkin_js::{err, get, load, number, to_js};
 use wasm_bindgen::prelude::*;
-
-fn err(e: impl std::fmt::Display) -> JsValue {
-    js_sys::Error::new(&e.to_string()).into()
-}
-
-fn to_js(v: &impl serde::Serialize) -> Result<JsValue, JsValue> {
-    let text = serde_json::to_string(v).map_err(err)?;
-    js_sys::JSON::parse(&text)
-}
-
-fn get(opts: &JsValue, key: &str) -> JsValue {
-    if opts.is_object() {
-        js_sys::Reflect::get(opts, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
-    } else {
-        JsValue::UNDEFINED
-    }
-}
-
-fn number(opts: &JsValue, key: &str) -> Result<Option<f64>, JsValue> {
-    let v = get(opts, key);
-    if v.is_undefined() || v.is_null() {
-        return Ok(None);
-    }
-    match v.as_f64() {
-        Some(x) if x.is_finite() => Ok(Some(x)),
-        _ => Err(err(format!("option `{key}` must be a finite number"))),
-    }
-}
-
-fn load(scene: &str) -> Result<rbkin_core::Scene, JsValue> {
-    rbkin_core::load(scene).map_err(err)
-}
 
 /// The report of `scene` (JSON text) at `{ t }` (default 0) or at the first occurrence of
 /// `{ event }` (then `null` when the event does not happen): `rbkin analyze --json`.
@@ -53,13 +23,6 @@ pub fn analyze(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
     }
     let t = number(&opts, "t")?.unwrap_or(0.0);
     to_js(&s.analyze(t).map_err(err)?)
-}
-
-/// Every crossing of every event of `scene` within its duration, in time order:
-/// `rbkin analyze --events --json`.
-#[wasm_bindgen(js_name = events)]
-pub fn events(scene: &str) -> Result<JsValue, JsValue> {
-    to_js(&load(scene)?.event_list().map_err(err)?)
 }
 
 /// Validates `scene`: `{ ok, dof, title, problems: [{ path, message }], warnings }`. A scene
@@ -93,75 +56,4 @@ pub fn simulate(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
         }
     }
     to_js(&s.simulation(until, every).map_err(err)?)
-}
-
-/// The options object as the core's request type (`rbkin_core::study`), read through JSON.
-fn request<T: serde::de::DeserializeOwned>(opts: &JsValue) -> Result<T, JsValue> {
-    if !opts.is_object() {
-        return Err(err("the options must be an object"));
-    }
-    let text = js_sys::JSON::stringify(opts).map(String::from).map_err(|_| err("the options must be a plain object"))?;
-    serde_json::from_str(&text).map_err(|e| err(format!("options: {e}")))
-}
-
-/// The value of `{ vary }` (a JSON Pointer into the scene) in `{ range: [a, b] }` for which
-/// `{ target: { path, value } }` holds, at `{ t }` or `{ event }`: `rbkin solve --json`.
-/// Rejects with the message of `rbkin solve` when there is no answer.
-#[wasm_bindgen(js_name = solve)]
-pub fn solve(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
-    let req: rbkin_core::study::SolveRequest = request(&opts)?;
-    to_js(&req.run(scene).map_err(err)?)
-}
-
-/// `{ report: [paths] }` at `{ steps } + 1` values of `{ vary }` from `{ from }` to `{ to }`,
-/// at `{ t }` or `{ event }`, on this thread: `rbkin sweep --json`.
-#[wasm_bindgen(js_name = sweep)]
-pub fn sweep(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
-    let req: rbkin_core::study::SweepRequest = request(&opts)?;
-    if req.steps > 10_000 {
-        return Err(err("too many steps (at most 10000)"));
-    }
-    to_js(&req.run(scene).map_err(err)?)
-}
-
-/// The full-cycle analysis of `scene` with `{ driver, samples, period }` (all optional;
-/// `samples` default 361): `rbkin cycle --json`.
-#[wasm_bindgen(js_name = cycle)]
-pub fn cycle(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
-    let s = load(scene)?;
-    let driver = get(&opts, "driver");
-    let driver = match driver.as_string() {
-        Some(name) => Some(name),
-        None if driver.is_undefined() || driver.is_null() => None,
-        None => return Err(err("option `driver` must be a driver's name")),
-    };
-    let samples = match number(&opts, "samples")? {
-        None => rbkin_core::cycle::CycleOptions::default().samples,
-        Some(n) if n.fract() == 0.0 && (2.0..=100_000.0).contains(&n) => n as usize,
-        Some(_) => return Err(err("option `samples` must be a whole number from 2 to 100000")),
-    };
-    let period = number(&opts, "period")?;
-    let c = s.cycle(&rbkin_core::cycle::CycleOptions { driver, samples, period }).map_err(err)?;
-    to_js(&c)
-}
-
-/// The static equilibria of `scene`, nearest the drawn pose first, with their stability,
-/// reactions and driver efforts: `rbkin equilibrium --json`.
-#[wasm_bindgen(js_name = equilibrium)]
-pub fn equilibrium(scene: &str) -> Result<JsValue, JsValue> {
-    let s = load(scene)?;
-    to_js(&rbkin_core::statics::equilibria(&s.model).map_err(err)?)
-}
-
-/// The small oscillations of `scene` about equilibrium `{ at }` (an index into the list of
-/// `equilibrium()`; default: the stable one nearest the drawn pose): `rbkin modes --json`.
-#[wasm_bindgen(js_name = modes)]
-pub fn modes(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
-    let s = load(scene)?;
-    let at = match number(&opts, "at")? {
-        None => None,
-        Some(k) if k >= 0.0 && k.fract() == 0.0 && k < 1e6 => Some(k as usize),
-        Some(_) => return Err(err("option `at` must be a whole number ≥ 0")),
-    };
-    to_js(&rbkin_core::statics::modes(&s.model, at).map_err(err)?)
 }

@@ -1,0 +1,100 @@
+//! The analyses bundle of the browser module: `cycle`, `solve`, `sweep`, `equilibrium`,
+//! `modes` and `events`, the core's analyses beyond one instant, with the JSON of `rbkin
+//! cycle`, `solve`, `sweep`, `equilibrium`, `modes` and `analyze --events`. It has no canvas
+//! and no wgpu, and `js/rbkin.js` fetches it only when a page first calls one of them, so
+//! the widget bundles stay as small as a figure needs. Errors come back as rejected calls;
+//! a panic (a bug) is reported by `lastPanic()` with its message.
+
+#![cfg(target_arch = "wasm32")]
+
+use rbkin_js::{err, get, load, number, request, to_js};
+use std::cell::RefCell;
+use wasm_bindgen::prelude::*;
+
+thread_local! {
+    static LAST_PANIC: RefCell<Option<String>> = const { RefCell::new(None) };
+}
+
+/// Keeps a panic's message for [`last_panic`] (the bundle aborts on panic; the call that
+/// panicked rejects with a `RuntimeError`, and the loader asks for the message).
+#[wasm_bindgen(start)]
+pub fn start() {
+    std::panic::set_hook(Box::new(|info| {
+        LAST_PANIC.with(|p| *p.borrow_mut() = Some(info.to_string()));
+    }));
+}
+
+/// The message of the last panic, if any.
+#[wasm_bindgen(js_name = lastPanic)]
+pub fn last_panic() -> Option<String> {
+    LAST_PANIC.with(|p| p.borrow().clone())
+}
+
+/// Every crossing of every event of `scene` within its duration, in time order:
+/// `rbkin analyze --events --json`.
+#[wasm_bindgen(js_name = events)]
+pub fn events(scene: &str) -> Result<JsValue, JsValue> {
+    to_js(&load(scene)?.event_list().map_err(err)?)
+}
+
+/// The value of `{ vary }` (a JSON Pointer into the scene) in `{ range: [a, b] }` for which
+/// `{ target: { path, value } }` holds, at `{ t }` or `{ event }`: `rbkin solve --json`.
+/// Rejects with the message of `rbkin solve` when there is no answer.
+#[wasm_bindgen(js_name = solve)]
+pub fn solve(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
+    let req: rbkin_core::study::SolveRequest = request(&opts)?;
+    to_js(&req.run(scene).map_err(err)?)
+}
+
+/// `{ report: [paths] }` at `{ steps } + 1` values of `{ vary }` from `{ from }` to `{ to }`,
+/// at `{ t }` or `{ event }`, on this thread: `rbkin sweep --json`.
+#[wasm_bindgen(js_name = sweep)]
+pub fn sweep(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
+    let req: rbkin_core::study::SweepRequest = request(&opts)?;
+    if req.steps > 10_000 {
+        return Err(err("too many steps (at most 10000)"));
+    }
+    to_js(&req.run(scene).map_err(err)?)
+}
+
+/// The full-cycle analysis of `scene` with `{ driver, samples, period }` (all optional;
+/// `samples` default 361): `rbkin cycle --json`.
+#[wasm_bindgen(js_name = cycle)]
+pub fn cycle(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
+    let s = load(scene)?;
+    let driver = get(&opts, "driver");
+    let driver = match driver.as_string() {
+        Some(name) => Some(name),
+        None if driver.is_undefined() || driver.is_null() => None,
+        None => return Err(err("option `driver` must be a driver's name")),
+    };
+    let samples = match number(&opts, "samples")? {
+        None => rbkin_core::cycle::CycleOptions::default().samples,
+        Some(n) if n.fract() == 0.0 && (2.0..=100_000.0).contains(&n) => n as usize,
+        Some(_) => return Err(err("option `samples` must be a whole number from 2 to 100000")),
+    };
+    let period = number(&opts, "period")?;
+    let c = s.cycle(&rbkin_core::cycle::CycleOptions { driver, samples, period }).map_err(err)?;
+    to_js(&c)
+}
+
+/// The static equilibria of `scene`, nearest the drawn pose first, with their stability,
+/// reactions and driver efforts: `rbkin equilibrium --json`.
+#[wasm_bindgen(js_name = equilibrium)]
+pub fn equilibrium(scene: &str) -> Result<JsValue, JsValue> {
+    let s = load(scene)?;
+    to_js(&rbkin_core::statics::equilibria(&s.model).map_err(err)?)
+}
+
+/// The small oscillations of `scene` about equilibrium `{ at }` (an index into the list of
+/// `equilibrium()`; default: the stable one nearest the drawn pose): `rbkin modes --json`.
+#[wasm_bindgen(js_name = modes)]
+pub fn modes(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
+    let s = load(scene)?;
+    let at = match number(&opts, "at")? {
+        None => None,
+        Some(k) if k >= 0.0 && k.fract() == 0.0 && k < 1e6 => Some(k as usize),
+        Some(_) => return Err(err("option `at` must be a whole number ≥ 0")),
+    };
+    to_js(&rbkin_core::statics::modes(&s.model, at).map_err(err)?)
+}
