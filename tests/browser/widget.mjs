@@ -34,13 +34,19 @@ test("bundle budgets", async (tc) => {
   console.log("bundle sizes, gzip -9 bytes:", JSON.stringify(sizes));
   // The budgets every capability must stay inside (issue 20): 320 KB (WebGPU) and 900 KB
   // (WebGL2), wasm + JS glue + the loader's modules, gzip -9.
-  const BUDGET = { webgpu: 320, webgl: 900 }, GUARD = BUDGET;
+  const BUDGET = { webgpu: 320, webgl: 900 }, GUARD = BUDGET, ANALYSES_GUARD = 330;
   for (const b of ["webgpu", "webgl"]) {
     const kb = sizes[b].total / 1024;
     console.log(`${b}: ${kb.toFixed(1)} KB gzip; issue budget ${BUDGET[b]} KB ${kb <= BUDGET[b] ? "met" : `NOT met (${(kb - BUDGET[b]).toFixed(1)} KB over)`}`);
     await t.check(kb <= GUARD[b], `${b} bundle ${kb.toFixed(1)} KB ≤ ${GUARD[b]} KB (${GUARD[b] === BUDGET[b] ? "the budget" : "no growth"})`);
   }
   await t.check(sizes.webgpu.total < sizes.webgl.total / 2, "the WebGPU bundle is less than half the WebGL2 one (the split pays)");
+  // The analyses bundle (cycle, solve, sweep, equilibrium, modes, events), fetched only by a
+  // page that calls them: its own guard, set a little above its size when it was split off.
+  const analyses = gz("pkg/rbkin-web-analyses.js") + gz("pkg/rbkin-web-analyses_bg.wasm");
+  sizes.analyses = { total: analyses };
+  console.log(`analyses: ${(analyses / 1024).toFixed(1)} KB gzip (guard ${ANALYSES_GUARD} KB)`);
+  await t.check(analyses / 1024 <= ANALYSES_GUARD, `analyses bundle ${(analyses / 1024).toFixed(1)} KB ≤ ${ANALYSES_GUARD} KB`);
   writeFileSync(join(shots, "bundle-sizes.json"), JSON.stringify(sizes, null, 1));
 });
 
