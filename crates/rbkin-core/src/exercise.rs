@@ -638,7 +638,7 @@ impl Exercise {
         // The base report, for the paths.
         let report = match &at {
             Some(at) => match analyze_at(&base, at) {
-                Ok(r) => serde_json::to_value(&r).ok(),
+                Ok(r) => crate::path::report_json(&r).ok(),
                 Err(e) => {
                     problems.push(problem("$.at", format!("the scene as written cannot be analyzed at {at}: {e}")));
                     None
@@ -785,7 +785,7 @@ impl Exercise {
             return Err(("the drawn pose does not hold its joints".into(), w.clone()));
         }
         let report = analyze_at(&scene, &self.at).map_err(|e| ("the instant cannot be solved".to_string(), e))?;
-        let rv = serde_json::to_value(&report).map_err(|e| ("the report does not serialize".to_string(), e.to_string()))?;
+        let rv = crate::path::report_json(&report).map_err(|e| ("the report does not serialize".to_string(), e.to_string()))?;
         let all = numbers_with_norms(&rv);
         let mut answers = Vec::new();
         for (a, &dim) in self.spec.asked.iter().zip(&self.dims) {
@@ -825,7 +825,7 @@ impl Exercise {
             let h = 1e-4;
             for t in [report.t - h, report.t + h] {
                 let r = scene.analyze(t).map_err(|e| ("it is near a limit position (the neighbouring instants do not solve)".to_string(), e.to_string()))?;
-                let r = serde_json::to_value(&r).map_err(|e| ("the report does not serialize".to_string(), e.to_string()))?;
+                let r = crate::path::report_json(&r).map_err(|e| ("the report does not serialize".to_string(), e.to_string()))?;
                 for a in &answers {
                     let v = match a.vector {
                         Some(_) => path::value(&r, &format!("{}/x", a.path)).and_then(|x| path::value(&r, &format!("{}/y", a.path)).map(|y| x.hypot(y))),

@@ -242,7 +242,7 @@ impl Scene {
                 let s = k.advance(&last, t)?;
                 next.set(self.scan_step(&s, span, size));
                 let g = ev.quantity.measure_with(&s.frames(nb), t, || -> Result<serde_json::Value, SolveError> {
-                    serde_json::to_value(self.report(&s)?).map_err(|e| SolveError::NotFinite { t, what: e.to_string() })
+                    path::report_json(&self.report(&s)?).map_err(|e| SolveError::NotFinite { t, what: e.to_string() })
                 })? - ev.equals;
                 last = s;
                 Ok::<f64, SolveError>(g)

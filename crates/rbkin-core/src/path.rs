@@ -135,9 +135,16 @@ pub fn value(report: &Value, path: &str) -> Result<f64, PathError> {
     }
 }
 
+/// The report as a JSON value, through its text: the same serializer as every JSON the
+/// report is written as (the command line's, the browser's), so the browser bundles carry
+/// one serialization of the report, not a second one into `serde_json::Value`.
+pub fn report_json(report: &crate::Report) -> Result<Value, serde_json::Error> {
+    serde_json::from_str(&serde_json::to_string(report)?)
+}
+
 /// The number at `path` in `report`.
 pub fn report_value(report: &crate::Report, path: &str) -> Result<f64, PathError> {
-    let v = serde_json::to_value(report).map_err(|e| PathError { path: path.to_string(), message: e.to_string() })?;
+    let v = report_json(report).map_err(|e| PathError { path: path.to_string(), message: e.to_string() })?;
     value(&v, path)
 }
 

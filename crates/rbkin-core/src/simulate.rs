@@ -666,7 +666,7 @@ impl<'m> Simulator<'m> {
                                 &st,
                             );
                             r.kinetics = Some(crate::report::kinetics(model, &st, &mut kin)?);
-                            json = Some(serde_json::to_value(&r).map_err(|e| SolveError::NotFinite { t: st.t, what: e.to_string() })?);
+                            json = Some(crate::path::report_json(&r).map_err(|e| SolveError::NotFinite { t: st.t, what: e.to_string() })?);
                         }
                         Ok(json.clone().unwrap_or_default())
                     })?;

@@ -439,7 +439,7 @@ impl Study {
             }
             _ => {}
         }
-        let probe = base_scene.analyze(0.0).ok().and_then(|r| serde_json::to_value(&r).ok());
+        let probe = base_scene.analyze(0.0).ok().and_then(|r| crate::path::report_json(&r).ok());
         Ok(Study { root, vary: vary.to_string(), param, at, base, probe })
     }
 
@@ -479,7 +479,7 @@ impl Study {
     /// Each of `paths` with the parameter set to `x` (outer error: no report there).
     pub fn measure(&self, x: f64, paths: &[String]) -> Result<Vec<Result<f64, String>>, String> {
         let r = self.report(x)?;
-        let v = serde_json::to_value(&r).map_err(|e| e.to_string())?;
+        let v = crate::path::report_json(&r).map_err(|e| e.to_string())?;
         Ok(paths.iter().map(|p| path::value(&v, p).map_err(|e| e.message)).collect())
     }
 
