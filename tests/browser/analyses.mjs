@@ -103,6 +103,7 @@ test("a figure whose drawn pose the joints do not fit says what assembling moved
   });
   await page.evaluate((text) => { const w = document.createElement("rbkin-widget"); w.id = "w"; w.setAttribute("scene", text); document.body.append(w); }, off);
   await page.waitForFunction(() => document.getElementById("w")?.widget?.frames() > 1, null, { timeout: 60000 });
+  await page.waitForFunction(() => !document.getElementById("w").shadowRoot.querySelector(".note").hidden, null, { timeout: 5000 }).catch(() => {});
   const note = await page.evaluate(() => { const n = document.getElementById("w").shadowRoot.querySelector(".note"); return { hidden: n.hidden, text: n.textContent }; });
   await t.check(!note.hidden && /hinge/.test(note.text) && /bar\.O/.test(note.text), `the note names the joint and the moved point: ${JSON.stringify(note)}`);
   await t.check(errors.length === 0, `no page errors (${errors.join(" | ")})`);

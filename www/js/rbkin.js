@@ -453,6 +453,15 @@ export class RbkinWidget extends HTMLElement {
     this._update();
     this._emit("rbkin-ready", {});
     this._resolve(this);
+    // After the first frames, not before them: the notes read a report.
+    setTimeout(() => this._notes(), 0);
+  }
+
+  /** Shows the loader's notes on a drawn pose the joints did not fit (the core's wording). */
+  _notes() {
+    const moved = (this.report()?.warnings ?? []).filter((w) => /does not hold as drawn|^assembling moved/.test(w));
+    this._note.hidden = moved.length === 0;
+    this._note.textContent = moved.length ? `The drawn pose was adjusted to fit the joints: ${moved.slice(0, 3).join("; ")}${moved.length > 3 ? `; and ${moved.length - 3} more` : ""}.` : "";
   }
 
   /** @param {any} e */
@@ -641,10 +650,7 @@ export class RbkinWidget extends HTMLElement {
     try {
       this._w.set_scene(this._sceneText);
       this._fatal.hidden = true;
-      // The loader's notes on a drawn pose the joints did not fit (the core's wording).
-      const moved = (this.report()?.warnings ?? []).filter((w) => /does not hold as drawn|^assembling moved/.test(w));
-      this._note.hidden = moved.length === 0;
-      this._note.textContent = moved.length ? `The drawn pose was adjusted to fit the joints: ${moved.slice(0, 3).join("; ")}${moved.length > 3 ? `; and ${moved.length - 3} more` : ""}.` : "";
+      this._notes();
     } catch (e) {
       const message = e?.message ?? String(e);
       this._emit("rbkin-error", { message });
