@@ -43,7 +43,7 @@ export PATH="$PWD/tests/browser/node_modules/.bin:${CARGO_HOME:-$HOME/.cargo}/bi
 step "house: clippy -D warnings on the widget's wasm builds; the JS type check (tsc --checkJs)"
 cargo clippy --locked -p rbkin-web --target wasm32-unknown-unknown --features webgl --all-targets -- -D warnings
 cargo clippy --locked -p rbkin-web --target wasm32-unknown-unknown --features webgpu --lib -- -D warnings
-cargo clippy --locked -p rbkin-web-analyses -p rbkin-js --target wasm32-unknown-unknown --lib -- -D warnings
+cargo clippy --locked -p rbkin-web-analyses -p rbkin-js --target wasm32-unknown-unknown --all-targets -- -D warnings
 ./scripts/check-js.sh
 
 step "guard: the offline web build resolves from a fresh, empty registry cache (scripts/check-offline-web.sh)"
@@ -56,6 +56,8 @@ cargo build --release --locked -p rbkin-cli
 step "wasm: the bindings in headless Chromium (wasm-bindgen-test)"
 CHROMEDRIVER=/usr/bin/chromedriver WASM_BINDGEN_TEST_TIMEOUT=120 \
   cargo test --locked -p rbkin-web --target wasm32-unknown-unknown --features webgl
+CHROMEDRIVER=/usr/bin/chromedriver WASM_BINDGEN_TEST_TIMEOUT=120 \
+  cargo test --locked -p rbkin-web-analyses --target wasm32-unknown-unknown
 
 step "browser: node:test + Playwright (playwright-core + /usr/bin/chromium) over www/dist (scripts/browser-tests.sh)"
 ./scripts/browser-tests.sh

@@ -28,10 +28,10 @@ const BUNDLES = {
   webgpu: { js: "pkg/rbkin-web-webgpu.js", wasm: "pkg/rbkin-web-webgpu_bg.wasm" },
   webgl2: { js: "pkg/rbkin-web-webgl.js", wasm: "pkg/rbkin-web-webgl_bg.wasm" },
 };
-// The analyses beyond one instant live in their own bundle (no canvas, no wgpu), fetched
-// the first time a page calls one of them.
+// The canvas-free functions (analyze, check, simulate, cycle, …) live in their own bundle
+// (no canvas, no wgpu), fetched the first time a page calls one of them: a figure loads only
+// the widget bundle.
 const ANALYSES = { js: "pkg/rbkin-web-analyses.js", wasm: "pkg/rbkin-web-analyses_bg.wasm" };
-const IN_ANALYSES = new Set(["cycle", "solve", "sweep", "equilibrium", "modes", "events"]);
 /** @type {Promise<Bindings> | undefined} */
 let analysesModule;
 /** The analyses bundle, initialised once. @returns {Promise<Bindings>} */
@@ -117,13 +117,12 @@ export async function bindings(backend) {
  * @returns {Promise<ReturnType<Bindings[K]>>}
  */
 async function call(name, ...args) {
-  const inAnalyses = IN_ANALYSES.has(name);
-  const m = inAnalyses ? await analyses() : await bindings();
+  const m = await analyses();
   try {
     return /** @type {(...a: Parameters<Bindings[K]>) => ReturnType<Bindings[K]>} */ (m[name])(...args);
   } catch (e) {
-    // A trap of the analyses bundle (a bug: it aborts on panic) carries the panic's message.
-    const panic = inAnalyses && e instanceof WebAssembly.RuntimeError ? /** @type {any} */ (m).lastPanic?.() : null;
+    // A trap of the bundle (a bug: it aborts on panic) carries the panic's message.
+    const panic = e instanceof WebAssembly.RuntimeError ? /** @type {any} */ (m).lastPanic?.() : null;
     if (panic) {
       analysesModule = undefined; // an aborted instance is not reused
       throw new Error(`rbkin: internal error in ${name}: ${panic}`);

@@ -5,7 +5,7 @@
 //! device pixels), [`live`] (the mechanism a widget shows: scene, state, drags, simulation)
 //! [`options`] (the widget's typed options) and [`camera`] (fit, zoom, pan) are plain Rust and tested natively;
 //! everything that touches the browser (`web`: the wasm-bindgen `Widget`, its camera, DOM
-//! labels and input; `gpu`; `panic`, the panic router; `api`) is compiled only for `wasm32`,
+//! labels and input; `gpu`; `panic`, the panic router) is compiled only for `wasm32`,
 //! so `cargo test --workspace` builds this crate on any host.
 
 pub mod camera;
@@ -13,8 +13,6 @@ pub mod live;
 pub mod options;
 pub mod tess;
 
-#[cfg(target_arch = "wasm32")]
-pub mod api;
 #[cfg(target_arch = "wasm32")]
 mod gpu;
 #[cfg(target_arch = "wasm32")]
