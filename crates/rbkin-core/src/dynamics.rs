@@ -20,6 +20,22 @@
 //! is itself a multiplier, that term moves to the left-hand side as a column σ μk G under
 //! λ₁, G being the generalized direction of a unit tangential force at the contact.
 //!
+//! # Redundant constraints
+//! Where some rows of Φq are linear combinations of others (a disk pinned to an arm and
+//! rolling inside a ring, whose distance row repeats what the pins fix; a parallelogram with
+//! a third parallel crank), the augmented matrix is singular although the motion is
+//! determined: q̈ is unique, and λ is unique only up to the null space of Φqᵀ, the
+//! self-equilibrated sets of constraint forces. [`solve_redundant`] then solves the
+//! augmented system on a row basis of Φq (the earliest independent rows), checks that the
+//! dropped rows hold (a consistent redundancy; otherwise the constraints contradict each
+//! other and it is an error), and takes the multipliers of minimum Euclidean norm among all
+//! those with Φqᵀ λ = Q − M q̈ (the particular solution minus its projection on that null
+//! space). The rows in the null space belong to the joints whose reactions are statically
+//! indeterminate ([`Solution::indeterminate`]); their reported reactions are that
+//! minimum-norm choice, and only their self-stress-free part is determined by the
+//! mechanics. A sliding contact whose normal force is among them has an indeterminate
+//! friction force too, and is refused.
+//!
 //! # Sizes
 //! [`Kinetics::solve`] (reports, reactions) solves small systems densely (LU). Above
 //! [`crate::linalg::DENSE_LIMIT`] coordinates, with every body massive and no sliding
@@ -30,7 +46,9 @@
 //! so S = Φq M⁻¹ Φqᵀ is assembled from a precomputed list of products and factored by
 //! the block LU of [`crate::linalg::Envelope`] into preallocated storage, with no
 //! allocation per call. In body order a chain's S is banded, so a chain costs time linear
-//! in its length. Massless links and sliding or open contacts take the dense path.
+//! in its length. Massless links and sliding or open contacts take the dense path, and so do
+//! redundant constraints (S is singular there: the block LU refuses it, and the dense path
+//! solves them as above).
 
 use crate::constraint::{ConstraintKind, Row};
 use crate::error::SolveError;
@@ -72,6 +90,10 @@ pub struct Solution {
     /// Power of each constraint (W): drivers (their work), sliding friction (its loss);
     /// 0 for ideal joints.
     pub constraint_power: Vec<f64>,
+    /// Constraints (indices, in model order) whose multipliers are not unique at this
+    /// instant (redundant rows: the reactions are statically indeterminate, and `lambda`
+    /// holds the minimum-norm ones); empty for a regular system.
+    pub indeterminate: Vec<usize>,
 }
 
 /// Kinetics of one model, with its current masses and contact regimes.
@@ -86,6 +108,9 @@ pub struct Kinetics<'m> {
     pub separated: Vec<bool>,
     /// Index of each constraint's first row ([`row_offsets`], computed once).
     pub offsets: Vec<usize>,
+    /// The model has redundant rows ([`Model::redundant_rows`]): every solve drops them
+    /// and the Schur-complement path is not taken.
+    redundant: bool,
     fast: Fast,
 }
 
@@ -128,6 +153,7 @@ impl<'m> Kinetics<'m> {
             regimes: vec![Regime::Rolling; model.constraints.len()],
             separated: model.constraints.iter().map(|c| c.kind.starts_open()).collect(),
             offsets: row_offsets(model),
+            redundant: !model.redundant_rows.is_empty(),
             fast: Fast {
                 env: None,
                 w: Vec::new(),
@@ -237,8 +263,17 @@ impl<'m> Kinetics<'m> {
         let (applied, load_power, load_impulse_rate) = self.applied(&f, t);
         let sliding = (0..rows.len()).any(|r| self.kin.is_row_off(r));
         let all_massive = self.mass.iter().all(|m| m[0] > 0.0 && m[2] > 0.0);
-        let (qdd, lambda) =
-            if n > DENSE_LIMIT && all_massive && !sliding { self.solve_sparse(&rows, &applied, t)? } else { self.solve_dense(&rows, &applied, &f, t)? };
+        let sparse = if n > DENSE_LIMIT && all_massive && !sliding && !self.redundant { self.solve_sparse(&rows, &applied) } else { None };
+        // A singular Schur complement (redundant rows) goes to the dense path, which solves
+        // a consistent redundancy or says what is singular.
+        let (qdd, lambda, indeterminate) = match sparse {
+            Some((qdd, lambda)) => (qdd, lambda, Vec::new()),
+            None => {
+                let tol = 1e3 * self.kin.newton_tolerance(q);
+                let assembled = rows.iter().all(|r| r.phi.abs() <= tol);
+                self.solve_dense(&rows, &applied, &f, t, assembled)?
+            }
+        };
         if !qdd.iter().chain(&lambda).chain(&applied).all(|x| x.is_finite()) {
             return Err(SolveError::NotFinite { t, what: "kinetics".into() });
         }
@@ -258,10 +293,13 @@ impl<'m> Kinetics<'m> {
                 _ => {}
             }
         }
-        Ok(Solution { qdd, lambda, rows, applied, load_power, load_impulse_rate, constraint_power })
+        Ok(Solution { qdd, lambda, rows, applied, load_power, load_impulse_rate, constraint_power, indeterminate })
     }
 
-    fn solve_dense(&self, rows: &[Row], applied: &[f64], f: &[Frame], t: f64) -> Result<(Vec<f64>, Vec<f64>), SolveError> {
+    #[allow(clippy::type_complexity)]
+    /// The augmented system, dense; `assembled`: the pose satisfies Φ = 0 (to 1000 Newton
+    /// tolerances), so redundant rows can be checked for consistency.
+    fn solve_dense(&self, rows: &[Row], applied: &[f64], f: &[Frame], t: f64, assembled: bool) -> Result<(Vec<f64>, Vec<f64>, Vec<usize>), SolveError> {
         let n = applied.len();
         let m = rows.len();
         let active: Vec<bool> = (0..m).map(|r| !self.kin.is_row_off(r)).collect();
@@ -322,32 +360,87 @@ impl<'m> Kinetics<'m> {
             }
         }
         let scale = a.amax().max(1e-300);
-        let lu = a.lu();
-        let u = lu.u();
-        let dmin = (0..size).map(|k| u[(k, k)].abs()).fold(f64::INFINITY, f64::min);
-        let sol = if size > 0 && dmin > RANK_TOL * scale { lu.solve(&b) } else { None };
-        let Some(x) = sol else {
-            return Err(SolveError::Singular {
-                t,
-                rank: (0..size).filter(|k| u[(*k, *k)].abs() > RANK_TOL * scale).count(),
-                needed: size,
-                what: "kinetics (augmented system)".into(),
-            });
+        // A model with redundant rows never solves the full system: off the constraint
+        // manifold (a Runge–Kutta stage) its rows are independent by a hair, and the full
+        // system's answer would enforce contradicting acceleration equations.
+        let (sol, rank) = if self.redundant {
+            (None, size)
+        } else {
+            let lu = a.clone().lu();
+            let u = lu.u();
+            let dmin = (0..size).map(|k| u[(k, k)].abs()).fold(f64::INFINITY, f64::min);
+            let rank = (0..size).filter(|k| u[(*k, *k)].abs() > RANK_TOL * scale).count();
+            (if size > 0 && dmin > RANK_TOL * scale { lu.solve(&b) } else { None }, rank)
+        };
+        let (x, indeterminate_rows) = match sol {
+            Some(x) => (x, Vec::new()),
+            None => match self.solve_without_redundant(&a, &b, &act, assembled) {
+                Ok(r) => (r.x, r.indeterminate),
+                Err(Redundancy::None) => return Err(SolveError::Singular { t, rank, needed: size, what: "kinetics".into() }),
+                Err(Redundancy::Inconsistent(k)) => {
+                    return Err(SolveError::Singular {
+                        t,
+                        rank,
+                        needed: size,
+                        what: format!("kinetics: the redundant constraint {} asks for an acceleration the others do not allow", self.owner(act[k])),
+                    });
+                }
+            },
         };
         let mut lambda = vec![0.0; m];
         for (xk, r) in act.iter().enumerate() {
             lambda[*r] = x[n + xk];
         }
-        Ok((x.rows(0, n).iter().cloned().collect(), lambda))
+        let mut indeterminate: Vec<usize> = Vec::new();
+        for k in indeterminate_rows {
+            let ci = self.constraint_of(act[k]);
+            if !indeterminate.contains(&ci) {
+                indeterminate.push(ci);
+            }
+        }
+        indeterminate.sort_unstable();
+        // Sliding friction μk N is only as determined as N.
+        if let Some(&ci) = indeterminate.iter().find(|ci| friction_cols.iter().any(|(row, _)| *row == self.offsets[**ci])) {
+            return Err(SolveError::Singular {
+                t,
+                rank,
+                needed: size,
+                what: format!("kinetics: the normal force of the sliding contact {} is statically indeterminate (redundant constraints), so its friction is not determined", self.model.constraints[ci].name),
+            });
+        }
+        Ok((x.rows(0, n).iter().cloned().collect(), lambda, indeterminate))
     }
 
-    fn solve_sparse(&mut self, rows: &[Row], applied: &[f64], t: f64) -> Result<(Vec<f64>, Vec<f64>), SolveError> {
+    /// The augmented system `a` x = `b` of the active rows `act` (of `rows`) without its
+    /// redundant rows: the model's own ([`Model::redundant_rows`], checked for consistency
+    /// only at an assembled pose), else those found dependent here.
+    fn solve_without_redundant(&self, a: &DMatrix<f64>, b: &DVector<f64>, act: &[usize], assembled: bool) -> Result<RedundantSolution, Redundancy> {
+        let n = a.nrows() - act.len();
+        if !self.redundant {
+            return solve_redundant(a, b, n);
+        }
+        let basis: Vec<usize> = (0..act.len()).filter(|k| !self.model.redundant_rows.contains(&act[*k])).collect();
+        solve_on_basis(a, b, n, &basis, assembled)
+    }
+
+    /// The constraint that row `row` belongs to.
+    fn constraint_of(&self, row: usize) -> usize {
+        self.offsets.partition_point(|o| *o <= row).saturating_sub(1)
+    }
+
+    /// The name of the constraint of row `row`.
+    fn owner(&self, row: usize) -> &str {
+        &self.model.constraints[self.constraint_of(row)].name
+    }
+
+    /// The Schur-complement solve of [`Kinetics::solve`], or `None` where S is singular.
+    fn solve_sparse(&mut self, rows: &[Row], applied: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
         let n = applied.len();
         let w: Vec<[f64; 3]> = self.mass.iter().map(|m| [1.0 / m[0], 1.0 / m[1], 1.0 / m[2]]).collect();
         let env = self.fast.env.get_or_insert_with(|| Envelope::new(rows));
         self.fast.valid = false;
         if !env.factor(rows, &w) {
-            return Err(SolveError::Singular { t, rank: 0, needed: rows.len(), what: "kinetics (Schur complement)".into() });
+            return None;
         }
         // rhs = J M⁻¹ Q − γ
         let minv_q: Vec<f64> = (0..n).map(|k| applied[k] * w[k / 3][k % 3]).collect();
@@ -357,13 +450,14 @@ impl<'m> Kinetics<'m> {
         let mut force = applied.to_vec();
         crate::linalg::add_rows_t(rows, &lambda, -1.0, &mut force);
         let qdd = (0..n).map(|k| force[k] * w[k / 3][k % 3]).collect();
-        Ok((qdd, lambda))
+        Some((qdd, lambda))
     }
 
-    /// True when the Schur-complement path applies: every body massive (M⁻¹ exists) and
-    /// every row on (no open or sliding contact, so no friction column either).
+    /// True when the Schur-complement path applies: every body massive (M⁻¹ exists),
+    /// every row on (no open or sliding contact, so no friction column either) and no
+    /// redundant row (S would be singular).
     fn fast_applies(&self) -> bool {
-        self.mass.iter().all(|m| m[0] > 0.0 && m[1] > 0.0 && m[2] > 0.0) && !self.kin.any_row_off()
+        self.mass.iter().all(|m| m[0] > 0.0 && m[1] > 0.0 && m[2] > 0.0) && !self.kin.any_row_off() && !self.redundant
     }
 
     /// M⁻¹ up to date with `mass` (a mass change invalidates the factorization).
@@ -578,6 +672,96 @@ impl<'m> Kinetics<'m> {
         }
         Ok(sol)
     }
+}
+
+/// A solution of an augmented system with redundant constraint rows ([`solve_redundant`]).
+#[derive(Clone, Debug)]
+pub struct RedundantSolution {
+    /// [x; λ], λ of minimum norm.
+    pub x: DVector<f64>,
+    /// The constraint rows (0-based among the m) whose multipliers are not unique.
+    pub indeterminate: Vec<usize>,
+}
+
+/// Why [`solve_redundant`] found no solution.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Redundancy {
+    /// The constraint rows are independent (or the reduced system is singular too): the
+    /// matrix is singular for another reason (a dead point, a massless body left free).
+    None,
+    /// The dropped row (0-based among the m) does not hold: the redundant constraints
+    /// contradict each other.
+    Inconsistent(usize),
+}
+
+/// Solves the augmented system `a` [x; λ] = `b` (the first `n` rows and columns the mass
+/// block, the last m the constraint rows [Φq | C₂₂]) where the constraint rows are
+/// linearly dependent but consistent: x is unique, λ is not. The rows kept are the
+/// earliest independent ones ([`crate::linalg::independent_rows`]); see [`solve_on_basis`].
+pub fn solve_redundant(a: &DMatrix<f64>, b: &DVector<f64>, n: usize) -> Result<RedundantSolution, Redundancy> {
+    let m = a.nrows() - n;
+    let basis = crate::linalg::independent_rows(&a.rows(n, m).into_owned());
+    if basis.len() == m {
+        return Err(Redundancy::None);
+    }
+    solve_on_basis(a, b, n, &basis, true)
+}
+
+/// [`solve_redundant`] on the constraint rows `basis` (0-based among the m, increasing): the
+/// system is solved on them alone (the other rows' multipliers zero); with `check`, each
+/// other row must hold (to 1e-8 of the size of its terms). λ is then made the minimum-norm
+/// solution: the columns of the dropped rows are combinations of the basis's (least
+/// squares), so each gives a vector λ with a[.., n..] λ ≈ 0 (exactly at an assembled pose: a
+/// self-equilibrated set of constraint forces); λ loses its projection on their span.
+/// Rows with a part in that span are returned as indeterminate.
+pub fn solve_on_basis(a: &DMatrix<f64>, b: &DVector<f64>, n: usize, basis: &[usize], check: bool) -> Result<RedundantSolution, Redundancy> {
+    let size = a.nrows();
+    let m = size - n;
+    let idx: Vec<usize> = (0..n).chain(basis.iter().map(|k| n + k)).collect();
+    let reduced = a.select_rows(&idx).select_columns(&idx);
+    let rb = b.select_rows(&idx);
+    let scale = reduced.amax().max(1e-300);
+    let lu = reduced.lu();
+    let u = lu.u();
+    if !(0..idx.len()).all(|k| u[(k, k)].abs() > RANK_TOL * scale) {
+        return Err(Redundancy::None);
+    }
+    let xr = lu.solve(&rb).ok_or(Redundancy::None)?;
+    let mut x = DVector::zeros(size);
+    for (k, i) in idx.iter().enumerate() {
+        x[*i] = xr[k];
+    }
+    let dropped: Vec<usize> = (0..m).filter(|k| basis.binary_search(k).is_err()).collect();
+    if check {
+        for &k in &dropped {
+            let row = a.row(n + k);
+            let terms: f64 = row.iter().zip(x.iter()).map(|(g, v)| (g * v).abs()).sum::<f64>() + b[n + k].abs();
+            let res = (row.transpose().dot(&x) - b[n + k]).abs();
+            if res > 1e-8 * terms {
+                return Err(Redundancy::Inconsistent(k));
+            }
+        }
+    }
+    let mut indeterminate = Vec::new();
+    if !dropped.is_empty() {
+        let cols = a.columns(n, m);
+        let kept = cols.select_columns(basis);
+        let svd = kept.svd(true, true);
+        let mut v = DMatrix::zeros(m, dropped.len());
+        for (j, &d) in dropped.iter().enumerate() {
+            let c = svd.solve(&cols.column(d).into_owned(), 0.0).unwrap_or_else(|_| DVector::zeros(basis.len()));
+            v[(d, j)] = 1.0;
+            for (bk, &r) in basis.iter().enumerate() {
+                v[(r, j)] = -c[bk];
+            }
+        }
+        let q = v.qr().q();
+        let lam = x.rows(n, m).into_owned();
+        let minimal = &lam - &q * (q.transpose() * &lam);
+        x.rows_mut(n, m).copy_from(&minimal);
+        indeterminate = (0..m).filter(|r| q.row(*r).norm() > 1e-8).collect();
+    }
+    Ok(RedundantSolution { x, indeterminate })
 }
 
 /// The line direction u (world) and the slip velocity of the wheel's contact point

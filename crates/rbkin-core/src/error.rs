@@ -53,12 +53,32 @@ pub fn secs(t: &f64) -> String {
     }
 }
 
+/// The message of [`SolveError::Singular`]: the stage, and what is and is not determined
+/// there (each stage needs the ones before it, which succeeded).
+fn singular_text(what: &str, t: f64, rank: usize, needed: usize) -> String {
+    let (stage, detail) = match what.split_once(": ") {
+        Some((s, d)) => (s, format!(" ({d})")),
+        None => (what, String::new()),
+    };
+    let (system, consequence) = match stage {
+        "velocity" => ("the constraint Jacobian", "the velocities are not determined here (the positions are)"),
+        "acceleration" => ("the constraint Jacobian", "the accelerations are not determined here (the positions and velocities are)"),
+        "kinetics" => (
+            "the augmented system [M Φqᵀ; Φq 0]",
+            "the forces do not determine the accelerations and reactions here (the positions and velocities do not depend on them)",
+        ),
+        s if s.starts_with("impact") => ("the impact's augmented system", "the impulses are not determined (the positions are)"),
+        _ => ("the system", "no unique solution exists here"),
+    };
+    format!("{stage} stage: singular configuration at t = {} s: {system} has rank {rank} of the {needed} needed{detail}; {consequence}", secs(&t))
+}
+
 /// A configuration that the solvers cannot resolve.
 #[derive(Clone, Debug, PartialEq, Error, serde::Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum SolveError {
     /// Newton's method (and the damped least-squares fallback) did not bring Φ to zero.
-    #[error("the mechanism cannot be assembled at t = {} s: the constraint residual stays at {residual:.3e} after {iterations} iterations (worst: {worst})", crate::error::secs(.t))]
+    #[error("position stage: the mechanism cannot be assembled at t = {} s: the constraint residual stays at {residual:.3e} after {iterations} iterations (worst: {worst})", crate::error::secs(.t))]
     NoConvergence {
         /// Time.
         t: f64,
@@ -69,21 +89,23 @@ pub enum SolveError {
         /// The constraint with the largest residual.
         worst: String,
     },
-    /// Φq is singular where a unique answer is needed (a dead point, a toggle position).
-    #[error("singular configuration at t = {} s: the constraint Jacobian has rank {rank} of {needed} needed ({what}); velocities are not determined here", crate::error::secs(.t))]
+    /// Φq (or the augmented system) is singular where a unique answer is needed (a dead
+    /// point, a toggle position, contradicting constraints).
+    #[error("{}", singular_text(.what, *.t, *.rank, *.needed))]
     Singular {
         /// Time.
         t: f64,
-        /// Numerical rank of Φq.
+        /// Numerical rank of the system.
         rank: usize,
         /// The rank a unique solution needs.
         needed: usize,
-        /// Which solve hit it.
+        /// The stage that hit it (`velocity`, `acceleration`, `kinetics`, `impact`, `drag`),
+        /// optionally followed by `: ` and what was found.
         what: String,
     },
     /// A prescribed motion cannot be followed past an instant: the mechanism reaches a
     /// limit (dead-point) position there, or its links cannot reach.
-    #[error("the drivers cannot move the mechanism past t = {} s on the way to t = {} s: it reaches a limit position there (or its links cannot reach); {cause}", crate::error::secs(.reached), crate::error::secs(.t))]
+    #[error("position stage: the drivers cannot move the mechanism past t = {} s on the way to t = {} s: it reaches a limit position there (or its links cannot reach); {cause}", crate::error::secs(.reached), crate::error::secs(.t))]
     LimitReached {
         /// Requested time.
         t: f64,
@@ -93,7 +115,7 @@ pub enum SolveError {
         cause: String,
     },
     /// A constraint's equations are not differentiable at this pose.
-    #[error("constraint {constraint} is degenerate at t = {} s (coincident circle centres)", crate::error::secs(.t))]
+    #[error("position stage: the equations of constraint {constraint} are degenerate at t = {} s (coincident circle centres)", crate::error::secs(.t))]
     Degenerate {
         /// Time.
         t: f64,
@@ -117,7 +139,7 @@ pub enum SolveError {
         limit: f64,
     },
     /// The equations of motion are too stiff for the explicit integrator.
-    #[error("the motion is too stiff to integrate at t = {} s: the step size fell below {h_min:.1e} s (a very stiff spring, or forces that vary very fast)", crate::error::secs(.t))]
+    #[error("simulation step: the motion is too stiff to integrate at t = {} s: the step size fell below {h_min:.1e} s (a very stiff spring, or forces that vary very fast)", crate::error::secs(.t))]
     Stiff {
         /// Time.
         t: f64,
@@ -125,7 +147,7 @@ pub enum SolveError {
         h_min: f64,
     },
     /// The numbers grew beyond floating point (forces or rates too large for the mechanism).
-    #[error("the solution at t = {} s is not finite ({what}): the forces or prescribed rates are too large for this mechanism", crate::error::secs(.t))]
+    #[error("{what}: the solution at t = {} s is not finite: the forces or prescribed rates are too large for this mechanism", crate::error::secs(.t))]
     NotFinite {
         /// Time.
         t: f64,

@@ -503,6 +503,11 @@ pub struct Structure {
     pub redundant: usize,
     /// Names of the constraints found redundant, in scene order.
     pub redundant_constraints: Vec<String>,
+    /// Joints whose reactions the equations of motion do not determine (statically
+    /// indeterminate), in scene order: those with a row in a self-equilibrated set of
+    /// constraint forces (a vector λ ≠ 0 with Φqᵀ λ = 0), which exists exactly where there
+    /// are redundant rows. The kinetics then takes the minimum-norm multipliers.
+    pub indeterminate: Vec<String>,
     /// Drivers that fight the joints or each other (they cannot be satisfied together).
     pub overdriven: usize,
 }
@@ -563,6 +568,12 @@ pub fn structure(model: &Model, q: &[f64]) -> Result<Structure, SolveError> {
             r_prev = r;
         }
     }
+    let indeterminate = if n <= 300 && rank_all < rows.len() {
+        let owner: Vec<usize> = per_constraint.iter().enumerate().flat_map(|(ci, (_, range))| std::iter::repeat_n(ci, range.len())).collect();
+        indeterminate_constraints(&crate::linalg::dense(&rows, n), &owner).into_iter().map(|ci| model.constraints[ci].name.clone()).collect()
+    } else {
+        Vec::new()
+    };
     Ok(Structure {
         coordinates: n,
         joint_equations: joint_rows.len(),
@@ -572,6 +583,32 @@ pub fn structure(model: &Model, q: &[f64]) -> Result<Structure, SolveError> {
         dof: n - rank_all,
         redundant: joint_rows.len() - rank_j,
         redundant_constraints,
+        indeterminate,
         overdriven: driver_rows - (rank_all - rank_j),
     })
+}
+
+/// The constraints (indices, in order) with a row in the null space of Φqᵀ, `jac` being Φq
+/// and `owner[r]` the constraint of row r: the joints whose multipliers, and so reactions,
+/// are not unique.
+pub fn indeterminate_constraints(jac: &nalgebra::DMatrix<f64>, owner: &[usize]) -> Vec<usize> {
+    let null = crate::linalg::null_space(&jac.transpose());
+    let mut out: Vec<usize> = Vec::new();
+    for (r, ci) in owner.iter().enumerate() {
+        if null.ncols() > 0 && null.row(r).norm() > 1e-8 && !out.contains(ci) {
+            out.push(*ci);
+        }
+    }
+    out
+}
+
+/// The rows of Φq at pose `q` (t = 0) that depend on the rows before them (Gram–Schmidt in
+/// scene order, [`crate::linalg::independent_rows`]): what [`Model::redundant_rows`] holds.
+pub fn dependent_rows(model: &Model, q: &[f64]) -> Result<Vec<usize>, SolveError> {
+    let mut k = Kinematics::new(model, SolveOptions::default());
+    let rows = k.eval(q, &[], 0.0)?.to_vec();
+    let keep = crate::linalg::independent_rows(&crate::linalg::dense(&rows, q.len()));
+    // A row that is off (an open contact) is zero, not redundant.
+    let off = |r: &Row| r.ja.iter().chain(&r.jb).all(|g| *g == 0.0);
+    Ok((0..rows.len()).filter(|r| !keep.contains(r) && !off(&rows[*r])).collect())
 }

@@ -106,7 +106,7 @@ impl Scene {
         }
         let mut r = report::build(m, &self.structure, &s);
         r.warnings.clear();
-        r.kinetics = Some(report::kinetics(m, &s, sim.kinetics())?);
+        report::attach_kinetics(&mut r, report::kinetics(m, &s, sim.kinetics()));
         if stop_at.is_none() && sim.stopped && s.t < t {
             let by = sim.events.last().map(|e| e.name.clone()).unwrap_or_default();
             r.warnings.push(format!("the simulation stops at event `{by}` at t = {} s, before the requested t = {t} s; this is the state there", s.t));
@@ -123,19 +123,31 @@ impl Scene {
                 None => self.report(&s),
             };
         }
-        let s = self.solve(t)?;
+        let s = match self.solve(t) {
+            Ok(s) => s,
+            // A dynamic scene whose kinetics fail at t = 0: its kinematics still solve (with
+            // the smallest accelerations the joints allow), and the report says why the
+            // forces are missing.
+            Err(e) if self.is_dynamic() => {
+                Kinematics::new(&self.model, SolveOptions::default()).solve_at(self.model.q0.clone(), &self.model.qd0, 0.0).map_err(|_| e)?
+            }
+            Err(e) => return Err(e),
+        };
         self.report(&s)
     }
 
-    /// The report of a solved state of a driven scene, or of a dynamic scene at t = 0.
+    /// The report of a solved state of a driven scene, or of a dynamic scene at t = 0. The
+    /// kinematic part is always there; a kinetics stage that fails is a warning of the
+    /// report, not an error.
     pub fn report(&self, s: &State) -> Result<Report, SolveError> {
         let mut r = report::build(&self.model, &self.structure, s);
         if report::has_masses(&self.model) {
             let mut kin = dynamics::Kinetics::new(&self.model);
-            r.kinetics = Some(report::kinetics(&self.model, s, &mut kin)?);
-            if self.is_dynamic() {
+            let k = report::kinetics(&self.model, s, &mut kin);
+            if self.is_dynamic() && k.is_ok() {
                 r.warnings.clear();
             }
+            report::attach_kinetics(&mut r, k);
         }
         Ok(self.noted(r))
     }
@@ -416,10 +428,7 @@ impl Scene {
         let mut last = report::build(model, &self.structure, &state);
         last.dof = self.structure.dof;
         last.warnings = self.warnings.clone();
-        match report::kinetics(model, &state, sim.kinetics()) {
-            Ok(k) => last.kinetics = Some(k),
-            Err(e) => last.warnings.push(format!("kinetics at the final state: {e}")),
-        }
+        report::attach_kinetics(&mut last, report::kinetics(model, &state, sim.kinetics()));
         Ok(Simulation {
             bodies: model.moving_bodies().map(|(_, b)| b.name.clone()).collect(),
             energy: sim.energy(),

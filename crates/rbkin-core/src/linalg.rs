@@ -62,6 +62,58 @@ pub fn rank(j: &DMatrix<f64>) -> usize {
     sv.iter().filter(|s| **s > RANK_TOL * smax.max(1e-300)).count()
 }
 
+/// An orthonormal basis of the null space {x : A x = 0}, as columns (none where A has full
+/// column rank). From the SVD of A padded with zero rows to at least as many rows as
+/// columns, so that every right singular vector is there; a singular value at or below
+/// [`RANK_TOL`] times the largest counts as zero.
+pub fn null_space(a: &DMatrix<f64>) -> DMatrix<f64> {
+    let (r, c) = a.shape();
+    if c == 0 {
+        return DMatrix::zeros(0, 0);
+    }
+    let mut p = DMatrix::zeros(r.max(c), c);
+    p.view_mut((0, 0), (r, c)).copy_from(a);
+    let svd = p.svd(false, true);
+    let Some(vt) = svd.v_t else { return DMatrix::zeros(c, 0) };
+    let smax = svd.singular_values.iter().cloned().fold(0.0, f64::max);
+    let tol = RANK_TOL * smax.max(1e-300);
+    let null: Vec<usize> = (0..c).filter(|k| !(svd.singular_values[*k] > tol)).collect();
+    let mut n = DMatrix::zeros(c, null.len());
+    for (j, k) in null.iter().enumerate() {
+        n.set_column(j, &vt.row(*k).transpose());
+    }
+    n
+}
+
+/// The rows of A that are linearly independent of the rows before them, in order (a row
+/// basis that keeps the earliest rows): Gram–Schmidt, each residual orthogonalized twice,
+/// and a row whose residual is at most 1e-9 of its own norm counts as dependent (a zero
+/// row always does).
+pub fn independent_rows(a: &DMatrix<f64>) -> Vec<usize> {
+    let mut basis: Vec<DVector<f64>> = Vec::new();
+    let mut keep = Vec::new();
+    for k in 0..a.nrows() {
+        let row = a.row(k).transpose();
+        let norm = row.norm();
+        if !(norm > 0.0) {
+            continue;
+        }
+        let mut v = row;
+        for _ in 0..2 {
+            for b in &basis {
+                let d = b.dot(&v);
+                v.axpy(-d, b, 1.0);
+            }
+        }
+        let left = v.norm();
+        if left > 1e-9 * norm {
+            basis.push(v / left);
+            keep.push(k);
+        }
+    }
+    keep
+}
+
 fn pinv(j: DMatrix<f64>) -> Factored {
     let (m, n) = j.shape();
     if m == 0 {

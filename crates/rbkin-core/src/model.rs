@@ -139,6 +139,11 @@ pub struct Model {
     pub loads: Vec<crate::load::Load>,
     /// Output step of a simulation, s.
     pub sim_dt: f64,
+    /// Constraint rows (indices among all rows, drivers included) that depend on the rows
+    /// before them at the assembled pose: consistent redundant constraints. The kinetics
+    /// solves without them and takes minimum-norm multipliers ([`crate::dynamics`]). Set by
+    /// the loader; empty for a scene without redundant joints.
+    pub redundant_rows: Vec<usize>,
 }
 
 impl Model {

@@ -63,6 +63,10 @@ pub struct KineticsReport {
     /// Mass properties of every moving body, in scene order (the masses of this instant:
     /// a mass-change event of a simulation changes them).
     pub bodies: IndexMap<String, MassReport>,
+    /// Joints whose reactions are statically indeterminate at this instant (redundant
+    /// constraints: their multipliers are not unique), in scene order; their `reactions`
+    /// are the minimum-norm choice. Empty for a determinate system.
+    pub indeterminate: Vec<String>,
     /// Every force and couple applied to a moving body other than the joint reactions:
     /// the weight of each body with a mass, each load on each body it acts on (a spring
     /// or damper once per end, a torsion spring once per body) and each driver's effort on
@@ -718,8 +722,38 @@ pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -
         angular_momentum_g: hg,
         gravity: arr(model.gravity),
         bodies: mass,
+        indeterminate: sol.indeterminate.iter().map(|ci| model.constraints[*ci].name.clone()).collect(),
         loads,
     })
+}
+
+/// The report's note on statically indeterminate reactions (`joints`, a
+/// [`KineticsReport::indeterminate`]), or `None` when there are none.
+pub fn indeterminate_note(joints: &[String]) -> Option<String> {
+    (!joints.is_empty()).then(|| {
+        format!(
+            "the reactions of {} are statically indeterminate (redundant constraints): the motion, the driver efforts and the determinate reactions are unique; \
+             for these joints only the part of their reactions outside the self-equilibrated forces the redundancy allows is determined, and the values given are the minimum-norm multipliers",
+            joints.join(", ")
+        )
+    })
+}
+
+/// The report's note on a kinetics stage that failed while the kinematics solved.
+pub fn kinetics_failed_note(e: &crate::SolveError) -> String {
+    format!("the kinetics are not reported (positions, velocities and accelerations above are those of the kinematics): {e}")
+}
+
+/// Sets `r.kinetics` from a kinetics solve, with the note on indeterminate reactions, or
+/// notes its failure: the kinematic report stands either way.
+pub fn attach_kinetics(r: &mut Report, k: Result<KineticsReport, crate::SolveError>) {
+    match k {
+        Ok(k) => {
+            r.warnings.extend(indeterminate_note(&k.indeterminate));
+            r.kinetics = Some(k);
+        }
+        Err(e) => r.warnings.push(kinetics_failed_note(&e)),
+    }
 }
 
 /// Mass properties of body `id` (mass `m`, I_G `ig`) in the pose `frames`: I about each

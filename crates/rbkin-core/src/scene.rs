@@ -135,6 +135,9 @@ pub fn from_spec(spec: SceneSpec) -> Result<Scene, SceneError> {
         Ok(s) => s,
         Err(e) => return Err(SceneError::one("$.joints", e.to_string())),
     };
+    if structure.redundant > 0 {
+        model.redundant_rows = crate::kinematics::dependent_rows(&model, &model.q0).unwrap_or_default();
+    }
     if structure.overdriven > 0 {
         return Err(SceneError::one(
             "$.drivers",
@@ -1227,6 +1230,7 @@ impl Builder {
             events: self.events,
             loads: self.loads,
             sim_dt: spec.simulation.as_ref().and_then(|s| s.dt).unwrap_or(1.0 / 240.0),
+            redundant_rows: Vec::new(),
         }
     }
 }

@@ -206,6 +206,10 @@ fn midpoint_unsupported(model: &Model, mass: &[[f64; 3]], opts: &MidpointOptions
     if let Some(e) = model.events.first() {
         return Some(format!("event {}", e.name));
     }
+    if let Some(&row) = model.redundant_rows.first() {
+        let ci = dynamics::row_offsets(model).partition_point(|o| *o <= row).saturating_sub(1);
+        return Some(format!("redundant constraint {} (its Newton matrix is singular)", model.constraints[ci].name));
+    }
     model.constraints.iter().find_map(|c| match &c.kind {
         ConstraintKind::RollingLine(r) if r.friction.is_some() => Some(format!("rolling contact {} with friction", c.name)),
         ConstraintKind::RollingLine(r) if r.unilateral.is_some() => Some(format!("one-sided contact {}", c.name)),
@@ -1134,12 +1138,15 @@ impl<'m> Simulator<'m> {
         let u = lu.u();
         let dmin = (0..size).map(|k| u[(k, k)].abs()).fold(f64::INFINITY, f64::min);
         let x = if dmin > RANK_TOL * scale { lu.solve(&b) } else { None };
+        // Redundant joints: the velocities after the impact are still unique, the joints'
+        // impulses are the minimum-norm ones (as the kinetics' reactions).
+        let x = x.or_else(|| dynamics::solve_redundant(&a, &b, nq).ok().map(|r| r.x));
         let Some(x) = x else {
             return Err(SolveError::Singular {
                 t,
-                rank: 0,
+                rank: (0..size).filter(|k| u[(*k, *k)].abs() > RANK_TOL * scale).count(),
                 needed: size,
-                what: "impact (the joints leave the striking point no freedom, or a body is massless)".into(),
+                what: "impact: the joints leave the striking point no freedom, or a body is massless".into(),
             });
         };
         self.qd.copy_from_slice(x.rows(0, nq).as_slice());

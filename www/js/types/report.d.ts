@@ -584,6 +584,12 @@ export interface KineticsReport {
   energy: EnergyReport;
   /** Gravity, m/s² (world axes). */
   gravity: [number, number];
+  /**
+   * Joints whose reactions are statically indeterminate at this instant (redundant
+   * constraints: their multipliers are not unique), in scene order; their `reactions`
+   * are the minimum-norm choice. Empty for a determinate system.
+   */
+  indeterminate: string[];
   /** Linear momentum Σ m v_G, kg·m/s. */
   linear_momentum: [number, number];
   /**
@@ -1003,6 +1009,13 @@ export interface Structure {
   driver_equations: number;
   /** Grübler–Kutzbach count: coordinates − joint equations. */
   gruebler: number;
+  /**
+   * Joints whose reactions the equations of motion do not determine (statically
+   * indeterminate), in scene order: those with a row in a self-equilibrated set of
+   * constraint forces (a vector λ ≠ 0 with Φqᵀ λ = 0), which exists exactly where there
+   * are redundant rows. The kinetics then takes the minimum-norm multipliers.
+   */
+  indeterminate: string[];
   /** Joint equations (drivers excluded). */
   joint_equations: number;
   /** Mobility: coordinates − rank of the joint Jacobian. */
