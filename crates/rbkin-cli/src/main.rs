@@ -232,6 +232,17 @@ fn main() -> ExitCode {
                     st.dof,
                     if st.redundant > 0 { format!("; {} redundant ({})", st.redundant, st.redundant_constraints.join(", ")) } else { String::new() }
                 );
+                // What a redundancy means for the kinetics, before anything is solved.
+                if st.redundant > 0 {
+                    let joints = if st.indeterminate.is_empty() { "the redundant joints".to_string() } else { st.indeterminate.join(", ") };
+                    if rbkin_core::report::has_masses(&s.model) {
+                        out!(
+                            "  redundancy: the motion is determined, the kinetics solves without the redundant rows and reports minimum-norm reactions; the reactions of {joints} are statically indeterminate (only their parts outside the self-equilibrated forces are unique)"
+                        );
+                    } else {
+                        out!("  redundancy: consistent, so the motion is determined; with masses the reactions of {joints} would be statically indeterminate");
+                    }
+                }
                 // What the loader took, in SI, so a unit read otherwise than meant shows.
                 for c in &s.model.constraints {
                     if let rbkin_core::constraint::ConstraintKind::Driver(d) = &c.kind {

@@ -700,3 +700,93 @@ fn equilibrium_and_modes_refuse_bad_input_and_report_no_convergence() {
     assert!(stderr(&o).contains("no equilibrium 2"), "{}", stderr(&o));
     assert_eq!(code(&rbkin(&["modes", path_str(&f), "--at", "-1"])), 2);
 }
+
+// ------------------------------------------------------------------ redundant constraints
+
+/// A disk (3 kg, r = 0.1 m) pinned to the end of an arm (2 kg, 0.4 m) and rolling inside a
+/// fixed ring of radius 0.5 m: the contact's distance row repeats what the two pins fix.
+/// `driven`: the arm turns at 1 rad/s; otherwise it swings under gravity.
+fn disk_in_ring(driven: bool) -> Value {
+    let (l, th) = (0.4f64, 0.5f64);
+    let a = [l * th.cos(), l * th.sin()];
+    let mut v = json!({
+        "format": "rbkin-scene", "version": 1, "gravity": [0, -9.81],
+        "ground": { "points": { "O": [0, 0] } },
+        "bodies": [
+            { "name": "arm", "position": [a[0] / 2.0, a[1] / 2.0], "points": { "O": [0, 0], "A": a }, "mass": 2, "inertia": 2.0 * l * l / 12.0 },
+            { "name": "disk", "position": a, "points": { "A": a }, "mass": 3, "inertia": 0.015 }
+        ],
+        "joints": [
+            { "type": "pin", "name": "O", "a": "arm.O", "b": "ground.O" },
+            { "type": "pin", "name": "A", "a": "disk.A", "b": "arm.A" },
+            { "type": "rolling", "name": "contact", "wheel": { "center": "disk.A", "radius": 0.1 }, "circle": { "center": "ground.O", "radius": 0.5 }, "inside": true }
+        ]
+    });
+    if driven {
+        v["drivers"] = json!([{ "name": "motor", "target": { "type": "angle", "body": "arm" }, "law": { "type": "rate", "rate": 1 } }]);
+    }
+    v
+}
+
+/// `check` says in advance what the redundancy means for the kinetics; `analyze` then
+/// solves (exit 0) with minimum-norm reactions and the same warning; a run simulates.
+#[test]
+fn check_explains_a_redundancy_and_analyze_and_simulate_solve_it() {
+    let f = scene_file("redundant-ring", &disk_in_ring(true));
+    let o = rbkin(&["check", path_str(&f)]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("1 redundant (contact)"), "{text}");
+    assert!(text.contains("minimum-norm reactions") && text.contains("the reactions of O, A, contact are statically indeterminate"), "{text}");
+    for t in ["0", "0.7"] {
+        let o = rbkin(&["analyze", path_str(&f), "--t", t, "--json"]);
+        no_panic(&o);
+        assert_eq!(code(&o), 0, "t = {t}: {}", stderr(&o));
+        let v = json_out(&o);
+        assert_eq!(v["kinetics"]["indeterminate"], json!(["O", "A", "contact"]));
+        assert_eq!(v["structure"]["indeterminate"], json!(["O", "A", "contact"]));
+        assert!(v["warnings"].as_array().expect("warnings").iter().any(|w| w.as_str().unwrap_or("").contains("statically indeterminate")), "{}", v["warnings"]);
+    }
+    let o = rbkin(&["analyze", path_str(&f), "--t", "0.7"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(stdout(&o).contains("note: the reactions of O, A, contact are statically indeterminate"), "{}", stdout(&o));
+    let f = scene_file("redundant-ring-free", &disk_in_ring(false));
+    let o = rbkin(&["simulate", path_str(&f), "--until", "0.2", "--json"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v = json_out(&o);
+    assert!(v["max_violation"].as_f64().expect("violation") < 1e-10, "{}", v["max_violation"]);
+    assert!(v["energy"]["residual"].as_f64().expect("residual").abs() < 1e-9, "{}", v["energy"]);
+    // The midpoint method cannot run it, and says why.
+    let o = rbkin(&["simulate", path_str(&f), "--until", "0.2", "--method", "midpoint"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 3);
+    assert!(stderr(&o).contains("redundant constraint contact"), "{}", stderr(&o));
+}
+
+/// A massless bar left free beside a pendulum: the kinetics stage fails (the bar's motion is
+/// not determined by any force), but the kinematic report is produced (exit 0) and the note
+/// names the stage.
+#[test]
+fn a_kinetics_failure_is_a_note_of_the_report_not_an_error() {
+    let v = json!({
+        "format": "rbkin-scene", "version": 1,
+        "ground": { "points": { "O": [0, 0], "Q": [1, 0] } },
+        "bodies": [
+            { "name": "bar", "points": { "O": [0, 0], "P": [0.5, 0] } },
+            { "name": "bob", "position": [1, -0.5], "points": { "Q": [1, 0] }, "mass": 1, "inertia": 0.02 }
+        ],
+        "joints": [{ "type": "pin", "name": "O", "a": "bar.O", "b": "ground.O" }, { "type": "pin", "name": "Q", "a": "bob.Q", "b": "ground.Q" }]
+    });
+    let f = scene_file("kinetics-fails", &v);
+    let o = rbkin(&["analyze", path_str(&f), "--json"]);
+    no_panic(&o);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let r = json_out(&o);
+    assert!(r["kinetics"].is_null(), "{}", r["kinetics"]);
+    assert!(r["bodies"]["bob"]["position"].is_array());
+    let notes = r["warnings"].to_string();
+    assert!(notes.contains("the kinetics are not reported") && notes.contains("kinetics stage: singular configuration"), "{notes}");
+    assert!(!notes.contains("velocities are not determined"), "{notes}");
+}

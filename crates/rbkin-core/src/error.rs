@@ -65,7 +65,7 @@ fn singular_text(what: &str, t: f64, rank: usize, needed: usize) -> String {
         "acceleration" => ("the constraint Jacobian", "the accelerations are not determined here (the positions and velocities are)"),
         "kinetics" => (
             "the augmented system [M Φqᵀ; Φq 0]",
-            "the forces do not determine the accelerations and reactions here (the positions and velocities do not depend on them)",
+            "the forces do not determine the accelerations and reactions here (the positions and velocities of this instant are known)",
         ),
         s if s.starts_with("impact") => ("the impact's augmented system", "the impulses are not determined (the positions are)"),
         _ => ("the system", "no unique solution exists here"),
