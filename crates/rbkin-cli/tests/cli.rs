@@ -790,3 +790,34 @@ fn a_kinetics_failure_is_a_note_of_the_report_not_an_error() {
     assert!(notes.contains("the kinetics are not reported") && notes.contains("kinetics stage: singular configuration"), "{notes}");
     assert!(!notes.contains("velocities are not determined"), "{notes}");
 }
+
+/// A bar pinned at one end whose centre is given a translation of 2 m/s: `check` and
+/// `simulate` warn with the values before and after (the angular momentum about the pin
+/// is kept: ω = 3v/(2L) = 2.5 rad/s); under `"initial_velocity": "strict"` the scene is
+/// refused at the velocity's path.
+#[test]
+fn inconsistent_initial_velocities_are_projected_with_a_warning_or_refused_when_strict() {
+    let mut v = json!({
+        "format": "rbkin-scene", "version": 1, "gravity": [0, 0],
+        "ground": { "points": { "O": [0, 0] } },
+        "bodies": [{ "name": "bar", "position": [0.6, 0], "points": { "O": [0, 0], "P": [1.2, 0] },
+                     "mass": 2, "inertia": 0.24, "velocity": [0, 2] }],
+        "joints": [{ "type": "pin", "name": "O", "a": "bar.O", "b": "ground.O" }]
+    });
+    let f = scene_file("initial-velocity", &v);
+    let says = "the stated initial velocities of `bar` do not fit the joints";
+    for args in [&["check"][..], &["simulate", "--until", "0.1"][..]] {
+        let mut a = args.to_vec();
+        a.insert(1, path_str(&f));
+        let o = rbkin(&a);
+        no_panic(&o);
+        assert_eq!(code(&o), 0, "{args:?}: {}", stderr(&o));
+        assert!(stdout(&o).contains(says) && stdout(&o).contains("ω 0 → 2.5 rad/s"), "{args:?}: {}", stdout(&o));
+    }
+    v["initial_velocity"] = json!("strict");
+    let f = scene_file("initial-velocity-strict", &v);
+    let o = rbkin(&["check", path_str(&f)]);
+    no_panic(&o);
+    assert_eq!(code(&o), 2, "{}", stdout(&o));
+    assert!(stderr(&o).contains("$.bodies[0].velocity: `initial_velocity` is strict"), "{}", stderr(&o));
+}

@@ -631,6 +631,86 @@ impl<'m> Kinetics<'m> {
         Ok(Some(res))
     }
 
+    /// Makes q̇ satisfy Φq q̇ = −Φt at (q, t) as an ideal impulse of the joints would: the
+    /// impulsive projection in the metric of M,
+    ///
+    /// ```text
+    /// q̇⁺ = q̇ − M⁻¹ Φqᵀ (Φq M⁻¹ Φqᵀ)⁺ (Φq q̇ + Φt),
+    /// ```
+    ///
+    /// the consistent velocity nearest q̇ in kinetic energy (Kelvin's theorem), so the
+    /// momenta the constraints do not resist are kept: a bar pinned at one end and given a
+    /// translation keeps its angular momentum about the pin. It is computed as the
+    /// minimum-norm solution in the coordinates M^½ q̇ ([`Factored`], which takes redundant
+    /// rows). Where a coordinate has no mass (a massless link, a body without inertia),
+    /// the kinetic energy of the correction is minimised over the massive coordinates and
+    /// the massless ones take the smallest (least-squares) correction that the joints
+    /// allow: the minimum-norm solution of [M Φqᵀ; Φq 0] [Δq̇; μ] = [0; −Φt − Φq q̇], whose
+    /// solutions differ only in the massless coordinates and in μ. Rows switched off (an
+    /// open or sliding contact) do not act.
+    ///
+    /// [`Factored`]: crate::linalg::Factored
+    pub fn project_velocities(&mut self, q: &[f64], qd: &mut [f64], t: f64) -> Result<(), SolveError> {
+        let n = q.len();
+        let rows = self.kin.eval(q, &[], t)?.to_vec();
+        let rhs: Vec<f64> = rows.iter().map(|r| -r.phi_t - row_dot(r, qd)).collect();
+        let entries: Vec<f64> = self.mass.iter().flatten().cloned().collect();
+        if entries.iter().all(|m| *m > 0.0) {
+            let root: Vec<f64> = entries.iter().map(|m| m.sqrt()).collect();
+            let scaled: Vec<Row> = rows
+                .iter()
+                .map(|r| {
+                    let mut r = *r;
+                    for (body, g) in [(r.a, &mut r.ja), (r.b, &mut r.jb)] {
+                        if let Some(c) = body.col() {
+                            for d in 0..3 {
+                                g[d] /= root[c + d];
+                            }
+                        }
+                    }
+                    r
+                })
+                .collect();
+            let y = crate::linalg::Factored::new(&scaled, n).solve(&rhs);
+            for k in 0..n {
+                qd[k] += y[k] / root[k];
+            }
+        } else {
+            let m = rows.len();
+            // Masses scaled to O(1) (the metric's scale does not change the answer).
+            let top = entries.iter().cloned().fold(0.0, f64::max).max(1e-300);
+            let mut a = DMatrix::zeros(n + m, n + m);
+            let mut b = DVector::zeros(n + m);
+            for (k, e) in entries.iter().enumerate() {
+                a[(k, k)] = e / top;
+            }
+            for (x, row) in rows.iter().enumerate() {
+                for (body, g) in [(row.a, row.ja), (row.b, row.jb)] {
+                    if let Some(c) = body.col() {
+                        for d in 0..3 {
+                            a[(n + x, c + d)] += g[d];
+                            a[(c + d, n + x)] += g[d];
+                        }
+                    }
+                }
+                b[n + x] = rhs[x];
+            }
+            let svd = a.svd(true, true);
+            let smax = svd.singular_values.iter().cloned().fold(0.0, f64::max);
+            let x = svd.solve(&b, RANK_TOL * smax.max(1e-300)).map_err(|_| SolveError::NotFinite { t, what: "velocity".into() })?;
+            for k in 0..n {
+                qd[k] += x[k];
+            }
+        }
+        let vres = rows.iter().map(|r| (row_dot(r, qd) + r.phi_t).abs()).fold(0.0, f64::max);
+        let vscale = qd.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        if !(vres <= 1e-8 * vscale) {
+            let rank = crate::linalg::rank(&crate::linalg::dense(&rows, n));
+            return Err(SolveError::Singular { t, rank, needed: rows.len().min(n), what: "velocity".into() });
+        }
+        Ok(())
+    }
+
     /// Solves and settles each frictional contact's regime: a rolling contact that needs
     /// more than μs N slides; a sliding one whose slip has stopped rolls again if it can.
     pub fn solve_settled(&mut self, q: &[f64], qd: &[f64], t: f64) -> Result<Solution, SolveError> {

@@ -124,7 +124,7 @@ pub fn from_spec(spec: SceneSpec) -> Result<Scene, SceneError> {
     if let Err(e) = kin.assemble(&mut q, 0.0) {
         return Err(SceneError::one("$.joints", format!("the mechanism cannot be assembled as drawn: {e}")));
     }
-    let warnings = assembly_changes(&model, &drawn_rows, &q);
+    let mut warnings = assembly_changes(&model, &drawn_rows, &q);
     if spec.assembly == crate::spec::Assembly::Strict && !warnings.is_empty() {
         return Err(SceneError {
             problems: warnings.iter().map(|w| Problem { path: "$.joints".into(), message: format!("`assembly` is strict: {w}") }).collect(),
@@ -147,7 +147,79 @@ pub fn from_spec(spec: SceneSpec) -> Result<Scene, SceneError> {
             ),
         ));
     }
+    if structure.dof > 0 && crate::report::has_masses(&model) {
+        let changes = initial_velocity_changes(&spec, &model);
+        if spec.initial_velocity == crate::spec::InitialVelocity::Strict && !changes.is_empty() {
+            return Err(SceneError {
+                problems: changes.into_iter().map(|(path, w)| Problem { path, message: format!("`initial_velocity` is strict: {w}") }).collect(),
+            });
+        }
+        warnings.extend(changes.into_iter().map(|c| c.1));
+    }
     Ok(Scene { spec, model, structure, warnings })
+}
+
+/// A velocity for messages: six decimals, trailing zeros trimmed; scientific when that
+/// would show nothing.
+fn short(v: f64) -> String {
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    match s {
+        "0" | "-0" if v != 0.0 => format!("{v:.3e}"),
+        "-0" => "0".into(),
+        _ => s.to_string(),
+    }
+}
+
+/// The bodies with stated initial velocities that a simulation changes to fit the joints
+/// ([`crate::simulate::initial_velocities`]: the impulsive projection in the metric of the
+/// masses): per body, the JSON path of what it states and the account, in words, with the
+/// values before and after (SI). A body counts as changed when |Δv| + |Δω| ℓ exceeds 1e-9
+/// of the largest speed of the motion (|v| or |ω| ℓ, ℓ the mechanism's size) and 1e-12 m/s.
+/// Nothing where the velocities cannot be made consistent: the simulation reports that.
+fn initial_velocity_changes(spec: &SceneSpec, model: &Model) -> Vec<(String, String)> {
+    let mut kin = crate::dynamics::Kinetics::new(model);
+    let Ok(qd) = crate::simulate::initial_velocities(&mut kin, &model.q0) else { return Vec::new() };
+    let nb = model.bodies.len();
+    let frames: Vec<Frame> = (0..nb).map(|k| Frame::of(BodyId(k), &model.q0, &[], &[])).collect();
+    let (lo, hi) = model.extent(&frames);
+    let size = (hi - lo).norm();
+    let size = if size.is_finite() && size > 0.0 { size } else { 1.0 };
+    let speed = |v: &[f64]| v.chunks(3).map(|c| c[0].hypot(c[1]).max(c[2].abs() * size)).fold(0.0, f64::max);
+    let tol = 1e-9 * speed(&model.qd0).max(speed(&qd)) + 1e-12;
+    let mut out = Vec::new();
+    for (i, b) in spec.bodies.iter().enumerate() {
+        if b.velocity.is_none() && b.omega.is_none() {
+            continue;
+        }
+        let (before, after) = (&model.qd0[3 * i..3 * i + 3], &qd[3 * i..3 * i + 3]);
+        let dv = (after[0] - before[0]).hypot(after[1] - before[1]);
+        let dw = (after[2] - before[2]).abs();
+        if !(dv + dw * size > tol) {
+            continue;
+        }
+        let path = if b.velocity.is_some() && dv > tol {
+            format!("$.bodies[{i}].velocity")
+        } else if b.omega.is_some() && dw * size > tol {
+            format!("$.bodies[{i}].omega")
+        } else {
+            format!("$.bodies[{i}]")
+        };
+        out.push((
+            path,
+            format!(
+                "the stated initial velocities of `{}` do not fit the joints: projected as an ideal impulse of the joints would change them (the momenta the joints do not resist are kept), v ({}, {}) → ({}, {}) m/s, ω {} → {} rad/s",
+                b.name,
+                short(before[0]),
+                short(before[1]),
+                short(after[0]),
+                short(after[1]),
+                short(before[2]),
+                short(after[2])
+            ),
+        ));
+    }
+    out
 }
 
 /// What assembling changed of the drawn pose, in words: each joint whose equations did not
@@ -225,7 +297,7 @@ fn parse_spec(v: &Value, problems: &mut Vec<Problem>) -> Option<SceneSpec> {
         problems.push(Problem { path: "$".into(), message: "a scene is a JSON object".into() });
         return None;
     };
-    const KNOWN: [&str; 15] = [
+    const KNOWN: [&str; 16] = [
         "format",
         "version",
         "title",
@@ -241,6 +313,7 @@ fn parse_spec(v: &Value, problems: &mut Vec<Problem>) -> Option<SceneSpec> {
         "simulation",
         "duration",
         "assembly",
+        "initial_velocity",
     ];
     for k in obj.keys() {
         if !KNOWN.contains(&k.as_str()) {
@@ -274,6 +347,8 @@ fn parse_spec(v: &Value, problems: &mut Vec<Problem>) -> Option<SceneSpec> {
     let events = parse_list::<EventSpec>(get("events"), "$.events", limits::EVENTS, problems);
     let simulation = get("simulation").map(|v| part::<SimulationSpec>(v, "$.simulation", problems));
     let assembly = get("assembly").map(|v| part::<crate::spec::Assembly>(v, "$.assembly", problems)).unwrap_or(Some(Default::default()));
+    let initial_velocity =
+        get("initial_velocity").map(|v| part::<crate::spec::InitialVelocity>(v, "$.initial_velocity", problems)).unwrap_or(Some(Default::default()));
     Some(SceneSpec {
         format: FORMAT.into(),
         version: VERSION,
@@ -290,6 +365,7 @@ fn parse_spec(v: &Value, problems: &mut Vec<Problem>) -> Option<SceneSpec> {
         simulation: simulation.flatten(),
         duration: duration.flatten(),
         assembly: assembly?,
+        initial_velocity: initial_velocity?,
     })
 }
 

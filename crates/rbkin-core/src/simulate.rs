@@ -329,19 +329,7 @@ impl<'m> Simulator<'m> {
         let mut kin = Kinetics::new(model);
         let mut q = model.q0.clone();
         kin.kinematics().assemble(&mut q, 0.0)?;
-        // A frictional contact the stated velocities make slip starts sliding, so the
-        // velocity projection below keeps its slip.
-        let f0 = kin.frames(&q, &model.qd0);
-        for (ci, c) in model.constraints.iter().enumerate() {
-            if let ConstraintKind::RollingLine(r) = &c.kind {
-                let slip = slip_velocity(r, &f0).1;
-                if r.friction.is_some() && slip.abs() > 1e-9 * (1.0 + f0[r.wheel.body.0].v.norm()) {
-                    kin.set_regime(ci, Regime::Sliding { sigma: -slip.signum() }, &q, 0.0)?;
-                }
-            }
-        }
-        let mut qd = model.qd0.clone();
-        kin.kinematics().velocity(&q, &mut qd, 0.0)?;
+        let qd = initial_velocities(&mut kin, &q)?;
         let mut entries = Vec::new();
         let mut names = Vec::new();
         for (k, l) in model.loads.iter().enumerate() {
@@ -1235,6 +1223,27 @@ impl<'m> Simulator<'m> {
         };
         Ok((impulses, record))
     }
+}
+
+/// The velocities a run starts with at the assembled pose `q` (t = 0): the scene's stated
+/// ones made consistent with the joints and drivers as an ideal impulse would make them
+/// ([`Kinetics::project_velocities`], in the metric of M). A frictional contact the stated
+/// velocities make slip starts sliding (its regime is set in `kin`), so the projection
+/// keeps its slip.
+pub fn initial_velocities(kin: &mut Kinetics, q: &[f64]) -> Result<Vec<f64>, SolveError> {
+    let model = kin.model();
+    let f0 = kin.frames(q, &model.qd0);
+    for (ci, c) in model.constraints.iter().enumerate() {
+        if let ConstraintKind::RollingLine(r) = &c.kind {
+            let slip = slip_velocity(r, &f0).1;
+            if r.friction.is_some() && slip.abs() > 1e-9 * (1.0 + f0[r.wheel.body.0].v.norm()) {
+                kin.set_regime(ci, Regime::Sliding { sigma: -slip.signum() }, q, 0.0)?;
+            }
+        }
+    }
+    let mut qd = model.qd0.clone();
+    kin.project_velocities(q, &mut qd, 0.0)?;
+    Ok(qd)
 }
 
 /// A whole run: samples every `every` seconds until `until` or a stop event.

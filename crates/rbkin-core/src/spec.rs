@@ -66,6 +66,24 @@ pub struct SceneSpec {
     /// every joint that did not hold as drawn; `strict` makes that an error.
     #[serde(default, skip_serializing_if = "is_default")]
     pub assembly: Assembly,
+    /// What to do when the bodies' stated initial velocities (`velocity`, `omega`) do not
+    /// fit the joints and drivers of a scene that is simulated: `project` (the default)
+    /// changes them as an ideal impulse of the joints would (the projection in the metric
+    /// of the masses, which keeps the momenta the joints do not resist) and warns with each
+    /// changed body's values before and after; `strict` makes that an error.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub initial_velocity: InitialVelocity,
+}
+
+/// How the loader treats stated initial velocities that the joints do not allow.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum InitialVelocity {
+    /// Project them as an ideal impulse would and warn.
+    #[default]
+    Project,
+    /// Refuse stated velocities that need changing.
+    Strict,
 }
 
 /// How the loader treats a drawn pose the joints do not satisfy.
