@@ -268,11 +268,7 @@ impl<'m> Kinetics<'m> {
         // a consistent redundancy or says what is singular.
         let (qdd, lambda, indeterminate) = match sparse {
             Some((qdd, lambda)) => (qdd, lambda, Vec::new()),
-            None => {
-                let tol = 1e3 * self.kin.newton_tolerance(q);
-                let assembled = rows.iter().all(|r| r.phi.abs() <= tol);
-                self.solve_dense(&rows, &applied, &f, t, assembled)?
-            }
+            None => self.solve_dense(q, &rows, &applied, &f, t)?,
         };
         if !qdd.iter().chain(&lambda).chain(&applied).all(|x| x.is_finite()) {
             return Err(SolveError::NotFinite { t, what: "kinetics".into() });
@@ -297,9 +293,10 @@ impl<'m> Kinetics<'m> {
     }
 
     #[allow(clippy::type_complexity)]
-    /// The augmented system, dense; `assembled`: the pose satisfies Φ = 0 (to 1000 Newton
-    /// tolerances), so redundant rows can be checked for consistency.
-    fn solve_dense(&self, rows: &[Row], applied: &[f64], f: &[Frame], t: f64, assembled: bool) -> Result<(Vec<f64>, Vec<f64>, Vec<usize>), SolveError> {
+    /// The augmented system, dense, at pose `q` (whose rows are `rows`). Redundant rows are
+    /// checked for consistency where `q` is assembled (Φ = 0 to 1000 Newton tolerances).
+    #[allow(clippy::too_many_arguments)]
+    fn solve_dense(&self, q: &[f64], rows: &[Row], applied: &[f64], f: &[Frame], t: f64) -> Result<(Vec<f64>, Vec<f64>, Vec<usize>), SolveError> {
         let n = applied.len();
         let m = rows.len();
         let active: Vec<bool> = (0..m).map(|r| !self.kin.is_row_off(r)).collect();
@@ -331,50 +328,61 @@ impl<'m> Kinetics<'m> {
         }
         let act: Vec<usize> = (0..m).filter(|r| active[*r]).collect();
         let size = n + act.len();
-        let mut a = DMatrix::zeros(size, size);
-        let mut b = DVector::zeros(size);
-        for (k, mm) in self.mass.iter().enumerate() {
-            for d in 0..3 {
-                a[(3 * k + d, 3 * k + d)] = mm[d];
-            }
-        }
-        b.rows_mut(0, n).copy_from_slice(applied);
         let mut pos_of_row = vec![usize::MAX; m];
         for (x, r) in act.iter().enumerate() {
             pos_of_row[*r] = n + x;
-            let row = &rows[*r];
-            for (body, g) in [(row.a, row.ja), (row.b, row.jb)] {
-                if let Some(c) = body.col() {
-                    for d in 0..3 {
-                        a[(n + x, c + d)] += g[d];
-                        a[(c + d, n + x)] += g[d];
-                    }
+        }
+        let build = || {
+            let mut a = DMatrix::zeros(size, size);
+            let mut b = DVector::zeros(size);
+            for (k, mm) in self.mass.iter().enumerate() {
+                for d in 0..3 {
+                    a[(3 * k + d, 3 * k + d)] = mm[d];
                 }
             }
-            b[n + x] = row.gamma;
-        }
-        for (row, g) in &friction_cols {
-            let col = pos_of_row[*row];
-            for (k, v) in g {
-                a[(*k, col)] += v;
+            b.rows_mut(0, n).copy_from_slice(applied);
+            for (x, r) in act.iter().enumerate() {
+                let row = &rows[*r];
+                for (body, g) in [(row.a, row.ja), (row.b, row.jb)] {
+                    if let Some(c) = body.col() {
+                        for d in 0..3 {
+                            a[(n + x, c + d)] += g[d];
+                            a[(c + d, n + x)] += g[d];
+                        }
+                    }
+                }
+                b[n + x] = row.gamma;
             }
-        }
-        let scale = a.amax().max(1e-300);
+            for (row, g) in &friction_cols {
+                let col = pos_of_row[*row];
+                for (k, v) in g {
+                    a[(*k, col)] += v;
+                }
+            }
+            (a, b)
+        };
         // A model with redundant rows never solves the full system: off the constraint
         // manifold (a Runge–Kutta stage) its rows are independent by a hair, and the full
         // system's answer would enforce contradicting acceleration equations.
         let (sol, rank) = if self.redundant {
             (None, size)
         } else {
-            let lu = a.clone().lu();
+            let (a, b) = build();
+            let scale = a.amax().max(1e-300);
+            let lu = a.lu();
             let u = lu.u();
             let dmin = (0..size).map(|k| u[(k, k)].abs()).fold(f64::INFINITY, f64::min);
             let rank = (0..size).filter(|k| u[(*k, *k)].abs() > RANK_TOL * scale).count();
             (if size > 0 && dmin > RANK_TOL * scale { lu.solve(&b) } else { None }, rank)
         };
+        let reduced = || {
+            let (a, b) = build();
+            let tol = 1e3 * self.kin.newton_tolerance(q);
+            self.solve_without_redundant(&a, &b, &act, rows.iter().all(|r| r.phi.abs() <= tol))
+        };
         let (x, indeterminate_rows) = match sol {
             Some(x) => (x, Vec::new()),
-            None => match self.solve_without_redundant(&a, &b, &act, assembled) {
+            None => match reduced() {
                 Ok(r) => (r.x, r.indeterminate),
                 Err(Redundancy::None) => return Err(SolveError::Singular { t, rank, needed: size, what: "kinetics".into() }),
                 Err(Redundancy::Inconsistent(k)) => {
