@@ -25,16 +25,21 @@
 //! rolling inside a ring, whose distance row repeats what the pins fix; a parallelogram with
 //! a third parallel crank), the augmented matrix is singular although the motion is
 //! determined: q̈ is unique, and λ is unique only up to the null space of Φqᵀ, the
-//! self-equilibrated sets of constraint forces. [`solve_redundant`] then solves the
-//! augmented system on a row basis of Φq (the earliest independent rows), checks that the
-//! dropped rows hold (a consistent redundancy; otherwise the constraints contradict each
-//! other and it is an error), and takes the multipliers of minimum Euclidean norm among all
+//! self-equilibrated sets of constraint forces. The loader finds the rows that depend on
+//! earlier ones at the assembled pose ([`Model::redundant_rows`]); every solve of such a
+//! model ([`solve_on_basis`]) drops them (the full system is never factored: off the
+//! constraint manifold, at a Runge–Kutta stage, the rows are independent by a hair and
+//! their acceleration equations contradict each other by as much), checks at an assembled
+//! pose that the dropped rows hold (a consistent redundancy; otherwise the constraints
+//! contradict each other and it is an error), and takes the multipliers of minimum Euclidean norm among all
 //! those with Φqᵀ λ = Q − M q̈ (the particular solution minus its projection on that null
 //! space). The rows in the null space belong to the joints whose reactions are statically
 //! indeterminate ([`Solution::indeterminate`]); their reported reactions are that
 //! minimum-norm choice, and only their self-stress-free part is determined by the
 //! mechanics. A sliding contact whose normal force is among them has an indeterminate
-//! friction force too, and is refused.
+//! friction force too, and is refused. A system found singular where the model has no
+//! redundant rows (a redundancy at another pose, an impact) tries [`solve_redundant`],
+//! which finds the row basis there.
 //!
 //! # Sizes
 //! [`Kinetics::solve`] (reports, reactions) solves small systems densely (LU). Above
@@ -292,10 +297,9 @@ impl<'m> Kinetics<'m> {
         Ok(Solution { qdd, lambda, rows, applied, load_power, load_impulse_rate, constraint_power, indeterminate })
     }
 
-    #[allow(clippy::type_complexity)]
     /// The augmented system, dense, at pose `q` (whose rows are `rows`). Redundant rows are
     /// checked for consistency where `q` is assembled (Φ = 0 to 1000 Newton tolerances).
-    #[allow(clippy::too_many_arguments)]
+    #[allow(clippy::type_complexity)]
     fn solve_dense(&self, q: &[f64], rows: &[Row], applied: &[f64], f: &[Frame], t: f64) -> Result<(Vec<f64>, Vec<f64>, Vec<usize>), SolveError> {
         let n = applied.len();
         let m = rows.len();
@@ -364,9 +368,7 @@ impl<'m> Kinetics<'m> {
         // A model with redundant rows never solves the full system: off the constraint
         // manifold (a Runge–Kutta stage) its rows are independent by a hair, and the full
         // system's answer would enforce contradicting acceleration equations.
-        let (sol, rank) = if self.redundant {
-            (None, size)
-        } else {
+        let full = || {
             let (a, b) = build();
             let scale = a.amax().max(1e-300);
             let lu = a.lu();
@@ -375,6 +377,14 @@ impl<'m> Kinetics<'m> {
             let rank = (0..size).filter(|k| u[(*k, *k)].abs() > RANK_TOL * scale).count();
             (if size > 0 && dmin > RANK_TOL * scale { lu.solve(&b) } else { None }, rank)
         };
+        let (sol, rank) = if self.redundant {
+            (None, None)
+        } else {
+            let (x, r) = full();
+            (x, Some(r))
+        };
+        // The rank for a message (of the full system, which a redundant model does not solve).
+        let rank = || rank.unwrap_or_else(|| full().1);
         let reduced = || {
             let (a, b) = build();
             let tol = 1e3 * self.kin.newton_tolerance(q);
@@ -384,13 +394,13 @@ impl<'m> Kinetics<'m> {
             Some(x) => (x, Vec::new()),
             None => match reduced() {
                 Ok(r) => (r.x, r.indeterminate),
-                Err(Redundancy::None) => return Err(SolveError::Singular { t, rank, needed: size, what: "kinetics".into() }),
+                Err(Redundancy::None) => return Err(SolveError::Singular { t, rank: rank(), needed: size, what: "kinetics".into() }),
                 Err(Redundancy::Inconsistent(k)) => {
                     return Err(SolveError::Singular {
                         t,
-                        rank,
+                        rank: rank(),
                         needed: size,
-                        what: format!("kinetics: the redundant constraint {} asks for an acceleration the others do not allow", self.owner(act[k])),
+                        what: format!("kinetics: the row of {} depends on the others here and asks for an acceleration they do not allow (contradicting redundant constraints, or a dead point)", self.owner(act[k])),
                     });
                 }
             },
@@ -411,7 +421,7 @@ impl<'m> Kinetics<'m> {
         if let Some(&ci) = indeterminate.iter().find(|ci| friction_cols.iter().any(|(row, _)| *row == self.offsets[**ci])) {
             return Err(SolveError::Singular {
                 t,
-                rank,
+                rank: rank(),
                 needed: size,
                 what: format!("kinetics: the normal force of the sliding contact {} is statically indeterminate (redundant constraints), so its friction is not determined", self.model.constraints[ci].name),
             });
