@@ -206,6 +206,10 @@ fn midpoint_unsupported(model: &Model, mass: &[[f64; 3]], opts: &MidpointOptions
     if let Some(e) = model.events.first() {
         return Some(format!("event {}", e.name));
     }
+    if let Some(&row) = model.redundant_rows.first() {
+        let ci = dynamics::row_offsets(model).partition_point(|o| *o <= row).saturating_sub(1);
+        return Some(format!("redundant constraint {} (its Newton matrix is singular)", model.constraints[ci].name));
+    }
     model.constraints.iter().find_map(|c| match &c.kind {
         ConstraintKind::RollingLine(r) if r.friction.is_some() => Some(format!("rolling contact {} with friction", c.name)),
         ConstraintKind::RollingLine(r) if r.unilateral.is_some() => Some(format!("one-sided contact {}", c.name)),
@@ -325,19 +329,7 @@ impl<'m> Simulator<'m> {
         let mut kin = Kinetics::new(model);
         let mut q = model.q0.clone();
         kin.kinematics().assemble(&mut q, 0.0)?;
-        // A frictional contact the stated velocities make slip starts sliding, so the
-        // velocity projection below keeps its slip.
-        let f0 = kin.frames(&q, &model.qd0);
-        for (ci, c) in model.constraints.iter().enumerate() {
-            if let ConstraintKind::RollingLine(r) = &c.kind {
-                let slip = slip_velocity(r, &f0).1;
-                if r.friction.is_some() && slip.abs() > 1e-9 * (1.0 + f0[r.wheel.body.0].v.norm()) {
-                    kin.set_regime(ci, Regime::Sliding { sigma: -slip.signum() }, &q, 0.0)?;
-                }
-            }
-        }
-        let mut qd = model.qd0.clone();
-        kin.kinematics().velocity(&q, &mut qd, 0.0)?;
+        let qd = initial_velocities(&mut kin, &q)?;
         let mut entries = Vec::new();
         let mut names = Vec::new();
         for (k, l) in model.loads.iter().enumerate() {
@@ -1134,12 +1126,15 @@ impl<'m> Simulator<'m> {
         let u = lu.u();
         let dmin = (0..size).map(|k| u[(k, k)].abs()).fold(f64::INFINITY, f64::min);
         let x = if dmin > RANK_TOL * scale { lu.solve(&b) } else { None };
+        // Redundant joints: the velocities after the impact are still unique, the joints'
+        // impulses are the minimum-norm ones (as the kinetics' reactions).
+        let x = x.or_else(|| dynamics::solve_redundant(&a, &b, nq).ok().map(|r| r.x));
         let Some(x) = x else {
             return Err(SolveError::Singular {
                 t,
-                rank: 0,
+                rank: (0..size).filter(|k| u[(*k, *k)].abs() > RANK_TOL * scale).count(),
                 needed: size,
-                what: "impact (the joints leave the striking point no freedom, or a body is massless)".into(),
+                what: "impact: the joints leave the striking point no freedom, or a body is massless".into(),
             });
         };
         self.qd.copy_from_slice(x.rows(0, nq).as_slice());
@@ -1228,6 +1223,27 @@ impl<'m> Simulator<'m> {
         };
         Ok((impulses, record))
     }
+}
+
+/// The velocities a run starts with at the assembled pose `q` (t = 0): the scene's stated
+/// ones made consistent with the joints and drivers as an ideal impulse would make them
+/// ([`Kinetics::project_velocities`], in the metric of M). A frictional contact the stated
+/// velocities make slip starts sliding (its regime is set in `kin`), so the projection
+/// keeps its slip.
+pub fn initial_velocities(kin: &mut Kinetics, q: &[f64]) -> Result<Vec<f64>, SolveError> {
+    let model = kin.model();
+    let f0 = kin.frames(q, &model.qd0);
+    for (ci, c) in model.constraints.iter().enumerate() {
+        if let ConstraintKind::RollingLine(r) = &c.kind {
+            let slip = slip_velocity(r, &f0).1;
+            if r.friction.is_some() && slip.abs() > 1e-9 * (1.0 + f0[r.wheel.body.0].v.norm()) {
+                kin.set_regime(ci, Regime::Sliding { sigma: -slip.signum() }, q, 0.0)?;
+            }
+        }
+    }
+    let mut qd = model.qd0.clone();
+    kin.project_velocities(q, &mut qd, 0.0)?;
+    Ok(qd)
 }
 
 /// A whole run: samples every `every` seconds until `until` or a stop event.
