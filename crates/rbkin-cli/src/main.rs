@@ -260,6 +260,14 @@ fn main() -> ExitCode {
                         out!("  driver `{}`: {}", c.name, d.law.describe(unit));
                     }
                 }
+                for l in &s.model.loads {
+                    out!("  load `{}`: {}", l.name, l.describe());
+                }
+                for (_, b) in s.model.moving_bodies() {
+                    if let Some(m) = b.mass.filter(|m| m.mass > 0.0) {
+                        out!("  body `{}`: mass {} kg, I_G {} kg·m²", b.name, m.mass, m.inertia);
+                    }
+                }
                 let g = s.model.gravity;
                 if g.norm() > 0.0 && rbkin_core::report::has_masses(&s.model) {
                     out!("  gravity: ({}, {}) m/s²", g.x, g.y);

@@ -794,3 +794,22 @@ fn inconsistent_initial_velocities_are_projected_with_a_warning_or_refused_when_
     assert_eq!(code(&o), 2, "{}", stdout(&o));
     assert!(stderr(&o).contains("$.bodies[0].velocity: `initial_velocity` is strict"), "{}", stderr(&o));
 }
+
+#[test]
+fn check_echoes_loads_and_masses_in_si() {
+    // A scene in centimetres: a 2 N/cm spring of free length 10 cm is 200 N/m and 0.1 m.
+    let v = json!({
+        "format": "rbkin-scene", "version": 1, "units": { "length": "cm" },
+        "ground": { "points": { "O": [0, 0], "S": [0, 30] } },
+        "bodies": [{ "name": "bob", "position": [0, 0], "points": { "O": [0, 0] }, "mass": 2, "inertia": 100 }],
+        "joints": [],
+        "loads": [{ "type": "spring", "name": "k", "a": "ground.S", "b": "bob.O", "stiffness": 2, "free_length": 10 }]
+    });
+    let f = scene_file("bob-cm", &v);
+    let o = rbkin(&["check", path_str(&f)]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("load `k`: spring 200 N/m, free length 0.1 m"), "{text}");
+    // I_G = 100 kg·cm² = 0.01 kg·m².
+    assert!(text.contains("body `bob`: mass 2 kg, I_G 0.01 kg·m²"), "{text}");
+}

@@ -99,6 +99,21 @@ pub struct Load {
 }
 
 impl Load {
+    /// The load in words with its SI values, as the loader took them (`rbkin check`).
+    pub fn describe(&self) -> String {
+        let time = |s: &Option<MotionLaw>| if s.is_some() { ", times its time factor" } else { "" };
+        match &self.kind {
+            LoadKind::Force { vector, body_fixed, scale, .. } => {
+                format!("force ({}, {}) N{}{}", vector.x, vector.y, if *body_fixed { " in the body's axes" } else { "" }, time(scale))
+            }
+            LoadKind::Couple { moment, scale, .. } => format!("couple {moment} N·m{}", time(scale)),
+            LoadKind::Spring { k, l0, .. } => format!("spring {k} N/m, free length {l0} m"),
+            LoadKind::TorsionSpring { k, theta0, .. } => format!("torsion spring {k} N·m/rad, free angle {theta0} rad"),
+            LoadKind::Damper { c, .. } => format!("damper {c} N·s/m"),
+            LoadKind::RotaryDamper { c, .. } => format!("rotary damper {c} N·m·s/rad"),
+        }
+    }
+
     /// True for loads with a potential energy (springs); their work is counted as −ΔV.
     pub fn is_conservative(&self) -> bool {
         matches!(self.kind, LoadKind::Spring { .. } | LoadKind::TorsionSpring { .. })
