@@ -272,10 +272,18 @@ export function centrodes(box, widget, c) {
     if (!r) return;
     const name = pick.value, s = c.series.bodies[name], body = r.bodies[name];
     svg.replaceChildren();
-    // world points to fit: the fixed centrode and the mechanism's points over the cycle
+    // The view: the mechanism's points over the cycle, and the centrodes where they come
+    // within twice its size of it (a centrode runs off to infinity where the body
+    // translates for an instant; it is cut there).
     const fixed = s.centre;
-    const pts = /** @type {number[][]} */ (fixed.filter((p) => p));
-    for (const p of Object.values(c.series.points)) p.x.forEach((x, i) => pts.push([x, p.y[i]]));
+    /** @type {number[][]} */
+    const mech = [];
+    for (const p of Object.values(c.series.points)) p.x.forEach((x, i) => mech.push([x, p.y[i]]));
+    const mx = mech.map((p) => p[0]), my = mech.map((p) => p[1]);
+    const box = [Math.min(...mx), Math.max(...mx), Math.min(...my), Math.max(...my)];
+    const size = Math.max(box[1] - box[0], box[3] - box[2], 1e-9);
+    const near = (/** @type {number[] | null} */ p) => !!p && p[0] > box[0] - 2 * size && p[0] < box[1] + 2 * size && p[1] > box[2] - 2 * size && p[1] < box[3] + 2 * size;
+    const pts = [...mech, .../** @type {number[][]} */ (fixed.filter(near))];
     const xs = pts.map((p) => p[0]), ys = pts.map((p) => p[1]);
     const [x0, x1, y0, y1] = [Math.min(...xs), Math.max(...xs), Math.min(...ys), Math.max(...ys)];
     const k = Math.min((W - 2 * pad) / Math.max(x1 - x0, 1e-9), (H - 2 * pad) / Math.max(y1 - y0, 1e-9));
@@ -285,7 +293,7 @@ export function centrodes(box, widget, c) {
     const runs = (list, cls) => {
       let run = [];
       for (const p of [...list, null]) {
-        if (p && Math.abs(p[0]) < 1e3 && Math.abs(p[1]) < 1e3) run.push(X(p));
+        if (p && near(p)) run.push(X(p));
         else { if (run.length > 1) sv("polyline", { points: run.join(" "), class: cls }, svg); run = []; }
       }
     };

@@ -102,6 +102,8 @@ function drawPolygon(svg, d) {
   sv("circle", { cx: ox, cy: oy, r: 3.5, class: "poly-pole" }, svg);
   sv("text", { x: ox - 6, y: oy - 6, class: "poly-name", "text-anchor": "end" }, svg, d.pole);
   for (const im of d.images) {
+    // a point at rest (a ground pivot) has its image at the pole: the pole's label says it
+    if (Math.hypot(im.at[0], im.at[1]) <= 1e-9 * span) continue;
     const [x, y] = X(im.at);
     sv("circle", { cx: x, cy: y, r: 2.5, class: "poly-image" }, svg);
     sv("text", { x: x + 5, y: y - 5, class: "poly-name" }, svg, im.label);
@@ -152,7 +154,7 @@ export function polygons(container, widget, opts = {}) {
       const mid = [A.acceleration[0] + x.acceleration_normal[0], A.acceleration[1] + x.acceleration_normal[1]];
       return {
         label: `a_${x.to} = a_${x.from} + (a_${x.to}/${x.from})_n + (a_${x.to}/${x.from})_t (${x.body}): ${f3(Math.hypot(...B.acceleration))} m/s²`,
-        parts: [{ from: A.acceleration, to: mid, label: "n", cls: "reln" }, { from: mid, to: B.acceleration, label: "t", cls: "relt" }],
+        parts: [{ from: A.acceleration, to: mid, label: `(${x.to}/${x.from})n`, cls: "reln" }, { from: mid, to: B.acceleration, label: `(${x.to}/${x.from})t`, cls: "relt" }],
       };
     });
     const n = Math.min(upto, pairs.length);
