@@ -137,13 +137,14 @@ test("chapter 8: the slider-crank's cycle plot follows and scrubs the figure", a
   const now = Number(await page.locator(".cycle-panel .kin-plot-canvas").first().getAttribute("aria-valuenow"));
   await t.near(now, 90, 0.5, "the cursor's input after setTime(π/8 s), degrees");
   await page.screenshot({ path: "/tmp/rbkin-shots/ch8-cycle-1280.png", fullPage: false });
-  // The polygons of the same figure: a pole and one image per place (O, A, B), the relative
-  // vectors of each pair of a body's points, and Step builds them one at a time.
+  // The polygons of the same figure: a pole and one image per moving place (A, B; the pivot O
+  // is at rest, its image is the pole), the relative vectors of each pair of a body's points,
+  // and Step builds them one at a time.
   const poly = page.locator(".poly-panel").first();
   await poly.locator("summary").click();
   await page.waitForSelector(".poly-panel svg line", { timeout: 30000 });
   const images = await poly.locator("svg").first().locator("circle.poly-image").count();
-  await t.check(images === 3, `velocity polygon: ${images} images (O, A, B)`);
+  await t.check(images === 2, `velocity polygon: ${images} images (A, B; O at the pole)`);
   const rel = await poly.locator("svg").first().locator("line.poly-rel").count();
   await t.check(rel >= 2, `velocity polygon: ${rel} relative vectors`);
   await poly.getByRole("button", { name: "Step" }).click();

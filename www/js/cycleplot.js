@@ -14,6 +14,7 @@
 import uPlot from "../vendor/uplot/uPlot.esm.js";
 import { cycle } from "./rbkin.js";
 import { fmt, download } from "./kinetics.js";
+import { NS as SVGNS, sv } from "./polygons.js";
 
 /** @typedef {import("./types/report").Cycle} Cycle */
 /** @typedef {import("./rbkin.js").RbkinWidget} RbkinWidget */
@@ -230,15 +231,6 @@ export async function cyclePlot(container, widget, sceneText) {
   return { plot, cycle: c };
 }
 
-const SVGNS = "http://www.w3.org/2000/svg";
-/** @param {string} tag @param {Record<string, string | number>} attrs @param {Element} parent @param {string | null} [text] */
-function sv(tag, attrs, parent, text = null) {
-  const e = document.createElementNS(SVGNS, tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, String(v));
-  if (text != null) e.textContent = text;
-  parent.appendChild(e);
-  return e;
-}
 
 /**
  * The fixed and moving centrodes of a body over the cycle (the cycle's series), with the

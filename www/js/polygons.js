@@ -14,10 +14,11 @@
 /** @typedef {import("./types/report").Report} Report */
 /** @typedef {import("./rbkin.js").RbkinWidget} RbkinWidget */
 
-const NS = "http://www.w3.org/2000/svg";
+export const NS = "http://www.w3.org/2000/svg";
 
-/** @param {string} tag @param {Record<string, string | number>} attrs @param {Element} parent @param {string | null} [text] */
-function sv(tag, attrs, parent, text = null) {
+/** An SVG element with attributes (and text), appended to `parent`.
+ * @param {string} tag @param {Record<string, string | number>} attrs @param {Element} parent @param {string | null} [text] */
+export function sv(tag, attrs, parent, text = null) {
   const e = document.createElementNS(NS, tag);
   for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, String(v));
   if (text != null) e.textContent = text;
