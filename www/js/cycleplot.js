@@ -14,26 +14,12 @@
 import uPlot from "../vendor/uplot/uPlot.esm.js";
 import { cycle } from "./rbkin.js";
 import { fmt, download } from "./kinetics.js";
-import { NS as SVGNS, sv } from "./polygons.js";
+import { NS as SVGNS, el, sv } from "./polygons.js";
 
 /** @typedef {import("./types/report").Cycle} Cycle */
 /** @typedef {import("./rbkin.js").RbkinWidget} RbkinWidget */
 
 const DEG = 180 / Math.PI;
-
-/**
- * @param {string} tag
- * @param {Record<string, string>} [attrs]
- * @param {Element | null} [parent]
- * @param {string | null} [text]
- */
-function el(tag, attrs = {}, parent = null, text = null) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  if (text != null) e.textContent = text;
-  if (parent) parent.appendChild(e);
-  return e;
-}
 
 /** @param {Element} node @param {string} name @param {string} fallback */
 function cssVar(node, name, fallback) {

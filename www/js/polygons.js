@@ -26,8 +26,9 @@ export function sv(tag, attrs, parent, text = null) {
   return e;
 }
 
-/** @param {string} tag @param {Record<string, string>} [attrs] @param {Element | null} [parent] @param {string | null} [text] */
-function el(tag, attrs = {}, parent = null, text = null) {
+/** An HTML element with attributes (and text), appended to `parent`.
+ * @param {string} tag @param {Record<string, string>} [attrs] @param {Element | null} [parent] @param {string | null} [text] */
+export function el(tag, attrs = {}, parent = null, text = null) {
   const e = document.createElement(tag);
   for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
   if (text != null) e.textContent = text;

@@ -2,6 +2,7 @@
 //! user runs them: answers against closed forms, output formats, exit codes (0 success,
 //! 2 bad input, 3 no root, 130 interrupted).
 
+use rbkin_fixtures::double_pulley;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -206,28 +207,6 @@ fn sweep_of_a_dynamic_scene_reads_at_a_time() {
         let w = row["quantities"][0].as_f64().expect("number");
         assert!((w - want).abs() < 1e-8 * want.abs(), "pulley mass {mass}: ω {w} vs {want}");
     }
-}
-
-fn double_pulley() -> Value {
-    json!({
-        "format": "rbkin-scene", "version": 1,
-        "gravity": [0, -G],
-        "ground": { "points": { "C": [0, 0] }, "lines": {
-            "left": { "through": [-0.12, 0], "direction": [0, 1] },
-            "right": { "through": [0.18, 0], "direction": [0, 1] } } },
-        "bodies": [
-            { "name": "pulley", "position": [0, 0], "points": { "C": [0, 0] }, "mass": 6, "gyration": 0.135 },
-            { "name": "A", "position": [-0.12, -0.5], "points": { "P": [-0.12, -0.5] }, "mass": 2.4 },
-            { "name": "B", "position": [0.18, -0.5], "points": { "P": [0.18, -0.5] }, "mass": 2.4 }
-        ],
-        "joints": [
-            { "type": "pin", "name": "axle", "a": "pulley.C", "b": "ground.C" },
-            { "type": "cord", "name": "cord A", "drum": { "center": "pulley.C", "radius": 0.12 }, "end": "A.P", "direction": [0, -1] },
-            { "type": "cord", "name": "cord B", "drum": { "center": "pulley.C", "radius": 0.18 }, "end": "B.P", "direction": [0, -1] },
-            { "type": "slider", "name": "guide A", "point": "A.P", "line": "ground.left" },
-            { "type": "slider", "name": "guide B", "point": "B.P", "line": "ground.right" }
-        ]
-    })
 }
 
 #[test]

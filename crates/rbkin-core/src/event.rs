@@ -199,14 +199,6 @@ pub fn scan<E>(
     Ok(out)
 }
 
-/// The first root of `g` in (t0, t1] in either direction, scanning with `steps` equal
-/// intervals and refining a sign change to `tol` seconds.
-pub fn find<E>(g: impl FnMut(f64) -> Result<f64, E>, t0: f64, t1: f64, steps: usize, tol: f64) -> Result<Option<f64>, E> {
-    let h = (t1 - t0) / steps.max(1) as f64;
-    let s = scan(g, |_| h, t0, t1, Crossing::Any, tol, |_, _| true)?;
-    Ok(s.crossings.first().map(|c| c.0))
-}
-
 /// Illinois (modified regula falsi) on a bracket [a, b] with g(a)·g(b) < 0.
 fn refine<E>(g: &mut impl FnMut(f64) -> Result<f64, E>, mut a: f64, mut ga: f64, mut b: f64, mut gb: f64, tol: f64) -> Result<f64, E> {
     let mut side = 0i8;

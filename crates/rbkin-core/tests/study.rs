@@ -2,6 +2,7 @@
 //! by hand from Newton–Euler and the slider-crank's geometry, on scenes written here.
 
 use rbkin_core::study::{Instant, Study, StudyError};
+use rbkin_fixtures::double_pulley;
 use serde_json::{json, Value};
 use std::f64::consts::PI;
 
@@ -156,30 +157,6 @@ fn sweep_of_the_release_angle_matches_the_closed_form_in_every_row() {
 
 // ---------------------------------------------------------------------------------------
 // A double pulley with two hanging blocks (simulated).
-
-/// A pulley of mass m (radius of gyration 0.135 m) on a fixed axle; 2.4 kg blocks hang from
-/// cords on its 0.12 m drum (left) and 0.18 m drum (right), kept vertical by guides.
-fn double_pulley() -> Value {
-    json!({
-        "format": "rbkin-scene", "version": 1,
-        "gravity": [0, -G],
-        "ground": { "points": { "C": [0, 0] }, "lines": {
-            "left": { "through": [-0.12, 0], "direction": [0, 1] },
-            "right": { "through": [0.18, 0], "direction": [0, 1] } } },
-        "bodies": [
-            { "name": "pulley", "position": [0, 0], "points": { "C": [0, 0] }, "mass": 6, "gyration": 0.135 },
-            { "name": "A", "position": [-0.12, -0.5], "points": { "P": [-0.12, -0.5] }, "mass": 2.4 },
-            { "name": "B", "position": [0.18, -0.5], "points": { "P": [0.18, -0.5] }, "mass": 2.4 }
-        ],
-        "joints": [
-            { "type": "pin", "name": "axle", "a": "pulley.C", "b": "ground.C" },
-            { "type": "cord", "name": "cord A", "drum": { "center": "pulley.C", "radius": 0.12 }, "end": "A.P", "direction": [0, -1] },
-            { "type": "cord", "name": "cord B", "drum": { "center": "pulley.C", "radius": 0.18 }, "end": "B.P", "direction": [0, -1] },
-            { "type": "slider", "name": "guide A", "point": "A.P", "line": "ground.left" },
-            { "type": "slider", "name": "guide B", "point": "B.P", "line": "ground.right" }
-        ]
-    })
-}
 
 /// Moments about the axle, the blocks' inertia carried by the cords (a = α r):
 /// (I + m r_A² + m r_B²) α = m g (r_B − r_A), clockwise, constant; ω(t) = −α t from rest.

@@ -151,3 +151,27 @@ pub fn chain(c: &Chain) -> Value {
         "ground": { "points": { "O": [0, 0], "A": [0.3, -0.4] } },
         "bodies": bodies, "joints": joints, "loads": loads, "drivers": drivers })
 }
+
+/// A pulley of mass m (radius of gyration 0.135 m) on a fixed axle; 2.4 kg blocks hang from
+/// cords on its 0.12 m drum (left) and 0.18 m drum (right), kept vertical by guides.
+pub fn double_pulley() -> Value {
+    json!({
+        "format": "rbkin-scene", "version": 1,
+        "gravity": [0, -9.81],
+        "ground": { "points": { "C": [0, 0] }, "lines": {
+            "left": { "through": [-0.12, 0], "direction": [0, 1] },
+            "right": { "through": [0.18, 0], "direction": [0, 1] } } },
+        "bodies": [
+            { "name": "pulley", "position": [0, 0], "points": { "C": [0, 0] }, "mass": 6, "gyration": 0.135 },
+            { "name": "A", "position": [-0.12, -0.5], "points": { "P": [-0.12, -0.5] }, "mass": 2.4 },
+            { "name": "B", "position": [0.18, -0.5], "points": { "P": [0.18, -0.5] }, "mass": 2.4 }
+        ],
+        "joints": [
+            { "type": "pin", "name": "axle", "a": "pulley.C", "b": "ground.C" },
+            { "type": "cord", "name": "cord A", "drum": { "center": "pulley.C", "radius": 0.12 }, "end": "A.P", "direction": [0, -1] },
+            { "type": "cord", "name": "cord B", "drum": { "center": "pulley.C", "radius": 0.18 }, "end": "B.P", "direction": [0, -1] },
+            { "type": "slider", "name": "guide A", "point": "A.P", "line": "ground.left" },
+            { "type": "slider", "name": "guide B", "point": "B.P", "line": "ground.right" }
+        ]
+    })
+}
