@@ -31,6 +31,21 @@ fn both_methods(model: &rbkin_core::Model, until: f64) -> (Simulator<'_>, Simula
     (mid, dp)
 }
 
+/// A pendulum released from rest: its first step has no free motion to take the step's
+/// energy defect, which must be carried to the next step rather than left in the run. Found
+/// by the property test below in CI (the defect left at rest made the drift 2.3e-13 of the
+/// scale over 2 s at 1/240 s steps; carried, 4e-15).
+#[test]
+fn a_pendulum_released_from_rest_keeps_its_energy_to_rounding() {
+    let (lens, angles) = ([0.4738417737449656], [-2.0763783015362427]);
+    let scene = load(chain(&lens, &angles, None, true));
+    let mut sim = Simulator::new(&scene.model, midpoint(1.0 / 240.0)).expect("starts");
+    let scale = chain_energy_scale(&lens, None);
+    let (worst, _) = worst_drift_and_defect(&mut sim, 0.05, 40);
+    assert!(worst <= 2e-14 * scale, "energy drift {worst} (scale {scale})");
+    assert!(sim.energy().residual.abs() <= 2e-14 * scale, "ledger residual {}", sim.energy().residual);
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(16))]
 

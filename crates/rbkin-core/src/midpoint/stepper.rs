@@ -132,6 +132,12 @@ pub(crate) struct Midpoint {
     /// Energy booked to each driver row where the free motion cannot take the step's energy
     /// defect (see `end_velocities`).
     defect_booked: Vec<f64>,
+    /// Energy defect left unbalanced by accepted steps that had neither free motion nor a
+    /// driver to take it (a mechanism at rest), J: the next step with free motion gives it
+    /// back, so the run's energy error stays at rounding. `carry_next` is the attempt's
+    /// value, committed when the step is accepted.
+    carry: f64,
+    carry_next: f64,
     eps_v: Vec<f64>,
     mu_t: Vec<f64>,
     vfree: Vec<f64>,
@@ -403,6 +409,8 @@ impl Midpoint {
             v1: vec![0.0; n],
             mu_v: vec![0.0; m],
             defect_booked: vec![0.0; m],
+            carry: 0.0,
+            carry_next: 0.0,
             eps_v: vec![0.0; m],
             mu_t: vec![0.0; m],
             vfree: vec![0.0; n],
@@ -468,6 +476,7 @@ impl Midpoint {
     /// Forgets everything tied to the current state (after an outside change of it).
     pub fn reset(&mut self) {
         self.instant_known = false;
+        self.carry = 0.0;
         self.last_h = 0.0;
         self.curv_age = CURVATURE_REUSE;
         self.rows0_ok = false;
@@ -928,8 +937,10 @@ impl Midpoint {
     ///
     /// When the scaling would change T(v_d) by more than `MAX_RESCALE` of it (too little
     /// free motion: a mechanism its drivers move entirely), the drivers take that energy
-    /// instead, booked in proportion to their rates. Without drivers, false, to split the
-    /// step, if it is also above the step's energy tolerance ([`Midpoint::energy_tol`]).
+    /// instead, booked in proportion to their rates. Without drivers (a mechanism at rest)
+    /// the energy is carried to the next step that has free motion to take it, and the
+    /// step is refused (false, to split it) when its own share is above the step's energy
+    /// tolerance ([`Midpoint::energy_tol`]).
     fn end_velocities(&mut self, h: f64, q0: &[f64], v0: &[f64], e_newton: f64) -> bool {
         for ((v, d), a) in self.v1.iter_mut().zip(&self.dq).zip(v0) {
             *v = 2.0 * d / h - a;
@@ -954,6 +965,10 @@ impl Midpoint {
             give += 0.5 * self.mu_v.iter().zip(&self.eps_v).map(|(m, e)| m * e).sum::<f64>();
             rates = self.rows1.iter().map(|r| r.phi_t.abs()).sum();
         }
+        // With the defect earlier steps at rest could not give away.
+        let own = give;
+        give += self.carry;
+        self.carry_next = 0.0;
         if give == 0.0 {
             return true;
         }
@@ -985,7 +1000,8 @@ impl Midpoint {
             }
             return true;
         }
-        give.abs() <= self.energy_tol(h, q0, v0)
+        self.carry_next = give;
+        own.abs() <= self.energy_tol(h, q0, v0)
     }
 
     /// Moves the state to the converged iterate and records the step.
@@ -998,6 +1014,7 @@ impl Midpoint {
         }
         self.last_lam.copy_from_slice(&self.lam);
         self.last_h = h;
+        self.carry = self.carry_next;
         let mut r = 0;
         for (ci, c) in model.constraints.iter().enumerate() {
             self.ledger.constraint_work[ci] = 0.0;
