@@ -114,6 +114,14 @@ pub enum SolveError {
         /// The solver's own account.
         cause: String,
     },
+    /// An impact's complementarity problem has no solution.
+    #[error("impact stage: at t = {} s: {what}", crate::error::secs(.t))]
+    Impact {
+        /// Time.
+        t: f64,
+        /// What was found.
+        what: String,
+    },
     /// A constraint's equations are not differentiable at this pose.
     #[error("position stage: the equations of constraint {constraint} are degenerate at t = {} s (coincident circle centres)", crate::error::secs(.t))]
     Degenerate {

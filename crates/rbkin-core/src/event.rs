@@ -133,6 +133,8 @@ pub enum Action {
         restitution: f64,
         /// The struck body (the ground for a fixed surface).
         surface: BodyId,
+        /// Friction during the impulse.
+        friction: crate::impact::ImpactFriction,
     },
 }
 

@@ -29,6 +29,7 @@ pub mod error;
 pub mod event;
 pub mod exercise;
 pub mod ic;
+pub mod impact;
 mod json;
 pub mod kinematics;
 pub mod linalg;

@@ -1135,7 +1135,14 @@ impl Builder {
                     };
                     actions.push(Action::SetMass { body: id, mass: m, inertia: i });
                 }
-                ActionSpec::Impact { point, normal, restitution, surface } => {
+                ActionSpec::Impact { point, normal, restitution, surface, friction } => {
+                    let friction = match friction {
+                        None => Some(crate::impact::ImpactFriction::None),
+                        Some(ImpactFrictionSpec::Rough(_)) => Some(crate::impact::ImpactFriction::Rough),
+                        Some(ImpactFrictionSpec::Coulomb(f)) => self
+                            .friction(&format!("{ap}.friction"), f)
+                            .map(|f| crate::impact::ImpactFriction::Coulomb { mu_static: f.mu_static, mu_kinetic: f.mu_kinetic }),
+                    };
                     let p = self.point(&format!("{ap}.point"), point);
                     let surface = self.any_body(&format!("{ap}.surface"), surface);
                     let n = self.direction(&format!("{ap}.normal"), *normal);
@@ -1146,7 +1153,13 @@ impl Builder {
                             self.err(format!("{ap}.surface"), "a body cannot strike itself");
                             continue;
                         }
-                        actions.push(Action::Impact { point: p, normal: n, restitution: e, surface });
+                        actions.push(Action::Impact {
+                            point: p,
+                            normal: n,
+                            restitution: e,
+                            surface,
+                            friction: friction.unwrap_or(crate::impact::ImpactFriction::None),
+                        });
                     }
                 }
             }

@@ -30,12 +30,11 @@ use crate::constraint::ConstraintKind;
 use crate::dynamics::{self, slip_velocity, Kinetics, Regime};
 use crate::error::SolveError;
 use crate::event::Action;
-use crate::linalg::RANK_TOL;
-use crate::math::{perp, Vec2};
+use crate::impact::{self, Contact, ContactState, ImpactFriction};
+use crate::math::Vec2;
 use crate::midpoint::{Midpoint, MidpointCounts, MidpointOptions};
 use crate::model::{BodyId, Frame, Model};
 use crate::spec::Crossing;
-use nalgebra::{DMatrix, DVector};
 use schemars::JsonSchema;
 use serde::Serialize;
 
@@ -144,6 +143,47 @@ pub struct ImpactRecord {
     pub external_impulse: [f64; 2],
     /// Its angular impulse about O (couples of the joints included), N·m·s.
     pub external_angular_impulse: f64,
+    /// How restitution was applied ([`crate::impact`]): `poisson` (the restitution impulse
+    /// of each compressed contact is e times its compression impulse), `poisson without
+    /// friction` (friction during restitution would have made the impact gain energy),
+    /// `none` (plastic, or even that would have gained).
+    #[schemars(extend("enum" = ["poisson", "poisson without friction", "none"]))]
+    pub restitution_law: &'static str,
+    /// Every contact that took part: the striking point first (`"impact"` for a scene's
+    /// impact event, else the contact's name), then each closed one-sided contact.
+    pub contacts: Vec<ContactImpulse>,
+}
+
+/// What one contact did in an impact.
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct ContactImpulse {
+    /// `"impact"` (a scene event's striking point) or the contact's name.
+    pub contact: String,
+    /// `open` (it took no impulse and separates), `stick` (no slip after), `slide`.
+    #[schemars(extend("enum" = ["open", "stick", "slide"]))]
+    pub state: &'static str,
+    /// Normal impulse on the striking/wheel side, N·s (≥ 0: contacts only push).
+    pub normal_impulse: f64,
+    /// Tangential (friction) impulse along the contact's tangent, N·s.
+    pub tangential_impulse: f64,
+    /// Normal velocity after (≥ 0: separating), m/s.
+    pub normal_velocity_after: f64,
+    /// Slip velocity along the tangent after, m/s.
+    pub slip_after: f64,
+}
+
+/// The point that strikes in an impact: a scene event's point, or a one-sided contact
+/// (`contact`) closing.
+#[derive(Clone, Copy, Debug)]
+struct Strike {
+    body: BodyId,
+    local: Vec2,
+    n: Vec2,
+    u: Vec2,
+    e: f64,
+    surface: BodyId,
+    friction: ImpactFriction,
+    contact: Option<usize>,
 }
 
 /// The impulse of each joint on its first body (and of the strike, `"impact"`), N·s.
@@ -285,6 +325,9 @@ pub struct Simulator<'m> {
     /// After a bounce, the next substep is kept within the rebound's rise (half its flight),
     /// so a landing cannot hide inside the substep during which the slot is not watched.
     h_cap: Option<f64>,
+    /// Open contacts an impact closed, with the instant: their own crossing, located at
+    /// that instant, must not then open them again.
+    closed_by_impact: Vec<(usize, f64)>,
     /// Work counts since the start (for benchmarks and profiles).
     pub stats: SimStats,
     /// False when the model has no event function that can cross (no scene event, no
@@ -378,6 +421,7 @@ impl<'m> Simulator<'m> {
             },
             firing: None,
             h_cap: None,
+            closed_by_impact: Vec::new(),
             stats: SimStats::default(),
             watch: !model.events.is_empty()
                 || model.constraints.iter().any(|c| match &c.kind {
@@ -915,6 +959,8 @@ impl<'m> Simulator<'m> {
     /// Runs event k's actions (scene events), or switches a contact's regime.
     fn fire(&mut self, k: usize) -> Result<(), SolveError> {
         let model = self.model();
+        let now = self.t;
+        self.closed_by_impact.retain(|&(_, t)| t == now);
         let e_before = self.mechanical_energy();
         let w_before = self.omegas();
         let mut record = EventRecord {
@@ -942,15 +988,24 @@ impl<'m> Simulator<'m> {
                         self.kin.mass[body.0 - 1] = [*mass, *mass, *inertia];
                         record.actions.push(format!("mass of {} set to {mass} kg", model.body(*body).name));
                     }
-                    Action::Impact { point, normal, restitution, surface } => {
-                        let at = (point.body, point.local, *normal, *surface);
+                    Action::Impact { point, normal, restitution, surface, friction } => {
+                        let at = Strike {
+                            body: point.body,
+                            local: point.local,
+                            n: *normal,
+                            u: Vec2::new(normal.y, -normal.x),
+                            e: *restitution,
+                            surface: *surface,
+                            friction: *friction,
+                            contact: None,
+                        };
                         let name = model
                             .body(point.body)
                             .points
                             .iter()
                             .find(|p| p.local == point.local)
                             .map(|p| format!("{}.{}", model.body(point.body).name, p.name));
-                        let (imp, acc) = self.impact_accounted(Some(*restitution), at, name)?;
+                        let (imp, acc) = self.impact_accounted(at, name)?;
                         record.impulses = imp;
                         record.impact = Some(acc);
                         record.actions.push(format!("impact of {} with e = {restitution}", model.body(point.body).name));
@@ -962,37 +1017,50 @@ impl<'m> Simulator<'m> {
             let name = model.constraints[ci].name.clone();
             let q = self.q.clone();
             if self.kin.separated[ci] {
-                // The gap closes: an impact along the contact normal, then the contact holds
-                // if the rebound is (numerically) nil.
+                // The gap closes: an impact of the contact point, with the other closed
+                // contacts taking part; the contact holds after it if the rebound is
+                // (numerically) nil.
                 let f = self.kin.frames(&self.q, &self.qd);
-                if let Some((_, n, x, e)) = self.kin.gap(ci, &f) {
-                    let (body, other) = model.constraints[ci].kind.bodies();
-                    let local = f[body.0].to_local(x);
-                    let v_in = -n.dot(&(f[body.0].vel(local) - f[other.0].vel(f[other.0].to_local(x))));
+                if let Some(mut strike) = self.contact_strike(ci, &f) {
+                    let x = f[strike.body.0].pos(strike.local);
+                    let v_in = -strike.n.dot(&(f[strike.body.0].vel(strike.local) - f[strike.surface.0].vel(f[strike.surface.0].to_local(x))));
+                    let e = strike.e;
                     // A rebound too slow to matter (it would take less than 1e-6 s to land
                     // again) closes the contact, which ends a sequence of ever smaller bounces.
                     let g = self.model().gravity.norm().max(1e-9);
-                    if e * v_in > 0.5e-6 * g {
-                        let (imp, acc) = self.impact_accounted(Some(e), (body, local, n, other), None)?;
+                    if v_in <= 0.0 {
+                        // Already separating (an impact at another point at this instant
+                        // took this one's approach away).
+                        record.name = format!("{name} touches");
+                        record.actions.push(format!("no impact: the contact separates at {:.6} m/s", -v_in));
+                    } else if e * v_in > 0.5e-6 * g {
+                        let (imp, acc) = self.impact_accounted(strike, None)?;
                         record.impulses = imp;
                         record.impact = Some(acc);
                         record.name = format!("{name} bounces");
                         self.h_cap = Some(0.5 * e * v_in / g);
                         record.actions.push(format!("impact with e = {e}; rebound {:.6} m/s", e * v_in));
                     } else {
-                        // Plastic: the contact's rows hold from now on, so the impulse also
-                        // stops any slip (rolling resumes where the contact has no friction
-                        // law; one with friction starts rolling and is re-tested below).
-                        self.kin.set_separated(ci, false, &q, self.t)?;
-                        let (imp, acc) = self.impact_accounted(None, (body, local, n, other), None)?;
+                        // Plastic: the contact holds from now on, sticking or sliding as the
+                        // impulse left it.
+                        strike.e = 0.0;
+                        let (imp, acc) = self.impact_accounted(strike, None)?;
+                        let state = acc.contacts.first().map(|c| (c.state, c.tangential_impulse, c.slip_after));
                         record.impulses = imp;
                         record.impact = Some(acc);
                         record.name = format!("{name} closes");
                         record.actions.push(format!("plastic impact (e·v = {:.3e} m/s); the contact holds", e * v_in));
+                        if let Some((st, fr, slip)) = state.filter(|s| s.0 != "open") {
+                            self.kin.set_separated(ci, false, &q, self.t)?;
+                            self.set_contact_regime(ci, st == "slide", fr, slip, &q)?;
+                        }
                         let (qq, qd) = (self.q.clone(), self.qd.clone());
                         self.kin.solve_settled(&qq, &qd, self.t)?;
                     }
                 }
+            } else if self.closed_by_impact.iter().any(|&(c, t)| c == ci && t == self.t) {
+                record.name = format!("{name} closes");
+                record.actions.push("closed by the impact at this instant".into());
             } else {
                 self.kin.set_separated(ci, true, &q, self.t)?;
                 record.name = format!("{name} opens");
@@ -1061,126 +1129,152 @@ impl<'m> Simulator<'m> {
         Ok(())
     }
 
-    /// An impact: solves [M Φqᵀ c; Φq 0; cᵀ 0] [q̇⁺; Λ] = [M q̇⁻; −Φt; −e c·q̇⁻], where c is
-    /// the gradient of the normal velocity of point (`body`, `local`) relative to the struck
-    /// body's material point there, so every joint still holds after the impact and the
-    /// point's normal velocity reverses with factor e. Without a striking point it is the
-    /// impulsive closure of the joints alone (a plastic contact). Returns the impulses.
-    /// Also returns the sum over the moving bodies of every joint's and the strike's
-    /// impulse, [J_x, J_y, angular impulse about `about`].
+    /// One-sided contact `ci` as a striking contact: its point, normal (out of the line
+    /// into the body's side), tangent (the line's direction, along which its slip is
+    /// measured), restitution and friction (a rolling contact without a friction law
+    /// cannot slip: perfectly rough). `None` for other constraints.
+    fn contact_strike(&self, ci: usize, f: &[Frame]) -> Option<Strike> {
+        let c = &self.model().constraints[ci];
+        let (_, n, x, e) = self.kin.gap(ci, f)?;
+        let (body, surface) = c.kind.bodies();
+        let (u, friction) = match &c.kind {
+            ConstraintKind::RollingLine(r) => (
+                f[r.line.body.0].rotate(r.line.dir),
+                r.friction.map(|fr| ImpactFriction::Coulomb { mu_static: fr.mu_static, mu_kinetic: fr.mu_kinetic }).unwrap_or(ImpactFriction::Rough),
+            ),
+            ConstraintKind::PinInSlot(p) => (f[p.line.body.0].rotate(p.line.dir), ImpactFriction::None),
+            _ => return None,
+        };
+        Some(Strike { body, local: f[body.0].to_local(x), n, u, e, surface, friction, contact: Some(ci) })
+    }
+
+    /// Sets a closed contact's regime after an impact left it sticking or sliding (only a
+    /// rolling contact with a friction law has regimes): sliding with friction along the
+    /// sense of the impulse's friction `fr` (against the slip where it had none).
+    fn set_contact_regime(&mut self, ci: usize, sliding: bool, fr: f64, slip: f64, q: &[f64]) -> Result<(), SolveError> {
+        if let ConstraintKind::RollingLine(r) = &self.model().constraints[ci].kind {
+            if r.friction.is_some() {
+                let sigma = if fr != 0.0 { fr.signum() } else { -slip.signum() };
+                let regime = if sliding && sigma != 0.0 { Regime::Sliding { sigma } } else { Regime::Rolling };
+                if regime != self.kin.regimes[ci] {
+                    self.kin.set_regime(ci, regime, q, self.t)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// An impact ([`crate::impact`]): the striking point and every closed one-sided contact
+    /// take part; each joint row that holds keeps its velocity constraint. Sets the
+    /// velocities after, opens the contacts that took no impulse and separate, and sets
+    /// the sliding/sticking regime of the others (the striking contact's is left to the
+    /// caller). Returns each joint's impulse on its first body (a contact's: its normal and
+    /// friction impulse; the scene event's striking point as `"impact"`), the sum over
+    /// the moving bodies of all impulses, [J_x, J_y, angular impulse about `about`], each
+    /// contact's account and the restitution law applied.
     #[allow(clippy::type_complexity)]
-    fn impact(&mut self, strike: Option<(BodyId, Vec2, Vec2, f64, BodyId)>, about: Vec2) -> Result<(Impulses, [f64; 3]), SolveError> {
+    fn impact(&mut self, strike: Strike, about: Vec2) -> Result<(Impulses, [f64; 3], Vec<ContactImpulse>, &'static str), SolveError> {
         let model = self.model();
-        let nq = self.q.len();
         let (q, qd, t) = (self.q.clone(), self.qd.clone(), self.t);
         let rows = self.kin.kinematics().eval(&q, &qd, t)?.to_vec();
         let f: Vec<Frame> = self.kin.frames(&q, &qd);
-        let m = rows.len();
-        let extra = usize::from(strike.is_some());
-        let size = nq + m + extra;
-        let mut a = DMatrix::zeros(size, size);
-        let mut b = DVector::zeros(size);
-        for (k, mm) in self.kin.mass.iter().enumerate() {
-            for d in 0..3 {
-                a[(3 * k + d, 3 * k + d)] = mm[d];
-                b[3 * k + d] = mm[d] * qd[3 * k + d];
+        let mut on: Vec<bool> = (0..rows.len()).map(|r| !self.kin.kinematics().is_row_off(r)).collect();
+        let mut strikes = vec![strike];
+        // Open contacts touching now (gap within rounding of zero) take part too: impacts
+        // at several points at once are one impact.
+        let (lo, hi) = model.extent(&f);
+        let touch = 1e-9 * (1.0 + (hi - lo).norm());
+        let mut touching = Vec::new();
+        for ci in 0..model.constraints.len() {
+            if strike.contact == Some(ci) {
+                continue;
+            }
+            let open = self.kin.separated[ci];
+            if open && !self.kin.gap(ci, &f).is_some_and(|g| g.0.abs() <= touch) {
+                continue;
+            }
+            if let Some(s) = self.contact_strike(ci, &f) {
+                let o = self.kin.offsets[ci];
+                on[o..o + model.constraints[ci].kind.rows()].iter_mut().for_each(|x| *x = false);
+                strikes.push(s);
+                touching.push(open);
             }
         }
-        for (x, row) in rows.iter().enumerate() {
-            for (bd, g) in [(row.a, row.ja), (row.b, row.jb)] {
-                if let Some(c) = bd.col() {
-                    for d in 0..3 {
-                        a[(nq + x, c + d)] += g[d];
-                        a[(c + d, nq + x)] += g[d];
-                    }
-                }
-            }
-            b[nq + x] = -row.phi_t;
-            if self.kin.kinematics().is_row_off(x) {
-                // A switched-off row (open contact, sliding no-slip) takes no impulse.
-                a[(nq + x, nq + x)] = 1.0;
-                b[nq + x] = 0.0;
-            }
-        }
-        // c·q̇ = n·(v_A(K) − v_B(K)): the normal velocity of the striking point K relative to
-        // the struck body's material point at K.
-        let mut n_impact = Vec2::zeros();
-        if let Some((body, local, n, e, surface)) = strike {
-            n_impact = n;
-            let x = f[body.0].pos(local);
-            let vn = n.dot(&(f[body.0].vel(local) - f[surface.0].vel(f[surface.0].to_local(x))));
-            for (bd, sign) in [(body, 1.0), (surface, -1.0)] {
-                if let Some(c) = bd.col() {
-                    let rho = x - f[bd.0].r;
-                    let cgrad = [n.x, n.y, n.dot(&perp(rho))];
-                    for d in 0..3 {
-                        a[(nq + m, c + d)] += sign * cgrad[d];
-                        a[(c + d, nq + m)] += sign * cgrad[d];
-                    }
-                }
-            }
-            b[nq + m] = -e * vn;
-        }
-        let scale = a.amax().max(1e-300);
-        let lu = a.clone().lu();
-        let u = lu.u();
-        let dmin = (0..size).map(|k| u[(k, k)].abs()).fold(f64::INFINITY, f64::min);
-        let x = if dmin > RANK_TOL * scale { lu.solve(&b) } else { None };
-        // Redundant joints: the velocities after the impact are still unique, the joints'
-        // impulses are the minimum-norm ones (as the kinetics' reactions).
-        let x = x.or_else(|| dynamics::solve_redundant(&a, &b, nq).ok().map(|r| r.x));
-        let Some(x) = x else {
-            return Err(SolveError::Singular {
-                t,
-                rank: (0..size).filter(|k| u[(*k, *k)].abs() > RANK_TOL * scale).count(),
-                needed: size,
-                what: "impact: the joints leave the striking point no freedom, or a body is massless".into(),
+        let contacts: Vec<Contact> = strikes
+            .iter()
+            .map(|s| Contact { body: s.body, surface: s.surface, x: f[s.body.0].pos(s.local), n: s.n, u: s.u, e: s.e, friction: s.friction })
+            .collect();
+        let out = impact::solve(&self.kin.mass, &qd, &rows, &on, &f, &contacts, t)?;
+        self.qd.copy_from_slice(&out.qd);
+        let f1 = self.kin.frames(&q, &self.qd);
+        let rel = |c: &Contact, d: Vec2| d.dot(&(f1[c.body.0].vel(f1[c.body.0].to_local(c.x)) - f1[c.surface.0].vel(f1[c.surface.0].to_local(c.x))));
+        let mut accounts = Vec::new();
+        for (i, (s, c)) in strikes.iter().zip(&contacts).enumerate() {
+            let state = match out.states[i] {
+                ContactState::Open => "open",
+                ContactState::Stick => "stick",
+                ContactState::Slide => "slide",
+            };
+            let name = s.contact.map(|ci| model.constraints[ci].name.clone()).unwrap_or_else(|| "impact".into());
+            let (vn, slip) = (rel(c, c.n), rel(c, c.u));
+            accounts.push(ContactImpulse {
+                contact: name,
+                state,
+                normal_impulse: out.normal[i],
+                tangential_impulse: out.tangential[i],
+                normal_velocity_after: vn,
+                slip_after: slip,
             });
-        };
-        self.qd.copy_from_slice(x.rows(0, nq).as_slice());
-        // Impulse on each joint's first body: −(Φq row block)ᵀ Λ, translational part.
-        let mut out = Vec::new();
-        let offsets = &self.kin.offsets;
+            if i > 0 {
+                let ci = s.contact.expect("the other contacts come from constraints");
+                let was_open = touching[i - 1];
+                // A touching contact closes if the impact left it at rest (no rebound).
+                let rests = vn.abs() <= 1e-9 * (1.0 + rel(c, c.n).abs() + qd.iter().fold(0.0f64, |a, x| a.max(x.abs())));
+                if out.states[i] == ContactState::Open || (was_open && !rests) {
+                    if !was_open {
+                        self.kin.set_separated(ci, true, &q, t)?;
+                    }
+                } else {
+                    if was_open {
+                        self.kin.set_separated(ci, false, &q, t)?;
+                        self.closed_by_impact.push((ci, t));
+                    }
+                    self.set_contact_regime(ci, out.states[i] == ContactState::Slide, out.tangential[i], slip, &q)?;
+                }
+            }
+        }
+        // Impulse on each joint's first body: −(Φq row block)ᵀ Λ, translational part; a
+        // contact's is P n + F u on its striking side.
+        let mut out_imp = Vec::new();
         for (ci, c) in model.constraints.iter().enumerate() {
-            let mut p = Vec2::zeros();
-            for r in offsets[ci]..offsets[ci] + c.kind.rows() {
-                let g = rows[r].ja;
-                p -= Vec2::new(g[0], g[1]) * x[nq + r];
-            }
-            out.push((c.name.clone(), [p.x, p.y]));
+            let p = match strikes.iter().position(|s| s.contact == Some(ci)) {
+                Some(i) => contacts[i].n * out.normal[i] + contacts[i].u * out.tangential[i],
+                None => {
+                    let o = self.kin.offsets[ci];
+                    let range = o..o + c.kind.rows();
+                    rows[range.clone()].iter().zip(&out.lambda[range]).fold(Vec2::zeros(), |p, (row, l)| p - Vec2::new(row.ja[0], row.ja[1]) * *l)
+                }
+            };
+            out_imp.push((c.name.clone(), [p.x, p.y]));
         }
-        if extra == 1 {
-            let pi = -n_impact * x[nq + m];
-            out.push(("impact".into(), [pi.x, pi.y]));
-        }
-        // −(Φq; c)ᵀ Λ per moving body, gathered about `about`.
-        let mut gen = vec![0.0; nq];
-        for k in 0..nq {
-            for r in 0..m + extra {
-                gen[k] -= a[(k, nq + r)] * x[nq + r];
-            }
+        if strike.contact.is_none() {
+            let p = contacts[0].n * out.normal[0] + contacts[0].u * out.tangential[0];
+            out_imp.push(("impact".into(), [p.x, p.y]));
         }
         let mut ext = [0.0; 3];
         for (id, _) in model.moving_bodies() {
             let c = 3 * (id.0 - 1);
-            let j = Vec2::new(gen[c], gen[c + 1]);
+            let j = Vec2::new(out.generalized[c], out.generalized[c + 1]);
             ext[0] += j.x;
             ext[1] += j.y;
-            ext[2] += gen[c + 2] + crate::math::cross(f[id.0].r - about, j);
+            ext[2] += out.generalized[c + 2] + crate::math::cross(f[id.0].r - about, j);
         }
-        Ok((out, ext))
+        Ok((out_imp, ext, accounts, out.restitution))
     }
 
-    /// An impact ([`Simulator::impact`]) with its momentum account: with `restitution` the
-    /// point (`body`, `local`) strikes `surface` along `normal`; without, the joints close
-    /// plastically and the same point only measures the normal velocity.
-    fn impact_accounted(
-        &mut self,
-        restitution: Option<f64>,
-        at: (BodyId, Vec2, Vec2, BodyId),
-        point: Option<String>,
-    ) -> Result<(Impulses, ImpactRecord), SolveError> {
-        let (body, local, n, surface) = at;
+    /// An impact ([`Simulator::impact`]) of `strike` with its momentum account.
+    fn impact_accounted(&mut self, strike: Strike, point: Option<String>) -> Result<(Impulses, ImpactRecord), SolveError> {
+        let (body, local, n, surface) = (strike.body, strike.local, strike.n, strike.surface);
         let model = self.model();
         let f = self.kin.frames(&self.q, &self.qd);
         let (about, about_joint) = model
@@ -1200,11 +1294,11 @@ impl<'m> Simulator<'m> {
         };
         let vn0 = normal_velocity(&f);
         let (p0, h0, t0) = momenta(self);
-        let (impulses, ext) = self.impact(restitution.map(|e| (body, local, n, e, surface)), about)?;
+        let (impulses, ext, contacts, law) = self.impact(strike, about)?;
         let f1 = self.kin.frames(&self.q, &self.qd);
         let (p1, h1, t1) = momenta(self);
         let record = ImpactRecord {
-            restitution: restitution.unwrap_or(0.0),
+            restitution: strike.e,
             point,
             position: [x.x, x.y],
             normal: [n.x, n.y],
@@ -1220,6 +1314,8 @@ impl<'m> Simulator<'m> {
             kinetic_energy_after: t1,
             external_impulse: [ext[0], ext[1]],
             external_angular_impulse: ext[2],
+            restitution_law: law,
+            contacts,
         };
         Ok((impulses, record))
     }

@@ -596,9 +596,11 @@ pub enum ActionSpec {
         inertia: Option<f64>,
     },
     /// An impact of a body point on a fixed surface with normal `normal` (pointing from
-    /// the surface into the body's side), with coefficient of restitution `restitution`:
-    /// the point's normal velocity becomes −e times its value, every joint holds, and the
-    /// impulse of each joint is reported.
+    /// the surface into the body's side), with coefficient of restitution `restitution`
+    /// (Poisson's: the restitution impulse is e times the compression impulse; for a
+    /// single frictionless contact the point's normal velocity becomes −e times its value):
+    /// every joint holds, every closed one-sided contact takes part (it only pushes, and
+    /// opens where it would pull), and the impulse of each joint is reported.
     Impact {
         /// `"body.point"` that strikes.
         point: String,
@@ -610,8 +612,32 @@ pub enum ActionSpec {
         /// given, in world axes, at the instant of the impact.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         surface: Option<String>,
+        /// Friction during the impulse (default: none): Coulomb coefficients, or `"rough"`
+        /// (the point cannot slip on the surface while it is in contact). Slip is measured
+        /// along the surface's tangent, the normal turned 90° clockwise.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        friction: Option<ImpactFrictionSpec>,
     },
 }
+
+}
+
+/// Friction at an impact.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(untagged)]
+pub enum ImpactFrictionSpec {
+    /// Coulomb's law with static and kinetic coefficients.
+    Coulomb(FrictionSpec),
+    /// No slip at all.
+    Rough(RoughSpec),
+}
+
+/// The perfectly rough limit of friction (μ → ∞).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum RoughSpec {
+    /// `"rough"`.
+    Rough,
 }
 
 /// Settings of a simulation run.

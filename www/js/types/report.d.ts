@@ -95,6 +95,22 @@ export interface BodySeries {
   omega: number[];
 }
 
+/** What one contact did in an impact. */
+export interface ContactImpulse {
+  /** `"impact"` (a scene event's striking point) or the contact's name. */
+  contact: string;
+  /** Normal impulse on the striking/wheel side, N·s (≥ 0: contacts only push). */
+  normal_impulse: number;
+  /** Normal velocity after (≥ 0: separating), m/s. */
+  normal_velocity_after: number;
+  /** Slip velocity along the tangent after, m/s. */
+  slip_after: number;
+  /** `open` (it took no impulse and separates), `stick` (no slip after), `slide`. */
+  state: "open" | "stick" | "slide";
+  /** Tangential (friction) impulse along the contact's tangent, N·s. */
+  tangential_impulse: number;
+}
+
 /** The contact point X of a rolling pair or gear mesh. */
 export interface ContactPointReport {
   /** X, world, m. */
@@ -523,6 +539,11 @@ export interface ImpactRecord {
   angular_momentum_after: number;
   /** Σ (I_G ω + (r_G − O) × m v_G) before, kg·m²/s. */
   angular_momentum_before: number;
+  /**
+   * Every contact that took part: the striking point first (`"impact"` for a scene's
+   * impact event, else the contact's name), then each closed one-sided contact.
+   */
+  contacts: ContactImpulse[];
   /** Its angular impulse about O (couples of the joints included), N·m·s. */
   external_angular_impulse: number;
   /**
@@ -557,6 +578,13 @@ export interface ImpactRecord {
   position: [number, number];
   /** The coefficient of restitution applied (0 for the plastic closure of a contact). */
   restitution: number;
+  /**
+   * How restitution was applied ([`crate::impact`]): `poisson` (the restitution impulse
+   * of each compressed contact is e times its compression impulse), `poisson without
+   * friction` (friction during restitution would have made the impact gain energy),
+   * `none` (plastic, or even that would have gained).
+   */
+  restitution_law: "poisson" | "poisson without friction" | "none";
 }
 
 /** The relative motion at one joint (weld and cord entries carry only their names). */
