@@ -1,6 +1,6 @@
 //! Criterion bench of the impact complementarity solve ([`rbkin_core::impact::solve`]): a
 //! free rod falling at an angle onto k Coulomb contacts spread along it (friction during
-//! the impulse, restitution 1/2), for k = 1, 2, 4, 6. Every combination of contact states
+//! the impulse, restitution 1/2), for k = 1, 2, 4, 6, 8. Every combination of contact states
 //! is tried, so the cost grows as 4ᵏ.
 //!
 //! `cargo bench -p rbkin-core --bench impact`
@@ -16,7 +16,7 @@ fn bench(c: &mut Criterion) {
     let q = [0.0, 0.5, 0.1];
     let qd = [0.4, -2.0, 1.5];
     let frames = [Frame::of(BodyId(0), &q, &qd, &[]), Frame::of(BodyId(1), &q, &qd, &[])];
-    for k in [1usize, 2, 4, 6] {
+    for k in [1usize, 2, 4, 6, 8] {
         let contacts: Vec<Contact> = (0..k)
             .map(|i| {
                 let s = if k == 1 { 0.0 } else { -0.5 + i as f64 / (k - 1) as f64 };

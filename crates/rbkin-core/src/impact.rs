@@ -29,13 +29,23 @@
 //! A frictionless contact (μ = 0) has one closed state, a perfectly rough one (μ = ∞) no
 //! sliding state but a gripping one instead — P = 0, cₜ·v⁺ = 0, valid if cₙ·v⁺ ≥ 0: held
 //! tangentially while it separates, the limit of sliding as μ → ∞ with μ P finite. A
-//! contact whose normal impulse is prescribed (P̂ > 0) keeps P = 0 and chooses only
-//! between sticking and sliding. Every combination of states is tried (Coulomb's law with
-//! the friction bound at the velocity after the impulse, the discrete form of maximal
-//! dissipation); where several satisfy their inequalities — rough contacts can jam: a
-//! cylinder rolling into a step could stop dead against a rough floor and edge as well as
-//! pivot on the edge — the impulse is the one that changes the motion least, the least
-//! ½ |v⁺ − v⁻|²_M (Gauss's principle; for frictionless contacts the solution is unique,
+//! contact whose normal impulse is prescribed (P̂ > 0) takes more (P > 0) only where it
+//! would still approach, and its friction (sticking or sliding, bound μ (P + P̂)) acts
+//! whether or not it does. Coulomb's law is applied with the friction bound at the
+//! velocity after the impulse (the discrete form of maximal dissipation).
+//!
+//! # Solve
+//! The joints are solved once per phase for the contacts' response (v = v_f + R p, the
+//! contact velocities w = w_f + D p, D the Delassus matrix), so each state guess is a
+//! 2n × 2n system. The states are found by an active-set search that starts with every
+//! contact released and holds a contact only when the motion drives into it (so the
+//! fewest contacts act: a cylinder rolling into a rough step pivots on the edge and
+//! leaves the floor, where holding the rough floor too would also be consistent and stop
+//! it dead); contacts that are redundant together (several on one body) can keep it from
+//! settling, and then projected Gauss–Seidel on D from zero finds the impulses, whose
+//! states are solved exactly. Up to four contacts, a problem neither resolves has every
+//! combination tried, keeping the admissible one that changes the motion least, the least
+//! ½ |v⁺ − v⁻|²_M (Gauss's principle; for frictionless contacts the velocities are unique,
 //! Moreau's impact law). At most [`MAX_CONTACTS`] contacts take part.
 //!
 //! # Restitution (Poisson)
@@ -58,8 +68,12 @@ use crate::math::{cross, Vec2};
 use crate::model::{BodyId, Frame};
 use nalgebra::{DMatrix, DVector};
 
-/// Most contacts one impact may involve (the states are enumerated: 4ⁿ at worst).
-pub const MAX_CONTACTS: usize = 6;
+/// Most contacts one impact may involve.
+pub const MAX_CONTACTS: usize = 8;
+
+/// Up to this many contacts, an impact that neither the active set nor Gauss–Seidel
+/// resolves has every combination of states tried (4ⁿ solves).
+const ENUMERATE_UP_TO: usize = 4;
 
 /// Friction at a contact during an impact.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -163,19 +177,46 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+/// The joint system solved once per phase: for contact impulses p = (P₁, F₁, P₂, F₂, …)
+/// the velocities are v = v_f + R p, the joint multipliers Λ = Λ_f + L p, and the contacts'
+/// normal and sliding velocities w = w_f + D p (D = C R, the contacts' inverse mass seen
+/// through the joints, the Delassus matrix).
+struct Reduced {
+    v: Vec<f64>,
+    lam: Vec<f64>,
+    r: Vec<Vec<f64>>,
+    l: Vec<Vec<f64>>,
+    d: DMatrix<f64>,
+    w: Vec<f64>,
+}
+
+/// One phase's solution: velocities, joint multipliers, each contact's normal (beyond
+/// the prescribed) and tangential impulse, and its state.
+type PhaseSolution = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<ContactState>);
+
 impl Problem<'_> {
-    /// Solves the linear system of one state guess from velocities `v0` with prescribed
-    /// normal impulses `fixed`. Returns (v⁺, Λ, P, F), or None if singular.
-    #[allow(clippy::type_complexity)]
-    fn solve(&self, v0: &[f64], fixed: &[f64], guess: &[Guess]) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> {
+    /// The direction of contact impulse j (cₙ of contact j/2 for even j, cₜ for odd).
+    fn c(&self, j: usize) -> &[f64] {
+        if j.is_multiple_of(2) {
+            &self.cn[j / 2]
+        } else {
+            &self.ct[j / 2]
+        }
+    }
+
+    /// Factors [M Gᵀ; G 0] (rows that are off take no impulse) and solves it for the
+    /// velocities from `v0` with the prescribed normal impulses `fixed`, and for a unit
+    /// impulse along each contact direction. None if the joints leave it singular in a way
+    /// the minimum-norm solve of redundant rows cannot resolve (a massless body).
+    fn reduce(&self, v0: &[f64], fixed: &[f64]) -> Option<Reduced> {
         let (nq, m, k) = (self.nq, self.rows.len(), self.contacts.len());
-        let size = nq + m + 2 * k;
+        let size = nq + m;
         let mut a = DMatrix::zeros(size, size);
-        let mut b = DVector::zeros(size);
+        let mut b0 = DVector::zeros(size);
         for (body, mm) in self.mass.iter().enumerate() {
             for d in 0..3 {
                 a[(3 * body + d, 3 * body + d)] = mm[d];
-                b[3 * body + d] = mm[d] * v0[3 * body + d];
+                b0[3 * body + d] = mm[d] * v0[3 * body + d];
             }
         }
         for (r, row) in self.rows.iter().enumerate() {
@@ -191,28 +232,61 @@ impl Problem<'_> {
                     }
                 }
             }
-            b[nq + r] = -row.phi_t;
+            b0[nq + r] = -row.phi_t;
         }
-        for i in 0..k {
-            let (pn, pt) = (nq + m + 2 * i, nq + m + 2 * i + 1);
+        for (i, p) in fixed.iter().enumerate() {
             for j in 0..nq {
-                a[(j, pn)] = -self.cn[i][j];
-                a[(j, pt)] = -self.ct[i][j];
-                b[j] += self.cn[i][j] * fixed[i];
+                b0[j] += self.cn[i][j] * p;
             }
-            if guess[i].held {
-                for j in 0..nq {
-                    a[(pn, j)] = self.cn[i][j];
-                }
+        }
+        let mut rhs = vec![b0];
+        for j in 0..2 * k {
+            let mut b = DVector::zeros(size);
+            for (x, c) in b.iter_mut().zip(self.c(j)) {
+                *x = *c;
+            }
+            rhs.push(b);
+        }
+        let scale = a.amax().max(1e-300);
+        let lu = a.clone().lu();
+        let u = lu.u();
+        let regular = (0..size).map(|d| u[(d, d)].abs()).fold(f64::INFINITY, f64::min) > 1e-12 * scale;
+        let mut sols = Vec::with_capacity(rhs.len());
+        for b in &rhs {
+            let x = if regular { lu.solve(b) } else { crate::dynamics::solve_redundant(&a, b, nq).ok().map(|r| r.x) }?;
+            if !x.iter().all(|v| v.is_finite()) {
+                return None;
+            }
+            sols.push(x);
+        }
+        let v: Vec<f64> = sols[0].rows(0, nq).iter().copied().collect();
+        let lam = sols[0].rows(nq, m).iter().copied().collect();
+        let r: Vec<Vec<f64>> = sols[1..].iter().map(|x| x.rows(0, nq).iter().copied().collect()).collect();
+        let l = sols[1..].iter().map(|x| x.rows(nq, m).iter().copied().collect()).collect();
+        let d = DMatrix::from_fn(2 * k, 2 * k, |i, j| dot(self.c(i), &r[j]));
+        let w = (0..2 * k).map(|i| dot(self.c(i), &v)).collect();
+        Some(Reduced { v, lam, r, l, d, w })
+    }
+
+    /// The contact impulses p of one state guess, or None if its equations are singular
+    /// and inconsistent.
+    fn impulses(&self, red: &Reduced, fixed: &[f64], guess: &[Guess]) -> Option<Vec<f64>> {
+        let n = 2 * self.contacts.len();
+        let mut a = DMatrix::zeros(n, n);
+        let mut b = DVector::zeros(n);
+        for (i, g) in guess.iter().enumerate() {
+            let (pn, pt) = (2 * i, 2 * i + 1);
+            if g.held {
+                a.row_mut(pn).copy_from(&red.d.row(pn));
+                b[pn] = -red.w[pn];
             } else {
                 a[(pn, pn)] = 1.0;
             }
-            match guess[i].tangent {
+            match g.tangent {
                 Tangent::Free => a[(pt, pt)] = 1.0,
                 Tangent::Stick => {
-                    for j in 0..nq {
-                        a[(pt, j)] = self.ct[i][j];
-                    }
+                    a.row_mut(pt).copy_from(&red.d.row(pt));
+                    b[pt] = -red.w[pt];
                 }
                 Tangent::Slide(sigma) => {
                     // F + σ μk (P + P̂) = 0.
@@ -226,17 +300,22 @@ impl Problem<'_> {
         let scale = a.amax().max(1e-300);
         let lu = a.clone().lu();
         let u = lu.u();
-        let dmin = (0..size).map(|d| u[(d, d)].abs()).fold(f64::INFINITY, f64::min);
-        let x = if dmin > 1e-12 * scale { lu.solve(&b) } else { None };
-        let x = x.or_else(|| crate::dynamics::solve_redundant(&a, &b, nq).ok().map(|r| r.x))?;
-        if !x.iter().all(|v| v.is_finite()) {
-            return None;
-        }
-        let v = x.rows(0, nq).iter().copied().collect();
-        let lam = x.rows(nq, m).iter().copied().collect();
-        let p = (0..k).map(|i| x[nq + m + 2 * i]).collect();
-        let fr = (0..k).map(|i| x[nq + m + 2 * i + 1]).collect();
-        Some((v, lam, p, fr))
+        let regular = (0..n).map(|d| u[(d, d)].abs()).fold(f64::INFINITY, f64::min) > 1e-12 * scale;
+        let p = match lu.solve(&b).filter(|_| regular) {
+            Some(p) if p.iter().all(|x| x.is_finite()) => p,
+            // Singular: contacts that are redundant together (two on one line of a body
+            // held by a joint); their impulses are then the minimum-norm ones, if
+            // consistent.
+            _ => {
+                let p = a.clone().svd(true, true).solve(&b, 1e-12 * scale).ok()?;
+                let residual = (&a * &p - &b).amax();
+                if residual > 1e-9 * (1.0 + b.amax()) {
+                    return None;
+                }
+                p
+            }
+        };
+        Some(p.iter().copied().collect())
     }
 
     /// The states a contact may take, in order of preference. Without a prescribed
@@ -244,11 +323,7 @@ impl Problem<'_> {
     /// rough one, which may grip; with one (the restitution phase) friction acts whether
     /// or not the normal takes more.
     fn options(&self, i: usize, fixed: f64) -> Vec<Guess> {
-        let tangents: Vec<Tangent> = match self.contacts[i].friction {
-            ImpactFriction::None => vec![Tangent::Slide(0.0)],
-            ImpactFriction::Rough => vec![Tangent::Stick],
-            ImpactFriction::Coulomb { .. } => vec![Tangent::Stick, Tangent::Slide(1.0), Tangent::Slide(-1.0)],
-        };
+        let tangents = self.tangents(i);
         let mut out: Vec<Guess> = tangents.iter().map(|t| Guess { held: true, tangent: *t }).collect();
         if fixed > 0.0 {
             out.extend(tangents.iter().map(|t| Guess { held: false, tangent: *t }));
@@ -261,10 +336,184 @@ impl Problem<'_> {
         out
     }
 
-    /// Phase solve: the first state, by fewest open then fewest sliding contacts, whose
-    /// inequalities hold.
-    #[allow(clippy::type_complexity)]
-    fn phase(&self, v0: &[f64], fixed: &[f64], tol_v: f64, tol_p: f64) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<ContactState>)> {
+    fn tangents(&self, i: usize) -> Vec<Tangent> {
+        match self.contacts[i].friction {
+            ImpactFriction::None => vec![Tangent::Slide(0.0)],
+            ImpactFriction::Rough => vec![Tangent::Stick],
+            ImpactFriction::Coulomb { .. } => vec![Tangent::Stick, Tangent::Slide(1.0), Tangent::Slide(-1.0)],
+        }
+    }
+
+    /// Which of a guess's inequalities fail, per contact: the normal's, the tangent's.
+    fn violations(&self, red: &Reduced, fixed: &[f64], guess: &[Guess], p: &[f64], tol_v: f64, tol_p: f64) -> Vec<(bool, bool)> {
+        let w: Vec<f64> = (0..p.len()).map(|i| red.w[i] + (0..p.len()).map(|j| red.d[(i, j)] * p[j]).sum::<f64>()).collect();
+        guess
+            .iter()
+            .enumerate()
+            .map(|(i, g)| {
+                let (pn, fr, vn, vt) = (p[2 * i], p[2 * i + 1], w[2 * i], w[2 * i + 1]);
+                let total = pn + fixed[i];
+                let normal_bad = if g.held { pn < -tol_p } else { vn < -tol_v };
+                let tangent_bad = match g.tangent {
+                    Tangent::Free => false,
+                    Tangent::Stick => {
+                        let mu = stat(self.contacts[i].friction);
+                        !(mu.is_infinite() || fr.abs() <= mu * total.max(0.0) + tol_p)
+                    }
+                    Tangent::Slide(s) => s * vt < -tol_v,
+                };
+                (normal_bad, tangent_bad)
+            })
+            .collect()
+    }
+
+    /// The solution of an admissible guess.
+    fn solution(&self, red: &Reduced, guess: &[Guess], p: &[f64], tol_v: f64) -> PhaseSolution {
+        let mut v = red.v.clone();
+        let mut lam = red.lam.clone();
+        for (j, pj) in p.iter().enumerate() {
+            v.iter_mut().zip(&red.r[j]).for_each(|(x, r)| *x += r * pj);
+            lam.iter_mut().zip(&red.l[j]).for_each(|(x, l)| *x += l * pj);
+        }
+        // A released contact that separates is open, whatever friction acted while it was
+        // pushed (the restitution phase).
+        let states = (0..guess.len())
+            .map(|i| match (guess[i].held, guess[i].tangent) {
+                (false, Tangent::Free) => ContactState::Open,
+                (false, _) if dot(&self.cn[i], &v) > tol_v => ContactState::Open,
+                (_, Tangent::Stick) => ContactState::Stick,
+                _ => ContactState::Slide,
+            })
+            .collect();
+        let pn = (0..guess.len()).map(|i| p[2 * i]).collect();
+        let ft = (0..guess.len()).map(|i| p[2 * i + 1]).collect();
+        (v, lam, pn, ft, states)
+    }
+
+    /// One phase: an active-set search from every contact released (a contact is held
+    /// only when the motion drives into it, released when it would pull, sticks until its
+    /// friction bound is reached and slides until its slip would reverse); if that does
+    /// not settle, every combination of states, taking the admissible one that changes the
+    /// motion least.
+    fn phase(&self, v0: &[f64], fixed: &[f64], tol_v: f64, tol_p: f64) -> Option<PhaseSolution> {
+        let k = self.contacts.len();
+        let red = self.reduce(v0, fixed)?;
+        let mut guess: Vec<Guess> = (0..k).map(|i| Guess { held: false, tangent: if fixed[i] > 0.0 { self.tangents(i)[0] } else { Tangent::Free } }).collect();
+        for _ in 0..2 * k + 4 {
+            let Some(p) = self.impulses(&red, fixed, &guess) else { break };
+            let bad = self.violations(&red, fixed, &guess, &p, tol_v, tol_p);
+            if bad.iter().all(|b| !b.0 && !b.1) {
+                return Some(self.solution(&red, &guess, &p, tol_v));
+            }
+            for (i, (normal_bad, tangent_bad)) in bad.into_iter().enumerate() {
+                let g = &mut guess[i];
+                if normal_bad {
+                    g.held = !g.held;
+                    g.tangent = if g.held || fixed[i] > 0.0 { self.tangents(i)[0] } else { Tangent::Free };
+                } else if tangent_bad {
+                    g.tangent = match g.tangent {
+                        Tangent::Stick => Tangent::Slide(-p[2 * i + 1].signum()),
+                        _ => Tangent::Stick,
+                    };
+                }
+            }
+        }
+        // Contacts that are redundant together (several on one body) leave the impulses
+        // undetermined, and the active set may not settle: projected Gauss–Seidel on D
+        // finds admissible impulses, whose states are then solved exactly.
+        let p = self.gauss_seidel(&red, fixed);
+        let guess = self.states_of(&p, fixed, tol_p);
+        if let Some(q) = self.impulses(&red, fixed, &guess) {
+            let bad = self.violations(&red, fixed, &guess, &q, tol_v, tol_p);
+            if bad.iter().all(|b| !b.0 && !b.1) {
+                return Some(self.solution(&red, &guess, &q, tol_v));
+            }
+        }
+        if self.admissible(&red, fixed, &guess, &p, tol_v, tol_p) {
+            return Some(self.solution(&red, &guess, &p, tol_v));
+        }
+        if k <= ENUMERATE_UP_TO {
+            return self.enumerate(&red, v0, fixed, tol_v, tol_p);
+        }
+        None
+    }
+
+    /// Projected Gauss–Seidel on the contact impulses from zero: each contact's normal
+    /// impulse is set to stop its approach (and kept ≥ 0), then its friction to stop its
+    /// slip within ±μk (P + P̂); sweeps until nothing changes by more than 1e-15 of the
+    /// largest impulse (at most 10 000 sweeps).
+    fn gauss_seidel(&self, red: &Reduced, fixed: &[f64]) -> Vec<f64> {
+        let n = 2 * self.contacts.len();
+        let mut p = vec![0.0; n];
+        let w = |p: &[f64], i: usize| red.w[i] + (0..n).map(|j| red.d[(i, j)] * p[j]).sum::<f64>();
+        for _ in 0..10_000 {
+            let mut change = 0.0f64;
+            for (i, (contact, pre)) in self.contacts.iter().zip(fixed).enumerate() {
+                let (pn, pt) = (2 * i, 2 * i + 1);
+                let old = (p[pn], p[pt]);
+                if red.d[(pn, pn)] > 0.0 {
+                    p[pn] = (p[pn] - w(&p, pn) / red.d[(pn, pn)]).max(0.0);
+                }
+                let bound = kinetic(contact.friction) * (p[pn] + pre);
+                if bound > 0.0 && red.d[(pt, pt)] > 0.0 {
+                    p[pt] = (p[pt] - w(&p, pt) / red.d[(pt, pt)]).clamp(-bound, bound);
+                } else {
+                    p[pt] = 0.0;
+                }
+                change = change.max((p[pn] - old.0).abs()).max((p[pt] - old.1).abs());
+            }
+            let size = p.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            if change <= 1e-15 * (1.0 + size) {
+                break;
+            }
+        }
+        p
+    }
+
+    /// The states impulses p are in: held where the normal impulse is positive, sliding
+    /// where the friction is at its bound, sticking where it is inside it.
+    fn states_of(&self, p: &[f64], fixed: &[f64], tol_p: f64) -> Vec<Guess> {
+        (0..self.contacts.len())
+            .map(|i| {
+                let (pn, ft) = (p[2 * i], p[2 * i + 1]);
+                let held = pn > tol_p;
+                let bound = kinetic(self.contacts[i].friction) * (pn + fixed[i]);
+                let tangent = match self.contacts[i].friction {
+                    ImpactFriction::None => Tangent::Slide(0.0),
+                    ImpactFriction::Rough => Tangent::Stick,
+                    ImpactFriction::Coulomb { .. } if ft.abs() < bound - tol_p => Tangent::Stick,
+                    ImpactFriction::Coulomb { .. } if held || fixed[i] > 0.0 => Tangent::Slide(-ft.signum()),
+                    ImpactFriction::Coulomb { .. } => Tangent::Free,
+                };
+                let tangent = if !held && fixed[i] == 0.0 && ft == 0.0 { Tangent::Free } else { tangent };
+                Guess { held, tangent }
+            })
+            .collect()
+    }
+
+    /// True when impulses p (not solved from a guess's equations) meet Coulomb's law and
+    /// complementarity to the tolerances: P ≥ 0 with no approach, P cₙ·v = 0, friction
+    /// within its bound and against the slip where it slips.
+    fn admissible(&self, red: &Reduced, fixed: &[f64], guess: &[Guess], p: &[f64], tol_v: f64, tol_p: f64) -> bool {
+        let n = p.len();
+        let w: Vec<f64> = (0..n).map(|i| red.w[i] + (0..n).map(|j| red.d[(i, j)] * p[j]).sum::<f64>()).collect();
+        (0..self.contacts.len()).all(|i| {
+            let (pn, ft, vn, vt) = (p[2 * i], p[2 * i + 1], w[2 * i], w[2 * i + 1]);
+            let bound = kinetic(self.contacts[i].friction) * (pn + fixed[i]);
+            let normal = pn >= -tol_p && vn >= -tol_v && (pn <= tol_p || vn.abs() <= tol_v);
+            let tangent = match guess[i].tangent {
+                Tangent::Stick => vt.abs() <= tol_v && (bound.is_infinite() || ft.abs() <= bound + tol_p),
+                Tangent::Slide(_) => ft.abs() <= bound + tol_p && ft * vt <= tol_v * tol_p,
+                Tangent::Free => ft.abs() <= tol_p,
+            };
+            normal && tangent
+        })
+    }
+
+    /// Every combination of states; of the admissible ones, the one that changes the
+    /// motion least (Gauss's principle: the least ½ |v⁺ − v₀|²_M), of equals the first in
+    /// order of fewest released, then fewest sliding contacts.
+    fn enumerate(&self, red: &Reduced, v0: &[f64], fixed: &[f64], tol_v: f64, tol_p: f64) -> Option<PhaseSolution> {
         let k = self.contacts.len();
         let options: Vec<Vec<Guess>> = (0..k).map(|i| self.options(i, fixed[i])).collect();
         let mut combos: Vec<Vec<Guess>> = vec![Vec::new()];
@@ -277,39 +526,16 @@ impl Problem<'_> {
             (open, slide)
         };
         combos.sort_by_key(rank);
-        #[allow(clippy::type_complexity)]
-        let mut best: Option<(f64, (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<ContactState>))> = None;
+        let mut best: Option<(f64, PhaseSolution)> = None;
         for guess in combos {
-            let Some((v, lam, p, fr)) = self.solve(v0, fixed, &guess) else { continue };
-            let ok = (0..k).all(|i| {
-                let (vn, vt) = (dot(&self.cn[i], &v), dot(&self.ct[i], &v));
-                let total = p[i] + fixed[i];
-                let normal_ok = if guess[i].held { p[i] >= -tol_p } else { vn >= -tol_v };
-                let tangent_ok = match guess[i].tangent {
-                    Tangent::Free => true,
-                    Tangent::Stick => {
-                        let mu = stat(self.contacts[i].friction);
-                        mu.is_infinite() || fr[i].abs() <= mu * total.max(0.0) + tol_p
-                    }
-                    Tangent::Slide(s) => s * vt >= -tol_v,
-                };
-                normal_ok && tangent_ok
-            });
-            // Among the admissible impulses the one that changes the motion least (Gauss's
-            // principle: the least ½ |v⁺ − v⁻|²_M); of equals, the first in order.
-            let change: f64 = (0..self.nq).map(|j| 0.5 * self.mass[j / 3][j % 3] * (v[j] - v0[j]).powi(2)).sum();
-            if ok && best.as_ref().is_none_or(|b: &(f64, _)| change < b.0 - 1e-12 * (1.0 + b.0)) {
-                // A released contact that separates is open, whatever friction acted
-                // while it was pushed (the restitution phase).
-                let states = (0..k)
-                    .map(|i| match (guess[i].held, guess[i].tangent) {
-                        (false, Tangent::Free) => ContactState::Open,
-                        (false, _) if dot(&self.cn[i], &v) > tol_v => ContactState::Open,
-                        (_, Tangent::Stick) => ContactState::Stick,
-                        _ => ContactState::Slide,
-                    })
-                    .collect();
-                best = Some((change, (v, lam, p, fr, states)));
+            let Some(p) = self.impulses(red, fixed, &guess) else { continue };
+            if self.violations(red, fixed, &guess, &p, tol_v, tol_p).iter().any(|b| b.0 || b.1) {
+                continue;
+            }
+            let sol = self.solution(red, &guess, &p, tol_v);
+            let change: f64 = (0..self.nq).map(|j| 0.5 * self.mass[j / 3][j % 3] * (sol.0[j] - v0[j]).powi(2)).sum();
+            if best.as_ref().is_none_or(|b| change < b.0 - 1e-12 * (1.0 + b.0)) {
+                best = Some((change, sol));
             }
         }
         best.map(|b| b.1)
