@@ -13,6 +13,7 @@ export const OVERLAYS = Object.freeze([
   { name: "centres", aliases: ["ic", "centers"], short: "IC", label: "Each body's instantaneous centre with rays to its points", highlights: ["ic"] },
   { name: "kennedy", aliases: [], short: "Kennedy", label: "All instantaneous centres with Kennedy lines", highlights: [] },
   { name: "arcs", aliases: [], short: "ω α", label: "ω and α arcs", highlights: ["omega", "alpha"] },
+  { name: "poles", aliases: ["pole", "inflection"], short: "a = 0", label: "Acceleration poles, inflection circles and the acceleration of each centre's material point", highlights: [] },
   { name: "labels", aliases: [], short: "Names", label: "Point names", highlights: [] },
   { name: "traces", aliases: [], short: "Trace", label: "Paths of selected points", highlights: [] },
 ]);

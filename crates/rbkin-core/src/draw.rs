@@ -165,6 +165,9 @@ pub struct DrawOptions {
     pub arcs: bool,
     /// Point names.
     pub labels: bool,
+    /// Each turning body's acceleration pole, inflection circle and the acceleration of
+    /// its material point at the instantaneous centre.
+    pub poles: bool,
     /// Seconds per arrow length: an arrow is v · `velocity_scale` metres long.
     pub velocity_scale: f64,
     /// s²: an acceleration arrow is a · `acceleration_scale` metres long.
@@ -191,6 +194,7 @@ impl Default for DrawOptions {
             kennedy: false,
             arcs: false,
             labels: true,
+            poles: false,
             velocity_scale: 0.0,
             acceleration_scale: 0.0,
             selected: None,
@@ -264,6 +268,9 @@ pub fn build(model: &Model, s: &State, opt: &DrawOptions) -> DrawList {
     }
     if opt.centres || opt.kennedy {
         centres(model, &frames, opt, size, &mut out);
+    }
+    if opt.poles {
+        poles(model, &frames, size, asc, &mut out);
     }
     for (id, b) in model.moving_bodies() {
         let f = &frames[id.0];
@@ -646,6 +653,29 @@ fn body_centre(model: &Model, frames: &[Frame], id: BodyId, p: Vec2, out: &mut V
     let f = &frames[id.0];
     for q in &model.body(id).points {
         out.push(Prim::Line { points: vec![a(p), a(f.pos(q.local))], closed: false, width: 1.5, dash: Some([6.0, 4.0]), style: Style::Centre });
+    }
+}
+
+/// Each turning body's acceleration pole (a ring with the body's name), its inflection
+/// circle through the instantaneous centre, and the acceleration of the body's material
+/// point at the centre ([`ic::acceleration_pole`], [`ic::inflection_circle`]); far-away
+/// ones are left out of the picture.
+fn poles(model: &Model, frames: &[Frame], size: f64, asc: f64, out: &mut Vec<Prim>) {
+    let near = |p: Vec2| (p - frames[0].r).norm() <= 20.0 * size;
+    let centres = ic::all(model, frames);
+    for (id, b) in model.moving_bodies() {
+        let f = &frames[id.0];
+        if let Some(p) = ic::acceleration_pole(f).filter(|p| near(*p)) {
+            out.push(Prim::Circle { center: a(p), radius: 5.0, screen_radius: true, fill: false, width: 2.0, style: Style::Acceleration });
+            out.push(Prim::Label { at: a(p), offset: [8.0, -14.0], text: format!("a=0 ({})", b.name), style: Style::Acceleration });
+        }
+        let icp = centres.iter().find(|c| c.a == BodyId::GROUND && c.b == id).and_then(|c| c.point.as_ref()).and_then(ic::finite);
+        if let Some(i) = icp.filter(|p| near(*p)) {
+            if let Some((c, d)) = ic::inflection_circle(f, i).filter(|(_, d)| *d <= 20.0 * size) {
+                out.push(Prim::Circle { center: a(c), radius: 0.5 * d, screen_radius: false, fill: false, width: 1.0, style: Style::AccelerationNormal });
+            }
+            arrow(i, f.acc(f.to_local(i)) * asc, Style::Acceleration, out);
+        }
     }
 }
 

@@ -257,3 +257,35 @@ pub fn all(model: &Model, frames: &[Frame]) -> Vec<Centre> {
     }
     out
 }
+
+/// A body's acceleration pole: the point of the body with zero acceleration at this
+/// instant. With a = a_G + α k×d − ω² d for d = P − r_G, a = 0 is the 2 × 2 system
+/// [[−ω², −α], [α, −ω²]] d = −a_G, whose determinant is ω⁴ + α², so
+/// d = (ω² a_G + α k×a_G) / (ω⁴ + α²). `None` for a body that neither turns nor speeds
+/// up its turning (ω = α = 0 to rounding: a translation, whose pole is at infinity, or
+/// rest, where every point is one).
+pub fn acceleration_pole(f: &Frame) -> Option<Vec2> {
+    let (w2, al) = (f.omega * f.omega, f.alpha);
+    let det = w2 * w2 + al * al;
+    let d = (f.a * w2 + perp(f.a) * al) / det;
+    let p = f.r + d;
+    (det > 0.0 && p.x.is_finite() && p.y.is_finite()).then_some(p)
+}
+
+/// A body's inflection circle: the points whose paths have an inflection now (no normal
+/// acceleration). With the instantaneous centre I and a_I the acceleration of the body's
+/// material point at I, a point P = I + ρ has velocity ω k×ρ (normal direction ρ) and
+/// acceleration a_I + α k×ρ − ω² ρ, so its normal acceleration vanishes where
+/// a_I·ρ − ω² |ρ|² = 0: the circle through I with diameter a_I / ω² (centre I + a_I/(2ω²)).
+/// So the centre's own material acceleration is ω² times the circle's diameter, and is
+/// zero only where the circle shrinks to I (a rotation about a fixed axis). Returns the
+/// centre and the diameter (m), `None` where the body does not turn or the circle has
+/// shrunk to a point.
+pub fn inflection_circle(f: &Frame, ic: Vec2) -> Option<(Vec2, f64)> {
+    let w2 = f.omega * f.omega;
+    let a_i = f.acc(f.to_local(ic));
+    let d = a_i / w2;
+    let diameter = d.norm();
+    let centre = ic + d * 0.5;
+    (w2 > 0.0 && diameter.is_finite() && diameter > 1e-12 * (1.0 + ic.norm())).then_some((centre, diameter))
+}

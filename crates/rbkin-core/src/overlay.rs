@@ -28,6 +28,8 @@ pub enum Overlay {
     Arcs,
     /// Point names.
     Labels,
+    /// Acceleration poles, inflection circles and the centre's own acceleration.
+    Poles,
     /// Paths of selected points (kept by the widget, not the draw list).
     Traces,
 }
@@ -50,7 +52,7 @@ pub struct OverlayInfo {
 }
 
 /// Every overlay, in the order of the widget's chips.
-pub const OVERLAYS: [OverlayInfo; 9] = [
+pub const OVERLAYS: [OverlayInfo; 10] = [
     OverlayInfo { overlay: Overlay::Velocity, name: "velocity", aliases: &["v"], short: "v", label: "Velocity vectors", highlights: &["v", "vrel"] },
     OverlayInfo {
         overlay: Overlay::Acceleration,
@@ -93,6 +95,14 @@ pub const OVERLAYS: [OverlayInfo; 9] = [
         highlights: &[],
     },
     OverlayInfo { overlay: Overlay::Arcs, name: "arcs", aliases: &[], short: "ω α", label: "ω and α arcs", highlights: &["omega", "alpha"] },
+    OverlayInfo {
+        overlay: Overlay::Poles,
+        name: "poles",
+        aliases: &["pole", "inflection"],
+        short: "a = 0",
+        label: "Acceleration poles, inflection circles and the acceleration of each centre's material point",
+        highlights: &[],
+    },
     OverlayInfo { overlay: Overlay::Labels, name: "labels", aliases: &[], short: "Names", label: "Point names", highlights: &[] },
     OverlayInfo { overlay: Overlay::Traces, name: "traces", aliases: &[], short: "Trace", label: "Paths of selected points", highlights: &[] },
 ];
@@ -138,6 +148,7 @@ impl DrawOptions {
             Overlay::Kennedy => self.kennedy,
             Overlay::Arcs => self.arcs,
             Overlay::Labels => self.labels,
+            Overlay::Poles => self.poles,
             Overlay::Traces => return None,
         })
     }
@@ -154,6 +165,7 @@ impl DrawOptions {
             Overlay::Kennedy => &mut self.kennedy,
             Overlay::Arcs => &mut self.arcs,
             Overlay::Labels => &mut self.labels,
+            Overlay::Poles => &mut self.poles,
             Overlay::Traces => return None,
         })
     }
@@ -220,7 +232,7 @@ mod tests {
                     continue;
                 }
             }
-            let on = [d.velocity, d.acceleration, d.components, d.relative, d.centres, d.kennedy, d.arcs, d.labels];
+            let on = [d.velocity, d.acceleration, d.components, d.relative, d.centres, d.kennedy, d.arcs, d.labels, d.poles];
             assert_eq!(on.iter().filter(|x| **x).count(), 1, "{} switches exactly one option", o.name);
             assert_eq!(d.overlay(o.overlay), Some(true));
             assert!(OVERLAYS.iter().filter(|x| x.overlay != o.overlay).all(|x| d.overlay(x.overlay) != Some(true)));

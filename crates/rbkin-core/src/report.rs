@@ -238,9 +238,26 @@ pub struct BodyReport {
     /// with P = r + k × v / ω, Ṗ = v + k × a / ω − α k × v / ω²; `null` where ω = 0 (or
     /// so small that Ṗ is not a finite number).
     pub ic_velocity: Option<[f64; 2]>,
+    /// The acceleration pole: the body's point with zero acceleration now, m; `null` where
+    /// ω = α = 0 (a translation: at infinity).
+    pub acceleration_pole: Option<[f64; 2]>,
+    /// The inflection circle: the body's points at an inflection of their paths (zero
+    /// normal acceleration), through the instantaneous centre with diameter a_IC / ω²;
+    /// `null` where the body does not turn, its centre is at infinity, or the circle is a
+    /// point (rotation about a fixed axis).
+    pub inflection_circle: Option<InflectionCircle>,
     /// What the body looks like, in world coordinates at this pose (the scene's shapes;
     /// without any, a bar through its points where it has two or more).
     pub shapes: Vec<ShapeReport>,
+}
+
+/// A body's inflection circle ([`crate::ic::inflection_circle`]).
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct InflectionCircle {
+    /// Centre, m.
+    pub centre: [f64; 2],
+    /// Diameter, m: |a_IC| / ω², along a_IC from the instantaneous centre.
+    pub diameter: f64,
 }
 
 /// A drawable shape of a body, world coordinates, m.
@@ -520,6 +537,8 @@ pub fn build(model: &Model, structure: &Structure, s: &State) -> Report {
                     .map(|_| f.v + perp(f.a) / f.omega - perp(f.v) * (f.alpha / (f.omega * f.omega)))
                     .filter(|v| v.x.is_finite() && v.y.is_finite())
                     .map(arr),
+                acceleration_pole: ic::acceleration_pole(f).map(arr),
+                inflection_circle: icp.and_then(|p| ic::inflection_circle(f, p)).map(|(c, d)| InflectionCircle { centre: arr(c), diameter: d }),
                 shapes: b.shapes.iter().map(|sh| shape_report(f, sh)).collect(),
             },
         );

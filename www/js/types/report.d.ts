@@ -46,6 +46,11 @@ export interface BodyPose {
 export interface BodyReport {
   /** Acceleration of the frame origin, m/s². */
   acceleration: [number, number];
+  /**
+   * The acceleration pole: the body's point with zero acceleration now, m; `null` where
+   * ω = α = 0 (a translation: at infinity).
+   */
+  acceleration_pole: [number, number] | null;
   /** α, rad/s². */
   alpha: number;
   /** φ, rad. */
@@ -62,6 +67,13 @@ export interface BodyReport {
    * so small that Ṗ is not a finite number).
    */
   ic_velocity: [number, number] | null;
+  /**
+   * The inflection circle: the body's points at an inflection of their paths (zero
+   * normal acceleration), through the instantaneous centre with diameter a_IC / ω²;
+   * `null` where the body does not turn, its centre is at infinity, or the circle is a
+   * point (rotation about a fixed axis).
+   */
+  inflection_circle: InflectionCircle | null;
   /** ω, rad/s. */
   omega: number;
   /** Frame origin (the mass centre when the body has a mass), m. */
@@ -585,6 +597,14 @@ export interface ImpactRecord {
    * `none` (plastic, or even that would have gained).
    */
   restitution_law: "poisson" | "poisson without friction" | "none";
+}
+
+/** A body's inflection circle ([`crate::ic::inflection_circle`]). */
+export interface InflectionCircle {
+  /** Centre, m. */
+  centre: [number, number];
+  /** Diameter, m: |a_IC| / ω², along a_IC from the instantaneous centre. */
+  diameter: number;
 }
 
 /** The relative motion at one joint (weld and cord entries carry only their names). */
