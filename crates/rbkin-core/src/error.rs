@@ -114,6 +114,17 @@ pub enum SolveError {
         /// The solver's own account.
         cause: String,
     },
+    /// A sliding contact's friction acts along its slip (its power would be positive): a
+    /// regime switch was missed.
+    #[error("simulation step: at t = {} s the friction at contact {contact} acts along its slip ({slip:.3e} m/s) and would do positive work: the contact's sliding regime is inconsistent (a switch to rolling was missed); the run stops rather than book the energy it creates to friction", crate::error::secs(.t))]
+    FrictionGain {
+        /// Time.
+        t: f64,
+        /// The contact.
+        contact: String,
+        /// Slip speed, m/s.
+        slip: f64,
+    },
     /// An impact's complementarity problem has no solution.
     #[error("impact stage: at t = {} s: {what}", crate::error::secs(.t))]
     Impact {

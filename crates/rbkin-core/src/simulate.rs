@@ -853,6 +853,7 @@ impl<'m> Simulator<'m> {
                 None => self.violation()?,
             };
             self.max_violation = self.max_violation.max(v);
+            self.check_friction()?;
             self.h = (h * grow).max(1e-9);
             if residual.is_some() {
                 // First same as last: the last stage, evaluated at the pose just projected
@@ -950,6 +951,27 @@ impl<'m> Simulator<'m> {
         self.t = saved.0;
         self.unpack(&saved.1);
         Ok(t0 + tau)
+    }
+
+    /// The ledger's sign check on friction, at every accepted substep: a sliding contact's
+    /// friction acts against its slip, so its power −μk N |slip| is never positive. A slip
+    /// along the friction force (beyond what locating the stop of the slip leaves) means a
+    /// regime switch was missed, and the energy the ledger would book to friction is being
+    /// created: an error, not a run that goes on.
+    fn check_friction(&self) -> Result<(), SolveError> {
+        let model = self.model();
+        let f = self.kin.frames(&self.q, &self.qd);
+        for (ci, c) in model.constraints.iter().enumerate() {
+            if let (ConstraintKind::RollingLine(r), Regime::Sliding { sigma }, false) = (&c.kind, self.kin.regimes[ci], self.kin.separated[ci]) {
+                let slip = slip_velocity(r, &f).1;
+                let w = &f[r.wheel.body.0];
+                let speed = w.v.norm() + (w.omega * r.wheel.radius).abs();
+                if sigma * slip > 1e-7 * (1.0 + speed) {
+                    return Err(SolveError::FrictionGain { t: self.t, contact: c.name.clone(), slip: slip.abs() });
+                }
+            }
+        }
+        Ok(())
     }
 
     fn omegas(&self) -> Vec<(String, f64)> {
@@ -1149,12 +1171,14 @@ impl<'m> Simulator<'m> {
     }
 
     /// Sets a closed contact's regime after an impact left it sticking or sliding (only a
-    /// rolling contact with a friction law has regimes): sliding with friction along the
-    /// sense of the impulse's friction `fr` (against the slip where it had none).
+    /// rolling contact with a friction law has regimes): sliding with friction against the
+    /// slip the impact left (along the impulse's friction `fr` where there is no slip).
     fn set_contact_regime(&mut self, ci: usize, sliding: bool, fr: f64, slip: f64, q: &[f64]) -> Result<(), SolveError> {
         if let ConstraintKind::RollingLine(r) = &self.model().constraints[ci].kind {
             if r.friction.is_some() {
-                let sigma = if fr != 0.0 { fr.signum() } else { -slip.signum() };
+                let w = &self.kin.frames(q, &self.qd)[r.wheel.body.0];
+                let moving = slip.abs() > 1e-9 * (1.0 + w.v.norm() + (w.omega * r.wheel.radius).abs());
+                let sigma = if moving { -slip.signum() } else { fr.signum() };
                 let regime = if sliding && sigma != 0.0 { Regime::Sliding { sigma } } else { Regime::Rolling };
                 if regime != self.kin.regimes[ci] {
                     self.kin.set_regime(ci, regime, q, self.t)?;
@@ -1370,4 +1394,31 @@ pub fn run_with<'m>(
         k += 1;
     }
     Ok((samples, sim, false))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A disk thrown without spin onto a rough floor slides (friction against the slip);
+    /// with its regime forced to the wrong sense, friction would push it along and the
+    /// ledger would book the energy it creates to friction: the check stops the run.
+    #[test]
+    fn friction_along_the_slip_stops_the_run() {
+        let text = r#"{ "format": "rbkin-scene", "version": 1,
+            "ground": { "lines": { "floor": { "through": [0, 0], "direction": [1, 0] } } },
+            "bodies": [ { "name": "disk", "position": [0, 0.1], "mass": 1, "inertia": 0.005, "velocity": [2, 0], "points": { "G": [0, 0.1] } } ],
+            "joints": [ { "type": "rolling", "name": "C", "wheel": { "center": "disk.G", "radius": 0.1 }, "line": "ground.floor",
+                          "friction": { "static": 0.3, "kinetic": 0.2 } } ] }"#;
+        let scene = crate::load(text).expect("loads");
+        let mut right = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
+        assert!(matches!(right.kin.regimes[0], Regime::Sliding { sigma } if sigma < 0.0), "{:?}", right.kin.regimes[0]);
+        right.advance(0.1).expect("slides on");
+        let mut wrong = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
+        let q = wrong.q.clone();
+        wrong.kin.set_regime(0, Regime::Sliding { sigma: 1.0 }, &q, 0.0).expect("sets the regime");
+        let err = wrong.advance(0.1).expect_err("friction along the slip");
+        assert!(matches!(err, SolveError::FrictionGain { .. }), "{err}");
+        assert!(err.to_string().contains("contact C"), "{err}");
+    }
 }
