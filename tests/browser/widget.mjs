@@ -39,15 +39,18 @@ test("bundle budgets", async (tc) => {
   // every canvas-free function already moved to the analyses bundle): the test guards
   // against further growth (the guard a little above the measured size) and prints whether
   // the budget is met; BENCHMARKS.md, "Bundle sizes", has the figures.
-  const BUDGET = { webgpu: 320, webgl: 900 }, GUARD = { webgpu: 334, webgl: 900 }, ANALYSES_GUARD = 345;
+  // The analyses bundle's guard was 345 KB (its 338.1 KB when it was split off, and a little
+  // room); the exercises (generator, answer checker, predictions: issue 21) grew it to
+  // 385.4 KB, and the guard now stands a little above that (BENCHMARKS.md, "Bundle sizes").
+  const BUDGET = { webgpu: 320, webgl: 900 }, GUARD = { webgpu: 334, webgl: 900 }, ANALYSES_GUARD = 388;
   for (const b of ["webgpu", "webgl"]) {
     const kb = sizes[b].total / 1024;
     console.log(`${b}: ${kb.toFixed(1)} KB gzip; issue budget ${BUDGET[b]} KB ${kb <= BUDGET[b] ? "met" : `NOT met (${(kb - BUDGET[b]).toFixed(1)} KB over)`}`);
     await t.check(kb <= GUARD[b], `${b} bundle ${kb.toFixed(1)} KB ≤ ${GUARD[b]} KB (${GUARD[b] === BUDGET[b] ? "the budget" : "no growth"})`);
   }
   await t.check(sizes.webgpu.total < sizes.webgl.total / 2, "the WebGPU bundle is less than half the WebGL2 one (the split pays)");
-  // The analyses bundle (cycle, solve, sweep, equilibrium, modes, events), fetched only by a
-  // page that calls them: its own guard, set a little above its size when it was split off.
+  // The analyses bundle (cycle, solve, sweep, equilibrium, modes, events, exercises), fetched
+  // only by a page that calls them: its own guard (above).
   const analyses = gz("pkg/rbkin-web-analyses.js") + gz("pkg/rbkin-web-analyses_bg.wasm");
   sizes.analyses = { total: analyses };
   console.log(`analyses: ${(analyses / 1024).toFixed(1)} KB gzip (guard ${ANALYSES_GUARD} KB)`);

@@ -1,7 +1,8 @@
 // rbkin in a page: loads the widget's wasm bundle (WebGPU where the browser has it, the
 // WebGL2 bundle only where it does not), defines <rbkin-widget>, and exports the canvas-free
 // functions analyze / check / events / simulate / cycle / solve / sweep / equilibrium / modes /
-// schema. The contract is in js/API.md.
+// schema, and the exercises' exercise / checkExercise / scorePrediction. The contract is in
+// js/API.md.
 //
 // No inline script, no eval: works under `script-src 'self' 'wasm-unsafe-eval'`. Scene text
 // and every string from a report are written with textContent, never parsed as HTML.
@@ -111,7 +112,7 @@ export async function bindings(backend) {
 }
 
 /**
- * @template {"analyze" | "check" | "events" | "simulate" | "cycle" | "solve" | "sweep" | "equilibrium" | "modes"} K
+ * @template {"analyze" | "check" | "events" | "simulate" | "cycle" | "solve" | "sweep" | "equilibrium" | "modes" | "exercise" | "checkExercise" | "scorePrediction"} K
  * @param {K} name
  * @param {Parameters<Bindings[K]>} args
  * @returns {Promise<ReturnType<Bindings[K]>>}
@@ -195,6 +196,63 @@ export const equilibrium = (sceneText) => call("equilibrium", String(sceneText))
  * @returns {Promise<Modes>}
  */
 export const modes = (sceneText, opts = {}) => call("modes", String(sceneText), opts);
+/** @type {Map<string, Promise<string>>} scene files of exercises, by address */
+const sceneFiles = new Map();
+/**
+ * The options of an exercise call with `scene` set: the text of the file's `scene_file`,
+ * fetched from `../scenes/` relative to the exercise (`opts.url`, its address), then beside
+ * it (`rbkin exercise` looks beside it first), unless `opts.scene` gives it.
+ * @param {string} text
+ * @param {import("./types/exercise").ExerciseOptions} opts
+ */
+async function withScene(text, opts) {
+  analyses().catch(() => {}); // the bundle loads while the scene file does (a failure rejects the call)
+  let name;
+  try { name = JSON.parse(text)?.scene_file; } catch { /* the core reports it */ }
+  if (opts.scene != null || typeof name != "string") return opts;
+  if (!opts.url) throw new Error(`rbkin: the exercise reads its scene from \`${name}\`: give the exercise's address as { url } (or its text as { scene })`);
+  // The site keeps scenes in scenes/ beside exercises/: looked for there first (a miss is a
+  // 404 in the console), then beside the file.
+  const urls = [new URL(`../scenes/${name}`, opts.url), new URL(name, opts.url)].map(String);
+  let p = sceneFiles.get(urls[0]);
+  if (!p) {
+    sceneFiles.set(urls[0], p = (async () => {
+      for (const u of urls) { const r = await fetch(u); if (r.ok) return r.text(); }
+      throw new Error(`rbkin: cannot read the scene file \`${name}\` (looked for ${urls.join(" and ")})`);
+    })());
+    p.catch(() => sceneFiles.delete(urls[0]));
+  }
+  return { ...opts, scene: await p };
+}
+/**
+ * The variant of `seed` of an exercise (the file's JSON text): `rbkin exercise --seed N --json`.
+ * @param {unknown} text
+ * @param {number} seed
+ * @param {import("./types/exercise").ExerciseOptions} [opts]
+ * @returns {Promise<import("./types/exercise").Variant>}
+ */
+export const exercise = async (text, seed, opts = {}) => call("exercise", String(text), Number(seed), await withScene(String(text), opts));
+/**
+ * Feedback on `answers` ({ NAME: "1.5 rad/s CW" }) to the variant of `seed`:
+ * `rbkin exercise --check NAME=ANSWER … --json` (`{ reveal: true }`: `--reveal`).
+ * @param {unknown} text
+ * @param {number} seed
+ * @param {Record<string, string>} answers
+ * @param {import("./types/exercise").ExerciseOptions & { reveal?: boolean }} [opts]
+ * @returns {Promise<import("./types/exercise").Feedback[]>}
+ */
+export const checkExercise = async (text, seed, answers, opts = {}) => call("checkExercise", String(text), Number(seed), answers, await withScene(String(text), opts));
+/**
+ * The score of the point [x, y] (world m) predicted for the prediction `name` of the variant.
+ * @param {unknown} text
+ * @param {number} seed
+ * @param {string} name
+ * @param {ArrayLike<number>} point
+ * @param {import("./types/exercise").ExerciseOptions} [opts]
+ * @returns {Promise<import("./types/exercise").PredictionScore>}
+ */
+export const scorePrediction = async (text, seed, name, point, opts = {}) =>
+  call("scorePrediction", String(text), Number(seed), String(name), Number(point[0]), Number(point[1]), await withScene(String(text), opts));
 /**
  * The JSON Schema of scene files (the site's scene.schema.json).
  * @returns {Promise<Record<string, any>>}

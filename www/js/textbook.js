@@ -1,5 +1,5 @@
 // Shared behaviour of the textbook pages: the theme and type-size switches, KaTeX for the
-// $…$ and $$…$$ in the text, and an "Embed" button under every live figure that shows the
+// $…$ and $$…$$ in the text (js/math.js), and an "Embed" button under every live figure that shows the
 // snippets a course author copies. No inline script anywhere; the page content is ours, and
 // scene text only ever reaches the widget (never innerHTML).
 // @ts-check
@@ -38,89 +38,10 @@ function setupPrefs() {
 }
 
 // ---------- KaTeX ----------
-const SKIP = new Set(["SCRIPT", "STYLE", "PRE", "CODE", "TEXTAREA", "RBKIN-WIDGET", "KBD", "SAMP", "NOSCRIPT", "IFRAME"]);
-const MATH = /\$\$([\s\S]+?)\$\$|\$([^$]+?)\$/g;
-export const MACROS = {
-  "\\v": "\\mathbf{#1}",
-  "\\w": "\\boldsymbol{\\omega}",
-  "\\al": "\\boldsymbol{\\alpha}",
-  "\\kk": "\\mathbf{k}",
-  "\\rel": "{#1/#2}",
-};
-
-function katexReady() {
-  if (window.katex) return Promise.resolve(window.katex);
-  return new Promise((resolve) => {
-    const done = () => resolve(window.katex ?? null);
-    if (document.readyState === "complete") done();
-    else addEventListener("load", done, { once: true });
-  });
-}
-
-/**
- * Typesets every $…$ / $$…$$ in the text nodes under `scope`. Returns the number rendered.
- * @param {HTMLElement} [scope]
- * @returns {Promise<number>}
- */
-export async function typeset(scope = document.body) {
-  if (!/** @type {string} */ (scope.textContent).includes("$")) { root.classList.add("math-done"); return 0; }
-  const katex = await katexReady();
-  if (!katex) { console.warn("textbook: KaTeX is missing (run scripts/vendor-web.sh)"); return 0; }
-  /** @type {Text[]} */
-  const nodes = [];
-  const walker = document.createTreeWalker(scope, NodeFilter.SHOW_TEXT, {
-    acceptNode(node) {
-      if (!/** @type {string} */ (node.nodeValue).includes("$")) return NodeFilter.FILTER_REJECT;
-      for (let p = node.parentElement; p && p !== scope.parentElement; p = p.parentElement) {
-        if (SKIP.has(p.tagName) || p.classList.contains("katex") || p.classList.contains("no-math")) return NodeFilter.FILTER_REJECT;
-      }
-      return NodeFilter.FILTER_ACCEPT;
-    },
-  });
-  while (walker.nextNode()) nodes.push(/** @type {Text} */ (walker.currentNode));
-  let count = 0;
-  for (const node of nodes) {
-    const text = node.data;
-    const frag = document.createDocumentFragment();
-    let last = 0;
-    for (const m of text.matchAll(MATH)) {
-      const at = /** @type {number} */ (m.index);
-      if (at > last) frag.append(text.slice(last, at));
-      const display = m[1] !== undefined;
-      const span = document.createElement(display ? "div" : "span");
-      span.className = display ? "eq" : "math";
-      try {
-        katex.render(display ? m[1] : m[2], span, { displayMode: display, throwOnError: false, macros: { ...MACROS }, strict: "ignore" });
-        count++;
-      } catch (e) {
-        span.textContent = m[0];
-        console.warn("textbook: KaTeX:", e.message);
-      }
-      frag.append(span);
-      last = at + m[0].length;
-    }
-    if (last === 0) continue;
-    if (last < text.length) frag.append(text.slice(last));
-    // A display equation cannot sit inside <p>: lift it out by splitting the paragraph is
-    // overkill here; a block <div> inside <p> renders fine once built through the DOM.
-    node.replaceWith(frag);
-  }
-  root.classList.add("math-done");
-  return count;
-}
-
-/**
- * Fills `el` with `text` and typesets its $…$ / $$…$$ (for text a page builds itself).
- * @template {HTMLElement} E
- * @param {E} el
- * @param {unknown} text
- * @returns {E}
- */
-export function mathText(el, text) {
-  el.textContent = String(text);
-  typeset(el).catch((e) => console.warn("textbook: KaTeX:", e?.message ?? e));
-  return el;
-}
+// typeset() and mathText() live in js/math.js (shared with the exercises, which may run on
+// pages that are not the textbook's); re-exported for the pages that import them from here.
+export { MACROS, typeset, mathText } from "./math.js";
+import { typeset } from "./math.js";
 
 // ---------- Embed dialog ----------
 /** @type {HTMLDialogElement | undefined} */
@@ -354,6 +275,42 @@ function setupPolygons() {
   }
 }
 
+// ---------- narrow-screen navigation ----------
+// On a phone the navigation's nine links would wrap to several rows above every page: from
+// 40rem down they fold into a "Menu" button (a disclosure: aria-expanded, Escape closes it
+// and gives focus back, a click outside closes it). Without this script the list stays as
+// it is, wrapped.
+function setupNav() {
+  const nav = document.querySelector(".site-header .site-nav");
+  const list = nav?.querySelector("ul");
+  if (!nav || !list || nav.querySelector(".nav-toggle")) return;
+  list.id ||= "site-nav-list";
+  const button = document.createElement("button");
+  button.type = "button";
+  button.className = "nav-toggle";
+  button.setAttribute("aria-expanded", "false");
+  button.setAttribute("aria-controls", list.id);
+  const icon = document.createElement("span");
+  icon.setAttribute("aria-hidden", "true");
+  icon.textContent = "☰";
+  button.append(icon, " Menu");
+  nav.prepend(button);
+  root.classList.add("nav-js");
+  const isOpen = () => button.getAttribute("aria-expanded") === "true";
+  /** @param {boolean} open */
+  const set = (open) => { button.setAttribute("aria-expanded", String(open)); nav.classList.toggle("open", open); };
+  button.addEventListener("click", () => set(!isOpen()));
+  nav.addEventListener("keydown", (e) => {
+    if (/** @type {KeyboardEvent} */ (e).key === "Escape" && isOpen()) { set(false); button.focus(); }
+  });
+  document.addEventListener("click", (e) => { if (isOpen() && !nav.contains(/** @type {Node} */ (e.target))) set(false); });
+  nav.addEventListener("focusout", (e) => {
+    const to = /** @type {FocusEvent} */ (e).relatedTarget;
+    if (isOpen() && to instanceof Node && !nav.contains(to)) set(false);
+  });
+}
+
+setupNav();
 setupPrefs();
 setupFigures();
 setupCycles();

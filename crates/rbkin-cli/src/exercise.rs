@@ -20,6 +20,10 @@ pub struct Args {
     /// With --check: also show the expected values.
     #[arg(long, requires = "check")]
     reveal: bool,
+    /// Print a Moodle XML quiz of N variants (seeds --seed, --seed + 1, …): a numerical
+    /// question per variant and asked quantity, with its tolerance and units.
+    #[arg(long, value_name = "N", conflicts_with_all = ["check", "json"], value_parser = clap::value_parser!(u32).range(1..=1000))]
+    moodle: Option<u32>,
     /// Where `scene_file` names are found (default: beside the exercise file, then
     /// `../scenes/` from it).
     #[arg(long, value_name = "DIR")]
@@ -65,6 +69,18 @@ pub fn run(a: Args) -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    if let Some(n) = a.moodle {
+        return match ex.variants(a.seed, n as usize) {
+            Ok(vs) => {
+                out!("{}", rbkin_core::moodle::quiz(&ex.spec.title, &vs).trim_end());
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("rbkin: {}: {e}", a.file);
+                ExitCode::from(3)
+            }
+        };
+    }
     let v = match ex.variant(a.seed) {
         Ok(v) => v,
         Err(e) => {

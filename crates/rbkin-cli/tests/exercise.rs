@@ -120,3 +120,113 @@ fn the_exercise_schema_is_printed() {
     let s: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
     assert_eq!(s["properties"]["format"]["const"], "rbkin-exercise");
 }
+
+/// A parsed element: its name, attributes and text, and its children.
+#[derive(Debug, Default)]
+struct El {
+    name: String,
+    attrs: Vec<(String, String)>,
+    text: String,
+    kids: Vec<El>,
+}
+
+impl El {
+    fn all<'a>(&'a self, name: &'a str) -> impl Iterator<Item = &'a El> + 'a {
+        self.kids.iter().filter(move |k| k.name == name)
+    }
+    fn one<'a>(&'a self, name: &'a str) -> &'a El {
+        let v: Vec<&El> = self.all(name).collect();
+        assert_eq!(v.len(), 1, "<{}> should have one <{name}>", self.name);
+        v[0]
+    }
+    fn attr(&self, name: &str) -> Option<&str> {
+        self.attrs.iter().find(|(k, _)| k == name).map(|(_, v)| v.as_str())
+    }
+}
+
+/// The document `xml` as a tree, with xml-rs (a parse error fails the test).
+fn parse_xml(xml: &str) -> El {
+    use xml::reader::{EventReader, XmlEvent};
+    let mut stack = vec![El::default()];
+    for e in EventReader::from_str(xml) {
+        match e.unwrap_or_else(|e| panic!("not well-formed XML: {e}")) {
+            XmlEvent::StartElement { name, attributes, .. } => {
+                stack.push(El { name: name.local_name, attrs: attributes.into_iter().map(|a| (a.name.local_name, a.value)).collect(), ..El::default() })
+            }
+            XmlEvent::EndElement { .. } => {
+                let done = stack.pop().expect("balanced");
+                stack.last_mut().expect("a parent").kids.push(done);
+            }
+            XmlEvent::Characters(t) | XmlEvent::CData(t) => stack.last_mut().expect("open").text.push_str(&t),
+            _ => {}
+        }
+    }
+    let mut root = stack.pop().expect("the document");
+    assert!(stack.is_empty() && root.kids.len() == 1, "one root element");
+    root.kids.remove(0)
+}
+
+#[test]
+fn moodle_export_is_a_quiz_of_numerical_questions_with_the_generated_answers() {
+    let o = rbkin(&["exercise", &fourbar(), "--seed", "20", "--moodle", "3"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let quiz = parse_xml(&stdout(&o));
+    assert_eq!(quiz.name, "quiz");
+    let category = quiz.kids.first().expect("a first question");
+    assert_eq!(category.attr("type"), Some("category"));
+    assert!(category.one("category").one("text").text.starts_with("$course$/top/rbkin/Like Example 8.3"));
+    let numerical: Vec<&El> = quiz.all("question").filter(|q| q.attr("type") == Some("numerical")).collect();
+    // Three variants × (ω_BD, ω_DE, v_D).
+    assert_eq!(numerical.len(), 9, "{} questions", numerical.len());
+    assert_eq!(quiz.all("question").count(), 10, "nothing but the category and the numerical questions");
+    let mut k = 0;
+    for seed in 20..23u64 {
+        let v = variant(&seed.to_string());
+        for a in v["answers"].as_array().expect("answers") {
+            let q = numerical[k];
+            k += 1;
+            let name = &q.one("name").one("text").text;
+            assert!(name.contains(&format!("variant {seed}")) && name.ends_with(a["label"].as_str().expect("label")), "{name}");
+            let text = &q.one("questiontext").one("text").text;
+            assert_eq!(q.one("questiontext").attr("format"), Some("html"));
+            assert!(text.contains(v["given"].as_str().expect("given")), "the question carries the variant's given text: {text}");
+            let answers: Vec<&El> = q.all("answer").collect();
+            assert_eq!(answers.len(), 1);
+            assert_eq!(answers[0].attr("fraction"), Some("100"));
+            let value: f64 = answers[0].one("text").text.parse().expect("a number");
+            let expect = a["value"].as_f64().expect("value");
+            assert_eq!(value, expect, "{name}: the exported answer is the generated one");
+            let tol: f64 = answers[0].one("tolerance").text.parse().expect("a tolerance");
+            assert!((tol - 1e-3 * expect.abs()).abs() <= 1e-15 * expect.abs(), "{name}: tolerance {tol}");
+            // The first unit is the SI one (multiplier 1); cm/s is 100 × m/s, rpm 60/2π × rad/s.
+            let units: Vec<(String, f64)> =
+                q.one("units").all("unit").map(|u| (u.one("unit_name").text.clone(), u.one("multiplier").text.parse().expect("a multiplier"))).collect();
+            assert_eq!(units[0], (a["unit"].as_str().expect("unit").to_string(), 1.0), "{units:?}");
+            for (u, m) in &units {
+                match u.as_str() {
+                    "cm/s" => assert!((m - 100.0).abs() < 1e-9),
+                    "rpm" => assert!((m - 60.0 / (2.0 * std::f64::consts::PI)).abs() < 1e-9),
+                    _ => {}
+                }
+            }
+            if a["direction"] == "sign" {
+                assert!(text.contains("counter-clockwise positive"), "{text}");
+            }
+        }
+    }
+    // Components become two questions, x and y, with the generated components.
+    let slider = repo().join("www/exercises/c8-slider-crank.json").display().to_string();
+    let o = rbkin(&["exercise", &slider, "--seed", "4", "--moodle", "1"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let quiz = parse_xml(&stdout(&o));
+    let v: Value = serde_json::from_str(&stdout(&rbkin(&["exercise", &slider, "--seed", "4", "--json"]))).expect("JSON");
+    let vb = v["answers"].as_array().expect("answers").iter().find(|a| a["name"] == "v_B").expect("v_B")["vector"].clone();
+    let got: Vec<f64> = quiz
+        .all("question")
+        .filter(|q| q.attr("type") == Some("numerical") && q.one("name").one("text").text.contains("v_B ("))
+        .map(|q| q.one("answer").one("text").text.parse().expect("a number"))
+        .collect();
+    assert_eq!(got, [vb[0].as_f64().expect("x"), vb[1].as_f64().expect("y")]);
+    // N out of range is bad input.
+    assert_eq!(code(&rbkin(&["exercise", &fourbar(), "--moodle", "0"])), 2);
+}

@@ -21,6 +21,12 @@
 //! see without guessing: a wrong sign or sense, a unit factor (100, 1000, 2π, 180/π, 60…),
 //! the value of another body or point of the same report, a wrong component. A unit of the
 //! wrong dimension is not a wrong answer: the feedback is `valid: false`.
+//!
+//! A family may also ask predictions (`predict`): where a body's instantaneous centre is,
+//! before a figure shows it. A variant carries the centre, the mechanism's size (the
+//! diagonal of the box of its points) and the square it is asked in; a draw whose centre is
+//! at infinity or outside that square is not offered. [`score_prediction`] judges a point
+//! by its distance to the centre over the size.
 
 use crate::error::{Problem, SceneError};
 use crate::path;
@@ -40,6 +46,11 @@ pub const VERSION: u32 = 1;
 pub const MAX_TRIES: usize = 200;
 /// Default relative tolerance of an answer.
 pub const DEFAULT_RELATIVE: f64 = 1e-3;
+/// Default tolerance of a predicted point, as a fraction of the mechanism's size.
+pub const PREDICT_TOLERANCE: f64 = 0.05;
+/// Half the side of the square a point is predicted in, × the mechanism's size, about the
+/// centre of the box of its points (a centre outside it disqualifies a variant).
+pub const PREDICT_FRAME: f64 = 1.25;
 
 // ------------------------------------------------------------------ the file
 
@@ -80,6 +91,36 @@ pub struct ExerciseSpec {
     /// Hints, in order.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub hints: Vec<String>,
+    /// Predictions asked before an overlay gives them away ("predict, then reveal").
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub predict: Vec<PredictSpec>,
+}
+
+/// What a student predicts before the overlay shows it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum PredictKind {
+    /// Where a body's instantaneous centre is (a point of the figure).
+    Ic,
+}
+
+/// A prediction: `{ "name": "ic_BD", "kind": "ic", "body": "BD" }`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PredictSpec {
+    /// Name of the prediction.
+    pub name: String,
+    /// What is predicted.
+    pub kind: PredictKind,
+    /// The body whose instantaneous centre is predicted.
+    pub body: String,
+    /// How messages name it; default: "the instantaneous centre of BODY".
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub label: String,
+    /// A point within this fraction of the mechanism's size of the centre is right (default
+    /// [`PREDICT_TOLERANCE`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
 }
 
 /// One or several JSON Pointers that a parameter sets to the same value (a pivot drawn both
@@ -277,6 +318,27 @@ impl Dimension {
             Power => "W or kW",
             Inertia => "kg·m²",
             Impulse => "N·s or kg·m/s",
+        }
+    }
+
+    /// The units a student may answer in, the SI unit first (each one [`unit`] reads).
+    pub fn unit_list(self) -> &'static [&'static str] {
+        use Dimension::*;
+        match self {
+            Length => &["m", "cm", "mm"],
+            Angle => &["rad", "deg"],
+            Time => &["s", "ms"],
+            Mass => &["kg", "g"],
+            Velocity => &["m/s", "cm/s", "mm/s", "km/h"],
+            AngularVelocity => &["rad/s", "rpm", "deg/s"],
+            Acceleration => &["m/s²", "cm/s²", "mm/s²"],
+            AngularAcceleration => &["rad/s²", "deg/s²"],
+            Force => &["N", "kN"],
+            Moment => &["N·m", "kN·m"],
+            Energy => &["J", "kJ"],
+            Power => &["W", "kW"],
+            Inertia => &["kg·m²"],
+            Impulse => &["N·s", "kg·m/s"],
         }
     }
 
@@ -706,6 +768,23 @@ impl Exercise {
             }
             dims.push(dim);
         }
+        for (i, p) in spec.predict.iter().enumerate() {
+            let here = format!("$.predict[{i}]");
+            if p.name.is_empty() || spec.predict[..i].iter().any(|q| q.name == p.name) {
+                problems.push(problem(format!("{here}.name"), format!("`{}`: each prediction needs a name of its own", p.name)));
+            }
+            let moving = || base.model.bodies.iter().filter(|b| b.name != "ground");
+            if !moving().any(|b| b.name == p.body) {
+                let names: Vec<String> = moving().map(|b| format!("`{}`", b.name)).collect();
+                problems.push(problem(format!("{here}.body"), format!("no body named `{}`; the scene has {}", p.body, names.join(", "))));
+            }
+            if let Some(t) = p.tolerance {
+                if !(t.is_finite() && t > 0.0 && t < 1.0) {
+                    problems
+                        .push(problem(format!("{here}.tolerance"), format!("{t} is not a tolerance: a fraction of the mechanism's size, above 0 and below 1")));
+                }
+            }
+        }
         if !problems.is_empty() {
             return fail(problems);
         }
@@ -742,7 +821,9 @@ impl Exercise {
     /// The variant of `seed`: the first draw of its stream that qualifies.
     pub fn variant(&self, seed: u64) -> Result<Variant, NoVariant> {
         let mut rng = SplitMix64::new(seed);
-        let mut reasons: IndexMap<String, (usize, String)> = IndexMap::new();
+        // A few reasons at most: a list, not a map (which would cost the browser bundle a
+        // hash table of its own).
+        let mut reasons: Vec<Rejection> = Vec::new();
         for attempt in 0..MAX_TRIES {
             let values = self.draw(&mut rng);
             match self.try_values(&values) {
@@ -751,13 +832,18 @@ impl Exercise {
                     v.attempt = attempt;
                     return Ok(v);
                 }
-                Err((why, detail)) => {
-                    let e = reasons.entry(why).or_insert((0, detail));
-                    e.0 += 1;
-                }
+                Err((why, example)) => match reasons.iter_mut().find(|r| r.why == why) {
+                    Some(r) => r.count += 1,
+                    None => reasons.push(Rejection { why, count: 1, example }),
+                },
             }
         }
-        Err(NoVariant { seed, tries: MAX_TRIES, reasons: reasons.into_iter().map(|(why, (count, example))| Rejection { why, count, example }).collect() })
+        Err(NoVariant { seed, tries: MAX_TRIES, reasons })
+    }
+
+    /// The variants of the seeds `first`, `first + 1`, … (`n` of them): a numbered set.
+    pub fn variants(&self, first: u64, n: usize) -> Result<Vec<Variant>, NoVariant> {
+        (0..n as u64).map(|k| self.variant(first.saturating_add(k))).collect()
     }
 
     /// The variant at given parameter values (any values, drawn or not), or why it does not
@@ -819,6 +905,9 @@ impl Exercise {
                 absolute,
                 scale,
                 others,
+                units: dim.unit_list().iter().map(|u| u.to_string()).collect(),
+                convention: convention(&a.path, dim, a.direction),
+                text: answer_text(value, vector, &a.unit, a.direction),
             });
         }
         if !scene.is_dynamic() {
@@ -841,6 +930,10 @@ impl Exercise {
                 }
             }
         }
+        let mut predict = Vec::new();
+        for p in &self.spec.predict {
+            predict.push(prediction(p, &report)?);
+        }
         let mut given = self.spec.given.clone();
         for p in &self.params {
             let x = get(&p.spec.name);
@@ -854,11 +947,48 @@ impl Exercise {
             values: values.clone(),
             scene: root,
             at: self.at.clone(),
+            t: report.t,
             given,
             answers,
             hints: self.spec.hints.clone(),
+            predict,
         })
     }
+}
+
+/// The size of the mechanism in `report`: the diagonal of the box of its named points, and
+/// that box's centre.
+pub fn mechanism_size(report: &crate::Report) -> (f64, [f64; 2]) {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in report.points.values() {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p.position[k]);
+            hi[k] = hi[k].max(p.position[k]);
+        }
+    }
+    if !lo[0].is_finite() {
+        return (0.0, [0.0, 0.0]);
+    }
+    ((hi[0] - lo[0]).hypot(hi[1] - lo[1]), [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0])
+}
+
+/// The prediction `p` at the variant's `report`, or why the variant does not qualify for it.
+fn prediction(p: &PredictSpec, report: &crate::Report) -> Result<Prediction, (String, String)> {
+    let label = if p.label.is_empty() { format!("the instantaneous centre of {}", p.body) } else { p.label.clone() };
+    let (size, c) = mechanism_size(report);
+    let body = report.bodies.get(&p.body).ok_or_else(|| ("a predicted body is not in the report".to_string(), p.body.clone()))?;
+    let Some(ic) = body.ic.filter(|q| q[0].is_finite() && q[1].is_finite()) else {
+        return Err((format!("{label} is at infinity or undefined (the body translates or is at rest)"), format!("ω_{} = {}", p.body, body.omega)));
+    };
+    let half = PREDICT_FRAME * size;
+    let frame = [[c[0] - half, c[1] - half], [c[0] + half, c[1] + half]];
+    if size.is_nan() || size <= 0.0 || (0..2).any(|k| ic[k] < frame[0][k] || ic[k] > frame[1][k]) {
+        return Err((
+            format!("{label} lies outside the figure"),
+            format!("({}, {}) m; the figure spans ({}, {}) to ({}, {}) m", ic[0], ic[1], frame[0][0], frame[0][1], frame[1][0], frame[1][1]),
+        ));
+    }
+    Ok(Prediction { name: p.name.clone(), label, kind: p.kind, body: p.body.clone(), ic, size, frame, tolerance: p.tolerance.unwrap_or(PREDICT_TOLERANCE) })
 }
 
 /// Every number of a report by path, with `…/norm` added for each vector.
@@ -948,6 +1078,8 @@ pub struct Variant {
     pub scene: Value,
     /// Where the questions are asked.
     pub at: Instant,
+    /// The time of that instant, s (an event's, where they are asked at one).
+    pub t: f64,
     /// The given text with the values filled in.
     pub given: String,
     /// The answers, SI.
@@ -955,6 +1087,32 @@ pub struct Variant {
     /// Hints.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub hints: Vec<String>,
+    /// The predictions, with what they are scored against.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub predict: Vec<Prediction>,
+}
+
+/// A prediction of a variant: where the point is and the scale it is judged on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Prediction {
+    /// Name.
+    pub name: String,
+    /// How messages name it.
+    pub label: String,
+    /// What is predicted.
+    pub kind: PredictKind,
+    /// The body.
+    pub body: String,
+    /// The instantaneous centre, world m.
+    pub ic: [f64; 2],
+    /// The mechanism's size (the diagonal of the box of its points), m.
+    pub size: f64,
+    /// The square the prediction is asked in, m: its lower-left and upper-right corners (the
+    /// box of the mechanism's points, centred, widened to [`PREDICT_FRAME`] sizes each way);
+    /// a page shows at least this much.
+    pub frame: [[f64; 2]; 2],
+    /// A point within `tolerance · size` of the centre is right.
+    pub tolerance: f64,
 }
 
 /// The expected answer to one asked quantity.
@@ -987,6 +1145,40 @@ pub struct Answer {
     /// The same quantity of the other bodies and points, for naming a mix-up.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub others: Vec<Other>,
+    /// The units it may be answered in, its SI unit first.
+    pub units: Vec<String>,
+    /// How its sign or direction is given, in words.
+    pub convention: String,
+    /// The expected answer as a student would write it (four significant figures, SI, with
+    /// its sense or components).
+    pub text: String,
+}
+
+/// How the answer at `path` of `dim` with `direction` gives its sign, in words.
+fn convention(path: &str, dim: Dimension, direction: Option<Direction>) -> String {
+    let last = path.rsplit('/').next().unwrap_or("");
+    match direction {
+        Some(Direction::Sign) => "a magnitude and a sense: CW (clockwise) or CCW (counter-clockwise)".into(),
+        Some(Direction::Components) => "the components (x, y): x to the right, y up".into(),
+        None if last == "norm" || last == "speed" => "a magnitude (not negative)".into(),
+        None if last == "x" => "the x component: positive to the right".into(),
+        None if last == "y" => "the y component: positive upwards".into(),
+        None if dim.is_angular() => "a signed number: counter-clockwise positive".into(),
+        None => "a signed number".into(),
+    }
+}
+
+/// The expected answer of `value` (or `vector`) as a student would write it.
+fn answer_text(value: f64, vector: Option<[f64; 2]>, unit: &str, direction: Option<Direction>) -> String {
+    let unit = Dimension::unit_list(match self::unit(unit) {
+        Some((d, _)) => d,
+        None => return format!("{} {unit}", show(value)),
+    })[0];
+    match (vector, direction) {
+        (Some([x, y]), _) => format!("({}, {}) {unit}", show(x), show(y)),
+        (None, Some(Direction::Sign)) => format!("{} {unit} {}", show(value.abs()), if value < 0.0 { "CW" } else { "CCW" }),
+        _ => format!("{} {unit}", show(value)),
+    }
 }
 
 /// A number of the same kind elsewhere in the report.
@@ -1089,7 +1281,23 @@ fn number_prefix(s: &str) -> Option<(f64, &str)> {
             end = j;
         }
     }
-    let x: f64 = s[..end].parse().ok()?;
+    // Read as JSON reads a number (the parser the loader already has: the browser bundle
+    // carries no second one), once the forms JSON does not allow are written its way:
+    // `+1`, `.5`, `5.`, `05`.
+    let t = &s[..end];
+    let (sign, digits) = match t.as_bytes().first() {
+        Some(b'-') => ("-", &t[1..]),
+        Some(b'+') => ("", &t[1..]),
+        _ => ("", t),
+    };
+    let (mantissa, exponent) = digits.split_at(digits.find(['e', 'E']).unwrap_or(digits.len()));
+    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    let int = int.trim_start_matches('0');
+    if frac.contains('.') || (int.is_empty() && frac.is_empty() && !mantissa.contains('0')) {
+        return None;
+    }
+    let json = format!("{sign}{}{}{frac}{exponent}", if int.is_empty() { "0" } else { int }, if frac.is_empty() { "" } else { "." });
+    let x: f64 = serde_json::from_str(&json).ok()?;
     x.is_finite().then_some((x, &s[end..]))
 }
 
@@ -1099,7 +1307,7 @@ pub fn read_answer(input: &str) -> Result<Reading, String> {
     let mut sense = None;
     let mut kept = Vec::new();
     for word in text.split_whitespace() {
-        let w = word.trim_matches(|c: char| c == ',' || c == ';' || c == '(' || c == ')').to_lowercase();
+        let w = word.trim_matches(|c: char| c == ',' || c == ';' || c == '(' || c == ')').to_ascii_lowercase();
         let s = match w.as_str() {
             "cw" | "clockwise" => Some(-1.0),
             "ccw" | "counterclockwise" | "counter-clockwise" | "anticlockwise" | "anti-clockwise" | "acw" => Some(1.0),
@@ -1294,6 +1502,77 @@ pub fn reveal(variant: &Variant, asked: &str, input: &str) -> Feedback {
     let mut f = check_answer(variant, asked, input);
     f.expected = variant.answer(asked).map(|a| a.value);
     f
+}
+
+// ------------------------------------------------------------------ predictions
+
+/// How close a predicted point is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Closeness {
+    /// Within the tolerance.
+    Right,
+    /// Within three tolerances.
+    Close,
+    /// Further.
+    Far,
+}
+
+/// The score of a predicted point.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct PredictionScore {
+    /// The prediction's name.
+    pub name: String,
+    /// Within the tolerance.
+    pub correct: bool,
+    /// Right, close (within three tolerances) or far.
+    pub closeness: Closeness,
+    /// The point predicted, world m.
+    pub guess: [f64; 2],
+    /// Where it is, world m.
+    pub ic: [f64; 2],
+    /// |guess − ic|, m.
+    pub distance: f64,
+    /// The distance over the mechanism's size.
+    pub relative: f64,
+    /// In words.
+    pub message: String,
+}
+
+/// Scores a point `guess` predicted for `target` on a mechanism of `size`: the distance
+/// over the size, right within `tolerance`, close within three tolerances.
+pub fn score_point(guess: [f64; 2], target: [f64; 2], size: f64, tolerance: f64) -> (Closeness, f64, f64) {
+    let distance = (guess[0] - target[0]).hypot(guess[1] - target[1]);
+    let relative = if size > 0.0 { distance / size } else { f64::INFINITY };
+    let c = if relative <= tolerance {
+        Closeness::Right
+    } else if relative <= 3.0 * tolerance {
+        Closeness::Close
+    } else {
+        Closeness::Far
+    };
+    (c, distance, relative)
+}
+
+/// Scores the point `guess` (world m) predicted for the prediction `name` of `variant`.
+pub fn score_prediction(variant: &Variant, name: &str, guess: [f64; 2]) -> Result<PredictionScore, String> {
+    let Some(p) = variant.predict.iter().find(|p| p.name == name) else {
+        let names: Vec<String> = variant.predict.iter().map(|p| format!("`{}`", p.name)).collect();
+        let asks = if names.is_empty() { "nothing".to_string() } else { names.join(", ") };
+        return Err(format!("no prediction is named `{name}`; the exercise asks {asks}"));
+    };
+    if !(guess[0].is_finite() && guess[1].is_finite()) {
+        return Err("the predicted point is not two finite numbers".into());
+    }
+    let (closeness, distance, relative) = score_point(guess, p.ic, p.size, p.tolerance);
+    let pct = |x: f64| format!("{} %", round_sig(100.0 * x, 2));
+    let away = format!("{} m from your point, {} of the mechanism's size", show(distance), pct(relative));
+    let message = match closeness {
+        Closeness::Right => format!("right: {} is {away} (within {})", p.label, pct(p.tolerance)),
+        Closeness::Close => format!("close: {} is {away}; within {} counts", p.label, pct(p.tolerance)),
+        Closeness::Far => format!("not there: {} is {away}. It lies where the normals to the velocities of two of the body's points meet", p.label),
+    };
+    Ok(PredictionScore { name: name.into(), correct: closeness == Closeness::Right, closeness, guess, ic: p.ic, distance, relative, message })
 }
 
 /// The JSON Schema of exercise files, generated from [`ExerciseSpec`].

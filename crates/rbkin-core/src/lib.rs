@@ -37,6 +37,7 @@ pub mod massprops;
 pub mod math;
 pub mod midpoint;
 pub mod model;
+pub mod moodle;
 pub mod overlay;
 pub mod path;
 pub mod report;

@@ -3,7 +3,9 @@
 //! families are read independently from `Scene::analyze` of each variant's scene.
 
 use indexmap::IndexMap;
-use rbkin_core::exercise::{self, check_answer, read_answer, round_sig, unit, Dimension, Exercise, Slip, SplitMix64, Variant};
+use rbkin_core::exercise::{
+    self, check_answer, read_answer, round_sig, score_point, score_prediction, unit, Closeness, Dimension, Exercise, Slip, SplitMix64, Variant,
+};
 use serde_json::{json, Value};
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
@@ -36,7 +38,8 @@ fn family() -> Value {
             { "name": "wDE", "path": "bodies/DE/omega", "unit": "rad/s" },
             { "name": "vD", "path": "points/BD.D/velocity/norm", "unit": "m/s" },
             { "name": "vDvec", "path": "points/BD.D/velocity", "unit": "m/s", "direction": "components" }
-        ]
+        ],
+        "predict": [{ "name": "icBD", "kind": "ic", "body": "BD" }]
     })
 }
 
@@ -98,6 +101,15 @@ fn validation_errors_carry_json_paths() {
     expect_problem(|v| v["asked"][3]["path"] = json!("bodies/BD/omega"), "$.asked[3].path", "vector");
     expect_problem(|v| v["asked"][0]["tolerance"] = json!({ "relative": -1 }), "$.asked[0].tolerance.relative", "not a tolerance");
     expect_problem(|v| v["at"] = json!({ "t": 0, "event": "x" }), "$.at", "one of the two");
+    expect_problem(|v| v["predict"][0]["body"] = json!("XY"), "$.predict[0].body", "`BD`");
+    expect_problem(|v| v["predict"][0]["body"] = json!("ground"), "$.predict[0].body", "no body named `ground`");
+    expect_problem(|v| v["predict"][0]["kind"] = json!("arrow"), "$.predict[0].kind", "unknown variant");
+    expect_problem(|v| v["predict"][0]["tolerance"] = json!(2), "$.predict[0].tolerance", "not a tolerance");
+    expect_problem(
+        |v| v["predict"].as_array_mut().expect("a list").push(json!({ "name": "icBD", "kind": "ic", "body": "DE" })),
+        "$.predict[1].name",
+        "a name of its own",
+    );
     expect_problem(|v| v["at"] = json!({ "event": "nothing" }), "$.at", "nothing");
     expect_problem(|v| v["scene"]["bodies"][0]["points"]["B"] = json!("here"), "$.scene.bodies[0].points.B", "invalid type");
     expect_problem(|v| drop(v.as_object_mut().map(|o| o.remove("scene"))), "$", "missing the scene");
@@ -250,6 +262,25 @@ fn answers_are_read_with_their_units_and_senses() {
     assert_eq!((r.numbers, r.unit.as_deref()), (vec![-22.5, 30.0], Some("cm/s")));
     let r = read_answer("42").expect("reads");
     assert_eq!((r.numbers, r.unit), (vec![42.0], None));
+    // Numbers as people write them, not only as JSON does.
+    for (text, x) in [
+        ("+1.5", 1.5),
+        (".5", 0.5),
+        ("-.25", -0.25),
+        ("5.", 5.0),
+        ("05", 5.0),
+        ("0", 0.0),
+        ("-0.0", 0.0),
+        ("1.E3", 1000.0),
+        ("2.5e-3", 0.0025),
+        ("1e+2", 100.0),
+    ] {
+        assert_eq!(read_answer(text).map(|r| r.numbers), Ok(vec![x]), "{text}");
+    }
+    for text in [".", "-", "1.2.3", "e5", "+"] {
+        assert!(read_answer(text).is_err(), "{text} is not a number");
+    }
+    assert_eq!(read_answer("2 Rad/S cw").map(|r| r.sense), Ok(Some(-1.0)), "senses in any case");
     assert!(read_answer("fast").is_err());
     assert!(read_answer("1 CW CCW").is_err());
     assert!(read_answer("1 m/s, 2 cm/s").is_err());
@@ -338,6 +369,119 @@ fn each_slip_is_named() {
     assert_eq!(exercise::reveal(&v, "vD", "0.5 m/s").expected.map(|x| (x * 1e6).round()), Some(375000.0));
 }
 
+#[test]
+fn a_predicted_point_is_scored_by_its_distance_over_the_mechanisms_size() {
+    // A mechanism 0.2 m across, the tolerance 5 %: right within 1 cm, close within 3 cm.
+    let (c, d, r) = score_point([0.108, 0.006], [0.1, 0.0], 0.2, 0.05);
+    assert_eq!(c, Closeness::Right);
+    assert!((d - 0.01).abs() < 1e-12 && (r - 0.05).abs() < 1e-12, "{d} {r}");
+    assert_eq!(score_point([0.12, 0.0], [0.1, 0.0], 0.2, 0.05).0, Closeness::Close);
+    assert_eq!(score_point([0.1, 0.0301], [0.1, 0.0], 0.2, 0.05).0, Closeness::Far);
+    assert_eq!(score_point([0.0, 0.0], [0.0, 0.0], 0.0, 0.05).0, Closeness::Far, "no size: nothing is near");
+}
+
+#[test]
+fn the_instantaneous_centre_of_a_variant_is_the_reports_and_is_scored() {
+    // Ex. 8.3: v_B is vertical (AB horizontal), v_D is normal to DE, so the centre of BD is
+    // where AB's line (y = 0) meets DE's, 20 cm right of B.
+    let v = lecture_variant();
+    let p = &v.predict[0];
+    assert_eq!((p.name.as_str(), p.body.as_str(), p.label.as_str()), ("icBD", "BD", "the instantaneous centre of BD"));
+    let scene = rbkin_core::load(&v.scene.to_string()).expect("loads");
+    let ic = scene.analyze(0.0).expect("solves").bodies["BD"].ic.expect("a centre");
+    assert_eq!(p.ic, ic);
+    assert!((ic[0] - 0.2).abs() < 1e-9 && ic[1].abs() < 1e-9, "{ic:?}");
+    // The points span x −10…8 cm and y −15…0 cm: 0.2343 m across.
+    assert!((p.size - 0.18f64.hypot(0.15)).abs() < 1e-12, "{}", p.size);
+    assert!(p.frame[0][0] < ic[0] && ic[0] < p.frame[1][0] && p.frame[0][1] < ic[1] && ic[1] < p.frame[1][1], "{:?}", p.frame);
+    let s = score_prediction(&v, "icBD", [0.205, 0.004]).expect("scores");
+    assert!(s.correct && s.closeness == Closeness::Right && s.message.starts_with("right: the instantaneous centre of BD"), "{s:?}");
+    let s = score_prediction(&v, "icBD", [0.0, -0.15]).expect("scores");
+    assert!(!s.correct && s.closeness == Closeness::Far && s.message.starts_with("not there"), "{s:?}");
+    assert!((s.distance - 0.2f64.hypot(0.15)).abs() < 1e-9);
+    assert!(score_prediction(&v, "icDE", [0.0, 0.0]).expect_err("not asked").contains("`icBD`"));
+    assert!(score_prediction(&v, "icBD", [f64::NAN, 0.0]).is_err());
+}
+
+#[test]
+fn a_variant_whose_centre_is_at_infinity_or_outside_the_figure_is_not_offered() {
+    // E level with D: DE is horizontal like AB, so v_B and v_D are both vertical and BD
+    // translates at the instant.
+    let mut f = family();
+    f["scene"]["ground"]["points"]["E"] = json!([10, -15]);
+    f["scene"]["bodies"][2]["points"]["E"] = json!([10, -15]);
+    f["parameters"] = json!([{ "name": "w", "pointer": "/drivers/0/law/rate", "range": [1, 6], "unit": "rad/s" }]);
+    f["asked"] = json!([{ "name": "wDE", "path": "bodies/DE/omega", "unit": "rad/s" }]);
+    let e = load(&f).expect("loads").variant(1).expect_err("no variant");
+    assert!(e.to_string().contains("the instantaneous centre of BD is at infinity"), "{e}");
+    // E 30 cm right of B and 1 cm above D: BD's centre, where DE's line meets y = 0, is
+    // 4.5 m to the right.
+    let mut f = family();
+    f["parameters"] = json!([{ "name": "w", "pointer": "/drivers/0/law/rate", "range": [1, 6], "unit": "rad/s" }]);
+    f["scene"]["ground"]["points"]["E"] = json!([30, -14]);
+    f["scene"]["bodies"][2]["points"]["E"] = json!([30, -14]);
+    let e = load(&f).expect("loads").variant(1).expect_err("no variant");
+    assert!(e.to_string().contains("the instantaneous centre of BD lies outside the figure"), "{e}");
+}
+
+#[test]
+fn answers_carry_their_units_conventions_and_text() {
+    let v = lecture_variant();
+    let a = v.answer("wBD").expect("asked");
+    assert_eq!(a.units, ["rad/s", "rpm", "deg/s"]);
+    assert!(a.convention.contains("CW") && a.convention.contains("CCW"), "{}", a.convention);
+    assert_eq!(a.text, "1.5 rad/s CW");
+    assert!(check_answer(&v, "wBD", &a.text).correct);
+    let a = v.answer("vDvec").expect("asked");
+    assert_eq!(a.text, "(-0.225, 0.3) m/s");
+    assert!(check_answer(&v, "vDvec", &a.text).correct);
+    assert_eq!(v.answer("vD").expect("asked").convention, "a magnitude (not negative)");
+    for d in [
+        Dimension::Velocity,
+        Dimension::AngularVelocity,
+        Dimension::Acceleration,
+        Dimension::AngularAcceleration,
+        Dimension::Moment,
+        Dimension::Inertia,
+        Dimension::Impulse,
+    ] {
+        for u in d.unit_list() {
+            assert_eq!(unit(u).map(|x| x.0), Some(d), "{u}");
+            assert!(d.units().contains(u.replace('·', "").as_str()) || d.units().contains(u), "{u} is not in `{}`", d.units());
+        }
+        assert_eq!(unit(d.unit_list()[0]).map(|x| x.1), Some(1.0), "{d:?}: SI first");
+    }
+}
+
+/// Every field of the variant's and the checker's JSON is declared in
+/// `www/js/types/exercise.d.ts`, in the interface of the same name.
+#[test]
+fn typescript_declarations_name_every_field() {
+    let dts = std::fs::read_to_string(repo().join("www/js/types/exercise.d.ts")).expect("exercise.d.ts");
+    let schema = |v: schemars::Schema| serde_json::to_value(v).expect("schema");
+    let settings = || schemars::generate::SchemaSettings::default().for_serialize().into_generator();
+    let variant = schema(settings().into_root_schema_for::<Variant>());
+    let feedback = schema(settings().into_root_schema_for::<exercise::Feedback>());
+    let score = schema(settings().into_root_schema_for::<exercise::PredictionScore>());
+    let types = [
+        ("Variant", &variant),
+        ("Answer", &variant["$defs"]["Answer"]),
+        ("Prediction", &variant["$defs"]["Prediction"]),
+        ("Feedback", &feedback),
+        ("PredictionScore", &score),
+    ];
+    for (name, s) in types {
+        let start = dts.find(&format!("export interface {name} {{")).unwrap_or_else(|| panic!("no interface {name}"));
+        let body = &dts[start..start + dts[start..].find("\n}").expect("closing brace")];
+        let props = s["properties"].as_object().unwrap_or_else(|| panic!("{name}: no properties in {s}"));
+        for key in props.keys() {
+            assert!(body.contains(&format!("  {key}:")) || body.contains(&format!("  {key}?:")), "{name}.{key} is not declared in exercise.d.ts");
+        }
+        let declared = body.lines().filter(|l| l.starts_with("  ") && !l.trim_start().starts_with("/*") && l.contains(':')).count();
+        assert_eq!(declared, props.len(), "{name}: exercise.d.ts declares fields the type does not have");
+    }
+}
+
 fn families() -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(repo().join("www/exercises"))
         .expect("www/exercises")
@@ -347,6 +491,20 @@ fn families() -> Vec<PathBuf> {
         .collect();
     v.sort();
     v
+}
+
+/// The exercises page lists every shipped family once, under its own title.
+#[test]
+fn the_exercises_page_lists_every_family_with_its_title() {
+    let html = std::fs::read_to_string(repo().join("www/exercises.html")).expect("www/exercises.html");
+    for f in families() {
+        let name = f.file_stem().and_then(|s| s.to_str()).expect("a name");
+        let spec: Value = serde_json::from_str(&std::fs::read_to_string(&f).expect("readable")).expect("JSON");
+        let title = spec["title"].as_str().expect("a title").replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+        let item = format!("<li data-family=\"{name}\"><a href=\"#ex={name}\">{title}</a>");
+        assert_eq!(html.matches(&item).count(), 1, "exercises.html should list {name} once as `{item}`");
+    }
+    assert_eq!(html.matches("<li data-family=").count(), families().len(), "exercises.html lists a family that is not in www/exercises");
 }
 
 /// For every shipped family: 200 seeds give variants whose answers equal `Scene::analyze`
@@ -385,6 +543,9 @@ fn every_shipped_family_generates_200_variants_that_match_the_analysis() {
                 if a.vector.is_none() {
                     assert!(check_answer(&v, &a.name, &typed).correct, "{typed}");
                 }
+            }
+            for p in &v.predict {
+                assert_eq!(json!(p.ic), report["bodies"][&p.body]["ic"], "{} seed {seed}: the centre of {}", f.display(), p.body);
             }
             for (name, x) in &v.values {
                 assert!(v.given.contains(&format!("{x}")), "{}: {name} = {x} is not in the given text", f.display());

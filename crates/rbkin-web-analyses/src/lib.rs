@@ -1,7 +1,8 @@
 //! The canvas-free bundle of the browser module: every function a page calls without a
 //! figure — `analyze`, `check`, `simulate`, `events`, `cycle`, `solve`, `sweep`,
-//! `equilibrium`, `modes` — with the JSON of the matching `rbkin` command (`--json`), for
-//! pages that compute answers, plot runs or validate a scene being written. It has no
+//! `equilibrium`, `modes`, and the exercises' `exercise`, `checkExercise` and
+//! `scorePrediction` — with the JSON of the matching `rbkin` command (`--json`), for pages
+//! that compute answers, plot runs, set exercises or validate a scene being written. It has no
 //! canvas and no wgpu, and `js/rbkin.js` fetches it only when a page first calls one of
 //! them, so the widget bundles carry only what a figure needs. Errors come back as rejected
 //! calls with a message; a panic (a bug) is reported by `lastPanic()` with its message. (The
@@ -10,12 +11,18 @@
 
 #![cfg(target_arch = "wasm32")]
 
+use rbkin_core::exercise::{self as ex, Exercise, Variant};
 use rbkin_js::{err, get, load, number, request, to_js};
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 
+/// The last variant made: (exercise text, scene text, seed) and the variant, so that checking
+/// answers to the variant a page shows does not generate it again.
+type Made = ((String, Option<String>, u64), Variant);
+
 thread_local! {
     static LAST_PANIC: RefCell<Option<String>> = const { RefCell::new(None) };
+    static LAST_VARIANT: RefCell<Option<Made>> = const { RefCell::new(None) };
 }
 
 /// Keeps a panic's message for [`last_panic`] (the bundle aborts on panic; the call that
@@ -149,4 +156,65 @@ pub fn modes(scene: &str, opts: JsValue) -> Result<JsValue, JsValue> {
         Some(_) => return Err(err("option `at` must be a whole number ≥ 0")),
     };
     to_js(&rbkin_core::statics::modes(&s.model, at).map_err(err)?)
+}
+
+/// The variant of `seed` of the exercise `file` (JSON text); `{ scene }` is the text of the
+/// file's `scene_file` (the caller fetches it). The last variant is kept.
+fn variant(file: &str, seed: f64, opts: &JsValue) -> Result<Variant, JsValue> {
+    if !(seed.fract() == 0.0 && (0.0..=9_007_199_254_740_991.0).contains(&seed)) {
+        return Err(err(format!("the seed must be a whole number from 0 to 2^53 − 1, not {seed}")));
+    }
+    let scene = get(opts, "scene").as_string();
+    let key = (file.to_string(), scene, seed as u64);
+    if let Some(v) = LAST_VARIANT.with(|c| c.borrow().as_ref().filter(|(k, _)| *k == key).map(|(_, v)| v.clone())) {
+        return Ok(v);
+    }
+    let read = |name: &str| key.1.clone().ok_or_else(|| format!("`{name}` was not given: pass its text as the option `scene`"));
+    let exercise = Exercise::load(file, &read).map_err(|e| err(e.to_string().replace("the scene has", "the exercise has")))?;
+    let v = exercise.variant(key.2).map_err(err)?;
+    LAST_VARIANT.with(|c| *c.borrow_mut() = Some((key, v.clone())));
+    Ok(v)
+}
+
+/// The variant of `seed` of the exercise `file` (JSON text; `{ scene }`: the text of its
+/// `scene_file`): the given text with the numbers filled in, the scene, the asked quantities
+/// with their units, sense conventions and expected values, the hints and the predictions:
+/// `rbkin exercise FILE --seed N --json`.
+#[wasm_bindgen(js_name = exercise)]
+pub fn exercise(file: &str, seed: f64, opts: JsValue) -> Result<JsValue, JsValue> {
+    to_js(&variant(file, seed, &opts)?)
+}
+
+/// Feedback on `answers` (`{ NAME: "1.5 rad/s CW", … }`, in the order given) to the variant of
+/// `seed`, with `{ reveal: true }` the expected values too: `rbkin exercise FILE --seed N
+/// --check NAME=ANSWER … [--reveal] --json`. A name that is not asked rejects, as the command
+/// exits 2.
+#[wasm_bindgen(js_name = checkExercise)]
+pub fn check_exercise(file: &str, seed: f64, answers: JsValue, opts: JsValue) -> Result<JsValue, JsValue> {
+    let v = variant(file, seed, &opts)?;
+    if !answers.is_object() {
+        return Err(err("the answers must be an object { NAME: ANSWER }"));
+    }
+    let reveal = get(&opts, "reveal").is_truthy();
+    let mut out = Vec::new();
+    for pair in js_sys::Object::entries(answers.unchecked_ref()).iter() {
+        let pair: js_sys::Array = pair.unchecked_into();
+        let name = pair.get(0).as_string().unwrap_or_default();
+        let value = pair.get(1);
+        let text = value.as_string().or_else(|| value.as_f64().map(|x| x.to_string())).ok_or_else(|| err(format!("the answer to `{name}` must be text")))?;
+        if v.answer(&name).is_none() {
+            let names: Vec<&str> = v.answers.iter().map(|a| a.name.as_str()).collect();
+            return Err(err(format!("nothing is asked as `{name}`; the exercise asks {}", names.join(", "))));
+        }
+        out.push(if reveal { ex::reveal(&v, &name, &text) } else { ex::check_answer(&v, &name, &text) });
+    }
+    to_js(&out)
+}
+
+/// The score of the point `x`, `y` (world m) predicted for the prediction `name` of the
+/// variant of `seed`: `{ name, correct, closeness, guess, ic, distance, relative, message }`.
+#[wasm_bindgen(js_name = scorePrediction)]
+pub fn score_prediction(file: &str, seed: f64, name: &str, x: f64, y: f64, opts: JsValue) -> Result<JsValue, JsValue> {
+    let v = variant(file, seed, &opts)?;
+    to_js(&ex::score_prediction(&v, name, [x, y]).map_err(err)?)
 }

@@ -65,3 +65,102 @@ fn simulate_returns_samples_and_the_energy_ledger() {
     assert!(n >= 4, "{n} samples");
     assert!(num(&s, &["energy", "residual"]).abs() < 1e-6);
 }
+
+const FOURBAR_FAMILY: &str = include_str!("../../../www/exercises/ex8-3-fourbar-velocities.json");
+
+fn scene_opts(extra: &[(&str, JsValue)]) -> JsValue {
+    let o = js_sys::Object::new();
+    js_sys::Reflect::set(&o, &"scene".into(), &EX8_3.into()).expect("set");
+    for (k, v) in extra {
+        js_sys::Reflect::set(&o, &(*k).into(), v).expect("set");
+    }
+    o.into()
+}
+
+fn core_variant(seed: u64) -> rbkin_core::exercise::Variant {
+    let ex = rbkin_core::exercise::Exercise::load(FOURBAR_FAMILY, &|_| Ok(EX8_3.to_string())).expect("loads");
+    ex.variant(seed).expect("a variant")
+}
+
+/// `v` through JSON, as the core's serde writes it.
+fn json(v: &JsValue) -> serde_json::Value {
+    serde_json::from_str(&String::from(js_sys::JSON::stringify(v).expect("stringify"))).expect("JSON")
+}
+
+/// The core's `x` as a page sees it: its JSON parsed by the browser (where −0 is 0 and 1.0
+/// is 1), then read back as `json` reads a binding's answer.
+fn core(x: serde_json::Result<serde_json::Value>) -> serde_json::Value {
+    json(&js_sys::JSON::parse(&x.expect("JSON").to_string()).expect("parses"))
+}
+
+#[wasm_bindgen_test]
+fn exercise_gives_the_cores_variant() {
+    for seed in [0u64, 7, 12345] {
+        let v = api::exercise(FOURBAR_FAMILY, seed as f64, scene_opts(&[])).expect("a variant");
+        assert_eq!(json(&v), core(serde_json::to_value(core_variant(seed))), "seed {seed}");
+    }
+    let v = api::exercise(FOURBAR_FAMILY, 7.0, scene_opts(&[])).expect("a variant");
+    assert!(get(&v, &["given"]).as_string().unwrap_or_default().contains("rad/s"));
+    // Without the scene file's text, the call says what to give.
+    let e = api::exercise(FOURBAR_FAMILY, 7.0, JsValue::UNDEFINED).expect_err("no scene");
+    let msg = e.dyn_ref::<js_sys::Error>().map(|e| String::from(e.message())).unwrap_or_default();
+    assert!(msg.contains("$.scene_file") && msg.contains("`scene`"), "{msg}");
+    let e = api::exercise(FOURBAR_FAMILY, 1.5, scene_opts(&[])).expect_err("not a seed");
+    assert!(e.dyn_ref::<js_sys::Error>().is_some());
+    let bad = FOURBAR_FAMILY.replace("\"asked\"", "\"askd\"");
+    let e = api::exercise(&bad, 7.0, scene_opts(&[])).expect_err("a bad file");
+    let msg = e.dyn_ref::<js_sys::Error>().map(|e| String::from(e.message())).unwrap_or_default();
+    assert!(msg.contains("askd"), "{msg}");
+}
+
+#[wasm_bindgen_test]
+fn check_exercise_gives_the_cores_feedback_for_every_slip() {
+    let v = core_variant(7);
+    let w = v.answer("omega_BD").expect("asked").value;
+    let vd = v.answer("v_D").expect("asked").value;
+    let sense = if w < 0.0 { "CW" } else { "CCW" };
+    let other = if w < 0.0 { "CCW" } else { "CW" };
+    let cases = [
+        ("omega_BD", format!("{} rad/s {sense}", w.abs())),
+        ("omega_BD", format!("{} rad/s {other}", w.abs())),
+        ("v_D", format!("{} m/s", vd * 100.0)),
+        ("v_D", "2 rad/s".to_string()),
+        ("v_D", "fast".to_string()),
+    ];
+    for (name, text) in &cases {
+        let answers = js_sys::Object::new();
+        js_sys::Reflect::set(&answers, &(*name).into(), &text.into()).expect("set");
+        let f = api::check_exercise(FOURBAR_FAMILY, 7.0, answers.clone().into(), scene_opts(&[])).expect("feedback");
+        let want = vec![rbkin_core::exercise::check_answer(&v, name, text)];
+        assert_eq!(json(&f), core(serde_json::to_value(&want)), "{name} = {text}");
+        let r = api::check_exercise(FOURBAR_FAMILY, 7.0, answers.into(), scene_opts(&[("reveal", true.into())])).expect("revealed");
+        let want = vec![rbkin_core::exercise::reveal(&v, name, text)];
+        assert_eq!(json(&r), core(serde_json::to_value(&want)), "revealed: {name} = {text}");
+    }
+    // Several answers at once, in the order given.
+    let answers = js_sys::Object::new();
+    js_sys::Reflect::set(&answers, &"v_D".into(), &"1 m/s".into()).expect("set");
+    js_sys::Reflect::set(&answers, &"omega_DE".into(), &"1 rad/s".into()).expect("set");
+    let f = api::check_exercise(FOURBAR_FAMILY, 7.0, answers.into(), scene_opts(&[])).expect("feedback");
+    assert_eq!(json(&f)[1]["asked"], "omega_DE");
+    // A name that is not asked rejects with the command's message.
+    let answers = js_sys::Object::new();
+    js_sys::Reflect::set(&answers, &"omega_XY".into(), &"1 rad/s".into()).expect("set");
+    let e = api::check_exercise(FOURBAR_FAMILY, 7.0, answers.into(), scene_opts(&[])).expect_err("not asked");
+    let msg = e.dyn_ref::<js_sys::Error>().map(|e| String::from(e.message())).unwrap_or_default();
+    assert_eq!(msg, "nothing is asked as `omega_XY`; the exercise asks omega_BD, omega_DE, v_D");
+}
+
+#[wasm_bindgen_test]
+fn score_prediction_gives_the_cores_score() {
+    let v = core_variant(7);
+    let ic = v.predict[0].ic;
+    for guess in [ic, [ic[0] + 0.005, ic[1]], [ic[0] - 0.2, ic[1] + 0.1]] {
+        let s = api::score_prediction(FOURBAR_FAMILY, 7.0, "ic_BD", guess[0], guess[1], scene_opts(&[])).expect("a score");
+        let want = rbkin_core::exercise::score_prediction(&v, "ic_BD", guess).expect("scores");
+        assert_eq!(json(&s), core(serde_json::to_value(&want)), "{guess:?}");
+    }
+    let s = api::score_prediction(FOURBAR_FAMILY, 7.0, "ic_BD", ic[0], ic[1], scene_opts(&[])).expect("a score");
+    assert_eq!(get(&s, &["correct"]).as_bool(), Some(true));
+    assert!(api::score_prediction(FOURBAR_FAMILY, 7.0, "ic_XY", 0.0, 0.0, scene_opts(&[])).is_err());
+}

@@ -3,6 +3,7 @@
 // uses them. Hand-written: keep in step with the #[wasm_bindgen] items there.
 import type { Cycle, Equilibria, Modes, Report, Simulation } from "./report";
 import type { Solution, Sweep } from "./study";
+import type { Feedback, PredictionScore, Variant } from "./exercise";
 
 export type Backend = "webgpu" | "webgl2";
 
@@ -152,6 +153,11 @@ export interface Exports {
   cycle(scene: string, opts: CycleOptions): Cycle;
   equilibrium(scene: string): Equilibria;
   modes(scene: string, opts: ModesOptions): Modes;
+  /** The variant of `seed`; `opts.scene` is the text of the file's `scene_file`. */
+  exercise(file: string, seed: number, opts: { scene?: string }): Variant;
+  /** Throws Error(message) for a name that is not asked. */
+  checkExercise(file: string, seed: number, answers: Record<string, string>, opts: { scene?: string; reveal?: boolean }): Feedback[];
+  scorePrediction(file: string, seed: number, name: string, x: number, y: number, opts: { scene?: string }): PredictionScore;
 }
 
 /** The glue module as imported: the exports and its default initialiser. */
