@@ -960,6 +960,9 @@ impl<'m> Simulator<'m> {
     /// created: an error, not a run that goes on.
     fn check_friction(&self) -> Result<(), SolveError> {
         let model = self.model();
+        if !self.kin.regimes.iter().any(|r| matches!(r, Regime::Sliding { .. })) {
+            return Ok(());
+        }
         let f = self.kin.frames(&self.q, &self.qd);
         for (ci, c) in model.constraints.iter().enumerate() {
             if let (ConstraintKind::RollingLine(r), Regime::Sliding { sigma }, false) = (&c.kind, self.kin.regimes[ci], self.kin.separated[ci]) {
