@@ -120,3 +120,99 @@ fn the_exercise_schema_is_printed() {
     let s: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
     assert_eq!(s["properties"]["format"]["const"], "rbkin-exercise");
 }
+
+/// The variant of `seed` of the shipped family `file`.
+fn shipped(file: &str, seed: &str) -> (String, Value) {
+    let path = repo().join("www/exercises").join(file).display().to_string();
+    let o = rbkin(&["exercise", &path, "--seed", seed, "--json"]);
+    assert_eq!(code(&o), 0, "{file}: {}", stderr(&o));
+    (path, serde_json::from_str(&stdout(&o)).expect("JSON"))
+}
+
+/// The feedback on `checks` (NAME=ANSWER) for the variant of `seed`.
+fn feedback(path: &str, seed: &str, checks: &[String]) -> Vec<Value> {
+    let mut args = vec!["exercise", path, "--seed", seed, "--json"];
+    for c in checks {
+        args.extend(["--check", c.as_str()]);
+    }
+    let o = rbkin(&args);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    serde_json::from_str::<Value>(&stdout(&o)).expect("JSON").as_array().expect("a list").clone()
+}
+
+fn value(v: &Value, name: &str) -> f64 {
+    v["answers"].as_array().expect("answers").iter().find(|a| a["name"] == name).and_then(|a| a["value"].as_f64()).expect("an answer")
+}
+
+/// For three of the families for worked examples (a kinematics one with a vector answer, a
+/// kinetics one whose case can switch between rolling and sliding, and one asked at a
+/// simulated event): the right answer, a sign or sense slip and a unit-factor slip are
+/// each recognised, with the feedback the student would see.
+#[test]
+fn new_families_recognise_a_right_answer_a_sign_slip_and_a_unit_slip() {
+    for seed in ["4", "11"] {
+        // Ex. 8.6: a pulley rolling down a cord.
+        let (p, v) = shipped("ex8-6-pulley-on-cord.json", seed);
+        let w = value(&v, "omega");
+        let d = v["answers"][2]["vector"].as_array().expect("a_D is a vector");
+        let (dx, dy) = (d[0].as_f64().expect("x"), d[1].as_f64().expect("y"));
+        let (sense, other) = if w < 0.0 { ("CW", "CCW") } else { ("CCW", "CW") };
+        let f = feedback(
+            &p,
+            seed,
+            &[
+                format!("omega={:.6} rad/s {sense}", w.abs()),
+                format!("omega={:.6} rad/s {other}", w.abs()),
+                format!("a_D=({:.6}, {:.6}) cm/s^2", dx * 100.0, dy * 100.0),
+                format!("a_D=({:.6}, {:.6}) m/s^2", -dx, -dy),
+                format!("a_D=({:.6}, {:.6}) m/s^2", dx * 100.0, dy * 100.0),
+            ],
+        );
+        assert_eq!(f[0]["correct"], true, "{f:?}");
+        assert_eq!((f[1]["correct"].clone(), f[1]["slip"].clone()), (json!(false), json!("sense")));
+        assert_eq!(f[2]["correct"], true, "{f:?}");
+        assert_eq!(f[3]["slip"], "sign");
+        assert_eq!(f[4]["slip"], "unit_factor");
+
+        // Ex. 9.6: a disk pulled by a cord, rolling or sliding by the drawn numbers.
+        let (p, v) = shipped("ex9-6-disk-drum-slides.json", seed);
+        let a = value(&v, "a_G");
+        let fr = value(&v, "F");
+        let f = feedback(
+            &p,
+            seed,
+            &[
+                format!("a_G={:.6} mm/s2", a * 1000.0),
+                format!("a_G={:.6} m/s^2", -a),
+                format!("a_G={:.6} m/s^2", a * 1000.0),
+                format!("F={:.9} kN", fr / 1000.0),
+            ],
+        );
+        assert_eq!(f[0]["correct"], true, "{f:?}");
+        assert_eq!(f[1]["slip"], "sign", "{f:?}");
+        assert_eq!(f[2]["slip"], "unit_factor", "{f:?}");
+        assert_eq!(f[3]["correct"], true, "{f:?}");
+
+        // Ex. 10.1: the legs' angular velocity at the event θ = 45°.
+        let (p, v) = shipped("ex10-1-platform-springs.json", seed);
+        let w = value(&v, "omega");
+        let s = value(&v, "v");
+        let rpm = w.abs() * 60.0 / (2.0 * std::f64::consts::PI);
+        let f = feedback(
+            &p,
+            seed,
+            &[
+                format!("omega={rpm:.6} rpm {}", if w < 0.0 { "CW" } else { "CCW" }),
+                format!("omega={:.6} rad/s", -w),
+                format!("omega={rpm:.6} rad/s {}", if w < 0.0 { "CW" } else { "CCW" }),
+                format!("v={:.6} m/s", s * 100.0),
+            ],
+        );
+        assert_eq!(f[0]["correct"], true, "{f:?}");
+        // A signed number for a rotation asked with its sense: the sense is wrong.
+        assert_eq!(f[1]["slip"], "sense", "{f:?}");
+        assert_eq!(f[2]["slip"], "unit_factor", "{f:?}");
+        assert!(f[2]["message"].as_str().is_some_and(|m| m.contains("rpm")), "{f:?}");
+        assert_eq!(f[3]["slip"], "unit_factor", "{f:?}");
+    }
+}

@@ -349,24 +349,56 @@ fn families() -> Vec<PathBuf> {
     v
 }
 
-/// For every shipped family: 200 seeds give variants whose answers equal `Scene::analyze`
-/// of the variant's own scene at the asked instant, read here by path; a seed gives the
-/// same variant twice.
+/// Seeds per family in [`every_shipped_family_generates_variants_that_match_the_analysis`]:
+/// `RBKIN_EXERCISE_SEEDS` when set (the release run of 1000 seeds:
+/// `RBKIN_EXERCISE_SEEDS=1000 cargo test --release -p rbkin-core --test exercise every_shipped`);
+/// otherwise 200; 40 for a family whose instant needs a simulation (an event of a dynamic
+/// scene, or a time after its start), about 0.1 s a variant in a debug build; 8 for an
+/// event of a driven scene, found by scanning the scene's whole duration (Ex. 8.2: 20 s,
+/// about 2.5 s a variant in a debug build).
+fn seeds(dynamic: bool, at: &Value) -> u64 {
+    let event = at["event"].is_string();
+    let later = at["t"].as_f64().is_some_and(|t| t > 0.0);
+    match std::env::var("RBKIN_EXERCISE_SEEDS").ok().and_then(|s| s.parse().ok()) {
+        Some(n) => n,
+        None if event && !dynamic => 8,
+        None if dynamic && (event || later) => 40,
+        None => 200,
+    }
+}
+
+/// The report of `scene` at a family's `at`: a time, or a named event (simulated for a
+/// dynamic scene), read independently of the exercise module.
+fn report_at(scene: &rbkin_core::Scene, at: &Value) -> Value {
+    let r = match (at["t"].as_f64(), at["event"].as_str()) {
+        (Some(t), None) => scene.analyze(t).expect("solves"),
+        (None, Some(e)) => scene.analyze_event(e).expect("solves").expect("the event happens"),
+        _ => panic!("`at` is a time or an event: {at}"),
+    };
+    serde_json::to_value(r).expect("JSON")
+}
+
+/// For every shipped family: 200 seeds (fewer where a variant needs a simulation or an
+/// event scan in a debug build, 1000 in the release run: see [`seeds`]) give variants whose answers equal
+/// `Scene::analyze` (or `Scene::analyze_event`) of the variant's own scene at the asked
+/// instant, read here by path; a seed gives the same variant twice.
 #[test]
-fn every_shipped_family_generates_200_variants_that_match_the_analysis() {
+fn every_shipped_family_generates_variants_that_match_the_analysis() {
     let files = families();
-    assert!(files.len() >= 3, "{files:?}");
+    assert!(files.len() >= 17, "{files:?}");
     for f in files {
         let text = std::fs::read_to_string(&f).expect("readable");
         let ex = Exercise::load(&text, &scenes).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
         let spec: Value = serde_json::from_str(&text).expect("JSON");
-        let t = spec["at"]["t"].as_f64().expect("the shipped families ask at a time");
-        for seed in 0..200u64 {
+        let dynamic = rbkin_core::load(&ex.scene.to_string()).expect("the scene loads").is_dynamic();
+        let n = seeds(dynamic, &spec["at"]);
+        let start = std::time::Instant::now();
+        for seed in 0..n {
             let v = ex.variant(seed).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
             assert_eq!(v.seed, seed);
             let scene = rbkin_core::load(&v.scene.to_string()).unwrap_or_else(|e| panic!("{} seed {seed}: {e}", f.display()));
             assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
-            let report = serde_json::to_value(scene.analyze(t).expect("solves")).expect("JSON");
+            let report = report_at(&scene, &spec["at"]);
             for (a, asked) in v.answers.iter().zip(spec["asked"].as_array().expect("asked")) {
                 let path = asked["path"].as_str().expect("a path");
                 let expect = if asked["direction"] == "components" {
@@ -393,5 +425,328 @@ fn every_shipped_family_generates_200_variants_that_match_the_analysis() {
                 assert_eq!(ex.variant(seed).expect("again"), v, "{} seed {seed} differs the second time", f.display());
             }
         }
+        eprintln!("{}: {n} seeds in {:.2} s", f.display(), start.elapsed().as_secs_f64());
     }
+}
+
+/// The lecture's exact answers (`tests/lecture/examples.json`, copied from the course's
+/// reference sheet) of example `id`, by the sheet's names.
+fn lecture(id: &str, name: &str) -> f64 {
+    let text = std::fs::read_to_string(repo().join("tests/lecture/examples.json")).expect("examples.json");
+    let v: Value = serde_json::from_str(&text).expect("JSON");
+    let ex = v["examples"].as_array().expect("examples").iter().find(|e| e["id"] == id).unwrap_or_else(|| panic!("no example {id}"));
+    let a = ex["asked"].as_array().expect("asked").iter().find(|a| a["name"] == name).unwrap_or_else(|| panic!("{id}: no `{name}`"));
+    a["value"].as_f64().expect("a value")
+}
+
+/// Each family for a worked example, at the example's own givens, gives the lecture's exact
+/// answers (closed forms, or an independent integration), not numbers read back from our
+/// own output. An answer is (asked name, the sheet's name or names for x and y, a factor
+/// to SI: cm → m, a ratio to its sample scale such as m g or √(g/L), or a sense the sheet
+/// gives in words).
+#[test]
+fn each_worked_example_family_at_the_lectures_givens_has_the_lectures_answers() {
+    const G: f64 = 9.81;
+    let sg = G.sqrt();
+    type Row<'a> = (&'a str, &'a str, &'a [(&'a str, f64)], &'a [(&'a str, &'a [&'a str], f64)]);
+    let table: &[Row] = &[
+        ("ex8-1-rolling-wheel.json", "8.1", &[("v", 3.0)], &[("omega", &["omega (wheel)"], 1.0), ("v_A", &["vA_x", "vA_y"], 1.0), ("speed_A", &["|vA|"], 1.0)]),
+        (
+            "ex8-2-disks-matching-rims.json",
+            "8.2",
+            &[("aA", 3.0), ("aB", 0.872_664_625_997_164_8)],
+            &[("t", &["t at contact"], 1.0), ("omega_A", &["|omega_A| at contact"], 1.0), ("omega_B", &["|omega_B| at contact"], -1.0)],
+        ),
+        (
+            "ex8-3-fourbar-velocities.json",
+            "8.3",
+            &[("w", 3.0), ("e", 8.0)],
+            &[("omega_BD", &["omega_BD"], 1.0), ("omega_DE", &["omega_DE"], 1.0), ("v_D", &["|vD|"], 0.01)],
+        ),
+        ("ex8-4-guided-rod.json", "8.4", &[("vD", -2.0)], &[("omega", &["omega_AD"], 1.0), ("v_A", &["vA_x"], 1.0), ("v_D", &["|vD|"], 1.0)]),
+        (
+            "ex8-5-fourbar-accelerations.json",
+            "8.5",
+            &[("w", 3.0), ("e", 8.0)],
+            &[("omega_DE", &["omega_DE"], 1.0), ("alpha_BD", &["alpha_BD"], 1.0), ("alpha_DE", &["alpha_DE"], 1.0)],
+        ),
+        (
+            "ex8-6-pulley-on-cord.json",
+            "8.6",
+            &[("vB", -0.6), ("aB", -2.4)],
+            &[("omega", &["omega"], 1.0), ("alpha", &["alpha"], 1.0), ("a_D", &["aD_x", "aD_y"], 1.0)],
+        ),
+        (
+            "ex9-2-double-pulley-collars.json",
+            "9.2",
+            &[("mA", 2.4), ("mB", 2.4)],
+            &[("alpha", &["alpha pulley"], 1.0), ("T_A", &["cord A tension after release"], 1.0), ("v_A", &["vA at t = 2.5 s"], 1.0)],
+        ),
+        (
+            "ex9-3-bar-wall-floor.json",
+            "9.3",
+            &[("m", 1.0)],
+            &[("alpha", &["alpha (L=1 m, theta=30 deg)"], 1.0), ("N_A", &["floor reaction A_y / (m g)"], G), ("N_B", &["wall reaction B_x / (m g)"], G)],
+        ),
+        (
+            "ex9-4-bar-torsional-spring.json",
+            "9.4",
+            &[("M", 10.0), ("m", 2.0)],
+            &[
+                ("alpha", &["alpha (sample)"], 1.0),
+                ("R_x", &["R_t * L / M  (horizontal, +x = direction of a_t)"], 10.0 / 1.2),
+                ("R_y", &["R_n (sample, upward)"], 1.0),
+            ],
+        ),
+        (
+            // The sheet's friction is positive up the slope; the report's along the
+            // incline's direction, down the slope.
+            "ex9-5-unbalanced-wheel-incline.json",
+            "9.5",
+            &[("m", 30.0)],
+            &[("alpha", &["alpha"], 1.0), ("F", &["F (lecture sign: + up-slope)"], -1.0), ("N", &["N"], 1.0)],
+        ),
+        (
+            // Friction to the left, as the sheet says in words.
+            "ex9-6-disk-drum-slides.json",
+            "9.6",
+            &[("P", 18.0), ("mus", 0.2), ("muk", 0.15)],
+            &[("alpha", &["alpha when sliding"], 1.0), ("a_G", &["a when sliding"], 1.0), ("F", &["kinetic friction mu_k N"], -1.0)],
+        ),
+        (
+            "ex10-1-platform-springs.json",
+            "10.1",
+            &[("M", 18.0), ("k", 700.0)],
+            &[("omega", &["omega of legs at theta = 45 deg"], 1.0), ("v", &["platform speed at 45 deg"], 1.0)],
+        ),
+        (
+            // C falls: its velocity is down; the pulley then turns clockwise at v/0.18 m.
+            "ex10-2-pulley-collar-cylinder.json",
+            "10.2",
+            &[("mA", 5.0), ("kA", 0.15), ("mCB", 4.8), ("mC", 3.0)],
+            &[("v_C", &["v of C as it strikes D"], 1.0), ("omega", &["v of C as it strikes D"], -1.0 / 0.18)],
+        ),
+        ("ex10-3-half-pipe-rolling.json", "10.3", &[("m", 1.0)], &[("omega", &["omega / sqrt(g/r) after 90 deg"], -sg), ("N", &["N / (m g)"], G)]),
+        (
+            "ex10-4-carriage-on-disks.json",
+            "10.4",
+            &[("P", -10.0), ("mc", 6.0), ("md", 4.0)],
+            &[("v", &["carriage velocity at t = 2.5 s"], 1.0), ("omega", &["disk angular velocity"], 1.0)],
+        ),
+        (
+            // The sheet gives ω after the impact with its sign (clockwise); |v_K| = r |ω|.
+            "ex10-6-bar-knob-wall.json",
+            "10.6",
+            &[("e", std::f64::consts::FRAC_1_SQRT_2), ("r", 0.8)],
+            &[("omega", &["omega just after impact / sqrt(g/L)"], sg), ("v_K", &["omega just after impact / sqrt(g/L)"], -0.8 * sg)],
+        ),
+    ];
+    for (file, id, values, answers) in table {
+        let text = std::fs::read_to_string(repo().join("www/exercises").join(file)).expect("readable");
+        let ex = Exercise::load(&text, &scenes).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let values: IndexMap<String, f64> = values.iter().map(|(n, x)| (n.to_string(), *x)).collect();
+        let v = ex.try_values(&values).unwrap_or_else(|e| panic!("{file}: the lecture's givens do not qualify: {e:?}"));
+        for (name, sheet, factor) in answers.iter() {
+            let a = v.answer(name).unwrap_or_else(|| panic!("{file}: no `{name}`"));
+            let want: Vec<f64> = sheet.iter().map(|s| lecture(id, s) * factor).collect();
+            let got: Vec<f64> = match a.vector {
+                Some(vec) => vec.to_vec(),
+                None => vec![a.value],
+            };
+            assert_eq!(got.len(), want.len(), "{file} {name}");
+            for (g, w) in got.iter().zip(&want) {
+                // The sheet's values carry 10 significant figures.
+                assert!((g - w).abs() <= 2e-8 * w.abs().max(1e-3), "{file} {name}: {g} ≠ the lecture's {w}");
+            }
+        }
+    }
+}
+
+/// The families on scenes of our own have closed forms: the hoist drum (uniform angular
+/// acceleration from t = 0) and the rod on a floor and a 60° incline (its instantaneous
+/// centre on the vertical through A, 1/(2√3) m above it).
+#[test]
+fn the_families_on_our_own_scenes_match_their_closed_forms() {
+    let load = |file: &str| {
+        let text = std::fs::read_to_string(repo().join("www/exercises").join(file)).expect("readable");
+        Exercise::load(&text, &scenes).unwrap_or_else(|e| panic!("{file}: {e}"))
+    };
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
+    let ex = load("c8-hoist-drum.json");
+    for seed in 0..20 {
+        let v = ex.variant(seed).expect("a variant");
+        let (w0, al, t, r) = (v.values["w0"], v.values["a"], 2.0, 0.25);
+        let w = w0 + al * t;
+        let th = w0 * t + 0.5 * al * t * t;
+        let (c, s) = (th.cos(), th.sin());
+        let a_d = [-al * r * s - w * w * r * c, al * r * c - w * w * r * s];
+        assert!(close(v.answer("omega").expect("ω").value, w));
+        assert!(close(v.answer("v_L").expect("v_L").value, -r * w), "the load is lowered at the rim speed");
+        let got = v.answer("a_D").and_then(|a| a.vector).expect("a vector");
+        assert!(close(got[0], a_d[0]) && close(got[1], a_d[1]), "{got:?} ≠ {a_d:?}");
+    }
+    let ex = load("c8-rod-floor-incline.json");
+    let h = 1.0 / (2.0 * 3f64.sqrt());
+    for seed in 0..20 {
+        let v = ex.variant(seed).expect("a variant");
+        let va = v.values["vA"];
+        let ic = v.answer("ic").and_then(|a| a.vector).expect("a vector");
+        assert!(close(ic[0], 0.0) && close(ic[1], h), "{ic:?}");
+        assert!(close(v.answer("omega").expect("ω").value, va / h));
+        let vb = v.answer("v_B").and_then(|a| a.vector).expect("a vector");
+        assert!(close(vb[0], -0.5 * va) && close(vb[1], 0.75f64.sqrt() * va), "{vb:?}");
+    }
+}
+
+/// k × r for a rotation ω about z: ω k × (x, y) = ω (−y, x).
+fn kx(w: f64, r: [f64; 2]) -> [f64; 2] {
+    [-w * r[1], w * r[0]]
+}
+
+fn add(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] + b[0], a[1] + b[1]]
+}
+
+fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+fn scale(k: f64, a: [f64; 2]) -> [f64; 2] {
+    [k * a[0], k * a[1]]
+}
+
+/// Solves a·x + b·y = c for the scalars x, y (a, b, c vectors).
+fn solve2(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> (f64, f64) {
+    let det = a[0] * b[1] - a[1] * b[0];
+    ((c[0] * b[1] - c[1] * b[0]) / det, (a[0] * c[1] - a[1] * c[0]) / det)
+}
+
+/// The rigid-body closed forms (v = ω × r, a = α × r − ω² r, loop closure of a four-bar
+/// and a slider-crank solved here by hand) of the Chapter 8 families on our own scenes,
+/// over 20 seeds each.
+#[test]
+fn the_chapter_8_families_on_our_own_scenes_match_the_rigid_body_closed_forms() {
+    let load = |file: &str| {
+        let text = std::fs::read_to_string(repo().join("www/exercises").join(file)).expect("readable");
+        Exercise::load(&text, &scenes).unwrap_or_else(|e| panic!("{file}: {e}"))
+    };
+    let close = |file: &str, name: &str, got: f64, want: f64| {
+        assert!((got - want).abs() <= 1e-9 * want.abs().max(1.0), "{file} {name}: {got} ≠ {want}");
+    };
+    let check = |file: &str, f: &dyn Fn(&IndexMap<String, f64>) -> Vec<(&'static str, Vec<f64>)>| {
+        let ex = load(file);
+        for seed in 0..20 {
+            let v = ex.variant(seed).unwrap_or_else(|e| panic!("{file}: {e}"));
+            for (name, want) in f(&v.values) {
+                let a = v.answer(name).unwrap_or_else(|| panic!("{file}: no `{name}`"));
+                let got = a.vector.map(|g| g.to_vec()).unwrap_or_else(|| vec![a.value]);
+                assert_eq!(got.len(), want.len(), "{file} {name}");
+                for (g, w) in got.iter().zip(&want) {
+                    close(file, name, *g, *w);
+                }
+            }
+        }
+    };
+    let (d60, d40, d30) = (60f64.to_radians(), 40f64.to_radians(), 30f64.to_radians());
+    check("c8-parallel-cranks.json", &|p| {
+        let (w, al) = (p["w"], p["al"]);
+        let rb = [0.3 * d60.cos(), 0.3 * d60.sin()];
+        vec![("v_E", kx(w, rb).to_vec()), ("a_E", sub(kx(al, rb), scale(w * w, rb)).to_vec())]
+    });
+    check("c8-crate-incline.json", &|p| {
+        let (v0, a, t, d) = (p["v0"], p["a"], 2.0, [20f64.to_radians().cos(), 20f64.to_radians().sin()]);
+        vec![("s", vec![v0 * t + 0.5 * a * t * t]), ("v_Q", scale(v0 + a * t, d).to_vec()), ("a_Q", scale(a, d).to_vec())]
+    });
+    check("c8-bell-crank.json", &|p| {
+        let (w, al) = (p["w"], p["al"]);
+        vec![("v_B", kx(w, [0.0, 0.15]).to_vec()), ("a_A", vec![-0.25 * w * w, 0.25 * al])]
+    });
+    // Trammel: A = (L cos φ, 0), B = (0, L sin φ) with φ = 40°; the rod's angle is π − φ.
+    let trammel = |p: &IndexMap<String, f64>| {
+        let (w, l) = (p["w"], 0.4);
+        let v_a = l * d40.sin() * w;
+        let v_b = -l * d40.cos() * w;
+        let a_a = -l * d40.cos() * w * w;
+        let a_b = -l * d40.sin() * w * w;
+        (v_a, v_b, a_a, a_b)
+    };
+    check("c8-trammel-velocities.json", &|p| {
+        let (v_a, v_b, _, _) = trammel(p);
+        vec![("v_A", vec![v_a]), ("v_B", vec![v_b]), ("v_M", vec![v_a / 2.0, v_b / 2.0])]
+    });
+    check("c8-trammel-accelerations.json", &|p| {
+        let (_, _, a_a, a_b) = trammel(p);
+        vec![("a_A", vec![a_a]), ("a_M", vec![a_a / 2.0, a_b / 2.0])]
+    });
+    // Crank-rocker: C from the two circles, then the loop's velocity and acceleration
+    // equations, and the coupler's centre where AB and DC meet.
+    let four_bar = |w: f64| {
+        let (a2, b3, c4) = (0.1, 0.3, 0.25);
+        let (a, d) = ([0.0, 0.0], [0.28, 0.0]);
+        let b = [a2 * d60.cos(), a2 * d60.sin()];
+        let bd = sub(d, b);
+        let dd = bd[0].hypot(bd[1]);
+        let along = (b3 * b3 - c4 * c4 + dd * dd) / (2.0 * dd);
+        let h = (b3 * b3 - along * along).sqrt();
+        let c = add(b, add(scale(along / dd, bd), scale(h / dd, [-bd[1], bd[0]])));
+        let (rcb, rcd) = (sub(c, b), sub(c, d));
+        let vb = kx(w, sub(b, a));
+        // vb + ω3 k×rcb = ω4 k×rcd  →  ω3 k×rcb − ω4 k×rcd = −vb
+        let (w3, w4) = solve2(kx(1.0, rcb), scale(-1.0, kx(1.0, rcd)), scale(-1.0, vb));
+        let ab = scale(-w * w, sub(b, a));
+        // ab + α3 k×rcb − ω3² rcb = α4 k×rcd − ω4² rcd
+        let rhs = sub(add(scale(w3 * w3, rcb), scale(-w4 * w4, rcd)), ab);
+        let (al3, al4) = solve2(kx(1.0, rcb), scale(-1.0, kx(1.0, rcd)), rhs);
+        let vc = kx(w4, rcd);
+        let acc = sub(kx(al4, rcd), scale(w4 * w4, rcd));
+        // The centre: a + s (b − a) = d + u (c − d).
+        let (s, _) = solve2(sub(b, a), scale(-1.0, sub(c, d)), sub(d, a));
+        let ic = add(a, scale(s, sub(b, a)));
+        (w3, w4, vc, al3, al4, acc, ic)
+    };
+    check("c8-crank-rocker-velocities.json", &|p| {
+        let (w3, w4, vc, ..) = four_bar(p["w"]);
+        vec![("omega_BC", vec![w3]), ("omega_DC", vec![w4]), ("v_C", vc.to_vec())]
+    });
+    check("c8-crank-rocker-accelerations.json", &|p| {
+        let (_, _, _, al3, al4, acc, _) = four_bar(p["w"]);
+        vec![("alpha_BC", vec![al3]), ("alpha_DC", vec![al4]), ("a_C", acc.to_vec())]
+    });
+    check("c8-crank-rocker-centre.json", &|p| {
+        let (w3, _, vc, _, _, _, ic) = four_bar(p["w"]);
+        vec![("ic", ic.to_vec()), ("omega_BC", vec![w3]), ("v_C", vec![vc[0].hypot(vc[1])])]
+    });
+    // Offset slider-crank: l sin β = e − r sin θ, x = r cos θ + l cos β.
+    let slider_crank = |w: f64| {
+        let (r, l, e) = (0.08, 0.25, 0.03);
+        let sb = (e - r * d30.sin()) / l;
+        let cb = (1.0 - sb * sb).sqrt();
+        let wb = -r * d30.cos() * w / (l * cb);
+        let vp = -r * d30.sin() * w - l * sb * wb;
+        let ab = (r * d30.sin() * w * w + l * sb * wb * wb) / (l * cb);
+        let ap = -r * d30.cos() * w * w - l * cb * wb * wb - l * sb * ab;
+        (wb, vp, ab, ap)
+    };
+    check("c8-offset-slider-crank-velocities.json", &|p| {
+        let (wb, vp, ..) = slider_crank(p["w"]);
+        vec![("omega_BP", vec![wb]), ("v_P", vec![vp])]
+    });
+    check("c8-offset-slider-crank-accelerations.json", &|p| {
+        let (_, _, ab, ap) = slider_crank(p["w"]);
+        vec![("alpha_BP", vec![ab]), ("a_P", vec![ap])]
+    });
+    check("c8-wheel-incline.json", &|p| {
+        let (v, a, r) = (p["v"], p["a"], 0.35);
+        let (c, s) = (10f64.to_radians().cos(), 10f64.to_radians().sin());
+        let (d, n) = ([c, s], [-s, c]);
+        let (w, al) = (-v / r, -a / r);
+        let rt = scale(r, n);
+        let a_t = add(scale(a, d), sub(kx(al, rt), scale(w * w, rt)));
+        vec![("omega", vec![w]), ("alpha", vec![al]), ("a_T", a_t.to_vec()), ("a_C", scale(w * w * r, n).to_vec())]
+    });
+    check("c8-spool-rail.json", &|p| {
+        let (v, a, rh, rf) = (p["v"], p["a"], 0.12, 0.3);
+        let (w, al) = (-v / rh, -a / rh);
+        vec![("omega", vec![w]), ("v_A", vec![v * (rh + rf) / rh]), ("v_B", vec![v * (rh - rf) / rh]), ("a_E", vec![a - w * w * rf, al * rf])]
+    });
 }
