@@ -633,7 +633,8 @@ fn the_chapter_8_families_on_our_own_scenes_match_the_rigid_body_closed_forms() 
     let close = |file: &str, name: &str, got: f64, want: f64| {
         assert!((got - want).abs() <= 1e-9 * want.abs().max(1.0), "{file} {name}: {got} ≠ {want}");
     };
-    let check = |file: &str, f: &dyn Fn(&IndexMap<String, f64>) -> Vec<(&'static str, Vec<f64>)>| {
+    type Expected = Vec<(&'static str, Vec<f64>)>;
+    let check = |file: &str, f: &dyn Fn(&IndexMap<String, f64>) -> Expected| {
         let ex = load(file);
         for seed in 0..20 {
             let v = ex.variant(seed).unwrap_or_else(|e| panic!("{file}: {e}"));
