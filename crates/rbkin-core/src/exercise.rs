@@ -83,21 +83,48 @@ pub struct ExerciseSpec {
 }
 
 /// One or several JSON Pointers that a parameter sets to the same value (a pivot drawn both
-/// on the ground and on the body pinned there).
+/// on the ground and on the body pinned there), or to a multiple of it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(untagged)]
 pub enum Pointers {
     /// One pointer.
     One(String),
-    /// Several pointers, all set to the parameter's value.
-    Many(Vec<String>),
+    /// Several pointers, each set to the parameter's value or to a multiple of it.
+    Many(Vec<PointerItem>),
+}
+
+/// A pointer in a list.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(untagged)]
+pub enum PointerItem {
+    /// Set to the parameter's value.
+    Plain(String),
+    /// Set to `times` the parameter's value: a dimension drawn in several numbers (a radius
+    /// r at a centre's height r and a rim point's 2r; a bar's end at −L sin θ).
+    Scaled(ScaledPointer),
+}
+
+/// `{ "pointer": P, "times": k }`: the number at P is k times the parameter.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ScaledPointer {
+    /// The JSON Pointer.
+    pub pointer: String,
+    /// The factor (finite, not zero).
+    pub times: f64,
 }
 
 impl Pointers {
-    fn list(&self) -> Vec<&str> {
+    fn list(&self) -> Vec<(&str, f64)> {
         match self {
-            Pointers::One(p) => vec![p.as_str()],
-            Pointers::Many(v) => v.iter().map(String::as_str).collect(),
+            Pointers::One(p) => vec![(p.as_str(), 1.0)],
+            Pointers::Many(v) => v
+                .iter()
+                .map(|i| match i {
+                    PointerItem::Plain(p) => (p.as_str(), 1.0),
+                    PointerItem::Scaled(s) => (s.pointer.as_str(), s.times),
+                })
+                .collect(),
         }
     }
 }
@@ -109,7 +136,7 @@ pub struct ParameterSpec {
     /// Name, used by `{name}` in the given text and by `constraints`.
     pub name: String,
     /// Where it goes in the scene (scene units): a JSON Pointer, with `x`, `y`, `norm` and
-    /// `angle` of pairs as in `rbkin solve --vary`, or a list of them.
+    /// `angle` of pairs as in `rbkin solve --vary`, or a list of them, each a pointer or `{ "pointer": P, "times": k }` (set to k times the value).
     pub pointer: Pointers,
     /// The range [a, b] values are drawn from (give this or `values`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -450,7 +477,8 @@ pub fn round_sig(x: f64, digits: i32) -> f64 {
 #[derive(Clone, Debug)]
 struct Param {
     spec: ParameterSpec,
-    slots: Vec<study::Param>,
+    /// Each slot with its factor.
+    slots: Vec<(study::Param, f64)>,
 }
 
 /// A validated exercise file.
@@ -569,18 +597,28 @@ impl Exercise {
             if list.is_empty() {
                 problems.push(problem(format!("{here}.pointer"), "no pointer given"));
             }
-            for (j, ptr) in list.iter().enumerate() {
+            for (j, &(ptr, k)) in list.iter().enumerate() {
                 let at = if many { format!("{here}.pointer[{j}]") } else { format!("{here}.pointer") };
+                if !(k.is_finite() && k != 0.0) {
+                    problems.push(problem(format!("{at}.times"), format!("{k} is not a factor (a finite number, not zero)")));
+                    continue;
+                }
                 match study::resolve(&scene, ptr) {
                     Ok(slot) => {
-                        let v = slot.get(&scene);
+                        let v = slot.get(&scene).map(|v| v / k);
                         match (first, v) {
                             (None, Some(v)) => first = Some(v),
-                            (Some(a), Some(b)) if (a - b).abs() > 1e-9 * a.abs().max(b.abs()).max(1.0) => problems
-                                .push(problem(at.clone(), format!("`{ptr}` is {b} but the first pointer is {a}: a parameter sets every pointer to one value"))),
+                            (Some(a), Some(b)) if (a - b).abs() > 1e-9 * a.abs().max(b.abs()).max(1.0) => {
+                                let m = if k == 1.0 {
+                                    format!("`{ptr}` is {b} but the first pointer is {a}: a parameter sets every pointer to one value")
+                                } else {
+                                    format!("`{ptr}` is {} = {k} × {b}, but the first pointer gives {a}: a parameter sets every pointer to its factor times one value", b * k)
+                                };
+                                problems.push(problem(at.clone(), m));
+                            }
                             _ => {}
                         }
-                        slots.push(slot);
+                        slots.push((slot, k));
                     }
                     Err(m) => problems.push(problem(at, format!("scene parameter `{ptr}`: {m}"))),
                 }
@@ -776,8 +814,8 @@ impl Exercise {
         let mut root = self.scene.clone();
         for p in &self.params {
             let x = get(&p.spec.name);
-            for slot in &p.slots {
-                slot.set(&mut root, x).map_err(|e| ("a parameter cannot be set".to_string(), e))?;
+            for (slot, k) in &p.slots {
+                slot.set(&mut root, x * k).map_err(|e| ("a parameter cannot be set".to_string(), e))?;
             }
         }
         let scene = crate::scene::load_value(&root).map_err(|e| ("the scene does not load or assemble".to_string(), e.to_string()))?;

@@ -485,7 +485,7 @@ fn each_worked_example_family_at_the_lectures_givens_has_the_lectures_answers() 
         (
             "ex9-3-bar-wall-floor.json",
             "9.3",
-            &[("m", 1.0)],
+            &[("m", 1.0), ("L", 1.0)],
             &[("alpha", &["alpha (L=1 m, theta=30 deg)"], 1.0), ("N_A", &["floor reaction A_y / (m g)"], G), ("N_B", &["wall reaction B_x / (m g)"], G)],
         ),
         (
@@ -526,7 +526,7 @@ fn each_worked_example_family_at_the_lectures_givens_has_the_lectures_answers() 
             &[("mA", 5.0), ("kA", 0.15), ("mCB", 4.8), ("mC", 3.0)],
             &[("v_C", &["v of C as it strikes D"], 1.0), ("omega", &["v of C as it strikes D"], -1.0 / 0.18)],
         ),
-        ("ex10-3-half-pipe-rolling.json", "10.3", &[("m", 1.0)], &[("omega", &["omega / sqrt(g/r) after 90 deg"], -sg), ("N", &["N / (m g)"], G)]),
+        ("ex10-3-half-pipe-rolling.json", "10.3", &[("m", 1.0), ("r", 1.0)], &[("omega", &["omega / sqrt(g/r) after 90 deg"], -sg), ("N", &["N / (m g)"], G)]),
         (
             "ex10-4-carriage-on-disks.json",
             "10.4",
@@ -750,4 +750,50 @@ fn the_chapter_8_families_on_our_own_scenes_match_the_rigid_body_closed_forms() 
         let (w, al) = (-v / rh, -a / rh);
         vec![("omega", vec![w]), ("v_A", vec![v * (rh + rf) / rh]), ("v_B", vec![v * (rh - rf) / rh]), ("a_E", vec![a - w * w * rf, al * rf])]
     });
+}
+
+/// A parameter may set several numbers to multiples of its value (`{ "pointer": P,
+/// "times": k }`): a bar's length drawn in its ends' coordinates, a half pipe's radius in
+/// its centre's height and every point of its arc. The families that use it keep the
+/// closed forms of their examples at every drawn size: Ex. 9.3, α = −(3g/2L) sin 30°,
+/// A_y = m g (1 − ¾ sin² 30°), B_x = −¾ m g sin 30° cos 30°; Ex. 10.3, ω = −√(2g/(r(π − 2)))
+/// and N = m g (1 + 4/(π(π − 2))) after 90°.
+#[test]
+fn a_parameter_scales_a_dimension_drawn_in_several_numbers() {
+    const G: f64 = 9.81;
+    let open = |file: &str| {
+        let text = std::fs::read_to_string(repo().join("www/exercises").join(file)).expect("readable");
+        Exercise::load(&text, &scenes).unwrap_or_else(|e| panic!("{file}: {e}"))
+    };
+    let close = |what: &str, got: f64, want: f64| assert!((got - want).abs() <= 1e-8 * want.abs(), "{what}: {got} ≠ {want}");
+    let ex = open("ex9-3-bar-wall-floor.json");
+    let (s, c) = (30f64.to_radians().sin(), 30f64.to_radians().cos());
+    let mut lengths = std::collections::HashSet::new();
+    for seed in 0..20 {
+        let v = ex.variant(seed).expect("a variant");
+        let (m, l) = (v.values["m"], v.values["L"]);
+        lengths.insert(format!("{l}"));
+        assert_eq!(v.scene.pointer("/bodies/0/mass_properties/length").and_then(Value::as_f64), Some(l));
+        close("α", v.answer("alpha").expect("α").value, -1.5 * G / l * s);
+        close("A_y", v.answer("N_A").expect("A_y").value, m * G * (1.0 - 0.75 * s * s));
+        close("B_x", v.answer("N_B").expect("B_x").value, -0.75 * m * G * s * c);
+    }
+    assert!(lengths.len() > 5, "{lengths:?}");
+    let ex = open("ex10-3-half-pipe-rolling.json");
+    for seed in 0..6 {
+        let v = ex.variant(seed).expect("a variant");
+        let (m, r) = (v.values["m"], v.values["r"]);
+        close("ω", v.answer("omega").expect("ω").value, -(2.0 * G / (r * (PI - 2.0))).sqrt());
+        close("N", v.answer("N").expect("N").value, m * G * (1.0 + 4.0 / (PI * (PI - 2.0))));
+    }
+    // Validation: a zero factor, and a number that is not its factor times the others'.
+    let mut f = family();
+    f["parameters"][1]["pointer"] = json!(["/ground/points/E/0", { "pointer": "/bodies/2/points/E/0", "times": 0 }]);
+    let p = problems(&f);
+    assert!(p.iter().any(|m| m.starts_with("$.parameters[1].pointer[1].times: ") && m.contains("not a factor")), "{p:#?}");
+    f["parameters"][1]["pointer"] = json!(["/ground/points/E/0", { "pointer": "/bodies/2/points/E/0", "times": 2 }]);
+    let p = problems(&f);
+    assert!(p.iter().any(|m| m.starts_with("$.parameters[1].pointer[1]: ") && m.contains("factor times one value")), "{p:#?}");
+    f["parameters"][1]["pointer"] = json!(["/ground/points/E/0", { "pointer": "/bodies/2/points/E/0", "times": 1 }]);
+    assert!(load(&f).is_ok());
 }
