@@ -263,13 +263,14 @@ pub fn all(model: &Model, frames: &[Frame]) -> Vec<Centre> {
 /// [[−ω², −α], [α, −ω²]] d = −a_G, whose determinant is ω⁴ + α², so
 /// d = (ω² a_G + α k×a_G) / (ω⁴ + α²). `None` for a body that neither turns nor speeds
 /// up its turning (ω = α = 0 to rounding: a translation, whose pole is at infinity, or
-/// rest, where every point is one).
+/// rest, where every point is one): where the pole lands more than 10⁸ times the body's
+/// distance from the origin (plus 1 m) away, ω and α are taken as rounding.
 pub fn acceleration_pole(f: &Frame) -> Option<Vec2> {
     let (w2, al) = (f.omega * f.omega, f.alpha);
     let det = w2 * w2 + al * al;
     let d = (f.a * w2 + perp(f.a) * al) / det;
     let p = f.r + d;
-    (det > 0.0 && p.x.is_finite() && p.y.is_finite()).then_some(p)
+    (det > 0.0 && p.x.is_finite() && p.y.is_finite() && d.norm() <= 1e8 * (1.0 + f.r.norm())).then_some(p)
 }
 
 /// A body's inflection circle: the points whose paths have an inflection now (no normal
