@@ -233,8 +233,9 @@ pub fn separation(p: &Homogeneous, q: &Homogeneous) -> f64 {
     }
 }
 
-/// Every pair's centre: the geometric one where the construction reaches it, otherwise
-/// the velocity one; with the distance between the two where both exist.
+/// Every pair's centre: the geometric one where the construction reaches it and the
+/// velocities agree with it, otherwise the velocity one; with the distance between the two
+/// where both exist.
 pub fn all(model: &Model, frames: &[Frame]) -> Vec<Centre> {
     let geo = geometric(model, frames);
     let nb = model.bodies.len();
@@ -247,7 +248,17 @@ pub fn all(model: &Model, frames: &[Frame]) -> Vec<Centre> {
     for i in 0..nb {
         for k in (i + 1)..nb {
             let vel = from_velocity(&frames[k], &frames[i], tol);
+            // Where a joint's centre and the velocity one are two finite points that
+            // disagree beyond what rounding moves the velocity one (δP ≈ δv / |Δω|), the
+            // joint does not hold as drawn — a one-sided contact that has opened, or one
+            // that slides, in a simulated state — and the velocities say where the centre is.
+            let dw = (frames[k].omega - frames[i].omega).abs();
+            let apart = |p: &Homogeneous, v: &Homogeneous| match (finite(p), finite(v)) {
+                (Some(a), Some(b)) => (a - b).norm() > 1e-6 * (1.0 + a.norm()) + 1e-6 * vmax / dw.max(1e-300),
+                _ => false,
+            };
             let (point, source, check) = match geo.get(i, k) {
+                Some((p, _)) if vel.as_ref().is_some_and(|v| apart(p, v)) => (vel, Source::Velocity, vel.map(|v| separation(p, &v))),
                 // The check compares like with like: two finite points or two directions.
                 Some((p, s)) => (Some(*p), *s, vel.map(|v| separation(p, &v)).filter(|d| d.is_finite())),
                 None => (vel, Source::Velocity, None),

@@ -18,11 +18,17 @@ fn close(a: f64, b: f64, tol: f64, what: &str) {
 /// Runs a scene whose first event is the impact, stopping there; returns the simulator's
 /// velocities after and the event record.
 fn impact_of(scene: Value) -> (Vec<f64>, EventRecord) {
+    let (_, qd, rec) = impact_of_with_q(scene);
+    (qd, rec)
+}
+
+/// [`impact_of`] with the pose.
+fn impact_of_with_q(scene: Value) -> (Vec<f64>, Vec<f64>, EventRecord) {
     let scene = load(scene);
     let mut sim = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
     sim.advance(1.0).expect("advances");
     let rec = sim.events.iter().find(|e| e.impact.is_some()).expect("an impact happened").clone();
-    (sim.qd.clone(), rec)
+    (sim.q.clone(), sim.qd.clone(), rec)
 }
 
 /// A solid cylinder (m, r) rolling without slip at v₀ on a floor drawn as a one-sided
@@ -43,13 +49,14 @@ fn a_cylinder_rolling_into_a_step_leaves_the_floor_and_pivots_on_the_edge() {
     let (c, s) = (theta.cos(), theta.sin());
     let k = [c * dx + s * dy, r - s * dx + c * dy];
     let n = [(c1[0] - e[0]) / r, (c1[1] - e[1]) / r];
-    let (qd, rec) = impact_of(json!({ "format": "rbkin-scene", "version": 1, "gravity": [0, 0],
+    let scene = json!({ "format": "rbkin-scene", "version": 1, "gravity": [0, 0],
         "ground": { "lines": { "floor": { "through": [0, 0], "direction": [1, 0] } } },
         "bodies": [ { "name": "cyl", "position": [0, r], "mass": m, "inertia": 0.5 * m * r * r, "velocity": [v0, 0], "omega": w1,
                       "points": { "G": [0, r], "K": k } } ],
         "joints": [ { "type": "rolling", "name": "floor", "wheel": { "center": "cyl.G", "radius": r }, "line": "ground.floor", "unilateral": {} } ],
         "events": [ { "name": "step", "quantity": { "type": "time" }, "equals": t1,
-            "actions": [ { "type": "impact", "point": "cyl.K", "normal": n, "restitution": 0, "friction": "rough" }, { "type": "stop" } ] } ] }));
+            "actions": [ { "type": "impact", "point": "cyl.K", "normal": n, "restitution": 0, "friction": "rough" }, { "type": "stop" } ] } ] });
+    let (q_after, qd, rec) = impact_of_with_q(scene.clone());
     let w2 = w1 * (1.0 - 2.0 * h / (3.0 * r));
     close(qd[2], w2, 1e-9, "ω after");
     // The centre turns about the edge: v_G = ω₂ k × (G − E).
@@ -64,6 +71,13 @@ fn a_cylinder_rolling_into_a_step_leaves_the_floor_and_pivots_on_the_edge() {
     assert_eq!((edge.contact.as_str(), edge.state), ("impact", "stick"));
     assert!(edge.normal_impulse > 0.0);
     assert!(edge.slip_after.abs() <= 1e-12 && edge.normal_velocity_after.abs() <= 1e-12);
+    // The cylinder's instantaneous centre is now the edge, not the floor contact (which
+    // has opened): the velocities decide where the joint no longer holds.
+    let sc = load(scene.clone());
+    let frames: Vec<_> = (0..2).map(|b| rbkin_core::model::Frame::of(rbkin_core::BodyId(b), &q_after, &qd, &[])).collect();
+    let c = rbkin_core::ic::all(&sc.model, &frames).into_iter().find(|c| c.b == rbkin_core::BodyId(1)).expect("the cylinder's centre");
+    let p = c.point.as_ref().and_then(rbkin_core::ic::finite).expect("finite");
+    assert!((p - rbkin_core::math::Vec2::new(e[0], e[1])).norm() < 1e-9, "IC {p:?}, edge {e:?}");
     // Energy: ½ I_E ω₂² after, ½ (I_G + m r²) ω₁² before (rolling).
     close(acc.kinetic_energy_after, 0.5 * 1.5 * m * r * r * w2 * w2, 1e-9, "T after");
     close(acc.kinetic_energy_before, 0.5 * 1.5 * m * r * r * w1 * w1, 1e-9, "T before");
