@@ -4,7 +4,8 @@
 # property and fuzz tests, also with the browser's feature set --no-default-features; the CLI
 # tests; the lecture harness for Chapters 8–10; the widget crate's live mechanism, options
 # and tessellation), wasm (the bindings in headless Chromium with wasm-bindgen-test) and
-# browser (Playwright over the built site on node:test: the widget, the chapter pages, the
+# the lab builder's model (node --test tests/builder, no browser) and browser (Playwright
+# over the built site on node:test: the widget, the chapter pages, the
 # 17 worked examples, the kinetics visuals, a foreign page embedding widgets). Installs what
 # a fresh machine lacks first (rustfmt and clippy here, the rest in scripts/setup-web.sh).
 #   ./scripts/test.sh            everything
@@ -52,6 +53,9 @@ step "guard: the offline web build resolves from a fresh, empty registry cache (
 step "build: the site (trunk build --release) and the CLI the browser tests compare with"
 ./scripts/build-web.sh
 cargo build --release --locked -p rbkin-cli
+
+step "builder: the model of the lab's mechanism builder under node, its scenes through the release CLI (tests/builder)"
+RBKIN_CLI="$PWD/target/release/rbkin" node --test --test-reporter=spec tests/builder/
 
 step "wasm: the bindings in headless Chromium (wasm-bindgen-test)"
 CHROMEDRIVER=/usr/bin/chromedriver WASM_BINDGEN_TEST_TIMEOUT=120 \
