@@ -34,3 +34,13 @@ for (const [id, title] of SCENES) {
   fig.append(cap, w);
   host.append(fig);
 }
+
+// The builder (js/builder/, loaded only here).
+const builderHost = document.getElementById("builder-host");
+if (builderHost) {
+  import("./builder/ui.js").then(async (m) => {
+    const b = await m.start(builderHost);
+    /** @type {any} */ (window).rbkinBuilder = b;
+    builderHost.dataset.ready = "";
+  }).catch((e) => console.error("lab: builder:", e));
+}

@@ -508,6 +508,7 @@ export function findLine(d, name) {
 
 /** Every line: `{ name, owner, through: Vec, direction: Vec }`. @param {Doc} d */
 export function lines(d) {
+  /** @type {{ name: string, owner: string, through: Vec, direction: Vec }[]} */
   const out = [];
   /** @param {string} owner @param {Record<string, Line>} ls @param {Record<string, Vec>} pts */
   const add = (owner, ls, pts) => {
@@ -587,6 +588,7 @@ export class History {
   /** Applies an operation; throws (and changes nothing) if it fails. @param {Op} op @param {string} [label] */
   do(op, label = op.op) {
     const next = applyOp(this.doc, op);
+    if (JSON.stringify(next) === JSON.stringify(this.doc)) return this.doc; // no change, no step
     this.past.push(this.doc);
     this.labels.push(label);
     if (this.past.length > this.limit) { this.past.shift(); this.labels.shift(); }
