@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The browser tests (tests/browser/*.mjs, node:test + playwright-core driving /usr/bin/chromium)
-# over the built site, in order: widget answers examples pages kinetics. One `node --test` per
+# over the built site, in order: widget answers examples pages kinetics builder. One `node --test` per
 # file (a single `node --test a b c` sorts its files by name), each printing node's summary;
 # a failing file does not stop the others, and the script fails if any did.
 # Needs tests/browser/node_modules (npm ci there), www/dist (./scripts/build-web.sh) and the
@@ -14,7 +14,7 @@ if [ ! -d tests/browser/node_modules/playwright-core ]; then
   exit 1
 fi
 failed=()
-for t in widget analyses answers examples pages kinetics; do
+for t in widget analyses answers examples pages kinetics builder; do
   f="tests/browser/$t.mjs"
   printf '\n==== browser: %s\n' "$f"
   node --test --test-concurrency=1 --test-reporter=spec "$@" "$f" || failed+=("$f")

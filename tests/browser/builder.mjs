@@ -296,5 +296,36 @@ test("the same Ex. 8.3 with touch at 375 px: tap targets ≥ 44 px, no sideways 
 
 async function shoot(page, name) {
   await page.waitForTimeout(300);
-  await page.screenshot({ path: join(shots, `${name}.png`), fullPage: false });
+  await page.locator("#builder").screenshot({ path: join(shots, `${name}.png`) });
 }
+
+test("“Open in the lab” on a chapter figure opens its scene in the builder; the builder and the author page open each other's scene", async (tc) => {
+  const t = checks(tc);
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+  const page = await ctx.newPage();
+  const errors = watchErrors(page);
+  await page.goto(`${server.url}/ch8.html`);
+  const href = await page.waitForSelector(".figure-tools .lab-link", { timeout: 30000 }).then((a) => a.getAttribute("href"));
+  const src = decodeURI(/#src=(.*)$/.exec(href)?.[1] ?? "");
+  await t.check(/^scenes\/.+\.json$/.test(src), `the first figure's link: ${href}`);
+  await page.goto(href);
+  await page.waitForSelector("#builder-host[data-ready]");
+  await page.waitForFunction(() => window.rbkinBuilder.history.doc.bodies.length > 0);
+  const file = JSON.parse(readFileSync(join(dist, src), "utf8"));
+  const built = JSON.parse(await scene(page));
+  await t.check(built.title === file.title && JSON.stringify(built.bodies.map((b) => [b.name, b.points])) === JSON.stringify(file.bodies.map((b) => [b.name, b.points])) && JSON.stringify(built.joints) === JSON.stringify(file.joints ?? []),
+    `the builder holds ${src}: “${built.title}”`);
+  // Builder → author page (“Edit as JSON”) → back (“Open in the lab”): the same scene.
+  await page.click("#b-author");
+  await page.waitForURL(/author\.html/);
+  await page.waitForFunction(() => document.documentElement.dataset.previewReady === "1", null, { timeout: 60000 });
+  const authored = JSON.parse(await page.inputValue("#source"));
+  await t.check(JSON.stringify(authored) === JSON.stringify(built), "the author page's editor holds the builder's scene");
+  await page.click("#to-lab");
+  await page.waitForURL(/lab\.html/);
+  await page.waitForSelector("#builder-host[data-ready]");
+  await page.waitForFunction((title) => window.rbkinBuilder.history.doc.title === title, built.title);
+  await t.check(JSON.stringify(JSON.parse(await scene(page))) === JSON.stringify(built), "and back in the builder: the same scene");
+  await t.check(errors.length === 0, `no console errors${errors.length ? `: ${errors.join("; ")}` : ""}`);
+  await ctx.close();
+});

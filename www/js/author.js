@@ -5,7 +5,7 @@
 // localStorage. Scene text goes only to the widget, to textarea.value and to textContent.
 // @ts-check
 import { check } from "./rbkin.js";
-import { pack, attr, SITE, copyText, iframeSnippet } from "./share.js";
+import { pack, unpack, attr, SITE, copyText, iframeSnippet } from "./share.js";
 
 /** An element of author.html (the page has every id used here). @param {string} id */
 const $ = (id) => /** @type {HTMLElement} */ (document.getElementById(id));
@@ -317,6 +317,10 @@ function snippet(title, text) {
   return wrap;
 }
 
+$("to-lab").addEventListener("click", async () => {
+  location.href = `${SITE}lab.html#scene=${await pack(source.value)}`;
+});
+
 $("share").addEventListener("click", async () => {
   const text = source.value;
   const packed = await pack(text);
@@ -346,6 +350,11 @@ async function start() {
   fillTemplates();
   let text = null;
   try { text = localStorage.getItem(DRAFT); } catch { text = null; }
+  // #scene=<packed> (the lab's builder, "Edit as JSON") opens that scene instead of the draft.
+  const packedScene = new URLSearchParams(location.hash.replace(/^#/, "")).get("scene");
+  if (packedScene) {
+    try { text = await unpack(packedScene); history.replaceState(null, "", location.pathname + location.search); } catch (e) { setStatus(e.message, "bad"); }
+  }
   if (!text || !text.trim()) text = await fetchText(DEFAULT);
   source.value = text;
   renderGutter();

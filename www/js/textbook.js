@@ -242,7 +242,18 @@ function setupFigures() {
     b.setAttribute("aria-label", name ? `Embed or share: ${name}` : "Embed or share this figure");
     b.setAttribute("aria-haspopup", "dialog");
     b.addEventListener("click", () => showEmbed(el).catch((e) => console.error("textbook: embed:", e)));
-    tools.append(b);
+    // "Open in the lab": the lab's builder opens the figure's scene (a link; an inline scene is packed).
+    const lab = document.createElement("a");
+    lab.className = "button lab-link";
+    lab.textContent = "Open in the lab";
+    lab.setAttribute("aria-label", name ? `Open in the lab's builder: ${name}` : "Open this figure in the lab's builder");
+    const src = el.getAttribute("src");
+    if (src) lab.href = `${SITE}lab.html#src=${encodeURI(siteRelative(new URL(src, location.href).href))}`;
+    else {
+      lab.href = `${SITE}lab.html`;
+      pack(el.getAttribute("scene") || "").then((p) => { lab.href = `${SITE}lab.html#scene=${p}`; }, () => {});
+    }
+    tools.append(b, lab);
     el.after(tools);
   }
 }

@@ -112,6 +112,7 @@ export class Builder {
       h("button", { type: "button", class: "button", onclick: () => this.fileInput.click() }, "Open file"),
       h("button", { type: "button", class: "button", id: "b-copy", onclick: () => this.copyJson() }, "Copy JSON"),
       h("button", { type: "button", class: "button", id: "b-share", onclick: () => this.share() }, "Share link"),
+      h("button", { type: "button", class: "button", id: "b-author", onclick: () => this.toAuthor() }, "Edit as JSON"),
       h("button", { type: "button", class: "button", onclick: () => this.fit() }, "Fit"), this.fileInput);
     this.shareOut = h("input", { type: "text", class: "b-share-out", readonly: true, "aria-label": "Link to this mechanism", hidden: true });
     const top = h("div", { class: "b-top" }, this.modeBtn, this.undoBtn, this.redoBtn, tpl, fileBar);
@@ -278,6 +279,11 @@ export class Builder {
     return u.href;
   }
 
+  /** Opens the scene on the author page (its JSON editor). */
+  async toAuthor() {
+    location.href = new URL(`author.html#scene=${await pack(JSON.stringify(M.toScene(this.history.doc)))}`, location.href).href;
+  }
+
   // ---- feedback from the core ------------------------------------------------------------
 
   async checkScene() {
@@ -298,6 +304,8 @@ export class Builder {
         if (n !== this.seq) return;
         if (!c.ok) {
           state = "error";
+          const last = this.history.labels.at(-1);
+          if (last) lines.push(`The last step (${last}) leaves it impossible: undo it (Ctrl+Z) or move its points.`);
           for (const p of c.problems) {
             lines.push(`${p.path}: ${p.message}`);
             const j = jointOf(doc, p.path, p.message);
@@ -347,7 +355,7 @@ export class Builder {
     const [x0, y0, x1, y1] = M.bounds(this.doc);
     const r = this.svg.getBoundingClientRect();
     const w = r.width || 600, hh = r.height || 400;
-    const span = Math.max(x1 - x0, y1 - y0, GRID[this.doc.units.length] * 40);
+    const span = Math.max(x1 - x0, y1 - y0, GRID[this.doc.units.length] * 30);
     this.view = { cx: (x0 + x1) / 2, cy: (y0 + y1) / 2, scale: (Math.min(w, hh) * 0.75) / span };
     this.draw();
   }
@@ -712,7 +720,7 @@ export class Builder {
     });
     input.addEventListener("keydown", (e) => { if (e.key === "Enter") { e.preventDefault(); input.dispatchEvent(new Event("change")); } });
     const target = dr.target.body ?? dr.target.joint;
-    return h("div", { class: "b-field" }, h("label", { for: id, text: `Driver ${dr.name} (${target}) rate` }), input,
+    return h("div", { class: "b-field driver" }, h("label", { for: id, text: `Driver ${dr.name} (${target}): rate` }), input,
       h("button", { type: "button", class: "button b-del", "aria-label": `Delete driver ${dr.name}`, onclick: () => this.apply({ op: "delete", kind: "driver", name: dr.name }, `delete driver ${dr.name}`) }, "✕"));
   }
 }
