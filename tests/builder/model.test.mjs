@@ -245,3 +245,15 @@ test("templates: the four-bar's Grashof class comes from the core's cycle (crank
   near(c.four_bar.s_plus_l, 0.14, 1e-12, "s + l (m)");
   near(c.four_bar.p_plus_q, 0.17, 1e-12, "p + q (m)");
 });
+
+test("budget: the builder's own JavaScript is ≤ 60 KB gzip and only the lab page loads it", async () => {
+  const { gzipSync } = await import("node:zlib");
+  const dir = join(root, "www/js/builder");
+  const files = readdirSync(dir).filter((f) => f.endsWith(".js"));
+  const bytes = gzipSync(Buffer.concat(files.map((f) => readFileSync(join(dir, f)))), { level: 9 }).length;
+  assert.ok(bytes <= 60 * 1024, `${files.join(" + ")}: ${bytes} bytes gzip`);
+  const users = readdirSync(join(root, "www/js")).filter((f) => f.endsWith(".js") && readFileSync(join(root, "www/js", f), "utf8").includes("./builder/"));
+  assert.deepEqual(users, ["lab.js"]);
+  const pages = readdirSync(join(root, "www")).filter((f) => f.endsWith(".html") && readFileSync(join(root, "www", f), "utf8").includes("js/lab.js"));
+  assert.deepEqual(pages, ["lab.html"]);
+});

@@ -230,6 +230,7 @@ export class Builder {
     if (!doc) return;
     this.sel = null;
     this.apply({ op: "load", doc }, `template ${id}`);
+    this.setTool("move");
     this.fit();
   }
 
@@ -239,6 +240,7 @@ export class Builder {
     try { doc = M.fromScene(text); } catch (e) { this.announce(`Cannot open the scene: ${e.message}`, true); return false; }
     this.sel = null;
     const ok = this.apply({ op: "load", doc }, label);
+    this.setTool("move");
     this.fit();
     return ok;
   }
@@ -355,7 +357,9 @@ export class Builder {
     const [x0, y0, x1, y1] = M.bounds(this.doc);
     const r = this.svg.getBoundingClientRect();
     const w = r.width || 600, hh = r.height || 400;
-    const span = Math.max(x1 - x0, y1 - y0, GRID[this.doc.units.length] * 30);
+    // An empty sheet shows 30 grid steps; a mechanism fills three quarters of the view.
+    const g = GRID[this.doc.units.length];
+    const span = M.nodes(this.doc).length ? Math.max(x1 - x0, y1 - y0, g * 5) : g * 30;
     this.view = { cx: (x0 + x1) / 2, cy: (y0 + y1) / 2, scale: (Math.min(w, hh) * 0.75) / span };
     this.draw();
   }
