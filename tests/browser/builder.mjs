@@ -98,7 +98,10 @@ async function buildEx83(page, touch = false) {
   await tool(page, "move", "v", touch);
   await at(page, 0, -14, touch);
   await type(page, "#b-name", "D"); await step();               // BC → BD
-  await type(page, "#b-y", "-15 cm"); await step();             // typed: D at (0, −15)
+  // D by its dimension, as the lecture gives it: 15 cm straight down from B.
+  await page.selectOption("#b-dfrom", "B");
+  await page.fill("#b-dlen", "150 mm");
+  await type(page, "#b-dang", "270"); await step();             // D at (0, −15), kept as a dimension
   await tool(page, "bar", "b", touch);
   await at(page, 0, -15, touch); await at(page, 8, -9, touch); await step();    // DE
   await tool(page, "driver", "d", touch);
@@ -140,7 +143,9 @@ test("Ex. 8.3 built by clicks and typed numbers @1280: ω and velocities = rbkin
   await t.check(lines.some((l) => /Mobility 1 \(Grübler count 1\); 1 driver; 0 degrees/.test(l)) && lines.some((l) => /Fully driven/.test(l)), `feedback: ${lines.join(" | ")}`);
   const text = await scene(page);
   const built = JSON.parse(text);
-  await t.check(JSON.stringify(built.bodies.map((b) => [b.name, b.points])) === JSON.stringify([["AB", { A: [-10, 0], B: [0, 0] }], ["BD", { B: [0, 0], D: [0, -15] }], ["DE", { D: [0, -15], E: [8, -9] }]]), `bodies and points as in the lecture: ${JSON.stringify(built.bodies.map((b) => b.points))}`);
+  const placed = await doc(page);
+  await t.check(JSON.stringify(placed.bodies.map((b) => [b.name, b.points])) === JSON.stringify([["AB", { A: [-10, 0], B: [0, 0] }], ["BD", { B: [0, 0], D: [0, -15] }], ["DE", { D: [0, -15], E: [8, -9] }]]), `bodies and points as in the lecture: ${JSON.stringify(placed.bodies.map((b) => b.points))}`);
+  await t.check(JSON.stringify(built.bodies[1].points.D) === JSON.stringify({ from: "B", length: 15, angle: 270 }), `the scene keeps D's typed dimension: ${JSON.stringify(built.bodies[1].points.D)}`);
   const chk = cli(["check"], text);
   await t.check(chk.code === 0, `rbkin check of the built scene: ${chk.out.split("\n")[0]}`);
   const cliR = JSON.parse(cli(["analyze", "--json"], text).out);

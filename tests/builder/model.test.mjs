@@ -257,3 +257,43 @@ test("budget: the builder's own JavaScript is ≤ 60 KB gzip and only the lab pa
   const pages = readdirSync(join(root, "www")).filter((f) => f.endsWith(".html") && readFileSync(join(root, "www", f), "utf8").includes("js/lab.js"));
   assert.deepEqual(pages, ["lab.html"]);
 });
+
+test("dimensions: a point at a length and an angle from another stays exact, follows its origin, and the core reads the same scene", () => {
+  let d = build([
+    { op: "pivot", x: -10, y: 0 },
+    { op: "pivot", x: 8, y: -9 },
+    { op: "rename", kind: "point", from: "B", to: "E" },
+    { op: "bar", a: "A", b: [1, 1] },                               // AB, B anywhere
+    { op: "dimension", point: "B", from: "A", length: 10, angle: 0 }, // B = A + 10 (1, 0) = (0, 0)
+    { op: "bar", a: "B", b: [3, -7] },
+    { op: "rename", kind: "point", from: "C", to: "D" },
+    { op: "dimension", point: "D", from: "B", length: 15, angle: 270 }, // D = B + 15 (0, −1), exact in degrees
+    { op: "bar", a: "D", b: "E" },
+    { op: "driver", body: "AB", rate: 3 },
+  ]).doc;
+  assert.equal(d.units.angle, "deg");
+  assert.deepEqual(M.body(d, "BD").points, { B: [0, 0], D: [0, -15] });
+  assert.deepEqual(M.body(d, "DE").points.D, [0, -15], "every body with D has it there");
+  const scene = M.toScene(d);
+  assert.deepEqual(scene.bodies.find((b) => b.name === "BD").points.D, { from: "B", length: 15, angle: 270 }, "the scene keeps the typed dimension");
+  assert.deepEqual(scene.drivers[0].rate_unit, "rad/s", "a degree scene's crank rate says rad/s");
+  assert.deepEqual(M.fromScene(JSON.parse(JSON.stringify(scene))), d, "round trip");
+  assert.equal(cli(["check"], scene).code, 0);
+  const r = analyze(scene);
+  near(r.bodies.BD.omega, -1.5, 1e-12, "ω_BD");
+  near(r.bodies.DE.omega, -3.75, 1e-12, "ω_DE");
+  // Moving the origin moves the dimensioned point with it; moving the point drops the dimension.
+  const moved = M.applyOp(d, { op: "move", point: "B", x: 1, y: 0 });
+  assert.deepEqual(M.body(moved, "BD").points.D, [1, -15]);
+  assert.equal(M.dimOf(moved, "B"), null, "B, moved, is given by coordinates");
+  assert.deepEqual(M.dimOf(moved, "D")?.dim, { from: "B", length: 15, angle: 270 });
+  // No cycles; a rename follows into the dimension.
+  assert.throws(() => M.applyOp(d, { op: "dimension", point: "A", from: "D", length: 1, angle: 0 }), /placed from/);
+  const renamed = M.applyOp(d, { op: "rename", kind: "point", from: "B", to: "Q" });
+  assert.deepEqual(M.dimOf(renamed, "D")?.dim.from, "Q");
+  assert.equal(cli(["check"], M.toScene(renamed)).code, 0);
+  // Typed angles: in the document's unit, exact where the units agree.
+  assert.equal(M.parseAngleIn("270", "deg"), 270);
+  assert.equal(M.parseAngleIn("90 deg", "rad"), Math.PI / 2);
+  assert.equal(M.parseAngleIn("1.5 rad", "rad"), 1.5);
+});

@@ -158,9 +158,9 @@ impl AngleUnit {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GroundSpec {
-    /// Named fixed points, world coordinates.
+    /// Named fixed points: world coordinates, or a dimension from another point.
     #[serde(default)]
-    pub points: BTreeMap<String, [f64; 2]>,
+    pub points: BTreeMap<String, PointDef>,
     /// Named fixed lines (guides, floors, walls, cords).
     #[serde(default)]
     pub lines: BTreeMap<String, LineSpec>,
@@ -190,6 +190,49 @@ impl<'de> Deserialize<'de> for PointSpec {
     }
 }
 
+/// A named point of a body or of the ground: world coordinates of the drawn pose, or a
+/// dimension (a length and an angle from another point), which keeps a typed length exact.
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+#[serde(untagged)]
+pub enum PointDef {
+    /// World coordinates [x, y] as drawn.
+    At([f64; 2]),
+    /// At a distance and a world direction from another point.
+    Dimension(DimensionSpec),
+}
+
+impl From<[f64; 2]> for PointDef {
+    fn from(p: [f64; 2]) -> Self {
+        PointDef::At(p)
+    }
+}
+
+/// A point placed by a dimension: `length` from the point `from` along the world direction
+/// `angle` (counter-clockwise from +x), as drawn. `from` is a point of the same body (or
+/// of the ground, for a ground point) or `"body.point"` of any body, itself given either way.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DimensionSpec {
+    /// The point it is measured from: a name of the same body, or `"body.point"`.
+    pub from: String,
+    /// Distance from `from` (length unit, ≥ 0).
+    pub length: f64,
+    /// World direction from `from` (angle unit, counter-clockwise from +x).
+    pub angle: f64,
+}
+
+/// Read by hand like [`PointSpec`]: an array is coordinates, an object a dimension.
+impl<'de> Deserialize<'de> for PointDef {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        match serde_json::Value::deserialize(d)? {
+            v @ serde_json::Value::Array(_) => crate::tagged::read::<[f64; 2], D::Error>(&v).map(PointDef::At),
+            v @ serde_json::Value::Object(_) => crate::tagged::read::<DimensionSpec, D::Error>(&v).map(PointDef::Dimension),
+            v => Err(D::Error::invalid_type(crate::tagged::unexpected(&v), &"[x, y] or { from, length, angle }")),
+        }
+    }
+}
+
 /// A line through a point along a direction.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -214,9 +257,9 @@ pub struct BodySpec {
     /// Angle of the body frame in the drawn pose (default 0).
     #[serde(default)]
     pub angle: f64,
-    /// Named points, world coordinates as drawn.
+    /// Named points: world coordinates as drawn, or a dimension from another point.
     #[serde(default)]
-    pub points: BTreeMap<String, [f64; 2]>,
+    pub points: BTreeMap<String, PointDef>,
     /// Named lines fixed in the body (slots, plunger faces).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub lines: BTreeMap<String, LineSpec>,

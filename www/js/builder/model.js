@@ -28,13 +28,15 @@
  * @property {string[]} [vertices]
  * @property {{ width: number, height: number, center: string }} [block]
  * @property {Record<string, any>} keep
+ * @property {Record<string, Dim>} [dims] points placed by a dimension (their `points` entry is where it puts them)
  */
+/** @typedef {{ from: string, length: number, angle: number }} Dim */
 /**
  * @typedef {object} Doc
  * @property {string} title
  * @property {string} description
  * @property {{ length: "m" | "cm" | "mm", angle: "rad" | "deg" }} units
- * @property {{ points: Record<string, Vec>, lines: Record<string, Line> }} ground
+ * @property {{ points: Record<string, Vec>, lines: Record<string, Line>, dims?: Record<string, Dim> }} ground
  * @property {Body[]} bodies
  * @property {Record<string, any>[]} joints
  * @property {Record<string, any>[]} drivers
@@ -46,9 +48,9 @@ const TOP = ["format", "version", "title", "description", "units", "ground", "bo
 const BODY = ["name", "points", "lines", "shapes"];
 const clone = /** @type {<T>(x: T) => T} */ ((x) => JSON.parse(JSON.stringify(x)));
 
-/** @returns {Doc} an empty document */
+/** @returns {Doc} an empty document (angles in degrees: drivers then say rad/s) */
 export function emptyDoc(length = /** @type {Doc["units"]["length"]} */ ("cm")) {
-  return { title: "My mechanism", description: "", units: { length, angle: "rad" }, ground: { points: {}, lines: {} }, bodies: [], joints: [], drivers: [], keep: {} };
+  return { title: "My mechanism", description: "", units: { length, angle: "deg" }, ground: { points: {}, lines: {} }, bodies: [], joints: [], drivers: [], keep: {} };
 }
 
 // ---------------------------------------------------------------------------------------
@@ -64,11 +66,11 @@ export function toScene(doc) {
   const s = { format: "rbkin-scene", version: 1, title: doc.title };
   if (doc.description) s.description = doc.description;
   s.units = { length: doc.units.length, angle: doc.units.angle };
-  s.ground = { points: clone(doc.ground.points) };
+  s.ground = { points: withDims(doc.ground.points, doc.ground.dims) };
   if (Object.keys(doc.ground.lines).length) s.ground.lines = clone(doc.ground.lines);
   s.bodies = doc.bodies.map((b) => {
     /** @type {Record<string, any>} */
-    const o = { name: b.name, points: clone(b.points) };
+    const o = { name: b.name, points: withDims(b.points, b.dims) };
     if (Object.keys(b.lines).length) o.lines = clone(b.lines);
     if (b.kind === "plate") o.shapes = [{ type: "plate", vertices: [...(b.vertices ?? Object.keys(b.points))] }];
     else if (b.kind === "block" && b.block) o.shapes = [{ type: "block", center: b.block.center, width: b.block.width, height: b.block.height }];
@@ -77,6 +79,26 @@ export function toScene(doc) {
   s.joints = clone(doc.joints);
   s.drivers = clone(doc.drivers);
   return { ...s, ...clone(doc.keep) };
+}
+
+/** Points as the scene writes them: coordinates, or the dimension that places them. @param {Record<string, Vec>} pts @param {Record<string, Dim> | undefined} dims */
+function withDims(pts, dims) {
+  /** @type {Record<string, Vec | Dim>} */
+  const out = {};
+  for (const [k, v] of Object.entries(pts)) out[k] = dims?.[k] ? clone(dims[k]) : [v[0], v[1]];
+  return out;
+}
+
+/** Splits a scene's points into coordinates and dimensions. @param {Record<string, any>} pts @param {{ points: Record<string, Vec>, dims?: Record<string, Dim> }} into */
+function readPoints(pts, into) {
+  into.points = {};
+  for (const [k, v] of Object.entries(pts ?? {})) {
+    if (Array.isArray(v)) into.points[k] = [v[0], v[1]];
+    else {
+      into.points[k] = [0, 0];
+      (into.dims ??= {})[k] = { from: v.from, length: v.length, angle: v.angle };
+    }
+  }
 }
 
 /**
@@ -94,12 +116,13 @@ export function fromScene(scene) {
   doc.units.angle = units.angle ?? "rad";
   doc.title = s.title ?? "";
   doc.description = s.description ?? "";
-  doc.ground.points = clone(s.ground?.points ?? {});
+  readPoints(s.ground?.points, doc.ground);
   doc.ground.lines = clone(s.ground?.lines ?? {});
   doc.bodies = s.bodies.map((/** @type {any} */ b, /** @type {number} */ i) => {
     if (!b || typeof b.name !== "string") throw new Error(`$.bodies[${i}].name: every body needs a name`);
     /** @type {Body} */
-    const body = { name: b.name, kind: "bar", points: clone(b.points ?? {}), lines: clone(b.lines ?? {}), keep: {} };
+    const body = { name: b.name, kind: "bar", points: {}, lines: clone(b.lines ?? {}), keep: {} };
+    readPoints(b.points, body);
     const shapes = b.shapes ?? [];
     const only = shapes.length === 1 ? shapes[0] : null;
     if (only?.type === "plate" && only.vertices.every((/** @type {any} */ v) => typeof v === "string")) {
@@ -115,6 +138,7 @@ export function fromScene(scene) {
   doc.joints = clone(s.joints ?? []);
   doc.drivers = clone(s.drivers ?? []);
   for (const [k, v] of Object.entries(s)) if (!TOP.includes(k)) doc.keep[k] = clone(v);
+  resolveDims(doc);
   return doc;
 }
 
@@ -232,6 +256,7 @@ export function applyOp(doc, op) {
   const f = OPS[op.op];
   if (!f) throw new Error(`unknown operation ${op.op}`);
   f(d, op);
+  resolveDims(d);
   return d;
 }
 
@@ -367,14 +392,46 @@ const OPS = {
     const name = fresh(b.kind === "block" ? "push" : "crank", new Set(d.drivers.map((x) => x.name)));
     /** @type {Record<string, any>} */
     const dr = { name, target, law: { type: "rate", rate: num(op.rate ?? 1) } };
-    if (op.unit) dr.rate_unit = op.unit;
+    const unit = op.unit ?? (target.type === "angle" && d.units.angle === "deg" ? "rad/s" : null);
+    if (unit) dr.rate_unit = unit;
     d.drivers.push(dr);
+  },
+  dimension(d, op) {
+    const n = node(d, op.point);
+    if (!n) throw new Error(`there is no point ${op.point}`);
+    const src = node(d, op.from);
+    if (!src) throw new Error(`there is no point ${op.from} to measure from`);
+    for (let cur = op.from, k = 0; k < 10000; k++) {
+      if (cur === op.point) throw new Error(`${op.point} cannot be measured from ${op.from}: ${op.from} is placed from ${op.point}`);
+      const up = dimOf(d, cur);
+      if (!up) break;
+      cur = up.dim.from.slice(up.dim.from.indexOf(".") + 1);
+    }
+    const length = num(op.length), angle = num(op.angle);
+    if (length < 0) throw new Error("a length must not be negative");
+    const owner = n.members[0];
+    const o = owner === "ground" ? d.ground : /** @type {Body} */ (body(d, owner));
+    const fromOwner = src.members.includes(owner) ? owner : src.members[0];
+    const from = fromOwner === owner ? op.from : `${fromOwner}.${op.from}`;
+    const trial = clone(d);
+    const to = trial.ground.points[op.point] ? trial.ground : /** @type {Body} */ (body(trial, owner));
+    (to.dims ??= {})[op.point] = { from, length, angle };
+    if (!resolveDims(trial)) throw new Error(`${op.point} cannot be measured from ${op.from}`);
+    for (const m of n.members) {
+      const mo = m === "ground" ? d.ground : /** @type {Body} */ (body(d, m));
+      if (mo.dims) delete mo.dims[op.point];
+    }
+    (o.dims ??= {})[op.point] = { from, length, angle };
+  },
+  undimension(d, op) {
+    for (const o of [d.ground, ...d.bodies]) if (o.dims) delete o.dims[op.point];
   },
   setRate(d, op) {
     const dr = d.drivers.find((x) => x.name === op.driver);
     if (!dr) throw new Error(`there is no driver ${op.driver}`);
     dr.law = { type: "rate", rate: num(op.rate) };
-    if (op.unit) dr.rate_unit = op.unit; else delete dr.rate_unit;
+    const unit = op.unit ?? (dr.target.type !== "slider_distance" && d.units.angle === "deg" ? "rad/s" : null);
+    if (unit) dr.rate_unit = unit; else delete dr.rate_unit;
   },
   move(d, op) {
     movePoint(d, op.point, num(op.x), num(op.y));
@@ -413,6 +470,7 @@ const OPS = {
       if (bodyNames(d).has(to)) throw new Error(`there is already a body ${to}`);
       b.name = to;
       rewriteRefs(d, (v, key) => (v.startsWith(`${from}.`) ? `${to}${v.slice(from.length)}` : key === "body" && v === from ? to : v));
+      for (const o of [d.ground, ...d.bodies]) for (const v of Object.values(o.dims ?? {})) if (v.from.startsWith(`${from}.`)) v.from = `${to}${v.from.slice(from.length)}`;
     } else if (kind === "joint") {
       const j = d.joints.find((x) => x.name === from);
       if (!j) throw new Error(`there is no joint ${from}`);
@@ -453,6 +511,11 @@ const OPS = {
       const n = node(d, name);
       if (!n) throw new Error(`there is no point ${name}`);
       delete d.ground.points[name];
+      for (const o of [d.ground, ...d.bodies]) {
+        if (!o.dims) continue;
+        delete o.dims[name];
+        for (const [k, v] of Object.entries(o.dims)) if (v.from === name || v.from.endsWith(`.${name}`)) delete o.dims[k];
+      }
       d.joints = d.joints.filter((j) => !(j.a === `ground.${name}` || j.b === `ground.${name}`));
       for (const b of [...d.bodies]) {
         if (!b.points[name]) continue;
@@ -526,6 +589,8 @@ export function lines(d) {
 function movePoint(d, name, x, y) {
   const n = node(d, name);
   if (!n) throw new Error(`there is no point ${name}`);
+  // A moved point is given by its coordinates from now on.
+  for (const o of [d.ground, ...d.bodies]) if (o.dims) delete o.dims[name];
   if (d.ground.points[name]) d.ground.points[name] = [x, y];
   for (const b of d.bodies) if (b.points[name]) b.points[name] = [x, y];
 }
@@ -550,6 +615,17 @@ function renamePoint(d, from, to) {
     return out;
   };
   d.ground.points = re(d.ground.points);
+  /** @param {{ dims?: Record<string, Dim> }} o */
+  const reDims = (o) => {
+    if (!o.dims) return;
+    o.dims = re(o.dims);
+    for (const v of Object.values(o.dims)) {
+      if (v.from === from) v.from = to;
+      else if (v.from.endsWith(`.${from}`) && v.from.indexOf(".") === v.from.length - from.length - 1) v.from = `${v.from.slice(0, v.from.length - from.length)}${to}`;
+    }
+  };
+  reDims(d.ground);
+  for (const b of d.bodies) reDims(b);
   for (const b of d.bodies) {
     const auto = b.name === autoName(b.vertices ?? Object.keys(b.points));
     if (!b.points[from]) continue;
@@ -563,12 +639,55 @@ function renamePoint(d, from, to) {
         const old = b.name;
         b.name = nn;
         rewriteRefs(d, (v, key) => (v.startsWith(`${old}.`) ? `${nn}${v.slice(old.length)}` : key === "body" && v === old ? nn : v));
+        for (const o of [d.ground, ...d.bodies]) for (const v of Object.values(o.dims ?? {})) if (v.from.startsWith(`${old}.`)) v.from = `${nn}${v.from.slice(old.length)}`;
       }
     }
   }
   for (const l of Object.values(d.ground.lines)) if (l.through === from) l.through = to;
   rewriteRefs(d, (v) => (v.endsWith(`.${from}`) && v.indexOf(".") === v.length - from.length - 1 ? `${v.slice(0, v.length - from.length)}${to}` : v));
   for (const j of d.joints) if (j.name === from && !d.joints.some((k) => k.name === to)) j.name = to;
+}
+
+/**
+ * Places every dimensioned point: from + length (cos angle, sin angle), the angle in the
+ * document's angle unit (whole multiples of 90° exact, as the core does), and gives every
+ * other point of the same name that place. Drops empty `dims`. Returns false when the
+ * dimensions do not settle (a cycle).
+ * @param {Doc} d
+ */
+export function resolveDims(d) {
+  /** @type {[string, { points: Record<string, Vec>, dims?: Record<string, Dim> }][]} */
+  const owners = [["ground", d.ground], ...d.bodies.map((b) => /** @type {[string, Body]} */ ([b.name, b]))];
+  const deg = d.units.angle === "deg";
+  let settled = false;
+  for (let pass = 0; pass <= owners.length * 4 + 8 && !settled; pass++) {
+    settled = true;
+    for (const [on, o] of owners) {
+      for (const [n, dim] of Object.entries(o.dims ?? {})) {
+        const dot = dim.from.indexOf(".");
+        const [fb, fp] = dot < 0 ? [on, dim.from] : [dim.from.slice(0, dot), dim.from.slice(dot + 1)];
+        const src = fb === "ground" ? d.ground.points[fp] : body(d, fb)?.points[fp];
+        if (!src) continue;
+        const a = ((dim.angle % 360) + 360) % 360;
+        const [c, s] = deg && a % 90 === 0 ? [[1, 0], [0, 1], [-1, 0], [0, -1]][a / 90] : [Math.cos(deg ? (dim.angle * Math.PI) / 180 : dim.angle), Math.sin(deg ? (dim.angle * Math.PI) / 180 : dim.angle)];
+        /** @type {Vec} */
+        const p = [src[0] + dim.length * c, src[1] + dim.length * s];
+        for (const [, m] of owners) {
+          const q = m.points[n];
+          if (q && (m === o || !m.dims?.[n]) && (q[0] !== p[0] || q[1] !== p[1])) { m.points[n] = [p[0], p[1]]; settled = false; }
+        }
+      }
+    }
+  }
+  for (const [, o] of owners) if (o.dims && !Object.keys(o.dims).length) delete o.dims;
+  return settled;
+}
+
+/** The dimension that places a point, and which member holds it, or null. @param {Doc} d @param {string} name */
+export function dimOf(d, name) {
+  if (d.ground.dims?.[name]) return { owner: "ground", dim: d.ground.dims[name] };
+  for (const b of d.bodies) if (b.dims?.[name]) return { owner: b.name, dim: b.dims[name] };
+  return null;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -757,6 +876,19 @@ export function parseLength(text, unit) {
   const u = /** @type {"m" | "cm" | "mm" | undefined} */ (m[2]?.toLowerCase());
   if (!u || u === unit) return v;
   return Number(((v * LEN[u]) / LEN[unit]).toPrecision(15));
+}
+
+/**
+ * A typed angle in the document's unit: "30 deg", "30°", "0.5 rad", "30" (the unit).
+ * Exact where the units agree.
+ * @param {string} text @param {"deg" | "rad"} unit
+ */
+export function parseAngleIn(text, unit) {
+  const m = /^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:e[-+]?\d+)?)\s*(deg|°|rad)?\s*$/i.exec(String(text));
+  if (!m) throw new Error(`“${text}” is not an angle (a number, optionally with deg or rad)`);
+  const u = m[2] ? m[2].toLowerCase().replace("°", "deg") : unit;
+  const v = Number(m[1]);
+  return u === unit ? v : u === "deg" ? (v * Math.PI) / 180 : (v * 180) / Math.PI;
 }
 
 /**

@@ -669,6 +669,27 @@ export class Builder {
         field("b-x", "x", fmt(n.at[0]), (v) => this.apply({ op: "move", point: n.name, x: M.parseLength(v, u), y: n.at[1] }, `x of ${n.name}`), `${u} (or m, cm, mm)`),
         field("b-y", "y", fmt(n.at[1]), (v) => this.apply({ op: "move", point: n.name, x: n.at[0], y: M.parseLength(v, u) }, `y of ${n.name}`), `${u} (or m, cm, mm)`),
         h("p", { class: "b-note", text: `On: ${n.members.join(", ")}` }));
+      // Dimensions: the point at a length and an angle from another point (kept exact in the scene).
+      const dm = M.dimOf(d, n.name)?.dim;
+      const others = M.nodes(d).filter((x) => x.name !== n.name);
+      if (others.length) {
+        const au = d.units.angle;
+        const fromSel = h("select", { id: "b-dfrom" }, ...others.map((x) => h("option", { value: x.name, text: x.name, selected: dm ? dm.from.replace(/^.*\./, "") === x.name : undefined })));
+        const len = h("input", { id: "b-dlen", type: "text", inputmode: "decimal", autocomplete: "off", value: dm ? fmt(dm.length) : "" });
+        const ang = h("input", { id: "b-dang", type: "text", inputmode: "decimal", autocomplete: "off", value: dm ? fmt(dm.angle) : "" });
+        const applyDim = () => {
+          try {
+            this.apply({ op: "dimension", point: n.name, from: fromSel.value, length: M.parseLength(len.value, u), angle: M.parseAngleIn(ang.value, au) }, `dimension of ${n.name}`);
+          } catch (e) { this.announce(e.message, true); }
+        };
+        for (const i of [len, ang]) i.addEventListener("keydown", (e) => { if (e.key === "Enter") { e.preventDefault(); applyDim(); } });
+        f.append(h("fieldset", { class: "b-dim" }, h("legend", { text: dm ? "Placed by a dimension" : "Or place it by a dimension" }),
+          h("div", { class: "b-field" }, h("label", { for: "b-dfrom", text: "From" }), fromSel),
+          h("div", { class: "b-field" }, h("label", { for: "b-dlen", text: "Length" }), len, h("span", { class: "b-unit", text: `${u} (or m, cm, mm)` })),
+          h("div", { class: "b-field" }, h("label", { for: "b-dang", text: "Angle" }), ang, h("span", { class: "b-unit", text: `${au}, counter-clockwise from +x` })),
+          h("button", { type: "button", class: "button", id: "b-dapply", onclick: applyDim }, dm ? "Update the dimension" : "Place by dimension"),
+          dm ? h("button", { type: "button", class: "button", id: "b-dclear", onclick: () => this.apply({ op: "undimension", point: n.name }, `coordinates of ${n.name}`) }, "Use coordinates") : ""));
+      }
       const js = d.joints.filter((j) => [j.a, j.b, j.point].some((r) => typeof r === "string" && r.endsWith(`.${n.name}`)));
       if (js.length) f.append(h("ul", { class: "b-list" }, ...js.map((j) => h("li", {}, `${j.type.replace(/_/g, " ")} ${j.name}`, del("joint", j.name, `joint ${j.name}`)))));
       if (!n.members.includes("ground")) f.append(h("button", { type: "button", class: "button", onclick: () => this.apply({ op: "pivot", name: n.name }, `pin ${n.name} to the ground`) }, "Pin to the ground"));
@@ -713,13 +734,13 @@ export class Builder {
 
   /** @param {Record<string, any>} dr */
   _driverRow(dr) {
-    const unit = dr.rate_unit ?? (dr.target.type === "slider_distance" ? `${this.history.doc.units.length}/s` : "rad/s");
+    const unit = dr.rate_unit ?? (dr.target.type === "slider_distance" ? `${this.history.doc.units.length}/s` : `${this.history.doc.units.angle}/s`);
     const id = `b-rate-${dr.name}`;
     const input = h("input", { id, type: "text", value: `${fmt(dr.law.rate ?? 0)} ${unit}`, autocomplete: "off", "data-driver": dr.name });
     input.addEventListener("change", () => {
       try {
         const r = M.parseRate(input.value);
-        this.apply({ op: "setRate", driver: dr.name, rate: r.rate, unit: r.unit && r.unit !== "rad/s" ? r.unit : undefined }, `rate of ${dr.name}`);
+        this.apply({ op: "setRate", driver: dr.name, rate: r.rate, unit: r.unit ?? undefined }, `rate of ${dr.name}`);
       } catch (e) { this.announce(e.message, true); input.setAttribute("aria-invalid", "true"); }
     });
     input.addEventListener("keydown", (e) => { if (e.key === "Enter") { e.preventDefault(); input.dispatchEvent(new Event("change")); } });
