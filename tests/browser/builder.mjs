@@ -201,6 +201,11 @@ test("Ex. 8.3 built by clicks and typed numbers @1280: ω and velocities = rbkin
   await t.check(JSON.stringify(await doc(p2)) === JSON.stringify(before), "the shared link reopens the identical document");
   await t.check(!(await p2.evaluate(() => location.hash)), "the link's hash is dropped once opened (a reload keeps the builder's own state)");
   await other.close();
+  // Embed: the snippets carry the same scene.
+  await page.click("#b-embed");
+  const snip = await page.inputValue(".b-embed-out");
+  const inline = /scene="([^"]*)"/.exec(snip)?.[1]?.replace(/&quot;/g, '"').replace(/&lt;/g, "<").replace(/&gt;/g, ">").replace(/&amp;/g, "&");
+  await t.check(!!inline && JSON.stringify(JSON.parse(inline)) === JSON.stringify(JSON.parse(await scene(page))) && /<iframe src="[^"]*embed\.html#scene=/.test(snip), "Embed gives a <rbkin-widget scene> and an iframe of the same scene");
   await t.check(errors.length + e2.length === 0, `no console errors${errors.length + e2.length ? `: ${[...errors, ...e2].join("; ")}` : ""}`);
   await ctx.close();
 });
@@ -267,6 +272,18 @@ test("an impossible joint is marked at the joint with the core's message; a four
   const fb = await feedback(page);
   await t.check(fb.some((l) => /Grashof class: crank-rocker/.test(l)), `four-bar template: ${fb.join(" | ")}`);
   await shoot(page, "builder-fourbar-1280");
+  // Move tool on empty space pans the view and changes nothing of the mechanism.
+  const before = await doc(page);
+  const v0 = await page.evaluate(() => ({ ...window.rbkinBuilder.view }));
+  const from = await page.evaluate(() => { const b = window.rbkinBuilder; const r = b.svg.getBoundingClientRect(); return [r.left + 30, r.top + 30]; });
+  await page.mouse.move(from[0], from[1]);
+  await page.mouse.down();
+  await page.mouse.move(from[0] + 100, from[1] + 50, { steps: 4 });
+  await page.mouse.up();
+  const v1 = await page.evaluate(() => ({ ...window.rbkinBuilder.view }));
+  await t.near((v0.cx - v1.cx) * v1.scale, 100, 1e-9, "a drag of 100 px right on empty space pans the view by 100 px");
+  await t.near((v1.cy - v0.cy) * v1.scale, 50, 1e-9, "and 50 px down");
+  await t.check(JSON.stringify(await doc(page)) === JSON.stringify(before), "panning changes nothing of the mechanism");
   await t.check(errors.length === 0, `no console errors${errors.length ? `: ${errors.join("; ")}` : ""}`);
   await ctx.close();
 });

@@ -9,7 +9,7 @@
 import * as M from "./model.js";
 import { TEMPLATES } from "./templates.js";
 import { check, analyze, cycle } from "../rbkin.js";
-import { pack, unpack, copyText } from "../share.js";
+import { pack, unpack, copyText, attr, iframeSnippet, SITE } from "../share.js";
 
 /** @typedef {import("./model.js").Doc} Doc */
 /** @typedef {import("./model.js").Vec} Vec */
@@ -58,6 +58,8 @@ export class Builder {
     /** @type {Vec | null} */ this.hover = null;
     /** @type {{ point: string, start: Vec, moved: boolean, pointer: number } | null} */ this.drag = null;
     /** @type {Doc | null} */ this.preview = null;
+    /** Pointers down on the drawing (pan with one on empty space, pinch with two). @type {Map<number, Vec>} */ this.pointers = new Map();
+    /** @type {{ kind: "pan", at: Vec } | { kind: "pinch", dist: number, mid: Vec } | null} */ this.gesture = null;
     this.view = { cx: 0, cy: 0, scale: 10 };
     this.mode = "build";
     this.seq = 0;
@@ -71,6 +73,7 @@ export class Builder {
     /** @type {HTMLButtonElement} */ this.modeBtn;
     /** @type {HTMLInputElement} */ this.fileInput;
     /** @type {HTMLInputElement} */ this.shareOut;
+    /** @type {HTMLTextAreaElement} */ this.embedOut;
     /** @type {SVGSVGElement} */ this.svg;
     /** @type {HTMLParagraphElement} */ this.hint;
     /** @type {HTMLFormElement} */ this.panel;
@@ -112,9 +115,11 @@ export class Builder {
       h("button", { type: "button", class: "button", onclick: () => this.fileInput.click() }, "Open file"),
       h("button", { type: "button", class: "button", id: "b-copy", onclick: () => this.copyJson() }, "Copy JSON"),
       h("button", { type: "button", class: "button", id: "b-share", onclick: () => this.share() }, "Share link"),
+      h("button", { type: "button", class: "button", id: "b-embed", onclick: () => this.embed() }, "Embed"),
       h("button", { type: "button", class: "button", id: "b-author", onclick: () => this.toAuthor() }, "Edit as JSON"),
       h("button", { type: "button", class: "button", onclick: () => this.fit() }, "Fit"), this.fileInput);
     this.shareOut = h("input", { type: "text", class: "b-share-out", readonly: true, "aria-label": "Link to this mechanism", hidden: true });
+    this.embedOut = h("textarea", { class: "b-share-out b-embed-out", readonly: true, rows: "5", "aria-label": "Embed snippets for this mechanism", hidden: true });
     const top = h("div", { class: "b-top" }, this.modeBtn, this.undoBtn, this.redoBtn, tpl, fileBar);
     this.svg = /** @type {SVGSVGElement} */ (/** @type {unknown} */ (s("svg", { class: "b-canvas", tabindex: "0", role: "application", "aria-roledescription": "mechanism drawing", "aria-label": "Drawing of the mechanism; choose a tool, then click or tap to place" })));
     this.hint = h("p", { class: "b-hint", id: "b-hint" });
@@ -125,12 +130,12 @@ export class Builder {
     this.stage = h("div", { class: "b-stage" }, this.svg, this.hint);
     this.buildView = h("div", { class: "b-build" }, this.toolbar, h("div", { class: "b-main" }, this.stage, this.panel), this.feedback);
     this.runView = h("div", { class: "b-run", hidden: true });
-    this.host.append(top, this.shareOut, this.buildView, this.runView, this.announcer);
+    this.host.append(top, this.shareOut, this.embedOut, this.buildView, this.runView, this.announcer);
 
     this.svg.addEventListener("pointerdown", (e) => this._down(e));
     this.svg.addEventListener("pointermove", (e) => this._move(e));
     this.svg.addEventListener("pointerup", (e) => this._up(e));
-    this.svg.addEventListener("pointercancel", () => { this.drag = null; this.preview = null; this.draw(); });
+    this.svg.addEventListener("pointercancel", (e) => { this.pointers.delete(e.pointerId); this.gesture = null; this.drag = null; this.preview = null; this.draw(); });
     this.svg.addEventListener("wheel", (e) => {
       e.preventDefault();
       const w = this._world(e);
@@ -279,6 +284,17 @@ export class Builder {
     const ok = await copyText(u.href, this.shareOut);
     this.announce(ok ? "Copied a link that opens this mechanism" : "The link is in the field below the buttons");
     return u.href;
+  }
+
+  /** Shows the <rbkin-widget> and iframe snippets of the scene (embed.html#scene=…). */
+  async embed() {
+    const scene = JSON.stringify(M.toScene(this.history.doc));
+    const frame = `${SITE}embed.html#scene=${await pack(scene)}`;
+    this.embedOut.value = `<script type="module" src="${SITE}js/rbkin.js"></script>\n<rbkin-widget controls height="360" scene="${attr(scene)}"></rbkin-widget>\n\n${iframeSnippet(frame, this.history.doc.title || "rbkin mechanism", 450)}`;
+    this.embedOut.hidden = false;
+    this.embedOut.focus();
+    this.embedOut.select();
+    this.announce("Embed snippets below the buttons: a custom element and an iframe");
   }
 
   /** Opens the scene on the author page (its JSON editor). */
@@ -475,6 +491,16 @@ export class Builder {
   _down(e) {
     if (e.button > 0) return;
     this.svg.focus({ preventScroll: true });
+    this.pointers.set(e.pointerId, [e.clientX, e.clientY]);
+    if (this.pointers.size === 2) {
+      // A second finger: pinch to zoom (whatever the first one started is dropped).
+      const [a, b] = [...this.pointers.values()];
+      this.drag = null;
+      this.preview = null;
+      this.gesture = { kind: "pinch", dist: Math.hypot(a[0] - b[0], a[1] - b[1]), mid: [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2] };
+      this.svg.setPointerCapture(e.pointerId);
+      return;
+    }
     const d = this.history.doc;
     const sn = this._snapped(e);
     const w = this._world(e);
@@ -492,6 +518,11 @@ export class Builder {
       const b = M.hitBody(d, w[0], w[1], r);
       if (b) return this.select({ kind: "body", name: b.name });
       const l = M.hitLine(d, w[0], w[1], r);
+      if (!l) {
+        // Empty space: pan.
+        this.gesture = { kind: "pan", at: [e.clientX, e.clientY] };
+        this.svg.setPointerCapture(e.pointerId);
+      }
       return this.select(l ? { kind: "line", name: l.name } : null);
     }
     if (t === "pivot") {
@@ -571,6 +602,31 @@ export class Builder {
 
   /** @param {PointerEvent} e */
   _move(e) {
+    if (this.pointers.has(e.pointerId)) this.pointers.set(e.pointerId, [e.clientX, e.clientY]);
+    const g = this.gesture;
+    if (g?.kind === "pan") {
+      this.view.cx -= (e.clientX - g.at[0]) / this.view.scale;
+      this.view.cy += (e.clientY - g.at[1]) / this.view.scale;
+      g.at = [e.clientX, e.clientY];
+      this.draw();
+      return;
+    }
+    if (g?.kind === "pinch" && this.pointers.size >= 2) {
+      const [a, b] = [...this.pointers.values()];
+      const dist = Math.hypot(a[0] - b[0], a[1] - b[1]);
+      const mid = /** @type {Vec} */ ([(a[0] + b[0]) / 2, (a[1] + b[1]) / 2]);
+      const w = this._world({ clientX: g.mid[0], clientY: g.mid[1] });
+      const f = dist / (g.dist || dist || 1);
+      this.view.scale = Math.min(1e6, Math.max(1e-3, this.view.scale * f));
+      // Keep the world point under the old midpoint under the new one.
+      const r = this.svg.getBoundingClientRect();
+      this.view.cx = w[0] - (mid[0] - r.left - r.width / 2) / this.view.scale;
+      this.view.cy = w[1] + (mid[1] - r.top - r.height / 2) / this.view.scale;
+      g.dist = dist;
+      g.mid = mid;
+      this.draw();
+      return;
+    }
     const sn = this._snapped(e);
     if (this.drag && e.pointerId === this.drag.pointer) {
       this.drag.moved = true;
@@ -582,6 +638,11 @@ export class Builder {
 
   /** @param {PointerEvent} e */
   _up(e) {
+    this.pointers.delete(e.pointerId);
+    if (this.gesture) {
+      if (this.pointers.size === 0 || this.gesture.kind === "pinch") this.gesture = null;
+      return;
+    }
     if (!this.drag || e.pointerId !== this.drag.pointer) return;
     const { point, moved } = this.drag;
     const to = this.preview ? M.node(this.preview, point)?.at : null;
