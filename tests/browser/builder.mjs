@@ -102,6 +102,7 @@ async function buildEx83(page, touch = false) {
   await page.selectOption("#b-dfrom", "B");
   await page.fill("#b-dlen", "150 mm");
   await type(page, "#b-dang", "270"); await step();             // D at (0, −15), kept as a dimension
+  await shoot(page, `builder-dimension-${touch ? 375 : 1280}`);
   await tool(page, "bar", "b", touch);
   await at(page, 0, -15, touch); await at(page, 8, -9, touch); await step();    // DE
   await tool(page, "driver", "d", touch);
@@ -117,7 +118,7 @@ async function runReport(page, touch) {
   return page.evaluate(async () => {
     const w = document.querySelector(".b-run rbkin-widget");
     await w.ready;
-    const text = window.rbkinBuilder.sceneText();
+    const text = window.rbkinBuilder.runText();
     if (w.getAttribute("scene") !== text) throw new Error("the widget does not show the builder's scene");
     w.pause();
     w.setTime(0);

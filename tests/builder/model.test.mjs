@@ -278,6 +278,9 @@ test("dimensions: a point at a length and an angle from another stays exact, fol
   assert.deepEqual(scene.bodies.find((b) => b.name === "BD").points.D, { from: "B", length: 15, angle: 270 }, "the scene keeps the typed dimension");
   assert.deepEqual(scene.drivers[0].rate_unit, "rad/s", "a degree scene's crank rate says rad/s");
   assert.deepEqual(M.fromScene(JSON.parse(JSON.stringify(scene))), d, "round trip");
+  // For a figure (whose bundles read coordinates): the same points as coordinates.
+  const fig = JSON.parse(M.widgetText(d));
+  assert.deepEqual(fig.bodies.find((b) => b.name === "BD").points, { B: [0, 0], D: [0, -15] });
   assert.equal(cli(["check"], scene).code, 0);
   const r = analyze(scene);
   near(r.bodies.BD.omega, -1.5, 1e-12, "ω_BD");

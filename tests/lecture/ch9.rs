@@ -181,9 +181,9 @@ fn bar_at(theta: f64) -> rbkin_core::Scene {
         let gp = [0.5 * a[0], 0.5 * b[1]];
         let body = &mut spec.bodies[0];
         body.position = Some(gp);
-        body.points.insert("A".into(), a.into());
-        body.points.insert("B".into(), b.into());
-        body.points.insert("G".into(), gp.into());
+        body.points.insert("A".into(), a);
+        body.points.insert("B".into(), b);
+        body.points.insert("G".into(), gp);
         body.shapes = vec![rbkin_core::spec::ShapeSpec::Bar { points: vec![PointSpec::Name("A".into()), PointSpec::Name("B".into())] }];
     })
 }

@@ -23,6 +23,8 @@ mod tagged;
 
 pub mod constraint;
 pub mod cycle;
+#[cfg(feature = "dimensions")]
+mod dimension;
 pub mod draw;
 pub mod dynamics;
 pub mod error;

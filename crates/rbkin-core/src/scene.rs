@@ -330,6 +330,11 @@ fn parse_spec(v: &Value, problems: &mut Vec<Problem>) -> Option<SceneSpec> {
         Some(v) => problems.push(Problem { path: "$.version".into(), message: format!("version {v} is not supported; this build reads version {VERSION}") }),
         None => problems.push(Problem { path: "$.version".into(), message: format!("missing or non-integer `version` (must be {VERSION})") }),
     }
+    // Points given by a dimension are placed first (crate::dimension): the rest reads coordinates.
+    #[cfg(feature = "dimensions")]
+    let placed = crate::dimension::resolve(obj, problems);
+    #[cfg(feature = "dimensions")]
+    let obj = placed.as_ref().and_then(Value::as_object).unwrap_or(obj);
     let get = |k: &str| obj.get(k);
     let title = get("title").map(|v| part::<String>(v, "$.title", problems)).unwrap_or(Some(String::new()));
     let description = get("description").map(|v| part::<String>(v, "$.description", problems)).unwrap_or(Some(String::new()));
@@ -558,104 +563,6 @@ impl Builder {
         }
     }
 
-    /// The drawn world coordinates (file units) of every named point, the ground's first and
-    /// then each body's: coordinates as written, dimensions resolved from the point they
-    /// are measured from (followed iteratively, so a long chain cannot exhaust the stack).
-    /// An unknown `from`, a cycle or a bad number is reported at the point's path; such a
-    /// point (and every point measured from it) is left out.
-    fn resolve_points(&mut self, spec: &SceneSpec) -> Vec<std::collections::BTreeMap<String, [f64; 2]>> {
-        use std::collections::{BTreeMap, HashMap};
-        let mut defs: Vec<(&BTreeMap<String, PointDef>, String)> = vec![(&spec.ground.points, "$.ground.points".to_string())];
-        let mut owner: HashMap<&str, usize> = HashMap::from([("ground", 0)]);
-        for (i, b) in spec.bodies.iter().enumerate() {
-            defs.push((&b.points, format!("$.bodies[{i}].points")));
-            owner.entry(b.name.as_str()).or_insert(i + 1);
-        }
-        let mut out: Vec<BTreeMap<String, [f64; 2]>> = vec![BTreeMap::new(); defs.len()];
-        // 1: being resolved (on the stack), 2: finished (in `out`, or failed).
-        let mut state: HashMap<(usize, &str), u8> = HashMap::new();
-        let deg = spec.units.angle == AngleUnit::Deg;
-        for o in 0..defs.len() {
-            for start in defs[o].0.keys() {
-                if state.contains_key(&(o, start.as_str())) {
-                    continue;
-                }
-                state.insert((o, start.as_str()), 1);
-                let mut stack: Vec<(usize, &str)> = vec![(o, start.as_str())];
-                while let Some(&(bo, name)) = stack.last() {
-                    let path = child(&defs[bo].1, name);
-                    let d = match defs[bo].0.get(name) {
-                        Some(PointDef::At(p)) => {
-                            out[bo].insert(name.to_string(), *p);
-                            state.insert((bo, name), 2);
-                            stack.pop();
-                            continue;
-                        }
-                        Some(PointDef::Dimension(d)) => d,
-                        None => {
-                            state.insert((bo, name), 2);
-                            stack.pop();
-                            continue;
-                        }
-                    };
-                    // The numbers first, so that they are checked even when `from` fails.
-                    let before = self.problems.len();
-                    let length = self.num(&format!("{path}.length"), d.length, 1.0);
-                    self.num(&format!("{path}.angle"), d.angle, 1.0);
-                    if self.problems.len() == before && length < 0.0 {
-                        self.err(format!("{path}.length"), format!("a dimension's length must not be negative (found {})", show(length)));
-                    }
-                    if self.problems.len() > before {
-                        state.insert((bo, name), 2);
-                        stack.pop();
-                        continue;
-                    }
-                    let target = match d.from.split_once('.') {
-                        Some((body, point)) => owner.get(body).map(|&t| (t, point)),
-                        None => Some((bo, d.from.as_str())),
-                    };
-                    let target = match target {
-                        Some((t, p)) if defs[t].0.contains_key(p) => (t, defs[t].0.get_key_value(p).map(|(k, _)| k.as_str()).unwrap_or(p)),
-                        _ => {
-                            let whose = if bo == 0 { "the ground".to_string() } else { format!("body `{}`", spec.bodies[bo - 1].name) };
-                            self.err(format!("{path}.from"), format!("no point `{}` to measure from (a point of {whose}, or \"body.point\")", d.from));
-                            state.insert((bo, name), 2);
-                            stack.pop();
-                            continue;
-                        }
-                    };
-                    match state.get(&target).copied() {
-                        Some(1) => {
-                            self.err(format!("{path}.from"), format!("the dimension of `{name}` comes back to itself through `{}`", d.from));
-                            state.insert((bo, name), 2);
-                            stack.pop();
-                        }
-                        Some(_) => {
-                            state.insert((bo, name), 2);
-                            stack.pop();
-                            let Some(f) = out[target.0].get(target.1).copied() else { continue };
-                            let (length, angle) = (d.length, d.angle);
-                            // Whole multiples of 90° are exact (cos 90° is 0, not 6e-17).
-                            let quarter = angle.rem_euclid(360.0) / 90.0;
-                            let (c, s) = if deg && quarter.fract() == 0.0 {
-                                [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)][quarter as usize % 4]
-                            } else {
-                                let r = angle * self.ang;
-                                (r.cos(), r.sin())
-                            };
-                            out[bo].insert(name.to_string(), [f[0] + length * c, f[1] + length * s]);
-                        }
-                        None => {
-                            state.insert(target, 1);
-                            stack.push(target);
-                        }
-                    }
-                }
-            }
-        }
-        out
-    }
-
     fn build(&mut self, spec: &SceneSpec) {
         // Ground.
         self.bodies.push(Body { name: "ground".into(), points: vec![], lines: vec![], shapes: vec![], mass: None });
@@ -663,11 +570,10 @@ impl Builder {
         if spec.ground.points.len() > limits::PER_BODY {
             self.err("$.ground.points", format!("more than {} points", limits::PER_BODY));
         }
-        let drawn = self.resolve_points(spec);
-        for name in spec.ground.points.keys() {
+        for (name, p) in &spec.ground.points {
             let path = child("$.ground.points", name);
             self.name_ok(&path, name, "point");
-            let w = self.coord(&path, drawn[0].get(name).copied().unwrap_or([0.0, 0.0]));
+            let w = self.coord(&path, *p);
             self.bodies[0].points.push(NamedPoint { name: name.clone(), local: w });
         }
         self.lines("$.ground.lines", 0, &spec.ground.lines);
@@ -688,11 +594,10 @@ impl Builder {
                 self.err(&path, format!("more than {} points or shapes", limits::PER_BODY));
             }
             let mut pts = Vec::new();
-            for name in b.points.keys() {
+            for (name, p) in &b.points {
                 let pp = child(&format!("{path}.points"), name);
                 self.name_ok(&pp, name, "point");
-                let at = drawn[i + 1].get(name).copied().unwrap_or([0.0, 0.0]);
-                pts.push((name.clone(), self.coord(&pp, at)));
+                pts.push((name.clone(), self.coord(&pp, *p)));
             }
             let mut origin = match b.position {
                 Some(p) => self.coord(&format!("{path}.position"), p),

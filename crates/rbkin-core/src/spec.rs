@@ -160,7 +160,8 @@ impl AngleUnit {
 pub struct GroundSpec {
     /// Named fixed points: world coordinates, or a dimension from another point.
     #[serde(default)]
-    pub points: BTreeMap<String, PointDef>,
+    #[schemars(with = "BTreeMap<String, PointDef>")]
+    pub points: BTreeMap<String, [f64; 2]>,
     /// Named fixed lines (guides, floors, walls, cords).
     #[serde(default)]
     pub lines: BTreeMap<String, LineSpec>,
@@ -190,9 +191,9 @@ impl<'de> Deserialize<'de> for PointSpec {
     }
 }
 
-/// A named point of a body or of the ground: world coordinates of the drawn pose, or a
-/// dimension (a length and an angle from another point), which keeps a typed length exact.
-#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+/// A named point as a scene file may write it (the schema's description; the loader
+/// turns dimensions into coordinates before it reads the file into these types).
+#[derive(Clone, Debug, PartialEq, JsonSchema)]
 #[serde(untagged)]
 pub enum PointDef {
     /// World coordinates [x, y] as drawn.
@@ -201,16 +202,11 @@ pub enum PointDef {
     Dimension(DimensionSpec),
 }
 
-impl From<[f64; 2]> for PointDef {
-    fn from(p: [f64; 2]) -> Self {
-        PointDef::At(p)
-    }
-}
-
 /// A point placed by a dimension: `length` from the point `from` along the world direction
-/// `angle` (counter-clockwise from +x), as drawn. `from` is a point of the same body (or
-/// of the ground, for a ground point) or `"body.point"` of any body, itself given either way.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+/// `angle` (counter-clockwise from +x), as drawn. `from` is a point of the same body (of
+/// the ground, for a ground point) or `"body.point"` of any body, itself given either way.
+/// A typed length stays exact; whole multiples of 90° in degrees are exact.
+#[derive(Clone, Debug, PartialEq, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DimensionSpec {
     /// The point it is measured from: a name of the same body, or `"body.point"`.
@@ -219,18 +215,6 @@ pub struct DimensionSpec {
     pub length: f64,
     /// World direction from `from` (angle unit, counter-clockwise from +x).
     pub angle: f64,
-}
-
-/// Read by hand like [`PointSpec`]: an array is coordinates, an object a dimension.
-impl<'de> Deserialize<'de> for PointDef {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        use serde::de::Error;
-        match serde_json::Value::deserialize(d)? {
-            v @ serde_json::Value::Array(_) => crate::tagged::read::<[f64; 2], D::Error>(&v).map(PointDef::At),
-            v @ serde_json::Value::Object(_) => crate::tagged::read::<DimensionSpec, D::Error>(&v).map(PointDef::Dimension),
-            v => Err(D::Error::invalid_type(crate::tagged::unexpected(&v), &"[x, y] or { from, length, angle }")),
-        }
-    }
 }
 
 /// A line through a point along a direction.
@@ -259,7 +243,8 @@ pub struct BodySpec {
     pub angle: f64,
     /// Named points: world coordinates as drawn, or a dimension from another point.
     #[serde(default)]
-    pub points: BTreeMap<String, PointDef>,
+    #[schemars(with = "BTreeMap<String, PointDef>")]
+    pub points: BTreeMap<String, [f64; 2]>,
     /// Named lines fixed in the body (slots, plunger faces).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub lines: BTreeMap<String, LineSpec>,

@@ -3,6 +3,8 @@
 //! whole multiples of 90°, follows chains across bodies and the ground, and reports an
 //! unknown `from`, a cycle and bad numbers at the point's JSON path.
 
+#![cfg(feature = "dimensions")]
+
 use rbkin_core::load;
 use serde_json::{json, Value};
 
@@ -87,17 +89,21 @@ fn bad_dimensions_are_reported_at_their_paths() {
     s["ground"]["points"]["E"] = json!({ "from": "nobody.X", "length": 1, "angle": 0 });
     let e = load(&s.to_string()).expect_err("does not load");
     let has = |path: &str, part: &str| e.problems.iter().any(|p| p.path == path && p.message.contains(part));
-    assert!(has("$.bodies[0].points.B.from", "no point `Q` to measure from"), "{e}");
-    assert!(has("$.bodies[1].points.D.length", "must not be negative"), "{e}");
-    assert!(has("$.bodies[2].points.E.from", "comes back to itself") || has("$.bodies[2].points.D.from", "comes back to itself"), "{e}");
-    assert!(has("$.ground.points.E.from", "no point `nobody.X`"), "{e}");
-    // An unknown field of a dimension is a type error at the point.
-    let mut t = ex83_by_dimensions();
-    t["bodies"][0]["points"]["B"] = json!({ "from": "A", "length": 10, "angle": 0, "radius": 2 });
-    let e = load(&t.to_string()).expect_err("does not load");
-    assert!(e.problems.iter().any(|p| p.path.starts_with("$.bodies[0].points") && p.message.contains("radius")), "{e}");
-    let mut u = ex83_by_dimensions();
-    u["bodies"][0]["points"]["B"] = json!("A");
-    let e = load(&u.to_string()).expect_err("does not load");
-    assert!(e.problems.iter().any(|p| p.path.starts_with("$.bodies[0].points") && p.message.contains("[x, y] or { from, length, angle }")), "{e}");
+    assert!(has("$.bodies[0].points.B", "no point `Q` to measure from"), "{e}");
+    assert!(has("$.bodies[1].points.D", "\"length\": number ≥ 0"), "{e}");
+    assert!(has("$.bodies[2].points.E", "comes back to itself") && has("$.bodies[2].points.D", "comes back to itself"), "{e}");
+    assert!(has("$.bodies[1].points.B", "cannot be placed"), "a point measured from one that fails: {e}");
+    assert!(has("$.ground.points.E", "no point `nobody.X`"), "{e}");
+    // An unknown field, a missing one, a wrong type: the point's path, with the form.
+    for bad in [json!({ "from": "A", "length": 10, "angle": 0, "radius": 2 }), json!({ "from": 3, "length": "ten" }), json!({ "from": "A", "length": 10 })] {
+        let mut t = ex83_by_dimensions();
+        t["bodies"][0]["points"]["B"] = bad.clone();
+        let e = load(&t.to_string()).expect_err("does not load");
+        assert!(e.problems.iter().any(|p| p.path == "$.bodies[0].points.B" && p.message.contains("a dimension is { \"from\"")), "{bad}: {e}");
+    }
+    // Neither coordinates nor a dimension: the spec's reader names the point.
+    let mut w = ex83_by_dimensions();
+    w["bodies"][0]["points"]["B"] = json!("A");
+    let e = load(&w.to_string()).expect_err("does not load");
+    assert!(e.problems.iter().any(|p| p.path.starts_with("$.bodies[0].points")), "{e}");
 }

@@ -57,20 +57,23 @@ export function emptyDoc(length = /** @type {Doc["units"]["length"]} */ ("cm")) 
 // Scene <-> document
 
 /**
- * The scene file of a document (a plain object; JSON.stringify it to save).
- * @param {Doc} doc
+ * The scene file of a document (a plain object; JSON.stringify it to save). With
+ * `coordinates`, dimensioned points are written as the coordinates they give (for
+ * `<rbkin-widget>`, whose bundles read coordinates only).
+ * @param {Doc} doc @param {{ coordinates?: boolean }} [opts]
  * @returns {Record<string, any>}
  */
-export function toScene(doc) {
+export function toScene(doc, opts = {}) {
+  const dims = /** @param {Record<string, Dim> | undefined} d */ (d) => (opts.coordinates ? undefined : d);
   /** @type {Record<string, any>} */
   const s = { format: "rbkin-scene", version: 1, title: doc.title };
   if (doc.description) s.description = doc.description;
   s.units = { length: doc.units.length, angle: doc.units.angle };
-  s.ground = { points: withDims(doc.ground.points, doc.ground.dims) };
+  s.ground = { points: withDims(doc.ground.points, dims(doc.ground.dims)) };
   if (Object.keys(doc.ground.lines).length) s.ground.lines = clone(doc.ground.lines);
   s.bodies = doc.bodies.map((b) => {
     /** @type {Record<string, any>} */
-    const o = { name: b.name, points: withDims(b.points, b.dims) };
+    const o = { name: b.name, points: withDims(b.points, dims(b.dims)) };
     if (Object.keys(b.lines).length) o.lines = clone(b.lines);
     if (b.kind === "plate") o.shapes = [{ type: "plate", vertices: [...(b.vertices ?? Object.keys(b.points))] }];
     else if (b.kind === "block" && b.block) o.shapes = [{ type: "block", center: b.block.center, width: b.block.width, height: b.block.height }];
@@ -144,6 +147,9 @@ export function fromScene(scene) {
 
 /** Scene JSON text of a document, as saved (two-space indent). @param {Doc} doc */
 export const sceneText = (doc) => JSON.stringify(toScene(doc), null, 2);
+
+/** The scene for `<rbkin-widget>`: dimensions as coordinates, compact. @param {Doc} doc */
+export const widgetText = (doc) => JSON.stringify(toScene(doc, { coordinates: true }));
 
 // ---------------------------------------------------------------------------------------
 // Names and nodes

@@ -92,6 +92,9 @@ export class Builder {
   /** The scene file of the document, as saved. */
   sceneText() { return M.sceneText(this.history.doc); }
 
+  /** The scene Run mode's figure shows (dimensions written as coordinates). */
+  runText() { return M.widgetText(this.history.doc); }
+
   _restore() {
     try {
       const raw = localStorage.getItem(STORE);
@@ -172,7 +175,8 @@ export class Builder {
     this.modeBtn.setAttribute("aria-pressed", String(mode === "run"));
     this.host.dataset.mode = mode;
     if (mode === "run") {
-      const text = M.sceneText(this.history.doc);
+      // The figure reads coordinates (its bundle has no dimensions: crates/rbkin-core's feature).
+      const text = M.widgetText(this.history.doc);
       let w = /** @type {import("../rbkin.js").RbkinWidget | null} */ (this.runView.querySelector("rbkin-widget"));
       if (!w) {
         w = /** @type {import("../rbkin.js").RbkinWidget} */ (h("rbkin-widget", { controls: true, readout: true, overlays: "velocity,labels", height: "420", label: this.history.doc.title || "The mechanism you built" }));
