@@ -140,6 +140,7 @@ test("Ex. 8.3 built by clicks and typed numbers @1280: ω and velocities = rbkin
   const lines0 = await feedback(page);
   await t.check(/place ground pivots/i.test(lines0.join(" ")), `empty sheet: “${lines0[0]}”`);
   const steps = await buildEx83(page);
+  await t.check(!(await page.$("#b-hint[data-bad]")), `no error shown while building: “${await page.textContent("#b-hint")}”`);
   const lines = await feedback(page);
   await t.check(lines.some((l) => /Mobility 1 \(Grübler count 1\); 1 driver; 0 degrees/.test(l)) && lines.some((l) => /Fully driven/.test(l)), `feedback: ${lines.join(" | ")}`);
   const text = await scene(page);
@@ -204,9 +205,10 @@ test("Ex. 8.3 built by clicks and typed numbers @1280: ω and velocities = rbkin
   await other.close();
   // Embed: the snippets carry the same scene.
   await page.click("#b-embed");
+  await page.waitForFunction(() => document.querySelector(".b-embed-out").value.length > 0);
   const snip = await page.inputValue(".b-embed-out");
   const inline = /scene="([^"]*)"/.exec(snip)?.[1]?.replace(/&quot;/g, '"').replace(/&lt;/g, "<").replace(/&gt;/g, ">").replace(/&amp;/g, "&");
-  await t.check(!!inline && JSON.stringify(JSON.parse(inline)) === JSON.stringify(JSON.parse(await scene(page))) && /<iframe src="[^"]*embed\.html#scene=/.test(snip), "Embed gives a <rbkin-widget scene> and an iframe of the same scene");
+  await t.check(!!inline && JSON.stringify(JSON.parse(inline)) === JSON.stringify(JSON.parse(await page.evaluate(() => window.rbkinBuilder.runText()))) && /<iframe src="[^"]*embed\.html#scene=/.test(snip), "Embed gives a <rbkin-widget scene> and an iframe of the same scene (dimensions written as coordinates)");
   await t.check(errors.length + e2.length === 0, `no console errors${errors.length + e2.length ? `: ${[...errors, ...e2].join("; ")}` : ""}`);
   await ctx.close();
 });

@@ -292,7 +292,8 @@ export class Builder {
 
   /** Shows the <rbkin-widget> and iframe snippets of the scene (embed.html#scene=…). */
   async embed() {
-    const scene = JSON.stringify(M.toScene(this.history.doc));
+    // A figure reads coordinates: dimensions are written out.
+    const scene = M.widgetText(this.history.doc);
     const frame = `${SITE}embed.html#scene=${await pack(scene)}`;
     this.embedOut.value = `<script type="module" src="${SITE}js/rbkin.js"></script>\n<rbkin-widget controls height="360" scene="${attr(scene)}"></rbkin-widget>\n\n${iframeSnippet(frame, this.history.doc.title || "rbkin mechanism", 450)}`;
     this.embedOut.hidden = false;
@@ -720,7 +721,8 @@ export class Builder {
     /** @param {string} id @param {string} label @param {string} value @param {(v: string) => void} set @param {string} [hint] */
     const field = (id, label, value, set, hint) => {
       const input = h("input", { id, type: "text", value, inputmode: "decimal", autocomplete: "off", spellcheck: "false", "aria-describedby": hint ? `${id}-hint` : undefined });
-      input.addEventListener("change", () => { try { set(input.value); } catch (e) { this.announce(e.message, true); input.setAttribute("aria-invalid", "true"); } });
+      // A field the panel has already replaced (Enter, then the blur's own change) does nothing.
+      input.addEventListener("change", () => { if (!input.isConnected) return; try { set(input.value); } catch (e) { this.announce(e.message, true); input.setAttribute("aria-invalid", "true"); } });
       input.addEventListener("keydown", (e) => { if (e.key === "Enter") { e.preventDefault(); input.dispatchEvent(new Event("change")); } });
       return h("div", { class: "b-field" }, h("label", { for: id, text: label }), input, hint ? h("span", { class: "b-unit", id: `${id}-hint`, text: hint }) : "");
     };
@@ -803,6 +805,7 @@ export class Builder {
     const id = `b-rate-${dr.name}`;
     const input = h("input", { id, type: "text", value: `${fmt(dr.law.rate ?? 0)} ${unit}`, autocomplete: "off", "data-driver": dr.name });
     input.addEventListener("change", () => {
+      if (!input.isConnected) return;
       try {
         const r = M.parseRate(input.value);
         this.apply({ op: "setRate", driver: dr.name, rate: r.rate, unit: r.unit ?? undefined }, `rate of ${dr.name}`);
