@@ -98,6 +98,7 @@ async function buildEx83(page, touch = false) {
   await tool(page, "move", "v", touch);
   await at(page, 0, -14, touch);
   await type(page, "#b-name", "D"); await step();               // BC → BD
+  assert.ok(!(await page.$("#b-hint[data-bad]")), `no error after the rename: “${await page.textContent("#b-hint")}”`);
   // D by its dimension, as the lecture gives it: 15 cm straight down from B.
   await page.selectOption("#b-dfrom", "B");
   await page.fill("#b-dlen", "150 mm");

@@ -63,6 +63,8 @@ export class Builder {
     this.view = { cx: 0, cy: 0, scale: 10 };
     this.mode = "build";
     this.seq = 0;
+    /** true while the panel is being replaced */
+    this.rendering = false;
     /** the last `seq` whose feedback is shown */
     this.checkedSeq = -1;
     /** @type {{ joint: string, message: string, level: "error" | "warn" }[]} */ this.marks = [];
@@ -717,12 +719,14 @@ export class Builder {
     const u = d.units.length;
     const f = this.panel;
     const active = document.activeElement?.id;
-    f.replaceChildren();
+    // Removing a focused field blurs it, and the blur fires its `change` at once: ignored.
+    this.rendering = true;
+    try { f.replaceChildren(); } finally { this.rendering = false; }
     /** @param {string} id @param {string} label @param {string} value @param {(v: string) => void} set @param {string} [hint] */
     const field = (id, label, value, set, hint) => {
       const input = h("input", { id, type: "text", value, inputmode: "decimal", autocomplete: "off", spellcheck: "false", "aria-describedby": hint ? `${id}-hint` : undefined });
       // A field the panel has already replaced (Enter, then the blur's own change) does nothing.
-      input.addEventListener("change", () => { if (!input.isConnected) return; try { set(input.value); } catch (e) { this.announce(e.message, true); input.setAttribute("aria-invalid", "true"); } });
+      input.addEventListener("change", () => { if (!input.isConnected || this.rendering) return; try { set(input.value); } catch (e) { this.announce(e.message, true); input.setAttribute("aria-invalid", "true"); } });
       input.addEventListener("keydown", (e) => { if (e.key === "Enter") { e.preventDefault(); input.dispatchEvent(new Event("change")); } });
       return h("div", { class: "b-field" }, h("label", { for: id, text: label }), input, hint ? h("span", { class: "b-unit", id: `${id}-hint`, text: hint }) : "");
     };
@@ -805,7 +809,7 @@ export class Builder {
     const id = `b-rate-${dr.name}`;
     const input = h("input", { id, type: "text", value: `${fmt(dr.law.rate ?? 0)} ${unit}`, autocomplete: "off", "data-driver": dr.name });
     input.addEventListener("change", () => {
-      if (!input.isConnected) return;
+      if (!input.isConnected || this.rendering) return;
       try {
         const r = M.parseRate(input.value);
         this.apply({ op: "setRate", driver: dr.name, rate: r.rate, unit: r.unit ?? undefined }, `rate of ${dr.name}`);
