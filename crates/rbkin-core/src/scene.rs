@@ -330,6 +330,11 @@ fn parse_spec(v: &Value, problems: &mut Vec<Problem>) -> Option<SceneSpec> {
         Some(v) => problems.push(Problem { path: "$.version".into(), message: format!("version {v} is not supported; this build reads version {VERSION}") }),
         None => problems.push(Problem { path: "$.version".into(), message: format!("missing or non-integer `version` (must be {VERSION})") }),
     }
+    // Points given by a dimension are placed first (crate::dimension): the rest reads coordinates.
+    #[cfg(feature = "dimensions")]
+    let placed = crate::dimension::resolve(obj, problems);
+    #[cfg(feature = "dimensions")]
+    let obj = placed.as_ref().and_then(Value::as_object).unwrap_or(obj);
     let get = |k: &str| obj.get(k);
     let title = get("title").map(|v| part::<String>(v, "$.title", problems)).unwrap_or(Some(String::new()));
     let description = get("description").map(|v| part::<String>(v, "$.description", problems)).unwrap_or(Some(String::new()));

@@ -158,8 +158,9 @@ impl AngleUnit {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GroundSpec {
-    /// Named fixed points, world coordinates.
+    /// Named fixed points: world coordinates, or a dimension from another point.
     #[serde(default)]
+    #[schemars(with = "BTreeMap<String, PointDef>")]
     pub points: BTreeMap<String, [f64; 2]>,
     /// Named fixed lines (guides, floors, walls, cords).
     #[serde(default)]
@@ -190,6 +191,32 @@ impl<'de> Deserialize<'de> for PointSpec {
     }
 }
 
+/// A named point as a scene file may write it (the schema's description; the loader
+/// turns dimensions into coordinates before it reads the file into these types).
+#[derive(Clone, Debug, PartialEq, JsonSchema)]
+#[serde(untagged)]
+pub enum PointDef {
+    /// World coordinates [x, y] as drawn.
+    At([f64; 2]),
+    /// At a distance and a world direction from another point.
+    Dimension(DimensionSpec),
+}
+
+/// A point placed by a dimension: `length` from the point `from` along the world direction
+/// `angle` (counter-clockwise from +x), as drawn. `from` is a point of the same body (of
+/// the ground, for a ground point) or `"body.point"` of any body, itself given either way.
+/// A typed length stays exact; whole multiples of 90° in degrees are exact.
+#[derive(Clone, Debug, PartialEq, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DimensionSpec {
+    /// The point it is measured from: a name of the same body, or `"body.point"`.
+    pub from: String,
+    /// Distance from `from` (length unit, ≥ 0).
+    pub length: f64,
+    /// World direction from `from` (angle unit, counter-clockwise from +x).
+    pub angle: f64,
+}
+
 /// A line through a point along a direction.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -214,8 +241,9 @@ pub struct BodySpec {
     /// Angle of the body frame in the drawn pose (default 0).
     #[serde(default)]
     pub angle: f64,
-    /// Named points, world coordinates as drawn.
+    /// Named points: world coordinates as drawn, or a dimension from another point.
     #[serde(default)]
+    #[schemars(with = "BTreeMap<String, PointDef>")]
     pub points: BTreeMap<String, [f64; 2]>,
     /// Named lines fixed in the body (slots, plunger faces).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
