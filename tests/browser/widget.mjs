@@ -39,10 +39,14 @@ test("bundle budgets", async (tc) => {
   // every canvas-free function already moved to the analyses bundle): the test guards
   // against further growth (the guard a little above the measured size) and prints whether
   // the budget is met; BENCHMARKS.md, "Bundle sizes", has the figures.
+  // Session 14's core additions (impacts as a complementarity problem with friction, the
+  // acceleration poles and inflection circles, the friction sign check) grew it again,
+  // 331.4 → 346.0 KB: the guard stands a little above that.
   // The analyses bundle's guard was 345 KB (its 338.1 KB when it was split off, and a little
   // room); the exercises (generator, answer checker, predictions: issue 21) grew it to
-  // 385.4 KB, and the guard now stands a little above that (BENCHMARKS.md, "Bundle sizes").
-  const BUDGET = { webgpu: 320, webgl: 900 }, GUARD = { webgpu: 334, webgl: 900 }, ANALYSES_GUARD = 388;
+  // 385.4 KB, and with the same core additions it is 406.3 KB; the guard stands a little
+  // above that (BENCHMARKS.md, "Bundle sizes").
+  const BUDGET = { webgpu: 320, webgl: 900 }, GUARD = { webgpu: 347, webgl: 900 }, ANALYSES_GUARD = 408;
   for (const b of ["webgpu", "webgl"]) {
     const kb = sizes[b].total / 1024;
     console.log(`${b}: ${kb.toFixed(1)} KB gzip; issue budget ${BUDGET[b]} KB ${kb <= BUDGET[b] ? "met" : `NOT met (${(kb - BUDGET[b]).toFixed(1)} KB over)`}`);
