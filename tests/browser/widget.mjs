@@ -34,18 +34,11 @@ test("bundle budgets", async (tc) => {
   console.log("bundle sizes, gzip -9 bytes:", JSON.stringify(sizes));
   // The budgets every capability must stay inside (issue 20): 320 KB (WebGPU) and 900 KB
   // (WebGL2), wasm + JS glue + the loader's modules, gzip -9. The WebGPU bundle is over its
-  // budget since the report and the simulator grew (joint coordinates, report-path events,
-  // redundant constraints, the mass-metric velocity projection; 312.4 → 331.3 KB, with
-  // every canvas-free function already moved to the analyses bundle): the test guards
-  // against further growth (the guard a little above the measured size) and prints whether
-  // the budget is met; BENCHMARKS.md, "Bundle sizes", has the figures.
-  // Session 14's core additions (impacts as a complementarity problem with friction, the
-  // acceleration poles and inflection circles, the friction sign check) grew it again,
-  // 331.4 → 346.0 KB: the guard stands a little above that.
-  // The analyses bundle's guard was 345 KB (its 338.1 KB when it was split off, and a little
-  // room); the exercises (generator, answer checker, predictions: issue 21) grew it to
-  // 385.4 KB, and with the same core additions it is 406.3 KB; the guard stands a little
-  // above that (BENCHMARKS.md, "Bundle sizes").
+  // budget (346.0 KB: the report, the simulator with its impact solve, the poles), so the
+  // test guards against further growth, the guard a little above the measured size, and
+  // prints whether the budget is met. The canvas-free bundle has no budget of its own; its
+  // guard likewise stands a little above its measured 406.3 KB. BENCHMARKS.md, "Bundle
+  // sizes", has the figures and what each part costs.
   const BUDGET = { webgpu: 320, webgl: 900 }, GUARD = { webgpu: 347, webgl: 900 }, ANALYSES_GUARD = 408;
   for (const b of ["webgpu", "webgl"]) {
     const kb = sizes[b].total / 1024;

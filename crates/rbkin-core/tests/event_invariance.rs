@@ -1,15 +1,16 @@
 //! Recording-only events change nothing: for every kinetics scene the site ships
 //! (`www/scenes/**`), a run with extra events that have no actions — at random instants,
 //! and at the very instants of the run's own automatic events (a contact that opens,
-//! closes, bounces, slides or rolls), where a user event once cancelled a slide → roll
-//! switch — gives the same automatic events at the same times and the same final state.
+//! closes, bounces, slides or rolls), where firing only one of two simultaneous crossings
+//! would cancel a switch — gives the same automatic events at the same times and the same
+//! final state.
 //!
 //! "The same" is to the integrator's accuracy, not to rounding: an event makes the
 //! adaptive integrator stop at its instant and restart, which changes the step sequence,
 //! so the two runs differ by the local error control (relative tolerance 1e-11 per step):
 //! the bound below is 1e-6 of the state's scale, a million times that, and far below what
-//! a cancelled or reordered switch does (the cancelled switch left a disk sliding with
-//! 26 J created in 2.5 s).
+//! a cancelled or reordered switch does (a disk left sliding against its slip gains joules
+//! within seconds).
 
 use rbkin_core::simulate::{SimOptions, Simulator};
 use serde_json::{json, Value};

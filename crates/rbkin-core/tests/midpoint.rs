@@ -32,9 +32,8 @@ fn both_methods(model: &rbkin_core::Model, until: f64) -> (Simulator<'_>, Simula
 }
 
 /// A pendulum released from rest: its first step has no free motion to take the step's
-/// energy defect, which must be carried to the next step rather than left in the run. Found
-/// by the property test below in CI (the defect left at rest made the drift 2.3e-13 of the
-/// scale over 2 s at 1/240 s steps; carried, 4e-15).
+/// energy defect, which must be carried to the next step rather than left in the run (left
+/// there, the drift is 2.3e-13 of the scale over 2 s at 1/240 s steps; carried, 4e-15).
 #[test]
 fn a_pendulum_released_from_rest_keeps_its_energy_to_rounding() {
     let (lens, angles) = ([0.4738417737449656], [-2.0763783015362427]);
