@@ -347,14 +347,7 @@ impl<'m> Kinetics<'m> {
             b.rows_mut(0, n).copy_from_slice(applied);
             for (x, r) in act.iter().enumerate() {
                 let row = &rows[*r];
-                for (body, g) in [(row.a, row.ja), (row.b, row.jb)] {
-                    if let Some(c) = body.col() {
-                        for d in 0..3 {
-                            a[(n + x, c + d)] += g[d];
-                            a[(c + d, n + x)] += g[d];
-                        }
-                    }
-                }
+                crate::linalg::put_row(&mut a, n + x, row);
                 b[n + x] = row.gamma;
             }
             for (row, g) in &friction_cols {
@@ -703,14 +696,7 @@ impl<'m> Kinetics<'m> {
                 a[(k, k)] = e / top;
             }
             for (x, row) in rows.iter().enumerate() {
-                for (body, g) in [(row.a, row.ja), (row.b, row.jb)] {
-                    if let Some(c) = body.col() {
-                        for d in 0..3 {
-                            a[(n + x, c + d)] += g[d];
-                            a[(c + d, n + x)] += g[d];
-                        }
-                    }
-                }
+                crate::linalg::put_row(&mut a, n + x, row);
                 b[n + x] = rhs[x];
             }
             let svd = a.svd(true, true);

@@ -224,14 +224,7 @@ impl Problem<'_> {
                 a[(nq + r, nq + r)] = 1.0;
                 continue;
             }
-            for (bd, g) in [(row.a, row.ja), (row.b, row.jb)] {
-                if let Some(c) = bd.col() {
-                    for d in 0..3 {
-                        a[(nq + r, c + d)] += g[d];
-                        a[(c + d, nq + r)] += g[d];
-                    }
-                }
-            }
+            crate::linalg::put_row(&mut a, nq + r, row);
             b0[nq + r] = -row.phi_t;
         }
         for (i, p) in fixed.iter().enumerate() {
@@ -558,10 +551,6 @@ fn stat(f: ImpactFriction) -> f64 {
     }
 }
 
-fn kinetic_energy(mass: &[[f64; 3]], v: &[f64]) -> f64 {
-    crate::dynamics::kinetic_energy(mass, v)
-}
-
 /// Solves an impact at time `t` (for messages): velocities `qd`, the joint rows at this
 /// pose (`on[r]` false for rows that take no impulse: open contacts, sliding no-slip rows,
 /// and the rows of the contacts listed in `contacts`), body frames `f`.
@@ -611,8 +600,8 @@ pub fn solve(mass: &[[f64; 3]], qd: &[f64], rows: &[Row], on: &[bool], f: &[Fram
             generalized: Vec::new(),
         })
     };
-    let t0 = kinetic_energy(mass, qd);
-    let gains = |o: &Outcome| !drivers && kinetic_energy(mass, &o.qd) > t0 + 1e-12 * (1.0 + t0);
+    let t0 = crate::dynamics::kinetic_energy(mass, qd);
+    let gains = |o: &Outcome| !drivers && crate::dynamics::kinetic_energy(mass, &o.qd) > t0 + 1e-12 * (1.0 + t0);
     let mut outcome = solve_phases(true, true);
     if outcome.as_ref().is_some_and(gains) {
         outcome = solve_phases(false, true);

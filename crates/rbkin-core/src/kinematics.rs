@@ -414,14 +414,7 @@ impl<'m> Kinematics<'m> {
                     a[(i, i)] += mu;
                 }
                 for (r, row) in rows.iter().enumerate() {
-                    for (body, g) in [(row.a, row.ja), (row.b, row.jb)] {
-                        if let Some(c) = body.col() {
-                            for d in 0..3 {
-                                a[(n + r, c + d)] += g[d];
-                                a[(c + d, n + r)] += g[d];
-                            }
-                        }
-                    }
+                    crate::linalg::put_row(&mut a, n + r, row);
                     b[n + r] = -row.phi;
                 }
                 // Redundant joints make the KKT matrix singular: fall back to least squares.

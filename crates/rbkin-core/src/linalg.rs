@@ -37,6 +37,19 @@ pub enum Factored {
     Sparse { normal: Box<SparseNormal>, rows: Vec<Row> },
 }
 
+/// Writes constraint row `row`'s Jacobian blocks into the augmented matrix `a` at row
+/// `at` and, transposed, at column `at` (the [M Φqᵀ; Φq 0] pattern of every solve).
+pub fn put_row(a: &mut DMatrix<f64>, at: usize, row: &Row) {
+    for (body, g) in [(row.a, row.ja), (row.b, row.jb)] {
+        if let Some(c) = body.col() {
+            for d in 0..3 {
+                a[(at, c + d)] += g[d];
+                a[(c + d, at)] += g[d];
+            }
+        }
+    }
+}
+
 /// Dense J from rows.
 pub fn dense(rows: &[Row], n: usize) -> DMatrix<f64> {
     let mut j = DMatrix::zeros(rows.len(), n);
