@@ -266,6 +266,39 @@ describe("WebGL2 (a browser without WebGPU: --disable-gpu)", () => {
       await dyn.evaluate(() => { const e = document.getElementById("d"); e.widget.end_drag(); e.pause(); });
       const back = await dyn.evaluate(() => { const e = document.getElementById("d"); e.setTime(0.1); return e.report(); });
       await t.check(Math.abs(back.t - 0.1) < 1e-9, `scrubbing back in a simulated scene re-simulates from the start pose (t = ${back.t})`);
+      // A jump that needs more than a frame's work (a 10 g block on a 2.5 kN/m spring,
+      // ω = 500 rad/s: some 22 000 substeps per simulated second) pauses on the way, shows
+      // its progress, goes on over the next frames and arrives; the page stays responsive.
+      const stiff = JSON.stringify({ format: "rbkin-scene", version: 1, gravity: [0, 0], duration: 10,
+        ground: { points: { W: [0, 0] }, lines: { guide: { through: [0, 0], direction: [1, 0] } } },
+        bodies: [{ name: "block", position: [0.101, 0], points: { P: [0.101, 0] }, mass_properties: { type: "point", mass: 0.01 },
+                   shapes: [{ type: "plate", vertices: [[0.09, -0.01], [0.11, -0.01], [0.11, 0.01], [0.09, 0.01]] }] }],
+        joints: [{ type: "slider", point: "block.P", line: "ground.guide" }],
+        loads: [{ type: "spring", name: "s", a: "ground.W", b: "block.P", stiffness: 2.5e3, free_length: 0.1 }] });
+      await dyn.evaluate((scene) => { const w = document.createElement("rbkin-widget"); w.id = "s"; w.setAttribute("scene", scene); w.setAttribute("controls", ""); document.body.replaceChildren(w); }, stiff);
+      await dyn.waitForFunction(() => document.getElementById("s")?.widget?.frames() > 1, null, { timeout: 60000 });
+      const jump = await dyn.evaluate(() => {
+        const e = document.getElementById("s");
+        const t0 = performance.now();
+        e.setTime(3);
+        const ms = performance.now() - t0;
+        const c = e.shadowRoot.querySelector("canvas");
+        const msg = [...e.shadowRoot.querySelectorAll("*")].map((x) => x.textContent).find((x) => x?.startsWith("simulating to")) ?? "";
+        return { ms, t: e.time(), pending: c?.getAttribute("data-pending"), msg };
+      });
+      console.log(`setTime(3) on a stiff spring: returned after ${jump.ms.toFixed(1)} ms at t = ${jump.t.toFixed(3)} s; "${jump.msg}"`);
+      await t.check(jump.t < 3 && jump.pending === "3" && jump.msg.includes("3.00 s"), `a long jump pauses on the way with its progress shown (t = ${jump.t.toFixed(3)}, pending ${jump.pending}, "${jump.msg}")`);
+      const longest = await dyn.evaluate(() => new Promise((res) => {
+        let worst = 0;
+        const obs = new PerformanceObserver((l) => { for (const x of l.getEntries()) worst = Math.max(worst, x.duration); });
+        try { obs.observe({ type: "longtask", buffered: false }); } catch { /* no long-task timing */ }
+        const poll = () => (document.getElementById("s").time() >= 3 - 1e-9 ? (obs.disconnect(), res(worst)) : requestAnimationFrame(poll));
+        poll();
+      }));
+      const arrived = await dyn.evaluate(() => { const e = document.getElementById("s"); return { t: e.time(), pending: e.shadowRoot.querySelector("canvas")?.getAttribute("data-pending"), x: e.report().points["block.P"].position[0] }; });
+      console.log(`the jump arrived; the longest task meanwhile ${longest.toFixed(0)} ms`);
+      await t.check(Math.abs(arrived.t - 3) < 1e-9 && arrived.pending === null, `the jump goes on over the frames and arrives (t = ${arrived.t}, pending ${arrived.pending})`);
+      await t.near(arrived.x, 0.1 + 1e-3 * Math.cos(500 * 3), 1e-7, "x(3 s) = 0.1 + A cos ωt (the closed form of the spring)");
       await t.check(derr.length === 0, `no page errors, simulated scene (${derr.join(" | ")})`);
       await dyn.close();
     }

@@ -158,12 +158,30 @@ pub enum SolveError {
         limit: f64,
     },
     /// The equations of motion are too stiff for the explicit integrator.
-    #[error("simulation step: the motion is too stiff to integrate at t = {} s: the step size fell below {h_min:.1e} s (a very stiff spring, or forces that vary very fast)", crate::error::secs(.t))]
+    #[error("simulation step: the motion is too stiff to integrate at t = {} s: the step size fell below {h_min:.1e} s, held there by {held_by} (a very stiff spring, forces that vary very fast, or a mechanism ill-conditioned by sizes or masses many orders of magnitude apart)", crate::error::secs(.t))]
     Stiff {
         /// Time.
         t: f64,
         /// The smallest step allowed, s.
         h_min: f64,
+        /// The coordinate whose error estimate kept the step down ("the angle of bar").
+        held_by: String,
+    },
+    /// A simulation needed more substeps than its work budget allows.
+    #[error("simulation step: by t = {} s the motion has needed {substeps} substeps, more than the budget of {per_second:.0} per simulated second allows (the step is {step:.1e} s, {:.0} % of the substeps rejected, the error held by {held_by}): the motion is stiff (a very stiff spring, a very light body joined to heavy ones) or ill-conditioned (sizes or masses many orders of magnitude apart); if it truly is that fast, raise the scene's simulation.max_substeps_per_second", crate::error::secs(.t), 100.0 * .rejected)]
+    TooMuchWork {
+        /// Time reached.
+        t: f64,
+        /// Substeps taken by then.
+        substeps: u64,
+        /// The budget, substeps per simulated second.
+        per_second: f64,
+        /// The step size at the end, s.
+        step: f64,
+        /// Fraction of the substeps the error control rejected.
+        rejected: f64,
+        /// The coordinate whose error estimate kept the step down.
+        held_by: String,
     },
     /// The numbers grew beyond floating point (forces or rates too large for the mechanism).
     #[error("{what}: the solution at t = {} s is not finite: the forces or prescribed rates are too large for this mechanism", crate::error::secs(.t))]

@@ -139,6 +139,9 @@ pub struct Model {
     pub loads: Vec<crate::load::Load>,
     /// Output step of a simulation, s.
     pub sim_dt: f64,
+    /// The scene's own work budget of a simulation, substeps per simulated second (it
+    /// replaces [`crate::simulate::SimOptions::max_substeps_per_second`]).
+    pub sim_budget: Option<f64>,
     /// Constraint rows (indices among all rows, drivers included) that depend on the rows
     /// before them at the assembled pose: consistent redundant constraints. The kinetics
     /// solves without them and takes minimum-norm multipliers ([`crate::dynamics`]). Set by

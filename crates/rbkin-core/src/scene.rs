@@ -692,6 +692,9 @@ impl Builder {
             if let Some(dt) = sim.dt {
                 self.pos_num("$.simulation.dt", dt, 1.0, "output step");
             }
+            if let Some(b) = sim.max_substeps_per_second {
+                self.pos_num("$.simulation.max_substeps_per_second", b, 1.0, "work budget");
+            }
         }
         if let Some(g) = spec.gravity {
             self.coord("$.gravity", g);
@@ -1324,6 +1327,7 @@ impl Builder {
             events: self.events,
             loads: self.loads,
             sim_dt: spec.simulation.as_ref().and_then(|s| s.dt).unwrap_or(1.0 / 240.0),
+            sim_budget: spec.simulation.as_ref().and_then(|s| s.max_substeps_per_second),
             redundant_rows: Vec::new(),
         }
     }

@@ -66,11 +66,26 @@ pub struct SimOptions {
     /// Smallest step the error control may take, s; below it the motion is reported as
     /// too stiff for the explicit integrator.
     pub min_step: f64,
+    /// The work budget of a run: at most [`WORK_ALLOWANCE`] substeps plus this many per
+    /// simulated second since the start. A run that needs more ends with
+    /// [`SolveError::TooMuchWork`] instead of running on; a scene's own
+    /// `simulation.max_substeps_per_second` replaces it. The lecture's scenes need at most
+    /// about 1000 per second; at the default tolerances an oscillation takes some 45 per
+    /// radian, so the default of 50000 admits natural frequencies up to about 1000 rad/s (some
+    /// 0.2 s of one core's work per simulated second for a mechanism of a few bodies).
+    pub max_substeps_per_second: f64,
 }
+
+/// Substeps every run may take before [`SimOptions::max_substeps_per_second`] applies (a
+/// start, an impact or an event may need a burst of short steps).
+pub const WORK_ALLOWANCE: u64 = 2_000;
+
+/// Substeps between two questions of [`Simulator::advance_while`]'s `keep_going`.
+pub const CHUNK_SUBSTEPS: usize = 16;
 
 impl Default for SimOptions {
     fn default() -> Self {
-        SimOptions { method: Method::DormandPrince, rtol: 1e-11, atol: 1e-13, max_substeps: 1_000_000, min_step: 1e-7 }
+        SimOptions { method: Method::DormandPrince, rtol: 1e-11, atol: 1e-13, max_substeps: 1_000_000, min_step: 1e-7, max_substeps_per_second: 5e4 }
     }
 }
 
@@ -346,6 +361,8 @@ pub struct Simulator<'m> {
     cp: Vec<f64>,
     /// The midpoint method's workspace, when it is the method.
     mid: Option<Box<Midpoint>>,
+    /// The component of (q, q̇) with the largest scaled error in the last substep.
+    err_worst: usize,
 }
 
 /// Work done by a [`Simulator`] so far.
@@ -368,7 +385,10 @@ type Y = Vec<f64>;
 
 impl<'m> Simulator<'m> {
     /// Starts from the scene's assembled pose and its initial velocities made consistent.
-    pub fn new(model: &'m Model, opts: SimOptions) -> Result<Self, SolveError> {
+    pub fn new(model: &'m Model, mut opts: SimOptions) -> Result<Self, SolveError> {
+        if let Some(b) = model.sim_budget {
+            opts.max_substeps_per_second = b;
+        }
         let mut kin = Kinetics::new(model);
         let mut q = model.q0.clone();
         kin.kinematics().assemble(&mut q, 0.0)?;
@@ -438,6 +458,7 @@ impl<'m> Simulator<'m> {
             rates: vec![[0.0; 3]; model.loads.len()],
             cp: vec![0.0; model.constraints.len()],
             mid: None,
+            err_worst: 0,
         };
         if let Method::Midpoint(mo) = s.opts.method {
             if let Some(what) = midpoint_unsupported(model, &s.kin.mass, &mo) {
@@ -638,7 +659,11 @@ impl<'m> Simulator<'m> {
             for x in 0..n2 {
                 let e = E[0] * k[0][x] + E[2] * k[2][x] + E[3] * k[3][x] + E[4] * k[4][x] + E[5] * k[5][x] + E[6] * k[6][x];
                 let sc = atol + rtol * y[x].abs().max(yi[x].abs());
-                err = err.max((h * e / sc).abs());
+                let ex = (h * e / sc).abs();
+                if !(ex <= err) {
+                    err = ex;
+                    self.err_worst = x;
+                }
             }
         }
         self.y0 = y;
@@ -743,16 +768,30 @@ impl<'m> Simulator<'m> {
 
     /// Advances to time `t_end` (or to a stop event), locating events on the way.
     pub fn advance(&mut self, t_end: f64) -> Result<(), SolveError> {
+        self.advance_while(t_end, &mut || true).map(|_| ())
+    }
+
+    /// [`Simulator::advance`] in parts: `keep_going()` is asked before every
+    /// [`CHUNK_SUBSTEPS`] substeps, and where it answers `false` the run pauses there, at a
+    /// consistent state between substeps (`Ok(false)`; a later call goes on from it, with
+    /// the same steps as one call would take). `Ok(true)`: `t_end` (or a stop) was reached.
+    /// A page gives it a deadline so that no frame's work blocks it. The midpoint method's
+    /// fixed steps are not divided: it always runs to `t_end`.
+    pub fn advance_while(&mut self, t_end: f64, keep_going: &mut dyn FnMut() -> bool) -> Result<bool, SolveError> {
         if self.mid.is_some() {
-            return self.advance_midpoint(t_end);
+            return self.advance_midpoint(t_end).map(|_| true);
         }
         let mut substeps = 0;
         self.current_k1()?;
         while self.t < t_end && !self.stopped {
+            if substeps % CHUNK_SUBSTEPS == 0 && substeps > 0 && !keep_going() {
+                return Ok(false);
+            }
             substeps += 1;
             if substeps > self.opts.max_substeps {
-                return Err(SolveError::Stiff { t: self.t, h_min: self.opts.min_step });
+                return Err(SolveError::Stiff { t: self.t, h_min: self.opts.min_step, held_by: self.held_by() });
             }
+            self.check_work()?;
             let h = self.h.min(t_end - self.t).min(self.h_cap.take().unwrap_or(f64::INFINITY));
             let mut y0 = std::mem::take(&mut self.y0);
             self.pack_into(&mut y0);
@@ -773,7 +812,7 @@ impl<'m> Simulator<'m> {
                 self.stats.rejected += 1;
                 self.h = h * (0.9 * err.powf(-0.2)).clamp(0.1, 0.5);
                 if self.h < self.opts.min_step && h < t_end - t0 {
-                    return Err(SolveError::Stiff { t: t0, h_min: self.opts.min_step });
+                    return Err(SolveError::Stiff { t: t0, h_min: self.opts.min_step, held_by: self.held_by() });
                 }
                 continue;
             }
@@ -869,7 +908,42 @@ impl<'m> Simulator<'m> {
                 self.current_k1()?;
             }
         }
-        Ok(())
+        Ok(true)
+    }
+
+    /// Stops a run that has taken more substeps than its budget allows by now
+    /// ([`SimOptions::max_substeps_per_second`]).
+    fn check_work(&self) -> Result<(), SolveError> {
+        let done = self.stats.substeps;
+        let allowed = WORK_ALLOWANCE as f64 + self.opts.max_substeps_per_second * self.t.max(0.0);
+        if (done as f64) < allowed {
+            return Ok(());
+        }
+        Err(SolveError::TooMuchWork {
+            t: self.t,
+            substeps: done,
+            per_second: self.opts.max_substeps_per_second,
+            step: self.h,
+            rejected: self.stats.rejected as f64 / done.max(1) as f64,
+            held_by: self.held_by(),
+        })
+    }
+
+    /// Names the coordinate whose error estimate limited the last substep ("the angular
+    /// velocity of disk2").
+    fn held_by(&self) -> String {
+        let n = self.q.len();
+        let (x, rate) = if self.err_worst < n { (self.err_worst, false) } else { (self.err_worst - n, true) };
+        let body = self.model().bodies.get(x / 3 + 1).map(|b| b.name.as_str()).unwrap_or("?");
+        let what = match (x % 3, rate) {
+            (0, false) => "the x position",
+            (1, false) => "the y position",
+            (2, false) => "the angle",
+            (0, true) => "the x velocity",
+            (1, true) => "the y velocity",
+            _ => "the angular velocity",
+        };
+        format!("{what} of {body}")
     }
 
     /// [`Simulator::advance`] by the midpoint method: equal steps no longer than its

@@ -678,6 +678,12 @@ pub struct SimulationSpec {
     /// Output step, s (default 1/240 s).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dt: Option<f64>,
+    /// The run's work budget: the most integration substeps per simulated second (default
+    /// 50000, enough for natural frequencies up to about 1000 rad/s). A run that needs more
+    /// ends with an error that says so instead of running on; raise it for a motion that
+    /// truly is that fast.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_substeps_per_second: Option<f64>,
 }
 
 tagged_enum! {

@@ -21,6 +21,10 @@ use rbkin_core::{Kinematics, Scene, SolveOptions, State};
 
 type SimOf<'m> = Simulator<'m>;
 
+/// Work the view's framing may spend on a dynamic scene's motion, in chunks of
+/// [`rbkin_core::simulate::CHUNK_SUBSTEPS`] substeps (about 3000 substeps: a few ms).
+const MOTION_BOX_CHUNKS: u32 = 200;
+
 self_cell::self_cell!(
     /// A running simulation together with the model it borrows (the scene's model, or a copy
     /// with a new initial pose or with the pulling spring of a drag).
@@ -68,6 +72,9 @@ pub struct Moved {
     pub state: State,
     /// The simulation stopped there (a stop event, or its end).
     pub stopped: bool,
+    /// The time asked for was reached; `false` where a simulation paused on the way
+    /// because its caller's `keep_going` said so ([`Live::advance_within`]).
+    pub reached: bool,
 }
 
 /// What a drag did.
@@ -147,19 +154,30 @@ impl Live {
     /// by simulating (dynamic ones). `Ok(None)` where there is no state to move from; an
     /// error leaves the state as it was.
     pub fn advance_to(&mut self, t: f64) -> Result<Option<Moved>, String> {
+        self.advance_within(t, &mut || true)
+    }
+
+    /// [`Live::advance_to`], where a simulation asks `keep_going()` every few substeps and
+    /// pauses on the way when it says no (`Moved::reached` is then false, and the state is
+    /// the one reached; calling again goes on from it). A driven scene always arrives.
+    pub fn advance_within(&mut self, t: f64, keep_going: &mut dyn FnMut() -> bool) -> Result<Option<Moved>, String> {
         let Some(s) = self.state.clone() else { return Ok(None) };
         if self.dynamic() {
-            return self.sim_to(t);
+            return self.sim_within(t, keep_going);
         }
         let Some(scene) = self.scene.as_ref() else { return Ok(None) };
         let ns = self.kin(scene)?.advance(&s, t).map_err(|e| e.to_string())?;
         self.state = Some(ns.clone());
-        Ok(Some(Moved { state: ns, stopped: false }))
+        Ok(Some(Moved { state: ns, stopped: false, reached: true }))
     }
 
     /// Simulates to scene time `t`: forward from the running simulation, or again from the
     /// start pose for an earlier time (scrubbing back).
     fn sim_to(&mut self, t: f64) -> Result<Option<Moved>, String> {
+        self.sim_within(t, &mut || true)
+    }
+
+    fn sim_within(&mut self, t: f64, keep_going: &mut dyn FnMut() -> bool) -> Result<Option<Moved>, String> {
         let dof = self.dof();
         let t = t.max(0.0);
         let restart = self.sim.as_ref().is_none_or(|s| t + 1e-12 < self.sim_t0 + s.borrow_dependent().t);
@@ -170,18 +188,18 @@ impl Live {
         }
         let t0 = self.sim_t0;
         let Some(sim) = self.sim.as_mut() else { return Ok(None) };
-        let stopped = sim
+        let (stopped, reached) = sim
             .with_dependent_mut(|_, s| {
                 if s.stopped {
-                    return Ok(true);
+                    return Ok((true, true));
                 }
-                s.advance(t - t0).map(|_| s.stopped)
+                s.advance_while(t - t0, keep_going).map(|reached| (s.stopped, reached))
             })
             .map_err(|e| e.to_string())?;
         let mut st = sim.state(dof)?;
         st.t += t0;
         self.state = Some(st.clone());
-        Ok(Some(Moved { state: st, stopped }))
+        Ok(Some(Moved { state: st, stopped, reached }))
     }
 
     /// Drags body point `p` toward the world point `target`; `playing` says whether a dynamic
@@ -270,7 +288,7 @@ impl Live {
         }
         let s = sc.initial_state().map_err(|e| e.to_string())?;
         self.state = Some(s.clone());
-        Ok(Some(Moved { state: s, stopped: false }))
+        Ok(Some(Moved { state: s, stopped: false, reached: true }))
     }
 
     /// The report of the state shown (`None` without one). A running simulation reports with
@@ -353,9 +371,26 @@ impl Live {
         let samples = 48;
         let until = m.duration.clamp(0.0, 60.0);
         if scene.is_dynamic() {
-            if let Ok((runs, _)) = rbkin_core::simulate::run(m, until, until / samples as f64, SimOptions { rtol: 1e-6, atol: 1e-9, ..Default::default() }) {
-                for r in runs {
-                    grow(&State { t: r.t, q: r.q, qd: r.qd, qdd: vec![0.0; s0.q.len()], dof: 0 });
+            // A coarse run, within a fixed amount of work: a scene that needs more is framed
+            // by the part of its motion it reached.
+            if let Ok(mut sim) = Simulator::new(m, SimOptions { rtol: 1e-6, atol: 1e-9, ..Default::default() }) {
+                let mut chunks = MOTION_BOX_CHUNKS;
+                let mut keep_going = || {
+                    chunks = chunks.saturating_sub(1);
+                    chunks > 0
+                };
+                for i in 1..=samples {
+                    match sim.advance_while(until * i as f64 / samples as f64, &mut keep_going) {
+                        Ok(reached) => {
+                            if let Ok(r) = sim.sample() {
+                                grow(&State { t: r.t, q: r.q, qd: r.qd, qdd: vec![0.0; s0.q.len()], dof: 0 });
+                            }
+                            if !reached || sim.stopped {
+                                break;
+                            }
+                        }
+                        Err(_) => break,
+                    }
                 }
             }
         } else if s0.dof == 0 {
@@ -452,6 +487,40 @@ mod tests {
         assert!(matches!(&r, Err(LoadError::Load(e)) if e.contains("cannot be assembled")), "{r:?}");
         assert!(live.scene.is_none() && live.state.is_none());
         assert!(r.expect_err("no pose").to_string().starts_with("the scene does not load"));
+    }
+
+    /// A jump that a frame's work cannot finish pauses on the way, goes on from where it
+    /// paused, and arrives at the very state one uninterrupted jump gives.
+    #[test]
+    fn a_long_jump_in_parts_arrives_where_one_jump_does() {
+        let (mut whole, r) = Live::load(PENDULUM);
+        r.expect("loads");
+        let one = whole.advance_to(3.0).expect("simulates").expect("moves");
+        assert!(one.reached);
+        let (mut parts, r) = Live::load(PENDULUM);
+        r.expect("loads");
+        let mut calls = 0;
+        let mut last_t = 0.0;
+        let end = loop {
+            // Two chunks of substeps per call, as a deadline would allow on a slow page.
+            let mut n = 0;
+            let m = parts.advance_within(3.0, &mut || {
+                n += 1;
+                n < 2
+            });
+            let m = m.expect("simulates").expect("moves");
+            calls += 1;
+            assert!(m.state.t >= last_t, "time never goes back");
+            last_t = m.state.t;
+            if m.reached {
+                break m;
+            }
+            assert!(m.state.t < 3.0 && calls < 10_000);
+        };
+        assert!(calls > 3, "the jump took {calls} calls");
+        assert_eq!(end.state.t, one.state.t);
+        assert_eq!(end.state.q, one.state.q);
+        assert_eq!(end.state.qd, one.state.qd);
     }
 
     #[test]

@@ -112,7 +112,16 @@ struct Inner {
     frame_solve_ms: VecDeque<f64>,
     /// The part of each drawn frame spent in the browser's GPU calls (`Gpu::browser_ms`).
     frame_browser_ms: VecDeque<f64>,
+    /// A time the simulation is still on its way to: a jump (the slider, a key, `setTime`)
+    /// that needs more than one frame's work goes on over the next frames.
+    pending: Option<f64>,
+    /// The message area shows the progress of `pending` (cleared when it arrives).
+    progress_shown: bool,
 }
+
+/// Most milliseconds of simulation one frame (or one call) does before it lets the page
+/// draw and take input; the rest follows in the next frames.
+const FRAME_WORK_MS: f64 = 40.0;
 
 /// Milliseconds on the page's clock (`performance.now()`).
 pub(crate) fn now_ms() -> f64 {
@@ -163,6 +172,7 @@ impl Inner {
 
     /// Loads a scene (or shows why it cannot be loaded, keeping nothing half-built).
     fn load(&mut self, text: &str) {
+        self.end_progress();
         self.fit_from = None;
         self.playing = false;
         self.gesture = None;
@@ -204,14 +214,41 @@ impl Inner {
         }
     }
 
+    /// Moves to time `t`, within one frame's work: a simulation that needs more pauses on
+    /// the way and goes on in the next frames (when paused), showing how far it has come;
+    /// while playing, it just runs slower than real time.
     fn advance_to(&mut self, t: f64) {
         let t0 = now_ms();
-        let r = self.live.advance_to(t);
+        let mut keep_going = || now_ms() - t0 < FRAME_WORK_MS;
+        let r = self.live.advance_within(t, &mut keep_going);
+        let on_the_way = matches!(&r, Ok(Some(m)) if !m.reached);
+        self.pending = None;
+        if on_the_way && !self.playing {
+            self.pending = Some(t);
+            let at = self.live.state.as_ref().map_or(0.0, |s| s.t);
+            let reached = if let Ok(Some(m)) = &r { m.state.t } else { at };
+            show(&self.message, &format!("simulating to t = {t:.2} s … {reached:.2} s so far"), false);
+            self.progress_shown = true;
+            let _ = self.canvas.set_attribute("data-pending", &format!("{t}"));
+        } else {
+            self.end_progress();
+        }
         self.moved(r);
         self.solve_ms += now_ms() - t0;
     }
 
+    /// Clears the progress of a jump that arrived or was given up (a drag, a new scene).
+    fn end_progress(&mut self) {
+        self.pending = None;
+        if self.progress_shown {
+            self.progress_shown = false;
+            show(&self.message, "", false);
+            let _ = self.canvas.remove_attribute("data-pending");
+        }
+    }
+
     fn drag_to(&mut self, p: PointRef, target: [f64; 2]) -> Result<f64, String> {
+        self.end_progress();
         let t0 = now_ms();
         let r = self.live.drag(p, target, self.playing);
         self.solve_ms += now_ms() - t0;
@@ -285,6 +322,11 @@ impl Inner {
     }
 
     fn frame(&mut self, ts: f64) {
+        match self.pending {
+            Some(t) if !self.playing => self.advance_to(t),
+            Some(_) => self.end_progress(),
+            None => {}
+        }
         if let Some(last) = self.last_ts {
             let dragging = matches!(self.gesture, Some(Gesture::Point { .. }));
             if self.playing && (!dragging || self.dynamic()) {
@@ -703,6 +745,8 @@ impl Widget {
             frame_ms: VecDeque::new(),
             frame_solve_ms: VecDeque::new(),
             frame_browser_ms: VecDeque::new(),
+            pending: None,
+            progress_shown: false,
         };
         for (o, on) in options.overlay_switches().map_err(js_err)? {
             set_overlay(&mut inner, o, on);
@@ -858,6 +902,7 @@ impl Widget {
             i.playing = false;
             i.refit();
             i.opts.traces.iter_mut().for_each(Vec::clear);
+            i.end_progress();
             let r = i.live.reset();
             i.moved(r);
         })

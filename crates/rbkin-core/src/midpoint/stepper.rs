@@ -497,7 +497,7 @@ impl Midpoint {
             return Ok(());
         }
         if depth >= 12 {
-            return Err(SolveError::Stiff { t: t0, h_min: h });
+            return Err(SolveError::Stiff { t: t0, h_min: h, held_by: "the midpoint method's Newton iteration".into() });
         }
         self.counts.splits += 1;
         self.step_split(model, t0, 0.5 * h, q, qd, depth + 1)?;
