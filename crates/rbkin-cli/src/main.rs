@@ -260,6 +260,11 @@ fn main() -> ExitCode {
                         out!("  driver `{}`: {}", c.name, d.law.describe(unit));
                     }
                 }
+                for c in &s.model.constraints {
+                    if let Some(what) = c.kind.describe_contact() {
+                        out!("  contact `{}`: {what}", c.name);
+                    }
+                }
                 for l in &s.model.loads {
                     out!("  load `{}`: {}", l.name, l.describe());
                 }

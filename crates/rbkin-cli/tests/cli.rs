@@ -560,6 +560,28 @@ fn check_echoes_each_driver_in_si_and_the_assembly_warnings() {
 }
 
 #[test]
+fn check_says_what_each_contact_law_does() {
+    // A disk rolling inside a ring with friction, one-sided; a second one on the ring's
+    // outside, drawn clear of it.
+    let v = json!({
+        "format": "rbkin-scene", "version": 1,
+        "ground": { "points": { "O": [0, 0] } },
+        "bodies": [ { "name": "a", "position": [0, -0.8], "points": { "G": [0, -0.8] }, "mass": 1, "inertia": 0.02 },
+                    { "name": "b", "position": [0, 1.5], "points": { "G": [0, 1.5] }, "mass": 1, "inertia": 0.02 } ],
+        "joints": [
+            { "type": "rolling", "name": "in", "wheel": { "center": "a.G", "radius": 0.2 }, "circle": { "center": "ground.O", "radius": 1.0 }, "inside": true,
+              "friction": { "static": 0.3, "kinetic": 0.2 }, "unilateral": { "restitution": 0.5 } },
+            { "type": "rolling", "name": "out", "wheel": { "center": "b.G", "radius": 0.2 }, "circle": { "center": "ground.O", "radius": 1.0 }, "unilateral": {} } ] });
+    let f = scene_file("contacts-check", &v);
+    let o = rbkin(&["check", path_str(&f)]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("contact `in`: rolling inside a circle; friction μs 0.3, μk 0.2"), "{text}");
+    assert!(text.contains("strikes again with restitution 0.5"), "{text}");
+    assert!(text.contains("contact `out`: rolling on a circle; no friction law: never slips; one-sided") && text.contains("(drawn open)"), "{text}");
+}
+
+#[test]
 fn a_point_given_where_it_is_now_is_that_material_point() {
     // At t = 0.4 s, the coupler's material point where its end C is now is C itself.
     let f = scene_file("four-bar-now", &four_bar());

@@ -13,12 +13,15 @@
 //! regular while the links are held by joints at both ends; a singular system is reported.
 //!
 //! # Friction at rolling contacts
-//! Rolling on a line has a contact row (multiplier λ₁, normal force N = −λ₁) and a no-slip
-//! row (λ₂, friction along the line F = −λ₂). A contact with Coulomb friction first
+//! A rolling contact, on a line or on (or inside) a circle, has a contact row (multiplier
+//! λ₁) and a no-slip row (λ₂); its [`crate::constraint::ContactGeometry`] gives the contact
+//! point X, the normal n and tangent t there, and the signs with which N = s_n λ₁ (along n)
+//! and F = s_t λ₂ (along t) act on the wheel. A contact with Coulomb friction first
 //! assumes rolling; if the friction needed exceeds μs N it slides: the no-slip row is
-//! dropped and a friction force σ μk N along the line, opposing the slip, is added. Since N
-//! is itself a multiplier, that term moves to the left-hand side as a column σ μk G under
-//! λ₁, G being the generalized direction of a unit tangential force at the contact.
+//! dropped and a friction force σ μk N along t, opposing the slip, is added. Since N is
+//! itself a multiplier, that term moves to the left-hand side as a column −σ μk s_n G under
+//! λ₁, G being the generalized direction of a unit force along t at X (on the wheel, and
+//! its opposite on the surface's body).
 //!
 //! # Redundant constraints
 //! Where some rows of Φq are linear combinations of others (a disk pinned to an arm and
@@ -59,7 +62,7 @@ use crate::constraint::{ConstraintKind, Row};
 use crate::error::SolveError;
 use crate::kinematics::{Kinematics, SolveOptions};
 use crate::linalg::{row_dot, Envelope, DENSE_LIMIT, RANK_TOL};
-use crate::math::{cross, perp, Vec2};
+use crate::math::{cross, Vec2};
 use crate::model::{BodyId, Frame, Model};
 use nalgebra::{DMatrix, DVector};
 
@@ -69,9 +72,9 @@ use nalgebra::{DMatrix, DVector};
 pub enum Regime {
     /// No slip.
     Rolling,
-    /// Slipping; friction acts along σ u (σ = ±1) on the wheel.
+    /// Slipping; friction acts along σ t (σ = ±1) on the wheel.
     Sliding {
-        /// Sign of the friction force along the line's direction.
+        /// Sign of the friction force along the contact's tangent t (a line's direction).
         sigma: f64,
     },
 }
@@ -201,32 +204,18 @@ impl<'m> Kinetics<'m> {
 
     /// Normal force of one-sided contact `ci` (N, positive while it pushes), from a solution.
     pub fn normal_force(&self, ci: usize, sol: &Solution) -> Option<f64> {
-        let o = self.offsets[ci];
-        match &self.model.constraints[ci].kind {
-            ConstraintKind::RollingLine(r) if r.unilateral.is_some() => Some(-sol.lambda[o]),
-            ConstraintKind::PinInSlot(p) => p.unilateral.map(|(side, _, _)| -side * sol.lambda[o]),
-            _ => None,
-        }
+        let law = self.model.constraints[ci].kind.contact_law()?;
+        law.restitution?;
+        Some(law.normal(&sol.lambda, self.offsets[ci]))
     }
 
     /// Gap of one-sided contact `ci` (m, positive when open), its unit normal pointing into
     /// the gap, the contact point on the moving body (world) and the restitution.
     pub fn gap(&self, ci: usize, f: &[Frame]) -> Option<(f64, Vec2, Vec2, f64)> {
-        match &self.model.constraints[ci].kind {
-            ConstraintKind::RollingLine(r) => r.unilateral.map(|(e, _)| {
-                let (fi, fj) = (&f[r.wheel.body.0], &f[r.line.body.0]);
-                let n = perp(fj.rotate(r.line.dir)) * r.side;
-                let c = fi.pos(r.wheel.center);
-                (n.dot(&(c - fj.pos(r.line.local))) - r.wheel.radius, n, c - n * r.wheel.radius, e)
-            }),
-            ConstraintKind::PinInSlot(p) => p.unilateral.map(|(side, e, _)| {
-                let (fi, fj) = (&f[p.point.body.0], &f[p.line.body.0]);
-                let n = perp(fj.rotate(p.line.dir)) * side;
-                let x = fi.pos(p.point.local);
-                (n.dot(&(x - fj.pos(p.line.local))), n, x, e)
-            }),
-            _ => None,
-        }
+        let kind = &self.model.constraints[ci].kind;
+        let e = kind.contact_law()?.restitution?;
+        let g = kind.contact_geometry(f)?;
+        Some((g.gap, g.n, g.point, e))
     }
 
     /// The kinematic solver (for projections).
@@ -284,11 +273,11 @@ impl<'m> Kinetics<'m> {
             match &c.kind {
                 // Power of a driver's reaction −Φqᵀλ on q̇ = λ Φt (since Φq q̇ = −Φt).
                 ConstraintKind::Driver(_) => constraint_power[ci] = lambda[o] * rows[o].phi_t,
-                ConstraintKind::RollingLine(r) if !self.separated[ci] => {
-                    if let (Regime::Sliding { sigma }, Some(fr)) = (self.regimes[ci], r.friction) {
-                        let normal = -lambda[o];
-                        let slip = slip_velocity(r, &f).1;
-                        constraint_power[ci] = sigma * fr.mu_kinetic * normal * slip;
+                kind if !self.separated[ci] => {
+                    if let (Regime::Sliding { sigma }, Some(law), Some(g)) = (self.regimes[ci], kind.contact_law(), kind.contact_geometry(&f)) {
+                        if let Some(fr) = law.friction {
+                            constraint_power[ci] = sigma * fr.mu_kinetic * law.normal(&lambda, o) * g.slip(&f);
+                        }
                     }
                 }
                 _ => {}
@@ -309,24 +298,24 @@ impl<'m> Kinetics<'m> {
             if self.separated[ci] {
                 continue;
             }
-            if let (ConstraintKind::RollingLine(r), Regime::Sliding { sigma }) = (&c.kind, self.regimes[ci]) {
-                let mu = r.friction.map(|fr| fr.mu_kinetic).unwrap_or(0.0);
-                // G: generalized direction of a unit force along u at the contact, on the
-                // wheel, and its opposite on the line's body.
-                let (fi, fj) = (&f[r.wheel.body.0], &f[r.line.body.0]);
-                let u = fj.rotate(r.line.dir);
-                let nrm = perp(u);
-                let c_pt = fi.pos(r.wheel.center) - nrm * (r.side * r.wheel.radius);
+            if let (Regime::Sliding { sigma }, Some(law), Some(geo)) = (self.regimes[ci], c.kind.contact_law(), c.kind.contact_geometry(f)) {
+                let mu = law.friction.map(|fr| fr.mu_kinetic).unwrap_or(0.0);
+                // G: generalized direction of a unit force along t at the contact point, on
+                // the wheel, and its opposite on the surface's body.
+                let (fi, fj) = (&f[geo.body.0], &f[geo.surface.0]);
+                let (u, c_pt) = (geo.t, geo.point);
                 let mut g = Vec::new();
-                if let Some(col) = r.wheel.body.col() {
+                if let Some(col) = geo.body.col() {
                     let rho = c_pt - fi.r;
                     g.extend([(col, u.x), (col + 1, u.y), (col + 2, cross(rho, u))]);
                 }
-                if let Some(col) = r.line.body.col() {
+                if let Some(col) = geo.surface.col() {
                     let rho = c_pt - fj.r;
                     g.extend([(col, -u.x), (col + 1, -u.y), (col + 2, -cross(rho, u))]);
                 }
-                let scaled = g.into_iter().map(|(k, v)| (k, v * sigma * mu)).collect();
+                // Friction σ μk N with N = s_n λ₁, moved to the left-hand side.
+                let k = -law.normal_sign * sigma * mu;
+                let scaled = g.into_iter().map(|(c, v)| (c, v * k)).collect();
                 friction_cols.push((self.offsets[ci], scaled));
             }
         }
@@ -723,10 +712,10 @@ impl<'m> Kinetics<'m> {
         let f = self.frames(q, qd);
         // A contact that is slipping now slides against its slip.
         for (ci, c) in model.constraints.iter().enumerate() {
-            if let ConstraintKind::RollingLine(r) = &c.kind {
-                if r.friction.is_some() && !self.separated[ci] {
-                    let (_, slip) = slip_velocity(r, &f);
-                    let vs = 1e-9 * (1.0 + f[r.wheel.body.0].v.norm());
+            if let (Some(law), Some(g)) = (c.kind.contact_law(), c.kind.contact_geometry(&f)) {
+                if law.friction.is_some() && !self.separated[ci] {
+                    let slip = g.slip(&f);
+                    let vs = 1e-9 * (1.0 + f[g.body.0].v.norm());
                     if slip.abs() > vs {
                         self.set_regime(ci, Regime::Sliding { sigma: -slip.signum() }, q, t)?;
                     } else if matches!(self.regimes[ci], Regime::Sliding { .. }) {
@@ -739,9 +728,9 @@ impl<'m> Kinetics<'m> {
         for _ in 0..4 {
             let mut changed = false;
             for (ci, c) in model.constraints.iter().enumerate() {
-                if let (ConstraintKind::RollingLine(r), Regime::Rolling, false) = (&c.kind, self.regimes[ci], self.separated[ci]) {
-                    if let Some(fr) = r.friction {
-                        let (normal, fric) = (-sol.lambda[offsets[ci]], -sol.lambda[offsets[ci] + 1]);
+                if let (Some(law), Regime::Rolling, false) = (c.kind.contact_law(), self.regimes[ci], self.separated[ci]) {
+                    if let Some(fr) = law.friction {
+                        let (normal, fric) = (law.normal(&sol.lambda, offsets[ci]), law.friction_force(&sol.lambda, offsets[ci]));
                         if fric.abs() > fr.mu_static * normal.max(0.0) * (1.0 + 1e-12) + 1e-12 {
                             self.set_regime(ci, Regime::Sliding { sigma: fric.signum() }, q, t)?;
                             changed = true;
@@ -846,17 +835,6 @@ pub fn solve_on_basis(a: &DMatrix<f64>, b: &DVector<f64>, n: usize, basis: &[usi
         indeterminate = (0..m).filter(|r| q.row(*r).norm() > 1e-8).collect();
     }
     Ok(RedundantSolution { x, indeterminate })
-}
-
-/// The line direction u (world) and the slip velocity of the wheel's contact point
-/// relative to the line's body along u.
-pub fn slip_velocity(r: &crate::constraint::RollingLine, f: &[Frame]) -> (Vec2, f64) {
-    let (fi, fj) = (&f[r.wheel.body.0], &f[r.line.body.0]);
-    let u = fj.rotate(r.line.dir);
-    let c = fi.pos(r.wheel.center) - perp(u) * (r.side * r.wheel.radius);
-    let vi = fi.v + perp(c - fi.r) * fi.omega;
-    let vj = fj.v + perp(c - fj.r) * fj.omega;
-    (u, u.dot(&(vi - vj)))
 }
 
 /// Kinetic energy Σ ½ m |v_G|² + ½ I ω².

@@ -45,6 +45,8 @@ pub struct Kinematics<'m> {
     off: Vec<bool>,
     /// Per-row shift of Φ (a contact that starts rolling again at a new phase).
     shift: Vec<f64>,
+    /// Per-row period of Φ (0: none), so that a shifted periodic row is wrapped again.
+    period: Vec<f64>,
 }
 
 impl<'m> Kinematics<'m> {
@@ -64,6 +66,7 @@ impl<'m> Kinematics<'m> {
                 off
             },
             shift: vec![0.0; model.n_rows()],
+            period: model.constraints.iter().flat_map(|c| (0..c.kind.rows()).map(|k| c.kind.row_period(k))).collect(),
         }
     }
 
@@ -85,7 +88,9 @@ impl<'m> Kinematics<'m> {
             }
         }
         for (k, r) in self.rows.iter_mut().enumerate() {
-            r.phi -= self.shift[k];
+            if self.shift[k] != 0.0 {
+                r.phi = crate::constraint::gear::wrap(r.phi - self.shift[k], self.period[k]);
+            }
             if self.off[k] {
                 *r = Row { phi: 0.0, ja: [0.0; 3], jb: [0.0; 3], phi_t: 0.0, gamma: 0.0, ..*r };
             }

@@ -185,14 +185,9 @@ impl Scene {
     /// with friction, `slides` and `rolls`; per one-sided contact, `opens`, `closes` and
     /// `bounces`.
     pub fn automatic_events(&self) -> Vec<String> {
-        use constraint::ConstraintKind as K;
         let mut out = Vec::new();
         for c in &self.model.constraints {
-            let (friction, unilateral) = match &c.kind {
-                K::RollingLine(r) => (r.friction.is_some(), r.unilateral.is_some()),
-                K::PinInSlot(p) => (false, p.unilateral.is_some()),
-                _ => (false, false),
-            };
+            let (friction, unilateral) = c.kind.contact_law().map(|l| (l.friction.is_some(), l.restitution.is_some())).unwrap_or((false, false));
             if friction {
                 out.extend(["slides", "rolls"].map(|w| format!("{} {w}", c.name)));
             }

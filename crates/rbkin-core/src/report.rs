@@ -177,7 +177,7 @@ pub struct DriverReport {
     pub power: f64,
 }
 
-/// A rolling contact.
+/// A rolling contact (a wheel on a line, on a circle or inside one).
 #[derive(Clone, Debug, Serialize, JsonSchema)]
 pub struct ContactReport {
     /// Joint name.
@@ -185,15 +185,17 @@ pub struct ContactReport {
     /// `rolling` or `sliding`.
     #[schemars(extend("enum" = ["rolling", "sliding"]))]
     pub regime: &'static str,
-    /// Normal force on the wheel, N (positive pushes the wheel off the line).
+    /// Normal force on the wheel, N (positive pushes the wheel off the line or circle it
+    /// rolls on).
     pub normal: f64,
-    /// Friction force on the wheel along the line's direction, N.
+    /// Friction force on the wheel along the contact's tangent t (the line's direction; on
+    /// a circle k × n, n the normal toward the wheel: the reaction's `t`), N.
     pub friction: f64,
     /// Friction the contact would need to roll, N (equals `friction` while rolling).
     pub friction_needed: f64,
     /// The least μs that keeps it rolling, |friction needed| / N.
     pub min_mu_static: Option<f64>,
-    /// Slip velocity of the contact point along the line, m/s.
+    /// Slip velocity of the wheel's contact point relative to the surface along t, m/s.
     pub slip_velocity: f64,
     /// The contact's coefficient of static friction μs, or `null` (no friction law: the
     /// contact never slips).
@@ -605,7 +607,7 @@ pub fn has_masses(model: &Model) -> bool {
 /// The kinetics section at a state, with the given kinetics (masses and regimes).
 pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -> Result<KineticsReport, crate::SolveError> {
     use crate::constraint::{ConstraintKind, ReactionFrame};
-    use crate::dynamics::{slip_velocity, Regime};
+    use crate::dynamics::Regime;
     let sol = kin.solve_settled(&s.q, &s.qd, s.t)?;
     let frames = s.frames(model.bodies.len());
     let offsets = kin.offsets.clone();
@@ -664,32 +666,34 @@ pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -
                 *qd -= ja * sol.lambda[r];
             }
         }
-        let (fa, fb) = (&frames[a.0], &frames[b.0]);
+        let fa = &frames[a.0];
         let Some(ReactionFrame { point, n, t }) = c.kind.reaction_frame(&frames) else { continue };
         let mut force = Vec2::new(q[0], q[1]);
         let mut moment = q[2];
-        if let (ConstraintKind::RollingLine(j), Regime::Sliding { sigma }) = (&c.kind, kin.regimes[ci]) {
+        let law = c.kind.contact_law();
+        let geometry = c.kind.contact_geometry(&frames);
+        if let (Some(law), Some(g), Regime::Sliding { sigma }) = (law, geometry, kin.regimes[ci]) {
             // Sliding friction acts at the contact point, outside the multipliers.
-            let mu = j.friction.map(|f| f.mu_kinetic).unwrap_or(0.0);
-            let friction = fb.rotate(j.line.dir) * (sigma * mu * -sol.lambda[o]);
+            let mu = law.friction.map(|f| f.mu_kinetic).unwrap_or(0.0);
+            let friction = g.t * (sigma * mu * law.normal(&sol.lambda, o));
             force += friction;
             moment += crate::math::cross(point - fa.r, friction);
         }
         let couple = moment - crate::math::cross(point - fa.r, force);
-        if let ConstraintKind::RollingLine(j) = &c.kind {
-            let normal = -sol.lambda[o];
-            let (_, slip) = slip_velocity(j, &frames);
+        if let (Some(law), Some(g)) = (law.filter(|l| l.no_slip), geometry) {
+            let normal = law.normal(&sol.lambda, o);
+            let slip = g.slip(&frames);
             let regime = kin.regimes[ci];
             let (friction, needed, name) = match regime {
-                Regime::Rolling => (-sol.lambda[o + 1], -sol.lambda[o + 1], "rolling"),
+                Regime::Rolling => (law.friction_force(&sol.lambda, o), law.friction_force(&sol.lambda, o), "rolling"),
                 Regime::Sliding { sigma } => {
-                    let mu = j.friction.map(|f| f.mu_kinetic).unwrap_or(0.0);
+                    let mu = law.friction.map(|f| f.mu_kinetic).unwrap_or(0.0);
                     // What rolling would need: solve again with the contact held.
                     let saved = kin.regimes[ci];
                     kin.set_regime(ci, Regime::Rolling, &s.q, s.t)?;
                     let stick = kin.solve(&s.q, &s.qd, s.t)?;
                     kin.set_regime(ci, saved, &s.q, s.t)?;
-                    (sigma * mu * normal, -stick.lambda[o + 1], "sliding")
+                    (sigma * mu * normal, law.friction_force(&stick.lambda, o), "sliding")
                 }
             };
             contacts.push(ContactReport {
@@ -700,8 +704,8 @@ pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -
                 friction_needed: needed,
                 min_mu_static: (normal > 0.0).then(|| needed.abs() / normal),
                 slip_velocity: slip,
-                mu_static: j.friction.map(|f| f.mu_static),
-                mu_kinetic: j.friction.map(|f| f.mu_kinetic),
+                mu_static: law.friction.map(|f| f.mu_static),
+                mu_kinetic: law.friction.map(|f| f.mu_kinetic),
             });
         }
         reactions.push(ReactionReport {

@@ -858,19 +858,20 @@ impl Builder {
                         if self.same_body(path, w.body, on.body) {
                             return;
                         }
-                        if unilateral.is_some() {
-                            self.err(format!("{path}.unilateral"), "one-sided contact is supported for rolling on a line, not on a circle");
-                        }
-                        if friction.is_some() {
-                            self.err(format!("{path}.friction"), "friction is supported for rolling on a line, not on a circle");
-                        }
                         let mesh = if *inside { Mesh::Internal } else { Mesh::External };
                         if *inside && !(on.radius > w.radius) {
                             self.err(format!("{path}.circle.radius"), "to roll inside a circle the wheel must be smaller than it");
                             return;
                         }
+                        let e = unilateral.as_ref().map(|c| self.restitution(&format!("{path}.unilateral.restitution"), c.restitution));
+                        let gap = RollingCircle::drawn_gap(&w, &on, mesh, &self.frames);
+                        if e.is_some() && gap < -1e-9 {
+                            let rim = if *inside { "outside the rim of the circle it rolls inside" } else { "overlapping the circle it rolls on" };
+                            self.err(format!("{path}.wheel"), format!("the wheel is drawn {rim}, for a one-sided contact"));
+                        }
                         let Some(c0) = self.no_slip_c0(path, &w, &on, mesh) else { return };
-                        (n, ConstraintKind::RollingCircle(RollingCircle { wheel: w, on, mesh, c0, friction }))
+                        let unilateral = e.map(|e| (e, gap > 1e-9));
+                        (n, ConstraintKind::RollingCircle(RollingCircle { wheel: w, on, mesh, c0, friction, unilateral }))
                     }
                     _ => {
                         self.err(path, "a rolling joint needs exactly one of `line` and `circle`");

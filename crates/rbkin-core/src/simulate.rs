@@ -27,7 +27,7 @@
 //! friction regime switch (slide ↔ roll).
 
 use crate::constraint::ConstraintKind;
-use crate::dynamics::{self, slip_velocity, Kinetics, Regime};
+use crate::dynamics::{self, Kinetics, Regime};
 use crate::error::SolveError;
 use crate::event::Action;
 use crate::impact::{self, Contact, ContactState, ImpactFriction};
@@ -112,8 +112,8 @@ pub struct ImpactRecord {
     pub point: Option<String>,
     /// Where the striking point is, m (world).
     pub position: [f64; 2],
-    /// The impact's unit normal (the event's `normal`; for a contact, out of the line
-    /// toward the body).
+    /// The impact's unit normal (the event's `normal`; for a contact, out of the line or
+    /// circle toward the body).
     pub normal: [f64; 2],
     /// Velocity of the striking point along `normal` relative to the struck body's
     /// material point there, before the impact, m/s.
@@ -250,10 +250,9 @@ fn midpoint_unsupported(model: &Model, mass: &[[f64; 3]], opts: &MidpointOptions
         let ci = dynamics::row_offsets(model).partition_point(|o| *o <= row).saturating_sub(1);
         return Some(format!("redundant constraint {} (its Newton matrix is singular)", model.constraints[ci].name));
     }
-    model.constraints.iter().find_map(|c| match &c.kind {
-        ConstraintKind::RollingLine(r) if r.friction.is_some() => Some(format!("rolling contact {} with friction", c.name)),
-        ConstraintKind::RollingLine(r) if r.unilateral.is_some() => Some(format!("one-sided contact {}", c.name)),
-        ConstraintKind::PinInSlot(p) if p.unilateral.is_some() => Some(format!("one-sided contact {}", c.name)),
+    model.constraints.iter().find_map(|c| match c.kind.contact_law() {
+        Some(law) if law.friction.is_some() => Some(format!("rolling contact {} with friction", c.name)),
+        Some(law) if law.restitution.is_some() => Some(format!("one-sided contact {}", c.name)),
         _ => None,
     })
 }
@@ -382,11 +381,7 @@ impl<'m> Simulator<'m> {
             }
         }
         for (k, c) in model.constraints.iter().enumerate() {
-            let has_work = match &c.kind {
-                ConstraintKind::Driver(_) => true,
-                ConstraintKind::RollingLine(r) => r.friction.is_some(),
-                _ => false,
-            };
+            let has_work = c.kind.is_driver() || c.kind.contact_law().is_some_and(|l| l.friction.is_some());
             if has_work {
                 entries.push(Entry::Constraint(k));
                 names.push(c.name.clone());
@@ -423,12 +418,7 @@ impl<'m> Simulator<'m> {
             h_cap: None,
             closed_by_impact: Vec::new(),
             stats: SimStats::default(),
-            watch: !model.events.is_empty()
-                || model.constraints.iter().any(|c| match &c.kind {
-                    ConstraintKind::RollingLine(r) => r.friction.is_some() || r.unilateral.is_some(),
-                    ConstraintKind::PinInSlot(p) => p.unilateral.is_some(),
-                    _ => false,
-                }),
+            watch: !model.events.is_empty() || model.constraints.iter().any(|c| c.kind.contact_law().is_some_and(|l| l.has_events())),
             ks: vec![Vec::new(); 7],
             yi: Vec::new(),
             y0: Vec::new(),
@@ -711,21 +701,19 @@ impl<'m> Simulator<'m> {
                 (self.kin.frames(&self.q, &self.qd), g)
             }
         };
-        let need_forces = model.constraints.iter().any(|c| match &c.kind {
-            ConstraintKind::RollingLine(r) => r.friction.is_some() || r.unilateral.is_some(),
-            ConstraintKind::PinInSlot(p) => p.unilateral.is_some(),
-            _ => false,
-        });
+        let need_forces = model.constraints.iter().any(|c| c.kind.contact_law().is_some_and(|l| l.has_events()));
         let sol = if need_forces { Some(self.kin.solve(&self.q, &self.qd, self.t)?) } else { None };
         let offsets = self.kin.offsets.clone();
         for (ci, c) in model.constraints.iter().enumerate() {
             let open = self.kin.separated[ci];
-            let friction = match (&c.kind, &sol) {
-                (ConstraintKind::RollingLine(r), Some(sol)) if r.friction.is_some() && !open => {
-                    let fr = r.friction.unwrap_or(crate::constraint::rolling::Friction { mu_static: 0.0, mu_kinetic: 0.0 });
-                    match self.kin.regimes[ci] {
-                        Regime::Rolling => fr.mu_static * (-sol.lambda[offsets[ci]]).max(0.0) - sol.lambda[offsets[ci] + 1].abs(),
-                        Regime::Sliding { sigma } => -sigma * slip_velocity(r, &f).1,
+            let law = c.kind.contact_law();
+            let friction = match (law.and_then(|l| l.friction), &sol, open) {
+                (Some(fr), Some(sol), false) => {
+                    let o = offsets[ci];
+                    match (self.kin.regimes[ci], law, c.kind.contact_geometry(&f)) {
+                        (Regime::Rolling, Some(law), _) => fr.mu_static * law.normal(&sol.lambda, o).max(0.0) - law.friction_force(&sol.lambda, o).abs(),
+                        (Regime::Sliding { sigma }, _, Some(g)) => -sigma * g.slip(&f),
+                        _ => 1.0,
                     }
                 }
                 _ => 1.0,
@@ -741,6 +729,47 @@ impl<'m> Simulator<'m> {
         Ok(g)
     }
 
+    /// The longest substep that cannot carry the body of an open one-sided contact on a
+    /// curved surface through it between two looks at its gap (which a line cannot be
+    /// without the normal velocity reversing, so lines are not limited): the wheel's centre
+    /// may move, relative to the surface, by the gap plus a tenth of the smaller of the two
+    /// radii. With v the relative speed and A a bound of the accelerations there, the step
+    /// is the root of v h + ½ A h² = D: h = 2D / (v + √(v² + 2 A D)). ks[0] holds q̈ now.
+    fn open_contact_step(&self) -> f64 {
+        if !self.kin.separated.iter().any(|s| *s) {
+            return f64::INFINITY;
+        }
+        let model = self.model();
+        let n = self.q.len();
+        let qdd = self.ks[0].get(n..2 * n).filter(|_| self.k1_at == Some(self.t));
+        let f = self.kin.frames(&self.q, &self.qd);
+        let mut h = f64::INFINITY;
+        for (ci, c) in model.constraints.iter().enumerate() {
+            if !self.kin.separated[ci] {
+                continue;
+            }
+            let Some(g) = c.kind.contact_geometry(&f).filter(|g| g.surface_radius.is_finite()) else { continue };
+            let centre = g.point + g.n * g.radius;
+            let speed = |b: BodyId| crate::constraint::field_velocity(&f[b.0], centre);
+            let v = (speed(g.body) - speed(g.surface)).norm();
+            let acc = |b: BodyId| match (b.col(), qdd) {
+                (Some(col), Some(a)) => {
+                    let rho = (centre - f[b.0].r).norm();
+                    a[col].hypot(a[col + 1]) + a[col + 2].abs() * rho + f[b.0].omega.powi(2) * rho
+                }
+                _ => 0.0,
+            };
+            let a = acc(g.body) + acc(g.surface);
+            let reach = if g.radius > 0.0 { g.radius.min(g.surface_radius) } else { g.surface_radius };
+            let d = g.gap.max(0.0) + 0.1 * reach;
+            let hc = 2.0 * d / (v + (v * v + 2.0 * a * d).sqrt());
+            if hc.is_finite() && hc > 0.0 {
+                h = h.min(hc);
+            }
+        }
+        h
+    }
+
     /// Advances to time `t_end` (or to a stop event), locating events on the way.
     pub fn advance(&mut self, t_end: f64) -> Result<(), SolveError> {
         if self.mid.is_some() {
@@ -753,7 +782,7 @@ impl<'m> Simulator<'m> {
             if substeps > self.opts.max_substeps {
                 return Err(SolveError::Stiff { t: self.t, h_min: self.opts.min_step });
             }
-            let h = self.h.min(t_end - self.t).min(self.h_cap.take().unwrap_or(f64::INFINITY));
+            let h = self.h.min(t_end - self.t).min(self.h_cap.take().unwrap_or(f64::INFINITY)).min(self.open_contact_step());
             let mut y0 = std::mem::take(&mut self.y0);
             self.pack_into(&mut y0);
             self.y0 = y0;
@@ -965,10 +994,10 @@ impl<'m> Simulator<'m> {
         }
         let f = self.kin.frames(&self.q, &self.qd);
         for (ci, c) in model.constraints.iter().enumerate() {
-            if let (ConstraintKind::RollingLine(r), Regime::Sliding { sigma }, false) = (&c.kind, self.kin.regimes[ci], self.kin.separated[ci]) {
-                let slip = slip_velocity(r, &f).1;
-                let w = &f[r.wheel.body.0];
-                let speed = w.v.norm() + (w.omega * r.wheel.radius).abs();
+            if let (Some(g), Regime::Sliding { sigma }, false) = (c.kind.contact_geometry(&f), self.kin.regimes[ci], self.kin.separated[ci]) {
+                let slip = g.slip(&f);
+                let w = &f[g.body.0];
+                let speed = w.v.norm() + (w.omega * g.radius).abs();
                 if sigma * slip > 1e-7 * (1.0 + speed) {
                     return Err(SolveError::FrictionGain { t: self.t, contact: c.name.clone(), slip: slip.abs() });
                 }
@@ -1101,7 +1130,8 @@ impl<'m> Simulator<'m> {
                     let sol = self.kin.solve(&self.q, &self.qd, self.t)?;
                     let o = self.kin.offsets[ci];
                     let q = self.q.clone();
-                    self.kin.set_regime(ci, Regime::Sliding { sigma: (-sol.lambda[o + 1]).signum() }, &q, self.t)?;
+                    let needed = c.kind.contact_law().map(|l| l.friction_force(&sol.lambda, o)).unwrap_or(0.0);
+                    self.kin.set_regime(ci, Regime::Sliding { sigma: needed.signum() }, &q, self.t)?;
                 }
                 Regime::Sliding { .. } => {
                     record.name = format!("{} rolls", c.name);
@@ -1112,9 +1142,9 @@ impl<'m> Simulator<'m> {
                     let q = self.q.clone();
                     let sol = self.kin.solve(&q, &self.qd, self.t)?;
                     let o = self.kin.offsets[ci];
-                    if let ConstraintKind::RollingLine(r) = &c.kind {
-                        if let Some(fr) = r.friction {
-                            let (n, fric) = (-sol.lambda[o], -sol.lambda[o + 1]);
+                    if let Some(law) = c.kind.contact_law() {
+                        if let Some(fr) = law.friction {
+                            let (n, fric) = (law.normal(&sol.lambda, o), law.friction_force(&sol.lambda, o));
                             if fric.abs() > fr.mu_static * n.max(0.0) {
                                 self.kin.set_regime(ci, Regime::Sliding { sigma: fric.signum() }, &q, self.t)?;
                             }
@@ -1154,33 +1184,33 @@ impl<'m> Simulator<'m> {
         Ok(())
     }
 
-    /// One-sided contact `ci` as a striking contact: its point, normal (out of the line
-    /// into the body's side), tangent (the line's direction, along which its slip is
-    /// measured), restitution and friction (a rolling contact without a friction law
-    /// cannot slip: perfectly rough). `None` for other constraints.
+    /// One-sided contact `ci` as a striking contact: its point, normal (out of the
+    /// surface into the body's side), tangent (along which its slip is measured: a line's
+    /// direction, a circle's k × n), restitution and friction (a rolling contact without a
+    /// friction law cannot slip: perfectly rough). `None` for other constraints.
     fn contact_strike(&self, ci: usize, f: &[Frame]) -> Option<Strike> {
-        let c = &self.model().constraints[ci];
-        let (_, n, x, e) = self.kin.gap(ci, f)?;
-        let (body, surface) = c.kind.bodies();
-        let (u, friction) = match &c.kind {
-            ConstraintKind::RollingLine(r) => (
-                f[r.line.body.0].rotate(r.line.dir),
-                r.friction.map(|fr| ImpactFriction::Coulomb { mu_static: fr.mu_static, mu_kinetic: fr.mu_kinetic }).unwrap_or(ImpactFriction::Rough),
-            ),
-            ConstraintKind::PinInSlot(p) => (f[p.line.body.0].rotate(p.line.dir), ImpactFriction::None),
-            _ => return None,
+        let kind = &self.model().constraints[ci].kind;
+        let law = kind.contact_law()?;
+        let e = law.restitution?;
+        let g = kind.contact_geometry(f)?;
+        let friction = match (law.friction, law.no_slip) {
+            (Some(fr), _) => ImpactFriction::Coulomb { mu_static: fr.mu_static, mu_kinetic: fr.mu_kinetic },
+            (None, true) => ImpactFriction::Rough,
+            (None, false) => ImpactFriction::None,
         };
-        Some(Strike { body, local: f[body.0].to_local(x), n, u, e, surface, friction, contact: Some(ci) })
+        Some(Strike { body: g.body, local: f[g.body.0].to_local(g.point), n: g.n, u: g.t, e, surface: g.surface, friction, contact: Some(ci) })
     }
 
     /// Sets a closed contact's regime after an impact left it sticking or sliding (only a
     /// rolling contact with a friction law has regimes): sliding with friction against the
     /// slip the impact left (along the impulse's friction `fr` where there is no slip).
     fn set_contact_regime(&mut self, ci: usize, sliding: bool, fr: f64, slip: f64, q: &[f64]) -> Result<(), SolveError> {
-        if let ConstraintKind::RollingLine(r) = &self.model().constraints[ci].kind {
-            if r.friction.is_some() {
-                let w = &self.kin.frames(q, &self.qd)[r.wheel.body.0];
-                let moving = slip.abs() > 1e-9 * (1.0 + w.v.norm() + (w.omega * r.wheel.radius).abs());
+        let kind = &self.model().constraints[ci].kind;
+        if kind.contact_law().is_some_and(|l| l.friction.is_some()) {
+            let f = self.kin.frames(q, &self.qd);
+            if let Some(g) = kind.contact_geometry(&f) {
+                let w = &f[g.body.0];
+                let moving = slip.abs() > 1e-9 * (1.0 + w.v.norm() + (w.omega * g.radius).abs());
                 let sigma = if moving { -slip.signum() } else { fr.signum() };
                 let regime = if sliding && sigma != 0.0 { Regime::Sliding { sigma } } else { Regime::Rolling };
                 if regime != self.kin.regimes[ci] {
@@ -1357,9 +1387,9 @@ pub fn initial_velocities(kin: &mut Kinetics, q: &[f64]) -> Result<Vec<f64>, Sol
     let model = kin.model();
     let f0 = kin.frames(q, &model.qd0);
     for (ci, c) in model.constraints.iter().enumerate() {
-        if let ConstraintKind::RollingLine(r) = &c.kind {
-            let slip = slip_velocity(r, &f0).1;
-            if r.friction.is_some() && slip.abs() > 1e-9 * (1.0 + f0[r.wheel.body.0].v.norm()) {
+        if let (Some(law), Some(g)) = (c.kind.contact_law(), c.kind.contact_geometry(&f0)) {
+            let slip = g.slip(&f0);
+            if law.friction.is_some() && slip.abs() > 1e-9 * (1.0 + f0[g.body.0].v.norm()) {
                 kin.set_regime(ci, Regime::Sliding { sigma: -slip.signum() }, q, 0.0)?;
             }
         }

@@ -387,12 +387,14 @@ pub enum JointSpec {
         /// With `circle`: the wheel rolls inside it.
         #[serde(default)]
         inside: bool,
-        /// Coulomb friction at the contact (kinetics): the wheel rolls while the friction
-        /// it needs stays within μs N, and slides with μk N otherwise. Without it the
-        /// contact never slips.
+        /// Coulomb friction at the contact (kinetics), on a line or on (or inside) a
+        /// circle: the wheel rolls while the friction it needs stays within μs N, and
+        /// slides with μk N otherwise. Without it the contact never slips.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         friction: Option<FrictionSpec>,
-        /// The wheel may leave a line it rolls on (simulation; lines only).
+        /// A contact that can only push (simulation), on a line or on (or inside) a circle:
+        /// the wheel leaves the surface when the normal force would pull, and strikes it
+        /// again with `restitution`. A wheel drawn clear of the surface starts open.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         unilateral: Option<ContactSpec>,
     },

@@ -141,9 +141,12 @@ export interface ContactPointReport {
   velocity: [number, number];
 }
 
-/** A rolling contact. */
+/** A rolling contact (a wheel on a line, on a circle or inside one). */
 export interface ContactReport {
-  /** Friction force on the wheel along the line's direction, N. */
+  /**
+   * Friction force on the wheel along the contact's tangent t (the line's direction; on
+   * a circle k × n, n the normal toward the wheel: the reaction's `t`), N.
+   */
   friction: number;
   /** Friction the contact would need to roll, N (equals `friction` while rolling). */
   friction_needed: number;
@@ -158,11 +161,14 @@ export interface ContactReport {
    * contact never slips).
    */
   mu_static: number | null;
-  /** Normal force on the wheel, N (positive pushes the wheel off the line). */
+  /**
+   * Normal force on the wheel, N (positive pushes the wheel off the line or circle it
+   * rolls on).
+   */
   normal: number;
   /** `rolling` or `sliding`. */
   regime: "rolling" | "sliding";
-  /** Slip velocity of the contact point along the line, m/s. */
+  /** Slip velocity of the wheel's contact point relative to the surface along t, m/s. */
   slip_velocity: number;
 }
 
@@ -573,8 +579,8 @@ export interface ImpactRecord {
   /** Σ m v_G before, kg·m/s. */
   linear_momentum_before: [number, number];
   /**
-   * The impact's unit normal (the event's `normal`; for a contact, out of the line
-   * toward the body).
+   * The impact's unit normal (the event's `normal`; for a contact, out of the line or
+   * circle toward the body).
    */
   normal: [number, number];
   /** After: −e times the value before. */

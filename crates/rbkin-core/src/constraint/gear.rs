@@ -68,19 +68,30 @@ pub fn no_slip_value(a: &CircleRef, b: &CircleRef, mesh: Mesh, f: &[Frame]) -> R
     Ok(spin.plus(-k, theta))
 }
 
+/// The period 2π|K| of the no-slip row's residual (θ is defined modulo 2π).
+pub fn no_slip_period(a: &CircleRef, b: &CircleRef, mesh: Mesh) -> f64 {
+    std::f64::consts::TAU
+        * match mesh {
+            Mesh::External => a.radius + b.radius,
+            Mesh::Internal => (a.radius - b.radius).abs(),
+        }
+}
+
 /// The no-slip row with its residual wrapped modulo 2π|K|.
 pub fn no_slip(a: &CircleRef, b: &CircleRef, mesh: Mesh, c0: f64, f: &[Frame]) -> Result<Row, Degenerate> {
     let t = no_slip_value(a, b, mesh, f)?;
     let mut row = Row::joint(a.body, b.body, t, c0);
-    let period = std::f64::consts::TAU
-        * match mesh {
-            Mesh::External => a.radius + b.radius,
-            Mesh::Internal => (a.radius - b.radius).abs(),
-        };
-    if period > 0.0 {
-        row.phi -= period * (row.phi / period).round();
-    }
+    row.phi = wrap(row.phi, no_slip_period(a, b, mesh));
     Ok(row)
+}
+
+/// `phi` wrapped into (−period/2, period/2] (unchanged for a period of 0).
+pub fn wrap(phi: f64, period: f64) -> f64 {
+    if period > 0.0 {
+        phi - period * (phi / period).round()
+    } else {
+        phi
+    }
 }
 
 impl Gear {

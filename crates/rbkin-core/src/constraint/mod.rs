@@ -33,7 +33,7 @@ pub use driver::{Driver, DriverTarget, MotionLaw};
 pub use gear::Gear;
 pub use pin::{Pin, Turn};
 pub use pin_in_slot::PinInSlot;
-pub use rolling::{RollingCircle, RollingLine};
+pub use rolling::{ContactGeometry, ContactLaw, Friction, RollingCircle, RollingLine};
 pub use slider::Slider;
 pub use weld::Weld;
 
@@ -181,12 +181,74 @@ impl ConstraintKind {
         }
     }
 
+    /// The period of row `k`'s residual where it is defined modulo one (the no-slip row of
+    /// two circles, modulo 2π|K|), else 0: a shifted row ([`crate::kinematics`]'s re-zeroing
+    /// of a contact that rolls again) is wrapped again after the shift.
+    pub fn row_period(&self, k: usize) -> f64 {
+        match self {
+            ConstraintKind::Gear(g) => gear::no_slip_period(&g.a, &g.b, g.mesh),
+            ConstraintKind::RollingCircle(r) if k == 1 => gear::no_slip_period(&r.wheel, &r.on, r.mesh),
+            _ => 0.0,
+        }
+    }
+
     /// True for a one-sided contact drawn open (its rows start switched off).
     pub fn starts_open(&self) -> bool {
         match self {
             ConstraintKind::PinInSlot(p) => p.unilateral.map(|u| u.2).unwrap_or(false),
             ConstraintKind::RollingLine(r) => r.unilateral.map(|u| u.1).unwrap_or(false),
+            ConstraintKind::RollingCircle(r) => r.unilateral.map(|u| u.1).unwrap_or(false),
             _ => false,
+        }
+    }
+
+    /// The law of a contact: rolling contacts (on a line or a circle) and one-sided pins
+    /// in slots; `None` for other constraints.
+    pub fn contact_law(&self) -> Option<ContactLaw> {
+        match self {
+            ConstraintKind::RollingLine(r) => Some(r.law()),
+            ConstraintKind::RollingCircle(r) => Some(r.law()),
+            ConstraintKind::PinInSlot(p) => p.law(),
+            _ => None,
+        }
+    }
+
+    /// What a contact with friction or a one-sided law does, in words (`rbkin check`):
+    /// its surface, its friction law and whether it may open; `None` for other constraints
+    /// and for rolling contacts that never slip nor open.
+    pub fn describe_contact(&self) -> Option<String> {
+        let law = self.contact_law().filter(|l| l.has_events())?;
+        let surface = match self {
+            ConstraintKind::RollingLine(_) => "rolling on a line",
+            ConstraintKind::RollingCircle(r) if r.mesh == gear::Mesh::Internal => "rolling inside a circle",
+            ConstraintKind::RollingCircle(_) => "rolling on a circle",
+            _ => "a point on a line",
+        };
+        let friction = match (law.friction, law.no_slip) {
+            (Some(f), _) => {
+                format!("; friction μs {}, μk {}: rolls while the friction needed is within μs N, else slides with μk N", f.mu_static, f.mu_kinetic)
+            }
+            (None, true) => "; no friction law: never slips".to_string(),
+            (None, false) => "; frictionless".to_string(),
+        };
+        let side = match law.restitution {
+            Some(e) => format!(
+                "; one-sided: opens where the normal force would pull, strikes again with restitution {e}{}",
+                if self.starts_open() { " (drawn open)" } else { "" }
+            ),
+            None => String::new(),
+        };
+        Some(format!("{surface}{friction}{side}"))
+    }
+
+    /// The geometry of a contact ([`ContactLaw`]) at frames `f`: one description of line
+    /// and circle contacts for the kinetics, the simulator's events and the impacts.
+    pub fn contact_geometry(&self, f: &[Frame]) -> Option<ContactGeometry> {
+        match self {
+            ConstraintKind::RollingLine(r) => Some(r.geometry(f)),
+            ConstraintKind::RollingCircle(r) => Some(r.geometry(f)),
+            ConstraintKind::PinInSlot(p) => p.geometry(f),
+            _ => None,
         }
     }
 

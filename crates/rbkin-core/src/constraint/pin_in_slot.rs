@@ -59,6 +59,31 @@ impl PinInSlot {
         (side, side.signum() * n.dot(&(fi.pos(point.local) - fj.pos(line.local))))
     }
 
+    /// A one-sided contact's geometry: X the pin, n = side · k×u toward the body, t = u,
+    /// gap n·d. `None` for a two-sided slot.
+    pub fn geometry(&self, f: &[Frame]) -> Option<super::ContactGeometry> {
+        let (side, _, _) = self.unilateral?;
+        let (fi, fj) = (&f[self.point.body.0], &f[self.line.body.0]);
+        let u = fj.rotate(self.line.dir);
+        let n = perp(u) * side;
+        let x = fi.pos(self.point.local);
+        Some(super::ContactGeometry {
+            body: self.point.body,
+            surface: self.line.body,
+            point: x,
+            n,
+            t: u,
+            gap: n.dot(&(x - fj.pos(self.line.local))),
+            radius: 0.0,
+            surface_radius: f64::INFINITY,
+        })
+    }
+
+    /// A one-sided contact's law (no friction; N = −side λ): `None` for a two-sided slot.
+    pub fn law(&self) -> Option<super::ContactLaw> {
+        self.unilateral.map(|(side, e, _)| super::ContactLaw { friction: None, restitution: Some(e), no_slip: false, normal_sign: -side, tangent_sign: 0.0 })
+    }
+
     /// The reaction acts at the pin, n normal to the slot and t along it.
     pub fn reaction_frame(&self, f: &[Frame]) -> ReactionFrame {
         let u = f[self.line.body.0].rotate(self.line.dir);
