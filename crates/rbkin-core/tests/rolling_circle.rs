@@ -123,6 +123,16 @@ fn a_cylinder_on_a_cylinder_slips_where_the_friction_needed_reaches_mu_s_n() {
     assert!((c.min_mu_static.expect("N > 0") - mu).abs() < 1e-6, "{:?}", c.min_mu_static);
     assert!(c.slip_velocity.abs() < 1e-6, "slip {}", c.slip_velocity);
     assert_eq!(c.mu_static, Some(mu));
+    // Sliding on, it leaves the surface later (N falls to zero); kinetic friction only
+    // takes energy, and the ledger T + V − U_friction closes.
+    sim.stopped = false;
+    sim.stop_after = Some("C opens".into());
+    sim.advance(5.0).expect("slides and leaves");
+    assert!(sim.stopped, "{:?}", sim.events.iter().map(|e| &e.name).collect::<Vec<_>>());
+    let e = sim.energy();
+    let work = e.work.iter().find(|w| w.0 == "C").expect("friction's work").1;
+    assert!(work < 0.0, "friction's work {work}");
+    assert!(e.residual.abs() < 1e-9 * M * G * rho, "ledger residual {}", e.residual);
 }
 
 // 3. A disk rolling inside a fixed circular track (a cylinder in a half-pipe). Energy:
