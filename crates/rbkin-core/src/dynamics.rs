@@ -274,9 +274,10 @@ impl<'m> Kinetics<'m> {
                 // Power of a driver's reaction −Φqᵀλ on q̇ = λ Φt (since Φq q̇ = −Φt).
                 ConstraintKind::Driver(_) => constraint_power[ci] = lambda[o] * rows[o].phi_t,
                 kind if !self.separated[ci] => {
-                    if let (Regime::Sliding { sigma }, Some(law), Some(g)) = (self.regimes[ci], kind.contact_law(), kind.contact_geometry(&f)) {
-                        if let Some(fr) = law.friction {
-                            constraint_power[ci] = sigma * fr.mu_kinetic * law.normal(&lambda, o) * g.slip(&f);
+                    if let Regime::Sliding { sigma } = self.regimes[ci] {
+                        if let (Some(law), Some(g)) = (kind.contact_law(), kind.contact_geometry(&f)) {
+                            let mu = law.friction.map(|fr| fr.mu_kinetic).unwrap_or(0.0);
+                            constraint_power[ci] = sigma * mu * law.normal(&lambda, o) * g.slip(&f);
                         }
                     }
                 }
@@ -298,7 +299,8 @@ impl<'m> Kinetics<'m> {
             if self.separated[ci] {
                 continue;
             }
-            if let (Regime::Sliding { sigma }, Some(law), Some(geo)) = (self.regimes[ci], c.kind.contact_law(), c.kind.contact_geometry(f)) {
+            let Regime::Sliding { sigma } = self.regimes[ci] else { continue };
+            if let (Some(law), Some(geo)) = (c.kind.contact_law(), c.kind.contact_geometry(f)) {
                 let mu = law.friction.map(|fr| fr.mu_kinetic).unwrap_or(0.0);
                 // G: generalized direction of a unit force along t at the contact point, on
                 // the wheel, and its opposite on the surface's body.
