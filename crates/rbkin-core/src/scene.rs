@@ -25,12 +25,14 @@ use serde_json::Value;
 pub mod limits {
     /// Largest scene file, bytes.
     pub const FILE_BYTES: usize = 4 << 20;
-    /// Most moving bodies.
-    pub const BODIES: usize = 2000;
-    /// Most joints.
-    pub const JOINTS: usize = 8000;
+    /// Most moving bodies: a chain of this many loads, assembles and solves in about 0.3 s
+    /// (one core, release build); the dense solves grow with the cube of the size, so the
+    /// limit bounds the work of every load.
+    pub const BODIES: usize = 500;
+    /// Most joints (and most loads).
+    pub const JOINTS: usize = 2000;
     /// Most drivers.
-    pub const DRIVERS: usize = 2000;
+    pub const DRIVERS: usize = 500;
     /// Most named points (or lines, or shapes) per body.
     pub const PER_BODY: usize = 256;
     /// Most events.

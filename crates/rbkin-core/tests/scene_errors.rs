@@ -575,8 +575,8 @@ fn a_file_over_4_mib() {
 
 #[test]
 fn too_many_bodies() {
-    let bodies: Vec<Value> = (0..2001).map(|i| json!({ "name": format!("b{i}"), "position": [0, 0] })).collect();
-    check(&with(|v| v["bodies"] = Value::Array(bodies)), &[("$.bodies", "2001 entries; the limit is 2000")]);
+    let bodies: Vec<Value> = (0..501).map(|i| json!({ "name": format!("b{i}"), "position": [0, 0] })).collect();
+    check(&with(|v| v["bodies"] = Value::Array(bodies)), &[("$.bodies", "501 entries; the limit is 500")]);
 }
 
 #[test]
@@ -593,8 +593,8 @@ fn too_many_points_events_and_joints() {
     check(&with(|v| v["bodies"][1]["shapes"] = Value::Array(shapes)), &[("$.bodies[1]", "more than 256 points or shapes")]);
     let events: Vec<Value> = (0..65).map(|i| json!({ "name": format!("e{i}"), "quantity": { "type": "time" } })).collect();
     check(&with(|v| v["events"] = Value::Array(events)), &[("$.events", "65 entries; the limit is 64")]);
-    let joints: Vec<Value> = (0..8001).map(|_| json!({ "type": "pin", "a": "crank.A", "b": "ground.A" })).collect();
-    check(&with(|v| v["joints"] = Value::Array(joints)), &[("$.joints", "8001 entries; the limit is 8000")]);
+    let joints: Vec<Value> = (0..2001).map(|_| json!({ "type": "pin", "a": "crank.A", "b": "ground.A" })).collect();
+    check(&with(|v| v["joints"] = Value::Array(joints)), &[("$.joints", "2001 entries; the limit is 2000")]);
 }
 
 // ---------------------------------------------------------------- messages
