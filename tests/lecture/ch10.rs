@@ -355,7 +355,7 @@ fn ex10_6_impact_law_impulses_and_energy() {
     assert_small("the scene's e = 1/√2", e - std::f64::consts::FRAC_1_SQRT_2, 1e-16);
     let (w0, w1) = (omega_in(&hit.omega_before, "bar"), omega_in(&hit.omega_after, "bar"));
     assert_small("ω⁺ = −e ω⁻", w1 + e * w0, 1e-12);
-    let imp = |n: &str| hit.impulses.iter().find(|(k, _)| k == n).map(|x| x.1).unwrap_or([f64::NAN; 2]);
+    let imp = |n: &str| hit.impulses.get(n).copied().unwrap_or([f64::NAN; 2]);
     let (pa, pk) = (imp("A"), imp("impact"));
     let mp = mass_of(&s, "bar");
     // At the impact the bar points down: G = (0, −L/2), K = (0, −0.8).

@@ -548,9 +548,13 @@ fn simulate(path: &str, until: Option<f64>, dt: Option<f64>, every: Option<f64>,
     }
     out!("simulated {path} to t = {} s ({} samples), largest constraint violation {:.2e}", run.t, samples.len(), run.max_violation);
     for e in &run.events {
-        out!("event {:<24} t = {:.12} s  {}  (T+V {:.6} -> {:.6} J)", e.name, e.t, e.actions.join("; "), e.energy_before, e.energy_after);
-        for (name, p) in &e.impulses {
-            out!("    impulse {name:<12} ({:.6}, {:.6}) N s", p[0], p[1]);
+        let what: Vec<&str> = e.actions.iter().map(|a| a.description.as_str()).collect();
+        out!("event {:<24} t = {:.12} s  {}  (T+V {:.6} -> {:.6} J)", e.name, e.t, what.join("; "), e.energy_before, e.energy_after);
+        for a in e.actions.iter().filter(|a| !a.impulses.is_empty()) {
+            out!("  {} (T+V {:.6} -> {:.6} J)", a.kind, a.energy_before, a.energy_after);
+            for (name, p) in &a.impulses {
+                out!("    impulse {name:<12} ({:.6}, {:.6}) N s", p[0], p[1]);
+            }
         }
     }
     let en = &run.energy;

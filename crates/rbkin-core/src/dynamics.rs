@@ -109,8 +109,12 @@ pub struct Kinetics<'m> {
     pub mass: Vec<[f64; 3]>,
     /// Regime per constraint (used by rolling contacts with friction).
     pub regimes: Vec<Regime>,
-    /// One-sided contacts that are open (all their rows off).
+    /// One-sided contacts that are open (all their rows off), and joints that do not hold
+    /// (`active` false).
     pub separated: Vec<bool>,
+    /// Constraints that hold: false for a joint an event has not added yet or has removed
+    /// (all its rows off, and `separated`, so that every contact law passes it by).
+    pub active: Vec<bool>,
     /// Index of each constraint's first row ([`row_offsets`], computed once).
     pub offsets: Vec<usize>,
     /// The model has redundant rows ([`Model::redundant_rows`]): every solve drops them
@@ -156,7 +160,8 @@ impl<'m> Kinetics<'m> {
             kin: Kinematics::new(model, SolveOptions::default()),
             mass,
             regimes: vec![Regime::Rolling; model.constraints.len()],
-            separated: model.constraints.iter().map(|c| c.kind.starts_open()).collect(),
+            separated: (0..model.constraints.len()).map(|ci| model.constraints[ci].kind.starts_open() || model.starts_dormant(ci)).collect(),
+            active: (0..model.constraints.len()).map(|ci| !model.starts_dormant(ci)).collect(),
             offsets: row_offsets(model),
             redundant: !model.redundant_rows.is_empty(),
             fast: Fast {
@@ -183,7 +188,25 @@ impl<'m> Kinetics<'m> {
         self.regimes[ci] = regime;
         self.fast.valid = false;
         let row = self.offsets[ci] + 1;
-        self.kin.set_row_off(row, self.separated[ci] || matches!(regime, Regime::Sliding { .. }), q, t)
+        self.kin.set_row_off(row, !self.active[ci] || self.separated[ci] || matches!(regime, Regime::Sliding { .. }), q, t)
+    }
+
+    /// Switches joint `ci` on (placed where the bodies are at pose `q`,
+    /// [`Kinematics::place`]; a one-sided contact closed, a frictional one rolling) or off.
+    /// The velocities are the caller's to make fit.
+    pub fn set_active(&mut self, ci: usize, on: bool, q: &[f64], t: f64) -> Result<(), SolveError> {
+        self.fast.valid = false;
+        self.active[ci] = on;
+        self.regimes[ci] = Regime::Rolling;
+        self.separated[ci] = !on;
+        if on {
+            return self.kin.place(ci, q, t, &[]);
+        }
+        let o = self.offsets[ci];
+        for r in o..o + self.model.constraints[ci].kind.rows() {
+            self.kin.set_row_off(r, true, q, t)?;
+        }
+        Ok(())
     }
 
     /// Opens (true) or closes a one-sided contact; closing re-zeroes its rows at pose `q`.
@@ -194,7 +217,7 @@ impl<'m> Kinetics<'m> {
         let rows = self.model.constraints[ci].kind.rows();
         for r in o..o + rows {
             let sliding_row = r == o + 1 && matches!(self.regimes[ci], Regime::Sliding { .. });
-            self.kin.set_row_off(r, open || sliding_row, q, t)?;
+            self.kin.set_row_off(r, !self.active[ci] || open || sliding_row, q, t)?;
         }
         Ok(())
     }

@@ -136,6 +136,27 @@ pub enum Action {
         /// Friction during the impulse.
         friction: crate::impact::ImpactFriction,
     },
+    /// Switch constraint `joint` (an index into the simulated model's constraints) on,
+    /// placed at the pose of the instant, with a plastic closure.
+    AddJoint {
+        /// Constraint index.
+        joint: usize,
+    },
+    /// Switch constraint `joint` off.
+    RemoveJoint {
+        /// Constraint index.
+        joint: usize,
+    },
+    /// New velocity of a body's frame origin and/or angular velocity (SI), then projected
+    /// onto the joints in the mass metric.
+    SetVelocity {
+        /// Body.
+        body: BodyId,
+        /// m/s.
+        velocity: Option<Vec2>,
+        /// rad/s.
+        omega: Option<f64>,
+    },
 }
 
 /// True when g going from `a` to `b` is a crossing in direction `dir` (see the module

@@ -265,6 +265,10 @@ impl Problem<'_> {
     /// and inconsistent.
     fn impulses(&self, red: &Reduced, fixed: &[f64], guess: &[Guess]) -> Option<Vec<f64>> {
         let n = 2 * self.contacts.len();
+        if n == 0 {
+            // No contact (the plastic closure of joints alone): nothing to solve.
+            return Some(Vec::new());
+        }
         let mut a = DMatrix::zeros(n, n);
         let mut b = DVector::zeros(n);
         for (i, g) in guess.iter().enumerate() {

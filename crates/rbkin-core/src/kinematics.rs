@@ -45,6 +45,9 @@ pub struct Kinematics<'m> {
     off: Vec<bool>,
     /// Per-row shift of Φ (a contact that starts rolling again at a new phase).
     shift: Vec<f64>,
+    /// Constraints placed anew at a later pose ([`Kinematics::place`]), in place of the
+    /// model's, by constraint index.
+    placed: Vec<Option<crate::constraint::ConstraintKind>>,
 }
 
 impl<'m> Kinematics<'m> {
@@ -58,12 +61,13 @@ impl<'m> Kinematics<'m> {
             sparse: None,
             off: {
                 let mut off = Vec::with_capacity(model.n_rows());
-                for c in &model.constraints {
-                    off.extend(std::iter::repeat_n(c.kind.starts_open(), c.kind.rows()));
+                for (ci, c) in model.constraints.iter().enumerate() {
+                    off.extend(std::iter::repeat_n(c.kind.starts_open() || model.starts_dormant(ci), c.kind.rows()));
                 }
                 off
             },
             shift: vec![0.0; model.n_rows()],
+            placed: Vec::new(),
         }
     }
 
@@ -79,8 +83,9 @@ impl<'m> Kinematics<'m> {
             self.frames.push(Frame::of(BodyId(k), q, qd, &[]));
         }
         self.rows.clear();
-        for c in &self.model.constraints {
-            if c.kind.eval(&self.frames, t, &mut self.rows).is_err() {
+        for (ci, c) in self.model.constraints.iter().enumerate() {
+            let kind = self.placed.get(ci).and_then(|p| p.as_ref()).unwrap_or(&c.kind);
+            if kind.eval(&self.frames, t, &mut self.rows).is_err() {
                 return Err(SolveError::Degenerate { t, constraint: c.name.clone() });
             }
         }
@@ -103,6 +108,25 @@ impl<'m> Kinematics<'m> {
             self.shift[row] = phi;
         }
         self.off[row] = off;
+        Ok(())
+    }
+
+    /// Places constraint `ci` where the bodies are at pose `q` and switches its rows on
+    /// (except those in `keep_off`, by index within the constraint), re-zeroed there: a pin's
+    /// or weld's points are re-taken ([`crate::constraint::ConstraintKind::placed`]), every
+    /// other kind's rows are shifted to hold at `q`.
+    pub fn place(&mut self, ci: usize, q: &[f64], t: f64, keep_off: &[usize]) -> Result<(), SolveError> {
+        let model = self.model;
+        let frames: Vec<Frame> = (0..model.bodies.len()).map(|k| Frame::of(BodyId(k), q, &[], &[])).collect();
+        if self.placed.len() < model.constraints.len() {
+            self.placed.resize(model.constraints.len(), None);
+        }
+        self.placed[ci] = model.constraints[ci].kind.placed(&frames);
+        let o: usize = model.constraints[..ci].iter().map(|c| c.kind.rows()).sum();
+        for r in 0..model.constraints[ci].kind.rows() {
+            self.off[o + r] = true;
+            self.set_row_off(o + r, keep_off.contains(&r), q, t)?;
+        }
         Ok(())
     }
 

@@ -246,6 +246,7 @@ impl Model {
         let mut m = self.clone();
         m.loads.push(Load { name: "drag spring".into(), kind: LoadKind::Spring { a: anchor, b: p, k, l0: 0.0 } });
         m.loads.push(Load { name: "drag damper".into(), kind: LoadKind::Damper { a: anchor, b: p, c } });
+        m.simulated = self.simulated.as_ref().map(|s| Box::new(s.with_pull(p, target)));
         m
     }
 }

@@ -144,12 +144,32 @@ pub struct Model {
     /// solves without them and takes minimum-norm multipliers ([`crate::dynamics`]). Set by
     /// the loader; empty for a scene without redundant joints.
     pub redundant_rows: Vec<usize>,
+    /// How many of the last `constraints` are joints that events switch on (`add_joint`):
+    /// they hold nothing until then. Non-zero only in [`Model::simulated`]'s model.
+    pub added: usize,
+    /// The model a simulation runs where events add joints: these constraints followed by
+    /// the joints the events declare (the last [`Model::added`]), with the same bodies,
+    /// loads and events; `None` where no event declares a joint. Every analysis of an
+    /// instant (structure, reports, centres, drawing) reads this model, so a joint an event
+    /// declares is not part of it.
+    pub simulated: Option<Box<Model>>,
 }
 
 impl Model {
     /// Number of coordinates, 3 per moving body.
     pub fn n_coords(&self) -> usize {
         3 * (self.bodies.len() - 1)
+    }
+
+    /// The model a simulation of this one runs: [`Model::simulated`] where events add
+    /// joints, else this one.
+    pub fn for_simulation(&self) -> &Model {
+        self.simulated.as_deref().unwrap_or(self)
+    }
+
+    /// True for constraint `ci` when it starts switched off: a joint that an event adds.
+    pub fn starts_dormant(&self, ci: usize) -> bool {
+        ci + self.added >= self.constraints.len()
     }
 
     /// Number of constraint equations, drivers included.

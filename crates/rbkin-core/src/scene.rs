@@ -138,6 +138,10 @@ pub fn from_spec(spec: SceneSpec) -> Result<Scene, SceneError> {
     if structure.redundant > 0 {
         model.redundant_rows = crate::kinematics::dependent_rows(&model, &model.q0).unwrap_or_default();
     }
+    if let Some(sim) = model.simulated.as_deref_mut() {
+        sim.q0.clone_from(&model.q0);
+        sim.redundant_rows.clone_from(&model.redundant_rows);
+    }
     if structure.overdriven > 0 {
         return Err(SceneError::one(
             "$.drivers",
@@ -387,6 +391,8 @@ struct Builder {
     constraints: Vec<Constraint>,
     events: Vec<Event>,
     loads: Vec<Load>,
+    /// Joints declared by `add_joint` actions (the last of `constraints`).
+    added: usize,
 }
 
 impl Builder {
@@ -402,6 +408,7 @@ impl Builder {
             constraints: Vec::new(),
             events: Vec::new(),
             loads: Vec::new(),
+            added: 0,
         }
     }
 
@@ -682,9 +689,11 @@ impl Builder {
         for (i, l) in spec.loads.iter().enumerate() {
             self.load(&format!("$.loads[{i}]"), i, l);
         }
+        let before = self.constraints.len();
         for (i, e) in spec.events.iter().enumerate() {
             self.event(&format!("$.events[{i}]"), e);
         }
+        self.added = self.constraints.len() - before;
         if let Some(sim) = &spec.simulation {
             if let Some(u) = sim.until {
                 self.pos_num("$.simulation.until", u, 1.0, "end time");
@@ -1167,6 +1176,46 @@ impl Builder {
                         });
                     }
                 }
+                ActionSpec::AddJoint { joint: JointRefSpec::Name(name) } => {
+                    if let Some(k) = self.joint_named(&format!("{ap}.joint"), name) {
+                        actions.push(Action::AddJoint { joint: k });
+                    }
+                }
+                ActionSpec::AddJoint { joint: JointRefSpec::Joint(j) } => {
+                    let jp = format!("{ap}.joint");
+                    let k = self.constraints.len();
+                    let problems = self.problems.len();
+                    self.joint(&jp, k, j);
+                    if self.constraints.len() > k {
+                        let name = self.constraints[k].name.clone();
+                        if self.constraints[..k].iter().any(|c| c.name == name) {
+                            self.constraints.truncate(k);
+                            self.err(
+                                format!("{jp}.name"),
+                                format!("a joint named `{name}` exists already; to switch it on again write its name: \"joint\": \"{name}\""),
+                            );
+                        } else if self.problems.len() == problems {
+                            actions.push(Action::AddJoint { joint: k });
+                        }
+                    }
+                }
+                ActionSpec::RemoveJoint { joint: name } => {
+                    if let Some(k) = self.joint_named(&format!("{ap}.joint"), name) {
+                        actions.push(Action::RemoveJoint { joint: k });
+                    }
+                }
+                ActionSpec::SetVelocity { body: b, velocity, omega } => {
+                    let id = self.moving_body(&format!("{ap}.body"), b);
+                    let v = velocity.map(|v| self.coord(&format!("{ap}.velocity"), v));
+                    let w = omega.map(|w| self.num(&format!("{ap}.omega"), w, self.ang));
+                    if velocity.is_none() && omega.is_none() {
+                        self.err(&ap, "`set_velocity` needs `velocity`, `omega` or both");
+                        continue;
+                    }
+                    if let Some(id) = id {
+                        actions.push(Action::SetVelocity { body: id, velocity: v, omega: w });
+                    }
+                }
             }
         }
         let occurrence = e.occurrence.unwrap_or(1);
@@ -1180,6 +1229,18 @@ impl Builder {
         if let Some(quantity) = quantity {
             self.events.push(Event { name: e.name.clone(), quantity, equals, direction: e.direction, occurrence: occurrence.max(1), after, actions });
         }
+    }
+
+    /// The index of the joint (not a driver) named `name`: one of `joints`, or one an
+    /// earlier `add_joint` declared.
+    fn joint_named(&mut self, path: &str, name: &str) -> Option<usize> {
+        let found = self.constraints.iter().position(|c| c.name == name && !c.kind.is_driver());
+        if found.is_none() {
+            let known: Vec<&str> = self.constraints.iter().filter(|c| !c.kind.is_driver()).map(|c| c.name.as_str()).collect();
+            let known = if known.is_empty() { "the scene has none".to_string() } else { format!("joints: {}", known.join(", ")) };
+            self.err(path, format!("unknown joint `{name}` ({known}; a joint an event adds is declared in full in an earlier `add_joint`)"));
+        }
+        found
     }
 
     fn restitution(&mut self, path: &str, e: f64) -> f64 {
@@ -1310,9 +1371,14 @@ impl Builder {
         self.loads.push(Load { name, kind });
     }
 
-    fn finish(self, spec: &SceneSpec) -> Model {
+    /// The model of the scene; where events declare joints, they are left out of it and
+    /// kept in its [`Model::simulated`].
+    fn finish(mut self, spec: &SceneSpec) -> Model {
         let g = spec.gravity.map(|g| Vec2::new(g[0], g[1]) * self.len).unwrap_or(Vec2::new(0.0, -9.81));
-        Model {
+        let all = self.constraints.clone();
+        self.constraints.truncate(all.len() - self.added);
+        let added = self.added;
+        let mut model = Model {
             title: spec.title.clone(),
             bodies: self.bodies,
             constraints: self.constraints,
@@ -1325,6 +1391,15 @@ impl Builder {
             loads: self.loads,
             sim_dt: spec.simulation.as_ref().and_then(|s| s.dt).unwrap_or(1.0 / 240.0),
             redundant_rows: Vec::new(),
+            added: 0,
+            simulated: None,
+        };
+        if added > 0 {
+            let mut sim = model.clone();
+            sim.constraints = all;
+            sim.added = added;
+            model.simulated = Some(Box::new(sim));
         }
+        model
     }
 }

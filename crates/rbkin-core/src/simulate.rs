@@ -35,8 +35,10 @@ use crate::math::Vec2;
 use crate::midpoint::{Midpoint, MidpointCounts, MidpointOptions};
 use crate::model::{BodyId, Frame, Model};
 use crate::spec::Crossing;
+use indexmap::IndexMap;
 use schemars::JsonSchema;
 use serde::Serialize;
+use std::collections::BTreeMap;
 
 /// How the motion is integrated.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -81,8 +83,9 @@ pub struct EventRecord {
     pub name: String,
     /// Time, s.
     pub t: f64,
-    /// What was done.
-    pub actions: Vec<String>,
+    /// What was done, action by action in the order they ran (a scene event's `actions`;
+    /// one for an automatic event).
+    pub actions: Vec<ActionRecord>,
     /// Total mechanical energy T + V before and after, J.
     pub energy_before: f64,
     /// After.
@@ -91,16 +94,44 @@ pub struct EventRecord {
     pub omega_before: Vec<(String, f64)>,
     /// After.
     pub omega_after: Vec<(String, f64)>,
-    /// For impacts: the impulse each joint applies to its first body, N·s (world), and the
-    /// impact impulse itself as `"impact"`.
-    pub impulses: Vec<(String, [f64; 2])>,
-    /// For impacts: the momentum account, else `null`.
+    /// The impulse each joint applied to its first body over the whole event, N·s (world),
+    /// by joint name (the sum over its actions), and an impact action's strike as
+    /// `"impact"`; only joints that took an impulse (impacts, added joints, set
+    /// velocities) are listed.
+    #[schemars(with = "BTreeMap<String, [f64; 2]>")]
+    pub impulses: IndexMap<String, [f64; 2]>,
+    /// For impacts: the momentum account (of the event's last impact), else `null`.
     pub impact: Option<ImpactRecord>,
     /// How the event's function crossed zero: `rising` or `falling` (for a contact's
     /// automatic event, the function of its regime: the friction margin or the normal force
     /// falling through zero, the gap closing), or `null` where none was located.
     #[schemars(extend("enum" = ["rising", "falling", null]))]
     pub direction: Option<&'static str>,
+}
+
+/// One action of an event and what it changed.
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct ActionRecord {
+    /// The action: `stop`, `set_mass`, `impact`, `add_joint`, `remove_joint`,
+    /// `set_velocity` (a scene event's), or for an automatic event of a contact `impact`
+    /// (it bounces or closes), `touch` (it is reached already separating), `open`, `regime`
+    /// (slide ↔ roll).
+    #[schemars(extend("enum" = ["stop", "set_mass", "impact", "add_joint", "remove_joint", "set_velocity", "touch", "open", "regime"]))]
+    pub kind: &'static str,
+    /// The joint it adds or removes, or the contact of an automatic event, else `null`.
+    pub joint: Option<String>,
+    /// The body whose mass or velocity it sets, or that strikes, else `null`.
+    pub body: Option<String>,
+    /// What was done, in words.
+    pub description: String,
+    /// The impulse each joint applied to its first body in this action, N·s (world), by
+    /// joint name, and an impact's strike as `"impact"` (empty for actions without one).
+    #[schemars(with = "BTreeMap<String, [f64; 2]>")]
+    pub impulses: IndexMap<String, [f64; 2]>,
+    /// Total mechanical energy T + V before this action, J.
+    pub energy_before: f64,
+    /// After it.
+    pub energy_after: f64,
 }
 
 /// The momentum account of an impact (positions do not change during it).
@@ -369,6 +400,7 @@ type Y = Vec<f64>;
 impl<'m> Simulator<'m> {
     /// Starts from the scene's assembled pose and its initial velocities made consistent.
     pub fn new(model: &'m Model, opts: SimOptions) -> Result<Self, SolveError> {
+        let model = model.for_simulation();
         let mut kin = Kinetics::new(model);
         let mut q = model.q0.clone();
         kin.kinematics().assemble(&mut q, 0.0)?;
@@ -719,6 +751,11 @@ impl<'m> Simulator<'m> {
         let sol = if need_forces { Some(self.kin.solve(&self.q, &self.qd, self.t)?) } else { None };
         let offsets = self.kin.offsets.clone();
         for (ci, c) in model.constraints.iter().enumerate() {
+            if !self.kin.active[ci] {
+                // A joint that does not hold (not added yet, or removed) has no events.
+                g.extend([1.0, 1.0]);
+                continue;
+            }
             let open = self.kin.separated[ci];
             let friction = match (&c.kind, &sol) {
                 (ConstraintKind::RollingLine(r), Some(sol)) if r.friction.is_some() && !open => {
@@ -996,22 +1033,34 @@ impl<'m> Simulator<'m> {
             energy_after: e_before,
             omega_before: w_before,
             omega_after: Vec::new(),
-            impulses: Vec::new(),
+            impulses: IndexMap::new(),
             impact: None,
             direction: None,
+        };
+        // One action's record: its energy change is from `e0` to now.
+        let act = |s: &Self, kind: &'static str, joint: Option<String>, body: Option<String>, description: String, impulses: Impulses, e0: f64| ActionRecord {
+            kind,
+            joint,
+            body,
+            description,
+            impulses: impulses.into_iter().collect(),
+            energy_before: e0,
+            energy_after: s.mechanical_energy(),
         };
         if k < model.events.len() {
             let ev = &model.events[k];
             record.name = ev.name.clone();
             for a in &ev.actions {
-                match a {
+                let e0 = self.mechanical_energy();
+                let done = match a {
                     Action::Stop => {
                         self.stopped = true;
-                        record.actions.push("stop".into());
+                        act(self, "stop", None, None, "stop".into(), Vec::new(), e0)
                     }
                     Action::SetMass { body, mass, inertia } => {
                         self.kin.mass[body.0 - 1] = [*mass, *mass, *inertia];
-                        record.actions.push(format!("mass of {} set to {mass} kg", model.body(*body).name));
+                        let name = model.body(*body).name.clone();
+                        act(self, "set_mass", None, Some(name.clone()), format!("mass of {name} set to {mass} kg"), Vec::new(), e0)
                     }
                     Action::Impact { point, normal, restitution, surface, friction } => {
                         let at = Strike {
@@ -1031,16 +1080,68 @@ impl<'m> Simulator<'m> {
                             .find(|p| p.local == point.local)
                             .map(|p| format!("{}.{}", model.body(point.body).name, p.name));
                         let (imp, acc) = self.impact_accounted(at, name)?;
-                        record.impulses = imp;
                         record.impact = Some(acc);
-                        record.actions.push(format!("impact of {} with e = {restitution}", model.body(point.body).name));
+                        let body = model.body(point.body).name.clone();
+                        act(self, "impact", None, Some(body.clone()), format!("impact of {body} with e = {restitution}"), imp, e0)
                     }
-                }
+                    Action::AddJoint { joint } => {
+                        let name = model.constraints[*joint].name.clone();
+                        let q = self.q.clone();
+                        let (imp, text) = if self.kin.active[*joint] {
+                            (Vec::new(), format!("joint {name} holds already"))
+                        } else {
+                            self.kin.set_active(*joint, true, &q, self.t)?;
+                            let (imp, contacts) = self.closure()?;
+                            let opened: Vec<String> = contacts.iter().filter(|c| c.state == "open").map(|c| c.contact.clone()).collect();
+                            let text = if opened.is_empty() {
+                                format!("joint {name} added where the bodies are, closing plastically")
+                            } else {
+                                format!("joint {name} added where the bodies are, closing plastically; {} open", opened.join(", "))
+                            };
+                            (imp, text)
+                        };
+                        act(self, "add_joint", Some(name), None, text, imp, e0)
+                    }
+                    Action::RemoveJoint { joint } => {
+                        let name = model.constraints[*joint].name.clone();
+                        let text = if self.kin.active[*joint] {
+                            let q = self.q.clone();
+                            self.kin.set_active(*joint, false, &q, self.t)?;
+                            format!("joint {name} removed")
+                        } else {
+                            format!("joint {name} holds nothing already")
+                        };
+                        act(self, "remove_joint", Some(name), None, text, Vec::new(), e0)
+                    }
+                    Action::SetVelocity { body, velocity, omega } => {
+                        let c = 3 * (body.0 - 1);
+                        let before = [self.qd[c], self.qd[c + 1], self.qd[c + 2]];
+                        if let Some(v) = velocity {
+                            self.qd[c] = v.x;
+                            self.qd[c + 1] = v.y;
+                        }
+                        if let Some(w) = omega {
+                            self.qd[c + 2] = *w;
+                        }
+                        let set = [self.qd[c], self.qd[c + 1], self.qd[c + 2]];
+                        let (imp, _) = self.closure()?;
+                        let after = [self.qd[c], self.qd[c + 1], self.qd[c + 2]];
+                        let name = model.body(*body).name.clone();
+                        let show = |x: [f64; 3]| format!("v = ({:.6}, {:.6}) m/s, ω = {:.6} rad/s", x[0], x[1], x[2]);
+                        let mut text = format!("velocity of {name} set from {} to {}", show(before), show(set));
+                        if (0..3).any(|d| (after[d] - set[d]).abs() > 1e-12 * (1.0 + set[d].abs())) {
+                            text.push_str(&format!("; the joints make it {}", show(after)));
+                        }
+                        act(self, "set_velocity", None, Some(name), text, imp, e0)
+                    }
+                };
+                record.actions.push(done);
             }
         } else if (k - model.events.len()) % 2 == 1 {
             let ci = (k - model.events.len()) / 2;
             let name = model.constraints[ci].name.clone();
             let q = self.q.clone();
+            let e0 = self.mechanical_energy();
             if self.kin.separated[ci] {
                 // The gap closes: an impact of the contact point, with the other closed
                 // contacts taking part; the contact holds after it if the rebound is
@@ -1057,43 +1158,46 @@ impl<'m> Simulator<'m> {
                         // Already separating (an impact at another point at this instant
                         // took this one's approach away).
                         record.name = format!("{name} touches");
-                        record.actions.push(format!("no impact: the contact separates at {:.6} m/s", -v_in));
+                        let text = format!("no impact: the contact separates at {:.6} m/s", -v_in);
+                        record.actions.push(act(self, "touch", Some(name.clone()), None, text, Vec::new(), e0));
                     } else if e * v_in > 0.5e-6 * g {
                         let (imp, acc) = self.impact_accounted(strike, None)?;
-                        record.impulses = imp;
                         record.impact = Some(acc);
                         record.name = format!("{name} bounces");
                         self.h_cap = Some(0.5 * e * v_in / g);
-                        record.actions.push(format!("impact with e = {e}; rebound {:.6} m/s", e * v_in));
+                        let text = format!("impact with e = {e}; rebound {:.6} m/s", e * v_in);
+                        record.actions.push(act(self, "impact", Some(name.clone()), None, text, imp, e0));
                     } else {
                         // Plastic: the contact holds from now on, sticking or sliding as the
                         // impulse left it.
                         strike.e = 0.0;
                         let (imp, acc) = self.impact_accounted(strike, None)?;
                         let state = acc.contacts.first().map(|c| (c.state, c.tangential_impulse, c.slip_after));
-                        record.impulses = imp;
                         record.impact = Some(acc);
                         record.name = format!("{name} closes");
-                        record.actions.push(format!("plastic impact (e·v = {:.3e} m/s); the contact holds", e * v_in));
                         if let Some((st, fr, slip)) = state.filter(|s| s.0 != "open") {
                             self.kin.set_separated(ci, false, &q, self.t)?;
                             self.set_contact_regime(ci, st == "slide", fr, slip, &q)?;
                         }
                         let (qq, qd) = (self.q.clone(), self.qd.clone());
                         self.kin.solve_settled(&qq, &qd, self.t)?;
+                        let text = format!("plastic impact (e·v = {:.3e} m/s); the contact holds", e * v_in);
+                        record.actions.push(act(self, "impact", Some(name.clone()), None, text, imp, e0));
                     }
                 }
             } else if self.closed_by_impact.iter().any(|&(c, t)| c == ci && t == self.t) {
                 record.name = format!("{name} closes");
-                record.actions.push("closed by the impact at this instant".into());
+                record.actions.push(act(self, "touch", Some(name.clone()), None, "closed by the impact at this instant".into(), Vec::new(), e0));
             } else {
                 self.kin.set_separated(ci, true, &q, self.t)?;
                 record.name = format!("{name} opens");
-                record.actions.push("the normal force reached zero: the contact opens".into());
+                let text = "the normal force reached zero: the contact opens".to_string();
+                record.actions.push(act(self, "open", Some(name.clone()), None, text, Vec::new(), e0));
             }
         } else {
             let ci = (k - model.events.len()) / 2;
             let c = &model.constraints[ci];
+            let e0 = self.mechanical_energy();
             match self.kin.regimes[ci] {
                 Regime::Rolling => {
                     record.name = format!("{} slides", c.name);
@@ -1122,7 +1226,15 @@ impl<'m> Simulator<'m> {
                     }
                 }
             }
-            record.actions.push(format!("{:?}", self.kin.regimes[ci]));
+            let text = format!("{:?}", self.kin.regimes[ci]);
+            record.actions.push(act(self, "regime", Some(c.name.clone()), None, text, Vec::new(), e0));
+        }
+        for a in &record.actions {
+            for (joint, p) in &a.impulses {
+                let sum = record.impulses.entry(joint.clone()).or_insert([0.0; 2]);
+                sum[0] += p[0];
+                sum[1] += p[1];
+            }
         }
         let e_after = self.mechanical_energy();
         record.energy_after = e_after;
@@ -1199,21 +1311,26 @@ impl<'m> Simulator<'m> {
     /// friction impulse; the scene event's striking point as `"impact"`), the sum over
     /// the moving bodies of all impulses, [J_x, J_y, angular impulse about `about`], each
     /// contact's account and the restitution law applied.
+    ///
+    /// Without a strike (`None`) it is the plastic closure of the joints that hold on the
+    /// velocities as they are (a joint just added, velocities just set): the impulsive
+    /// projection in the mass metric, in which the closed one-sided contacts only push.
     #[allow(clippy::type_complexity)]
-    fn impact(&mut self, strike: Strike, about: Vec2) -> Result<(Impulses, [f64; 3], Vec<ContactImpulse>, &'static str), SolveError> {
+    fn impact(&mut self, strike: Option<Strike>, about: Vec2) -> Result<(Impulses, [f64; 3], Vec<ContactImpulse>, &'static str), SolveError> {
         let model = self.model();
         let (q, qd, t) = (self.q.clone(), self.qd.clone(), self.t);
         let rows = self.kin.kinematics().eval(&q, &qd, t)?.to_vec();
         let f: Vec<Frame> = self.kin.frames(&q, &qd);
         let mut on: Vec<bool> = (0..rows.len()).map(|r| !self.kin.kinematics().is_row_off(r)).collect();
-        let mut strikes = vec![strike];
+        let mut strikes: Vec<Strike> = strike.into_iter().collect();
+        let first = strikes.len();
         // Open contacts touching now (gap within rounding of zero) take part too: impacts
         // at several points at once are one impact.
         let (lo, hi) = model.extent(&f);
         let touch = 1e-9 * (1.0 + (hi - lo).norm());
         let mut touching = Vec::new();
         for ci in 0..model.constraints.len() {
-            if strike.contact == Some(ci) {
+            if strike.is_some_and(|s| s.contact == Some(ci)) || !self.kin.active[ci] {
                 continue;
             }
             let open = self.kin.separated[ci];
@@ -1252,9 +1369,9 @@ impl<'m> Simulator<'m> {
                 normal_velocity_after: vn,
                 slip_after: slip,
             });
-            if i > 0 {
+            if i >= first {
                 let ci = s.contact.expect("the other contacts come from constraints");
-                let was_open = touching[i - 1];
+                let was_open = touching[i - first];
                 // A touching contact closes if the impact left it at rest (no rebound).
                 let rests = vn.abs() <= 1e-9 * (1.0 + rel(c, c.n).abs() + qd.iter().fold(0.0f64, |a, x| a.max(x.abs())));
                 if out.states[i] == ContactState::Open || (was_open && !rests) {
@@ -1274,6 +1391,9 @@ impl<'m> Simulator<'m> {
         // contact's is P n + F u on its striking side.
         let mut out_imp = Vec::new();
         for (ci, c) in model.constraints.iter().enumerate() {
+            if !self.kin.active[ci] {
+                continue;
+            }
             let p = match strikes.iter().position(|s| s.contact == Some(ci)) {
                 Some(i) => contacts[i].n * out.normal[i] + contacts[i].u * out.tangential[i],
                 None => {
@@ -1284,7 +1404,7 @@ impl<'m> Simulator<'m> {
             };
             out_imp.push((c.name.clone(), [p.x, p.y]));
         }
-        if strike.contact.is_none() {
+        if strike.is_some_and(|s| s.contact.is_none()) {
             let p = contacts[0].n * out.normal[0] + contacts[0].u * out.tangential[0];
             out_imp.push(("impact".into(), [p.x, p.y]));
         }
@@ -1297,6 +1417,13 @@ impl<'m> Simulator<'m> {
             ext[2] += out.generalized[c + 2] + crate::math::cross(f[id.0].r - about, j);
         }
         Ok((out_imp, ext, accounts, out.restitution))
+    }
+
+    /// The plastic closure of the joints that hold ([`Simulator::impact`] without a
+    /// strike): each joint's impulse on its first body and each closed contact's account.
+    fn closure(&mut self) -> Result<(Impulses, Vec<ContactImpulse>), SolveError> {
+        let (impulses, _, contacts, _) = self.impact(None, Vec2::zeros())?;
+        Ok((impulses, contacts))
     }
 
     /// An impact ([`Simulator::impact`]) of `strike` with its momentum account.
@@ -1321,7 +1448,7 @@ impl<'m> Simulator<'m> {
         };
         let vn0 = normal_velocity(&f);
         let (p0, h0, t0) = momenta(self);
-        let (impulses, ext, contacts, law) = self.impact(strike, about)?;
+        let (impulses, ext, contacts, law) = self.impact(Some(strike), about)?;
         let f1 = self.kin.frames(&self.q, &self.qd);
         let (p1, h1, t1) = momenta(self);
         let record = ImpactRecord {

@@ -646,8 +646,63 @@ pub enum ActionSpec {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         friction: Option<ImpactFrictionSpec>,
     },
+    /// Switch a joint on, placed where the bodies are at this instant: a pin joins `a` to
+    /// the material point of `b`'s body that is where `a` is now, a weld also keeps the
+    /// bodies' angle of now, and every other kind re-zeroes its equations at this pose (a
+    /// slider's line through the point as it is, a rolling contact's phase). The joint
+    /// closes plastically: the velocities jump by the impulse the new joint (with every
+    /// joint that holds, and every closed one-sided contact, which may open) needs to stop
+    /// its relative motion (an impact on the joint's rows, in the mass metric), and its
+    /// impulse is recorded. `joint` is a full joint (declared here; it takes no part in
+    /// anything before this event) or the name of a joint of `joints` or of an earlier
+    /// `add_joint` that a `remove_joint` switched off.
+    AddJoint {
+        /// The joint: `{"type": "pin", …}` as in `joints`, or a joint's name.
+        joint: JointRefSpec,
+    },
+    /// Switch a joint off (no impulse): from now on it holds nothing until an `add_joint`
+    /// names it again.
+    RemoveJoint {
+        /// Joint name.
+        joint: String,
+    },
+    /// Set a body's velocity: the velocity of its frame origin (its mass centre where it has
+    /// a mass) and/or its angular velocity; what is not given keeps its value. The new
+    /// velocities are then made to fit the joints as an ideal impulse of the joints would
+    /// (the projection in the metric of the masses, as the initial velocities are), and
+    /// the joints' impulses are recorded.
+    SetVelocity {
+        /// Body name.
+        body: String,
+        /// Velocity of the frame origin (length unit / s).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        velocity: Option<[f64; 2]>,
+        /// Angular velocity (angle unit / s).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        omega: Option<f64>,
+    },
 }
 
+}
+
+/// The joint of an `add_joint` action: a joint written in full, or a joint's name.
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+#[serde(untagged)]
+pub enum JointRefSpec {
+    /// The name of a joint of `joints` (or of an earlier `add_joint`).
+    Name(String),
+    /// A joint declared here, as in `joints`.
+    Joint(Box<JointSpec>),
+}
+
+/// Read by hand (see [`PointSpec`]): a string is a name, anything else must be a joint.
+impl<'de> Deserialize<'de> for JointRefSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        match serde_json::Value::deserialize(d)? {
+            serde_json::Value::String(s) => Ok(JointRefSpec::Name(s)),
+            v => crate::tagged::read::<JointSpec, D::Error>(&v).map(|j| JointRefSpec::Joint(Box::new(j))),
+        }
+    }
 }
 
 /// Friction at an impact.

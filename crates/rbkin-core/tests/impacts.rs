@@ -124,7 +124,7 @@ fn a_pinned_bar_struck_at_its_centre_of_percussion_loads_no_pin() {
             "events": [ { "name": "hit", "quantity": { "type": "time" }, "equals": 1e-9,
                 "actions": [ { "type": "impact", "point": "bar.S", "normal": [0, -1], "restitution": e }, { "type": "stop" } ] } ] }));
         close(qd[2], -e * w, 1e-6, "ω after");
-        let pin = rec.impulses.iter().find(|(n, _)| n == "O").expect("the pin's impulse").1;
+        let pin = *rec.impulses.get("O").expect("the pin's impulse");
         assert!(pin[0].abs() <= 1e-6 * (1.0 + pin_expected), "pin impulse along the bar {pin:?}");
         // Across the bar, m Δv_G = pin + stop: |pin| = |m (L/2) Δω − I_O Δω / b|.
         close(pin[1].abs(), pin_expected, 1e-6, "pin impulse across the bar");

@@ -344,8 +344,7 @@ fn an_impact_account_balances_momentum_and_reverses_the_normal_velocity() {
             // about the pivot the pin's impulse has no moment: the strike's alone changes H_O
             let o = v2(&a["about"]);
             let x = v2(&a["position"]);
-            let imp = ev["impulses"].as_array().expect("impulses").iter().find(|i| i[0] == "impact").expect("the strike's impulse");
-            let s = v2(&imp[1]);
+            let s = v2(&ev["impulses"]["impact"]);
             close(num(&a["external_angular_impulse"]), (x[0] - o[0]) * s[1] - (x[1] - o[1]) * s[0], 1e-9, "angular impulse of the strike");
         }
         // positions do not change: the energy lost is kinetic

@@ -190,6 +190,23 @@ impl ConstraintKind {
         }
     }
 
+    /// This joint placed where the bodies are in frames `f`, for the kinds whose constants
+    /// are body-fixed points: a pin's (or weld's) second point moved to the material point
+    /// of its body that is where the first point is now, and a weld's angle re-taken. `None`
+    /// for the other kinds, whose equations a re-zeroed row places (a scalar shift of a
+    /// distance, travel, angle or phase in the bodies' own frames).
+    pub fn placed(&self, f: &[Frame]) -> Option<ConstraintKind> {
+        let at = |a: &crate::model::PointRef, b: &crate::model::PointRef| crate::model::PointRef {
+            body: b.body,
+            local: f[b.body.0].to_local(f[a.body.0].pos(a.local)),
+        };
+        match self {
+            ConstraintKind::Pin(p) => Some(ConstraintKind::Pin(Pin { a: p.a, b: at(&p.a, &p.b) })),
+            ConstraintKind::Weld(w) => Some(ConstraintKind::Weld(Weld::drawn(w.a, at(&w.a, &w.b), f))),
+            _ => None,
+        }
+    }
+
     /// The scene's name of this joint's type (`pin`, `slider`, `pin_in_slot`, `rolling`,
     /// `gear`, `weld`, `cord`), or `driver`.
     pub fn type_name(&self) -> &'static str {
