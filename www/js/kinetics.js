@@ -939,7 +939,7 @@ export function impactAccount(container, event) {
   if (acc) row("T", "T, J", V(acc.kinetic_energy_before), V(acc.kinetic_energy_after - acc.kinetic_energy_before), V(acc.kinetic_energy_after));
   row("E", "T + V, J", V(event.energy_before), V(-loss), V(event.energy_after));
   const imps = el("ul", { class: "kin-impulses" }, wrap);
-  for (const [name, v] of event.impulses ?? []) {
+  for (const [name, v] of Object.entries(event.impulses ?? {})) {
     const li = el("li", {}, imps, `impulse ${name}: (${fmt(v[0])}, ${fmt(v[1])}) N·s, |J| = ${u(norm(v), "N·s")}`);
     li.dataset.name = name; li.dataset.jx = String(v[0]); li.dataset.jy = String(v[1]);
   }

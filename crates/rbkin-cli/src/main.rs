@@ -272,6 +272,13 @@ fn main() -> ExitCode {
                 if g.norm() > 0.0 && rbkin_core::report::has_masses(&s.model) {
                     out!("  gravity: ({}, {}) m/s²", g.x, g.y);
                 }
+                let changes = s.joint_events();
+                if !changes.is_empty() {
+                    out!("  joints that events change (counted above as the scene starts, without the joints events add):");
+                    for c in changes {
+                        out!("    {c}");
+                    }
+                }
                 for w in &s.warnings {
                     out!("  warning: {w}");
                 }

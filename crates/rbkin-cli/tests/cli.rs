@@ -813,3 +813,29 @@ fn check_echoes_loads_and_masses_in_si() {
     // I_G = 100 kg·cm² = 0.01 kg·m².
     assert!(text.contains("body `bob`: mass 2 kg, I_G 0.01 kg·m²"), "{text}");
 }
+
+/// The block that strikes a curb and pivots about it (`crates/rbkin-core/tests/scenes/block-tips.json`):
+/// `check` counts the structure without the pin an event adds and lists what each event
+/// does to the joints; `simulate --json` records each action with its impulses keyed by
+/// joint. About the curb the pin has no moment: m v a/2 = (2/3) m a² ω, ω = 3v/(4a) =
+/// 2.25 rad/s for v = 3 m/s, a = 1 m, and the pin's impulse on the block is m Δv_G with
+/// Δv_G = ω k × (−a/2, a/2) − (v, 0) = (−1.875, 1.125) m/s, m = 2 kg.
+#[test]
+fn check_and_simulate_a_scene_whose_events_add_and_remove_joints() {
+    let f = Path::new(env!("CARGO_MANIFEST_DIR")).join("../rbkin-core/tests/scenes/block-tips.json");
+    let o = rbkin(&["check", path_str(&f)]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("mobility 1, dof after drivers 1"), "{out}");
+    assert!(out.contains("event `strike`: removes `floor`; adds pin `curb`, declared here"), "{out}");
+    assert!(out.contains("event `lands`: removes `curb`; adds slider `floor`"), "{out}");
+    let o = rbkin(&["simulate", path_str(&f), "--json", "--until", "0.2"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let run: Value = serde_json::from_str(&stdout(&o)).expect("json");
+    let strike = run["events"].as_array().and_then(|e| e.iter().find(|e| e["name"] == "strike")).expect("the strike").clone();
+    assert_eq!(strike["actions"][0]["kind"], "remove_joint");
+    assert_eq!(strike["actions"][1]["kind"], "add_joint");
+    assert_eq!(strike["actions"][1]["joint"], "curb");
+    assert!(close(pair(&strike["actions"][1]["impulses"]["curb"]), [2.0 * -1.875, 2.0 * 1.125]), "{strike}");
+    assert!(close(pair(&strike["impulses"]["curb"]), [-3.75, 2.25]), "{strike}");
+}

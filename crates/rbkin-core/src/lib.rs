@@ -92,6 +92,33 @@ impl Scene {
         }
     }
 
+    /// What the scene's events do to its joints, one line per event that adds or removes
+    /// one (`rbkin check`): the structure of the scene is without the joints events add,
+    /// which hold nothing until their event.
+    pub fn joint_events(&self) -> Vec<String> {
+        let sim = self.model.for_simulation();
+        let mut out = Vec::new();
+        for e in &sim.events {
+            let parts: Vec<String> = e
+                .actions
+                .iter()
+                .filter_map(|a| match a {
+                    event::Action::AddJoint { joint } => {
+                        let c = &sim.constraints[*joint];
+                        let declared = if sim.starts_dormant(*joint) { ", declared here" } else { "" };
+                        Some(format!("adds {} `{}`{declared} (placed where the bodies are then, closing plastically)", c.kind.type_name(), c.name))
+                    }
+                    event::Action::RemoveJoint { joint } => Some(format!("removes `{}`", sim.constraints[*joint].name)),
+                    _ => None,
+                })
+                .collect();
+            if !parts.is_empty() {
+                out.push(format!("event `{}`: {}", e.name, parts.join("; ")));
+            }
+        }
+        out
+    }
+
     /// Simulates a dynamic scene from t = 0 to `t` or to the first occurrence of event
     /// `stop_at` (a scene event, or an automatic one such as `"C opens"`; after its own
     /// actions), every event acting on the way. Returns the state and its report (built with

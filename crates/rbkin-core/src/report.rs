@@ -641,7 +641,13 @@ pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -
             }
         });
     }
-    for (ci, c) in model.constraints.iter().enumerate() {
+    // The constraints of the kinetics' model: in a simulation, with the joints events have
+    // added; those that do not hold now (not added yet, removed) have no reaction.
+    let joints = kin.model();
+    for (ci, c) in joints.constraints.iter().enumerate() {
+        if !kin.active[ci] {
+            continue;
+        }
         let o = offsets[ci];
         let nr = c.kind.rows();
         let (a, b) = c.kind.bodies();
@@ -741,7 +747,7 @@ pub fn kinetics(model: &Model, s: &State, kin: &mut crate::dynamics::Kinetics) -
         angular_momentum_g: hg,
         gravity: arr(model.gravity),
         bodies: mass,
-        indeterminate: sol.indeterminate.iter().map(|ci| model.constraints[*ci].name.clone()).collect(),
+        indeterminate: sol.indeterminate.iter().map(|ci| joints.constraints[*ci].name.clone()).collect(),
         loads,
     })
 }

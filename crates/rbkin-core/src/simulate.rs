@@ -96,8 +96,8 @@ pub struct EventRecord {
     pub omega_after: Vec<(String, f64)>,
     /// The impulse each joint applied to its first body over the whole event, N·s (world),
     /// by joint name (the sum over its actions), and an impact action's strike as
-    /// `"impact"`; only joints that took an impulse (impacts, added joints, set
-    /// velocities) are listed.
+    /// `"impact"`: every joint that holds, where an action applies impulses (impacts,
+    /// added joints, set velocities); empty where none does.
     #[schemars(with = "BTreeMap<String, [f64; 2]>")]
     pub impulses: IndexMap<String, [f64; 2]>,
     /// For impacts: the momentum account (of the event's last impact), else `null`.
@@ -130,7 +130,7 @@ pub struct ActionRecord {
     pub impulses: IndexMap<String, [f64; 2]>,
     /// Total mechanical energy T + V before this action, J.
     pub energy_before: f64,
-    /// After it.
+    /// Total mechanical energy T + V after this action, J.
     pub energy_after: f64,
 }
 

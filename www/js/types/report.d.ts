@@ -6,6 +6,32 @@
 // the schemas of rbkin_core::statics by
 // `rbkin schema --typescript > www/js/types/report.d.ts`; do not edit.
 
+/** One action of an event and what it changed. */
+export interface ActionRecord {
+  /** The body whose mass or velocity it sets, or that strikes, else `null`. */
+  body: string | null;
+  /** What was done, in words. */
+  description: string;
+  /** Total mechanical energy T + V after this action, J. */
+  energy_after: number;
+  /** Total mechanical energy T + V before this action, J. */
+  energy_before: number;
+  /**
+   * The impulse each joint applied to its first body in this action, N·s (world), by
+   * joint name, and an impact's strike as `"impact"` (empty for actions without one).
+   */
+  impulses: { [key: string]: [number, number] };
+  /** The joint it adds or removes, or the contact of an automatic event, else `null`. */
+  joint: string | null;
+  /**
+   * The action: `stop`, `set_mass`, `impact`, `add_joint`, `remove_joint`,
+   * `set_velocity` (a scene event's), or for an automatic event of a contact `impact`
+   * (it bounces or closes), `touch` (it is reached already separating), `open`, `regime`
+   * (slide ↔ roll).
+   */
+  kind: "stop" | "set_mass" | "impact" | "add_joint" | "remove_joint" | "set_velocity" | "touch" | "open" | "regime";
+}
+
 /** One body over the cycle. */
 export interface BodyCycle {
   /** α, rad/s². */
@@ -406,8 +432,11 @@ export interface Equilibrium {
 
 /** An event that happened. */
 export interface EventRecord {
-  /** What was done. */
-  actions: string[];
+  /**
+   * What was done, action by action in the order they ran (a scene event's `actions`;
+   * one for an automatic event).
+   */
+  actions: ActionRecord[];
   /**
    * How the event's function crossed zero: `rising` or `falling` (for a contact's
    * automatic event, the function of its regime: the friction margin or the normal force
@@ -418,13 +447,15 @@ export interface EventRecord {
   energy_after: number;
   /** Total mechanical energy T + V before and after, J. */
   energy_before: number;
-  /** For impacts: the momentum account, else `null`. */
+  /** For impacts: the momentum account (of the event's last impact), else `null`. */
   impact: ImpactRecord | null;
   /**
-   * For impacts: the impulse each joint applies to its first body, N·s (world), and the
-   * impact impulse itself as `"impact"`.
+   * The impulse each joint applied to its first body over the whole event, N·s (world),
+   * by joint name (the sum over its actions), and an impact action's strike as
+   * `"impact"`: every joint that holds, where an action applies impulses (impacts,
+   * added joints, set velocities); empty where none does.
    */
-  impulses: [string, [number, number]][];
+  impulses: { [key: string]: [number, number] };
   /** Event name (scene events) or `"<contact> slides"` / `"<contact> rolls"`. */
   name: string;
   /** After. */
