@@ -130,6 +130,14 @@ impl<'m> Kinematics<'m> {
         Ok(())
     }
 
+    /// Takes the switched-off rows, their shifts and the placed constraints of `other` (a
+    /// solver of the same model), so that this one solves the same equations.
+    pub fn copy_switches(&mut self, other: &Kinematics) {
+        self.off.clone_from(&other.off);
+        self.shift.clone_from(&other.shift);
+        self.placed.clone_from(&other.placed);
+    }
+
     /// True when row `row` is switched off.
     pub fn is_row_off(&self, row: usize) -> bool {
         self.off[row]

@@ -718,6 +718,8 @@ impl<'m> Simulator<'m> {
                 kin.mass = self.kin.mass.clone();
                 kin.regimes = self.kin.regimes.clone();
                 kin.separated = self.kin.separated.clone();
+                kin.active = self.kin.active.clone();
+                kin.kinematics().copy_switches(self.kin.kinematics());
                 let sol = kin.solve(&self.q, &self.qd, self.t)?;
                 let st = crate::State { t: self.t, q: self.q.clone(), qd: self.qd.clone(), qdd: sol.qdd, dof: 0 };
                 let f = st.frames(model.bodies.len());

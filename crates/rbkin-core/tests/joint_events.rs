@@ -160,6 +160,16 @@ fn a_falling_rod_caught_by_a_pin_at_its_end_turns_about_it() {
         let a = [x - l / 2.0 * phi.cos(), y - l / 2.0 * phi.sin()];
         assert!((a[0] - a_at[0]).abs() < 1e-9 && (a[1] - a_at[1]).abs() < 1e-9, "A held where it was caught at t = {}: {a:?}", smp.t);
     }
+    // The report of an instant after the catch has the hook's reaction, and the rod's
+    // forces balance: hook + m g = m a_G (the frame origin is G).
+    let r = s.analyze(0.35).unwrap_or_else(|e| panic!("{e}"));
+    let k = r.kinetics.as_ref().expect("kinetics");
+    let hook = k.reactions.iter().find(|x| x.joint == "hook").expect("the hook's reaction once it holds");
+    let a_g = r.bodies["rod"].acceleration;
+    close(hook.force[0], m * a_g[0], 1e-7, "hook force x = m a_Gx");
+    close(hook.force[1] - m * G, m * a_g[1], 1e-7, "hook force y − m g = m a_Gy");
+    let before = s.analyze(0.1).unwrap_or_else(|e| panic!("{e}"));
+    assert!(before.kinetics.as_ref().expect("kinetics").reactions.iter().all(|x| x.joint != "hook"), "no hook before the catch");
 }
 
 /// `set_velocity` on a free disk (gravity off) at t = 0.5 s: v_G = (1, −2) m/s, ω = 3 rad/s;
@@ -285,4 +295,35 @@ fn joint_actions_with_bad_joints_name_their_path() {
     assert!(e.contains("$.events[0].actions[0].joint"), "{e}");
     let e = with(json!([{ "type": "set_velocity", "body": "rod" }]));
     assert!(e.contains("$.events[0].actions[0]") && e.contains("needs `velocity`"), "{e}");
+}
+
+/// A weld added between two free disks (gravity off; m = 1 kg, I_G = 0.1 kg·m² each) joins
+/// them where they are: disk 1 from the origin at v = (0, 1) m/s, disk 2 at rest at (1, 0);
+/// at t = 0.5 s disk 1 is at (0, 0.5). Momentum is kept: the pair's centre C = (0.5, 0.25)
+/// moves at (0, 0.5) m/s; about C, H = Σ m (r − r_C) × (v − v_C) = −0.25 − 0.25 = −0.5
+/// kg·m²/s and I_C = 2 (0.1) + 2 (1)(0.3125) = 0.825 kg·m², so both turn at
+/// ω = −0.5/0.825 rad/s, and their centres stay √1.25 m apart (the distance of the
+/// instant, not of the drawing).
+#[test]
+fn a_weld_added_between_two_moving_bodies_joins_them_where_they_are() {
+    let s = scene(json!({
+        "format": "rbkin-scene", "version": 1, "gravity": [0, 0],
+        "bodies": [ { "name": "d1", "position": [0, 0], "mass": 1, "inertia": 0.1, "velocity": [0, 1], "points": { "G": [0, 0] } },
+                    { "name": "d2", "position": [1, 0], "mass": 1, "inertia": 0.1, "points": { "G": [1, 0] } } ],
+        "events": [ { "name": "join", "quantity": { "type": "time" }, "equals": 0.5,
+                      "actions": [ { "type": "add_joint", "joint": { "type": "weld", "name": "W", "a": "d1.G", "b": "d2.G" } } ] } ]
+    }));
+    let (samples, events) = simulate(&s, 1.5);
+    let join = event(&events, "join");
+    let w = -0.5 / 0.825;
+    close(omega(&join.omega_after, "d1"), w, 1e-9, "ω of disk 1");
+    close(omega(&join.omega_after, "d2"), w, 1e-9, "ω of disk 2");
+    let end = samples.last().expect("samples");
+    let (q, qd) = (&end.q, &end.qd);
+    close(((q[0] - q[3]).powi(2) + (q[1] - q[4]).powi(2)).sqrt(), 1.25f64.sqrt(), 1e-9, "distance of the centres");
+    close(0.5 * (q[0] + q[3]), 0.5, 1e-9, "x_C");
+    close(0.5 * (q[1] + q[4]), 0.25 + 0.5 * (end.t - 0.5), 1e-9, "y_C");
+    close(qd[2], w, 1e-9, "ω at the end");
+    // Energy lost: ½ Σ m v² before (½) minus after (½ 2 |v_C|² + ½ I_C ω²).
+    close(join.energy_before - join.energy_after, 0.5 - (0.25 + 0.5 * 0.825 * w * w), 1e-9, "energy lost in the joining");
 }
