@@ -132,6 +132,21 @@ pub struct ActionRecord {
     pub energy_before: f64,
     /// Total mechanical energy T + V after this action, J.
     pub energy_after: f64,
+    /// For `set_velocity`: the body's velocity before, as set and as the joints made it,
+    /// else `null`.
+    pub velocity: Option<VelocityChange>,
+}
+
+/// A body's velocity [v_x, v_y, ω] (m/s, rad/s; v of its frame origin, G where it has a
+/// mass) through a `set_velocity` action.
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct VelocityChange {
+    /// Before the action.
+    pub before: [f64; 3],
+    /// As the action sets it.
+    pub set: [f64; 3],
+    /// After the joints' impulses made it fit them.
+    pub after: [f64; 3],
 }
 
 /// The momentum account of an impact (positions do not change during it).
@@ -1048,6 +1063,7 @@ impl<'m> Simulator<'m> {
             impulses: impulses.into_iter().collect(),
             energy_before: e0,
             energy_after: s.mechanical_energy(),
+            velocity: None,
         };
         if k < model.events.len() {
             let ev = &model.events[k];
@@ -1134,7 +1150,7 @@ impl<'m> Simulator<'m> {
                         if (0..3).any(|d| (after[d] - set[d]).abs() > 1e-12 * (1.0 + set[d].abs())) {
                             text.push_str(&format!("; the joints make it {}", show(after)));
                         }
-                        act(self, "set_velocity", None, Some(name), text, imp, e0)
+                        ActionRecord { velocity: Some(VelocityChange { before, set, after }), ..act(self, "set_velocity", None, Some(name), text, imp, e0) }
                     }
                 };
                 record.actions.push(done);

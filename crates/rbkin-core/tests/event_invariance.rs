@@ -17,8 +17,9 @@ use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
 /// Scenes of our own with automatic switches (written out, not shipped): a disk thrown
-/// onto a rough floor with backspin (it slides, then rolls), and one dropped onto a floor
-/// with restitution 1/2 (it bounces, then the contact closes).
+/// onto a rough floor with backspin (it slides, then rolls), one dropped onto a floor
+/// with restitution 1/2 (it bounces, then the contact closes), and the test scene of a
+/// block whose events remove and add joints.
 fn own_scenes() -> Vec<(String, Value)> {
     let slide = json!({ "format": "rbkin-scene", "version": 1, "duration": 1.5,
         "ground": { "lines": { "floor": { "through": [0, 0], "direction": [1, 0] } } },
@@ -29,7 +30,11 @@ fn own_scenes() -> Vec<(String, Value)> {
         "ground": { "lines": { "floor": { "through": [0, 0], "direction": [1, 0] } } },
         "bodies": [ { "name": "ball", "position": [0, 0.4], "mass": 1, "inertia": 0.005, "velocity": [0.5, 0], "points": { "G": [0, 0.4] } } ],
         "joints": [ { "type": "rolling", "name": "C", "wheel": { "center": "ball.G", "radius": 0.1 }, "line": "ground.floor", "unilateral": { "restitution": 0.5 } } ] });
-    vec![("own: sliding disk".into(), slide), ("own: bouncing disk".into(), bounce)]
+    // A block that strikes a curb, pivots about a pin an event adds and lands back on the
+    // floor another event puts back (events that change the system).
+    let block = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/block-tips.json");
+    let block: Value = serde_json::from_str(&std::fs::read_to_string(block).expect("scene")).expect("json");
+    vec![("own: sliding disk".into(), slide), ("own: bouncing disk".into(), bounce), ("own: block striking a curb".into(), block)]
 }
 
 fn scenes() -> Vec<PathBuf> {

@@ -221,6 +221,10 @@ fn set_velocity_the_pin_does_not_allow_is_projected_as_its_impulse_would() {
     close(p[0], -m / 4.0, 1e-9, "pin impulse x");
     close(p[1], -m / 2.0, 1e-9, "pin impulse y");
     assert!(push.description.contains("the joints make it"), "{}", push.description);
+    let change = push.velocity.as_ref().expect("the velocity change");
+    assert_eq!((change.before, change.set), ([0.0; 3], [1.0, 0.5, 0.0]));
+    close(change.after[0], 0.75, 1e-9, "recorded v_Gx after");
+    close(change.after[2], w, 1e-9, "recorded ω after");
     close(push.energy_after, 0.5 * m * 0.75 * 0.75 + 0.5 * m * l * l / 12.0 * w * w, 1e-9, "energy after");
 }
 

@@ -30,6 +30,11 @@ export interface ActionRecord {
    * (slide ↔ roll).
    */
   kind: "stop" | "set_mass" | "impact" | "add_joint" | "remove_joint" | "set_velocity" | "touch" | "open" | "regime";
+  /**
+   * For `set_velocity`: the body's velocity before, as set and as the joints made it,
+   * else `null`.
+   */
+  velocity: VelocityChange | null;
 }
 
 /** One body over the cycle. */
@@ -1221,4 +1226,17 @@ export interface TravelReport {
   relative_velocity: [number, number];
   /** s, m. */
   s: number;
+}
+
+/**
+ * A body's velocity [v_x, v_y, ω] (m/s, rad/s; v of its frame origin, G where it has a
+ * mass) through a `set_velocity` action.
+ */
+export interface VelocityChange {
+  /** After the joints' impulses made it fit them. */
+  after: [number, number, number];
+  /** Before the action. */
+  before: [number, number, number];
+  /** As the action sets it. */
+  set: [number, number, number];
 }
