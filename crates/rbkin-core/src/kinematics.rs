@@ -130,6 +130,11 @@ impl<'m> Kinematics<'m> {
         Ok(())
     }
 
+    /// Constraint `ci` as it is solved: placed anew ([`Kinematics::place`]) or the model's.
+    pub fn kind(&self, ci: usize) -> &crate::constraint::ConstraintKind {
+        self.placed.get(ci).and_then(|p| p.as_ref()).unwrap_or(&self.model.constraints[ci].kind)
+    }
+
     /// Takes the switched-off rows, their shifts and the placed constraints of `other` (a
     /// solver of the same model), so that this one solves the same equations.
     pub fn copy_switches(&mut self, other: &Kinematics) {

@@ -137,6 +137,9 @@ impl Scene {
         if stop_at.is_some() && !sim.events.iter().any(|e| Some(e.name.as_str()) == stop_at) {
             return Ok((s, None));
         }
+        // The joints that hold now, where events have added or removed some.
+        let held = sim.holding_model();
+        let m = held.as_ref().unwrap_or(m);
         let mut r = report::build(m, &self.structure, &s);
         r.warnings.clear();
         report::attach_kinetics(&mut r, report::kinetics(m, &s, sim.kinetics()));
@@ -458,10 +461,12 @@ impl Scene {
         let every = every.unwrap_or(model.sim_dt);
         let (samples, mut sim, interrupted) = simulate::run_with(model, until, every, opts, progress)?;
         let state = sim.state()?;
-        let mut last = report::build(model, &self.structure, &state);
+        let held = sim.holding_model();
+        let now = held.as_ref().unwrap_or(model);
+        let mut last = report::build(now, &self.structure, &state);
         last.dof = self.structure.dof;
         last.warnings = self.warnings.clone();
-        report::attach_kinetics(&mut last, report::kinetics(model, &state, sim.kinetics()));
+        report::attach_kinetics(&mut last, report::kinetics(now, &state, sim.kinetics()));
         Ok(Simulation {
             bodies: model.moving_bodies().map(|(_, b)| b.name.clone()).collect(),
             energy: sim.energy(),

@@ -507,6 +507,35 @@ impl<'m> Simulator<'m> {
         self.kin.model()
     }
 
+    /// The model of the joints that hold now, for reports of this instant: the scene's
+    /// constraints and those events have added, less those not added yet or removed, each
+    /// placed as it was switched on. `None` while that is the scene's own model (no event
+    /// has changed a joint).
+    pub fn holding_model(&mut self) -> Option<Model> {
+        let m = self.model();
+        if m.added == 0 && self.kin.active.iter().all(|a| *a) {
+            return None;
+        }
+        let active = self.kin.active.clone();
+        let kin = self.kin.kinematics();
+        let mut out = m.clone();
+        out.constraints = m
+            .constraints
+            .iter()
+            .enumerate()
+            .filter(|(ci, _)| active[*ci])
+            .map(|(ci, c)| crate::constraint::Constraint { name: c.name.clone(), kind: kin.kind(ci).clone() })
+            .collect();
+        // Redundant rows keep their indices while every constraint before the added ones holds.
+        let n = m.constraints.len() - m.added;
+        if !active[..n].iter().all(|a| *a) {
+            out.redundant_rows.clear();
+        }
+        out.added = 0;
+        out.simulated = None;
+        Some(out)
+    }
+
     /// The kinetics (masses, regimes) in their current state.
     pub fn kinetics(&mut self) -> &mut Kinetics<'m> {
         self.k1_at = None;

@@ -101,6 +101,16 @@ fn a_block_striking_an_obstruction_pivots_about_it_and_tips_or_falls_back() {
         close(p[0], M * dv[0], 1e-9, "pivot impulse x");
         close(p[1], M * dv[1], 1e-9, "pivot impulse y");
         assert_eq!(hit.impulses["pivot"], p, "the event's sum over its actions");
+        // The report of the instant after the strike: the block turns about the pivot
+        // (its centre at O, the floor gone), and gravity's moment about it, m g a/2, gives
+        // α = (m g a/2)/I_F = 3g/(4a).
+        let r = s.analyze_event("hit").unwrap_or_else(|e| panic!("{e}")).expect("the strike happens");
+        let b = &r.bodies["block"];
+        let ic = b.ic.expect("a finite centre");
+        assert!(ic[0].abs() < 1e-9 && ic[1].abs() < 1e-9, "the centre at the pivot: {ic:?}");
+        close(b.alpha, 3.0 * G / (4.0 * A), 1e-9, "α just after the strike");
+        let reactions = &r.kinetics.as_ref().expect("kinetics").reactions;
+        assert_eq!(reactions.iter().map(|x| x.joint.as_str()).collect::<Vec<_>>(), ["pivot"], "the floor is gone, the pivot holds");
         let phi_min = samples.iter().map(|s| s.q[2]).fold(f64::INFINITY, f64::min);
         if tips {
             let over = event(&events, "over");
@@ -168,6 +178,9 @@ fn a_falling_rod_caught_by_a_pin_at_its_end_turns_about_it() {
     let a_g = r.bodies["rod"].acceleration;
     close(hook.force[0], m * a_g[0], 1e-7, "hook force x = m a_Gx");
     close(hook.force[1] - m * G, m * a_g[1], 1e-7, "hook force y − m g = m a_Gy");
+    // The rod turns about the hook: its instantaneous centre is there.
+    let ic = r.bodies["rod"].ic.expect("a finite centre");
+    assert!((ic[0] - a_at[0]).abs() < 1e-9 && (ic[1] - a_at[1]).abs() < 1e-9, "IC {ic:?}, the hook at {a_at:?}");
     let before = s.analyze(0.1).unwrap_or_else(|e| panic!("{e}"));
     assert!(before.kinetics.as_ref().expect("kinetics").reactions.iter().all(|x| x.joint != "hook"), "no hook before the catch");
 }

@@ -279,6 +279,9 @@ impl Live {
         let (Some(sc), Some(s)) = (self.scene.as_ref(), self.state.as_ref()) else { return Ok(None) };
         Ok(Some(match self.sim.as_mut() {
             Some(sim) => sim.with_dependent_mut(|m, k| {
+                // The joints that hold now, where events have added or removed some.
+                let held = k.holding_model();
+                let m = held.as_ref().unwrap_or(m);
                 let mut r = rbkin_core::report::build(m, &sc.structure, s);
                 r.warnings = sc.warnings.clone();
                 if let Ok(kin) = rbkin_core::report::kinetics(m, s, k.kinetics()) {
