@@ -47,6 +47,9 @@ pub struct Kinematics<'m> {
     shift: Vec<f64>,
     /// Per-row period of Φ (0: none), so that a shifted periodic row is wrapped again.
     period: Vec<f64>,
+    /// Constraints placed anew at a later pose ([`Kinematics::place`]), in place of the
+    /// model's, by constraint index.
+    placed: Vec<Option<crate::constraint::ConstraintKind>>,
 }
 
 impl<'m> Kinematics<'m> {
@@ -60,13 +63,14 @@ impl<'m> Kinematics<'m> {
             sparse: None,
             off: {
                 let mut off = Vec::with_capacity(model.n_rows());
-                for c in &model.constraints {
-                    off.extend(std::iter::repeat_n(c.kind.starts_open(), c.kind.rows()));
+                for (ci, c) in model.constraints.iter().enumerate() {
+                    off.extend(std::iter::repeat_n(c.kind.starts_open() || model.starts_dormant(ci), c.kind.rows()));
                 }
                 off
             },
             shift: vec![0.0; model.n_rows()],
             period: model.constraints.iter().flat_map(|c| (0..c.kind.rows()).map(|k| c.kind.row_period(k))).collect(),
+            placed: Vec::new(),
         }
     }
 
@@ -82,8 +86,9 @@ impl<'m> Kinematics<'m> {
             self.frames.push(Frame::of(BodyId(k), q, qd, &[]));
         }
         self.rows.clear();
-        for c in &self.model.constraints {
-            if c.kind.eval(&self.frames, t, &mut self.rows).is_err() {
+        for (ci, c) in self.model.constraints.iter().enumerate() {
+            let kind = self.placed.get(ci).and_then(|p| p.as_ref()).unwrap_or(&c.kind);
+            if kind.eval(&self.frames, t, &mut self.rows).is_err() {
                 return Err(SolveError::Degenerate { t, constraint: c.name.clone() });
             }
         }
@@ -109,6 +114,38 @@ impl<'m> Kinematics<'m> {
         }
         self.off[row] = off;
         Ok(())
+    }
+
+    /// Places constraint `ci` where the bodies are at pose `q` and switches its rows on
+    /// (except those in `keep_off`, by index within the constraint), re-zeroed there: a pin's
+    /// or weld's points are re-taken ([`crate::constraint::ConstraintKind::placed`]), every
+    /// other kind's rows are shifted to hold at `q`.
+    pub fn place(&mut self, ci: usize, q: &[f64], t: f64, keep_off: &[usize]) -> Result<(), SolveError> {
+        let model = self.model;
+        let frames: Vec<Frame> = (0..model.bodies.len()).map(|k| Frame::of(BodyId(k), q, &[], &[])).collect();
+        if self.placed.len() < model.constraints.len() {
+            self.placed.resize(model.constraints.len(), None);
+        }
+        self.placed[ci] = model.constraints[ci].kind.placed(&frames);
+        let o: usize = model.constraints[..ci].iter().map(|c| c.kind.rows()).sum();
+        for r in 0..model.constraints[ci].kind.rows() {
+            self.off[o + r] = true;
+            self.set_row_off(o + r, keep_off.contains(&r), q, t)?;
+        }
+        Ok(())
+    }
+
+    /// Constraint `ci` as it is solved: placed anew ([`Kinematics::place`]) or the model's.
+    pub fn kind(&self, ci: usize) -> &crate::constraint::ConstraintKind {
+        self.placed.get(ci).and_then(|p| p.as_ref()).unwrap_or(&self.model.constraints[ci].kind)
+    }
+
+    /// Takes the switched-off rows, their shifts and the placed constraints of `other` (a
+    /// solver of the same model), so that this one solves the same equations.
+    pub fn copy_switches(&mut self, other: &Kinematics) {
+        self.off.clone_from(&other.off);
+        self.shift.clone_from(&other.shift);
+        self.placed.clone_from(&other.placed);
     }
 
     /// True when row `row` is switched off.

@@ -92,6 +92,33 @@ impl Scene {
         }
     }
 
+    /// What the scene's events do to its joints, one line per event that adds or removes
+    /// one (`rbkin check`): the structure of the scene is without the joints events add,
+    /// which hold nothing until their event.
+    pub fn joint_events(&self) -> Vec<String> {
+        let sim = self.model.for_simulation();
+        let mut out = Vec::new();
+        for e in &sim.events {
+            let parts: Vec<String> = e
+                .actions
+                .iter()
+                .filter_map(|a| match a {
+                    event::Action::AddJoint { joint } => {
+                        let c = &sim.constraints[*joint];
+                        let declared = if sim.starts_dormant(*joint) { ", declared here" } else { "" };
+                        Some(format!("adds {} `{}`{declared} (placed where the bodies are then, closing plastically)", c.kind.type_name(), c.name))
+                    }
+                    event::Action::RemoveJoint { joint } => Some(format!("removes `{}`", sim.constraints[*joint].name)),
+                    _ => None,
+                })
+                .collect();
+            if !parts.is_empty() {
+                out.push(format!("event `{}`: {}", e.name, parts.join("; ")));
+            }
+        }
+        out
+    }
+
     /// Simulates a dynamic scene from t = 0 to `t` or to the first occurrence of event
     /// `stop_at` (a scene event, or an automatic one such as `"C opens"`; after its own
     /// actions), every event acting on the way. Returns the state and its report (built with
@@ -110,6 +137,9 @@ impl Scene {
         if stop_at.is_some() && !sim.events.iter().any(|e| Some(e.name.as_str()) == stop_at) {
             return Ok((s, None));
         }
+        // The joints that hold now, where events have added or removed some.
+        let held = sim.holding_model();
+        let m = held.as_ref().unwrap_or(m);
         let mut r = report::build(m, &self.structure, &s);
         r.warnings.clear();
         report::attach_kinetics(&mut r, report::kinetics(m, &s, sim.kinetics()));
@@ -426,10 +456,12 @@ impl Scene {
         let every = every.unwrap_or(model.sim_dt);
         let (samples, mut sim, interrupted) = simulate::run_with(model, until, every, opts, progress)?;
         let state = sim.state()?;
-        let mut last = report::build(model, &self.structure, &state);
+        let held = sim.holding_model();
+        let now = held.as_ref().unwrap_or(model);
+        let mut last = report::build(now, &self.structure, &state);
         last.dof = self.structure.dof;
         last.warnings = self.warnings.clone();
-        report::attach_kinetics(&mut last, report::kinetics(model, &state, sim.kinetics()));
+        report::attach_kinetics(&mut last, report::kinetics(now, &state, sim.kinetics()));
         Ok(Simulation {
             bodies: model.moving_bodies().map(|(_, b)| b.name.clone()).collect(),
             energy: sim.energy(),
