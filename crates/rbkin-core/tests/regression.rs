@@ -254,16 +254,16 @@ fn a_stiff_spring_fails_fast() {
     }
 }
 
-/// Found while sizing the limits: a scene at the body limit (a chain of 2000 pinned links,
-/// each driven; a 250 kB file) takes about seven minutes to load in release. The loader's
-/// `structure` step ranks Φq with a dense SVD of a 6000 × 6000 matrix (and again for the
-/// joints alone), which is cubic: 400 links load in ~2.7 s, 2000 in ~415 s. The guard is a
-/// hang guard, not a timing: the linear loader takes ~5–16 s here in a debug build on a
-/// busy machine, the cubic one took minutes in release (hours in debug); 120 s separates
-/// the two without depending on the machine's load.
+/// Found while sizing the limits: a scene at the body limit (then a chain of 2000 pinned
+/// links, each driven; a 250 kB file) took about seven minutes to load in release. The
+/// loader's `structure` step ranked Φq with a dense SVD of a 6000 × 6000 matrix, which is
+/// cubic. The guard is a hang guard, not a timing: a chain at today's limit
+/// ([`rbkin_core::scene::limits::BODIES`]) loads in well under a second in release and in
+/// seconds in a debug build on a busy machine; a cubic loader would take minutes. 120 s
+/// separates the two without depending on the machine's load.
 #[test]
 fn a_scene_at_the_body_limit_loads_in_seconds() {
-    let n = 2000;
+    let n = rbkin_core::scene::limits::BODIES;
     let bodies: Vec<Value> = (0..n).map(|i| json!({ "name": format!("b{i}"), "points": { "P": [i, 0], "Q": [i + 1, 0] } })).collect();
     let joints: Vec<Value> =
         (0..n).map(|i| json!({ "type": "pin", "a": if i == 0 { "ground.O".to_string() } else { format!("b{}.Q", i - 1) }, "b": format!("b{i}.P") })).collect();
@@ -282,7 +282,7 @@ fn a_scene_at_the_body_limit_loads_in_seconds() {
     });
     match rx.recv_timeout(Duration::from_secs(120)) {
         Ok(r) => assert_eq!(r, Ok(0)),
-        Err(_) => panic!("a 2000-link chain has not loaded after 120 s (a superlinear loader?)"),
+        Err(_) => panic!("a {n}-link chain has not loaded after 120 s (a superlinear loader?)"),
     }
 }
 
