@@ -291,6 +291,12 @@ impl Live {
         Ok(Some(Moved { state: s, stopped: false, reached: true }))
     }
 
+    /// The joints that hold now in a running simulation whose events have added or removed
+    /// some (what the picture shows), or `None` where they are the scene's own.
+    pub fn holding_model(&mut self) -> Option<Model> {
+        self.sim.as_mut()?.with_dependent_mut(|_, k| k.holding_model())
+    }
+
     /// The report of the state shown (`None` without one). A running simulation reports with
     /// its own model (a pull's spring, changed masses) and contact regimes.
     pub fn report(&mut self) -> Result<Option<Report>, String> {
@@ -490,6 +496,31 @@ mod tests {
         assert!(matches!(&r, Err(LoadError::Load(e)) if e.contains("cannot be assembled")), "{r:?}");
         assert!(live.scene.is_none() && live.state.is_none());
         assert!(r.expect_err("no pose").to_string().starts_with("the scene does not load"));
+    }
+
+    /// A block that strikes a curb and pivots (the core's `block-tips` scene: an event removes
+    /// its floor slider and adds a pin at the curb): before the strike the picture's joints
+    /// are the scene's, after it the pin that holds is drawn and the slider is not.
+    #[test]
+    fn the_joints_drawn_are_those_that_hold_now() {
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../rbkin-core/tests/scenes/block-tips.json")).expect("the scene");
+        let (mut live, r) = Live::load(&text);
+        r.expect("loads");
+        let joints = |m: &Model| m.constraints.iter().map(|c| c.name.clone()).collect::<Vec<_>>();
+        live.advance_to(0.01).expect("simulates");
+        let scene_joints = joints(&live.scene.as_ref().expect("scene").model);
+        if let Some(before) = live.holding_model() {
+            assert_eq!(joints(&before), scene_joints, "before the strike the scene's own joints hold");
+        }
+        live.advance_to(0.2).expect("simulates");
+        let held = live.holding_model().expect("the strike changed the joints");
+        let names = joints(&held);
+        assert!(names.iter().any(|n| n == "curb") && !names.iter().any(|n| n == "floor"), "{names:?}");
+        let s = live.state.clone().expect("a state");
+        let list = rbkin_core::draw::build(&held, &s, &rbkin_core::draw::DrawOptions::default());
+        let scene_list = rbkin_core::draw::build(&live.scene.as_ref().expect("scene").model, &s, &rbkin_core::draw::DrawOptions::default());
+        assert_ne!(list.prims.len(), 0);
+        assert_ne!(format!("{:?}", list.prims), format!("{:?}", scene_list.prims), "the pin is drawn instead of the slider");
     }
 
     /// A jump that a frame's work cannot finish pauses on the way, goes on from where it

@@ -221,19 +221,21 @@ impl Inner {
         let t0 = now_ms();
         let mut keep_going = || now_ms() - t0 < FRAME_WORK_MS;
         let r = self.live.advance_within(t, &mut keep_going);
-        let on_the_way = matches!(&r, Ok(Some(m)) if !m.reached);
+        let going_on = matches!(&r, Ok(Some(m)) if !m.reached) && !self.playing;
         self.pending = None;
-        if on_the_way && !self.playing {
+        if !going_on {
+            self.end_progress();
+        }
+        // A solved state clears the message area (a warning it showed is over): the
+        // progress is written after it.
+        self.moved(r);
+        if going_on {
             self.pending = Some(t);
-            let at = self.live.state.as_ref().map_or(0.0, |s| s.t);
-            let reached = if let Ok(Some(m)) = &r { m.state.t } else { at };
+            let reached = self.live.state.as_ref().map_or(0.0, |s| s.t);
             show(&self.message, &format!("simulating to t = {t:.2} s … {reached:.2} s so far"), false);
             self.progress_shown = true;
             let _ = self.canvas.set_attribute("data-pending", &format!("{t}"));
-        } else {
-            self.end_progress();
         }
-        self.moved(r);
         self.solve_ms += now_ms() - t0;
     }
 
@@ -361,10 +363,12 @@ impl Inner {
             self.canvas.set_width(w);
             self.canvas.set_height(h);
         }
+        // The joints drawn are those that hold now (an event may have added or removed some).
+        let held = self.live.holding_model();
         let (Some(scene), Some(state)) = (self.live.scene.as_ref(), self.live.state.as_ref()) else { return };
         let Some(gpu) = self.gpu.as_mut() else { return };
         gpu.resize(w, h);
-        let mut list = build(&scene.model, state, &self.opts);
+        let mut list = build(held.as_ref().unwrap_or(&scene.model), state, &self.opts);
         let ring = |x: Vec2, r: f64| Prim::Circle { center: [x.x, x.y], radius: r, screen_radius: true, fill: false, width: 2.0, style: Style::Selected };
         if let Some(Selection::Point { at, .. }) = &self.selected {
             list.prims.push(ring(state.frame(at.body).pos(at.local), 8.0));
