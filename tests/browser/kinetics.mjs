@@ -224,14 +224,14 @@ test("the demo page at 1280 px", async (tc) => {
 
   // ---- impact ----
   const s106 = data.series["ex10-6"];
-  const ev = s106.events.find((e) => e.impulses.length);
+  const ev = s106.events.find((e) => Object.keys(e.impulses).length);
   const imp = Object.fromEntries(await page.$$eval("#impact-ex10-6 tbody tr", (es) => es.map((e) => [e.dataset.key, Object.fromEntries([...e.querySelectorAll("td")].map((td) => Object.entries(td.dataset)).flat())])));
   const wb = Object.fromEntries(ev.omega_before), wa = Object.fromEntries(ev.omega_after);
   await t.check(near(Number(imp["omega:bar"].before), wb.bar) && near(Number(imp["omega:bar"].after), wa.bar), `ex10-6 ω bar ${Number(imp["omega:bar"].before).toFixed(4)} → ${Number(imp["omega:bar"].after).toFixed(4)} rad/s = event`);
   await t.check(near(Number(imp.E.before), ev.energy_before) && near(Number(imp.E.after), ev.energy_after, 1e-6), `ex10-6 T + V ${Number(imp.E.before).toFixed(4)} → ${Number(imp.E.after).toExponential(2)} J = event`);
   await t.check(ev.impact && near(Number(imp.H.before), ev.impact.angular_momentum_before, 1e-12) && near(Number(imp.H.impulse), ev.impact.external_angular_impulse, 1e-12) && near(Number(imp.T.after), ev.impact.kinetic_energy_after, 1e-12),
     `ex10-6: the account drawn is the event's impact record (H_A, angular impulse, T after)`);
-  const Jsum = ev.impulses.reduce((s, [, v]) => s + v[0], 0);
+  const Jsum = Object.values(ev.impulses).reduce((s, v) => s + v[0], 0);
   await t.check(near(Number(imp.px.impulse), Jsum) && near(Number(imp.px.before) + Jsum, Number(imp.px.after), 1e-9), `ex10-6 p_x ${Number(imp.px.before).toFixed(4)} + ΣJ ${Jsum.toFixed(4)} = ${Number(imp.px.after).toFixed(4)} kg·m/s`);
   const resH = Number(await page.$eval("#impact-ex10-6 .kin-balance", (e) => e.dataset.residualMoment));
   const IA = 1 / 3; // m L²/3 of the 1 kg, 1 m rod about A
