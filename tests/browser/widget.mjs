@@ -34,7 +34,7 @@ test("bundle budgets", async (tc) => {
   console.log("bundle sizes, gzip -9 bytes:", JSON.stringify(sizes));
   // The budgets every capability must stay inside (issue 20): 320 KB (WebGPU) and 900 KB
   // (WebGL2), wasm + JS glue + the loader's modules, gzip -9. The WebGPU bundle is over its
-  // budget (356.4 KB: the scene reader, the report, the simulator with its impacts and
+  // budget (356.5 KB: the scene reader, the report, the simulator with its impacts and
   // joint events), so the test guards against further growth, the guard a little above the
   // measured size, and prints whether the budget is met. The canvas-free bundle has no
   // budget of its own; its guard likewise stands a little above its measured 417.8 KB.
