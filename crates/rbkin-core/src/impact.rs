@@ -171,6 +171,9 @@ struct Problem<'a> {
     ct: Vec<Vec<f64>>,
     contacts: &'a [Contact],
     nq: usize,
+    /// Off only for the test oracle: the active set then runs all its iterations even
+    /// once its guesses repeat, and the singular systems' SVD sorts its singular values.
+    fast: bool,
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -300,7 +303,10 @@ impl Problem<'_> {
             // held by a joint); their impulses are then the minimum-norm ones, if
             // consistent.
             _ => {
-                let p = a.clone().svd(true, true).solve(&b, 1e-12 * scale).ok()?;
+                // The order of the singular values does not change the solution; sorting
+                // them is left to the oracle.
+                let svd = if self.fast { a.clone().svd_unordered(true, true) } else { a.clone().svd(true, true) };
+                let p = svd.solve(&b, 1e-12 * scale).ok()?;
                 let residual = (&a * &p - &b).amax();
                 if residual > 1e-9 * (1.0 + b.amax()) {
                     return None;
@@ -392,7 +398,16 @@ impl Problem<'_> {
         let k = self.contacts.len();
         let red = self.reduce(v0, fixed)?;
         let mut guess: Vec<Guess> = (0..k).map(|i| Guess { held: false, tangent: if fixed[i] > 0.0 { self.tangents(i)[0] } else { Tangent::Free } }).collect();
+        // Each guess determines the next, so once one repeats the search cycles through
+        // guesses already found inadmissible and cannot settle.
+        let mut seen: Vec<Vec<Guess>> = Vec::new();
         for _ in 0..2 * k + 4 {
+            if self.fast {
+                if seen.contains(&guess) {
+                    break;
+                }
+                seen.push(guess.clone());
+            }
             let Some(p) = self.impulses(&red, fixed, &guess) else { break };
             let bad = self.violations(&red, fixed, &guess, &p, tol_v, tol_p);
             if bad.iter().all(|b| !b.0 && !b.1) {
@@ -535,6 +550,63 @@ impl Problem<'_> {
     }
 }
 
+impl Problem<'_> {
+    /// Both Poisson phases. The compression phase does not depend on how restitution is
+    /// then applied, so it is solved once for the fallbacks (restitution without friction,
+    /// no restitution) taken where Poisson's impulse gains energy.
+    fn phases(&self, qd: &[f64], tol_v: f64, tol_p: f64, drivers: bool) -> Option<Outcome> {
+        let (mass, contacts, k) = (self.mass, self.contacts, self.contacts.len());
+        let (v1, lam1, p1, f1, states1) = self.phase(qd, &vec![0.0; k], tol_v, tol_p)?;
+        let solve_phases = |friction_in_restitution: bool, restitution: bool| -> Option<Outcome> {
+            let fixed: Vec<f64> = (0..k).map(|i| if restitution && p1[i] > tol_p { contacts[i].e * p1[i] } else { 0.0 }).collect();
+            if fixed.iter().all(|x| *x == 0.0) {
+                return Some(Outcome {
+                    qd: v1.clone(),
+                    lambda: lam1.clone(),
+                    normal: p1.clone(),
+                    tangential: f1.clone(),
+                    states: states1.clone(),
+                    restitution: if restitution { "poisson" } else { "none" },
+                    generalized: Vec::new(),
+                });
+            }
+            let second: Vec<Contact>;
+            let without: Problem;
+            let problem2 = if friction_in_restitution {
+                self
+            } else {
+                second = contacts
+                    .iter()
+                    .zip(&fixed)
+                    .map(|(c, p)| if *p > 0.0 { Contact { friction: ImpactFriction::None, ..c.clone() } } else { c.clone() })
+                    .collect();
+                without = Problem { contacts: &second, cn: self.cn.clone(), ct: self.ct.clone(), ..*self };
+                &without
+            };
+            let (v2, lam2, p2, f2, states2) = problem2.phase(&v1, &fixed, tol_v, tol_p)?;
+            Some(Outcome {
+                qd: v2,
+                lambda: lam1.iter().zip(&lam2).map(|(a, b)| a + b).collect(),
+                normal: (0..k).map(|i| p1[i] + fixed[i] + p2[i]).collect(),
+                tangential: (0..k).map(|i| f1[i] + f2[i]).collect(),
+                states: states2,
+                restitution: if friction_in_restitution { "poisson" } else { "poisson without friction" },
+                generalized: Vec::new(),
+            })
+        };
+        let t0 = crate::dynamics::kinetic_energy(mass, qd);
+        let gains = |o: &Outcome| !drivers && crate::dynamics::kinetic_energy(mass, &o.qd) > t0 + 1e-12 * (1.0 + t0);
+        let mut outcome = solve_phases(true, true);
+        if outcome.as_ref().is_some_and(gains) {
+            outcome = solve_phases(false, true);
+            if outcome.as_ref().is_some_and(gains) {
+                outcome = solve_phases(false, false);
+            }
+        }
+        outcome
+    }
+}
+
 fn kinetic(f: ImpactFriction) -> f64 {
     match f {
         ImpactFriction::None => 0.0,
@@ -555,6 +627,13 @@ fn stat(f: ImpactFriction) -> f64 {
 /// pose (`on[r]` false for rows that take no impulse: open contacts, sliding no-slip rows,
 /// and the rows of the contacts listed in `contacts`), body frames `f`.
 pub fn solve(mass: &[[f64; 3]], qd: &[f64], rows: &[Row], on: &[bool], f: &[Frame], contacts: &[Contact], t: f64) -> Result<Outcome, SolveError> {
+    solve_with(mass, qd, rows, on, f, contacts, t, true)
+}
+
+/// [`solve`], with the shortcuts of the fast path (`fast`) or without them (the test
+/// oracle).
+#[allow(clippy::too_many_arguments)]
+fn solve_with(mass: &[[f64; 3]], qd: &[f64], rows: &[Row], on: &[bool], f: &[Frame], contacts: &[Contact], t: f64, fast: bool) -> Result<Outcome, SolveError> {
     if contacts.len() > MAX_CONTACTS {
         return Err(SolveError::Impact { t, what: format!("{} contacts take part, more than the {MAX_CONTACTS} the impact solve enumerates", contacts.len()) });
     }
@@ -566,49 +645,9 @@ pub fn solve(mass: &[[f64; 3]], qd: &[f64], rows: &[Row], on: &[bool], f: &[Fram
     let (tol_v, tol_p) = (1e-9 * vscale, 1e-9 * pscale);
     let k = contacts.len();
     let drivers = rows.iter().zip(on).any(|(r, o)| *o && r.phi_t != 0.0);
-    let solve_phases = |friction_in_restitution: bool, restitution: bool| -> Option<Outcome> {
-        let problem = Problem { mass, rows, on, cn: cn.clone(), ct: ct.clone(), contacts, nq };
-        let (v1, lam1, p1, f1, states1) = problem.phase(qd, &vec![0.0; k], tol_v, tol_p)?;
-        let fixed: Vec<f64> = (0..k).map(|i| if restitution && p1[i] > tol_p { contacts[i].e * p1[i] } else { 0.0 }).collect();
-        if fixed.iter().all(|x| *x == 0.0) {
-            return Some(Outcome {
-                qd: v1,
-                lambda: lam1,
-                normal: p1,
-                tangential: f1,
-                states: states1,
-                restitution: if restitution { "poisson" } else { "none" },
-                generalized: Vec::new(),
-            });
-        }
-        let second: Vec<Contact>;
-        let problem2 = if friction_in_restitution {
-            problem
-        } else {
-            second =
-                contacts.iter().zip(&fixed).map(|(c, p)| if *p > 0.0 { Contact { friction: ImpactFriction::None, ..c.clone() } } else { c.clone() }).collect();
-            Problem { mass, rows, on, cn: cn.clone(), ct: ct.clone(), contacts: &second, nq }
-        };
-        let (v2, lam2, p2, f2, states2) = problem2.phase(&v1, &fixed, tol_v, tol_p)?;
-        Some(Outcome {
-            qd: v2,
-            lambda: lam1.iter().zip(&lam2).map(|(a, b)| a + b).collect(),
-            normal: (0..k).map(|i| p1[i] + fixed[i] + p2[i]).collect(),
-            tangential: (0..k).map(|i| f1[i] + f2[i]).collect(),
-            states: states2,
-            restitution: if friction_in_restitution { "poisson" } else { "poisson without friction" },
-            generalized: Vec::new(),
-        })
-    };
-    let t0 = crate::dynamics::kinetic_energy(mass, qd);
-    let gains = |o: &Outcome| !drivers && crate::dynamics::kinetic_energy(mass, &o.qd) > t0 + 1e-12 * (1.0 + t0);
-    let mut outcome = solve_phases(true, true);
-    if outcome.as_ref().is_some_and(gains) {
-        outcome = solve_phases(false, true);
-        if outcome.as_ref().is_some_and(gains) {
-            outcome = solve_phases(false, false);
-        }
-    }
+    let problem = Problem { mass, rows, on, cn, ct, contacts, nq, fast };
+    let outcome = problem.phases(qd, tol_v, tol_p, drivers);
+    let Problem { cn, ct, .. } = problem;
     let mut outcome = outcome.ok_or_else(|| SolveError::Impact {
         t,
         what: "no combination of open, sticking and sliding contacts satisfies the impulse equations (the joints leave a contact no freedom, or a body is massless)".into(),
@@ -630,4 +669,69 @@ pub fn solve(mass: &[[f64; 3]], qd: &[f64], rows: &[Row], on: &[bool], f: &[Fram
     }
     outcome.generalized = gen;
     Ok(outcome)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// One or two free bodies with up to eight contacts on the ground or on each other, of
+    /// every friction law, struck at random: the fast path and the oracle (the same search
+    /// without its shortcuts) give the same velocities, impulses and states.
+    fn case(two: bool, k: usize, p: &[f64]) -> (Vec<[f64; 3]>, Vec<f64>, Vec<Frame>, Vec<Contact>) {
+        let nb = if two { 2 } else { 1 };
+        let mass: Vec<[f64; 3]> = (0..nb).map(|b| [1.75 + 1.25 * p[3 * b], 1.75 + 1.25 * p[3 * b], 0.275 + 0.225 * p[3 * b + 1]]).collect();
+        let q: Vec<f64> = (0..nb).flat_map(|b| [b as f64 * 0.7, 0.5 + 0.1 * p[3 * b + 2], 0.3 * p[3 * b + 2]]).collect();
+        let qd: Vec<f64> = (0..nb).flat_map(|b| [p[6 + 3 * b], -1.5 + p[7 + 3 * b], 2.0 * p[8 + 3 * b]]).collect();
+        let frames: Vec<Frame> = (0..=nb).map(|b| Frame::of(BodyId(b), &q, &qd, &[])).collect();
+        let contacts = (0..k)
+            .map(|i| {
+                let c = &p[12 + 6 * i..18 + 6 * i];
+                let body = if two && i % 2 == 1 { BodyId(2) } else { BodyId(1) };
+                let surface = if two && i % 3 == 2 { BodyId(3 - body.0) } else { BodyId(0) };
+                let n = Vec2::new(0.3 * c[0], 1.0).normalize();
+                let friction = if c[3] < -0.3 {
+                    ImpactFriction::None
+                } else if c[3] < 0.6 {
+                    let mu = 0.2 + 0.5 * c[4].abs();
+                    ImpactFriction::Coulomb { mu_static: mu, mu_kinetic: 0.8 * mu }
+                } else {
+                    ImpactFriction::Rough
+                };
+                let x = frames[body.0].r + Vec2::new(0.5 * c[1], -0.1 + 0.05 * c[2]);
+                Contact { body, surface, x, n, u: Vec2::new(n.y, -n.x), e: 0.5 + 0.5 * c[5], friction }
+            })
+            .collect();
+        (mass, qd, frames, contacts)
+    }
+
+    fn same(a: &[f64], b: &[f64], what: &str) -> Result<(), TestCaseError> {
+        prop_assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(b) {
+            prop_assert!((x - y).abs() <= 1e-9 * (1.0 + y.abs()), "{}: {:?} against the reference {:?}", what, a, b);
+        }
+        Ok(())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+        #[test]
+        fn the_fast_path_gives_the_reference_impulses(two in any::<bool>(), k in 1usize..=MAX_CONTACTS, p in prop::collection::vec(-1.0f64..1.0, 12 + 6 * MAX_CONTACTS)) {
+            let (mass, qd, frames, contacts) = case(two, k, &p);
+            let fast = solve_with(&mass, &qd, &[], &[], &frames, &contacts, 0.0, true);
+            let reference = solve_with(&mass, &qd, &[], &[], &frames, &contacts, 0.0, false);
+            match (fast, reference) {
+                (Ok(a), Ok(b)) => {
+                    same(&a.normal, &b.normal, "normal impulses")?;
+                    same(&a.tangential, &b.tangential, "tangential impulses")?;
+                    same(&a.qd, &b.qd, "velocities after")?;
+                    prop_assert_eq!(a.states, b.states);
+                    prop_assert_eq!(a.restitution, b.restitution);
+                }
+                (Err(_), Err(_)) => {}
+                (a, b) => prop_assert!(false, "fast {:?}, reference {:?}", a.map(|o| o.normal), b.map(|o| o.normal)),
+            }
+        }
+    }
 }
