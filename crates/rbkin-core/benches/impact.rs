@@ -1,7 +1,8 @@
 //! Criterion bench of the impact complementarity solve ([`rbkin_core::impact::solve`]): a
 //! free rod falling at an angle onto k Coulomb contacts spread along it (friction during
-//! the impulse, restitution 1/2), for k = 1, 2, 4, 6, 8. Every combination of contact states
-//! is tried, so the cost grows as 4ᵏ.
+//! the impulse, restitution 1/2), for k = 1, 2, 4, 6, 8. The contacts on one body are
+//! redundant together (the Delassus matrix has rank 3), so from a few contacts on the
+//! active set cycles and projected Gauss–Seidel with an exact polish resolves the impact.
 //!
 //! `cargo bench -p rbkin-core --bench impact`
 

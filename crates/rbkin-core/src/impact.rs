@@ -42,7 +42,8 @@
 //! fewest contacts act: a cylinder rolling into a rough step pivots on the edge and
 //! leaves the floor, where holding the rough floor too would also be consistent and stop
 //! it dead); contacts that are redundant together (several on one body) can keep it from
-//! settling, and then projected Gauss–Seidel on D from zero finds the impulses, whose
+//! settling (it stops as soon as a guess repeats, since each guess fixes the next), and
+//! then projected Gauss–Seidel on D from zero finds the impulses, whose
 //! states are solved exactly. Up to four contacts, a problem neither resolves has every
 //! combination tried, keeping the admissible one that changes the motion least, the least
 //! ½ |v⁺ − v⁻|²_M (Gauss's principle; for frictionless contacts the velocities are unique,
