@@ -291,4 +291,57 @@ proptest! {
             prop_assert!(c.normal_velocity_after >= -1e-9 * scale, "{} approaches after: {}", c.contact, c.normal_velocity_after);
         }
     }
+
+    // The same disk resting on top of a fixed cylinder, or at the bottom of a circular bowl
+    // (a one-sided contact on a circle, ideal rolling or Coulomb), struck at a random point
+    // of its rim: the kinetic energy never rises, no contact pulls, none approaches after.
+    #[test]
+    fn a_disk_on_a_circle_struck_anywhere_never_gains_energy(
+        phi in 0.3f64..2.8,
+        tilt in -0.6f64..0.6,
+        v in -1.0f64..1.0,
+        spin in -5.0f64..5.0,
+        e in 0.0f64..1.0,
+        big in 0.5f64..2.0,
+        inside in any::<bool>(),
+        strike_friction in 0usize..3,
+        circle_friction in prop::option::of(0.05f64..1.2),
+        mu in 0.05f64..1.5,
+    ) {
+        let r = 0.2;
+        let friction: Value = match strike_friction { 0 => Value::Null, 1 => json!({ "static": mu, "kinetic": mu }), _ => json!("rough") };
+        let mut action = json!({ "type": "impact", "point": "disk.K", "normal": [-(phi + tilt).cos(), -(phi + tilt).sin()], "restitution": e });
+        if !friction.is_null() {
+            action["friction"] = friction;
+        }
+        // The contact point is the origin: the cylinder's centre below it, the bowl's above.
+        let centre = if inside { [0.0, big] } else { [0.0, -big] };
+        let mut contact = json!({ "type": "rolling", "name": "support", "wheel": { "center": "disk.G", "radius": r },
+                                  "circle": { "center": "ground.C", "radius": big }, "inside": inside, "unilateral": { "restitution": e } });
+        let omega = match circle_friction {
+            Some(m) => {
+                contact["friction"] = json!({ "static": m, "kinetic": m });
+                spin
+            }
+            None => -v / r,
+        };
+        let scene = load(json!({ "format": "rbkin-scene", "version": 1, "gravity": [0, -9.81],
+            "ground": { "points": { "C": centre } },
+            "bodies": [ { "name": "disk", "position": [0, r], "mass": 1.3, "inertia": 0.5 * 1.3 * r * r, "velocity": [v, 0], "omega": omega,
+                          "points": { "G": [0, r], "K": [r * phi.cos(), r + r * phi.sin()] } } ],
+            "joints": [ contact ],
+            "events": [ { "name": "hit", "quantity": { "type": "time" }, "equals": 0.002, "actions": [ action, { "type": "stop" } ] } ] }));
+        let mut sim = Simulator::new(&scene.model, SimOptions::default()).expect("starts");
+        if let Err(err) = sim.advance(1.0) { panic!("{err}"); }
+        let rec = sim.events.iter().find(|x| x.impact.is_some()).expect("the impact");
+        let acc = rec.impact.as_ref().expect("account");
+        let scale = 1.0 + acc.kinetic_energy_before;
+        // The support on the circle takes part (it is closed: gravity presses the disk on).
+        prop_assert!(acc.contacts.iter().any(|c| c.contact == "support"), "{:?}", acc.contacts);
+        prop_assert!(acc.kinetic_energy_after <= acc.kinetic_energy_before + 1e-12 * scale, "{} -> {} ({})", acc.kinetic_energy_before, acc.kinetic_energy_after, acc.restitution_law);
+        for c in &acc.contacts {
+            prop_assert!(c.normal_impulse >= -1e-9 * scale, "{} pulls: {}", c.contact, c.normal_impulse);
+            prop_assert!(c.normal_velocity_after >= -1e-9 * scale, "{} approaches after: {}", c.contact, c.normal_velocity_after);
+        }
+    }
 }
