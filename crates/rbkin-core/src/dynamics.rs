@@ -843,11 +843,12 @@ pub fn solve_on_basis(a: &DMatrix<f64>, b: &DVector<f64>, n: usize, basis: &[usi
     let mut indeterminate = Vec::new();
     if !dropped.is_empty() {
         let cols = a.columns(n, m);
-        let kept = cols.select_columns(basis);
-        let svd = kept.svd(true, true);
+        // The kept columns are independent (the basis): each dropped column is their
+        // combination c, by least squares through a QR of the kept ones (R is regular).
+        let (q, r) = cols.select_columns(basis).qr().unpack();
         let mut v = DMatrix::zeros(m, dropped.len());
         for (j, &d) in dropped.iter().enumerate() {
-            let c = svd.solve(&cols.column(d).into_owned(), 0.0).unwrap_or_else(|_| DVector::zeros(basis.len()));
+            let c = r.solve_upper_triangular(&(q.transpose() * cols.column(d))).unwrap_or_else(|| DVector::zeros(basis.len()));
             v[(d, j)] = 1.0;
             for (bk, &r) in basis.iter().enumerate() {
                 v[(r, j)] = -c[bk];
