@@ -204,6 +204,23 @@ fn simultaneous_impacts_at_two_supports_are_one_impact() {
     }
 }
 
+/// The three properties every impact keeps: the kinetic energy does not rise, no contact
+/// pulls, and none approaches after the impact (tolerances relative to `scale`).
+fn no_energy_gained_no_pull_no_approach(acc: &rbkin_core::simulate::ImpactRecord, scale: f64) -> Result<(), TestCaseError> {
+    prop_assert!(
+        acc.kinetic_energy_after <= acc.kinetic_energy_before + 1e-12 * scale,
+        "{} -> {} ({})",
+        acc.kinetic_energy_before,
+        acc.kinetic_energy_after,
+        acc.restitution_law
+    );
+    for c in &acc.contacts {
+        prop_assert!(c.normal_impulse >= -1e-9 * scale, "{} pulls: {}", c.contact, c.normal_impulse);
+        prop_assert!(c.normal_velocity_after >= -1e-9 * scale, "{} approaches after: {}", c.contact, c.normal_velocity_after);
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
 
@@ -237,11 +254,7 @@ proptest! {
         let rec = &sim.events[0];
         let acc = rec.impact.as_ref().expect("account");
         let scale = 1.0 + acc.kinetic_energy_before;
-        prop_assert!(acc.kinetic_energy_after <= acc.kinetic_energy_before + 1e-12 * scale, "{} -> {} ({})", acc.kinetic_energy_before, acc.kinetic_energy_after, acc.restitution_law);
-        for c in &acc.contacts {
-            prop_assert!(c.normal_impulse >= -1e-9 * scale, "{} pulls: {}", c.contact, c.normal_impulse);
-            prop_assert!(c.normal_velocity_after >= -1e-9 * scale, "{} approaches after: {}", c.contact, c.normal_velocity_after);
-        }
+        no_energy_gained_no_pull_no_approach(acc, scale)?;
     }
 
     // A disk rolling (or, with a friction law, sliding) on a one-sided floor is struck at a
@@ -285,11 +298,7 @@ proptest! {
         let acc = rec.impact.as_ref().expect("account");
         let scale = 1.0 + acc.kinetic_energy_before;
         prop_assert!(acc.contacts.len() == 2 || acc.contacts.iter().all(|c| c.contact == "impact"), "{:?}", acc.contacts);
-        prop_assert!(acc.kinetic_energy_after <= acc.kinetic_energy_before + 1e-12 * scale, "{} -> {} ({})", acc.kinetic_energy_before, acc.kinetic_energy_after, acc.restitution_law);
-        for c in &acc.contacts {
-            prop_assert!(c.normal_impulse >= -1e-9 * scale, "{} pulls: {}", c.contact, c.normal_impulse);
-            prop_assert!(c.normal_velocity_after >= -1e-9 * scale, "{} approaches after: {}", c.contact, c.normal_velocity_after);
-        }
+        no_energy_gained_no_pull_no_approach(acc, scale)?;
     }
 
     // The same disk resting on top of a fixed cylinder, or at the bottom of a circular bowl
@@ -338,10 +347,6 @@ proptest! {
         let scale = 1.0 + acc.kinetic_energy_before;
         // The support on the circle takes part (it is closed: gravity presses the disk on).
         prop_assert!(acc.contacts.iter().any(|c| c.contact == "support"), "{:?}", acc.contacts);
-        prop_assert!(acc.kinetic_energy_after <= acc.kinetic_energy_before + 1e-12 * scale, "{} -> {} ({})", acc.kinetic_energy_before, acc.kinetic_energy_after, acc.restitution_law);
-        for c in &acc.contacts {
-            prop_assert!(c.normal_impulse >= -1e-9 * scale, "{} pulls: {}", c.contact, c.normal_impulse);
-            prop_assert!(c.normal_velocity_after >= -1e-9 * scale, "{} approaches after: {}", c.contact, c.normal_velocity_after);
-        }
+        no_energy_gained_no_pull_no_approach(acc, scale)?;
     }
 }
